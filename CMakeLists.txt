@@ -1,0 +1,88 @@
+cmake_minimum_required(VERSION 3.20)
+project(latentmap VERSION 0.1.0 LANGUAGES CXX)
+
+# Anything that trains is built with release-grade flags; Debug is for gdb only.
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_CXX_FLAGS_RELEASE "-O3")
+
+option(LATENTMAP_NATIVE "Use the build machine's vector instructions (-march=native)" ON)
+option(LATENTMAP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(dnnl REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(PNG REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(Freetype REQUIRED)
+find_package(OpenSSL REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Catch2 2 REQUIRED)
+find_package(OpenMP REQUIRED)
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+
+add_library(latentmap_flags INTERFACE)
+target_compile_options(latentmap_flags INTERFACE -Wall -Wextra -Wno-unused-parameter)
+if(LATENTMAP_NATIVE)
+  target_compile_options(latentmap_flags INTERFACE -march=native)
+endif()
+if(LATENTMAP_SANITIZE)
+  target_compile_options(latentmap_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(latentmap_flags INTERFACE -fsanitize=address,undefined)
+endif()
+# Sources this build was made from, for PNG text chunks and manifests.
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE LATENTMAP_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT LATENTMAP_REVISION)
+  set(LATENTMAP_REVISION "unknown")
+endif()
+target_compile_definitions(latentmap_flags INTERFACE
+  LATENTMAP_REVISION="${LATENTMAP_REVISION}"
+  LATENTMAP_VERSION="${PROJECT_VERSION}"
+  LATENTMAP_ASSET_DIR="${CMAKE_SOURCE_DIR}/assets")
+
+# core: no GL, no PNG.
+file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
+add_library(core STATIC ${CORE_SOURCES})
+target_include_directories(core PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(core PUBLIC latentmap_flags Eigen3::Eigen nlohmann_json::nlohmann_json
+  OpenMP::OpenMP_CXX Threads::Threads
+  PRIVATE DNNL::dnnl ${OpenCV_LIBS} ZLIB::ZLIB OpenSSL::Crypto)
+target_include_directories(core PRIVATE ${OpenCV_INCLUDE_DIRS})
+
+# render: offscreen GL, fonts, PNG.
+file(GLOB_RECURSE RENDER_SOURCES CONFIGURE_DEPENDS render/*.cpp)
+add_library(render STATIC ${RENDER_SOURCES})
+target_link_libraries(render PUBLIC core PRIVATE PkgConfig::OSMESA PNG::PNG Freetype::Freetype ${OpenCV_LIBS})
+target_include_directories(render PRIVATE ${OpenCV_INCLUDE_DIRS})
+
+# report: run folders, HTML, the CLI's commands.
+file(GLOB_RECURSE REPORT_SOURCES CONFIGURE_DEPENDS report/*.cpp)
+list(FILTER REPORT_SOURCES EXCLUDE REGEX ".*/report/main\\.cpp$")
+add_library(report STATIC ${REPORT_SOURCES})
+target_link_libraries(report PUBLIC render core CLI11::CLI11 PRIVATE OpenSSL::Crypto ${OpenCV_LIBS})
+target_include_directories(report PRIVATE ${OpenCV_INCLUDE_DIRS})
+
+add_executable(latentmap report/main.cpp)
+target_link_libraries(latentmap PRIVATE report)
+
+# One Catch2 binary for every unit; ctest runs it.
+enable_testing()
+file(GLOB TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
+add_executable(latentmap_tests ${TEST_SOURCES})
+target_link_libraries(latentmap_tests PRIVATE report Catch2::Catch2 DNNL::dnnl ${OpenCV_LIBS} PNG::PNG)
+target_include_directories(latentmap_tests PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_compile_definitions(latentmap_tests PRIVATE
+  LATENTMAP_BINARY="$<TARGET_FILE:latentmap>"
+  LATENTMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(latentmap_tests latentmap)
+include(Catch)
+catch_discover_tests(latentmap_tests PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")

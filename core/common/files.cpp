@@ -1,0 +1,145 @@
+#include "core/common/files.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cctype>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+#include <openssl/sha.h>
+#include <zlib.h>
+
+#include "core/common/error.h"
+
+namespace lm {
+
+namespace {
+
+// Owns a POSIX file descriptor.
+class FileDescriptor {
+public:
+    explicit FileDescriptor(int fd) : fd_(fd) {}
+    ~FileDescriptor() {
+        if (fd_ >= 0) ::close(fd_);
+    }
+    FileDescriptor(const FileDescriptor&) = delete;
+    FileDescriptor& operator=(const FileDescriptor&) = delete;
+    int get() const { return fd_; }
+    int release() {
+        int fd = fd_;
+        fd_ = -1;
+        return fd;
+    }
+
+private:
+    int fd_;
+};
+
+}  // namespace
+
+void write_file_atomic(const fs::path& path, std::string_view bytes) {
+    std::error_code ec;
+    if (path.has_parent_path()) {
+        fs::create_directories(path.parent_path(), ec);
+        if (ec) throw_input_error(path.parent_path().string(), "cannot create folder: " + ec.message());
+    }
+    const fs::path temporary =
+        path.parent_path() / ("." + path.filename().string() + ".tmp." + std::to_string(::getpid()));
+    FileDescriptor fd(::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644));
+    if (fd.get() < 0) throw_input_error(path.string(), std::string("cannot write: ") + std::strerror(errno));
+    size_t written = 0;
+    while (written < bytes.size()) {
+        ssize_t n = ::write(fd.get(), bytes.data() + written, bytes.size() - written);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) {
+            int saved = errno;
+            ::unlink(temporary.c_str());
+            throw_input_error(path.string(), std::string("cannot write: ") + std::strerror(saved));
+        }
+        written += static_cast<size_t>(n);
+    }
+    if (::fsync(fd.get()) != 0 || ::close(fd.release()) != 0) {
+        int saved = errno;
+        ::unlink(temporary.c_str());
+        throw_input_error(path.string(), std::string("cannot write: ") + std::strerror(saved));
+    }
+    if (::rename(temporary.c_str(), path.c_str()) != 0) {
+        int saved = errno;
+        ::unlink(temporary.c_str());
+        throw_input_error(path.string(), std::string("cannot rename into place: ") + std::strerror(saved));
+    }
+}
+
+std::string read_file(const fs::path& path) {
+    std::error_code ec;
+    if (!fs::exists(path, ec)) throw_input_error(path.string(), "no such file");
+    if (fs::is_directory(path, ec)) throw_input_error(path.string(), "expected a file, found a folder");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw_input_error(path.string(), "cannot read");
+    std::ostringstream buffer;
+    buffer << in.rdbuf();
+    if (in.bad()) throw_input_error(path.string(), "read failed");
+    return buffer.str();
+}
+
+void write_json_atomic(const fs::path& path, const nlohmann::json& value) {
+    write_file_atomic(path, value.dump(2) + "\n");
+}
+
+nlohmann::json read_json(const fs::path& path) {
+    const std::string text = read_file(path);
+    try {
+        return nlohmann::json::parse(text);
+    } catch (const nlohmann::json::parse_error& e) {
+        throw_input_error(path.string(), std::string("malformed JSON (") + e.what() + ")");
+    }
+}
+
+std::string sha256_hex(std::string_view bytes) {
+    unsigned char digest[SHA256_DIGEST_LENGTH];
+    SHA256(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), digest);
+    static const char* hex = "0123456789abcdef";
+    std::string out;
+    out.reserve(2 * SHA256_DIGEST_LENGTH);
+    for (unsigned char c : digest) {
+        out.push_back(hex[c >> 4]);
+        out.push_back(hex[c & 15]);
+    }
+    return out;
+}
+
+std::string sha256_file(const fs::path& path) { return sha256_hex(read_file(path)); }
+
+unsigned long crc32_of(std::string_view bytes) {
+    return ::crc32(0L, reinterpret_cast<const Bytef*>(bytes.data()), static_cast<uInt>(bytes.size()));
+}
+
+bool natural_less(const std::string& a, const std::string& b) {
+    size_t i = 0, j = 0;
+    while (i < a.size() && j < b.size()) {
+        if (std::isdigit(static_cast<unsigned char>(a[i])) && std::isdigit(static_cast<unsigned char>(b[j]))) {
+            size_t i_end = i, j_end = j;
+            while (i_end < a.size() && std::isdigit(static_cast<unsigned char>(a[i_end]))) ++i_end;
+            while (j_end < b.size() && std::isdigit(static_cast<unsigned char>(b[j_end]))) ++j_end;
+            std::string_view da(a.data() + i, i_end - i), db(b.data() + j, j_end - j);
+            while (da.size() > 1 && da.front() == '0') da.remove_prefix(1);
+            while (db.size() > 1 && db.front() == '0') db.remove_prefix(1);
+            if (da.size() != db.size()) return da.size() < db.size();
+            if (da != db) return da < db;
+            i = i_end;
+            j = j_end;
+        } else {
+            if (a[i] != b[j]) return a[i] < b[j];
+            ++i;
+            ++j;
+        }
+    }
+    if ((a.size() - i) != (b.size() - j)) return (a.size() - i) < (b.size() - j);
+    return a < b;
+}
+
+}  // namespace lm

@@ -1,0 +1,40 @@
+// File helpers shared by every layer. Every write is atomic: the bytes go to a temporary
+// file in the same folder, are flushed to disk, and the file is renamed over the target, so
+// a killed process never leaves a half-written file under its final name.
+// Every read failure is an InputError naming the path.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include <nlohmann/json_fwd.hpp>
+
+namespace lm {
+
+namespace fs = std::filesystem;
+
+// ensures: `path` holds exactly `bytes`, or is unchanged and an InputError was thrown.
+// Creates missing parent folders.
+void write_file_atomic(const fs::path& path, std::string_view bytes);
+
+// throws InputError("<path>: cannot read ...") when the file is missing or unreadable.
+std::string read_file(const fs::path& path);
+
+// JSON with 2-space indentation and a final newline.
+void write_json_atomic(const fs::path& path, const nlohmann::json& value);
+
+// throws InputError naming the path (and the parser's position) on malformed JSON.
+nlohmann::json read_json(const fs::path& path);
+
+// Hex SHA-256 of bytes / of a file's contents.
+std::string sha256_hex(std::string_view bytes);
+std::string sha256_file(const fs::path& path);
+
+// zlib CRC-32.
+unsigned long crc32_of(std::string_view bytes);
+
+// Natural order for file names: "2.png" < "10.png"; ties broken lexicographically.
+bool natural_less(const std::string& a, const std::string& b);
+
+}  // namespace lm

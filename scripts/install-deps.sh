@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# Installs the Debian packages latentmap builds with; does nothing when all are present.
+set -euo pipefail
+packages=(build-essential cmake pkg-config git
+          libeigen3-dev libdnnl-dev libopencv-dev libosmesa6-dev libpng-dev zlib1g-dev
+          catch2 libfreetype-dev fonts-dejavu-core nlohmann-json3-dev libcli11-dev libssl-dev)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "installing: ${missing[*]}"
+  sudo_cmd=""
+  [ "$(id -u)" -ne 0 ] && sudo_cmd="sudo"
+  $sudo_cmd apt-get update -q
+  DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
