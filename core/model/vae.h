@@ -1,0 +1,68 @@
+// The thesis's convolutional VAE (docs/design.md "The model"; thesis §4.2, Appendix A).
+// Contract shared with planners (LatentDecoder), figures (describe) and the CLI.
+// Images are rows of a MatrixRf: CHW flattened, values in [0,1].
+// Inference calls run in evaluation mode (dropout off) and are const and thread-compatible.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/nav/latent_decoder.h"
+
+namespace lm {
+
+struct VaeConfig {
+    int width = 60, height = 60, channels = 3;
+    int filters = 32;   // convolution channels
+    int hidden = 256;   // dense width
+    int latent = 4;     // latent dimension
+    float dropout = 0.5f;
+};
+nlohmann::json to_json(const VaeConfig& config);
+VaeConfig vae_config_from_json(const nlohmann::json& j, const std::string& where);  // InputError naming field
+
+// One row of the architecture figure, read off the model object.
+struct LayerSummary {
+    std::string part;                 // "encoder" or "decoder"
+    std::string name;                 // e.g. "conv2d_2"
+    std::string description;          // the layer's one-line description, e.g. "Conv2D 3→32 k2 s2 same, ReLU"
+    std::vector<int> output_shape;    // per image, e.g. {32, 30, 30} or {256}
+    std::int64_t parameters = 0;
+};
+
+class Vae : public LatentDecoder {
+public:
+    Vae(const VaeConfig& config, std::uint64_t seed);  // Glorot-uniform weights, zero biases
+    ~Vae() override;
+    Vae(Vae&&) noexcept;
+    Vae& operator=(Vae&&) noexcept;
+
+    const VaeConfig& config() const;
+    int latent_dim() const override;
+    int output_dim() const override;
+    std::int64_t parameter_count() const;
+    std::vector<LayerSummary> describe() const;
+
+    // x: batch x (C*H*W). Writes mu and logvar: batch x latent.
+    void encode(const MatrixRf& x, MatrixRf& mu, MatrixRf& logvar) const;
+    MatrixRf decode(const MatrixRf& z) const override;                     // batch x (C*H*W)
+    MatrixRf vjp(const MatrixRf& z, const MatrixRf& u) const override;     // rows J(z_i)^T u_i
+    MatrixRf jvp(const MatrixRf& z, const MatrixRf& v) const override;     // rows J(z_i) v_i
+
+    struct Impl;
+    Impl& impl();  // for the trainer and checkpoint code in core/model only
+
+private:
+    std::unique_ptr<Impl> impl_;
+};
+
+// Loads RUN/model.lmv (or any checkpoint path). throws InputError naming the file and the
+// problem: missing, truncated, corrupted (CRC), foreign (magic), newer format version.
+Vae load_vae(const std::filesystem::path& checkpoint);
+
+}  // namespace lm
