@@ -1,13 +1,123 @@
-// Placeholder: registers `latentmap demo` until its real implementation lands.
+// `latentmap demo`: the whole study on the built-in house, as a chain of the CLI's own
+// commands run in-process. Each stage has a key (a SHA-256 over the source revision, the
+// stage's command line and the keys of the stages it reads); a stage whose key matches the
+// one recorded after its last success, and whose output exists, is reused, so a second
+// demo finishes in seconds and a changed parameter reruns exactly what depends on it.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
 #include "core/common/error.h"
+#include "core/common/files.h"
+#include "report/cli/app.h"
 #include "report/cli/commands.h"
 
 namespace lm::cli {
 
+namespace {
+
+struct DemoOptions {
+    std::string out = "out/demo";
+    bool quick = false;
+    int seed = 1;
+    int frames = 0;  // 0: 1000, or 240 with --quick
+    int epochs = 0;  // 0: the default for the mode
+    int pairs = 0;
+};
+
+const std::vector<std::string> k_methods = {"straight", "gd-length", "gd-energy", "graph", "graph-tour"};
+const std::vector<std::string> k_cases = {"case1", "case2", "case3"};
+
+std::string join(const std::vector<std::string>& words) {
+    std::string out;
+    for (const auto& w : words) out += (out.empty() ? "" : " ") + w;
+    return out;
+}
+
+class StageRunner {
+public:
+    explicit StageRunner(fs::path out) : stamps_(std::move(out) / ".stages") {}
+
+    // Runs `arguments` unless the recorded key for `name` matches and `output` exists.
+    // Returns the stage's key, for the stages that depend on it.
+    std::string run(const std::string& name, const std::vector<std::string>& arguments,
+                    const fs::path& output, const std::string& upstream_key) {
+        const std::string key = sha256_hex(std::string(LATENTMAP_REVISION) + "\n" + join(arguments) + "\n" + upstream_key);
+        const fs::path stamp = stamps_ / (name + ".key");
+        std::error_code ec;
+        ++index_;
+        if (fs::exists(output, ec) && fs::exists(stamp, ec) && read_file(stamp) == key) {
+            std::printf("demo: [%d] %s: up to date, reused\n", index_, name.c_str());
+            std::fflush(stdout);
+            return key;
+        }
+        std::printf("demo: [%d] %s: latentmap %s\n", index_, name.c_str(), join(arguments).c_str());
+        std::fflush(stdout);
+        const auto start = std::chrono::steady_clock::now();
+        const int code = run_command_line(arguments);
+        if (code != 0) {
+            std::fprintf(stderr, "latentmap: demo: stage %s failed (exit %d)\n", name.c_str(), code);
+            throw ExitCode{code};
+        }
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        std::printf("demo: [%d] %s: done in %.1f s\n", index_, name.c_str(), seconds);
+        std::fflush(stdout);
+        write_file_atomic(stamp, key);
+        return key;
+    }
+
+private:
+    fs::path stamps_;
+    int index_ = 0;
+};
+
+void run_demo(const DemoOptions& options) {
+    const fs::path out = fs::absolute(options.out);
+    const fs::path data = out / "house";
+    const fs::path run = out / "run";
+    const int frames = options.frames > 0 ? options.frames : (options.quick ? 240 : 1000);
+    const int epochs = options.epochs > 0 ? options.epochs : (options.quick ? 4 : 60);
+    const int pairs = options.pairs > 0 ? options.pairs : (options.quick ? 12 : 200);
+    const std::string seed = std::to_string(options.seed);
+    fs::create_directories(out);
+
+    StageRunner stages(out);
+    const fs::path house_plan = fs::path(LATENTMAP_ASSET_DIR) / "houses/default.json";
+    const std::string house_key = stages.run(
+        "house", {"house", "--out", data.string(), "--frames", std::to_string(frames), "--seed", seed},
+        data / "dataset.json", fs::exists(house_plan) ? sha256_file(house_plan) : "");
+    const std::string train_key = stages.run(
+        "train", {"train", "--data", data.string(), "--out", run.string(), "--epochs", std::to_string(epochs), "--seed", seed},
+        run / "model.lmv", house_key);
+    std::string plans_key = train_key;
+    for (const auto& name : k_cases)
+        for (const auto& method : k_methods)
+            plans_key += stages.run("plan-" + name + "-" + method,
+                                    {"plan", "--run", run.string(), "--case", name, "--method", method},
+                                    run / "plans", train_key);
+    const std::string benchmark_key = stages.run(
+        "benchmark", {"benchmark", "--run", run.string(), "--pairs", std::to_string(pairs), "--seed", seed},
+        run / "benchmark.json", train_key);
+    const std::string figures_key =
+        stages.run("figures", {"figures", "--run", run.string()}, run / "figures", plans_key + benchmark_key);
+    stages.run("report", {"report", "--run", run.string()}, run / "report/index.html", figures_key);
+    std::printf("%s\n", (run / "report/index.html").c_str());
+}
+
+}  // namespace
+
 void add_demo_command(CLI::App& app) {
-    auto* command = app.add_subcommand("demo", "(not implemented yet)");
-    command->allow_extras();
-    command->callback([] { throw InputError("demo: not implemented yet"); });
+    auto options = std::make_shared<DemoOptions>();
+    auto* command = app.add_subcommand("demo", "Run the whole study on the built-in house and print the report's path");
+    command->add_option("--out", options->out, "Output folder (reused between runs)")->capture_default_str();
+    command->add_flag("--quick", options->quick, "Small and fast: 240 frames, 4 epochs, 12 benchmark pairs");
+    command->add_option("--seed", options->seed, "Seed for the house, training and benchmark")->capture_default_str();
+    command->add_option("--frames", options->frames, "Tour frames (default 1000, or 240 with --quick)")->check(CLI::Range(60, 20000));
+    command->add_option("--epochs", options->epochs, "Training epochs (default 60, or 4 with --quick)")->check(CLI::Range(1, 100000));
+    command->add_option("--pairs", options->pairs, "Benchmark pairs (default 200, or 12 with --quick)")->check(CLI::Range(1, 100000));
+    command->callback([options] { run_demo(*options); });
 }
 
 }  // namespace lm::cli
