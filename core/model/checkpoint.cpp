@@ -1,0 +1,223 @@
+#include "core/model/checkpoint.h"
+
+#include <cstring>
+#include <map>
+
+#include "core/common/error.h"
+#include "core/common/files.h"
+#include "core/model/vae_impl.h"
+
+namespace lm {
+
+namespace {
+
+constexpr char k_magic[8] = {'L', 'M', 'V', 'A', 'E', '\r', '\n', '\x1a'};
+
+template <class T>
+void put(std::string& out, T value) {
+    char bytes[sizeof(T)];
+    std::memcpy(bytes, &value, sizeof(T));
+    out.append(bytes, sizeof(T));
+}
+
+void put_tensor(std::string& out, const std::string& name, const std::vector<int>& dims, const float* values,
+                std::size_t count) {
+    put<std::uint32_t>(out, std::uint32_t(name.size()));
+    out += name;
+    put<std::uint32_t>(out, std::uint32_t(dims.size()));
+    for (int d : dims) put<std::int64_t>(out, d);
+    out.append(reinterpret_cast<const char*>(values), count * sizeof(float));
+}
+
+// Bounds-checked reader: running past the end means the file is truncated.
+struct Reader {
+    const std::string& bytes;
+    std::size_t pos = 0;
+    std::string file;
+    template <class T>
+    T get() {
+        need(sizeof(T));
+        T value;
+        std::memcpy(&value, bytes.data() + pos, sizeof(T));
+        pos += sizeof(T);
+        return value;
+    }
+    std::string get_bytes(std::size_t n) {
+        need(n);
+        std::string out = bytes.substr(pos, n);
+        pos += n;
+        return out;
+    }
+    void need(std::size_t n) const {
+        if (n > bytes.size() || pos > bytes.size() - n)
+            throw_input_error(file, "truncated checkpoint (" + std::to_string(bytes.size()) + " bytes)");
+    }
+};
+
+struct StoredTensor {
+    std::vector<std::int64_t> dims;
+    std::vector<float> values;
+};
+
+}  // namespace
+
+void save_checkpoint(const std::filesystem::path& file, Vae& vae, const nn::Optimizer* optimizer,
+                     const nlohmann::json& training) {
+    auto named = vae.impl().named_parameters();
+    nlohmann::json header;
+    header["architecture"] = to_json(vae.config());
+    header["parameters"] = vae.parameter_count();
+    if (optimizer) {
+        nlohmann::json o{{"name", optimizer->name()},
+                         {"learning_rate", optimizer->learning_rate},
+                         {"decay", optimizer->decay},
+                         {"iterations", optimizer->iterations},
+                         {"slots", optimizer->slot_names}};
+        if (auto* r = dynamic_cast<const nn::RmsProp*>(optimizer)) {
+            o["rho"] = r->rho;
+            o["epsilon"] = r->epsilon;
+        } else if (auto* a = dynamic_cast<const nn::Adam*>(optimizer)) {
+            o["beta1"] = a->beta1;
+            o["beta2"] = a->beta2;
+            o["epsilon"] = a->epsilon;
+        }
+        header["optimizer"] = o;
+    } else {
+        header["optimizer"] = nullptr;
+    }
+    header["training"] = training;
+    const std::string header_text = header.dump();
+
+    std::string body;
+    const bool has_slots = optimizer && !optimizer->slots.empty() && optimizer->slots[0].size() == named.size();
+    std::uint32_t count = std::uint32_t(named.size());
+    if (has_slots) count += std::uint32_t(optimizer->slots.size() * named.size());
+    put<std::uint32_t>(body, count);
+    for (auto& [name, p] : named) put_tensor(body, name, p->dims, p->value.ptr(), p->value.size());
+    if (has_slots)
+        for (std::size_t s = 0; s < optimizer->slots.size(); ++s)
+            for (std::size_t i = 0; i < named.size(); ++i)
+                put_tensor(body, "optimizer/" + optimizer->slot_names[s] + "/" + named[i].first, named[i].second->dims,
+                           optimizer->slots[s][i].data(), optimizer->slots[s][i].size());
+
+    std::string out(k_magic, sizeof(k_magic));
+    put<std::uint32_t>(out, k_checkpoint_version);
+    const std::uint64_t total = sizeof(k_magic) + 4 + 8 + 8 + header_text.size() + body.size() + 4;
+    put<std::uint64_t>(out, total);
+    put<std::uint64_t>(out, header_text.size());
+    out += header_text;
+    out += body;
+    put<std::uint32_t>(out, std::uint32_t(crc32_of(out)));
+    LM_CHECK(out.size() == total, "checkpoint length");
+    write_file_atomic(file, out);
+}
+
+Checkpoint read_checkpoint(const std::filesystem::path& file) {
+    const std::string where = file.string();
+    if (!std::filesystem::exists(file)) throw_input_error(where, "no such checkpoint file");
+    const std::string bytes = read_file(file);
+    Reader r{bytes, 0, where};
+    if (bytes.size() < sizeof(k_magic) || std::memcmp(bytes.data(), k_magic, sizeof(k_magic)) != 0) {
+        if (bytes.size() < sizeof(k_magic) && std::memcmp(bytes.data(), k_magic, bytes.size()) == 0)
+            throw_input_error(where, "truncated checkpoint (" + std::to_string(bytes.size()) + " bytes)");
+        throw_input_error(where, "not a latentmap model checkpoint (bad magic)");
+    }
+    r.pos = sizeof(k_magic);
+    const auto version = r.get<std::uint32_t>();
+    if (version > k_checkpoint_version)
+        throw_input_error(where, "checkpoint format version " + std::to_string(version) +
+                                     " is newer than this program reads (" + std::to_string(k_checkpoint_version) +
+                                     "); update latentmap");
+    if (version == 0) throw_input_error(where, "corrupted checkpoint (format version 0)");
+    const auto total = r.get<std::uint64_t>();
+    if (bytes.size() < total)
+        throw_input_error(where, "truncated checkpoint (" + std::to_string(bytes.size()) + " of " +
+                                     std::to_string(total) + " bytes)");
+    if (bytes.size() > total) throw_input_error(where, "corrupted checkpoint (trailing bytes after the checksum)");
+    std::uint32_t stored_crc;
+    std::memcpy(&stored_crc, bytes.data() + bytes.size() - 4, 4);
+    if (std::uint32_t(crc32_of(std::string_view(bytes.data(), bytes.size() - 4))) != stored_crc)
+        throw_input_error(where, "corrupted checkpoint (CRC-32 mismatch)");
+
+    const auto header_size = r.get<std::uint64_t>();
+    nlohmann::json header;
+    try {
+        header = nlohmann::json::parse(r.get_bytes(header_size));
+    } catch (const nlohmann::json::exception& e) {
+        throw_input_error(where, std::string("corrupted checkpoint header: ") + e.what());
+    }
+    if (!header.is_object() || !header.contains("architecture"))
+        throw_input_error(where, "checkpoint header has no \"architecture\"");
+    const VaeConfig config = vae_config_from_json(header["architecture"], where + ": architecture");
+
+    std::map<std::string, StoredTensor> tensors;
+    const auto count = r.get<std::uint32_t>();
+    for (std::uint32_t t = 0; t < count; ++t) {
+        const auto name_size = r.get<std::uint32_t>();
+        std::string name = r.get_bytes(name_size);
+        StoredTensor st;
+        const auto rank = r.get<std::uint32_t>();
+        if (rank > 8) throw_input_error(where, "tensor \"" + name + "\" has rank " + std::to_string(rank));
+        std::uint64_t size = 1;
+        for (std::uint32_t d = 0; d < rank; ++d) {
+            st.dims.push_back(r.get<std::int64_t>());
+            if (st.dims.back() < 0 || st.dims.back() > (1 << 30))
+                throw_input_error(where, "tensor \"" + name + "\" has a bad dimension");
+            size *= std::uint64_t(st.dims.back());
+        }
+        r.need(size * sizeof(float));
+        st.values.resize(size);
+        std::memcpy(st.values.data(), bytes.data() + r.pos, size * sizeof(float));
+        r.pos += size * sizeof(float);
+        tensors[name] = std::move(st);
+    }
+
+    Checkpoint out{Vae(config, 0), nullptr, header.value("training", nlohmann::json())};
+    auto named = out.vae.impl().named_parameters();
+    auto take = [&](const std::string& name, const std::vector<int>& dims, float* dest, std::size_t size) {
+        auto it = tensors.find(name);
+        if (it == tensors.end()) throw_input_error(where, "checkpoint has no tensor \"" + name + "\"");
+        const std::vector<std::int64_t> want(dims.begin(), dims.end());
+        if (it->second.dims != want || it->second.values.size() != size)
+            throw_input_error(where, "tensor \"" + name + "\" has the wrong shape for this architecture");
+        std::copy(it->second.values.begin(), it->second.values.end(), dest);
+    };
+    for (auto& [name, p] : named) take(name, p->dims, p->value.ptr(), p->value.size());
+
+    const auto& o = header.value("optimizer", nlohmann::json());
+    if (o.is_object()) {
+        try {
+            out.optimizer = nn::make_optimizer(o.at("name").get<std::string>(), o.at("learning_rate").get<float>(),
+                                               o.at("decay").get<float>(), where + ": optimizer");
+            out.optimizer->iterations = o.at("iterations").get<std::int64_t>();
+            if (auto* rms = dynamic_cast<nn::RmsProp*>(out.optimizer.get())) {
+                rms->rho = o.at("rho").get<float>();
+                rms->epsilon = o.at("epsilon").get<float>();
+            } else if (auto* adam = dynamic_cast<nn::Adam*>(out.optimizer.get())) {
+                adam->beta1 = o.at("beta1").get<float>();
+                adam->beta2 = o.at("beta2").get<float>();
+                adam->epsilon = o.at("epsilon").get<float>();
+            }
+        } catch (const nlohmann::json::exception& e) {
+            throw_input_error(where, std::string("bad optimizer state: ") + e.what());
+        }
+        const bool has_slots = tensors.count("optimizer/" + out.optimizer->slot_names[0] + "/" + named[0].first) > 0;
+        if (has_slots) {
+            out.optimizer->slots.assign(out.optimizer->slot_names.size(), {});
+            for (std::size_t s = 0; s < out.optimizer->slot_names.size(); ++s) {
+                out.optimizer->slots[s].resize(named.size());
+                for (std::size_t i = 0; i < named.size(); ++i) {
+                    auto& dest = out.optimizer->slots[s][i];
+                    dest.resize(named[i].second->value.size());
+                    take("optimizer/" + out.optimizer->slot_names[s] + "/" + named[i].first, named[i].second->dims,
+                         dest.data(), dest.size());
+                }
+            }
+        }
+    }
+    return out;
+}
+
+Vae load_vae(const std::filesystem::path& checkpoint) { return std::move(read_checkpoint(checkpoint).vae); }
+
+}  // namespace lm

@@ -1,0 +1,34 @@
+// model.lmv, the checkpoint file (little-endian):
+//   magic "LMVAE\r\n\x1a" · u32 format version · u64 file length · u64 header length ·
+//   header JSON {"architecture": VaeConfig, "optimizer": {...}|null, "training": {...}|null} ·
+//   u32 tensor count · per tensor: u32 name length, name, u32 rank, i64 dims…, f32 values ·
+//   u32 CRC-32 of every byte before it.
+// Tensors: the model's parameters by name ("conv2d_1/weight", …) and optimiser slots
+// ("optimizer/<slot>/<parameter>"). Written atomically. Readers throw InputError naming the
+// file: missing, truncated, corrupted (CRC), foreign (magic), newer version, wrong tensors.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "core/model/vae.h"
+#include "core/nn/optimizer.h"
+
+namespace lm {
+
+constexpr std::uint32_t k_checkpoint_version = 1;
+
+// optimizer may be null (inference-only checkpoint); training is any JSON (null when none).
+void save_checkpoint(const std::filesystem::path& file, Vae& vae, const nn::Optimizer* optimizer,
+                     const nlohmann::json& training);
+
+struct Checkpoint {
+    Vae vae;
+    std::unique_ptr<nn::Optimizer> optimizer;  // null when the file holds none
+    nlohmann::json training;                   // null when the file holds none
+};
+Checkpoint read_checkpoint(const std::filesystem::path& file);
+
+}  // namespace lm

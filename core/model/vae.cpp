@@ -1,0 +1,282 @@
+// The thesis VAE (docs/design.md "The model"): layer lists, inference API, describe().
+#include "core/model/vae.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/common/error.h"
+#include "core/model/vae_impl.h"
+
+namespace lm {
+
+using nn::Pass;
+using nn::Shape;
+using nn::Tensor;
+
+nlohmann::json to_json(const VaeConfig& c) {
+    return {{"width", c.width},   {"height", c.height}, {"channels", c.channels}, {"filters", c.filters},
+            {"hidden", c.hidden}, {"latent", c.latent}, {"dropout", c.dropout}};
+}
+
+VaeConfig vae_config_from_json(const nlohmann::json& j, const std::string& where) {
+    if (!j.is_object()) throw_input_error(where, "expected a JSON object with the model's sizes");
+    VaeConfig c;
+    auto get_int = [&](const char* key, int& out) {
+        if (!j.contains(key)) throw_input_error(where + ": " + key, "missing");
+        if (!j[key].is_number_integer()) throw_input_error(where + ": " + key, "expected an integer");
+        out = j[key].get<int>();
+    };
+    get_int("width", c.width);
+    get_int("height", c.height);
+    get_int("channels", c.channels);
+    get_int("filters", c.filters);
+    get_int("hidden", c.hidden);
+    get_int("latent", c.latent);
+    if (!j.contains("dropout") || !j["dropout"].is_number())
+        throw_input_error(where + ": dropout", "expected a number in [0,1)");
+    c.dropout = j["dropout"].get<float>();
+    validate_vae_config(c, where);
+    return c;
+}
+
+void validate_vae_config(const VaeConfig& c, const std::string& where) {
+    auto bad = [&](const std::string& field, const std::string& what) { throw_input_error(where + ": " + field, what); };
+    if (c.width < 4 || c.width > 4096 || c.width % 2) bad("width", "expected an even number in 4..4096");
+    if (c.height < 4 || c.height > 4096 || c.height % 2) bad("height", "expected an even number in 4..4096");
+    if (c.channels < 1 || c.channels > 4) bad("channels", "expected 1..4");
+    if (c.filters < 1 || c.filters > 1024) bad("filters", "expected 1..1024");
+    if (c.hidden < 1 || c.hidden > 65536) bad("hidden", "expected 1..65536");
+    if (c.latent < 1 || c.latent > 1024) bad("latent", "expected 1..1024");
+    if (!(c.dropout >= 0.f && c.dropout < 1.f)) bad("dropout", "expected a number in [0,1)");
+}
+
+Vae::Impl::Impl(const VaeConfig& c) : config(c) {
+    validate_vae_config(c, "model");
+    int counts[16] = {};
+    auto name_of = [&](const nn::Layer& layer) {
+        static const char* kinds[] = {"conv2d", "conv2d_transpose", "dense", "relu", "sigmoid", "dropout", "flatten", "reshape"};
+        const std::string kind = layer.kind();
+        int index = 0;
+        for (int i = 0; i < 8; ++i)
+            if (kind == kinds[i]) index = i;
+        return kind + "_" + std::to_string(++counts[index]);
+    };
+    auto add = [&](std::vector<std::unique_ptr<nn::Layer>>& list, std::vector<std::string>& names,
+                   std::unique_ptr<nn::Layer> layer) {
+        names.push_back(name_of(*layer));
+        list.push_back(std::move(layer));
+        return list.back()->output_shape();
+    };
+    using nn::Padding;
+    const int f = c.filters;
+    Shape s = input_shape();
+    s = add(encoder, encoder_names, std::make_unique<nn::Conv2D>(s, c.channels, 2, 1, Padding::same));
+    s = add(encoder, encoder_names, std::make_unique<nn::ReLU>(s));
+    s = add(encoder, encoder_names, std::make_unique<nn::Conv2D>(s, f, 2, 2, Padding::same));
+    s = add(encoder, encoder_names, std::make_unique<nn::ReLU>(s));
+    s = add(encoder, encoder_names, std::make_unique<nn::Conv2D>(s, f, 3, 1, Padding::same));
+    s = add(encoder, encoder_names, std::make_unique<nn::ReLU>(s));
+    s = add(encoder, encoder_names, std::make_unique<nn::Conv2D>(s, f, 3, 1, Padding::same));
+    s = add(encoder, encoder_names, std::make_unique<nn::ReLU>(s));
+    const Shape conv_shape = s;
+    s = add(encoder, encoder_names, std::make_unique<nn::Reshape>(s, Shape{s.size(), 1, 1}, true));
+    s = add(encoder, encoder_names, std::make_unique<nn::Dense>(s, c.hidden));
+    s = add(encoder, encoder_names, std::make_unique<nn::ReLU>(s));
+    s = add(encoder, encoder_names, std::make_unique<nn::Dropout>(s, c.dropout));
+    mu_head = std::make_unique<nn::Dense>(s, c.latent);
+    logvar_head = std::make_unique<nn::Dense>(s, c.latent);
+    counts[2] += 2;  // the heads are dense layers too (named z_mean, z_log_var)
+
+    s = latent_shape();
+    s = add(decoder, decoder_names, std::make_unique<nn::Dense>(s, c.hidden));
+    s = add(decoder, decoder_names, std::make_unique<nn::ReLU>(s));
+    s = add(decoder, decoder_names, std::make_unique<nn::Dropout>(s, c.dropout));
+    s = add(decoder, decoder_names, std::make_unique<nn::Dense>(s, conv_shape.size()));
+    s = add(decoder, decoder_names, std::make_unique<nn::ReLU>(s));
+    s = add(decoder, decoder_names, std::make_unique<nn::Reshape>(s, conv_shape, false));
+    s = add(decoder, decoder_names, std::make_unique<nn::ConvTranspose2D>(s, f, 3, 1, Padding::same));
+    s = add(decoder, decoder_names, std::make_unique<nn::ReLU>(s));
+    s = add(decoder, decoder_names, std::make_unique<nn::ConvTranspose2D>(s, f, 3, 1, Padding::same));
+    s = add(decoder, decoder_names, std::make_unique<nn::ReLU>(s));
+    s = add(decoder, decoder_names, std::make_unique<nn::ConvTranspose2D>(s, f, 3, 2, Padding::valid));
+    s = add(decoder, decoder_names, std::make_unique<nn::ReLU>(s));
+    s = add(decoder, decoder_names, std::make_unique<nn::Conv2D>(s, c.channels, 2, 1, Padding::valid));
+    s = add(decoder, decoder_names, std::make_unique<nn::Sigmoid>(s));
+    LM_CHECK(s == input_shape(), "decoder output shape differs from the input shape");
+}
+
+std::vector<std::pair<std::string, nn::Param*>> Vae::Impl::named_parameters() {
+    std::vector<std::pair<std::string, nn::Param*>> out;
+    auto add_layer = [&](const std::string& name, nn::Layer& layer) {
+        for (nn::Param* p : layer.parameters()) out.emplace_back(name + "/" + p->name, p);
+    };
+    for (std::size_t i = 0; i < encoder.size(); ++i) add_layer(encoder_names[i], *encoder[i]);
+    add_layer("z_mean", *mu_head);
+    add_layer("z_log_var", *logvar_head);
+    for (std::size_t i = 0; i < decoder.size(); ++i) add_layer(decoder_names[i], *decoder[i]);
+    return out;
+}
+
+std::vector<nn::Param*> Vae::Impl::parameters() {
+    std::vector<nn::Param*> out;
+    for (auto& [name, p] : named_parameters()) out.push_back(p);
+    return out;
+}
+
+void Vae::Impl::forward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::size_t end, std::vector<Tensor>& acts,
+                        const Pass& pass) {
+    if (acts.size() < end + 1) acts.resize(end + 1);
+    for (std::size_t i = 0; i < end; ++i) layers[i]->forward(acts[i], acts[i + 1], pass);
+}
+
+void Vae::Impl::backward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::size_t end, std::vector<Tensor>& acts,
+                         const Tensor& dy, Tensor* dx, bool param_grads) {
+    Tensor grad = dy, next;
+    for (std::size_t i = end; i-- > 0;) {
+        const bool need_dx = i > 0 || dx;
+        layers[i]->backward(acts[i], acts[i + 1], grad, need_dx ? &next : nullptr, param_grads);
+        if (need_dx) std::swap(grad, next);
+    }
+    if (dx) *dx = std::move(grad);
+}
+
+void Vae::Impl::encode_pass(std::vector<Tensor>& acts, Tensor& mu, Tensor& logvar, const Pass& pass) {
+    forward(encoder, encoder.size(), acts, pass);
+    mu_head->forward(acts.back(), mu, pass);
+    logvar_head->forward(acts.back(), logvar, pass);
+}
+
+// ---------------------------------------------------------------------------------------
+
+namespace {
+constexpr int k_chunk = 64;  // inference batch: bounds memory, reuses cached primitives
+
+Tensor rows_to_tensor(const MatrixRf& m, Eigen::Index begin, int n, Shape shape) {
+    Tensor t(n, shape);
+    std::copy(m.data() + begin * m.cols(), m.data() + (begin + n) * m.cols(), t.ptr());
+    return t;
+}
+}  // namespace
+
+Vae::Vae(const VaeConfig& config, std::uint64_t seed) : impl_(std::make_unique<Impl>(config)) {
+    nn::Rng rng(seed);
+    for (nn::Param* p : impl_->parameters()) p->value.zero();
+    for (auto& layer : impl_->encoder) layer->initialise(rng);
+    impl_->mu_head->initialise(rng);
+    impl_->logvar_head->initialise(rng);
+    for (auto& layer : impl_->decoder) layer->initialise(rng);
+}
+
+Vae::~Vae() = default;
+Vae::Vae(Vae&&) noexcept = default;
+Vae& Vae::operator=(Vae&&) noexcept = default;
+
+const VaeConfig& Vae::config() const { return impl_->config; }
+int Vae::latent_dim() const { return impl_->config.latent; }
+int Vae::output_dim() const { return impl_->input_shape().size(); }
+Vae::Impl& Vae::impl() { return *impl_; }
+
+std::int64_t Vae::parameter_count() const {
+    std::int64_t count = 0;
+    for (nn::Param* p : impl_->parameters()) count += std::int64_t(p->value.size());
+    return count;
+}
+
+std::vector<LayerSummary> Vae::describe() const {
+    std::vector<LayerSummary> rows;
+    auto list = [&](const char* part, std::vector<std::unique_ptr<nn::Layer>>& layers,
+                    const std::vector<std::string>& names) {
+        for (std::size_t i = 0; i < layers.size(); ++i) {
+            nn::Layer& layer = *layers[i];
+            const std::string kind = layer.kind();
+            if ((kind == "relu" || kind == "sigmoid") && !rows.empty() && rows.back().part == part &&
+                rows.back().name.rfind("input", 0) != 0) {
+                rows.back().description += ", " + layer.describe();  // activation of the layer above
+                continue;
+            }
+            rows.push_back({part, names[i], layer.describe(), layer.output_shape().dims(), layer.parameter_count()});
+        }
+    };
+    const Shape in = impl_->input_shape();
+    rows.push_back({"encoder", "input", "Input " + in.str(), in.dims(), 0});
+    list("encoder", impl_->encoder, impl_->encoder_names);
+    rows.push_back({"encoder", "z_mean", impl_->mu_head->describe() + " (μ)", impl_->mu_head->output_shape().dims(),
+                    impl_->mu_head->parameter_count()});
+    rows.push_back({"encoder", "z_log_var", impl_->logvar_head->describe() + " (log σ²)",
+                    impl_->logvar_head->output_shape().dims(), impl_->logvar_head->parameter_count()});
+    rows.push_back({"decoder", "z", "Latent input " + std::to_string(impl_->config.latent) + " (z = μ + σ⊙ε)",
+                    impl_->latent_shape().dims(), 0});
+    list("decoder", impl_->decoder, impl_->decoder_names);
+    return rows;
+}
+
+void Vae::encode(const MatrixRf& x, MatrixRf& mu, MatrixRf& logvar) const {
+    LM_CHECK(x.cols() == output_dim(), "encode: x.cols() != C*H*W");
+    std::lock_guard lock(impl_->mutex);
+    const int k = impl_->config.latent;
+    mu.resize(x.rows(), k);
+    logvar.resize(x.rows(), k);
+    std::vector<Tensor> acts(1);
+    Tensor m, lv;
+    for (Eigen::Index begin = 0; begin < x.rows(); begin += k_chunk) {
+        const int n = int(std::min<Eigen::Index>(k_chunk, x.rows() - begin));
+        acts[0] = rows_to_tensor(x, begin, n, impl_->input_shape());
+        impl_->encode_pass(acts, m, lv, Pass{});
+        mu.middleRows(begin, n) = m.matrix();
+        logvar.middleRows(begin, n) = lv.matrix();
+    }
+}
+
+MatrixRf Vae::decode(const MatrixRf& z) const {
+    LM_CHECK(z.cols() == latent_dim(), "decode: z.cols() != latent");
+    std::lock_guard lock(impl_->mutex);
+    MatrixRf out(z.rows(), output_dim());
+    std::vector<Tensor> acts(1);
+    for (Eigen::Index begin = 0; begin < z.rows(); begin += k_chunk) {
+        const int n = int(std::min<Eigen::Index>(k_chunk, z.rows() - begin));
+        acts[0] = rows_to_tensor(z, begin, n, impl_->latent_shape());
+        Impl::forward(impl_->decoder, impl_->decoder.size(), acts, Pass{});
+        out.middleRows(begin, n) = acts.back().matrix();
+    }
+    return out;
+}
+
+MatrixRf Vae::vjp(const MatrixRf& z, const MatrixRf& u) const {
+    LM_CHECK(z.cols() == latent_dim() && u.rows() == z.rows() && u.cols() == output_dim(), "vjp: shapes");
+    std::lock_guard lock(impl_->mutex);
+    MatrixRf out(z.rows(), latent_dim());
+    std::vector<Tensor> acts(1);
+    Tensor dz;
+    for (Eigen::Index begin = 0; begin < z.rows(); begin += k_chunk) {
+        const int n = int(std::min<Eigen::Index>(k_chunk, z.rows() - begin));
+        acts[0] = rows_to_tensor(z, begin, n, impl_->latent_shape());
+        Impl::forward(impl_->decoder, impl_->decoder.size(), acts, Pass{});
+        const Tensor du = rows_to_tensor(u, begin, n, impl_->input_shape());
+        Impl::backward(impl_->decoder, impl_->decoder.size(), acts, du, &dz, false);
+        out.middleRows(begin, n) = dz.matrix();
+    }
+    return out;
+}
+
+MatrixRf Vae::jvp(const MatrixRf& z, const MatrixRf& v) const {
+    LM_CHECK(z.cols() == latent_dim() && v.rows() == z.rows() && v.cols() == latent_dim(), "jvp: shapes");
+    std::lock_guard lock(impl_->mutex);
+    MatrixRf out(z.rows(), output_dim());
+    std::vector<Tensor> acts(1);
+    Tensor t, next;
+    for (Eigen::Index begin = 0; begin < z.rows(); begin += k_chunk) {
+        const int n = int(std::min<Eigen::Index>(k_chunk, z.rows() - begin));
+        acts[0] = rows_to_tensor(z, begin, n, impl_->latent_shape());
+        Impl::forward(impl_->decoder, impl_->decoder.size(), acts, Pass{});
+        // Forward mode: push the tangent through each layer at the point just computed.
+        t = rows_to_tensor(v, begin, n, impl_->latent_shape());
+        for (std::size_t i = 0; i < impl_->decoder.size(); ++i) {
+            impl_->decoder[i]->tangent(acts[i], acts[i + 1], t, next);
+            std::swap(t, next);
+        }
+        out.middleRows(begin, n) = t.matrix();
+    }
+    return out;
+}
+
+}  // namespace lm

@@ -1,0 +1,49 @@
+// Inside of lm::Vae, shared by vae.cpp, the trainer and the checkpoint code (core/model only).
+// The network is three layer lists: the encoder trunk (input → dropout), the two dense
+// heads (μ, log σ²), and the decoder (z → sigmoid image). Activations of a pass live in
+// caller-owned vectors so inference (locked by `mutex`) and training never share buffers.
+#pragma once
+
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "core/model/vae.h"
+#include "core/nn/layers.h"
+
+namespace lm {
+
+struct Vae::Impl {
+    VaeConfig config;
+    std::vector<std::unique_ptr<nn::Layer>> encoder;
+    std::vector<std::string> encoder_names;
+    std::unique_ptr<nn::Dense> mu_head, logvar_head;
+    std::vector<std::unique_ptr<nn::Layer>> decoder;  // last layer is the Sigmoid
+    std::vector<std::string> decoder_names;
+    mutable std::mutex mutex;
+
+    explicit Impl(const VaeConfig& c);
+
+    nn::Shape input_shape() const { return {config.channels, config.height, config.width}; }
+    nn::Shape latent_shape() const { return {config.latent, 1, 1}; }
+
+    // Every parameter in a fixed order with its checkpoint name "<layer>/<param>".
+    std::vector<std::pair<std::string, nn::Param*>> named_parameters();
+    std::vector<nn::Param*> parameters();
+
+    // acts[0] must hold the input; on return acts[i+1] is the output of layers[i], i < end.
+    static void forward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::size_t end,
+                        std::vector<nn::Tensor>& acts, const nn::Pass& pass);
+    // Backward through layers[0..end) from dy (gradient w.r.t. acts[end]); writes dx when
+    // non-null (gradient w.r.t. acts[0]).
+    static void backward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::size_t end,
+                         std::vector<nn::Tensor>& acts, const nn::Tensor& dy, nn::Tensor* dx, bool param_grads);
+
+    // Encoder pass: acts (trunk) plus mu and logvar.
+    void encode_pass(std::vector<nn::Tensor>& acts, nn::Tensor& mu, nn::Tensor& logvar, const nn::Pass& pass);
+};
+
+void validate_vae_config(const VaeConfig& config, const std::string& where);
+
+}  // namespace lm

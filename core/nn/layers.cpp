@@ -1,0 +1,551 @@
+// Layers: convolutions and dense layers on oneDNN 2.6 primitives (cached per batch size,
+// with the primitives' preferred memory layouts and reorders at the edges), element-wise
+// layers on Eigen.
+#include "core/nn/layers.h"
+
+#include <omp.h>
+
+#include <cmath>
+#include <map>
+#include <sstream>
+
+#include <dnnl.hpp>
+
+#include "core/common/error.h"
+
+namespace lm::nn {
+
+using dnnl::memory;
+using tag = dnnl::memory::format_tag;
+using dt = dnnl::memory::data_type;
+
+std::vector<int> Shape::dims() const {
+    if (h == 1 && w == 1) return {c};
+    return {c, h, w};
+}
+
+std::string Shape::str() const {
+    if (h == 1 && w == 1) return std::to_string(c);
+    return std::to_string(c) + "x" + std::to_string(h) + "x" + std::to_string(w);
+}
+
+std::int64_t Layer::parameter_count() {
+    std::int64_t count = 0;
+    for (Param* p : parameters()) count += std::int64_t(p->value.size());
+    return count;
+}
+
+namespace {
+
+dnnl::engine& cpu_engine() {
+    static dnnl::engine engine(dnnl::engine::kind::cpu, 0);
+    return engine;
+}
+
+dnnl::stream& cpu_stream() {
+    thread_local dnnl::stream stream(cpu_engine());
+    return stream;
+}
+
+// One argument of a primitive: the caller's plain buffer, and the primitive's own layout
+// when that differs (then a cached reorder moves data across).
+struct Slot {
+    memory user, inner;
+    bool reorder_needed = false;
+    dnnl::reorder to_inner, to_user;
+
+    void init(const memory::desc& plain, const memory::desc& want) {
+        user = memory(plain, cpu_engine(), DNNL_MEMORY_NONE);
+        reorder_needed = !(plain == want);
+        if (reorder_needed) {
+            inner = memory(want, cpu_engine());
+            to_inner = dnnl::reorder(user, inner);
+            to_user = dnnl::reorder(inner, user);
+        }
+    }
+    memory& in(const float* p) {
+        user.set_data_handle(const_cast<float*>(p));
+        if (!reorder_needed) return user;
+        to_inner.execute(cpu_stream(), user, inner);
+        return inner;
+    }
+    memory& out(float* p) {
+        user.set_data_handle(p);
+        return reorder_needed ? inner : user;
+    }
+    void done() {
+        if (reorder_needed) to_user.execute(cpu_stream(), inner, user);
+    }
+};
+
+void glorot(Param& p, int fan_in, int fan_out, Rng& rng) {
+    const double limit = std::sqrt(6.0 / double(fan_in + fan_out));
+    for (float& v : p.value.data) v = float((2.0 * rng.uniform() - 1.0) * limit);
+}
+
+Param make_param(const std::string& name, std::vector<int> dims) {
+    Param p;
+    p.name = name;
+    p.dims = dims;
+    int size = 1;
+    for (int d : dims) size *= d;
+    p.shape = Shape{size, 1, 1};
+    p.value = Tensor(1, p.shape);
+    p.grad = Tensor(1, p.shape);
+    return p;
+}
+
+// TF 'same' padding for one spatial dimension: returns {before, after}.
+std::pair<int, int> same_padding(int in, int out, int kernel, int stride) {
+    const int total = std::max((out - 1) * stride + kernel - in, 0);
+    return {total / 2, total - total / 2};
+}
+
+const tag k_layout = std::getenv("LM_PLAIN") ? tag::nchw : tag::any;
+
+const char* padding_name(Padding p) { return p == Padding::same ? "same" : "valid"; }
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------
+// Convolution engine: src {n, ic, ih, iw} --conv(w {oc, ic, k, k}, stride, pads)--> dst.
+
+struct Conv2D::Engine {
+    Shape src, dst;
+    int kernel, stride, pt, pb, pl, pr;
+    FloatBuffer zero_bias;
+
+    struct Prims {
+        dnnl::convolution_forward fwd;
+        Slot f_src, f_wei, f_bias, f_dst;
+        dnnl::convolution_backward_data bwd_data;
+        Slot d_ddst, d_wei, d_dsrc;
+        dnnl::convolution_backward_weights bwd_weights;
+        Slot w_src, w_ddst, w_dwei, w_dbias;
+    };
+    std::map<int, std::unique_ptr<Prims>> cache;
+
+    Engine(Shape s, Shape d, int k, int st, int t, int b, int l, int r)
+        : src(s), dst(d), kernel(k), stride(st), pt(t), pb(b), pl(l), pr(r), zero_bias(std::size_t(d.c), 0.f) {}
+
+    Prims& get(int n) {
+        auto& slot = cache[n];
+        if (slot) return *slot;
+        auto prims = std::make_unique<Prims>();
+        const memory::dims src_dims{n, src.c, src.h, src.w}, dst_dims{n, dst.c, dst.h, dst.w};
+        const memory::dims wei_dims{dst.c, src.c, kernel, kernel}, bias_dims{dst.c};
+        const memory::dims strides{stride, stride}, pad_l{pt, pl}, pad_r{pb, pr};
+        const memory::desc src_plain(src_dims, dt::f32, tag::nchw), dst_plain(dst_dims, dt::f32, tag::nchw);
+        const memory::desc wei_plain(wei_dims, dt::f32, tag::oihw), bias_plain(bias_dims, dt::f32, tag::x);
+        const memory::desc src_any(src_dims, dt::f32, k_layout), dst_any(dst_dims, dt::f32, k_layout);
+        const memory::desc wei_any(wei_dims, dt::f32, k_layout == tag::any ? tag::any : tag::oihw);
+        auto& eng = cpu_engine();
+
+        dnnl::convolution_forward::desc fd(dnnl::prop_kind::forward_training, dnnl::algorithm::convolution_direct,
+                                           src_any, wei_any, bias_plain, dst_any, strides, pad_l, pad_r);
+        dnnl::convolution_forward::primitive_desc fpd(fd, eng);
+        prims->fwd = dnnl::convolution_forward(fpd);
+        prims->f_src.init(src_plain, fpd.src_desc());
+        prims->f_wei.init(wei_plain, fpd.weights_desc());
+        prims->f_bias.init(bias_plain, fpd.bias_desc());
+        prims->f_dst.init(dst_plain, fpd.dst_desc());
+
+        dnnl::convolution_backward_data::desc bd(dnnl::algorithm::convolution_direct, src_any, wei_any, dst_any,
+                                                 strides, pad_l, pad_r);
+        dnnl::convolution_backward_data::primitive_desc bpd(bd, eng, fpd);
+        prims->bwd_data = dnnl::convolution_backward_data(bpd);
+        prims->d_ddst.init(dst_plain, bpd.diff_dst_desc());
+        prims->d_wei.init(wei_plain, bpd.weights_desc());
+        prims->d_dsrc.init(src_plain, bpd.diff_src_desc());
+
+        dnnl::convolution_backward_weights::desc wd(dnnl::algorithm::convolution_direct, src_any, wei_any,
+                                                    bias_plain, dst_any, strides, pad_l, pad_r);
+        dnnl::convolution_backward_weights::primitive_desc wpd(wd, eng, fpd);
+        prims->bwd_weights = dnnl::convolution_backward_weights(wpd);
+        prims->w_src.init(src_plain, wpd.src_desc());
+        prims->w_ddst.init(dst_plain, wpd.diff_dst_desc());
+        prims->w_dwei.init(wei_plain, wpd.diff_weights_desc());
+        prims->w_dbias.init(bias_plain, wpd.diff_bias_desc());
+        slot = std::move(prims);
+        return *slot;
+    }
+
+    void forward(int n, const float* x, const float* w, const float* b, float* y) {
+        Prims& p = get(n);
+        auto& s = cpu_stream();
+        p.fwd.execute(s, {{DNNL_ARG_SRC, p.f_src.in(x)},
+                          {DNNL_ARG_WEIGHTS, p.f_wei.in(w)},
+                          {DNNL_ARG_BIAS, p.f_bias.in(b ? b : zero_bias.data())},
+                          {DNNL_ARG_DST, p.f_dst.out(y)}});
+        p.f_dst.done();
+        s.wait();
+    }
+    void backward_data(int n, const float* dy, const float* w, float* dx) {
+        Prims& p = get(n);
+        auto& s = cpu_stream();
+        p.bwd_data.execute(s, {{DNNL_ARG_DIFF_DST, p.d_ddst.in(dy)},
+                               {DNNL_ARG_WEIGHTS, p.d_wei.in(w)},
+                               {DNNL_ARG_DIFF_SRC, p.d_dsrc.out(dx)}});
+        p.d_dsrc.done();
+        s.wait();
+    }
+    void backward_weights(int n, const float* x, const float* dy, float* dw, float* db) {
+        Prims& p = get(n);
+        auto& s = cpu_stream();
+        FloatBuffer scratch;
+        if (!db) {
+            scratch.resize(std::size_t(dst.c));
+            db = scratch.data();
+        }
+        p.bwd_weights.execute(s, {{DNNL_ARG_SRC, p.w_src.in(x)},
+                                  {DNNL_ARG_DIFF_DST, p.w_ddst.in(dy)},
+                                  {DNNL_ARG_DIFF_WEIGHTS, p.w_dwei.out(dw)},
+                                  {DNNL_ARG_DIFF_BIAS, p.w_dbias.out(db)}});
+        p.w_dwei.done();
+        p.w_dbias.done();
+        s.wait();
+    }
+};
+
+Conv2D::Conv2D(Shape input, int filters, int kernel, int stride, Padding padding)
+    : Layer(input), kernel_(kernel), stride_(stride), padding_(padding) {
+    LM_CHECK(kernel >= 1 && stride >= 1 && filters >= 1, "bad Conv2D geometry");
+    if (padding == Padding::same) {
+        output_ = Shape{filters, (input.h + stride - 1) / stride, (input.w + stride - 1) / stride};
+        std::tie(pad_t_, pad_b_) = same_padding(input.h, output_.h, kernel, stride);
+        std::tie(pad_l_, pad_r_) = same_padding(input.w, output_.w, kernel, stride);
+    } else {
+        LM_CHECK(input.h >= kernel && input.w >= kernel, "Conv2D 'valid' input smaller than kernel");
+        output_ = Shape{filters, (input.h - kernel) / stride + 1, (input.w - kernel) / stride + 1};
+        pad_t_ = pad_b_ = pad_l_ = pad_r_ = 0;
+    }
+    weight_ = make_param("weight", {filters, input.c, kernel, kernel});
+    bias_ = make_param("bias", {filters});
+    engine_ = std::make_unique<Engine>(input_, output_, kernel, stride, pad_t_, pad_b_, pad_l_, pad_r_);
+}
+
+Conv2D::~Conv2D() = default;
+
+std::string Conv2D::describe() const {
+    std::ostringstream out;
+    out << "Conv2D " << input_.c << "→" << output_.c << " k" << kernel_;
+    if (stride_ != 1) out << " s" << stride_;
+    out << " " << padding_name(padding_);
+    return out.str();
+}
+
+void Conv2D::initialise(Rng& rng) {
+    glorot(weight_, input_.c * kernel_ * kernel_, output_.c * kernel_ * kernel_, rng);
+    bias_.value.zero();
+}
+
+void Conv2D::forward(const Tensor& x, Tensor& y, const Pass&) {
+    LM_CHECK(x.shape == input_, "Conv2D input shape");
+    y.resize(x.n, output_);
+    engine_->forward(x.n, x.ptr(), weight_.value.ptr(), bias_.value.ptr(), y.ptr());
+}
+
+void Conv2D::backward(const Tensor& x, const Tensor&, const Tensor& dy, Tensor* dx, bool param_grads) {
+    if (param_grads) engine_->backward_weights(x.n, x.ptr(), dy.ptr(), weight_.grad.ptr(), bias_.grad.ptr());
+    if (dx) {
+        dx->resize(x.n, input_);
+        engine_->backward_data(x.n, dy.ptr(), weight_.value.ptr(), dx->ptr());
+    }
+}
+
+void Conv2D::tangent(const Tensor&, const Tensor&, const Tensor& dx, Tensor& dy) {
+    dy.resize(dx.n, output_);
+    engine_->forward(dx.n, dx.ptr(), weight_.value.ptr(), nullptr, dy.ptr());
+}
+
+// ---------------------------------------------------------------------------------------
+
+ConvTranspose2D::ConvTranspose2D(Shape input, int filters, int kernel, int stride, Padding padding)
+    : Layer(input), kernel_(kernel), stride_(stride), padding_(padding) {
+    LM_CHECK(kernel >= 1 && stride >= 1 && filters >= 1, "bad ConvTranspose2D geometry");
+    if (padding == Padding::same) {
+        output_ = Shape{filters, input.h * stride, input.w * stride};
+        std::tie(pad_t_, pad_b_) = same_padding(output_.h, input.h, kernel, stride);
+        std::tie(pad_l_, pad_r_) = same_padding(output_.w, input.w, kernel, stride);
+    } else {
+        output_ = Shape{filters, (input.h - 1) * stride + kernel, (input.w - 1) * stride + kernel};
+        pad_t_ = pad_b_ = pad_l_ = pad_r_ = 0;
+    }
+    weight_ = make_param("weight", {input.c, filters, kernel, kernel});
+    bias_ = make_param("bias", {filters});
+    // The matching convolution maps this layer's output shape to its input shape.
+    engine_ = std::make_unique<Conv2D::Engine>(output_, input_, kernel, stride, pad_t_, pad_b_, pad_l_, pad_r_);
+}
+
+ConvTranspose2D::~ConvTranspose2D() = default;
+
+std::string ConvTranspose2D::describe() const {
+    std::ostringstream out;
+    out << "ConvTranspose2D " << input_.c << "→" << output_.c << " k" << kernel_;
+    if (stride_ != 1) out << " s" << stride_;
+    out << " " << padding_name(padding_);
+    return out.str();
+}
+
+void ConvTranspose2D::initialise(Rng& rng) {
+    glorot(weight_, output_.c * kernel_ * kernel_, input_.c * kernel_ * kernel_, rng);
+    bias_.value.zero();
+}
+
+void ConvTranspose2D::forward(const Tensor& x, Tensor& y, const Pass&) {
+    LM_CHECK(x.shape == input_, "ConvTranspose2D input shape");
+    y.resize(x.n, output_);
+    engine_->backward_data(x.n, x.ptr(), weight_.value.ptr(), y.ptr());
+    const int plane = output_.h * output_.w;
+    for (int i = 0; i < x.n; ++i)
+        for (int c = 0; c < output_.c; ++c) {
+            float* p = y.ptr() + (std::size_t(i) * output_.c + c) * plane;
+            const float b = bias_.value.data[std::size_t(c)];
+            for (int k = 0; k < plane; ++k) p[k] += b;
+        }
+}
+
+void ConvTranspose2D::backward(const Tensor& x, const Tensor&, const Tensor& dy, Tensor* dx, bool param_grads) {
+    if (param_grads) {
+        // d weight: the matching convolution's weight gradient with src = dy, diff_dst = x.
+        engine_->backward_weights(x.n, dy.ptr(), x.ptr(), weight_.grad.ptr(), nullptr);
+        const int plane = output_.h * output_.w;
+        for (int c = 0; c < output_.c; ++c) {
+            double sum = 0;
+            for (int i = 0; i < x.n; ++i) {
+                const float* p = dy.ptr() + (std::size_t(i) * output_.c + c) * plane;
+                for (int k = 0; k < plane; ++k) sum += p[k];
+            }
+            bias_.grad.data[std::size_t(c)] = float(sum);
+        }
+    }
+    if (dx) {
+        dx->resize(x.n, input_);
+        engine_->forward(x.n, dy.ptr(), weight_.value.ptr(), nullptr, dx->ptr());
+    }
+}
+
+void ConvTranspose2D::tangent(const Tensor&, const Tensor&, const Tensor& dx, Tensor& dy) {
+    dy.resize(dx.n, output_);
+    engine_->backward_data(dx.n, dx.ptr(), weight_.value.ptr(), dy.ptr());
+}
+
+// ---------------------------------------------------------------------------------------
+
+struct Dense::Engine {
+    int in, out;
+    FloatBuffer zero_bias;
+    struct Prims {
+        dnnl::inner_product_forward fwd;
+        Slot f_src, f_wei, f_bias, f_dst;
+        dnnl::inner_product_backward_data bwd_data;
+        Slot d_ddst, d_wei, d_dsrc;
+        dnnl::inner_product_backward_weights bwd_weights;
+        Slot w_src, w_ddst, w_dwei, w_dbias;
+    };
+    std::map<int, std::unique_ptr<Prims>> cache;
+
+    Engine(int i, int o) : in(i), out(o), zero_bias(std::size_t(o), 0.f) {}
+
+    Prims& get(int n) {
+        auto& slot = cache[n];
+        if (slot) return *slot;
+        auto prims = std::make_unique<Prims>();
+        const memory::desc src(memory::dims{n, in}, dt::f32, tag::nc), dst(memory::dims{n, out}, dt::f32, tag::nc);
+        const memory::desc wei(memory::dims{out, in}, dt::f32, tag::oi), bias(memory::dims{out}, dt::f32, tag::x);
+        auto& eng = cpu_engine();
+        // Plain layouts throughout: the large weight matrices are never reordered.
+        dnnl::inner_product_forward::desc fd(dnnl::prop_kind::forward_training, src, wei, bias, dst);
+        dnnl::inner_product_forward::primitive_desc fpd(fd, eng);
+        prims->fwd = dnnl::inner_product_forward(fpd);
+        prims->f_src.init(src, fpd.src_desc());
+        prims->f_wei.init(wei, fpd.weights_desc());
+        prims->f_bias.init(bias, fpd.bias_desc());
+        prims->f_dst.init(dst, fpd.dst_desc());
+        dnnl::inner_product_backward_data::desc bd(src, wei, dst);
+        dnnl::inner_product_backward_data::primitive_desc bpd(bd, eng, fpd);
+        prims->bwd_data = dnnl::inner_product_backward_data(bpd);
+        prims->d_ddst.init(dst, bpd.diff_dst_desc());
+        prims->d_wei.init(wei, bpd.weights_desc());
+        prims->d_dsrc.init(src, bpd.diff_src_desc());
+        dnnl::inner_product_backward_weights::desc wd(src, wei, bias, dst);
+        dnnl::inner_product_backward_weights::primitive_desc wpd(wd, eng, fpd);
+        prims->bwd_weights = dnnl::inner_product_backward_weights(wpd);
+        prims->w_src.init(src, wpd.src_desc());
+        prims->w_ddst.init(dst, wpd.diff_dst_desc());
+        prims->w_dwei.init(wei, wpd.diff_weights_desc());
+        prims->w_dbias.init(bias, wpd.diff_bias_desc());
+        slot = std::move(prims);
+        return *slot;
+    }
+};
+
+Dense::Dense(Shape input, int units) : Layer(input) {
+    output_ = Shape{units, 1, 1};
+    weight_ = make_param("weight", {units, input.size()});
+    bias_ = make_param("bias", {units});
+    engine_ = std::make_unique<Engine>(input.size(), units);
+}
+
+Dense::~Dense() = default;
+
+std::string Dense::describe() const { return "Dense " + std::to_string(input_.size()) + "→" + std::to_string(output_.c); }
+
+void Dense::initialise(Rng& rng) {
+    glorot(weight_, input_.size(), output_.c, rng);
+    bias_.value.zero();
+}
+
+void Dense::forward(const Tensor& x, Tensor& y, const Pass&) {
+    LM_CHECK(x.shape.size() == input_.size(), "Dense input size");
+    y.resize(x.n, output_);
+    auto& p = engine_->get(x.n);
+    auto& s = cpu_stream();
+    p.fwd.execute(s, {{DNNL_ARG_SRC, p.f_src.in(x.ptr())},
+                      {DNNL_ARG_WEIGHTS, p.f_wei.in(weight_.value.ptr())},
+                      {DNNL_ARG_BIAS, p.f_bias.in(bias_.value.ptr())},
+                      {DNNL_ARG_DST, p.f_dst.out(y.ptr())}});
+    p.f_dst.done();
+    s.wait();
+}
+
+void Dense::backward(const Tensor& x, const Tensor&, const Tensor& dy, Tensor* dx, bool param_grads) {
+    auto& p = engine_->get(x.n);
+    auto& s = cpu_stream();
+    if (param_grads) {
+        p.bwd_weights.execute(s, {{DNNL_ARG_SRC, p.w_src.in(x.ptr())},
+                                  {DNNL_ARG_DIFF_DST, p.w_ddst.in(dy.ptr())},
+                                  {DNNL_ARG_DIFF_WEIGHTS, p.w_dwei.out(weight_.grad.ptr())},
+                                  {DNNL_ARG_DIFF_BIAS, p.w_dbias.out(bias_.grad.ptr())}});
+        p.w_dwei.done();
+        p.w_dbias.done();
+    }
+    if (dx) {
+        dx->resize(x.n, input_);
+        p.bwd_data.execute(s, {{DNNL_ARG_DIFF_DST, p.d_ddst.in(dy.ptr())},
+                               {DNNL_ARG_WEIGHTS, p.d_wei.in(weight_.value.ptr())},
+                               {DNNL_ARG_DIFF_SRC, p.d_dsrc.out(dx->ptr())}});
+        p.d_dsrc.done();
+    }
+    s.wait();
+}
+
+void Dense::tangent(const Tensor&, const Tensor&, const Tensor& dx, Tensor& dy) {
+    dy.resize(dx.n, output_);
+    auto& p = engine_->get(dx.n);
+    auto& s = cpu_stream();
+    p.fwd.execute(s, {{DNNL_ARG_SRC, p.f_src.in(dx.ptr())},
+                      {DNNL_ARG_WEIGHTS, p.f_wei.in(weight_.value.ptr())},
+                      {DNNL_ARG_BIAS, p.f_bias.in(engine_->zero_bias.data())},
+                      {DNNL_ARG_DST, p.f_dst.out(dy.ptr())}});
+    p.f_dst.done();
+    s.wait();
+}
+
+// ---------------------------------------------------------------------------------------
+
+void ReLU::forward(const Tensor& x, Tensor& y, const Pass&) {
+    y.resize(x.n, output_);
+    y.array() = x.array().max(0.f);
+}
+
+void ReLU::backward(const Tensor& x, const Tensor& y, const Tensor& dy, Tensor* dx, bool) {
+    if (!dx) return;
+    dx->resize(x.n, input_);
+    dx->array() = (y.array() > 0.f).select(dy.array(), 0.f);
+}
+
+void ReLU::tangent(const Tensor&, const Tensor& y, const Tensor& dx, Tensor& dy) {
+    dy.resize(dx.n, output_);
+    dy.array() = (y.array() > 0.f).select(dx.array(), 0.f);
+}
+
+void Sigmoid::forward(const Tensor& x, Tensor& y, const Pass&) {
+    y.resize(x.n, output_);
+    y.array() = 1.f / (1.f + (-x.array()).exp());
+}
+
+void Sigmoid::backward(const Tensor& x, const Tensor& y, const Tensor& dy, Tensor* dx, bool) {
+    if (!dx) return;
+    dx->resize(x.n, input_);
+    dx->array() = dy.array() * y.array() * (1.f - y.array());
+}
+
+void Sigmoid::tangent(const Tensor&, const Tensor& y, const Tensor& dx, Tensor& dy) {
+    dy.resize(dx.n, output_);
+    dy.array() = dx.array() * y.array() * (1.f - y.array());
+}
+
+std::string Dropout::describe() const {
+    std::ostringstream out;
+    out << "Dropout " << rate_;
+    return out.str();
+}
+
+void Dropout::forward(const Tensor& x, Tensor& y, const Pass& pass) {
+    y.resize(x.n, output_);
+    last_train_ = pass.train && rate_ > 0.f;
+    if (!last_train_) {
+        y.data = x.data;
+        return;
+    }
+    LM_CHECK(pass.rng != nullptr, "Dropout in training needs an Rng");
+    mask_.resize(x.size());
+    const float keep_scale = 1.f / (1.f - rate_);
+    for (std::size_t i = 0; i < mask_.size(); ++i) mask_[i] = pass.rng->uniform() < rate_ ? 0.f : keep_scale;
+    y.array() = x.array() * ConstArrayMap(mask_.data(), Eigen::Index(mask_.size()));
+}
+
+void Dropout::backward(const Tensor& x, const Tensor&, const Tensor& dy, Tensor* dx, bool) {
+    if (!dx) return;
+    dx->resize(x.n, input_);
+    if (!last_train_) {
+        dx->data = dy.data;
+        return;
+    }
+    dx->array() = dy.array() * ConstArrayMap(mask_.data(), Eigen::Index(mask_.size()));
+}
+
+void Dropout::tangent(const Tensor&, const Tensor&, const Tensor& dx, Tensor& dy) {
+    dy.resize(dx.n, output_);
+    if (!last_train_) {
+        dy.data = dx.data;
+        return;
+    }
+    dy.array() = dx.array() * ConstArrayMap(mask_.data(), Eigen::Index(mask_.size()));
+}
+
+Reshape::Reshape(Shape input, Shape output, bool flatten) : Layer(input), flatten_(flatten) {
+    LM_CHECK(input.size() == output.size(), "Reshape changes the size");
+    output_ = output;
+}
+
+std::string Reshape::describe() const {
+    return flatten_ ? "Flatten" : "Reshape " + output_.str();
+}
+
+void Reshape::forward(const Tensor& x, Tensor& y, const Pass&) {
+    y.resize(x.n, output_);
+    y.data = x.data;
+}
+
+void Reshape::backward(const Tensor& x, const Tensor&, const Tensor& dy, Tensor* dx, bool) {
+    if (!dx) return;
+    dx->resize(x.n, input_);
+    dx->data = dy.data;
+}
+
+void Reshape::tangent(const Tensor&, const Tensor&, const Tensor& dx, Tensor& dy) {
+    dy.resize(dx.n, output_);
+    dy.data = dx.data;
+}
+
+void set_threads(int threads) {
+    LM_CHECK(threads >= 1, "threads >= 1");
+    omp_set_num_threads(threads);
+    Eigen::setNbThreads(threads);
+}
+
+int threads() { return omp_get_max_threads(); }
+
+}  // namespace lm::nn

@@ -1,0 +1,72 @@
+// Float32 NCHW tensors for the network layers. A Tensor owns n*c*h*w floats laid out
+// batch-major, then channel, row, column; dense activations use h = w = 1.
+// `matrix()` views it as an Eigen row-major (n x c*h*w) matrix for element-wise work.
+#pragma once
+
+#include <algorithm>
+#include <cstddef>
+#include <new>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace lm::nn {
+
+// 64-byte aligned storage: oneDNN's GEMM kernels round differently on differently aligned
+// buffers, and identical inputs must give bit-identical outputs.
+template <class T>
+struct AlignedAllocator {
+    using value_type = T;
+    AlignedAllocator() = default;
+    template <class U>
+    AlignedAllocator(const AlignedAllocator<U>&) {}
+    T* allocate(std::size_t n) {
+        void* p = ::operator new(n * sizeof(T), std::align_val_t(64));
+        return static_cast<T*>(p);
+    }
+    void deallocate(T* p, std::size_t) { ::operator delete(p, std::align_val_t(64)); }
+    template <class U>
+    bool operator==(const AlignedAllocator<U>&) const { return true; }
+};
+using FloatBuffer = std::vector<float, AlignedAllocator<float>>;
+
+using MatrixMap = Eigen::Map<Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>;
+using ConstMatrixMap = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>;
+using ArrayMap = Eigen::Map<Eigen::ArrayXf>;
+using ConstArrayMap = Eigen::Map<const Eigen::ArrayXf>;
+
+// Shape of one image (or one dense activation: c = width, h = w = 1).
+struct Shape {
+    int c = 0, h = 1, w = 1;
+    int size() const { return c * h * w; }
+    bool operator==(const Shape&) const = default;
+    std::vector<int> dims() const;  // {c,h,w}, or {c} when h = w = 1
+    std::string str() const;        // "32x30x30" or "256"
+};
+
+struct Tensor {
+    int n = 0;
+    Shape shape;
+    FloatBuffer data;
+
+    Tensor() = default;
+    Tensor(int batch, Shape s, float fill = 0.f) : n(batch), shape(s), data(std::size_t(batch) * s.size(), fill) {}
+
+    // Keeps the buffer when the size does not change (contents then unspecified).
+    void resize(int batch, Shape s) {
+        n = batch;
+        shape = s;
+        data.resize(std::size_t(batch) * s.size());
+    }
+    std::size_t size() const { return data.size(); }
+    float* ptr() { return data.data(); }
+    const float* ptr() const { return data.data(); }
+    MatrixMap matrix() { return MatrixMap(data.data(), n, shape.size()); }
+    ConstMatrixMap matrix() const { return ConstMatrixMap(data.data(), n, shape.size()); }
+    ArrayMap array() { return ArrayMap(data.data(), Eigen::Index(data.size())); }
+    ConstArrayMap array() const { return ConstArrayMap(data.data(), Eigen::Index(data.size())); }
+    void zero() { std::fill(data.begin(), data.end(), 0.f); }
+};
+
+}  // namespace lm::nn

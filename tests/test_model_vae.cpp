@@ -1,0 +1,166 @@
+// The thesis VAE: layer shapes and parameter count, inference API, VJP/JVP exactness,
+// checkpoint round trip and every kind of damaged checkpoint.
+#include <catch2/catch.hpp>
+
+#include <fstream>
+
+#include "core/common/error.h"
+#include "core/common/files.h"
+#include "core/model/checkpoint.h"
+#include "core/model/vae.h"
+#include "core/nn/rng.h"
+#include "tests/support.h"
+
+using namespace lm;
+
+namespace {
+
+MatrixRf random_matrix(int rows, int cols, std::uint64_t seed, double scale = 1.0) {
+    nn::Rng rng(seed);
+    MatrixRf m(rows, cols);
+    for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = float(scale * rng.normal());
+    return m;
+}
+
+VaeConfig small_config() {
+    VaeConfig c;
+    c.width = c.height = 8;
+    c.channels = 2;
+    c.filters = 4;
+    c.hidden = 16;
+    c.latent = 3;
+    return c;
+}
+
+}  // namespace
+
+TEST_CASE("thesis VAE: every layer shape 60→30→…→61→60 and the parameter count", "[model]") {
+    Vae vae(VaeConfig{}, 1);
+    const auto rows = vae.describe();
+    std::vector<std::vector<int>> shapes;
+    std::vector<std::string> names;
+    for (const auto& r : rows) {
+        shapes.push_back(r.output_shape);
+        names.push_back(r.name);
+    }
+    const std::vector<std::vector<int>> expected = {
+        {3, 60, 60},   {3, 60, 60},   {32, 30, 30},  {32, 30, 30}, {32, 30, 30}, {28800}, {256}, {256}, {4}, {4},
+        {4},           {256},         {256},         {28800},      {32, 30, 30}, {32, 30, 30},
+        {32, 30, 30},  {32, 61, 61},  {3, 60, 60}};
+    CHECK(shapes == expected);
+    CHECK(names.front() == "input");
+    CHECK(rows[2].description == "Conv2D 3→32 k2 s2 same, ReLU");
+    CHECK(rows[17].description == "ConvTranspose2D 32→32 k3 s2 valid, ReLU");
+    CHECK(rows.back().description == "Conv2D 32→3 k2 valid, sigmoid");
+    // Encoder: 39 + 416 + 9248*2 + 7373056 + 1028*2; decoder: 1280 + 7401600 + 9248*3 + 387.
+    CHECK(vae.parameter_count() == 14825074);
+    std::int64_t sum = 0;
+    for (const auto& r : rows) sum += r.parameters;
+    CHECK(sum == vae.parameter_count());
+    CHECK(vae.latent_dim() == 4);
+    CHECK(vae.output_dim() == 10800);
+}
+
+TEST_CASE("28x28x1 latent-2 VAE builds and runs", "[model]") {
+    VaeConfig c;
+    c.width = c.height = 28;
+    c.channels = 1;
+    c.latent = 2;
+    Vae vae(c, 3);
+    const MatrixRf z = random_matrix(3, 2, 5);
+    const MatrixRf x = vae.decode(z);
+    REQUIRE(x.rows() == 3);
+    REQUIRE(x.cols() == 784);
+    CHECK(x.minCoeff() > 0.f);
+    CHECK(x.maxCoeff() < 1.f);
+    MatrixRf mu, lv;
+    vae.encode(x, mu, lv);
+    CHECK(mu.rows() == 3);
+    CHECK(mu.cols() == 2);
+    CHECK(vae.describe()[vae.describe().size() - 2].output_shape == std::vector<int>{32, 29, 29});
+}
+
+TEST_CASE("decoder VJP and JVP: u^T(Jv) = (J^T u)^T v and both match finite differences", "[model]") {
+    Vae vae(small_config(), 7);
+    const MatrixRf z = random_matrix(5, 3, 11);
+    const MatrixRf v = random_matrix(5, 3, 12);
+    const MatrixRf u = random_matrix(5, vae.output_dim(), 13);
+    const MatrixRf jv = vae.jvp(z, v);
+    const MatrixRf jtu = vae.vjp(z, u);
+    for (int i = 0; i < 5; ++i) {
+        const double a = double(u.row(i).dot(jv.row(i)));
+        const double b = double(jtu.row(i).dot(v.row(i)));
+        CHECK(a == Approx(b).epsilon(1e-4).margin(1e-6));
+    }
+    // Central differences of decode along v, in double-ish precision via a modest step.
+    const float h = 1e-3f;
+    const MatrixRf fd = (vae.decode(z + h * v) - vae.decode(z - h * v)) / (2 * h);
+    const double err = (fd - jv).norm() / std::max(1e-12, double(jv.norm()));
+    CHECK(err < 2e-2);
+    // VJP vs finite differences of the scalar u·g(z) along each latent axis.
+    for (int d = 0; d < 3; ++d) {
+        MatrixRf e = MatrixRf::Zero(5, 3);
+        e.col(d).setConstant(h);
+        const MatrixRf up = vae.decode(z + e), down = vae.decode(z - e);
+        for (int i = 0; i < 5; ++i) {
+            const double fdi = double(u.row(i).dot(up.row(i) - down.row(i))) / (2 * h);
+            CHECK(fdi == Approx(double(jtu(i, d))).epsilon(3e-2).margin(1e-3));
+        }
+    }
+}
+
+TEST_CASE("checkpoint round trip gives a bit-identical decode", "[model]") {
+    test::TempDir dir("ckpt");
+    Vae vae(small_config(), 21);
+    const auto file = dir / "model.lmv";
+    save_checkpoint(file, vae, nullptr, nullptr);
+    Vae back = load_vae(file);
+    const MatrixRf z = random_matrix(4, 3, 2);
+    const MatrixRf a = vae.decode(z), b = back.decode(z), a2 = vae.decode(z);
+    CHECK(std::memcmp(a.data(), a2.data(), sizeof(float) * a.size()) == 0);
+    const MatrixRf a3 = vae.decode(z), b2 = back.decode(z);
+    CHECK(std::memcmp(a3.data(), a2.data(), sizeof(float) * a.size()) == 0);
+    CHECK(std::memcmp(b.data(), b2.data(), sizeof(float) * a.size()) == 0);
+    CHECK(std::memcmp(a3.data(), b2.data(), sizeof(float) * a.size()) == 0);
+    CHECK(a.allFinite());
+    CHECK(vae.decode(z.topRows(1)).allFinite());
+    CHECK(vae.jvp(z, z).allFinite());
+    INFO("max diff " << (a - b).cwiseAbs().maxCoeff());
+    CHECK(std::memcmp(a.data(), b.data(), sizeof(float) * a.size()) == 0);
+    CHECK(back.config().filters == 4);
+}
+
+TEST_CASE("damaged checkpoints are rejected naming the file and the problem", "[model]") {
+    test::TempDir dir("ckbad");
+    Vae vae(small_config(), 21);
+    const auto good = dir / "model.lmv";
+    save_checkpoint(good, vae, nullptr, nlohmann::json{{"epoch", 1}});
+    const std::string bytes = read_file(good);
+    auto expect = [&](const std::string& name, const std::string& content, const std::string& problem) {
+        const auto file = dir / name;
+        write_file_atomic(file, content);
+        try {
+            (void)load_vae(file);
+            FAIL("accepted " << name);
+        } catch (const InputError& e) {
+            const std::string message = e.what();
+            CHECK_THAT(message, Catch::Contains(file.string()));
+            CHECK_THAT(message, Catch::Contains(problem));
+        }
+    };
+    expect("truncated.lmv", bytes.substr(0, bytes.size() / 2), "truncated");
+    expect("tiny.lmv", bytes.substr(0, 5), "truncated");
+    std::string flipped = bytes;
+    flipped[bytes.size() / 2] ^= 0x10;
+    expect("corrupted.lmv", flipped, "CRC");
+    expect("foreign.lmv", "\x89PNG\r\n\x1a\n and then some more bytes here", "bad magic");
+    std::string newer = bytes;
+    newer[8] = 9;
+    expect("newer.lmv", newer, "newer");
+    try {
+        (void)load_vae(dir / "missing.lmv");
+        FAIL("accepted a missing file");
+    } catch (const InputError& e) {
+        CHECK_THAT(std::string(e.what()), Catch::Contains("missing.lmv"));
+    }
+}
