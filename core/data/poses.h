@@ -3,6 +3,15 @@
 //   TUM         groundtruth.txt: "timestamp tx ty tz qx qy qz qw", '#' comments
 //   7-Scenes    a folder of frame-NNNNNN.pose.txt, each a 4x4 camera-to-world matrix
 // Readers throw InputError naming the file and line number of the first bad line.
+//
+// Axes: world x and y span the floor (the floor plan's axes), z points up; metres.
+// yaw_deg = atan2(d_y, d_x) of the viewing direction d (0 = looking along +x, 90 = along
+// +y, counter-clockwise seen from above, in (-180, 180]); pitch_deg = elevation of d above
+// the floor (positive = looking up). Imported rotations use the optical convention: the
+// camera looks along its own +z axis, so d = R * (0,0,1).
+//   TUM:      the world frame is taken as z-up as is (motion-capture frame).
+//   7-Scenes: the world frame is y-down/z-forward; it is turned to ours by
+//             (x, y, z)_ours = (x, z, -y)_file. frame-000000 is frame 1.
 #pragma once
 
 #include <filesystem>
@@ -27,6 +36,9 @@ struct TimedPose {
 };
 std::vector<TimedPose> read_tum_poses(const std::filesystem::path& file);
 std::vector<Pose> read_7scenes_poses(const std::filesystem::path& folder);
+
+// Yaw and pitch (degrees, conventions above) of a viewing direction (dx, dy, dz).
+void yaw_pitch_from_view(double dx, double dy, double dz, double& yaw_deg, double& pitch_deg);
 
 // Ground distance (x,y) in metres and absolute yaw difference in degrees (wrapped to [0,180]).
 double pose_distance_m(const Pose& a, const Pose& b);

@@ -1,0 +1,239 @@
+#include "core/data/poses.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <regex>
+#include <sstream>
+
+#include "core/common/error.h"
+#include "core/common/files.h"
+
+namespace lm {
+
+namespace {
+
+constexpr double k_pi = 3.14159265358979323846;
+const char* const k_csv_header = "frame,x,y,z,yaw_deg,pitch_deg,room";
+
+std::string where_line(const fs::path& file, int line) { return file.string() + ":" + std::to_string(line); }
+
+std::vector<std::string> split_lines(const std::string& text) {
+    std::vector<std::string> lines;
+    std::string line;
+    std::istringstream in(text);
+    while (std::getline(in, line)) {
+        if (!line.empty() && line.back() == '\r') line.pop_back();
+        lines.push_back(line);
+    }
+    return lines;
+}
+
+std::string trim(const std::string& s) {
+    size_t a = s.find_first_not_of(" \t");
+    if (a == std::string::npos) return "";
+    size_t b = s.find_last_not_of(" \t");
+    return s.substr(a, b - a + 1);
+}
+
+// Splits one CSV line; fields may be double-quoted ("" inside quotes is one quote).
+std::vector<std::string> split_csv(const std::string& line, bool& ok) {
+    std::vector<std::string> fields;
+    std::string field;
+    bool quoted = false;
+    ok = true;
+    for (size_t i = 0; i < line.size(); ++i) {
+        char c = line[i];
+        if (quoted) {
+            if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+                field += '"';
+                ++i;
+            } else if (c == '"') {
+                quoted = false;
+            } else {
+                field += c;
+            }
+        } else if (c == '"') {
+            quoted = true;
+        } else if (c == ',') {
+            fields.push_back(field);
+            field.clear();
+        } else {
+            field += c;
+        }
+    }
+    if (quoted) ok = false;
+    fields.push_back(field);
+    return fields;
+}
+
+bool parse_double(const std::string& text, double& value) {
+    std::string s = trim(text);
+    if (s.empty()) return false;
+    char* end = nullptr;
+    value = std::strtod(s.c_str(), &end);
+    return end == s.c_str() + s.size() && std::isfinite(value);
+}
+
+bool parse_int(const std::string& text, int& value) {
+    std::string s = trim(text);
+    if (s.empty()) return false;
+    char* end = nullptr;
+    long v = std::strtol(s.c_str(), &end, 10);
+    if (end != s.c_str() + s.size() || v < -2147483647L || v > 2147483647L) return false;
+    value = static_cast<int>(v);
+    return true;
+}
+
+std::string format_double(double v) {
+    char buffer[64];
+    std::snprintf(buffer, sizeof buffer, "%.6f", v);
+    std::string s = buffer;
+    if (s == "-0.000000") s = "0.000000";
+    return s;
+}
+
+std::string csv_field(const std::string& s) {
+    if (s.find_first_of(",\"\n") == std::string::npos) return s;
+    std::string out = "\"";
+    for (char c : s) out += (c == '"') ? std::string("\"\"") : std::string(1, c);
+    return out + "\"";
+}
+
+}  // namespace
+
+void yaw_pitch_from_view(double dx, double dy, double dz, double& yaw_deg, double& pitch_deg) {
+    yaw_deg = std::atan2(dy, dx) * 180.0 / k_pi;
+    pitch_deg = std::atan2(dz, std::hypot(dx, dy)) * 180.0 / k_pi;
+}
+
+std::vector<Pose> read_poses_csv(const fs::path& file) {
+    const std::vector<std::string> lines = split_lines(read_file(file));
+    if (lines.empty() || trim(lines[0]) != k_csv_header)
+        throw_input_error(where_line(file, 1), std::string("expected the header \"") + k_csv_header + "\"");
+    std::vector<Pose> poses;
+    for (size_t i = 1; i < lines.size(); ++i) {
+        const int number = static_cast<int>(i) + 1;
+        if (trim(lines[i]).empty()) continue;
+        bool ok = true;
+        std::vector<std::string> f = split_csv(lines[i], ok);
+        if (!ok || f.size() != 7)
+            throw_input_error(where_line(file, number), "expected 7 comma-separated fields: " + std::string(k_csv_header));
+        Pose p;
+        if (!parse_int(f[0], p.frame) || p.frame < 1)
+            throw_input_error(where_line(file, number), "frame: expected a positive integer, found \"" + f[0] + "\"");
+        double* values[] = {&p.x, &p.y, &p.z, &p.yaw_deg, &p.pitch_deg};
+        const char* names[] = {"x", "y", "z", "yaw_deg", "pitch_deg"};
+        for (int k = 0; k < 5; ++k)
+            if (!parse_double(f[1 + k], *values[k]))
+                throw_input_error(where_line(file, number),
+                                  std::string(names[k]) + ": expected a finite number, found \"" + f[1 + k] + "\"");
+        p.room = trim(f[6]);
+        if (!poses.empty() && p.frame <= poses.back().frame)
+            throw_input_error(where_line(file, number), "frame: expected frames in increasing order");
+        poses.push_back(p);
+    }
+    return poses;
+}
+
+void write_poses_csv(const fs::path& file, const std::vector<Pose>& poses) {
+    std::string out = std::string(k_csv_header) + "\n";
+    for (const Pose& p : poses) {
+        out += std::to_string(p.frame) + "," + format_double(p.x) + "," + format_double(p.y) + "," +
+               format_double(p.z) + "," + format_double(p.yaw_deg) + "," + format_double(p.pitch_deg) + "," +
+               csv_field(p.room) + "\n";
+    }
+    write_file_atomic(file, out);
+}
+
+std::vector<TimedPose> read_tum_poses(const fs::path& file) {
+    const std::vector<std::string> lines = split_lines(read_file(file));
+    std::vector<TimedPose> poses;
+    for (size_t i = 0; i < lines.size(); ++i) {
+        const int number = static_cast<int>(i) + 1;
+        std::string line = trim(lines[i]);
+        if (line.empty() || line[0] == '#') continue;
+        std::istringstream in(line);
+        std::vector<std::string> tokens;
+        for (std::string t; in >> t;) tokens.push_back(t);
+        if (tokens.size() != 8)
+            throw_input_error(where_line(file, number), "expected 8 numbers \"timestamp tx ty tz qx qy qz qw\", found " +
+                                                            std::to_string(tokens.size()) + " fields");
+        double v[8];
+        for (int k = 0; k < 8; ++k)
+            if (!parse_double(tokens[k], v[k]))
+                throw_input_error(where_line(file, number), "expected a number, found \"" + tokens[k] + "\"");
+        const double qx = v[4], qy = v[5], qz = v[6], qw = v[7];
+        const double norm = std::sqrt(qx * qx + qy * qy + qz * qz + qw * qw);
+        if (norm < 1e-6) throw_input_error(where_line(file, number), "expected a unit quaternion, found a zero one");
+        const double x = qx / norm, y = qy / norm, z = qz / norm, w = qw / norm;
+        // Third column of R(q): the camera's optical axis (+z) in world coordinates.
+        const double dx = 2 * (x * z + w * y), dy = 2 * (y * z - w * x), dz = 1 - 2 * (x * x + y * y);
+        TimedPose tp;
+        tp.time = v[0];
+        tp.pose.x = v[1];
+        tp.pose.y = v[2];
+        tp.pose.z = v[3];
+        yaw_pitch_from_view(dx, dy, dz, tp.pose.yaw_deg, tp.pose.pitch_deg);
+        poses.push_back(tp);
+    }
+    if (poses.empty()) throw_input_error(file.string(), "expected at least one pose line \"timestamp tx ty tz qx qy qz qw\"");
+    return poses;
+}
+
+std::vector<Pose> read_7scenes_poses(const fs::path& folder) {
+    std::error_code ec;
+    if (!fs::is_directory(folder, ec)) throw_input_error(folder.string(), "expected a folder of frame-NNNNNN.pose.txt files");
+    static const std::regex pattern(R"(frame-(\d+)\.pose\.txt)");
+    std::map<long, fs::path> files;
+    for (const auto& entry : fs::directory_iterator(folder, ec)) {
+        std::smatch m;
+        const std::string name = entry.path().filename().string();
+        if (std::regex_match(name, m, pattern)) files[std::stol(m[1].str())] = entry.path();
+    }
+    if (files.empty()) throw_input_error(folder.string(), "expected frame-NNNNNN.pose.txt files, found none");
+    std::vector<Pose> poses;
+    for (const auto& [index, file] : files) {
+        const std::vector<std::string> lines = split_lines(read_file(file));
+        double m[4][4];
+        int row = 0;
+        for (size_t i = 0; i < lines.size(); ++i) {
+            const int number = static_cast<int>(i) + 1;
+            std::string line = trim(lines[i]);
+            if (line.empty()) continue;
+            if (row >= 4) throw_input_error(where_line(file, number), "expected exactly 4 rows of a 4x4 matrix");
+            std::istringstream in(line);
+            std::vector<std::string> tokens;
+            for (std::string t; in >> t;) tokens.push_back(t);
+            if (tokens.size() != 4)
+                throw_input_error(where_line(file, number), "expected 4 numbers in a matrix row, found " +
+                                                                std::to_string(tokens.size()));
+            for (int k = 0; k < 4; ++k)
+                if (!parse_double(tokens[k], m[row][k]))
+                    throw_input_error(where_line(file, number), "expected a number, found \"" + tokens[k] + "\"");
+            ++row;
+        }
+        if (row != 4) throw_input_error(file.string(), "expected 4 rows of a 4x4 camera-to-world matrix, found " + std::to_string(row));
+        // 7-Scenes world frame: y down, z forward (KinectFusion). Ours: z up, ground x-y.
+        // (x, y, z)_ours = (x, z, -y)_7scenes, a proper rotation.
+        Pose p;
+        p.frame = static_cast<int>(index) + 1;
+        p.x = m[0][3];
+        p.y = m[2][3];
+        p.z = -m[1][3];
+        const double dx = m[0][2], dy = m[2][2], dz = -m[1][2];
+        yaw_pitch_from_view(dx, dy, dz, p.yaw_deg, p.pitch_deg);
+        poses.push_back(p);
+    }
+    return poses;
+}
+
+double pose_distance_m(const Pose& a, const Pose& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+
+double pose_heading_change_deg(const Pose& a, const Pose& b) {
+    double d = std::fmod(std::fabs(a.yaw_deg - b.yaw_deg), 360.0);
+    return d > 180.0 ? 360.0 - d : d;
+}
+
+}  // namespace lm
