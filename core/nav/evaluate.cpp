@@ -1,0 +1,178 @@
+#include "core/nav/evaluate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <numeric>
+#include <queue>
+#include <random>
+#include <set>
+
+#include "core/common/error.h"
+#include "core/nav/planner.h"
+
+namespace lm {
+
+double step_metres(const Pose& a, const Pose& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+
+double step_degrees(const Pose& a, const Pose& b) {
+    double d = std::fmod(std::abs(a.yaw_deg - b.yaw_deg), 360.0);
+    return d > 180.0 ? 360.0 - d : d;
+}
+
+std::vector<int> pose_graph_path(const std::vector<Pose>& poses, int from, int to, const PoseGraphOptions& options) {
+    const int n = static_cast<int>(poses.size());
+    LM_CHECK(from >= 0 && to >= 0 && from < n && to < n, "pose_graph_path: frame out of range");
+    // Dijkstra with edges found on the fly: O(n²) pair tests, cheap for thousands of frames.
+    constexpr double k_inf = std::numeric_limits<double>::infinity();
+    std::vector<double> dist(n, k_inf);
+    std::vector<int> previous(n, -1);
+    std::vector<char> done(n, 0);
+    using Item = std::pair<double, int>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+    dist[from] = 0;
+    queue.push({0, from});
+    while (!queue.empty()) {
+        const auto [d, u] = queue.top();
+        queue.pop();
+        if (done[u]) continue;
+        done[u] = 1;
+        if (u == to) break;
+        for (int v = 0; v < n; ++v) {
+            if (done[v]) continue;
+            const double m = step_metres(poses[u], poses[v]);
+            if (m > options.max_step_m) continue;
+            const double deg = step_degrees(poses[u], poses[v]);
+            if (deg > options.max_heading_deg) continue;
+            const double candidate = d + m + options.metres_per_degree * deg + 1e-9;  // 1e-9: fewer hops on ties
+            if (candidate < dist[v]) {
+                dist[v] = candidate;
+                previous[v] = u;
+                queue.push({candidate, v});
+            }
+        }
+    }
+    if (dist[to] == k_inf)
+        throw_input_error("frames " + std::to_string(from + 1) + " and " + std::to_string(to + 1),
+                          "no followable path joins them in the pose graph (steps of at most 0.5 m and 30 degrees)");
+    std::vector<int> path;
+    for (int v = to; v != -1; v = previous[v]) path.push_back(v);
+    std::reverse(path.begin(), path.end());
+    return path;
+}
+
+std::vector<int> resample_frames(const std::vector<int>& frames, const std::vector<double>& segment_lengths, int points) {
+    LM_CHECK(!frames.empty(), "resample_frames: empty route");
+    const int top = *std::max_element(frames.begin(), frames.end()) + 1;
+    std::vector<int> rows;
+    resample_node_path(MatrixRf::Zero(top, 1), frames, segment_lengths, points, rows);
+    return rows;
+}
+
+std::vector<int> ideal_route_from_poses(const std::vector<Pose>& poses, int from, int to, int points,
+                                        const PoseGraphOptions& options) {
+    const std::vector<int> path = pose_graph_path(poses, from, to, options);
+    std::vector<double> lengths;
+    for (size_t i = 0; i + 1 < path.size(); ++i) lengths.push_back(step_metres(poses[path[i]], poses[path[i + 1]]));
+    return resample_frames(path, lengths, points);
+}
+
+std::vector<int> ideal_route_from_list(const std::vector<int>& rows, int points) {
+    LM_CHECK(!rows.empty(), "ideal_route_from_list: empty list");
+    return resample_frames(rows, std::vector<double>(rows.size() - 1, 1.0), points);
+}
+
+std::vector<int> tour_segment(int from, int to) {
+    std::vector<int> rows;
+    const int direction = to >= from ? 1 : -1;
+    for (int r = from;; r += direction) {
+        rows.push_back(r);
+        if (r == to) break;
+    }
+    return rows;
+}
+
+RouteMetrics route_metrics(const std::vector<int>& route, const std::vector<int>& ideal, const std::vector<Pose>& poses,
+                           const PoseGraphOptions& options) {
+    RouteMetrics m;
+    m.distinct_frames = static_cast<int>(std::set<int>(route.begin(), route.end()).size());
+    m.distinct_ideal = static_cast<int>(std::set<int>(ideal.begin(), ideal.end()).size());
+    m.distinct_ratio = m.distinct_ideal > 0 ? static_cast<double>(m.distinct_frames) / m.distinct_ideal : 0.0;
+    if (poses.empty()) return m;
+    for (int r : route) {
+        const std::string& room = poses.at(r).room;
+        if (!room.empty() && std::find(m.rooms.begin(), m.rooms.end(), room) == m.rooms.end()) m.rooms.push_back(room);
+    }
+    double length = 0, ideal_length = 0, max_step = 0, max_heading = 0;
+    for (size_t i = 0; i + 1 < route.size(); ++i) {
+        const double s = step_metres(poses.at(route[i]), poses.at(route[i + 1]));
+        const double h = step_degrees(poses.at(route[i]), poses.at(route[i + 1]));
+        m.step_m.push_back(s);
+        m.heading_deg.push_back(h);
+        length += s;
+        max_step = std::max(max_step, s);
+        max_heading = std::max(max_heading, h);
+    }
+    for (size_t i = 0; i + 1 < ideal.size(); ++i) ideal_length += step_metres(poses.at(ideal[i]), poses.at(ideal[i + 1]));
+    m.max_step_m = max_step;
+    m.max_heading_deg = max_heading;
+    m.followable = max_step <= options.max_step_m && max_heading <= options.max_heading_deg;
+    m.length_m = length;
+    m.ideal_length_m = ideal_length;
+    if (ideal_length > 0) m.length_ratio = length / ideal_length;
+    else if (length == 0) m.length_ratio = 1.0;
+    return m;
+}
+
+nlohmann::json to_json(const RouteMetrics& m) {
+    auto opt = [](const auto& value) { return value ? nlohmann::json(*value) : nlohmann::json(nullptr); };
+    nlohmann::json j;
+    j["distinct_frames"] = m.distinct_frames;
+    j["distinct_ideal"] = m.distinct_ideal;
+    j["distinct_ratio"] = m.distinct_ratio;
+    j["distinct_rooms"] = m.rooms.size();
+    j["rooms"] = m.rooms;
+    j["step_m"] = m.step_m;
+    j["heading_deg"] = m.heading_deg;
+    j["max_step_m"] = opt(m.max_step_m);
+    j["max_heading_deg"] = opt(m.max_heading_deg);
+    j["followable"] = opt(m.followable);
+    j["length_m"] = opt(m.length_m);
+    j["ideal_length_m"] = opt(m.ideal_length_m);
+    j["length_ratio"] = opt(m.length_ratio);
+    return j;
+}
+
+nlohmann::json distance_differences(const MatrixRf& frames, const MatrixRf& latents, const std::vector<int>& ideal,
+                                    std::uint64_t seed) {
+    std::mt19937_64 random(seed);
+    std::uniform_int_distribution<int> pick(0, static_cast<int>(frames.rows()) - 1);
+    std::vector<double> image, latent;
+    for (size_t i = 0; i + 1 < ideal.size(); ++i) {
+        const int a = ideal[i], b = ideal[i + 1], r = pick(random);
+        image.push_back((frames.row(a) - frames.row(b)).norm() - (frames.row(a) - frames.row(r)).norm());
+        latent.push_back((latents.row(a) - latents.row(b)).norm() - (latents.row(a) - latents.row(r)).norm());
+    }
+    return {{"image", image}, {"latent", latent}};
+}
+
+nlohmann::json neighbour_distances(const MatrixRf& frames, const std::vector<int>& route, const MatrixRf& path,
+                                   const std::vector<int>& ideal, const MatrixRf& ideal_path) {
+    auto frame_steps = [&](const std::vector<int>& rows) {
+        std::vector<double> out;
+        for (size_t i = 0; i + 1 < rows.size(); ++i) out.push_back((frames.row(rows[i + 1]) - frames.row(rows[i])).norm());
+        return out;
+    };
+    auto latent_steps = [](const MatrixRf& z) {
+        std::vector<double> out;
+        for (Eigen::Index i = 0; i + 1 < z.rows(); ++i) out.push_back((z.row(i + 1) - z.row(i)).norm());
+        return out;
+    };
+    return {{"route_image", frame_steps(route)},
+            {"ideal_image", frame_steps(ideal)},
+            {"route_latent", latent_steps(path)},
+            {"ideal_latent", latent_steps(ideal_path)}};
+}
+
+}  // namespace lm

@@ -1,0 +1,264 @@
+#include "core/nav/graph.h"
+
+#include <algorithm>
+#include <cstring>
+#include <functional>
+#include <limits>
+#include <numeric>
+#include <queue>
+#include <set>
+
+#include "core/common/error.h"
+#include "core/common/files.h"
+#include "core/nav/curve.h"
+
+namespace lm {
+
+namespace {
+
+constexpr char k_magic[8] = {'L', 'M', 'G', 'R', 'A', 'P', 'H', '1'};
+constexpr int k_chunk = 256;  // rows per decoder call: bounds memory, keeps GEMMs large
+
+MatrixRf decode_chunked(const LatentDecoder& decoder, const MatrixRf& z) {
+    MatrixRf out(z.rows(), decoder.output_dim());
+    for (Eigen::Index start = 0; start < z.rows(); start += k_chunk) {
+        const Eigen::Index rows = std::min<Eigen::Index>(k_chunk, z.rows() - start);
+        out.middleRows(start, rows) = decoder.decode(z.middleRows(start, rows));
+    }
+    return out;
+}
+
+template <typename T>
+void put(std::string& out, const T& value) {
+    out.append(reinterpret_cast<const char*>(&value), sizeof(T));
+}
+
+template <typename T>
+bool take(const std::string& in, size_t& at, T& value) {
+    if (at + sizeof(T) > in.size()) return false;
+    std::memcpy(&value, in.data() + at, sizeof(T));
+    at += sizeof(T);
+    return true;
+}
+
+}  // namespace
+
+int LatentGraph::edge_count() const {
+    size_t half = 0;
+    for (const auto& list : adjacency) half += list.size();
+    return static_cast<int>(half / 2);
+}
+
+LatentGraph graph_from_edges(MatrixRf nodes, const std::vector<Edge>& edges) {
+    LatentGraph graph;
+    graph.adjacency.resize(nodes.rows());
+    graph.nodes = std::move(nodes);
+    for (const Edge& e : edges) {
+        LM_CHECK(e.a >= 0 && e.b >= 0 && e.a < graph.node_count() && e.b < graph.node_count(), "edge out of range");
+        if (e.a == e.b) continue;
+        graph.adjacency[e.a].push_back({e.b, e.weight});
+        graph.adjacency[e.b].push_back({e.a, e.weight});
+    }
+    return graph;
+}
+
+LatentGraph build_latent_graph(const LatentDecoder& decoder, const MatrixRf& latents, const GraphOptions& options) {
+    const int n = static_cast<int>(latents.rows());
+    LM_CHECK(n >= 2 && options.k >= 1 && options.samples >= 0, "build_latent_graph: bad arguments");
+    const int k = std::min(options.k, n - 1);
+
+    // k nearest neighbours in latent space, symmetrised into a set of unique pairs (a < b).
+    std::set<std::pair<int, int>> pairs;
+    const Eigen::VectorXf norms = latents.rowwise().squaredNorm();
+    std::vector<int> order(n);
+    for (int start = 0; start < n; start += 1024) {
+        const int rows = std::min(1024, n - start);
+        const MatrixRf d = squared_distances(latents.middleRows(start, rows), latents, norms);
+        for (int r = 0; r < rows; ++r) {
+            const int self = start + r;
+            std::iota(order.begin(), order.end(), 0);
+            auto closer = [&](int a, int b) {
+                if (a == self || b == self) return b == self && a != self;
+                return d(r, a) < d(r, b) || (d(r, a) == d(r, b) && a < b);
+            };
+            std::partial_sort(order.begin(), order.begin() + k, order.end(), closer);
+            for (int j = 0; j < k; ++j) pairs.insert({std::min(self, order[j]), std::max(self, order[j])});
+        }
+    }
+    if (options.tour_edges)
+        for (int i = 0; i + 1 < n; ++i) pairs.insert({i, i + 1});
+    const std::vector<std::pair<int, int>> list(pairs.begin(), pairs.end());
+    std::vector<Edge> edges(list.size());
+
+    if (options.jvp) {
+        for (size_t start = 0; start < list.size(); start += k_chunk) {
+            const size_t rows = std::min<size_t>(k_chunk, list.size() - start);
+            MatrixRf mid(rows, latents.cols()), delta(rows, latents.cols());
+            for (size_t r = 0; r < rows; ++r) {
+                const auto [a, b] = list[start + r];
+                mid.row(r) = 0.5f * (latents.row(a) + latents.row(b));
+                delta.row(r) = latents.row(b) - latents.row(a);
+            }
+            const MatrixRf tangent = decoder.jvp(mid, delta);
+            for (size_t r = 0; r < rows; ++r)
+                edges[start + r] = {list[start + r].first, list[start + r].second, tangent.row(r).norm()};
+        }
+    } else {
+        const MatrixRf images = decode_chunked(decoder, latents);
+        const int s = options.samples;
+        const size_t per_chunk = std::max<size_t>(1, k_chunk / std::max(1, s));
+        for (size_t start = 0; start < list.size(); start += per_chunk) {
+            const size_t count = std::min(per_chunk, list.size() - start);
+            MatrixRf inner;
+            if (s > 0) {
+                MatrixRf z(count * s, latents.cols());
+                for (size_t r = 0; r < count; ++r) {
+                    const auto [a, b] = list[start + r];
+                    for (int j = 0; j < s; ++j) {
+                        const float t = static_cast<float>(j + 1) / static_cast<float>(s + 1);
+                        z.row(r * s + j) = (1.0f - t) * latents.row(a) + t * latents.row(b);
+                    }
+                }
+                inner = decoder.decode(z);
+            }
+            for (size_t r = 0; r < count; ++r) {
+                const auto [a, b] = list[start + r];
+                double length = 0;
+                if (s == 0) {
+                    length = (images.row(b) - images.row(a)).norm();
+                } else {
+                    length += (inner.row(r * s) - images.row(a)).norm();
+                    for (int j = 0; j + 1 < s; ++j) length += (inner.row(r * s + j + 1) - inner.row(r * s + j)).norm();
+                    length += (images.row(b) - inner.row(r * s + s - 1)).norm();
+                }
+                edges[start + r] = {a, b, static_cast<float>(length)};
+            }
+        }
+    }
+    return graph_from_edges(latents, edges);
+}
+
+GraphPath shortest_path(const LatentGraph& graph, int from, int to) {
+    const int n = graph.node_count();
+    LM_CHECK(from >= 0 && to >= 0 && from < n && to < n, "shortest_path: node out of range");
+    constexpr double k_inf = std::numeric_limits<double>::infinity();
+    std::vector<double> dist(n, k_inf);
+    std::vector<int> previous(n, -1);
+    using Item = std::pair<double, int>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+    dist[from] = 0;
+    queue.push({0.0, from});
+    while (!queue.empty()) {
+        const auto [d, u] = queue.top();
+        queue.pop();
+        if (d > dist[u]) continue;
+        if (u == to) break;
+        for (const auto& [v, w] : graph.adjacency[u]) {
+            const double candidate = d + w;
+            if (candidate < dist[v]) {
+                dist[v] = candidate;
+                previous[v] = u;
+                queue.push({candidate, v});
+            }
+        }
+    }
+    if (dist[to] == k_inf)
+        throw_input_error("frames " + std::to_string(from + 1) + " and " + std::to_string(to + 1),
+                          "start and goal are in different components of the planning graph "
+                          "(try a larger k or the graph-tour method)");
+    GraphPath path;
+    path.length = dist[to];
+    for (int v = to; v != -1; v = previous[v]) path.nodes.push_back(v);
+    std::reverse(path.nodes.begin(), path.nodes.end());
+    return path;
+}
+
+std::vector<int> connected_components(const LatentGraph& graph) {
+    std::vector<int> component(graph.node_count(), -1);
+    int next = 0;
+    for (int s = 0; s < graph.node_count(); ++s) {
+        if (component[s] != -1) continue;
+        std::vector<int> stack = {s};
+        component[s] = next;
+        while (!stack.empty()) {
+            const int u = stack.back();
+            stack.pop_back();
+            for (const auto& [v, w] : graph.adjacency[u])
+                if (component[v] == -1) {
+                    component[v] = next;
+                    stack.push_back(v);
+                }
+        }
+        ++next;
+    }
+    return component;
+}
+
+void save_graph(const std::filesystem::path& file, const LatentGraph& graph, const std::string& key) {
+    std::string out(k_magic, sizeof(k_magic));
+    put(out, static_cast<std::uint32_t>(key.size()));
+    out += key;
+    put(out, static_cast<std::int32_t>(graph.nodes.rows()));
+    put(out, static_cast<std::int32_t>(graph.nodes.cols()));
+    out.append(reinterpret_cast<const char*>(graph.nodes.data()), graph.nodes.size() * sizeof(float));
+    for (const auto& list : graph.adjacency) {
+        put(out, static_cast<std::int32_t>(list.size()));
+        for (const auto& [v, w] : list) {
+            put(out, static_cast<std::int32_t>(v));
+            put(out, w);
+        }
+    }
+    put(out, static_cast<std::uint32_t>(crc32_of(out)));
+    write_file_atomic(file, out);
+}
+
+std::optional<LatentGraph> load_graph(const std::filesystem::path& file, const std::string& key) {
+    std::error_code ec;
+    if (!std::filesystem::exists(file, ec)) return std::nullopt;
+    const std::string in = read_file(file);
+    if (in.size() < sizeof(k_magic) + 4 || std::memcmp(in.data(), k_magic, sizeof(k_magic)) != 0) return std::nullopt;
+    std::uint32_t stored_crc = 0;
+    std::memcpy(&stored_crc, in.data() + in.size() - 4, 4);
+    if (crc32_of(std::string_view(in.data(), in.size() - 4)) != stored_crc) return std::nullopt;
+    size_t at = sizeof(k_magic);
+    std::uint32_t key_size = 0;
+    if (!take(in, at, key_size) || at + key_size > in.size() || in.compare(at, key_size, key) != 0 ||
+        key_size != key.size())
+        return std::nullopt;
+    at += key_size;
+    std::int32_t rows = 0, cols = 0;
+    if (!take(in, at, rows) || !take(in, at, cols) || rows < 0 || cols < 0) return std::nullopt;
+    const size_t bytes = static_cast<size_t>(rows) * cols * sizeof(float);
+    if (at + bytes > in.size()) return std::nullopt;
+    LatentGraph graph;
+    graph.nodes.resize(rows, cols);
+    std::memcpy(graph.nodes.data(), in.data() + at, bytes);
+    at += bytes;
+    graph.adjacency.resize(rows);
+    for (auto& list : graph.adjacency) {
+        std::int32_t degree = 0;
+        if (!take(in, at, degree) || degree < 0) return std::nullopt;
+        list.resize(degree);
+        for (auto& [v, w] : list) {
+            std::int32_t index = 0;
+            if (!take(in, at, index) || !take(in, at, w) || index < 0 || index >= rows) return std::nullopt;
+            v = index;
+        }
+    }
+    return graph;
+}
+
+std::string graph_cache_name(const GraphOptions& options) {
+    std::string name = "graph-k" + std::to_string(options.k);
+    if (options.jvp) name += "-jvp";
+    else if (options.samples != 1) name += "-s" + std::to_string(options.samples);
+    if (options.tour_edges) name += "-tour";
+    return name + ".bin";
+}
+
+std::string graph_cache_key(const GraphOptions& options, const std::string& model_and_data_hash) {
+    return model_and_data_hash + "|k=" + std::to_string(options.k) + "|samples=" + std::to_string(options.samples) +
+           "|jvp=" + std::to_string(options.jvp) + "|tour=" + std::to_string(options.tour_edges);
+}
+
+}  // namespace lm

@@ -1,0 +1,63 @@
+// A weighted undirected graph over latent points (the encoded training frames), for the
+// `graph` and `graph-tour` planners. Edge weight = decoded length of the straight latent
+// segment, sampled at `samples` interior points (samples = 0: the chord ‖g(a)−g(b)‖), or the
+// JVP approximation ‖J(z_mid)(z_b−z_a)‖. Build cost: n decodes + (#edges · samples) decodes.
+// shortest_path throws InputError when start and goal lie in different components.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/nav/latent_decoder.h"
+
+namespace lm {
+
+struct GraphOptions {
+    int k = 10;              // nearest neighbours per node in latent space (edges are symmetrised)
+    int samples = 1;         // interior sample points per edge for the decoded length
+    bool jvp = false;        // weight by ‖J(z_mid) Δz‖ instead of sampled decoded length
+    bool tour_edges = false; // also join consecutive rows (the tour's own order)
+};
+
+struct LatentGraph {
+    MatrixRf nodes;  // one latent point per row
+    std::vector<std::vector<std::pair<int, float>>> adjacency;  // (neighbour, weight), both directions
+    int node_count() const { return static_cast<int>(nodes.rows()); }
+    int edge_count() const;  // undirected
+};
+
+struct Edge {
+    int a = 0, b = 0;
+    float weight = 0;
+};
+
+// Builds a graph from explicit edges (tests, and the tour edges). requires: indices in range.
+LatentGraph graph_from_edges(MatrixRf nodes, const std::vector<Edge>& edges);
+
+// k-NN graph over latents (rows), weighted through the decoder. requires: k >= 1, rows >= 2.
+LatentGraph build_latent_graph(const LatentDecoder& decoder, const MatrixRf& latents, const GraphOptions& options);
+
+struct GraphPath {
+    std::vector<int> nodes;  // from ... to
+    double length = 0;
+};
+
+// Dijkstra. throws InputError naming both frames (1-based) when `to` is unreachable from `from`.
+GraphPath shortest_path(const LatentGraph& graph, int from, int to);
+
+// Connected component id of every node.
+std::vector<int> connected_components(const LatentGraph& graph);
+
+// Binary cache: magic, key (e.g. model hash + options), nodes, adjacency, CRC-32. save is atomic.
+void save_graph(const std::filesystem::path& file, const LatentGraph& graph, const std::string& key);
+// Returns nothing when the file is missing, damaged or was built for another key.
+std::optional<LatentGraph> load_graph(const std::filesystem::path& file, const std::string& key);
+
+// Cache file name for options, e.g. "graph-k10.bin", "graph-k10-s1-tour.bin".
+std::string graph_cache_name(const GraphOptions& options);
+std::string graph_cache_key(const GraphOptions& options, const std::string& model_and_data_hash);
+
+}  // namespace lm

@@ -1,0 +1,154 @@
+#include "core/nav/route.h"
+
+#include <mutex>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "core/common/error.h"
+#include "core/nav/curve.h"
+
+namespace lm {
+
+Similarity parse_similarity(const std::string& name) {
+    if (name == "euclidean") return Similarity::euclidean;
+    if (name == "ssim") return Similarity::ssim;
+    if (name == "latent") return Similarity::latent;
+    throw_input_error("--similarity", "unknown similarity '" + name + "', expected euclidean, ssim or latent");
+}
+
+std::string similarity_name(Similarity similarity) {
+    switch (similarity) {
+        case Similarity::euclidean: return "euclidean";
+        case Similarity::ssim: return "ssim";
+        case Similarity::latent: return "latent";
+    }
+    return "euclidean";
+}
+
+namespace {
+
+constexpr double k_c1 = 0.01 * 0.01, k_c2 = 0.03 * 0.03;  // SSIM constants for data in [0,1]
+
+cv::Mat to_mat(const float* chw, int width, int height, int channels) {
+    std::vector<cv::Mat> planes;
+    for (int c = 0; c < channels; ++c)
+        planes.emplace_back(height, width, CV_32F, const_cast<float*>(chw) + static_cast<size_t>(c) * width * height);
+    cv::Mat out;
+    cv::merge(planes, out);
+    return out;
+}
+
+cv::Mat blur(const cv::Mat& m) {
+    cv::Mat out;
+    cv::GaussianBlur(m, out, cv::Size(11, 11), 1.5, 1.5, cv::BORDER_REFLECT);
+    return out;
+}
+
+struct Stats {
+    cv::Mat image, mu, mu2, sigma2;
+};
+
+Stats stats_of(const float* chw, int width, int height, int channels) {
+    Stats s;
+    s.image = to_mat(chw, width, height, channels);
+    s.mu = blur(s.image);
+    s.mu2 = s.mu.mul(s.mu);
+    s.sigma2 = blur(s.image.mul(s.image)) - s.mu2;
+    return s;
+}
+
+double ssim_of(const Stats& x, const Stats& y) {
+    const cv::Mat mu_xy = x.mu.mul(y.mu);
+    const cv::Mat sigma_xy = blur(x.image.mul(y.image)) - mu_xy;
+    // Scalars are added with Scalar::all: a plain double would only reach the first channel.
+    const cv::Scalar c1 = cv::Scalar::all(k_c1), c2 = cv::Scalar::all(k_c2);
+    cv::Mat a, b, c, d, numerator, denominator;
+    cv::add(2 * mu_xy, c1, a);
+    cv::add(2 * sigma_xy, c2, b);
+    cv::add(x.mu2 + y.mu2, c1, c);
+    cv::add(x.sigma2 + y.sigma2, c2, d);
+    cv::multiply(a, b, numerator);
+    cv::multiply(c, d, denominator);
+    cv::Mat map;
+    cv::divide(numerator, denominator, map);
+    const cv::Scalar mean = cv::mean(map);
+    double total = 0;
+    for (int c = 0; c < x.image.channels(); ++c) total += mean[c];
+    return total / x.image.channels();
+}
+
+std::vector<int> argmin_rows(const MatrixRf& d) {
+    std::vector<int> out(d.rows());
+    for (Eigen::Index r = 0; r < d.rows(); ++r) {
+        Eigen::Index best = 0;
+        d.row(r).minCoeff(&best);  // first minimum: lowest frame row on ties
+        out[r] = static_cast<int>(best);
+    }
+    return out;
+}
+
+}  // namespace
+
+struct FrameMatcher::SsimCache {
+    std::once_flag once;
+    std::vector<Stats> frames;
+};
+
+FrameMatcher::FrameMatcher(MatrixRf frames, int width, int height, int channels, MatrixRf latents)
+    : frames_(std::move(frames)), latents_(std::move(latents)), width_(width), height_(height), channels_(channels),
+      ssim_cache_(std::make_unique<SsimCache>()) {
+    LM_CHECK(frames_.cols() == static_cast<Eigen::Index>(width) * height * channels, "FrameMatcher: frame size");
+    norms_ = frames_.rowwise().squaredNorm();
+    if (latents_.size() > 0) {
+        LM_CHECK(latents_.rows() == frames_.rows(), "FrameMatcher: one latent per frame");
+        latent_norms_ = latents_.rowwise().squaredNorm();
+    }
+}
+
+FrameMatcher::~FrameMatcher() = default;
+FrameMatcher::FrameMatcher(FrameMatcher&&) noexcept = default;
+
+std::vector<int> FrameMatcher::nearest_euclidean(const MatrixRf& images) const {
+    LM_CHECK(images.cols() == frames_.cols(), "nearest_euclidean: image size");
+    return argmin_rows(squared_distances(images, frames_, norms_));
+}
+
+std::vector<int> FrameMatcher::nearest_latent(const MatrixRf& z) const {
+    LM_CHECK(latents_.size() > 0 && z.cols() == latents_.cols(), "nearest_latent: matcher has no latents");
+    return argmin_rows(squared_distances(z, latents_, latent_norms_));
+}
+
+double FrameMatcher::ssim(const float* a, const float* b) const {
+    return ssim_of(stats_of(a, width_, height_, channels_), stats_of(b, width_, height_, channels_));
+}
+
+std::vector<int> FrameMatcher::nearest_ssim(const MatrixRf& images) const {
+    LM_CHECK(images.cols() == frames_.cols(), "nearest_ssim: image size");
+    std::call_once(ssim_cache_->once, [this] {
+        ssim_cache_->frames.resize(frames_.rows());
+        for (Eigen::Index f = 0; f < frames_.rows(); ++f)
+            ssim_cache_->frames[f] = stats_of(frames_.row(f).data(), width_, height_, channels_);
+    });
+    std::vector<int> out(images.rows(), 0);
+    for (Eigen::Index r = 0; r < images.rows(); ++r) {
+        const MatrixRf row = images.row(r);
+        const Stats x = stats_of(row.data(), width_, height_, channels_);
+        std::vector<double> score(frames_.rows());
+#pragma omp parallel for schedule(static)
+        for (Eigen::Index f = 0; f < frames_.rows(); ++f) score[f] = ssim_of(x, ssim_cache_->frames[f]);
+        out[r] = static_cast<int>(std::max_element(score.begin(), score.end()) - score.begin());
+    }
+    return out;
+}
+
+std::vector<int> FrameMatcher::route(const LatentDecoder& decoder, const MatrixRf& path, Similarity similarity) const {
+    switch (similarity) {
+        case Similarity::latent: return nearest_latent(path);
+        case Similarity::ssim: return nearest_ssim(decoder.decode(path));
+        case Similarity::euclidean: break;
+    }
+    return nearest_euclidean(decoder.decode(path));
+}
+
+}  // namespace lm
