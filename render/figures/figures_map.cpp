@@ -1,0 +1,369 @@
+// Builders for maps: the floor plan, routes over it, and the latent map of the tour.
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "core/common/error.h"
+#include "render/figures/figures.h"
+#include "render/figures/figures_common.h"
+
+namespace lm {
+
+namespace {
+
+Vec2 polygon_centroid(const std::vector<Point2>& poly) {
+    double a = 0, cx = 0, cy = 0;
+    for (std::size_t i = 0; i < poly.size(); ++i) {
+        const Point2 p = poly[i], q = poly[(i + 1) % poly.size()];
+        const double c = p.x * q.y - q.x * p.y;
+        a += c;
+        cx += (p.x + q.x) * c;
+        cy += (p.y + q.y) * c;
+    }
+    if (std::abs(a) < 1e-12) {
+        Vec2 m;
+        for (const auto& p : poly) m = {m.x + p.x / poly.size(), m.y + p.y / poly.size()};
+        return m;
+    }
+    return {cx / (3 * a), cy / (3 * a)};
+}
+
+struct Bounds {
+    double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+    void add(double x, double y) {
+        x0 = std::min(x0, x);
+        y0 = std::min(y0, y);
+        x1 = std::max(x1, x);
+        y1 = std::max(y1, y);
+    }
+    bool empty() const { return x1 < x0; }
+};
+
+Bounds plan_bounds(const FloorPlan& plan) {
+    Bounds b;
+    for (const auto& r : plan.rooms)
+        for (const auto& p : r.polygon) b.add(p.x, p.y);
+    for (const auto& w : plan.walls) {
+        b.add(w.a.x, w.a.y);
+        b.add(w.b.x, w.b.y);
+    }
+    if (b.empty()) b = {0, 0, 1, 1};
+    return b;
+}
+
+double nice_length(double target) {
+    const double magnitude = std::pow(10.0, std::floor(std::log10(target)));
+    double best = magnitude;
+    for (double m : {1.0, 2.0, 5.0})
+        if (m * magnitude <= target) best = m * magnitude;
+    return best;
+}
+
+// Rooms filled and named, walls, doors, and a scale bar under the plan.
+void add_floorplan(PanelSpec& p, const FloorPlan& plan, bool names, double fill_lightness) {
+    const Bounds b = plan_bounds(plan);
+    const double w = b.x1 - b.x0, h = b.y1 - b.y0;
+    p.equal_aspect = true;
+    p.x.visible = p.y.visible = false;
+    p.frame = false;
+    p.clip = false;
+    p.x.nice_limits = p.y.nice_limits = false;
+    const double pad = 0.04 * std::max(w, h);
+    p.x.min = b.x0 - pad;
+    p.x.max = b.x1 + pad;
+    p.y.min = b.y0 - pad - 0.09 * std::max(w, h);  // room for the scale bar
+    p.y.max = b.y1 + pad;
+    for (std::size_t i = 0; i < plan.rooms.size(); ++i) {
+        const Room& room = plan.rooms[i];
+        ShapeSpec s;
+        s.kind = ShapeKind::polygon;
+        for (const auto& q : room.polygon) s.points.push_back({q.x, q.y});
+        s.fill = lighten(palette::category(i), fill_lightness);
+        s.stroke = lighten(palette::k_muted, 0.4);
+        s.stroke_width = 1;
+        p.shapes_below.push_back(s);
+    }
+    for (const auto& wall : plan.walls) {
+        ShapeSpec s;
+        s.kind = ShapeKind::polyline;
+        s.points = {{wall.a.x, wall.a.y}, {wall.b.x, wall.b.y}};
+        s.stroke = palette::k_ink;
+        s.stroke_width = 3;
+        p.shapes_below.push_back(s);
+    }
+    for (const auto& door : plan.doors) {  // an opening in the wall, with its jambs
+        ShapeSpec gap;
+        gap.kind = ShapeKind::polyline;
+        gap.points = {{door.a.x, door.a.y}, {door.b.x, door.b.y}};
+        gap.stroke = palette::k_white;
+        gap.stroke_width = 5;
+        p.shapes_below.push_back(gap);
+        ShapeSpec mark = gap;
+        mark.stroke = palette::k_orange;
+        mark.stroke_width = 2;
+        mark.dash = {3, 2};
+        p.shapes_below.push_back(mark);
+    }
+    if (names)
+        for (const auto& room : plan.rooms) {
+            LabelSpec l;
+            l.text = room.name;
+            l.at = polygon_centroid(room.polygon);
+            l.size = 12;
+            l.background = with_alpha(palette::k_white, 0.75);
+            p.labels.push_back(l);
+        }
+    // Scale bar: a 1-2-5 length near a fifth of the plan's width.
+    const double length = nice_length(std::max(w, 1e-6) / 5);
+    const double y = b.y0 - pad - 0.05 * std::max(w, h);
+    ShapeSpec bar;
+    bar.kind = ShapeKind::polyline;
+    bar.points = {{b.x0, y}, {b.x0 + length, y}};
+    bar.stroke = palette::k_ink;
+    bar.stroke_width = 3;
+    p.shapes.push_back(bar);
+    for (double x : {b.x0, b.x0 + length}) {
+        ShapeSpec tick;
+        tick.kind = ShapeKind::polyline;
+        tick.points = {{x, y - 0.015 * std::max(w, h)}, {x, y + 0.015 * std::max(w, h)}};
+        tick.stroke = palette::k_ink;
+        tick.stroke_width = 1.5;
+        p.shapes.push_back(tick);
+    }
+    LabelSpec scale;
+    scale.text = fixed(length, length < 1 ? 1 : 0) + " m";
+    scale.at = {b.x0 + length, y};
+    scale.offset_px = {8, 0};
+    scale.halign = HAlign::left;
+    scale.size = 11;
+    p.labels.push_back(scale);
+}
+
+}  // namespace
+
+FigureSpec floorplan_figure(const FloorPlan& plan) {
+    FigureSpec f;
+    const Bounds b = plan_bounds(plan);
+    const double aspect = (b.y1 - b.y0) / std::max(b.x1 - b.x0, 1e-6);
+    f.width = 900;
+    f.height = int(std::clamp(760 * aspect + 120, 400.0, 1100.0));
+    f.title = "Floor plan";
+    PanelSpec p;
+    add_floorplan(p, plan, true, 0.72);
+    if (!plan.doors.empty()) p.legend_extra.push_back({"door", palette::k_orange, LegendKind::dashed});
+    p.legend = LegendPlace::none;
+    f.panels = {p};
+    return f;
+}
+
+FigureSpec overlay_figure(const FloorPlan& plan, const std::vector<PlannedRoute>& routes, const std::vector<Vec2>& ideal,
+                          const std::string& title, double jump_m) {
+    FigureSpec f;
+    f.title = title;
+    const int n = std::max<int>(1, int(routes.size()));
+    f.columns = std::min(n, 3);
+    const int rows = (n + f.columns - 1) / f.columns;
+    const Bounds b = plan_bounds(plan);
+    const double aspect = (b.y1 - b.y0) / std::max(b.x1 - b.x0, 1e-6);
+    const double cell_w = f.columns == 1 ? 820 : 520;
+    f.width = int(cell_w * f.columns + 40);
+    f.height = int(rows * (cell_w * aspect + 150) + 60);
+    for (const PlannedRoute& route : routes) {
+        PanelSpec p;
+        p.title = route.method;
+        add_floorplan(p, plan, true, 0.85);
+        if (ideal.size() >= 2) {
+            LineSpec l;
+            l.points = ideal;
+            l.color = palette::k_muted;
+            l.width = 2;
+            l.dash = {6, 4};
+            l.legend = "ideal route";
+            p.lines.push_back(l);
+        }
+        // Steps: blue when a robot could take them, red when they jump further than jump_m.
+        bool any_jump = false;
+        for (std::size_t i = 0; i + 1 < route.positions.size(); ++i) {
+            const Vec2 a = route.positions[i], c = route.positions[i + 1];
+            const bool jump = std::hypot(c.x - a.x, c.y - a.y) > jump_m;
+            any_jump |= jump;
+            ShapeSpec s;
+            s.kind = ShapeKind::polyline;
+            s.points = {a, c};
+            s.stroke = jump ? palette::k_red : palette::k_blue;
+            s.stroke_width = jump ? 2.4 : 2;
+            p.shapes.push_back(s);
+        }
+        // Points, numbered once per run of identical positions (a route often stays put).
+        std::vector<std::pair<std::size_t, Vec2>> groups;
+        for (std::size_t i = 0; i < route.positions.size(); ++i) {
+            const Vec2 v = route.positions[i];
+            if (groups.empty() || std::hypot(groups.back().second.x - v.x, groups.back().second.y - v.y) > 1e-9) groups.push_back({i, v});
+        }
+        const std::size_t stride = std::max<std::size_t>(1, (groups.size() + 24) / 25);
+        for (std::size_t g = 0; g < groups.size(); ++g) {
+            ShapeSpec dot;
+            dot.kind = ShapeKind::circle;
+            dot.points = {groups[g].second};
+            dot.radius_px = 3.2;
+            dot.fill = palette::k_blue;
+            dot.stroke = palette::k_white;
+            dot.stroke_width = 1;
+            p.shapes.push_back(dot);
+            if (g % stride == 0 || g + 1 == groups.size()) {
+                LabelSpec l;
+                l.text = std::to_string(groups[g].first + 1);
+                l.at = groups[g].second;
+                l.offset_px = {5, -5};
+                l.halign = HAlign::left;
+                l.valign = VAlign::bottom;
+                l.size = 10;
+                l.background = with_alpha(palette::k_white, 0.7);
+                p.labels.push_back(l);
+            }
+        }
+        if (!route.positions.empty()) {
+            ShapeSpec start, goal;
+            start.kind = goal.kind = ShapeKind::circle;
+            start.points = {route.positions.front()};
+            goal.points = {route.positions.back()};
+            start.radius_px = goal.radius_px = 7;
+            start.fill = palette::k_green;
+            goal.fill = palette::k_black;
+            start.stroke = goal.stroke = palette::k_white;
+            start.stroke_width = goal.stroke_width = 1.5;
+            p.shapes.push_back(start);
+            p.shapes.push_back(goal);
+        }
+        p.legend_extra.push_back({"route step", palette::k_blue, LegendKind::line});
+        if (any_jump) p.legend_extra.push_back({"step > " + fixed(jump_m, 1) + " m", palette::k_red, LegendKind::line});
+        p.legend_extra.push_back({"start", palette::k_green, LegendKind::marker});
+        p.legend_extra.push_back({"goal", palette::k_black, LegendKind::marker});
+        p.legend = LegendPlace::below;
+        f.panels.push_back(std::move(p));
+    }
+    f.note = "Numbers: position of the point in the route (1 = start); a number is shown once per run of repeated frames.";
+    return f;
+}
+
+namespace {
+// A sequential colour (dark blue → teal → yellow) for colouring by tour position.
+Rgba sequential(double t) {
+    const Rgba stops[] = {{48, 18, 99, 255}, {33, 102, 172, 255}, {0, 158, 115, 255}, {240, 200, 40, 255}};
+    t = std::clamp(t, 0.0, 1.0) * 3;
+    const int i = std::min(2, int(t));
+    const double u = t - i;
+    auto mix = [u](std::uint8_t a, std::uint8_t b) { return std::uint8_t(std::lround(a + (b - a) * u)); };
+    return {mix(stops[i].r, stops[i + 1].r), mix(stops[i].g, stops[i + 1].g), mix(stops[i].b, stops[i + 1].b), 255};
+}
+}  // namespace
+
+FigureSpec latent_map_figure(const LatentMapInput& in) {
+    const int k = int(in.mu.cols());
+    LM_CHECK(k >= 1 && in.mu.rows() >= 1, "latent map needs encoded frames");
+    // Projection: two chosen dims, or the top two principal directions of the encoded frames.
+    Eigen::MatrixXd basis = Eigen::MatrixXd::Zero(k, 2);
+    Eigen::RowVectorXd mean = Eigen::RowVectorXd::Zero(k);
+    std::string xl, yl;
+    const bool pca = in.pca && k > 2;
+    if (pca) {
+        const Eigen::MatrixXd x = in.mu.cast<double>();
+        mean = x.colwise().mean();
+        const Eigen::MatrixXd centred = x.rowwise() - mean;
+        const Eigen::MatrixXd cov = centred.transpose() * centred / std::max<Eigen::Index>(1, x.rows() - 1);
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(cov);
+        for (int j = 0; j < 2; ++j) {
+            Eigen::VectorXd v = solver.eigenvectors().col(k - 1 - j);
+            Eigen::Index arg;
+            v.cwiseAbs().maxCoeff(&arg);
+            if (v(arg) < 0) v = -v;  // fixed sign so the picture does not flip between runs
+            basis.col(j) = v;
+        }
+        const double total = solver.eigenvalues().sum();
+        xl = "PC 1 (" + fixed(100 * solver.eigenvalues()(k - 1) / std::max(total, 1e-12), 0) + "% of variance)";
+        yl = "PC 2 (" + fixed(100 * solver.eigenvalues()(k - 2) / std::max(total, 1e-12), 0) + "% of variance)";
+    } else {
+        const int a = std::clamp(in.dim_a, 0, k - 1), b = std::clamp(in.dim_b, 0, k - 1);
+        basis(a, 0) = 1;
+        if (k > 1) basis(b, 1) = 1;
+        xl = "μ" + subscript(a + 1);
+        yl = "μ" + subscript(b + 1);
+    }
+    auto project = [&](const MatrixRf& m) {
+        std::vector<Vec2> out;
+        const Eigen::MatrixXd p = (m.cast<double>().rowwise() - mean) * basis;
+        for (Eigen::Index i = 0; i < p.rows(); ++i) out.push_back({p(i, 0), p(i, 1)});
+        return out;
+    };
+    const std::vector<Vec2> points = project(in.mu);
+    FigureSpec f;
+    f.width = 980;
+    f.height = 760;
+    f.title = "Latent map of the tour (encoder means)";
+    PanelSpec p;
+    p.x.label = xl;
+    p.y.label = yl;
+    p.x.grid = p.y.grid = true;
+    LineSpec tour;
+    tour.points = points;
+    tour.color = {170, 170, 170, 255};
+    tour.width = 0.8;
+    p.lines.push_back(tour);
+    const bool rooms = in.rooms.size() == points.size() && !in.rooms.empty();
+    std::map<std::string, std::size_t> room_index;
+    if (rooms) {
+        for (const auto& r : in.rooms)
+            if (!room_index.count(r)) room_index.emplace(r, room_index.size());
+        for (const auto& [name, index] : room_index) {  // one marker series per room, for the legend
+            LineSpec s;
+            s.width = 0;
+            s.marker_radius = 3;
+            s.color = palette::category(index);
+            s.legend = name.empty() ? "(no room)" : name;
+            for (std::size_t i = 0; i < points.size(); ++i)
+                if (in.rooms[i] == name) s.points.push_back(points[i]);
+            p.lines.push_back(s);
+        }
+    } else {
+        for (std::size_t i = 0; i < points.size(); ++i) {
+            ShapeSpec dot;
+            dot.kind = ShapeKind::circle;
+            dot.points = {points[i]};
+            dot.radius_px = 3;
+            dot.fill = sequential(points.size() > 1 ? double(i) / (points.size() - 1) : 0.0);
+            p.shapes_below.push_back(dot);
+        }
+        p.legend_extra.push_back({"frame 1", sequential(0), LegendKind::marker});
+        p.legend_extra.push_back({"frame " + std::to_string(points.size()), sequential(1), LegendKind::marker});
+    }
+    const std::vector<std::vector<double>> dashes = {{}, {8, 4}, {2, 3}, {10, 3, 2, 3}, {4, 4}};
+    for (std::size_t i = 0; i < in.paths.size(); ++i) {
+        LineSpec s;
+        s.points = project(in.paths[i].second);
+        s.color = palette::k_ink;
+        s.width = 2;
+        s.dash = dashes[i % dashes.size()];
+        s.legend = in.paths[i].first;
+        p.lines.push_back(s);
+        if (!s.points.empty()) {
+            ShapeSpec a, b;
+            a.kind = b.kind = ShapeKind::circle;
+            a.points = {s.points.front()};
+            b.points = {s.points.back()};
+            a.radius_px = b.radius_px = 5;
+            a.fill = b.fill = palette::k_ink;
+            a.stroke = b.stroke = palette::k_white;
+            a.stroke_width = b.stroke_width = 1;
+            p.shapes.push_back(a);
+            p.shapes.push_back(b);
+        }
+    }
+    p.legend = LegendPlace::automatic;
+    f.note = "Grey line: tour order." + std::string(in.paths.empty() ? "" : " Black lines: planned latent paths (dots at start and goal).");
+    f.panels = {p};
+    return f;
+}
+
+}  // namespace lm

@@ -1,0 +1,371 @@
+// Builders for the model figures: loss, latent grid, prior samples, reconstructions, architecture.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include "core/common/error.h"
+#include "render/figures/figures.h"
+#include "render/figures/figures_common.h"
+#include "render/figures/kmeans.h"
+
+namespace lm {
+
+Image8 tile_from_row(const float* chw, const TileShape& shape) {
+    Image8 out(shape.width, shape.height, shape.channels == 1 ? 1 : 3);
+    const int plane = shape.width * shape.height;
+    for (int y = 0; y < shape.height; ++y)
+        for (int x = 0; x < shape.width; ++x)
+            for (int c = 0; c < out.channels; ++c) {
+                const float v = chw[c * plane + y * shape.width + x];
+                out.at(x, y, c) = static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.f, 1.f) * 255.f));
+            }
+    return out;
+}
+
+void save_figure(const std::filesystem::path& path, const FigureSpec& spec, const PngText& text) {
+    PngOptions options;
+    options.text = text;
+    if (!options.text.count("figure")) options.text["figure"] = path.stem().string();
+    write_png(path, render_figure(spec), options);
+}
+
+std::string thousands(std::int64_t v) {
+    std::string digits = std::to_string(v < 0 ? -v : v), out;
+    for (std::size_t i = 0; i < digits.size(); ++i) {
+        if (i > 0 && (digits.size() - i) % 3 == 0) out += ',';
+        out += digits[i];
+    }
+    return v < 0 ? "-" + out : out;
+}
+
+std::string fixed(double v, int decimals) {
+    char buffer[64];
+    std::snprintf(buffer, sizeof buffer, "%.*f", decimals, v);
+    std::string s = buffer;
+    if (s == "-0" || s.rfind("-0.", 0) == 0) {  // no "-0.00"
+        bool zero = true;
+        for (char c : s)
+            if (c >= '1' && c <= '9') zero = false;
+        if (zero) s = s.substr(1);
+    }
+    return s;
+}
+
+std::string subscript(int v) {
+    static const char* k_digits[] = {"₀", "₁", "₂", "₃", "₄", "₅", "₆", "₇", "₈", "₉"};
+    std::string out;
+    for (char c : std::to_string(v)) out += k_digits[c - '0'];
+    return out;
+}
+
+PanelSpec tile_grid_panel(const std::vector<Image8>& tiles, int columns, const TileGridLayout& g) {
+    PanelSpec p;
+    const int rows = (int(tiles.size()) + columns - 1) / columns;
+    const double cell_w = g.tile_w + g.pad, cell_h = g.tile_h + g.pad + g.caption;
+    p.fixed_plot_w = columns * cell_w - g.pad;
+    p.fixed_plot_h = rows * cell_h - g.pad;
+    p.x.min = 0;
+    p.x.max = p.fixed_plot_w;
+    p.y.min = 0;
+    p.y.max = p.fixed_plot_h;
+    p.y.inverted = true;
+    p.x.nice_limits = p.y.nice_limits = false;
+    p.x.visible = p.y.visible = false;
+    p.frame = false;
+    p.clip = false;
+    for (std::size_t i = 0; i < tiles.size(); ++i) {
+        const int r = int(i) / columns, c = int(i) % columns;
+        TileSpec t;
+        t.image = tiles[i];
+        t.x0 = c * cell_w;
+        t.x1 = t.x0 + g.tile_w;
+        t.y0 = r * cell_h;
+        t.y1 = t.y0 + g.tile_h;
+        t.filter = Filter::linear;
+        p.tiles.push_back(std::move(t));
+    }
+    return p;
+}
+
+// ---- loss ----------------------------------------------------------------------------------
+
+FigureSpec loss_figure(const std::vector<EpochRow>& history, bool log_y) {
+    FigureSpec f;
+    f.width = 1100;
+    f.height = 440;
+    f.title = "Training loss (negative ELBO per image)";
+    PanelSpec left, right;
+    left.title = "loss and reconstruction";
+    right.title = "KL divergence";
+    for (PanelSpec* p : {&left, &right}) {
+        p->x.label = "epoch";
+        p->y.label = log_y ? "nats per image (log scale)" : "nats per image";
+        p->y.scale = log_y ? AxisScale::log : AxisScale::linear;
+        p->y.grid = true;
+    }
+    LineSpec loss, recon, kl;
+    loss.legend = "loss";
+    loss.color = palette::k_blue;
+    recon.legend = "reconstruction";
+    recon.color = palette::k_green;
+    recon.dash = {7, 4};
+    kl.legend = "KL";
+    kl.color = palette::k_red;
+    for (const auto& row : history) {
+        loss.points.push_back({double(row.epoch), row.loss});
+        recon.points.push_back({double(row.epoch), row.reconstruction});
+        kl.points.push_back({double(row.epoch), row.kl});
+    }
+    if (history.size() < 30) loss.marker_radius = recon.marker_radius = kl.marker_radius = 2.5;
+    left.lines = {loss, recon};
+    right.lines = {kl};
+    f.panels = {left, right};
+    return f;
+}
+
+// ---- grid ----------------------------------------------------------------------------------
+
+double normal_quantile(double p) {
+    LM_CHECK(p > 0 && p < 1, "normal_quantile needs 0 < p < 1");
+    double lo = -40, hi = 40;
+    for (int i = 0; i < 200; ++i) {
+        const double mid = (lo + hi) / 2;
+        const double cdf = 0.5 * std::erfc(-mid / std::sqrt(2.0));
+        (cdf < p ? lo : hi) = mid;
+    }
+    return (lo + hi) / 2;
+}
+
+std::vector<double> grid_values(const GridOptions& o) {
+    LM_CHECK(o.n >= 1, "grid needs n >= 1");
+    std::vector<double> v(o.n);
+    for (int i = 0; i < o.n; ++i) {
+        const double t = o.n == 1 ? 0.5 : double(i) / (o.n - 1);
+        const double p = o.lo + (o.hi - o.lo) * t;
+        v[i] = o.mapping == GridMapping::inverse_cdf ? normal_quantile(p) : p;
+    }
+    return v;
+}
+
+MatrixRf grid_latents(int latent_dim, const GridOptions& o) {
+    LM_CHECK(o.dim_a >= 0 && o.dim_a < latent_dim && o.dim_b >= 0 && o.dim_b < latent_dim && o.dim_a != o.dim_b,
+             "grid dims must be two different latent dimensions");
+    const std::vector<double> v = grid_values(o);
+    MatrixRf z = MatrixRf::Zero(o.n * o.n, latent_dim);
+    for (int r = 0; r < o.n; ++r)
+        for (int c = 0; c < o.n; ++c) {
+            z(r * o.n + c, o.dim_a) = float(v[c]);
+            z(r * o.n + c, o.dim_b) = float(v[o.n - 1 - r]);  // top row holds the largest value
+        }
+    return z;
+}
+
+GridFigure grid_figure_from_images(const MatrixRf& decoded, const TileShape& shape, const GridOptions& o) {
+    LM_CHECK(decoded.rows() == o.n * o.n && decoded.cols() == shape.size(), "grid: n*n decoded images of the tile shape");
+    GridFigure out;
+    std::vector<Image8> tiles;
+    std::vector<std::vector<float>> vectors;
+    for (int i = 0; i < decoded.rows(); ++i) {
+        tiles.push_back(tile_from_row(decoded.row(i).data(), shape));
+        vectors.emplace_back(decoded.row(i).data(), decoded.row(i).data() + decoded.cols());
+    }
+    TileGridLayout g;
+    g.tile_w = shape.width * o.scale;
+    g.tile_h = shape.height * o.scale;
+    g.pad = 2;
+    g.caption = 0;
+    PanelSpec p = tile_grid_panel(tiles, o.n, g);
+    // Axis values at the tile centres, labelled with the latent coordinate.
+    const std::vector<double> v = grid_values(o);
+    p.x.visible = p.y.visible = true;
+    p.x.label = "z" + subscript(o.dim_a + 1);
+    p.y.label = "z" + subscript(o.dim_b + 1);
+    for (int i = 0; i < o.n; ++i) {
+        p.x.custom_ticks.push_back(i * (g.tile_w + g.pad) + g.tile_w / 2.0);
+        p.x.custom_labels.push_back(fixed(v[i], 2));
+        p.y.custom_ticks.push_back(i * (g.tile_h + g.pad) + g.tile_h / 2.0);
+        p.y.custom_labels.push_back(fixed(v[o.n - 1 - i], 2));
+    }
+    if (o.representatives > 0) {
+        const KMeansResult km = kmeans(vectors, o.representatives, o.seed);
+        out.representatives = cluster_medoids(vectors, km.labels, int(km.centroids.size()));
+        std::sort(out.representatives.begin(), out.representatives.end());
+        for (int index : out.representatives) {
+            const int r = index / o.n, c = index % o.n;
+            ShapeSpec circle;
+            circle.kind = ShapeKind::circle;
+            circle.points = {{c * (g.tile_w + g.pad) + g.tile_w / 2.0, r * (g.tile_h + g.pad) + g.tile_h / 2.0}};
+            circle.radius_px = g.tile_w * 0.5 - 1;
+            circle.stroke = palette::k_red;
+            circle.stroke_width = 3;
+            p.shapes.push_back(circle);
+        }
+    }
+    FigureSpec& f = out.spec;
+    f.title = "Decoded latent grid over z" + subscript(o.dim_a + 1) + ", z" + subscript(o.dim_b + 1);
+    std::string note_text;
+    if (o.mapping == GridMapping::inverse_cdf) {
+        char buffer[160];
+        std::snprintf(buffer, sizeof buffer, "values = Φ⁻¹(linspace(%.2f, %.2f, %d)); other dimensions 0.", o.lo, o.hi, o.n);
+        note_text = buffer;
+    } else {
+        char buffer[160];
+        std::snprintf(buffer, sizeof buffer, "values = linspace(%.2f, %.2f, %d); other dimensions 0.", o.lo, o.hi, o.n);
+        note_text = buffer;
+    }
+    if (o.representatives > 0)
+        note_text += " Circled: medoids of " + std::to_string(out.representatives.size()) + " k-means clusters of the decoded images.";
+    f.note = note_text;
+    f.panels = {p};
+    fit_figure(f);
+    return out;
+}
+
+GridFigure grid_figure(const LatentDecoder& decoder, const TileShape& shape, const GridOptions& options) {
+    LM_CHECK(decoder.output_dim() == shape.size(), "grid: decoder output does not match the tile shape");
+    return grid_figure_from_images(decoder.decode(grid_latents(decoder.latent_dim(), options)), shape, options);
+}
+
+// ---- samples and reconstructions -------------------------------------------------------------
+
+MatrixRf prior_samples(int latent_dim, int count, std::uint64_t seed) {
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<float> normal(0.f, 1.f);
+    MatrixRf z(count, latent_dim);
+    for (int i = 0; i < count; ++i)
+        for (int j = 0; j < latent_dim; ++j) z(i, j) = normal(rng);
+    return z;
+}
+
+FigureSpec samples_figure(const MatrixRf& decoded, const TileShape& shape, int columns, int scale) {
+    std::vector<Image8> tiles;
+    for (int i = 0; i < decoded.rows(); ++i) tiles.push_back(tile_from_row(decoded.row(i).data(), shape));
+    TileGridLayout g;
+    g.tile_w = shape.width * scale;
+    g.tile_h = shape.height * scale;
+    g.pad = 4;
+    g.caption = 0;
+    FigureSpec f;
+    f.title = "Samples from the prior: decoded z ~ N(0, I)";
+    f.panels = {tile_grid_panel(tiles, std::max(1, columns), g)};
+    fit_figure(f);
+    return f;
+}
+
+FigureSpec reconstructions_figure(const MatrixRf& frames, const MatrixRf& reconstructions, const std::vector<int>& frame_numbers,
+                                  const TileShape& shape, int scale) {
+    LM_CHECK(frames.rows() == reconstructions.rows(), "reconstructions: one per frame");
+    TileBlock real, recon;
+    real.title = "frames";
+    recon.title = "reconstructions (encoder mean → decoder)";
+    for (int i = 0; i < frames.rows(); ++i) {
+        real.tiles.push_back(tile_from_row(frames.row(i).data(), shape));
+        recon.tiles.push_back(tile_from_row(reconstructions.row(i).data(), shape));
+        const std::string caption = i < int(frame_numbers.size()) ? "#" + std::to_string(frame_numbers[i]) : "";
+        real.captions.push_back(caption);
+        recon.captions.push_back(caption);
+    }
+    const int columns = std::min<int>(10, std::max<int>(1, int(frames.rows())));
+    FigureSpec f = route_strip_figure("Frames and their reconstructions", {real, recon}, columns, scale);
+    return f;
+}
+
+// ---- architecture --------------------------------------------------------------------------
+
+namespace {
+std::string shape_text(const std::vector<int>& shape) {
+    std::string s;
+    for (std::size_t i = 0; i < shape.size(); ++i) s += (i ? "×" : "") + std::to_string(shape[i]);
+    return s.empty() ? "—" : s;
+}
+}  // namespace
+
+FigureSpec architecture_figure(const std::vector<LayerSummary>& layers, const std::vector<int>& input_shape) {
+    constexpr double box_w = 360, box_h = 44, gap = 18, column_gap = 90, header = 34;
+    std::vector<const LayerSummary*> encoder, decoder;
+    std::int64_t enc_params = 0, dec_params = 0;
+    for (const auto& l : layers) {
+        if (l.part == "decoder") {
+            decoder.push_back(&l);
+            dec_params += l.parameters;
+        } else {
+            encoder.push_back(&l);
+            enc_params += l.parameters;
+        }
+    }
+    const std::size_t rows = std::max(encoder.size() + 1, decoder.size() + 1);
+    PanelSpec p;
+    p.fixed_plot_w = 2 * box_w + column_gap;
+    p.fixed_plot_h = header + rows * (box_h + gap);
+    p.x.min = 0;
+    p.x.max = p.fixed_plot_w;
+    p.y.min = 0;
+    p.y.max = p.fixed_plot_h;
+    p.y.inverted = true;
+    p.x.nice_limits = p.y.nice_limits = false;
+    p.x.visible = p.y.visible = false;
+    p.frame = false;
+    p.clip = false;
+    auto box = [&](double x, double y, Rgba fill, const std::string& line1, const std::string& line2) {
+        ShapeSpec s;
+        s.kind = ShapeKind::rect;
+        s.points = {{x, y}, {x + box_w, y + box_h}};
+        s.fill = fill;
+        s.stroke = {90, 90, 90, 255};
+        s.stroke_width = 1;
+        p.shapes_below.push_back(s);
+        LabelSpec a;
+        a.text = line1;
+        a.at = {x + 10, y + box_h * 0.34};
+        a.size = 12;
+        a.halign = HAlign::left;
+        p.labels.push_back(a);
+        LabelSpec b = a;
+        b.text = line2;
+        b.at = {x + 10, y + box_h * 0.72};
+        b.size = 11;
+        b.color = palette::k_muted;
+        p.labels.push_back(b);
+    };
+    auto arrow = [&](Vec2 a, Vec2 b) {
+        ShapeSpec s;
+        s.kind = ShapeKind::arrow;
+        s.points = {a, b};
+        s.stroke = {90, 90, 90, 255};
+        s.stroke_width = 1.4;
+        p.shapes.push_back(s);
+    };
+    auto column = [&](double x0, const std::string& name, const std::vector<const LayerSummary*>& part, Rgba fill,
+                      const std::string& first_line, const std::string& first_detail, std::int64_t total) {
+        LabelSpec h;
+        h.text = name + " — " + thousands(total) + " parameters";
+        h.at = {x0 + box_w / 2, header / 2};
+        h.size = 13;
+        p.labels.push_back(h);
+        double y = header;
+        box(x0, y, lighten(palette::k_muted, 0.85), first_line, first_detail);
+        for (const LayerSummary* l : part) {
+            arrow({x0 + box_w / 2, y + box_h}, {x0 + box_w / 2, y + box_h + gap});
+            y += box_h + gap;
+            const std::string title = l->description.empty() ? l->name : l->description;
+            box(x0, y, fill, title, "output " + shape_text(l->output_shape) + "   ·   " + thousands(l->parameters) + " parameters");
+        }
+        return y;
+    };
+    int latent = 0;
+    if (!encoder.empty() && !encoder.back()->output_shape.empty()) latent = encoder.back()->output_shape.back();
+    const double enc_end = column(0, "Encoder", encoder, lighten(palette::k_blue, 0.82), "Input", "image " + shape_text(input_shape), enc_params);
+    column(box_w + column_gap, "Decoder", decoder, lighten(palette::k_green, 0.82), "Latent z = μ + σ ⊙ ε",
+           "sample, " + (latent ? std::to_string(latent) : std::string("k")) + " values", dec_params);
+    // The sampled code links the encoder's last box to the decoder's first.
+    arrow({box_w, enc_end + box_h / 2}, {box_w + column_gap, header + box_h / 2});
+    FigureSpec f;
+    f.title = "Network: " + thousands(enc_params + dec_params) + " parameters (encoder " + thousands(enc_params) + ", decoder " +
+              thousands(dec_params) + ")";
+    f.panels = {p};
+    fit_figure(f);
+    return f;
+}
+
+}  // namespace lm

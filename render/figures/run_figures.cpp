@@ -1,0 +1,178 @@
+#include "render/figures/run_figures.h"
+
+#include <chrono>
+#include <functional>
+#include <map>
+#include <set>
+
+#include "render/figures/figures_common.h"
+
+namespace lm {
+
+bool decoder_matches(const LatentDecoder& decoder, const TileShape& shape) { return decoder.output_dim() == shape.size(); }
+
+namespace {
+
+// Preference when one figure per case must pick a planner: the thesis's method first.
+int method_rank(const std::string& m) {
+    static const std::map<std::string, int> rank = {{"gd-length", 0}, {"gd-energy", 1}, {"graph-tour", 2}, {"graph", 3}, {"straight", 4}};
+    auto it = rank.find(m);
+    return it == rank.end() ? 9 : it->second;
+}
+
+MatrixRf rows_of(const MatrixRf& frames, const std::vector<int>& route) {
+    MatrixRf out(route.size(), frames.cols());
+    for (std::size_t i = 0; i < route.size(); ++i) out.row(i) = frames.row(route[i] - 1);
+    return out;
+}
+
+bool route_in_range(const std::vector<int>& route, Eigen::Index frames) {
+    for (int f : route)
+        if (f < 1 || f > frames) return false;
+    return !route.empty();
+}
+
+}  // namespace
+
+std::vector<FigureOutcome> render_run_figures(const RunFigureInputs& in, const std::filesystem::path& folder, const PngText& text) {
+    std::vector<FigureOutcome> out;
+    std::filesystem::create_directories(folder);
+    auto emit = [&](const std::string& name, const std::string& missing, const std::function<FigureSpec()>& build,
+                    const std::string& parameters = "") {
+        FigureOutcome o;
+        o.name = name;
+        if (!missing.empty()) {
+            o.reason = missing;
+            out.push_back(o);
+            return;
+        }
+        const auto start = std::chrono::steady_clock::now();
+        PngText t = text;
+        t["figure"] = name.substr(0, name.size() - 4);
+        if (!in.run_name.empty()) t["run"] = in.run_name;
+        if (!parameters.empty()) t["parameters"] = parameters;
+        save_figure(folder / name, build(), t);
+        o.written = true;
+        o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        out.push_back(o);
+    };
+    const bool decoder = in.decoder && decoder_matches(*in.decoder, in.shape);
+    const std::string no_model = in.decoder ? "the model's output does not match the frame size" : "no model (model.lmv)";
+    const bool frames = in.frames && in.frames->rows() > 0 && in.frames->cols() == in.shape.size();
+
+    emit("loss.png", in.history.empty() ? "no training history (history.csv)" : "", [&] { return loss_figure(in.history, false); });
+
+    // Grids over every pair of latent dimensions (thesis Fig 4.2 used dims 3,4; C.1/C.2 dims 1,2).
+    const int k = decoder ? in.decoder->latent_dim() : 0;
+    if (!decoder) emit("grid-d12.png", no_model, nullptr);
+    for (int a = 0; a < k; ++a)
+        for (int b = a + 1; b < k; ++b) {
+            GridOptions o;
+            o.dim_a = a;
+            o.dim_b = b;
+            o.n = in.grid_n;
+            o.seed = in.seed;
+            const std::string name = "grid-d" + std::to_string(a + 1) + std::to_string(b + 1) + ".png";
+            emit(name, "", [&] { return grid_figure(*in.decoder, in.shape, o).spec; },
+                 "n=" + std::to_string(o.n) + " mapping=inverse_cdf range=0.05..0.95 others=0 k=" + std::to_string(o.representatives));
+        }
+    emit("samples.png", decoder ? "" : no_model, [&] {
+        return samples_figure(in.decoder->decode(prior_samples(k, 40, in.seed)), in.shape, 10);
+    }, "count=40 seed=" + std::to_string(in.seed));
+    const bool latent = in.latent_mu.rows() > 0 && (!frames || in.latent_mu.rows() == in.frames->rows());
+    emit("reconstructions.png",
+         !decoder ? no_model : !frames ? "no data set frames" : !latent || in.latent_mu.cols() != k ? "no encoded frames (latent.csv)" : "",
+         [&] {
+             const int count = std::min<int>(10, int(in.frames->rows()));
+             std::vector<int> numbers;
+             MatrixRf real(count, in.frames->cols()), mu(count, k);
+             for (int i = 0; i < count; ++i) {
+                 const int row = int(std::lround(double(in.frames->rows() - 1) * i / std::max(1, count - 1)));
+                 numbers.push_back(row + 1);
+                 real.row(i) = in.frames->row(row);
+                 mu.row(i) = in.latent_mu.row(row);
+             }
+             return reconstructions_figure(real, in.decoder->decode(mu), numbers, in.shape);
+         });
+    emit("architecture.png", in.layers.empty() ? "no model description" : "", [&] { return architecture_figure(in.layers, in.input_shape); });
+    emit("floorplan.png", in.floorplan ? "" : "no floor plan (floorplan.json)", [&] { return floorplan_figure(*in.floorplan); });
+
+    // Plans, grouped by case.
+    std::vector<std::string> cases;
+    std::map<std::string, std::vector<const PlanFigureData*>> by_case;
+    for (const auto& p : in.plans) {
+        if (!by_case.count(p.name)) cases.push_back(p.name);
+        by_case[p.name].push_back(&p);
+    }
+    for (auto& [name, plans] : by_case)
+        std::stable_sort(plans.begin(), plans.end(), [](auto* a, auto* b) { return method_rank(a->method) < method_rank(b->method); });
+    for (const auto& name : cases) {
+        const auto& plans = by_case[name];
+        for (const PlanFigureData* p : plans) {
+            const bool ok = frames && route_in_range(p->route, in.frames->rows());
+            emit("route-" + name + "-" + p->method + ".png", ok ? "" : "no data set frames for the route", [&] {
+                std::vector<TileBlock> blocks;
+                if (decoder && p->path.rows() > 0 && p->path.cols() == k)
+                    blocks.push_back(decoded_block("generated images along the path", in.decoder->decode(p->path), in.shape));
+                blocks.push_back(route_frames_block("nearest real frames", *in.frames, p->route, in.shape));
+                return route_strip_figure("Route " + name + ", " + p->method, blocks);
+            });
+        }
+        const PlanFigureData& first = *plans.front();
+        const bool ideal_ok = frames && route_in_range(first.ideal_route, in.frames->rows());
+        emit("route-" + name + "-ideal.png", ideal_ok ? "" : "no ideal route frames", [&] {
+            return route_strip_figure("Ideal route " + name, {route_frames_block("ideal route (real frames)", *in.frames, first.ideal_route, in.shape)});
+        });
+        emit("route-" + name + "-reconstructed.png",
+             !decoder ? no_model : first.ideal_path.rows() == 0 || first.ideal_path.cols() != k ? "no ideal path" : "", [&] {
+                 std::vector<TileBlock> blocks{decoded_block("ideal route through encoder and decoder", in.decoder->decode(first.ideal_path), in.shape)};
+                 if (ideal_ok) blocks.push_back(route_frames_block("ideal route (real frames)", *in.frames, first.ideal_route, in.shape));
+                 return route_strip_figure("Reconstructed ideal route " + name, blocks);
+             });
+        emit("distdiff-" + name + ".png", first.distdiff_image.empty() && first.distdiff_latent.empty() ? "no distance differences in the plan" : "",
+             [&] { return distdiff_figure(first.distdiff_image, first.distdiff_latent, "Ideal route " + name + ": neighbour vs random distances"); });
+        emit("neighbours-image-" + name + ".png", first.route_image.empty() ? "no neighbour distances in the plan" : "", [&] {
+            return neighbours_image_figure(first.route_image, first.ideal_image, "Neighbour distances in image space, " + name + " (" + first.method + ")");
+        });
+        emit("neighbours-latent-" + name + ".png", first.route_latent.empty() ? "no neighbour distances in the plan" : "", [&] {
+            return neighbours_latent_figure(first.route_latent, first.ideal_latent, "Neighbour distances in latent space, " + name + " (" + first.method + ")");
+        });
+        const bool poses_ok = !in.poses.empty() && in.floorplan;
+        emit("overlay-" + name + ".png", !in.floorplan ? "no floor plan" : in.poses.empty() ? "no poses" : "", [&] {
+            std::map<int, Vec2> where;
+            for (const auto& pose : in.poses) where[pose.frame] = {pose.x, pose.y};
+            auto positions = [&](const std::vector<int>& route) {
+                std::vector<Vec2> v;
+                for (int f : route)
+                    if (where.count(f)) v.push_back(where[f]);
+                return v;
+            };
+            std::vector<PlannedRoute> routes;
+            for (const PlanFigureData* p : plans) routes.push_back({p->method, positions(p->route)});
+            return overlay_figure(*in.floorplan, routes, positions(first.ideal_route), "Routes of case " + name + " on the floor plan");
+        });
+        (void)poses_ok;
+        std::vector<ConvergenceSeries> series;
+        for (const PlanFigureData* p : plans)
+            if (!p->history_length.empty() || !p->history_energy.empty()) series.push_back({p->method, p->history_length, p->history_energy});
+        emit("convergence-" + name + ".png", series.empty() ? "no descent planner history" : "",
+             [&] { return convergence_figure(series, "Convergence of the descent planners, " + name); });
+    }
+    if (cases.empty()) out.push_back({"route-*.png", false, "no plans (plans/*.json)"});
+
+    emit("latent-map.png", in.latent_mu.rows() == 0 ? "no encoded frames (latent.csv)" : "", [&] {
+        LatentMapInput m;
+        m.mu = in.latent_mu;
+        m.pca = in.latent_mu.cols() > 2;
+        if (in.poses.size() == std::size_t(in.latent_mu.rows()))
+            for (const auto& pose : in.poses) m.rooms.push_back(pose.room);
+        if (!cases.empty())
+            for (const PlanFigureData* p : by_case[cases.front()])
+                if (p->path.cols() == in.latent_mu.cols()) m.paths.push_back({p->method + " (" + cases.front() + ")", p->path});
+        return latent_map_figure(m);
+    });
+    emit("benchmark.png", in.benchmark.empty() ? "no benchmark (benchmark.json)" : "", [&] { return benchmark_figure(in.benchmark); });
+    return out;
+}
+
+}  // namespace lm

@@ -1,0 +1,62 @@
+// Every catalogue figure of one run, from plain data: the CLI (`latentmap figures`) fills
+// RunFigureInputs from a run folder, the render benchmark and the tests fill it synthetically.
+// A figure whose inputs are absent is skipped with the reason (no poses → no overlay).
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/data/floorplan.h"
+#include "core/data/poses.h"
+#include "core/model/vae.h"
+#include "render/figures/figures.h"
+
+namespace lm {
+
+// One plan file's figure data (RUN/plans/<from>-<to>-<method>.json).
+struct PlanFigureData {
+    std::string name;    // case name, or "<from>-<to>"
+    std::string method;
+    MatrixRf path;        // N x latent
+    std::vector<int> route, ideal_route;  // 1-based frame numbers
+    MatrixRf ideal_path;  // encoder means of the ideal route
+    std::vector<double> distdiff_image, distdiff_latent;
+    std::vector<double> route_image, ideal_image, route_latent, ideal_latent;
+    std::vector<double> history_length, history_energy;
+};
+
+struct RunFigureInputs {
+    std::string run_name;
+    std::vector<EpochRow> history;
+    const LatentDecoder* decoder = nullptr;  // absent → no decoded figures
+    TileShape shape;
+    std::vector<LayerSummary> layers;
+    std::vector<int> input_shape;            // C, H, W
+    const MatrixRf* frames = nullptr;        // data set frames, CHW rows (absent → no real-frame strips)
+    MatrixRf latent_mu;                      // latent.csv means, one row per frame (may be empty)
+    std::vector<Pose> poses;                 // one per frame, or empty
+    std::optional<FloorPlan> floorplan;
+    std::vector<PlanFigureData> plans;
+    std::vector<BenchmarkRow> benchmark;
+    int grid_n = 15;
+    std::uint64_t seed = 1;
+};
+
+struct FigureOutcome {
+    std::string name;       // file name, e.g. "grid-d12.png"
+    bool written = false;
+    std::string reason;     // why skipped
+    double seconds = 0;
+};
+
+// Renders every figure the inputs allow into `folder` (created when missing). `text` is added
+// to each PNG's tEXt chunks besides "figure". ensures: one outcome per catalogue entry tried.
+std::vector<FigureOutcome> render_run_figures(const RunFigureInputs& inputs, const std::filesystem::path& folder,
+                                              const PngText& text);
+
+// The decoder's tile shape check: output_dim == C*H*W.
+bool decoder_matches(const LatentDecoder& decoder, const TileShape& shape);
+
+}  // namespace lm
