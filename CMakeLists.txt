@@ -68,8 +68,13 @@ target_include_directories(render PRIVATE ${OpenCV_INCLUDE_DIRS})
 file(GLOB_RECURSE REPORT_SOURCES CONFIGURE_DEPENDS report/*.cpp)
 list(FILTER REPORT_SOURCES EXCLUDE REGEX ".*/report/main\\.cpp$")
 add_library(report STATIC ${REPORT_SOURCES})
-target_link_libraries(report PUBLIC render core CLI11::CLI11 PRIVATE OpenSSL::Crypto ${OpenCV_LIBS})
-target_include_directories(report PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(report PUBLIC render core CLI11::CLI11 PRIVATE OpenSSL::Crypto ${OpenCV_LIBS}
+  DNNL::dnnl PNG::PNG Freetype::Freetype ZLIB::ZLIB)
+target_include_directories(report PRIVATE ${OpenCV_INCLUDE_DIRS} ${CMAKE_BINARY_DIR}/generated)
+# The report stylesheet is compiled in, so a report never depends on where the binary runs.
+file(READ ${CMAKE_SOURCE_DIR}/assets/css/report.css LATENTMAP_REPORT_CSS)
+configure_file(report/report_css.h.in ${CMAKE_BINARY_DIR}/generated/report/report_css.h @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/assets/css/report.css)
 
 add_executable(latentmap report/main.cpp)
 target_link_libraries(latentmap PRIVATE report)

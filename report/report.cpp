@@ -1,0 +1,567 @@
+#include "report/report.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <map>
+#include <set>
+
+#include <nlohmann/json.hpp>
+
+#include "core/common/error.h"
+#include "core/common/files.h"
+#include "report/html.h"
+#include "report/run_folder.h"
+
+namespace lm {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+const json k_null = nullptr;
+
+const json& field(const json& object, const std::string& key) {
+    if (!object.is_object()) return k_null;
+    auto it = object.find(key);
+    return it == object.end() ? k_null : *it;
+}
+
+bool nonempty_array(const json& value) { return value.is_array() && !value.empty(); }
+
+std::string fig_number(int chapter_6_index) { return "Fig 6." + std::to_string(chapter_6_index); }
+
+// Thesis figure for a per-case figure: offset 0 route, 1 ideal, 2 reconstructed, 3 distdiff,
+// 4 neighbours-image, 5 neighbours-latent (Figs 6.2–6.7, 6.8–6.13, 6.14–6.19).
+std::string case_thesis(const std::string& key, int offset) {
+    const int index = case_index(key);
+    if (index > 0) return fig_number(2 + 6 * (index - 1) + offset);
+    return "like " + fig_number(2 + offset) + ", " + fig_number(8 + offset) + ", " + fig_number(14 + offset) +
+           " (another start/goal pair)";
+}
+
+std::string pair_title(const std::string& key, const PlanFile& plan) {
+    const std::string frames = "frame " + std::to_string(plan.from) + " → " + std::to_string(plan.to);
+    const std::string title = case_title(key);
+    return title.empty() ? "Route " + frames : title + ": " + frames;
+}
+
+void flatten(const json& value, const std::string& prefix, std::vector<std::pair<std::string, json>>& out) {
+    if (value.is_object() && !value.empty()) {
+        for (auto it = value.begin(); it != value.end(); ++it)
+            flatten(it.value(), prefix.empty() ? it.key() : prefix + "." + it.key(), out);
+    } else {
+        out.emplace_back(prefix, value);
+    }
+}
+
+class ReportBuilder {
+public:
+    ReportBuilder(const RunFolder& run) : run_(run) {}
+
+    // A figure of the catalogue. `required`: its inputs exist, so it must be in RUN/figures.
+    std::string figure(const std::string& file, const std::string& what, const std::string& thesis, bool required,
+                       const std::string& css = "") {
+        if (!run_.has_figure(file)) {
+            if (required) missing_.push_back(file);
+            return "";
+        }
+        if (std::find(used_.begin(), used_.end(), file) == used_.end()) used_.push_back(file);
+        std::string caption = "<b>" + html::escape(file) + "</b> — " + what;
+        caption += thesis.empty() ? " <i>No thesis counterpart.</i>" : " <i>Thesis: " + html::escape(thesis) + ".</i>";
+        return html::figure("img/" + file, file, caption, html::png_size(run_.figure_path(file)), css);
+    }
+
+    void note(const std::string& text) { notes_.push_back(text); }
+    std::string note_html(const std::string& text) {
+        note(text);
+        return "<p class=\"note\">" + html::escape(text) + "</p>\n";
+    }
+
+    const std::vector<std::string>& missing() const { return missing_; }
+    const std::vector<std::string>& used() const { return used_; }
+    const std::vector<std::string>& notes() const { return notes_; }
+    std::vector<std::pair<fs::path, std::string>>& frame_copies() { return frame_copies_; }
+
+private:
+    const RunFolder& run_;
+    std::vector<std::string> missing_, used_, notes_;
+    std::vector<std::pair<fs::path, std::string>> frame_copies_;  // source, name under img/frames/
+};
+
+// Frames shown in the data set section: evenly spaced over the tour plus the plans' ends.
+std::vector<int> sample_frames(const RunFolder& run) {
+    const int count = static_cast<int>(run.frame_files.size());
+    std::set<int> frames;
+    if (count == 0) return {};
+    const int even = std::min(count, 8);
+    for (int i = 0; i < even; ++i) frames.insert(1 + static_cast<int>((long long)i * (count - 1) / std::max(1, even - 1)));
+    for (const auto& plan : run.plans) {
+        if (frames.size() >= 16) break;
+        if (plan.from >= 1 && plan.from <= count) frames.insert(plan.from);
+        if (plan.to >= 1 && plan.to <= count) frames.insert(plan.to);
+    }
+    return {frames.begin(), frames.end()};
+}
+
+std::string headline_item(const std::string& label, const std::string& value) {
+    return "<div><span class=\"label\">" + html::escape(label) + "</span><span class=\"value\">" + html::escape(value) +
+           "</span></div>";
+}
+
+std::string data_section(const RunFolder& run, ReportBuilder& b) {
+    std::string out = "<section id=\"data\">\n<h2>1. The data set</h2>\n";
+    out += "<p>The camera tour the map is learned from (thesis §4.1): frames in tour order, numbered from 1.</p>\n";
+    const json& model = field(run.config, "model");
+    std::vector<std::vector<html::Cell>> rows;
+    rows.push_back({html::text_cell("folder"), html::text_cell(run.data_dir.empty() ? "—" : run.data_dir.string())});
+    rows.push_back({html::text_cell("frames"),
+                    run.data_found ? html::num_cell(double(run.frame_files.size())) : html::text_cell("—")});
+    if (model.is_object())
+        rows.push_back({html::text_cell("model input"),
+                        html::text_cell(html::value_text(field(model, "width")) + " × " +
+                                        html::value_text(field(model, "height")) + " × " +
+                                        html::value_text(field(model, "channels")))});
+    rows.push_back({html::text_cell("poses"), html::text_cell(run.has_poses ? "yes (poses.csv)" : "no")});
+    int rooms = -1;
+    if (run.has_floorplan) {
+        const json plan = read_json(run.data_dir / "floorplan.json");
+        if (plan.contains("rooms") && plan["rooms"].is_array()) rooms = static_cast<int>(plan["rooms"].size());
+    }
+    rows.push_back({html::text_cell("floor plan"),
+                    html::text_cell(run.has_floorplan ? "yes (" + std::to_string(std::max(rooms, 0)) + " rooms)" : "no")});
+    rows.push_back({html::text_cell("data hash (SHA-256)"), html::raw_cell("<code>" + html::escape(html::value_text(field(run.config, "data_hash"))) + "</code>")});
+    out += html::table({"", "value"}, rows, "Counts");
+
+    if (!run.data_found) {
+        out += b.note_html(run.data_dir.empty() ? "config.json names no data set: no sample frames, counts or provenance."
+                                                : "The data set folder " + run.data_dir.string() +
+                                                      " was not found: no sample frames or provenance.");
+    } else {
+        if (!run.provenance.empty()) {
+            std::vector<std::pair<std::string, json>> items;
+            flatten(run.provenance, "", items);
+            std::vector<std::vector<html::Cell>> prov;
+            for (const auto& [key, value] : items) prov.push_back({html::Cell{key, false, false, "key"}, html::json_cell(value)});
+            out += "<h3>Provenance</h3>\n" + html::table({"dataset.json", "value"}, prov);
+        } else {
+            out += b.note_html("The data set has no dataset.json: provenance unknown.");
+        }
+        const auto frames = sample_frames(run);
+        if (!frames.empty()) {
+            out += "<h3>Sample frames</h3>\n<div class=\"frames\">\n";
+            for (int frame : frames) {
+                const fs::path& source = run.frame_files[frame - 1];
+                const std::string name = "frames/" + source.filename().string();
+                b.frame_copies().emplace_back(source, name);
+                std::optional<html::PixelSize> size;
+                if (source.extension() == ".png") size = html::png_size(source);
+                out += html::figure("img/" + name, "frame " + std::to_string(frame), "frame " + std::to_string(frame), size);
+            }
+            out += "</div>\n<p class=\"note\">Evenly spaced over the tour, plus the start and goal frames of the plans.</p>\n";
+        }
+    }
+    std::string figs = b.figure("floorplan.png", "The floor plan with room names (from floorplan.json).", "Fig 6.1",
+                                run.has_floorplan);
+    if (!figs.empty()) out += "<div class=\"figures\">\n" + figs + "</div>\n";
+    if (!run.has_floorplan && run.data_found) out += b.note_html("The data set has no floorplan.json: no floor plan figure.");
+    out += "</section>\n";
+    return out;
+}
+
+std::string training_section(const RunFolder& run, ReportBuilder& b) {
+    std::string out = "<section id=\"training\">\n<h2>2. Training</h2>\n";
+    out += "<p>The VAE minimises the negative evidence lower bound (ELBO) per image: binary cross-entropy over every pixel "
+           "and channel plus the KL divergence of the approximate posterior from the prior (thesis §3.3, §4.2).</p>\n";
+    if (!run.has_history || run.history.empty()) {
+        out += b.note_html("No history.csv (or it has no epochs): no loss curve or training numbers.");
+        out += "</section>\n";
+        return out;
+    }
+    const HistoryRow& last = run.history.back();
+    const auto best = std::min_element(run.history.begin(), run.history.end(),
+                                       [](const HistoryRow& a, const HistoryRow& c) { return a.loss < c.loss; });
+    std::vector<std::vector<html::Cell>> rows = {
+        {html::text_cell("epochs"), html::num_cell(last.epoch)},
+        {html::text_cell("final loss (−ELBO, nats/image)"), html::num_cell(last.loss)},
+        {html::text_cell("final reconstruction (BCE)"), html::num_cell(last.reconstruction)},
+        {html::text_cell("final KL"), html::num_cell(last.kl)},
+        {html::text_cell("best loss (epoch " + std::to_string(best->epoch) + ")"), html::num_cell(best->loss)},
+        {html::text_cell("training time (s)"), html::num_cell(run.training_seconds())},
+    };
+    for (const char* key : {"optimizer", "lr", "batch"}) {
+        const json& v = field(run.config, key);
+        if (!v.is_null()) rows.push_back({html::text_cell(key), html::json_cell(v)});
+    }
+    out += html::table({"", "value"}, rows, "Final ELBO parts (last row of history.csv)");
+    out += "<p class=\"note\">Training time is " +
+           std::string(run.history_cumulative ? "the last value of the seconds column (it reads as a clock)"
+                                              : "the sum of the per-epoch seconds column") +
+           "; times are wall-clock on a shared machine.</p>\n";
+    const bool two_d = run.latent_size() == 2;
+    out += "<div class=\"figures wide\">\n" +
+           b.figure("loss.png", "Training loss per epoch with its reconstruction and KL parts.",
+                    two_d ? "Fig B.1 (2-D latent model)" : "Fig 4.1", true) +
+           "</div>\n</section>\n";
+    return out;
+}
+
+std::string map_section(const RunFolder& run, ReportBuilder& b) {
+    std::string out = "<section id=\"map\">\n<h2>3. The map</h2>\n";
+    out += "<p>The learned latent space (thesis §4.3): slices decoded on a grid, samples from the prior, "
+           "reconstructions, the encoded tour, and the network itself.</p>\n";
+    const int k = run.latent_size();
+    std::string figs;
+    int grids = 0;
+    for (const auto& file : run.figures) {
+        if (file.rfind("grid-d", 0) != 0) continue;
+        const std::string dims = file.substr(6, file.size() - 6 - 4);
+        std::string what = "Decoded images on a grid over latent dimensions";
+        std::string thesis = "Fig C.1";
+        if (dims.size() == 2) {
+            const int a = dims[0] - '0', c = dims[1] - '0';
+            what += " " + std::to_string(a) + " and " + std::to_string(c);
+            if (k == 2) thesis = "Fig B.2 (2-D latent model)";
+            else if (a == k - 1 && c == k) thesis = "Fig 4.2 (the last two dimensions)";
+            else if (a == 1 && c == 2) thesis = "Fig C.2 (the first two dimensions)";
+        } else {
+            what += " " + html::escape(dims);
+        }
+        what += ", the others fixed; circles mark representative images found automatically (k-means medoids), "
+                "which the thesis circled by hand.";
+        figs += b.figure(file, what, thesis, false);
+        ++grids;
+    }
+    if (grids == 0 && run.has_model) {
+        b.figure("grid-d" + (k >= 2 ? std::to_string(k - 1) + std::to_string(k) : std::string("12")) + ".png", "", "",
+                 true);
+    }
+    figs += b.figure("samples.png", "Images decoded from samples of the prior N(0, I).",
+                     "Fig 4.3 (the thesis shows MNIST samples of related work for comparison)", run.has_model);
+    figs += b.figure("reconstructions.png", "Training frames beside their reconstructions through encoder and decoder.",
+                     "Fig 4.4 (the thesis shows related work's reconstructions)", run.has_model && run.data_found);
+    figs += b.figure("latent-map.png",
+                     "Encoded training frames (two latent dimensions or PCA) coloured by room, the tour order as a "
+                     "thin line, planned paths on top.",
+                     "", run.has_latent);
+    figs += b.figure("architecture.png",
+                     "The network drawn from the model object: one box per layer with its output shape and parameter count.",
+                     "Fig A.1, A.2", run.has_model);
+    if (!figs.empty()) out += "<div class=\"figures\">\n" + figs + "</div>\n";
+    if (!run.has_model) out += b.note_html("No model.lmv in the run: no grid slices, samples, reconstructions or architecture.");
+    if (!run.has_latent) out += b.note_html("No latent.csv in the run: no latent map.");
+    out += "</section>\n";
+    return out;
+}
+
+html::Cell followable_cell(const json& value) {
+    html::Cell cell = html::json_cell(value);
+    if (value.is_boolean()) cell.css_class = value.get<bool>() ? "yes" : "no";
+    return cell;
+}
+
+std::string navigation_section(const RunFolder& run, ReportBuilder& b) {
+    std::string out = "<section id=\"navigation\">\n<h2>4. Navigation</h2>\n";
+    out += "<p>Routes planned as paths on the latent map between the encodings of two frames (thesis ch. 5–6). A "
+           "route is the sequence of training frames nearest to the decoded path points (Eq 5.4). The three "
+           "evaluations: distinct frames over the ideal route's, distance differences (neighbour minus random), "
+           "and neighbour-distance distributions of the route against the ideal route; with poses, step length "
+           "and heading change decide whether a robot could follow it (every step ≤ 0.5 m and ≤ 30°).</p>\n";
+    if (run.plans.empty()) {
+        out += b.note_html("No plans in RUN/plans: nothing planned yet (latentmap plan --run RUN --case case1).");
+        out += "</section>\n";
+        return out;
+    }
+    if (!run.has_poses) out += b.note_html("The data set has no poses: no overlay figures and no step, heading or length metrics.");
+    else if (!run.has_floorplan) out += b.note_html("The data set has no floor plan: no overlay figures.");
+    for (const auto& key : run.plan_keys()) {
+        const auto plans = run.plans_for(key);
+        const PlanFile& first = *plans.front();
+        out += "<section id=\"plan-" + html::escape(key) + "\">\n<h3>" + html::escape(pair_title(key, first)) + "</h3>\n";
+        std::vector<std::vector<html::Cell>> rows;
+        for (const PlanFile* plan : plans) {
+            const json& m = field(plan->json, "metrics");
+            const json& rooms = field(m, "rooms");
+            std::string room_text = html::value_text(field(m, "distinct_rooms"));
+            if (nonempty_array(rooms)) {
+                room_text += " (";
+                for (size_t i = 0; i < rooms.size(); ++i) room_text += (i ? ", " : "") + html::value_text(rooms[i]);
+                room_text += ")";
+            }
+            rows.push_back({html::text_cell(plan->method), html::json_cell(field(m, "distinct_frames")),
+                            html::json_cell(field(m, "distinct_ideal")), html::json_cell(field(m, "distinct_ratio")),
+                            html::text_cell(room_text), html::json_cell(field(m, "max_step_m")),
+                            html::json_cell(field(m, "max_heading_deg")), followable_cell(field(m, "followable")),
+                            html::json_cell(field(m, "length_m")), html::json_cell(field(m, "length_ratio")),
+                            html::json_cell(field(plan->json, "seconds"))});
+        }
+        out += html::table({"method", "distinct frames", "distinct ideal", "distinct ratio", "rooms", "max step (m)",
+                            "max heading (°)", "followable", "length (m)", "length ratio", "seconds"},
+                           rows, "Evaluation of every planner (from RUN/plans/*.json; thesis: 4/50, 3/50, 2/50)");
+        const int points = field(first.json, "points").is_number() ? field(first.json, "points").get<int>() : 0;
+        std::string figs;
+        for (const PlanFile* plan : plans) {
+            figs += b.figure("route-" + key + "-" + plan->method + ".png",
+                             "Route planned by <code>" + html::escape(plan->method) +
+                                 "</code>: generated images over their nearest real frames (" +
+                                 html::escape(html::value_text(field(plan->json, "similarity"))) +
+                                 " similarity); repeated frames are marked.",
+                             case_thesis(key, 0), true, "pixel");
+        }
+        bool ideal = false, distdiff = false, neighbours = false, history = false;
+        for (const PlanFile* plan : plans) {
+            ideal = ideal || nonempty_array(field(plan->json, "ideal_route"));
+            const json& dd = field(plan->json, "distdiff");
+            distdiff = distdiff || nonempty_array(field(dd, "image")) || nonempty_array(field(dd, "latent"));
+            const json& nb = field(plan->json, "neighbours");
+            neighbours = neighbours || nonempty_array(field(nb, "route_image")) || nonempty_array(field(nb, "ideal_image"));
+            history = history || nonempty_array(field(field(plan->json, "history"), "length"));
+        }
+        figs += b.figure("route-" + key + "-ideal.png",
+                         "The ideal route" + std::string(points ? " (" + std::to_string(points) + " frames)" : "") +
+                             ": given with --ideal, or the shortest path through the pose graph.",
+                         case_thesis(key, 1), ideal && run.data_found, "pixel");
+        figs += b.figure("route-" + key + "-reconstructed.png",
+                         "The ideal route's frames fed through encoder and decoder.", case_thesis(key, 2),
+                         ideal && run.has_model, "pixel");
+        figs += b.figure("overlay-" + key + ".png",
+                         "Floor plan with each planner's route as numbered frames in order; steps over 0.5 m in red, "
+                         "the ideal route dashed, start and goal marked.",
+                         "", run.has_poses && run.has_floorplan);
+        figs += b.figure("distdiff-" + key + ".png",
+                         "Distance differences along the ideal route: neighbour distance minus the distance to a random "
+                         "training frame, in image space (left) and latent space (right); zero marked. Negative means "
+                         "neighbours are closer than random pairs.",
+                         case_thesis(key, 3), distdiff);
+        figs += b.figure("neighbours-image-" + key + ".png",
+                         "Distances between neighbouring images: planned route (blue) against the ideal route (red), "
+                         "shared bins.",
+                         case_thesis(key, 4), neighbours);
+        figs += b.figure("neighbours-latent-" + key + ".png",
+                         "Distances between neighbouring latent points: planned path (left) and ideal path (right).",
+                         case_thesis(key, 5), neighbours);
+        figs += b.figure("convergence-" + key + ".png", "Path length and curve energy per sweep of the descent planners.",
+                         "", history);
+        if (!figs.empty()) out += "<div class=\"figures\">\n" + figs + "</div>\n";
+        if (!ideal) out += b.note_html(key + ": the plans carry no ideal route: no ideal or reconstructed route strips.");
+        out += "</section>\n";
+    }
+    out += "</section>\n";
+    return out;
+}
+
+std::string benchmark_section(const RunFolder& run, ReportBuilder& b) {
+    std::string out = "<section id=\"benchmark\">\n<h2>5. Benchmark</h2>\n";
+    if (!run.benchmark) {
+        out += b.note_html("No benchmark.json: the planners were not benchmarked (latentmap benchmark --run RUN).");
+        return out + "</section>\n";
+    }
+    const json& bench = *run.benchmark;
+    out += "<p>Every planner on " + html::escape(html::value_text(field(bench, "pairs"))) +
+           " random start/goal pairs (seed " + html::escape(html::value_text(field(bench, "seed"))) + ", " +
+           html::escape(html::value_text(field(bench, "points"))) +
+           " points per path). Medians over the pairs; times are noisy on a shared machine.</p>\n";
+    std::vector<std::vector<html::Cell>> rows;
+    for (const auto& planner : bench["planners"]) {
+        rows.push_back({html::text_cell(html::value_text(field(planner, "method"))),
+                        html::json_cell(field(planner, "followable_rate")),
+                        html::json_cell(field(planner, "median_distinct_ratio")),
+                        html::json_cell(field(planner, "median_max_step_m")),
+                        html::json_cell(field(planner, "median_length_ratio")),
+                        html::json_cell(field(planner, "ms_per_plan"))});
+    }
+    out += html::table({"method", "followable rate", "median distinct ratio", "median max step (m)",
+                        "median length ratio", "ms per plan"},
+                       rows, "Planners over random pairs (benchmark.json)");
+    const std::string fig = b.figure("benchmark.png", "Followable rate and unique-frame ratio per planner.", "", true);
+    if (!fig.empty()) out += "<div class=\"figures\">\n" + fig + "</div>\n";
+    return out + "</section>\n";
+}
+
+std::string run_card_section(const RunFolder& run, const json& versions) {
+    std::string out = "<section id=\"run-card\">\n<h2>6. Run card</h2>\n";
+    std::vector<std::pair<std::string, json>> items;
+    flatten(run.config, "", items);
+    std::vector<std::vector<html::Cell>> rows;
+    for (const auto& [key, value] : items) rows.push_back({html::Cell{key, false, false, "key"}, html::json_cell(value)});
+    if (rows.empty()) out += "<p class=\"note\">No config.json in the run: parameters unknown.</p>\n";
+    else out += html::table({"parameter", "value"}, rows, "Parameters (config.json)");
+    std::vector<std::vector<html::Cell>> ids = {
+        {html::text_cell("training seed"), html::json_cell(field(run.config, "seed"))},
+        {html::text_cell("benchmark seed"), html::json_cell(run.benchmark ? field(*run.benchmark, "seed") : k_null)},
+        {html::text_cell("data hash"), html::raw_cell("<code>" + html::escape(html::value_text(field(run.config, "data_hash"))) + "</code>")},
+        {html::text_cell("revision"), html::raw_cell("<code>" + html::escape(LATENTMAP_REVISION) + "</code>")},
+    };
+    out += html::table({"", "value"}, ids, "Seeds and identity");
+    std::vector<std::vector<html::Cell>> libs;
+    for (auto it = versions.begin(); it != versions.end(); ++it)
+        libs.push_back({html::text_cell(it.key()), html::text_cell(it.value().get<std::string>())});
+    out += html::table({"library", "version"}, libs, "Built with");
+    out += "<p class=\"note\">Every file of the run with its size and SHA-256 is listed in <code>manifest.json</code>; "
+           "the headline table for a review is <code>summary.md</code>.</p>\n";
+    return out + "</section>\n";
+}
+
+std::string md_cell(const json& value) { return html::value_text(value); }
+
+std::string summary_markdown(const RunFolder& run) {
+    std::string md = "### latentmap run `" + run.name + "` (revision `" LATENTMAP_REVISION "`)\n\n";
+    md += "| | |\n|---|---:|\n";
+    if (run.data_found) md += "| frames | " + std::to_string(run.frame_files.size()) + " |\n";
+    md += "| latent size | " + html::number(run.latent_size()) + " |\n";
+    if (!run.history.empty()) {
+        const auto& last = run.history.back();
+        md += "| epochs | " + html::number(last.epoch) + " |\n";
+        md += "| final loss (−ELBO, nats) | " + html::number(last.loss) + " |\n";
+        md += "| reconstruction / KL | " + html::number(last.reconstruction) + " / " + html::number(last.kl) + " |\n";
+        md += "| training time (s) | " + html::number(run.training_seconds()) + " |\n";
+    }
+    const json& hash = field(run.config, "data_hash");
+    if (hash.is_string()) md += "| data hash | `" + hash.get<std::string>().substr(0, 12) + "` |\n";
+    if (!run.plans.empty()) {
+        md += "\n| route | method | distinct frames | distinct ratio | followable | max step (m) | length ratio |\n";
+        md += "|---|---|---:|---:|---|---:|---:|\n";
+        for (const auto& plan : run.plans) {
+            const json& m = field(plan.json, "metrics");
+            md += "| " + plan.key + " | " + plan.method + " | " + md_cell(field(m, "distinct_frames")) + "/" +
+                  md_cell(field(m, "distinct_ideal")) + " | " + md_cell(field(m, "distinct_ratio")) + " | " +
+                  md_cell(field(m, "followable")) + " | " + md_cell(field(m, "max_step_m")) + " | " +
+                  md_cell(field(m, "length_ratio")) + " |\n";
+        }
+    }
+    if (run.benchmark) {
+        md += "\n| planner (" + md_cell(field(*run.benchmark, "pairs")) +
+              " pairs) | followable rate | median distinct ratio | median max step (m) | median length ratio | ms/plan |\n";
+        md += "|---|---:|---:|---:|---:|---:|\n";
+        for (const auto& p : (*run.benchmark)["planners"])
+            md += "| " + md_cell(field(p, "method")) + " | " + md_cell(field(p, "followable_rate")) + " | " +
+                  md_cell(field(p, "median_distinct_ratio")) + " | " + md_cell(field(p, "median_max_step_m")) + " | " +
+                  md_cell(field(p, "median_length_ratio")) + " | " + md_cell(field(p, "ms_per_plan")) + " |\n";
+    }
+    md += "\nFull report: `report/index.html`.\n";
+    return md;
+}
+
+json manifest_json(const RunFolder& run, const json& versions) {
+    json files = json::array();
+    std::vector<fs::path> paths;
+    for (const auto& entry : fs::recursive_directory_iterator(run.dir)) {
+        if (!entry.is_regular_file()) continue;
+        const fs::path relative = fs::relative(entry.path(), run.dir);
+        const std::string name = entry.path().filename().string();
+        if (relative == "manifest.json" || (!name.empty() && name[0] == '.')) continue;  // itself, temporaries
+        paths.push_back(relative);
+    }
+    std::sort(paths.begin(), paths.end(), [](const fs::path& a, const fs::path& b) { return natural_less(a.string(), b.string()); });
+    for (const auto& relative : paths)
+        files.push_back({{"path", relative.generic_string()},
+                         {"bytes", fs::file_size(run.dir / relative)},
+                         {"sha256", sha256_file(run.dir / relative)}});
+    json seeds = json::object();
+    seeds["train"] = field(run.config, "seed");
+    seeds["benchmark"] = run.benchmark ? field(*run.benchmark, "seed") : k_null;
+    return {{"run", run.name},
+            {"revision", LATENTMAP_REVISION},
+            {"parameters", run.config},
+            {"seeds", seeds},
+            {"data", field(run.config, "data")},
+            {"data_hash", field(run.config, "data_hash")},
+            {"versions", versions},
+            {"report", "report/index.html"},
+            {"files", files}};
+}
+
+}  // namespace
+
+ReportResult write_report(const fs::path& run_dir, const ReportOptions& options) {
+    const RunFolder run = read_run_folder(run_dir);
+    const json versions = html::library_versions();
+    ReportBuilder b(run);
+
+    std::string body;
+    body += data_section(run, b);
+    body += training_section(run, b);
+    body += map_section(run, b);
+    body += navigation_section(run, b);
+    body += benchmark_section(run, b);
+    // Figures in RUN/figures that no section claimed are still shown.
+    std::string extra;
+    for (const auto& file : run.figures)
+        if (std::find(b.used().begin(), b.used().end(), file) == b.used().end())
+            extra += b.figure(file, "A figure of the run outside the catalogue.", "", false);
+    if (!extra.empty())
+        body += "<section id=\"other\">\n<h2>Other figures</h2>\n<div class=\"figures\">\n" + extra + "</div>\n</section>\n";
+    body += run_card_section(run, versions);
+
+    if (!b.missing().empty()) {
+        std::string others;
+        for (size_t i = 1; i < b.missing().size(); ++i) others += (i > 1 ? ", " : "") + b.missing()[i];
+        throw_input_error(run.figure_path(b.missing().front()).string(),
+                          "missing figure that the report references" +
+                              (others.empty() ? std::string() : " (also missing: " + others + ")") +
+                              "; run `latentmap figures --run " + run_dir.string() + "` first");
+    }
+
+    // Header: title, headline numbers, contents.
+    std::string head = "<header>\n<h1>latentmap report: " + html::escape(run.name) + "</h1>\n";
+    head += "<p class=\"subtitle\">A representation map of a camera tour learned by a variational autoencoder, and "
+            "routes planned on it — after <i>Learning a Representation Map for Robot Navigation using Deep "
+            "Variational Autoencoder</i>. Revision <code>" LATENTMAP_REVISION "</code>.</p>\n";
+    head += "<div class=\"headline\">";
+    if (run.data_found) head += headline_item("frames", std::to_string(run.frame_files.size()));
+    if (run.latent_size() > 0) head += headline_item("latent size", std::to_string(run.latent_size()));
+    if (!run.history.empty()) {
+        head += headline_item("epochs", html::number(run.history.back().epoch));
+        head += headline_item("final −ELBO", html::number(run.history.back().loss));
+    }
+    head += headline_item("plans", std::to_string(run.plans.size()));
+    if (run.benchmark) {
+        double best = -1;
+        for (const auto& p : (*run.benchmark)["planners"])
+            if (field(p, "followable_rate").is_number()) best = std::max(best, p["followable_rate"].get<double>());
+        if (best >= 0) head += headline_item("best followable rate", html::number(best));
+    }
+    head += "</div>\n";
+    head += "<nav class=\"toc\"><a href=\"#data\">1. Data set</a><a href=\"#training\">2. Training</a><a href=\"#map\">3. The "
+            "map</a><a href=\"#navigation\">4. Navigation</a><a href=\"#benchmark\">5. Benchmark</a><a href=\"#run-card\">6. "
+            "Run card</a></nav>\n</header>\n";
+    const std::string footer = "Written by <code>latentmap report</code> " LATENTMAP_VERSION " (" LATENTMAP_REVISION
+                               ") from <code>" + html::escape(run.dir.string()) + "</code>.";
+    const std::string page = html::page_begin("latentmap report: " + run.name) + head + body + html::page_end(footer);
+
+    // Copy the images next to the page, so RUN/report/ is one self-contained folder.
+    const fs::path report_dir = run.dir / "report";
+    std::error_code ec;
+    fs::remove_all(report_dir / "img", ec);
+    for (const auto& file : b.used()) write_file_atomic(report_dir / "img" / file, read_file(run.figure_path(file)));
+    for (const auto& [source, name] : b.frame_copies()) write_file_atomic(report_dir / "img" / name, read_file(source));
+
+    ReportResult result;
+    result.index = report_dir / "index.html";
+    write_file_atomic(result.index, page);
+    if (options.single_file) {
+        std::string single = page;
+        auto embed = [&](const std::string& name, const fs::path& source) {
+            const std::string needle = "src=\"img/" + html::escape(name) + "\"";
+            std::string mime = "image/png";
+            const std::string ext = source.extension().string();
+            if (ext == ".jpg" || ext == ".jpeg" || ext == ".JPG" || ext == ".JPEG") mime = "image/jpeg";
+            const std::string uri = "src=\"data:" + mime + ";base64," + html::base64(read_file(source)) + "\"";
+            for (size_t at = single.find(needle); at != std::string::npos; at = single.find(needle, at + uri.size()))
+                single.replace(at, needle.size(), uri);
+        };
+        for (const auto& file : b.used()) embed(file, run.figure_path(file));
+        for (const auto& [source, name] : b.frame_copies()) embed(name, source);
+        result.single_file = report_dir / "report-single.html";
+        write_file_atomic(result.single_file, single);
+    }
+    result.summary = run.dir / "summary.md";
+    write_file_atomic(result.summary, summary_markdown(run));
+    result.manifest = run.dir / "manifest.json";
+    write_json_atomic(result.manifest, manifest_json(run, versions));
+    result.figures = b.used();
+    result.notes = b.notes();
+    return result;
+}
+
+}  // namespace lm
