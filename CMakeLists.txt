@@ -11,6 +11,12 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_CXX_FLAGS_RELEASE "-O3")
 
+# ccache, when present, shares object files between checkouts and rebuilds.
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
 option(LATENTMAP_NATIVE "Use the build machine's vector instructions (-march=native)" ON)
 option(LATENTMAP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
@@ -30,7 +36,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
 add_library(latentmap_flags INTERFACE)
-target_compile_options(latentmap_flags INTERFACE -Wall -Wextra -Wno-unused-parameter)
+target_compile_options(latentmap_flags INTERFACE -Wall -Wextra -Wno-unused-parameter -Wno-maybe-uninitialized)
 if(LATENTMAP_NATIVE)
   target_compile_options(latentmap_flags INTERFACE -march=native)
 endif()

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages latentmap builds with; does nothing when all are present.
 set -euo pipefail
-packages=(build-essential cmake pkg-config git
+packages=(build-essential cmake pkg-config git ccache
           libeigen3-dev libdnnl-dev libopencv-dev libosmesa6-dev libpng-dev zlib1g-dev
           catch2 libfreetype-dev fonts-dejavu-core nlohmann-json3-dev libcli11-dev libssl-dev)
 missing=()
