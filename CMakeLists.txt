@@ -36,7 +36,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
 add_library(latentmap_flags INTERFACE)
-target_compile_options(latentmap_flags INTERFACE -Wall -Wextra -Wno-unused-parameter -Wno-maybe-uninitialized)
+target_compile_options(latentmap_flags INTERFACE -Wall -Wextra -Wno-unused-parameter $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 if(LATENTMAP_NATIVE)
   target_compile_options(latentmap_flags INTERFACE -march=native)
 endif()
