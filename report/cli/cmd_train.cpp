@@ -1,13 +1,54 @@
-// Placeholder: registers `latentmap train` until its real implementation lands.
+// `latentmap train`: trains the VAE on a data set folder into a run folder.
+#include <iostream>
+
 #include "core/common/error.h"
+#include "core/data/dataset.h"
+#include "core/model/trainer.h"
 #include "report/cli/commands.h"
 
 namespace lm::cli {
 
 void add_train_command(CLI::App& app) {
-    auto* command = app.add_subcommand("train", "(not implemented yet)");
-    command->allow_extras();
-    command->callback([] { throw InputError("train: not implemented yet"); });
+    auto* command = app.add_subcommand("train", "Train the VAE on DATA/frames into a run folder (history, checkpoint, latent codes)");
+    struct Flags {
+        std::string data, out;
+        TrainOptions options;
+        int size = 60;
+    };
+    auto flags = std::make_shared<Flags>();
+    auto& o = flags->options;
+    command->add_option("--data", flags->data, "Data set folder (DATA/frames/*.png|jpg)")->required();
+    command->add_option("--out", flags->out, "Run folder to write (created if missing)")->required();
+    command->add_option("--latent", o.model.latent, "Latent dimension")->capture_default_str();
+    command->add_option("--epochs", o.epochs, "Number of epochs (total, also when resuming)")->capture_default_str();
+    command->add_option("--batch", o.batch, "Mini-batch size")->capture_default_str();
+    command->add_option("--optimizer", o.optimizer, "rmsprop or adam")->capture_default_str();
+    command->add_option("--lr", o.lr, "Learning rate")->capture_default_str();
+    command->add_option("--decay", o.decay, "Keras-style learning-rate decay per step")->capture_default_str();
+    command->add_option("--seed", o.seed, "Seed of weights, shuffling, dropout and sampling")->capture_default_str();
+    command->add_option("--threads", o.threads, "Threads (same seed + threads = same numbers)")->capture_default_str();
+    command->add_option("--checkpoint-every", o.checkpoint_every, "Write model.lmv every K epochs")->capture_default_str();
+    command->add_flag("--resume", o.resume, "Continue from RUN/model.lmv");
+    command->add_option("--size", flags->size, "Frame size the model sees (size x size x 3)")->capture_default_str();
+    command->add_option("--filters", o.model.filters, "Convolution channels")->capture_default_str();
+    command->add_option("--hidden", o.model.hidden, "Dense width")->capture_default_str();
+    command->add_option("--dropout", o.model.dropout, "Dropout rate")->capture_default_str();
+    command->add_option("--stop-after", o.stop_after, "Stop after this epoch as if interrupted (for tests)")->group("");
+    command->callback([flags] {
+        auto options = flags->options;
+        if (flags->size < 4 || flags->size > 4096 || flags->size % 2)
+            throw_input_error("--size", "expected an even number in 4..4096, got " + std::to_string(flags->size));
+        options.model.width = options.model.height = flags->size;
+        options.model.channels = 3;
+        validate(options);  // before the (slow) data set load
+        const Dataset data = load_dataset(flags->data, flags->size);
+        std::cout << "training on " << data.count() << " frames of " << data.width << "x" << data.height << " from "
+                  << data.folder.string() << std::endl;
+        const TrainResult result = train_run(data, flags->out, options, std::cout);
+        if (!result.history.empty())
+            std::cout << "final loss " << result.history.back().loss << " nats per image" << std::endl;
+        std::cout << "run folder: " << flags->out << std::endl;
+    });
 }
 
 }  // namespace lm::cli

@@ -1,0 +1,327 @@
+#include "core/model/trainer.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iomanip>
+#include <numeric>
+#include <optional>
+#include <ostream>
+#include <sstream>
+
+#include "core/common/error.h"
+#include "core/common/files.h"
+#include "core/model/checkpoint.h"
+#include "core/model/vae_impl.h"
+
+namespace lm {
+
+namespace fs = std::filesystem;
+using nn::Pass;
+using nn::Tensor;
+
+namespace {
+
+// Scratch buffers reused between steps of one model (training is single-caller).
+struct StepBuffers {
+    std::vector<Tensor> enc, dec;
+    Tensor mu, logvar, eps, dz, dmu, dlogvar, dh, dh2, da;
+};
+
+StepBuffers& buffers_for(Vae& vae) {
+    thread_local const Vae* owner = nullptr;
+    thread_local StepBuffers buffers;
+    if (owner != &vae) {
+        buffers = StepBuffers{};
+        owner = &vae;
+    }
+    return buffers;
+}
+
+}  // namespace
+
+BatchLoss elbo_gradients(Vae& vae, const float* x, int n, nn::Rng& rng) {
+    auto& m = vae.impl();
+    auto& b = buffers_for(vae);
+    const int k = m.config.latent;
+    const Pass pass{true, &rng};
+    if (b.enc.empty()) b.enc.resize(1);
+    b.enc[0].resize(n, m.input_shape());
+    std::copy(x, x + b.enc[0].size(), b.enc[0].ptr());
+    m.encode_pass(b.enc, b.mu, b.logvar, pass);
+
+    // z = μ + σ ⊙ ε, σ = exp(½ log σ²)
+    b.eps.resize(n, m.latent_shape());
+    for (float& e : b.eps.data) e = float(rng.normal());
+    if (b.dec.empty()) b.dec.resize(1);
+    b.dec[0].resize(n, m.latent_shape());
+    const auto mu = b.mu.array(), lv = b.logvar.array();
+    b.dec[0].array() = mu + (0.5f * lv).exp() * b.eps.array();
+
+    // Decoder up to the logits; the sigmoid is folded into a stable cross-entropy.
+    const std::size_t logits_end = m.decoder.size() - 1;
+    Vae::Impl::forward(m.decoder, logits_end, b.dec, pass);
+    const Tensor& a = b.dec[logits_end];
+    BatchLoss out;
+    b.da.resize(n, a.shape);
+    const int d = a.shape.size();
+    const float inv_n = 1.f / float(n);
+    for (int i = 0; i < n; ++i) {
+        double rec = 0;
+        const float* ai = a.ptr() + std::size_t(i) * d;
+        const float* xi = x + std::size_t(i) * d;
+        float* gi = b.da.ptr() + std::size_t(i) * d;
+        for (int j = 0; j < d; ++j) {
+            const float v = ai[j];
+            // BCE(x, σ(v)) = max(v,0) − x v + log(1 + e^{−|v|})
+            rec += double(std::max(v, 0.f) - xi[j] * v + std::log1p(std::exp(-std::fabs(v))));
+            const float s = v >= 0 ? 1.f / (1.f + std::exp(-v)) : std::exp(v) / (1.f + std::exp(v));
+            gi[j] = (s - xi[j]) * inv_n;
+        }
+        double kl = 0;
+        for (int j = 0; j < k; ++j) {
+            const double mv = b.mu.data[std::size_t(i) * k + j], lvv = b.logvar.data[std::size_t(i) * k + j];
+            kl += -0.5 * (1 + lvv - mv * mv - std::exp(lvv));
+        }
+        out.reconstruction += rec;
+        out.kl += kl;
+    }
+    out.loss = out.reconstruction + out.kl;
+
+    Vae::Impl::backward(m.decoder, logits_end, b.dec, b.da, &b.dz, true);
+    b.dmu.resize(n, m.latent_shape());
+    b.dlogvar.resize(n, m.latent_shape());
+    const auto sigma = (0.5f * lv).exp();
+    b.dmu.array() = b.dz.array() + mu * inv_n;
+    b.dlogvar.array() = b.dz.array() * b.eps.array() * 0.5f * sigma + 0.5f * (lv.exp() - 1.f) * inv_n;
+    m.mu_head->backward(b.enc.back(), b.mu, b.dmu, &b.dh, true);
+    m.logvar_head->backward(b.enc.back(), b.logvar, b.dlogvar, &b.dh2, true);
+    b.dh.array() += b.dh2.array();
+    Vae::Impl::backward(m.encoder, m.encoder.size(), b.enc, b.dh, nullptr, true);
+    return out;
+}
+
+BatchLoss train_step(Vae& vae, nn::Optimizer& optimizer, const float* x, int n, nn::Rng& rng) {
+    const BatchLoss loss = elbo_gradients(vae, x, n, rng);
+    if (std::isfinite(loss.loss)) optimizer.step(vae.impl().parameters());
+    return loss;
+}
+
+void validate(const TrainOptions& o) {
+    validate_vae_config(o.model, "--model");
+    if (o.epochs < 1 || o.epochs > 1000000) throw_input_error("--epochs", "expected an integer in 1..1000000, got " + std::to_string(o.epochs));
+    if (o.batch < 1 || o.batch > 100000) throw_input_error("--batch", "expected an integer >= 1, got " + std::to_string(o.batch));
+    if (!(std::isfinite(o.lr) && o.lr > 0 && o.lr < 10)) throw_input_error("--lr", "expected a finite number in (0, 10)");
+    if (!(std::isfinite(o.decay) && o.decay >= 0)) throw_input_error("--decay", "expected a finite number >= 0");
+    if (o.optimizer != "rmsprop" && o.optimizer != "adam")
+        throw_input_error("--optimizer", "expected rmsprop or adam, got \"" + o.optimizer + "\"");
+    if (o.threads < 1 || o.threads > 256) throw_input_error("--threads", "expected an integer in 1..256");
+    if (o.checkpoint_every < 1) throw_input_error("--checkpoint-every", "expected an integer >= 1");
+}
+
+nlohmann::json to_json(const TrainOptions& o) {
+    return {{"model", to_json(o.model)}, {"epochs", o.epochs},   {"batch", o.batch},
+            {"optimizer", o.optimizer},  {"lr", o.lr},           {"decay", o.decay},
+            {"seed", o.seed},            {"threads", o.threads}, {"checkpoint_every", o.checkpoint_every}};
+}
+
+void write_latent_csv(const fs::path& file, const Vae& vae, const MatrixRf& frames) {
+    MatrixRf mu, logvar;
+    vae.encode(frames, mu, logvar);
+    std::ostringstream out;
+    out << "frame";
+    for (int j = 1; j <= mu.cols(); ++j) out << ",mu_" << j;
+    for (int j = 1; j <= mu.cols(); ++j) out << ",logvar_" << j;
+    out << "\n" << std::setprecision(9);
+    for (Eigen::Index i = 0; i < mu.rows(); ++i) {
+        out << (i + 1);
+        for (Eigen::Index j = 0; j < mu.cols(); ++j) out << "," << mu(i, j);
+        for (Eigen::Index j = 0; j < mu.cols(); ++j) out << "," << logvar(i, j);
+        out << "\n";
+    }
+    write_file_atomic(file, out.str());
+}
+
+namespace {
+
+nlohmann::json history_json(const std::vector<EpochRecord>& h) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& r : h) out.push_back({r.epoch, r.loss, r.reconstruction, r.kl, r.seconds});
+    return out;
+}
+
+std::vector<EpochRecord> history_from_json(const nlohmann::json& j) {
+    std::vector<EpochRecord> out;
+    for (const auto& r : j)
+        out.push_back({r.at(0).get<int>(), r.at(1).get<double>(), r.at(2).get<double>(), r.at(3).get<double>(),
+                       r.at(4).get<double>()});
+    return out;
+}
+
+nlohmann::json rng_json(const nn::Rng& rng) {
+    const auto s = rng.state();
+    return {{"words", s.words}, {"has_spare", s.has_spare}, {"spare", s.spare}};
+}
+
+void write_history(const fs::path& file, const std::vector<EpochRecord>& h) {
+    std::ostringstream out;
+    out << "epoch,loss,reconstruction,kl,seconds\n" << std::setprecision(10);
+    for (const auto& r : h) out << r.epoch << "," << r.loss << "," << r.reconstruction << "," << r.kl << "," << r.seconds << "\n";
+    write_file_atomic(file, out.str());
+}
+
+std::string clock_text(double seconds) {
+    const long s = long(std::lround(std::max(0.0, seconds)));
+    char text[32];
+    if (s >= 3600)
+        std::snprintf(text, sizeof(text), "%ld:%02ld:%02ld", s / 3600, (s / 60) % 60, s % 60);
+    else
+        std::snprintf(text, sizeof(text), "%ld:%02ld", s / 60, s % 60);
+    return text;
+}
+
+}  // namespace
+
+TrainResult train_run(const Dataset& data, const fs::path& run, const TrainOptions& requested, std::ostream& log) {
+    validate(requested);
+    TrainOptions options = requested;
+    const fs::path checkpoint = run / "model.lmv";
+    const fs::path config_file = run / "config.json";
+    if (data.width != options.model.width || data.height != options.model.height || data.channels != options.model.channels)
+        if (!options.resume)
+            throw_input_error(data.folder.string(), "frames are " + std::to_string(data.width) + "x" +
+                                                        std::to_string(data.height) + " but the model expects " +
+                                                        std::to_string(options.model.width) + "x" +
+                                                        std::to_string(options.model.height));
+    nn::set_threads(options.threads);
+
+    std::optional<Vae> vae;
+    std::unique_ptr<nn::Optimizer> optimizer;
+    nn::Rng rng(options.seed ^ 0x7472616e);
+    TrainResult result;
+    int start_epoch = 0;
+    if (options.resume) {
+        if (!fs::exists(checkpoint)) throw_input_error(checkpoint.string(), "no checkpoint to resume from");
+        Checkpoint saved = read_checkpoint(checkpoint);
+        if (!saved.optimizer || !saved.training.is_object())
+            throw_input_error(checkpoint.string(), "checkpoint holds no training state (cannot resume)");
+        try {
+            const auto& t = saved.training;
+            const auto& o = t.at("options");
+            options.model = saved.vae.config();
+            options.batch = o.at("batch").get<int>();
+            options.optimizer = o.at("optimizer").get<std::string>();
+            options.lr = o.at("lr").get<float>();
+            options.decay = o.at("decay").get<float>();
+            options.seed = o.at("seed").get<std::uint64_t>();
+            start_epoch = t.at("epoch").get<int>();
+            nn::Rng::State s;
+            s.words = t.at("rng").at("words").get<std::array<std::uint64_t, 4>>();
+            s.has_spare = t.at("rng").at("has_spare").get<bool>();
+            s.spare = t.at("rng").at("spare").get<double>();
+            rng.set_state(s);
+            result.history = history_from_json(t.at("history"));
+            if (t.at("data_hash").get<std::string>() != data.hash)
+                throw_input_error(data.folder.string(), "data set differs from the one this run was trained on (hash)");
+        } catch (const nlohmann::json::exception& e) {
+            throw_input_error(checkpoint.string(), std::string("bad training state: ") + e.what());
+        }
+        if (data.width != options.model.width || data.height != options.model.height)
+            throw_input_error(data.folder.string(), "frames do not match the checkpoint's model size");
+        vae.emplace(std::move(saved.vae));
+        optimizer = std::move(saved.optimizer);
+        log << "resuming " << run.string() << " from epoch " << start_epoch << "\n";
+    } else {
+        vae.emplace(options.model, options.seed);
+        optimizer = nn::make_optimizer(options.optimizer, options.lr, options.decay, "--optimizer");
+    }
+    nlohmann::json config = to_json(options);
+    config["data"] = data.folder.string();
+    config["data_hash"] = data.hash;
+    config["frames"] = data.count();
+    write_json_atomic(config_file, config);
+
+    auto training_state = [&](int epoch) {
+        nlohmann::json o = to_json(options);
+        return nlohmann::json{{"epoch", epoch},
+                              {"options", o},
+                              {"rng", rng_json(rng)},
+                              {"history", history_json(result.history)},
+                              {"data", data.folder.string()},
+                              {"data_hash", data.hash}};
+    };
+
+    const int count = data.count();
+    const int d = int(data.frames.cols());
+    std::vector<int> order(static_cast<std::size_t>(count));
+    std::vector<float> batch(static_cast<std::size_t>(options.batch) * d);
+    const bool bar = options.progress && ::isatty(2);
+    const auto run_start = std::chrono::steady_clock::now();
+    int last_checkpoint = start_epoch;
+    for (int epoch = start_epoch + 1; epoch <= options.epochs; ++epoch) {
+        const auto t0 = std::chrono::steady_clock::now();
+        std::iota(order.begin(), order.end(), 0);
+        for (int i = count - 1; i > 0; --i) std::swap(order[std::size_t(i)], order[rng.below(std::uint64_t(i) + 1)]);
+        BatchLoss sum;
+        const int steps = (count + options.batch - 1) / options.batch;
+        for (int s = 0; s < steps; ++s) {
+            const int begin = s * options.batch, n = std::min(options.batch, count - begin);
+            for (int i = 0; i < n; ++i)
+                std::copy(data.frames.row(order[std::size_t(begin + i)]).data(),
+                          data.frames.row(order[std::size_t(begin + i)]).data() + d, batch.data() + std::size_t(i) * d);
+            const BatchLoss l = train_step(*vae, *optimizer, batch.data(), n, rng);
+            if (!std::isfinite(l.loss)) {
+                if (bar) std::fprintf(stderr, "\n");
+                throw_input_error(run.string(), "training stopped: the loss became " +
+                                                    std::string(std::isnan(l.loss) ? "NaN" : "infinite") + " at epoch " +
+                                                    std::to_string(epoch) + " step " + std::to_string(s + 1) +
+                                                    " (try a lower --lr); last good checkpoint kept: " +
+                                                    (fs::exists(checkpoint) ? checkpoint.string() + " (epoch " +
+                                                                                  std::to_string(last_checkpoint) + ")"
+                                                                            : std::string("none yet")));
+            }
+            sum.loss += l.loss;
+            sum.reconstruction += l.reconstruction;
+            sum.kl += l.kl;
+            if (bar) {
+                const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start).count();
+                const double done = double(epoch - 1 - start_epoch) + double(s + 1) / steps;
+                const double eta = elapsed / done * (double(options.epochs - start_epoch) - done);
+                const int width = 30, filled = int(width * (s + 1) / steps);
+                std::fprintf(stderr, "\repoch %d/%d [%s%s] loss %.2f  ETA %s   ", epoch, options.epochs,
+                             std::string(std::size_t(filled), '#').c_str(),
+                             std::string(std::size_t(width - filled), '.').c_str(), sum.loss / (begin + n),
+                             clock_text(eta).c_str());
+                std::fflush(stderr);
+            }
+        }
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        result.history.push_back({epoch, sum.loss / count, sum.reconstruction / count, sum.kl / count, seconds});
+        write_history(run / "history.csv", result.history);
+        if (epoch % options.checkpoint_every == 0 || epoch == options.epochs) {
+            save_checkpoint(checkpoint, *vae, optimizer.get(), training_state(epoch));
+            last_checkpoint = epoch;
+        }
+        if (!bar) {
+            char line[200];
+            std::snprintf(line, sizeof(line), "epoch %d/%d loss %.3f (reconstruction %.3f, kl %.3f) %.2f s", epoch,
+                          options.epochs, result.history.back().loss, result.history.back().reconstruction,
+                          result.history.back().kl, seconds);
+            log << line << std::endl;
+        }
+        if (options.stop_after && epoch == options.stop_after) {
+            if (bar) std::fprintf(stderr, "\n");
+            return result;
+        }
+    }
+    if (bar) std::fprintf(stderr, "\n");
+    if (start_epoch >= options.epochs && !fs::exists(checkpoint))
+        save_checkpoint(checkpoint, *vae, optimizer.get(), training_state(start_epoch));
+    write_latent_csv(run / "latent.csv", *vae, data.frames);
+    result.completed = true;
+    return result;
+}
+
+}  // namespace lm

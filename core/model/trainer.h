@@ -1,0 +1,70 @@
+// Training the VAE (docs/design.md "The model", "Run folder").
+// train_run: shuffled mini-batches from a seed; RUN/config.json at the start, history.csv
+// after every epoch, model.lmv every `checkpoint_every` epochs and at the end (atomic),
+// latent.csv at the end. resume continues from model.lmv (weights, optimiser state, RNG
+// state, epoch, history) and reproduces the uninterrupted run exactly (same threads).
+// A NaN/Inf loss stops with an InputError naming the run; the last good checkpoint stays.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/data/dataset.h"
+#include "core/model/vae.h"
+#include "core/nn/optimizer.h"
+#include "core/nn/rng.h"
+
+namespace lm {
+
+// Sums over a batch of the per-image terms (nats).
+struct BatchLoss {
+    double loss = 0, reconstruction = 0, kl = 0;
+};
+
+// Negative ELBO of n images (rows of x, CHW flattened) with dropout masks and ε drawn from
+// rng, and its gradients (of the batch mean) left in every parameter's grad.
+BatchLoss elbo_gradients(Vae& vae, const float* x, int n, nn::Rng& rng);
+
+// elbo_gradients followed by one optimiser step.
+BatchLoss train_step(Vae& vae, nn::Optimizer& optimizer, const float* x, int n, nn::Rng& rng);
+
+struct TrainOptions {
+    VaeConfig model;
+    int epochs = 100;
+    int batch = 20;
+    std::string optimizer = "rmsprop";
+    float lr = 0.001f;
+    float decay = 0.f;  // Keras-style learning-rate decay per step
+    std::uint64_t seed = 1;
+    int threads = 2;
+    int checkpoint_every = 10;
+    bool resume = false;
+    int stop_after = 0;     // for tests: return after this epoch as if killed (0 = never)
+    bool progress = true;   // progress bar when stderr is a terminal
+};
+// requires sane values; throws InputError naming the option otherwise.
+void validate(const TrainOptions& options);
+nlohmann::json to_json(const TrainOptions& options);
+
+struct EpochRecord {
+    int epoch = 0;
+    double loss = 0, reconstruction = 0, kl = 0, seconds = 0;
+};
+
+struct TrainResult {
+    std::vector<EpochRecord> history;  // every epoch so far, resumed ones included
+    bool completed = false;            // false when stopped by stop_after
+};
+
+TrainResult train_run(const Dataset& data, const std::filesystem::path& run, const TrainOptions& options,
+                      std::ostream& log);
+
+// RUN/latent.csv: frame,mu_1..mu_k,logvar_1..logvar_k (frames numbered from 1).
+void write_latent_csv(const std::filesystem::path& file, const Vae& vae, const MatrixRf& frames);
+
+}  // namespace lm

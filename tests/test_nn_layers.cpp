@@ -1,0 +1,261 @@
+// core/nn layers: the oneDNN fast path against direct loops, finite-difference checks of
+// input and parameter gradients and of the forward-mode tangent, for every layer kind,
+// strides 1 and 2, 'same' and 'valid', even and odd kernels; optimiser steps.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <functional>
+
+#include "core/nn/layers.h"
+#include "core/nn/optimizer.h"
+#include "tests/nn_reference.h"
+
+using namespace lm;
+using namespace lm::nn;
+
+namespace {
+
+void fill_normal(Tensor& t, Rng& rng, double scale = 1.0) {
+    for (float& v : t.data) v = float(scale * rng.normal());
+}
+
+double dot(const Tensor& a, const Tensor& b) {
+    double s = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) s += double(a.data[i]) * b.data[i];
+    return s;
+}
+
+std::vector<float> as_vector(const Tensor& t) { return std::vector<float>(t.data.begin(), t.data.end()); }
+
+double max_rel_diff(const std::vector<float>& a, const std::vector<float>& b) {
+    REQUIRE(a.size() == b.size());
+    double worst = 0, scale = 1e-3;
+    for (float v : b) scale = std::max(scale, double(std::fabs(v)));
+    for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, std::fabs(double(a[i]) - b[i]) / scale);
+    return worst;
+}
+
+// Finite-difference checks of one layer at a random point: backward (input and parameter
+// gradients) against central differences of L = r·y, and tangent against the directional
+// difference; also the adjoint identity r·(J v) = (Jᵀ r)·v.
+void check_gradients(Layer& layer, int n, std::uint64_t seed, bool train = false, double h = 1e-2, double tol = 2e-2) {
+    Rng rng(seed);
+    for (Param* p : layer.parameters()) fill_normal(p->value, rng, 0.5);
+    Tensor x(n, layer.input_shape());
+    fill_normal(x, rng);
+    const Rng pass_rng = rng;  // the same dropout mask for every evaluation
+    auto forward = [&](const Tensor& in) {
+        Rng r = pass_rng;
+        Tensor y;
+        layer.forward(in, y, Pass{train, &r});
+        return y;
+    };
+    Tensor y = forward(x);
+    REQUIRE(y.shape == layer.output_shape());
+    Tensor r(n, layer.output_shape());
+    fill_normal(r, rng);
+    Tensor dx;
+    layer.backward(x, y, r, &dx, true);
+    auto loss = [&](const Tensor& in) { return dot(forward(in), r); };
+
+    for (int trial = 0; trial < 8; ++trial) {
+        const std::size_t i = rng.below(x.size());
+        Tensor up = x, down = x;
+        up.data[i] += float(h);
+        down.data[i] -= float(h);
+        const double fd = (loss(up) - loss(down)) / (2 * h);
+        INFO(layer.describe() << " input index " << i);
+        CHECK(fd == Approx(dx.data[i]).epsilon(tol).margin(tol));
+    }
+    for (Param* p : layer.parameters()) {
+        const Tensor grad = p->grad;
+        for (int trial = 0; trial < 6; ++trial) {
+            const std::size_t i = rng.below(p->value.size());
+            const float saved = p->value.data[i];
+            p->value.data[i] = saved + float(h);
+            const double lu = loss(x);
+            p->value.data[i] = saved - float(h);
+            const double ld = loss(x);
+            p->value.data[i] = saved;
+            INFO(layer.describe() << " parameter " << p->name << " index " << i);
+            CHECK((lu - ld) / (2 * h) == Approx(grad.data[i]).epsilon(tol).margin(tol));
+        }
+    }
+    // Forward mode: tangent at x along v.
+    Tensor v(n, layer.input_shape()), t;
+    fill_normal(v, rng);
+    y = forward(x);
+    layer.tangent(x, y, v, t);
+    CHECK(dot(r, t) == Approx(dot(dx, v)).epsilon(1e-4).margin(1e-4));
+    Tensor up = x, down = x;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+        up.data[i] += float(h * v.data[i]);
+        down.data[i] -= float(h * v.data[i]);
+    }
+    const Tensor yu = forward(up), yd = forward(down);
+    std::vector<float> fd(t.size());
+    for (std::size_t i = 0; i < fd.size(); ++i) fd[i] = float((double(yu.data[i]) - yd.data[i]) / (2 * h));
+    CHECK(max_rel_diff(as_vector(t), fd) < tol);
+}
+
+struct ConvCase {
+    int size, in_c, out_c, k, stride;
+    Padding padding;
+};
+
+const ConvCase k_conv_cases[] = {
+    {7, 3, 4, 2, 1, Padding::same},  {7, 3, 4, 3, 1, Padding::same},  {8, 2, 3, 2, 2, Padding::same},
+    {7, 2, 3, 3, 2, Padding::same},  {7, 2, 3, 4, 2, Padding::same},  {7, 3, 2, 3, 2, Padding::valid},
+    {6, 3, 2, 2, 1, Padding::valid}, {9, 2, 5, 3, 1, Padding::valid},
+};
+
+}  // namespace
+
+TEST_CASE("Conv2D output shapes: TF 'same' pads right/bottom for even kernels", "[nn]") {
+    Conv2D a(Shape{3, 60, 60}, 3, 2, 1, Padding::same);
+    CHECK(a.output_shape() == Shape{3, 60, 60});
+    CHECK(a.pad_top() == 0);  // total padding 1 goes to the bottom/right
+    Conv2D b(Shape{3, 60, 60}, 32, 2, 2, Padding::same);
+    CHECK(b.output_shape() == Shape{32, 30, 30});
+    Conv2D c(Shape{32, 61, 61}, 3, 2, 1, Padding::valid);
+    CHECK(c.output_shape() == Shape{3, 60, 60});
+    Conv2D d(Shape{1, 7, 7}, 1, 3, 2, Padding::same);
+    CHECK(d.output_shape() == Shape{1, 4, 4});
+    ConvTranspose2D e(Shape{32, 30, 30}, 32, 3, 2, Padding::valid);
+    CHECK(e.output_shape() == Shape{32, 61, 61});
+    ConvTranspose2D f(Shape{32, 30, 30}, 32, 3, 1, Padding::same);
+    CHECK(f.output_shape() == Shape{32, 30, 30});
+    ConvTranspose2D g(Shape{4, 5, 5}, 2, 4, 2, Padding::same);
+    CHECK(g.output_shape() == Shape{2, 10, 10});
+    CHECK(b.describe() == "Conv2D 3→32 k2 s2 same");
+    CHECK(e.parameter_count() == 32 * 32 * 9 + 32);
+}
+
+TEST_CASE("Conv2D on oneDNN matches the direct loop and its gradients match finite differences", "[nn]") {
+    int index = 0;
+    for (const auto& cc : k_conv_cases) {
+        Conv2D layer(Shape{cc.in_c, cc.size, cc.size}, cc.out_c, cc.k, cc.stride, cc.padding);
+        Rng rng(100 + index++);
+        auto params = layer.parameters();
+        fill_normal(params[0]->value, rng);
+        fill_normal(params[1]->value, rng);
+        Tensor x(3, layer.input_shape());
+        fill_normal(x, rng);
+        Tensor y;
+        layer.forward(x, y, Pass{});
+        const auto& o = layer.output_shape();
+        const test::ConvGeometry g{3, cc.in_c, cc.size, cc.size, o.c, o.h, o.w, cc.k, cc.stride, layer.pad_top(), layer.pad_left()};
+        INFO(layer.describe() << " on " << cc.size);
+        CHECK(max_rel_diff(as_vector(y), test::conv2d_ref(g, as_vector(x), as_vector(params[0]->value),
+                                                          as_vector(params[1]->value))) < 1e-5);
+        check_gradients(layer, 2, 200 + index);
+    }
+}
+
+TEST_CASE("ConvTranspose2D matches the direct loop and its gradients match finite differences", "[nn]") {
+    const ConvCase cases[] = {
+        {5, 3, 4, 3, 1, Padding::same}, {5, 2, 3, 3, 2, Padding::valid}, {4, 2, 3, 2, 2, Padding::same},
+        {4, 3, 2, 4, 2, Padding::same}, {5, 2, 2, 2, 1, Padding::valid}, {5, 2, 3, 2, 1, Padding::same},
+    };
+    int index = 0;
+    for (const auto& cc : cases) {
+        ConvTranspose2D layer(Shape{cc.in_c, cc.size, cc.size}, cc.out_c, cc.k, cc.stride, cc.padding);
+        Rng rng(300 + index++);
+        auto params = layer.parameters();
+        fill_normal(params[0]->value, rng);
+        fill_normal(params[1]->value, rng);
+        Tensor x(3, layer.input_shape());
+        fill_normal(x, rng);
+        Tensor y;
+        layer.forward(x, y, Pass{});
+        const auto& o = layer.output_shape();
+        const test::ConvGeometry g{3, cc.in_c, cc.size, cc.size, o.c, o.h, o.w, cc.k, cc.stride, layer.pad_top(), layer.pad_left()};
+        INFO(layer.describe() << " on " << cc.size);
+        CHECK(max_rel_diff(as_vector(y), test::conv_transpose_ref(g, as_vector(x), as_vector(params[0]->value),
+                                                                  as_vector(params[1]->value))) < 1e-5);
+        check_gradients(layer, 2, 400 + index);
+    }
+}
+
+TEST_CASE("Dense matches the direct loop and its gradients match finite differences", "[nn]") {
+    Dense layer(Shape{3, 2, 2}, 5);
+    Rng rng(7);
+    auto params = layer.parameters();
+    fill_normal(params[0]->value, rng);
+    fill_normal(params[1]->value, rng);
+    Tensor x(4, layer.input_shape());
+    fill_normal(x, rng);
+    Tensor y;
+    layer.forward(x, y, Pass{});
+    CHECK(max_rel_diff(as_vector(y), test::dense_ref(4, 12, 5, as_vector(x), as_vector(params[0]->value),
+                                                     as_vector(params[1]->value))) < 1e-5);
+    check_gradients(layer, 3, 8);
+    CHECK(layer.parameter_count() == 65);
+}
+
+TEST_CASE("ReLU, Sigmoid, Dropout and Reshape: reference values and finite differences", "[nn]") {
+    Rng rng(9);
+    Tensor x(2, Shape{3, 4, 4});
+    fill_normal(x, rng);
+    Tensor y;
+    ReLU relu(x.shape);
+    relu.forward(x, y, Pass{});
+    CHECK(as_vector(y) == test::relu_ref(as_vector(x)));
+    check_gradients(relu, 2, 10, false, 1e-3);
+    Sigmoid sigmoid(x.shape);
+    sigmoid.forward(x, y, Pass{});
+    CHECK(max_rel_diff(as_vector(y), test::sigmoid_ref(as_vector(x))) < 1e-6);
+    check_gradients(sigmoid, 2, 11);
+
+    Dropout dropout(Shape{1000, 1, 1}, 0.5f);
+    Tensor big(4, dropout.input_shape(), 1.f);
+    dropout.forward(big, y, Pass{});
+    CHECK(as_vector(y) == as_vector(big));  // evaluation: identity
+    Rng drop_rng(5);
+    dropout.forward(big, y, Pass{true, &drop_rng});
+    int zeros = 0;
+    for (float v : y.data) {
+        CHECK((v == 0.f || v == 2.f));
+        zeros += v == 0.f;
+    }
+    CHECK(zeros > 1800);
+    CHECK(zeros < 2200);
+    Rng again(5);
+    Tensor y2;
+    dropout.forward(big, y2, Pass{true, &again});
+    CHECK(as_vector(y2) == as_vector(y));  // seeded: the same mask
+    Dropout small(Shape{6, 1, 1}, 0.5f);
+    check_gradients(small, 3, 12, true);
+
+    Reshape flatten(Shape{3, 4, 4}, Shape{48, 1, 1}, true);
+    flatten.forward(x, y, Pass{});
+    CHECK(y.shape == Shape{48, 1, 1});
+    CHECK(as_vector(y) == as_vector(x));
+    check_gradients(flatten, 2, 13);
+    CHECK(flatten.describe() == "Flatten");
+}
+
+TEST_CASE("RMSprop and Adam steps follow the Keras update rules", "[nn]") {
+    Dense layer(Shape{2, 1, 1}, 1);
+    auto params = layer.parameters();
+    params[0]->value.data = {1.f, -1.f};
+    params[0]->grad.data = {0.5f, -2.f};
+    params[1]->value.data = {0.f};
+    params[1]->grad.data = {1.f};
+    RmsProp rms(0.01f);
+    rms.step(params);
+    // a = 0.1 g²; step = lr g / (sqrt(a) + eps) = lr sign(g) / sqrt(0.1)
+    CHECK(params[0]->value.data[0] == Approx(1.f - 0.01f / std::sqrt(0.1f)).epsilon(1e-5));
+    CHECK(params[0]->value.data[1] == Approx(-1.f + 0.01f / std::sqrt(0.1f)).epsilon(1e-5));
+    CHECK(rms.iterations == 1);
+    Adam adam(0.1f);
+    params[1]->value.data = {0.f};
+    adam.step(params);
+    // First Adam step moves each parameter by about lr against its gradient's sign.
+    CHECK(params[1]->value.data[0] == Approx(-0.1f).epsilon(1e-4));
+    RmsProp decayed(0.01f, 1.f);
+    decayed.iterations = 1;  // lr_t = lr / (1 + decay * iterations) = 0.005
+    params[1]->value.data = {0.f};
+    decayed.step(params);
+    CHECK(params[1]->value.data[0] == Approx(-0.005f / std::sqrt(0.1f)).epsilon(1e-4));
+}
