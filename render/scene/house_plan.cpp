@@ -1,0 +1,345 @@
+#include "render/scene/house_plan.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <nlohmann/json.hpp>
+
+#include "core/common/error.h"
+#include "core/common/files.h"
+
+namespace lm {
+
+namespace {
+
+using nlohmann::json;
+
+double number(const json& j, const std::string& where) {
+    if (!j.is_number()) throw_input_error(where, "expected a number");
+    double v = j.get<double>();
+    if (!std::isfinite(v)) throw_input_error(where, "expected a finite number");
+    return v;
+}
+
+std::vector<double> numbers(const json& j, size_t count, const std::string& where) {
+    if (!j.is_array() || j.size() != count)
+        throw_input_error(where, "expected an array of " + std::to_string(count) + " numbers");
+    std::vector<double> out;
+    for (size_t i = 0; i < count; ++i) out.push_back(number(j[i], where + "[" + std::to_string(i) + "]"));
+    return out;
+}
+
+std::array<float, 3> colour(const json& j, const std::string& where) {
+    auto v = numbers(j, 3, where);
+    for (double c : v)
+        if (c < 0 || c > 1) throw_input_error(where, "expected colour components in [0,1]");
+    return {float(v[0]), float(v[1]), float(v[2])};
+}
+
+std::string text(const json& j, const char* key, const std::string& where) {
+    if (!j.contains(key) || !j[key].is_string()) throw_input_error(where + "." + key, "expected a string");
+    return j[key].get<std::string>();
+}
+
+Point2 point(const json& j, const std::string& where) {
+    auto v = numbers(j, 2, where);
+    return {v[0], v[1]};
+}
+
+double segment_distance(Point2 p, Point2 a, Point2 b) {
+    const double dx = b.x - a.x, dy = b.y - a.y;
+    const double len2 = dx * dx + dy * dy;
+    double t = len2 > 0 ? ((p.x - a.x) * dx + (p.y - a.y) * dy) / len2 : 0;
+    t = std::clamp(t, 0.0, 1.0);
+    return std::hypot(p.x - (a.x + t * dx), p.y - (a.y + t * dy));
+}
+
+// Interval [a,b] along an axis-aligned line.
+struct Interval {
+    double a, b;
+};
+
+std::vector<Interval> subtract(std::vector<Interval> pieces, Interval cut) {
+    std::vector<Interval> out;
+    for (const Interval& p : pieces) {
+        if (cut.b <= p.a || cut.a >= p.b) {
+            out.push_back(p);
+            continue;
+        }
+        if (cut.a > p.a) out.push_back({p.a, cut.a});
+        if (cut.b < p.b) out.push_back({cut.b, p.b});
+    }
+    return out;
+}
+
+}  // namespace
+
+int HousePlan::room_index(const std::string& name) const {
+    for (size_t i = 0; i < rooms.size(); ++i)
+        if (rooms[i].name == name) return int(i);
+    return -1;
+}
+
+FloorPlan HousePlan::floorplan() const {
+    FloorPlan plan;
+    for (const HouseRoom& r : rooms)
+        plan.rooms.push_back({r.name, {{r.x0, r.y0}, {r.x1, r.y0}, {r.x1, r.y1}, {r.x0, r.y1}}});
+    for (const HouseDoor& d : doors) plan.doors.push_back({d.a, d.b, d.room_a, d.room_b});
+    // Wall centre lines: the union of room edges on each axis line, minus open doors.
+    struct Line {
+        bool horizontal;
+        double at;
+        std::vector<Interval> spans;
+    };
+    std::vector<Line> lines;
+    auto add = [&](bool horizontal, double at, double a, double b) {
+        for (Line& l : lines)
+            if (l.horizontal == horizontal && std::fabs(l.at - at) < 1e-6) {
+                l.spans.push_back({a, b});
+                return;
+            }
+        lines.push_back({horizontal, at, {{a, b}}});
+    };
+    for (const HouseRoom& r : rooms) {
+        add(true, r.y0, r.x0, r.x1);
+        add(true, r.y1, r.x0, r.x1);
+        add(false, r.x0, r.y0, r.y1);
+        add(false, r.x1, r.y0, r.y1);
+    }
+    for (Line& l : lines) {
+        std::sort(l.spans.begin(), l.spans.end(), [](Interval p, Interval q) { return p.a < q.a; });
+        std::vector<Interval> merged;
+        for (Interval s : l.spans) {
+            if (!merged.empty() && s.a <= merged.back().b + 1e-9)
+                merged.back().b = std::max(merged.back().b, s.b);
+            else
+                merged.push_back(s);
+        }
+        for (const HouseDoor& d : doors) {
+            if (d.closed) continue;
+            const bool horizontal = std::fabs(d.a.y - d.b.y) < 1e-9;
+            const double at = horizontal ? d.a.y : d.a.x;
+            if (horizontal != l.horizontal || std::fabs(at - l.at) > 1e-6) continue;
+            const double a = horizontal ? std::min(d.a.x, d.b.x) : std::min(d.a.y, d.b.y);
+            const double b = horizontal ? std::max(d.a.x, d.b.x) : std::max(d.a.y, d.b.y);
+            merged = subtract(merged, {a, b});
+        }
+        for (Interval s : merged) {
+            if (s.b - s.a < 1e-9) continue;
+            if (l.horizontal)
+                plan.walls.push_back({{s.a, l.at}, {s.b, l.at}});
+            else
+                plan.walls.push_back({{l.at, s.a}, {l.at, s.b}});
+        }
+    }
+    return plan;
+}
+
+bool HousePlan::is_free(Point2 p, double margin) const {
+    bool inside = false;
+    for (const HouseRoom& r : rooms)
+        if (p.x > r.x0 && p.x < r.x1 && p.y > r.y0 && p.y < r.y1) inside = true;
+    if (!inside) return false;
+    const FloorPlan plan = floorplan();
+    for (const Wall& w : plan.walls)
+        if (segment_distance(p, w.a, w.b) < wall_thickness / 2 + margin) return false;
+    for (const Shape& s : shapes) {
+        if (!s.solid) continue;
+        double d;
+        if (s.kind == Shape::box) {
+            const double dx = std::max({s.b[0] - p.x, 0.0, p.x - s.b[3]});
+            const double dy = std::max({s.b[1] - p.y, 0.0, p.y - s.b[4]});
+            d = std::hypot(dx, dy);
+        } else {
+            d = std::hypot(p.x - s.b[0], p.y - s.b[1]) - s.b[2];
+        }
+        if (d < margin) return false;
+    }
+    return true;
+}
+
+HousePlan house_plan_from_json(const json& j, const std::string& where) {
+    if (!j.is_object()) throw_input_error(where, "expected a JSON object describing a house");
+    HousePlan h;
+    h.name = j.value("name", std::string("house"));
+    auto opt = [&](const char* key, double& v) {
+        if (j.contains(key)) v = number(j[key], where + "." + key);
+    };
+    opt("ceiling_height", h.ceiling_height);
+    opt("door_height", h.door_height);
+    opt("wall_thickness", h.wall_thickness);
+    opt("eye_height", h.eye_height);
+    opt("fov_deg", h.fov_deg);
+    if (!(h.door_height < h.ceiling_height) || h.wall_thickness <= 0 || h.fov_deg < 10 || h.fov_deg > 150)
+        throw_input_error(where, "expected door_height < ceiling_height, wall_thickness > 0, fov_deg in [10,150]");
+
+    if (!j.contains("materials") || !j["materials"].is_object())
+        throw_input_error(where + ".materials", "expected an object of named materials");
+    static const std::vector<std::string> k_textures = {"plaster", "wood",  "tiles", "stripes", "damask", "dots",
+                                                        "carpet",  "fabric", "books", "painting", "window"};
+    for (const auto& [name, m] : j["materials"].items()) {
+        const std::string w = where + ".materials." + name;
+        Material mat;
+        mat.texture = m.value("texture", std::string("plaster"));
+        if (std::find(k_textures.begin(), k_textures.end(), mat.texture) == k_textures.end())
+            throw_input_error(w + ".texture", "expected one of plaster, wood, tiles, stripes, damask, dots, carpet, fabric, books, painting, window");
+        mat.color = colour(m.value("color", json::array({0.8, 0.8, 0.8})), w + ".color");
+        mat.color2 = m.contains("color2") ? colour(m["color2"], w + ".color2") : mat.color;
+        if (m.contains("scale")) mat.scale = float(number(m["scale"], w + ".scale"));
+        if (m.contains("shine")) mat.shine = float(number(m["shine"], w + ".shine"));
+        if (m.contains("emissive")) mat.emissive = float(number(m["emissive"], w + ".emissive"));
+        if (mat.scale <= 0) throw_input_error(w + ".scale", "expected a positive number");
+        h.materials[name] = mat;
+    }
+    auto material = [&](const json& obj, const char* key, const std::string& w) {
+        std::string name = text(obj, key, w);
+        if (!h.materials.count(name)) throw_input_error(w + "." + key, "unknown material \"" + name + "\"");
+        return name;
+    };
+
+    if (!j.contains("rooms") || !j["rooms"].is_array() || j["rooms"].empty())
+        throw_input_error(where + ".rooms", "expected a non-empty array of rooms");
+    for (size_t i = 0; i < j["rooms"].size(); ++i) {
+        const json& r = j["rooms"][i];
+        const std::string w = where + ".rooms[" + std::to_string(i) + "]";
+        HouseRoom room;
+        room.name = text(r, "name", w);
+        auto rect = numbers(r.value("rect", json()), 4, w + ".rect");
+        room.x0 = rect[0], room.y0 = rect[1], room.x1 = rect[2], room.y1 = rect[3];
+        if (!(room.x1 > room.x0 + 0.5 && room.y1 > room.y0 + 0.5))
+            throw_input_error(w + ".rect", "expected [x0,y0,x1,y1] with x1 > x0 and y1 > y0 (at least 0.5 m)");
+        room.wall_material = material(r, "walls", w);
+        room.floor_material = material(r, "floor", w);
+        room.ceiling_material = material(r, "ceiling", w);
+        if (r.contains("ambient")) room.ambient = colour(r["ambient"], w + ".ambient");
+        if (r.contains("lights")) {
+            for (size_t k = 0; k < r["lights"].size(); ++k) {
+                const json& l = r["lights"][k];
+                const std::string lw = w + ".lights[" + std::to_string(k) + "]";
+                RoomLight light;
+                auto at = numbers(l.value("at", json()), 3, lw + ".at");
+                light.at = {at[0], at[1], at[2]};
+                if (l.contains("color")) light.color = colour(l["color"], lw + ".color");
+                if (l.contains("power")) light.power = float(number(l["power"], lw + ".power"));
+                room.lights.push_back(light);
+            }
+        }
+        if (h.room_index(room.name) >= 0) throw_input_error(w + ".name", "duplicate room name \"" + room.name + "\"");
+        h.rooms.push_back(room);
+    }
+    auto known_room = [&](const std::string& name, const std::string& w, bool allow_outside) {
+        if (h.room_index(name) < 0 && !(allow_outside && name == "outside"))
+            throw_input_error(w, "unknown room \"" + name + "\"");
+    };
+    auto on_axis = [&](Point2 a, Point2 b, const std::string& w) {
+        if (std::fabs(a.x - b.x) > 1e-9 && std::fabs(a.y - b.y) > 1e-9)
+            throw_input_error(w, "expected a horizontal or vertical segment along a room edge");
+    };
+    if (j.contains("doors"))
+        for (size_t i = 0; i < j["doors"].size(); ++i) {
+            const json& d = j["doors"][i];
+            const std::string w = where + ".doors[" + std::to_string(i) + "]";
+            HouseDoor door;
+            if (!d.contains("rooms") || !d["rooms"].is_array() || d["rooms"].size() != 2)
+                throw_input_error(w + ".rooms", "expected two room names");
+            door.room_a = d["rooms"][0].get<std::string>();
+            door.room_b = d["rooms"][1].get<std::string>();
+            known_room(door.room_a, w + ".rooms[0]", false);
+            known_room(door.room_b, w + ".rooms[1]", true);
+            door.a = point(d.value("a", json()), w + ".a");
+            door.b = point(d.value("b", json()), w + ".b");
+            on_axis(door.a, door.b, w);
+            door.closed = d.value("closed", false);
+            h.doors.push_back(door);
+        }
+    if (j.contains("windows"))
+        for (size_t i = 0; i < j["windows"].size(); ++i) {
+            const json& d = j["windows"][i];
+            const std::string w = where + ".windows[" + std::to_string(i) + "]";
+            HouseWindow win;
+            win.room = text(d, "room", w);
+            known_room(win.room, w + ".room", false);
+            win.a = point(d.value("a", json()), w + ".a");
+            win.b = point(d.value("b", json()), w + ".b");
+            on_axis(win.a, win.b, w);
+            if (d.contains("sill")) win.sill = number(d["sill"], w + ".sill");
+            if (d.contains("top")) win.top = number(d["top"], w + ".top");
+            h.windows.push_back(win);
+        }
+    if (j.contains("furniture"))
+        for (size_t i = 0; i < j["furniture"].size(); ++i) {
+            const json& f = j["furniture"][i];
+            const std::string w = where + ".furniture[" + std::to_string(i) + "]";
+            Shape s;
+            s.room = text(f, "room", w);
+            known_room(s.room, w + ".room", false);
+            s.material = material(f, "material", w);
+            s.solid = f.value("solid", true);
+            auto push_box = [&](double x0, double y0, double z0, double x1, double y1, double z1) {
+                Shape b = s;
+                b.kind = Shape::box;
+                b.b = {std::min(x0, x1), std::min(y0, y1), std::min(z0, z1), std::max(x0, x1), std::max(y0, y1), std::max(z0, z1)};
+                h.shapes.push_back(b);
+            };
+            if (f.contains("box")) {
+                auto v = numbers(f["box"], 6, w + ".box");
+                push_box(v[0], v[1], v[2], v[3], v[4], v[5]);
+            } else if (f.contains("cyl")) {
+                auto v = numbers(f["cyl"], 5, w + ".cyl");
+                if (v[2] <= 0) throw_input_error(w + ".cyl", "expected a positive radius");
+                s.kind = Shape::cylinder;
+                s.b = {v[0], v[1], v[2], std::min(v[3], v[4]), std::max(v[3], v[4]), 0};
+                h.shapes.push_back(s);
+            } else if (f.contains("table")) {
+                auto v = numbers(f["table"], 5, w + ".table");
+                const double x0 = v[0], y0 = v[1], x1 = v[2], y1 = v[3], top = v[4], leg = 0.05, in = 0.04;
+                push_box(x0, y0, top - 0.04, x1, y1, top);
+                for (int k = 0; k < 4; ++k) {
+                    const double lx = (k & 1) ? x1 - in - leg : x0 + in, ly = (k & 2) ? y1 - in - leg : y0 + in;
+                    push_box(lx, ly, 0, lx + leg, ly + leg, top - 0.04);
+                }
+            } else if (f.contains("chair")) {
+                const json& c = f["chair"];
+                if (!c.is_array() || c.size() != 5 || !c[4].is_string())
+                    throw_input_error(w + ".chair", "expected [x0,y0,x1,y1,\"n|s|e|w\"]");
+                std::vector<double> v;
+                for (int k = 0; k < 4; ++k) v.push_back(number(c[k], w + ".chair[" + std::to_string(k) + "]"));
+                const double x0 = v[0], y0 = v[1], x1 = v[2], y1 = v[3], seat = 0.45, back = 0.95, t = 0.05;
+                const std::string side = c[4].get<std::string>();
+                push_box(x0, y0, seat - 0.04, x1, y1, seat);
+                for (int k = 0; k < 4; ++k) {
+                    const double lx = (k & 1) ? x1 - t : x0, ly = (k & 2) ? y1 - t : y0;
+                    push_box(lx, ly, 0, lx + t, ly + t, seat - 0.04);
+                }
+                if (side == "n") push_box(x0, y1 - t, seat, x1, y1, back);
+                else if (side == "s") push_box(x0, y0, seat, x1, y0 + t, back);
+                else if (side == "e") push_box(x1 - t, y0, seat, x1, y1, back);
+                else if (side == "w") push_box(x0, y0, seat, x0 + t, y1, back);
+                else throw_input_error(w + ".chair[4]", "expected n, s, e or w");
+            } else {
+                throw_input_error(w, "expected one of box, cyl, table, chair");
+            }
+        }
+    if (!j.contains("tour") || !j["tour"].is_array() || j["tour"].size() < 2)
+        throw_input_error(where + ".tour", "expected at least two keyframes");
+    for (size_t i = 0; i < j["tour"].size(); ++i) {
+        const json& k = j["tour"][i];
+        const std::string w = where + ".tour[" + std::to_string(i) + "]";
+        TourKey key;
+        key.frame = number(k.value("frame", json()), w + ".frame");
+        Point2 at = point(k.value("at", json()), w + ".at");
+        key.x = at.x, key.y = at.y;
+        key.yaw_deg = number(k.value("yaw", json()), w + ".yaw");
+        if (k.contains("pitch")) key.pitch_deg = number(k["pitch"], w + ".pitch");
+        if (!h.tour.empty() && key.frame <= h.tour.back().frame)
+            throw_input_error(w + ".frame", "expected increasing frame numbers");
+        h.tour.push_back(key);
+    }
+    return h;
+}
+
+HousePlan load_house_plan(const fs::path& file) { return house_plan_from_json(read_json(file), file.string()); }
+
+fs::path default_house_plan_path() { return fs::path(LATENTMAP_ASSET_DIR) / "houses" / "default.json"; }
+
+}  // namespace lm
