@@ -138,7 +138,7 @@ FloorPlan HousePlan::floorplan() const {
 bool HousePlan::is_free(Point2 p, double margin) const {
     bool inside = false;
     for (const HouseRoom& r : rooms)
-        if (p.x > r.x0 && p.x < r.x1 && p.y > r.y0 && p.y < r.y1) inside = true;
+        if (p.x >= r.x0 && p.x <= r.x1 && p.y >= r.y0 && p.y <= r.y1) inside = true;
     if (!inside) return false;
     const FloorPlan plan = floorplan();
     for (const Wall& w : plan.walls)
