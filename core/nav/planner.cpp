@@ -222,11 +222,17 @@ bool uses_tour_edges(const std::string& name) { return name == "graph-tour"; }
 
 std::unique_ptr<Planner> make_planner(const std::string& name, const PlannerOptions& options,
                                       std::shared_ptr<const LatentGraph> graph) {
+    check_planner_name(name);
     if (options.points < 2) throw_input_error("--points", "expected at least 2, got " + std::to_string(options.points));
     if (name == "straight") return std::make_unique<StraightPlanner>(options);
     if (name == "gd-length") return std::make_unique<LengthPlanner>(options);
     if (name == "gd-energy") return std::make_unique<EnergyPlanner>(options);
-    if (is_graph_planner(name)) return std::make_unique<GraphPlanner>(name, options, std::move(graph));
+    return std::make_unique<GraphPlanner>(name, options, std::move(graph));
+}
+
+void check_planner_name(const std::string& name) {
+    const auto& names = planner_names();
+    if (std::find(names.begin(), names.end(), name) != names.end()) return;
     std::string known;
     for (const auto& n : planner_names()) known += (known.empty() ? "" : ", ") + n;
     throw_input_error("--method", "unknown planner '" + name + "', expected one of: " + known);

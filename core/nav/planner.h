@@ -47,6 +47,8 @@ public:
 const std::vector<std::string>& planner_names();
 bool is_graph_planner(const std::string& name);
 bool uses_tour_edges(const std::string& name);  // graph-tour
+// throws InputError("--method: ...") naming the known planners when `name` is not one of them.
+void check_planner_name(const std::string& name);
 
 // throws InputError("--method: ...") for an unknown name. Graph planners require `graph`
 // (built with the options' graph settings, tour_edges for graph-tour).

@@ -1,0 +1,103 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "core/common/error.h"
+#include "core/nav/session.h"
+#include "tests/nav_decoders.h"
+#include "tests/support.h"
+
+using namespace lm;
+
+namespace {
+
+// A corridor tour: frame i stands at x = 0.1 i m facing east; its latent point walks a
+// gentle arc, and its image is the linear decoder's output there (2x2x3 pixels).
+NavData corridor(const LatentDecoder& decoder, int n) {
+    NavData data;
+    data.decoder = &decoder;
+    data.width = 2;
+    data.height = 2;
+    data.channels = 3;
+    data.latents.resize(n, 3);
+    for (int i = 0; i < n; ++i) {
+        const float t = static_cast<float>(i) / static_cast<float>(n - 1);
+        data.latents.row(i) << 3.0f * t, std::sin(3.0f * t), 0.2f * t * t;
+    }
+    data.frames = decoder.decode(data.latents);
+    for (int i = 0; i < n; ++i) data.poses.push_back({i + 1, 0.1 * i, 0, 0, 0, 0, i < n / 2 ? "hall" : "kitchen"});
+    data.key = "test-corridor";
+    return data;
+}
+
+}  // namespace
+
+TEST_CASE("a plan has every key of the plans schema", "[nav]") {
+    test::LinearDecoder decoder(3, 12, 2);
+    test::TempDir dir("session");
+    NavData data = corridor(decoder, 60);
+    data.cache_folder = dir.path();
+    NavSession session(std::move(data));
+    PlanSettings settings;
+    settings.planner.points = 20;
+    settings.planner.graph.k = 4;
+    for (const auto& method : planner_names()) {
+        INFO(method);
+        const nlohmann::json plan = session.plan(4, 40, method, settings);
+        for (const char* key : {"from", "to", "case", "method", "points", "similarity", "path", "route", "graph_route",
+                                "decoded_route", "ideal_route", "ideal_path", "metrics", "distdiff", "neighbours",
+                                "history", "seconds"})
+            CHECK(plan.contains(key));
+        for (const char* key : {"distinct_frames", "distinct_ideal", "distinct_ratio", "distinct_rooms", "rooms",
+                                "step_m", "heading_deg", "max_step_m", "max_heading_deg", "followable", "length_m",
+                                "ideal_length_m", "length_ratio"})
+            CHECK(plan["metrics"].contains(key));
+        CHECK(plan["from"] == 5);
+        CHECK(plan["to"] == 41);
+        CHECK(plan["route"].size() == 20);
+        CHECK(plan["path"].size() == 20);
+        CHECK(plan["ideal_route"].size() == 20);
+        CHECK(plan["ideal_source"] == "poses");
+        CHECK(plan["route"].front() == 5);
+        CHECK(plan["route"].back() == 41);
+        CHECK(plan["distdiff"]["image"].size() == 19);
+        CHECK(plan["neighbours"]["route_latent"].size() == 19);
+        CHECK(plan["metrics"]["rooms"] == nlohmann::json({"hall", "kitchen"}));
+        CHECK(plan["graph_route"].is_null() == !is_graph_planner(method));
+        if (method == "graph-tour") CHECK(plan["metrics"]["followable"] == true);
+    }
+    CHECK(std::filesystem::exists(dir / "graph-k4.bin"));
+    CHECK(std::filesystem::exists(dir / "graph-k4-tour.bin"));
+    CHECK_THROWS_AS(session.plan(0, 1, "teleport", settings), InputError);
+    CHECK_THROWS_AS(frame_row("--to", 61, 60), InputError);
+    CHECK(frame_row("--to", 60, 60) == 59);
+    CHECK(thesis_case("case3") == std::pair{300, 750});
+    CHECK_THROWS_AS(thesis_case("case4"), InputError);
+    settings.ideal = {4, 10, 20, 30, 40};
+    CHECK(session.plan(4, 40, "straight", settings)["ideal_source"] == "list");
+}
+
+TEST_CASE("the benchmark scores every planner over random pairs", "[nav]") {
+    test::LinearDecoder decoder(3, 12, 2);
+    NavSession session(corridor(decoder, 50));
+    PlanSettings settings;
+    settings.planner.points = 30;
+    settings.planner.sweeps = 5;
+    settings.planner.graph.k = 4;
+    const nlohmann::json bench = session.benchmark(12, 3, planner_names(), settings);
+    CHECK(bench["pairs"] == 12);
+    CHECK(bench["seed"] == 3);
+    CHECK(bench["points"] == 30);
+    REQUIRE(bench["planners"].size() == planner_names().size());
+    for (const auto& p : bench["planners"]) {
+        for (const char* key : {"method", "followable_rate", "median_distinct_ratio", "median_max_step_m",
+                                "median_length_ratio", "ms_per_plan", "followable", "distinct_ratio", "max_step_m",
+                                "length_ratio"})
+            CHECK(p.contains(key));
+        CHECK(p["followable"].size() == 12);
+    }
+    CHECK(bench["planners"][4]["followable_rate"] == 1.0);  // graph-tour walks the corridor
+    const nlohmann::json again = session.benchmark(12, 3, {"straight"}, settings);
+    CHECK(again["pair_frames"] == bench["pair_frames"]);
+    CHECK_THROWS_AS(session.benchmark(3, 1, {"straight", "nope"}, settings), InputError);
+}
