@@ -235,7 +235,7 @@ void resolve_limits(AxisSpec& a, Extent e, int target, bool pad) {
     } else {
         widen_degenerate(lo, hi);
         if (a.nice_limits && a.custom_ticks.empty()) {
-            auto [nlo, nhi] = nice_range(lo, hi, target);
+            auto [nlo, nhi] = nice_range(lo, a.headroom && !a.max ? hi + (hi - lo) * 0.06 : hi, target);
             if (!a.min) lo = nlo;
             if (!a.max) hi = nhi;
         } else if (pad) {
@@ -269,14 +269,12 @@ template <class Extent, class Position>
 Ticks thin_ticks(const Ticks& t, double gap, Extent extent, Position position) {
     for (std::size_t stride = 1; stride <= std::max<std::size_t>(1, t.values.size()); ++stride) {
         bool ok = true;
-        double previous_end = -std::numeric_limits<double>::infinity();
-        for (std::size_t i = 0; i < t.values.size(); i += stride) {
-            const double c = position(i), half = extent(i) / 2;
-            if (c - half < previous_end + gap) {
+        for (std::size_t i = stride; i < t.values.size(); i += stride) {
+            const double apart = std::abs(position(i) - position(i - stride));
+            if (apart < extent(i) / 2 + extent(i - stride) / 2 + gap) {
                 ok = false;
                 break;
             }
-            previous_end = c + half;
         }
         if (!ok) continue;
         Ticks out;
@@ -322,9 +320,9 @@ std::vector<LegendEntry> legend_entries(const PanelSpec& p) {
         if (!b.legend.empty()) out.push_back({b.legend, b.color, b.style == BarStyle::filled ? LegendKind::box : LegendKind::line});
     for (const auto& l : p.lines)
         if (!l.legend.empty())
-            out.push_back({l.legend, l.color, !l.dash.empty() ? LegendKind::dashed : l.width < 0.5 ? LegendKind::marker : LegendKind::line});
+            out.push_back({l.legend, l.color, !l.dash.empty() ? LegendKind::dashed : l.width < 0.5 ? LegendKind::marker : LegendKind::line, l.dash});
     for (const auto& m : p.markers)
-        if (!m.legend.empty()) out.push_back({m.legend, m.color, LegendKind::dashed});
+        if (!m.legend.empty()) out.push_back({m.legend, m.color, LegendKind::dashed, m.dash});
     for (const auto& e : p.legend_extra) out.push_back(e);
     return out;
 }
@@ -336,6 +334,13 @@ RectF legend_size(const std::vector<LegendEntry>& entries, int size) {
     for (const auto& e : entries) w = std::max(w, text_width(e.label, size));
     const double row = std::round(text_height(size) + 4);
     return {0, 0, std::ceil(w + 38), std::ceil(entries.size() * row + 10)};
+}
+
+// All entries in one row (legends under a panel).
+RectF legend_row_size(const std::vector<LegendEntry>& entries, int size) {
+    double w = 8;
+    for (const auto& e : entries) w += 28 + text_width(e.label, size) + 14;
+    return {0, 0, std::ceil(w), std::ceil(text_height(size) + 12)};
 }
 
 int legend_clutter(const PanelSpec& p, const RectF& box) {
@@ -368,15 +373,19 @@ int legend_clutter(const PanelSpec& p, const RectF& box) {
     return score;
 }
 
-void layout_panel(const FigureSpec& fig, PanelSpec& p, const RectF& cell) {
+void layout_panel(const FigureSpec& fig, PanelSpec& p, const RectF& cell, bool centre_fixed) {
     p.box = cell;
     p.tick_label_boxes.clear();
     Extent ex, ey;
     data_extents(p, ex, ey);
+    p.y.headroom = !p.bars.empty();  // value labels and bar tops need air below the frame
     const double tick_h = text_height(fig.tick_size), label_h = text_height(fig.label_size);
     const auto entries = legend_entries(p);
     const bool legend_below = p.legend == LegendPlace::below && !entries.empty();
-    RectF legend = entries.empty() || p.legend == LegendPlace::none ? RectF{} : legend_size(entries, fig.tick_size);
+    const bool legend_right = p.legend == LegendPlace::outside_right && !entries.empty();
+    RectF legend = entries.empty() || p.legend == LegendPlace::none ? RectF{}
+                   : legend_below                                   ? legend_row_size(entries, fig.tick_size)
+                                                                    : legend_size(entries, fig.tick_size);
 
     double top = cell.y + (p.title.empty() ? 4 : std::ceil(label_h + 8));
     double bottom = cell.bottom();
@@ -397,7 +406,7 @@ void layout_panel(const FigureSpec& fig, PanelSpec& p, const RectF& cell) {
         if (p.y.visible) left += std::ceil((p.y.label.empty() ? 2 : label_h + 6) + ytick_w + k_tick_length + k_tick_gap);
         double last_half = 6;
         if (p.x.visible && !p.x.ticks.labels.empty()) last_half = std::max(6.0, text_width(p.x.ticks.labels.back(), fig.tick_size) / 2 + 2);
-        const double right = cell.right() - std::ceil(last_half);
+        const double right = cell.right() - std::ceil(last_half) - (legend_right ? legend.w + 14 : 0);
         plot = {std::round(left), std::round(top), std::round(std::max(10.0, right - left)), std::round(std::max(10.0, bottom - top))};
         const double xw = plot.w, yh = plot.h;
         double widest = 0;
@@ -406,6 +415,7 @@ void layout_panel(const FigureSpec& fig, PanelSpec& p, const RectF& cell) {
         target_y = std::clamp(int(yh / std::max(tick_h * 3, 40.0)), 2, 10);
     }
     if (p.fixed_plot_w > 0 && p.fixed_plot_h > 0) {
+        if (centre_fixed) plot.x = std::round(plot.x + std::max(0.0, (plot.w - p.fixed_plot_w) / 2));
         plot.w = p.fixed_plot_w;
         plot.h = p.fixed_plot_h;
     } else if (p.equal_aspect) {
@@ -430,8 +440,7 @@ void layout_panel(const FigureSpec& fig, PanelSpec& p, const RectF& cell) {
     if (p.y.visible) {
         p.y.ticks = thin_ticks(
             p.y.ticks, 4, [&](std::size_t) { return tick_h; },
-            [&](std::size_t i) { return -to_pixels(p, {p.x.lo, p.y.ticks.values[i]}).y; });
-        // thin_ticks walks in increasing position; y grows upwards, hence the sign above.
+            [&](std::size_t i) { return to_pixels(p, {p.x.lo, p.y.ticks.values[i]}).y; });
         for (std::size_t i = 0; i < p.y.ticks.values.size(); ++i) {
             const double y = to_pixels(p, {p.x.lo, p.y.ticks.values[i]}).y;
             TextStyle s{fig.tick_size, palette::k_ink, HAlign::right, VAlign::middle};
@@ -452,7 +461,9 @@ void layout_panel(const FigureSpec& fig, PanelSpec& p, const RectF& cell) {
     // Legend: below the panel, a fixed corner, or the inside corner with the least data under it.
     p.legend_box = {};
     if (!entries.empty() && p.legend != LegendPlace::none) {
-        if (legend_below) {
+        if (legend_right) {
+            p.legend_box = {std::round(plot.right() + 14), plot.y, legend.w, legend.h};
+        } else if (legend_below) {
             const double y = (p.x.visible ? std::max(p.xlabel_box.bottom(), plot.bottom() + k_tick_length + k_tick_gap + tick_h) : plot.bottom()) + 6;
             p.legend_box = {std::round(plot.x + (plot.w - legend.w) / 2), std::round(y), legend.w, legend.h};
         } else {
@@ -467,7 +478,8 @@ void layout_panel(const FigureSpec& fig, PanelSpec& p, const RectF& cell) {
             if (place == LegendPlace::automatic) {
                 int best = std::numeric_limits<int>::max();
                 for (LegendPlace c : {LegendPlace::top_right, LegendPlace::top_left, LegendPlace::bottom_right, LegendPlace::bottom_left}) {
-                    const int score = legend_clutter(p, corner(c));
+                    const RectF r = corner(c);
+                    const int score = legend_clutter(p, {r.x - 6, r.y - 6, r.w + 12, r.h + 12});
                     if (score < best) {
                         best = score;
                         place = c;
@@ -481,7 +493,7 @@ void layout_panel(const FigureSpec& fig, PanelSpec& p, const RectF& cell) {
 
 }  // namespace
 
-void layout_figure(FigureSpec& spec) {
+void layout_figure_impl(FigureSpec& spec, bool centre_fixed) {
     const int n = static_cast<int>(spec.panels.size());
     const int columns = spec.columns > 0 ? spec.columns : std::max(1, n);
     const int rows = std::max(1, (n + columns - 1) / columns);
@@ -503,16 +515,18 @@ void layout_figure(FigureSpec& spec) {
             const int i = r * columns + c;
             if (i >= n) break;
             const RectF cell{std::round(spec.margin + c * (cell_w + spec.gap)), std::round(y), std::floor(cell_w), std::floor(h)};
-            layout_panel(spec, spec.panels[i], cell);
+            layout_panel(spec, spec.panels[i], cell, centre_fixed);
         }
         y += h + spec.gap;
     }
 }
 
+void layout_figure(FigureSpec& spec) { layout_figure_impl(spec, true); }
+
 void fit_figure(FigureSpec& spec) {
     spec.width = std::max(spec.width, 4000);
     spec.height = std::max(spec.height, 4000);
-    layout_figure(spec);
+    layout_figure_impl(spec, false);
     const int n = static_cast<int>(spec.panels.size());
     const int columns = spec.columns > 0 ? spec.columns : std::max(1, n);
     const int rows = std::max(1, (n + columns - 1) / columns);
@@ -593,17 +607,20 @@ void draw_legend(Canvas& canvas, const FigureSpec& fig, const PanelSpec& p) {
     canvas.fill_rect(b, with_alpha(palette::k_white, 0.92));
     canvas.stroke_rect({b.x + 0.5, b.y + 0.5, b.w - 1, b.h - 1}, {{200, 200, 200, 255}, 1});
     const double row = std::round(text_height(fig.tick_size) + 4);
+    const bool in_row = p.legend == LegendPlace::below;
+    double x = b.x + 8;
     for (std::size_t i = 0; i < entries.size(); ++i) {
         const auto& e = entries[i];
-        const double cy = b.y + 5 + row * (i + 0.5);
-        const double x0 = b.x + 8, x1 = b.x + 28;
+        const double cy = in_row ? b.y + b.h / 2 : b.y + 5 + row * (i + 0.5);
+        const double x0 = in_row ? x : b.x + 8, x1 = x0 + 20;
         switch (e.kind) {
             case LegendKind::box: canvas.fill_rect({x0, std::round(cy - 5), 20, 10}, e.color); break;
             case LegendKind::line: canvas.line({x0, cy}, {x1, cy}, {e.color, 2.2}); break;
-            case LegendKind::dashed: canvas.line({x0, cy}, {x1, cy}, {e.color, 2.0, {5, 3}}); break;
+            case LegendKind::dashed: canvas.line({x0, cy}, {x1, cy}, {e.color, 2.0, e.dash.empty() ? std::vector<double>{5, 3} : e.dash}); break;
             case LegendKind::marker: canvas.fill_circle({(x0 + x1) / 2, cy}, 4, e.color); break;
         }
         canvas.text(e.label, {x1 + 6, cy}, {fig.tick_size, palette::k_ink, HAlign::left, VAlign::middle});
+        x = x1 + 6 + text_width(e.label, fig.tick_size) + 14;
     }
 }
 
@@ -626,9 +643,9 @@ void draw_panel(Canvas& canvas, const FigureSpec& fig, const PanelSpec& p) {
         const Vec2 a = to_pixels(p, {t.x0, t.y0}), c = to_pixels(p, {t.x1, t.y1});
         const RectF r{std::round(std::min(a.x, c.x)), std::round(std::min(a.y, c.y)), std::round(std::abs(c.x - a.x)), std::round(std::abs(c.y - a.y))};
         canvas.image(r, t.image, t.filter);
-        if (t.border.a && t.border_width > 0) {
+        if (t.border.a && t.border_width > 0) {  // outside the tile, so its content stays visible
             const double h = t.border_width / 2;
-            canvas.stroke_rect({r.x + h, r.y + h, r.w - 2 * h, r.h - 2 * h}, {t.border, t.border_width});
+            canvas.stroke_rect({r.x - h, r.y - h, r.w + 2 * h, r.h + 2 * h}, {t.border, t.border_width});
         }
     }
     for (const auto& s : p.shapes_below) draw_shape(canvas, p, s);
@@ -638,7 +655,9 @@ void draw_panel(Canvas& canvas, const FigureSpec& fig, const PanelSpec& p) {
             for (std::size_t i = 0; i < b.height.size(); ++i) {
                 if (p.y.scale == AxisScale::log && b.height[i] <= 0) continue;
                 const Vec2 a = to_pixels(p, {b.left[i], b.height[i]}), c = to_pixels(p, {b.right[i], base});
-                canvas.fill_rect({std::min(a.x, c.x), std::min(a.y, c.y), std::abs(c.x - a.x), std::abs(c.y - a.y)}, with_alpha(b.color, b.alpha));
+                // Half a pixel off each side leaves a hairline between adjacent bins.
+                const double x0 = std::min(a.x, c.x) + 0.5, w = std::max(1.0, std::abs(c.x - a.x) - 1);
+                canvas.fill_rect({x0, std::min(a.y, c.y), w, std::abs(c.y - a.y)}, with_alpha(b.color, b.alpha));
             }
         } else {
             // A step outline: up the left edge, along the top, down between bins.

@@ -6,6 +6,7 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/common/image.h"
@@ -56,6 +57,7 @@ struct AxisSpec {
     bool inverted = false;              // values grow downwards (image rows) / leftwards
     std::vector<double> custom_ticks;   // fixed tick positions (labels below, thinned to fit)
     std::vector<std::string> custom_labels;
+    bool headroom = false;              // set by layout for bar panels: a little space above the data
     // Results of layout:
     double lo = 0, hi = 1;
     Ticks ticks;
@@ -126,8 +128,12 @@ struct LegendEntry {
     std::string label;
     Rgba color;
     LegendKind kind = LegendKind::line;
+    std::vector<double> dash;  // for dashed entries; empty = a default dash
+    LegendEntry(std::string l = {}, Rgba c = {}, LegendKind k = LegendKind::line, std::vector<double> d = {})
+        : label(std::move(l)), color(c), kind(k), dash(std::move(d)) {}
 };
-enum class LegendPlace { automatic, top_right, top_left, bottom_right, bottom_left, below, none };
+// below: one row under the panel; outside_right: a column right of the plot.
+enum class LegendPlace { automatic, top_right, top_left, bottom_right, bottom_left, below, outside_right, none };
 
 struct PanelSpec {
     std::string title;

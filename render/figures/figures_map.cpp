@@ -62,7 +62,7 @@ double nice_length(double target) {
 }
 
 // Rooms filled and named, walls, doors, and a scale bar under the plan.
-void add_floorplan(PanelSpec& p, const FloorPlan& plan, bool names, double fill_lightness) {
+void add_floorplan(PanelSpec& p, const FloorPlan& plan, bool names, bool corner_names, double fill_lightness) {
     const Bounds b = plan_bounds(plan);
     const double w = b.x1 - b.x0, h = b.y1 - b.y0;
     p.equal_aspect = true;
@@ -98,21 +98,32 @@ void add_floorplan(PanelSpec& p, const FloorPlan& plan, bool names, double fill_
         gap.kind = ShapeKind::polyline;
         gap.points = {{door.a.x, door.a.y}, {door.b.x, door.b.y}};
         gap.stroke = palette::k_white;
-        gap.stroke_width = 5;
+        gap.stroke_width = 6;
         p.shapes_below.push_back(gap);
         ShapeSpec mark = gap;
         mark.stroke = palette::k_orange;
-        mark.stroke_width = 2;
-        mark.dash = {3, 2};
+        mark.stroke_width = 3;
         p.shapes_below.push_back(mark);
     }
     if (names)
         for (const auto& room : plan.rooms) {
             LabelSpec l;
             l.text = room.name;
-            l.at = polygon_centroid(room.polygon);
             l.size = 12;
-            l.background = with_alpha(palette::k_white, 0.75);
+            if (corner_names) {
+                // In a room's top-left corner, out of the way of routes drawn over the plan.
+                Bounds rb;
+                for (const auto& q : room.polygon) rb.add(q.x, q.y);
+                l.at = {rb.x0, rb.y1};
+                l.offset_px = {6, 5};
+                l.halign = HAlign::left;
+                l.valign = VAlign::top;
+                l.size = 11;
+                l.color = palette::k_muted;
+            } else {
+                l.at = polygon_centroid(room.polygon);
+                l.size = 13;
+            }
             p.labels.push_back(l);
         }
     // Scale bar: a 1-2-5 length near a fifth of the plan's width.
@@ -151,9 +162,9 @@ FigureSpec floorplan_figure(const FloorPlan& plan) {
     f.height = int(std::clamp(760 * aspect + 120, 400.0, 1100.0));
     f.title = "Floor plan";
     PanelSpec p;
-    add_floorplan(p, plan, true, 0.72);
-    if (!plan.doors.empty()) p.legend_extra.push_back({"door", palette::k_orange, LegendKind::dashed});
-    p.legend = LegendPlace::none;
+    add_floorplan(p, plan, true, false, 0.72);
+    if (!plan.doors.empty()) p.legend_extra.push_back({"door", palette::k_orange, LegendKind::line});
+    p.legend = LegendPlace::below;
     f.panels = {p};
     return f;
 }
@@ -173,7 +184,7 @@ FigureSpec overlay_figure(const FloorPlan& plan, const std::vector<PlannedRoute>
     for (const PlannedRoute& route : routes) {
         PanelSpec p;
         p.title = route.method;
-        add_floorplan(p, plan, true, 0.85);
+        add_floorplan(p, plan, true, true, 0.85);
         if (ideal.size() >= 2) {
             LineSpec l;
             l.points = ideal;
@@ -360,7 +371,7 @@ FigureSpec latent_map_figure(const LatentMapInput& in) {
             p.shapes.push_back(b);
         }
     }
-    p.legend = LegendPlace::automatic;
+    p.legend = LegendPlace::outside_right;
     f.note = "Grey line: tour order." + std::string(in.paths.empty() ? "" : " Black lines: planned latent paths (dots at start and goal).");
     f.panels = {p};
     return f;

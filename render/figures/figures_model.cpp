@@ -358,8 +358,15 @@ FigureSpec architecture_figure(const std::vector<LayerSummary>& layers, const st
     const double enc_end = column(0, "Encoder", encoder, lighten(palette::k_blue, 0.82), "Input", "image " + shape_text(input_shape), enc_params);
     column(box_w + column_gap, "Decoder", decoder, lighten(palette::k_green, 0.82), "Latent z = μ + σ ⊙ ε",
            "sample, " + (latent ? std::to_string(latent) : std::string("k")) + " values", dec_params);
-    // The sampled code links the encoder's last box to the decoder's first.
-    arrow({box_w, enc_end + box_h / 2}, {box_w + column_gap, header + box_h / 2});
+    // The sampled code links the encoder's last box to the decoder's first: an elbow connector.
+    const double mid = box_w + column_gap / 2;
+    ShapeSpec elbow;
+    elbow.kind = ShapeKind::polyline;
+    elbow.points = {{box_w, enc_end + box_h / 2}, {mid, enc_end + box_h / 2}, {mid, header + box_h / 2}};
+    elbow.stroke = {90, 90, 90, 255};
+    elbow.stroke_width = 1.4;
+    p.shapes.push_back(elbow);
+    arrow({mid, header + box_h / 2}, {box_w + column_gap, header + box_h / 2});
     FigureSpec f;
     f.title = "Network: " + thousands(enc_params + dec_params) + " parameters (encoder " + thousands(enc_params) + ", decoder " +
               thousands(dec_params) + ")";

@@ -149,7 +149,7 @@ std::vector<FigureOutcome> render_run_figures(const RunFigureInputs& in, const s
             };
             std::vector<PlannedRoute> routes;
             for (const PlanFigureData* p : plans) routes.push_back({p->method, positions(p->route)});
-            return overlay_figure(*in.floorplan, routes, positions(first.ideal_route), "Routes of case " + name + " on the floor plan");
+            return overlay_figure(*in.floorplan, routes, positions(first.ideal_route), "Routes for " + name + " on the floor plan");
         });
         (void)poses_ok;
         std::vector<ConvergenceSeries> series;
