@@ -1,13 +1,39 @@
-// Placeholder: registers `latentmap figures` until its real implementation lands.
+// `latentmap figures --run RUN`: every catalogue figure the run's files allow, into RUN/figures/.
+// Figures whose inputs are absent are listed as skipped with the reason; damaged inputs exit 2.
+#include <chrono>
+#include <cstdio>
+
 #include "core/common/error.h"
 #include "report/cli/commands.h"
+#include "report/figures_run.h"
 
 namespace lm::cli {
 
 void add_figures_command(CLI::App& app) {
-    auto* command = app.add_subcommand("figures", "(not implemented yet)");
-    command->allow_extras();
-    command->callback([] { throw InputError("figures: not implemented yet"); });
+    auto* command = app.add_subcommand("figures", "Render every figure a run's data allows into RUN/figures/");
+    auto run = std::make_shared<std::string>();
+    command->add_option("--run", *run, "Run folder (from `latentmap train`)")->required();
+    command->callback([run] {
+        const auto start = std::chrono::steady_clock::now();
+        const std::filesystem::path dir = *run;
+        if (!std::filesystem::is_directory(dir)) throw_input_error(dir.string(), "expected a run folder");
+        auto loaded = load_figures_run(dir);
+        for (const auto& note : loaded->notes) std::printf("note: %s\n", note.c_str());
+        const PngText text = {{"revision", LATENTMAP_REVISION}};
+        const auto outcomes = render_run_figures(loaded->inputs, dir / "figures", text);
+        int written = 0, skipped = 0;
+        for (const auto& o : outcomes) {
+            if (o.written) {
+                ++written;
+                std::printf("wrote   figures/%s (%.2f s)\n", o.name.c_str(), o.seconds);
+            } else {
+                ++skipped;
+                std::printf("skipped %s: %s\n", o.name.c_str(), o.reason.c_str());
+            }
+        }
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        std::printf("%d figures written to %s, %d skipped, %.2f s\n", written, (dir / "figures").string().c_str(), skipped, seconds);
+    });
 }
 
 }  // namespace lm::cli

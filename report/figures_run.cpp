@@ -1,0 +1,235 @@
+#include "report/figures_run.h"
+
+#include <sstream>
+
+#include "core/common/error.h"
+#include "core/common/files.h"
+#include "core/data/floorplan.h"
+#include "core/data/poses.h"
+#include "render/gl/png.h"
+#include "report/run_folder.h"
+
+namespace lm {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+MatrixRf read_latent_means(const fs::path& file) {
+    std::istringstream in(read_file(file));
+    std::string line;
+    int number = 0;
+    int k = 0;
+    std::vector<std::vector<float>> rows;
+    while (std::getline(in, line)) {
+        ++number;
+        if (!line.empty() && line.back() == '\r') line.pop_back();
+        if (line.empty()) continue;
+        std::vector<std::string> cells;
+        std::stringstream ss(line);
+        std::string cell;
+        while (std::getline(ss, cell, ',')) cells.push_back(cell);
+        const std::string where = file.string() + ":" + std::to_string(number);
+        if (number == 1) {
+            if (cells.size() < 3 || cells[0] != "frame" || (cells.size() - 1) % 2 != 0 || cells[1] != "mu_1")
+                throw_input_error(where, "expected the header 'frame,mu_1..mu_k,logvar_1..logvar_k'");
+            k = int(cells.size() - 1) / 2;
+            continue;
+        }
+        if (int(cells.size()) != 2 * k + 1) throw_input_error(where, "expected " + std::to_string(2 * k + 1) + " comma-separated values");
+        std::vector<float> mu(k);
+        for (int j = 0; j < k; ++j) {
+            try {
+                std::size_t used = 0;
+                mu[j] = std::stof(cells[1 + j], &used);
+                if (used != cells[1 + j].size()) throw std::invalid_argument("trailing");
+            } catch (const std::exception&) {
+                throw_input_error(where, "expected a number, found '" + cells[1 + j] + "'");
+            }
+        }
+        rows.push_back(std::move(mu));
+    }
+    if (k == 0) throw_input_error(file.string(), "expected a header line and one row per frame");
+    MatrixRf out(rows.size(), k);
+    for (std::size_t i = 0; i < rows.size(); ++i)
+        for (int j = 0; j < k; ++j) out(i, j) = rows[i][j];
+    return out;
+}
+
+namespace {
+
+[[noreturn]] void bad_field(const std::string& file, const std::string& field, const std::string& what) {
+    throw_input_error(file, "field '" + field + "': expected " + what);
+}
+
+const json* find_path(const json& j, const std::string& dotted) {
+    const json* at = &j;
+    std::stringstream ss(dotted);
+    std::string part;
+    while (std::getline(ss, part, '.')) {
+        if (!at->is_object() || !at->contains(part)) return nullptr;
+        at = &(*at)[part];
+    }
+    return at;
+}
+
+std::vector<double> numbers(const json& plan, const std::string& field, const std::string& file) {
+    const json* v = find_path(plan, field);
+    if (!v || v->is_null()) return {};
+    if (!v->is_array()) bad_field(file, field, "an array of numbers");
+    std::vector<double> out;
+    for (const auto& x : *v) {
+        if (!x.is_number()) bad_field(file, field, "an array of numbers");
+        out.push_back(x.get<double>());
+    }
+    return out;
+}
+
+std::vector<int> frames_of(const json& plan, const std::string& field, const std::string& file, bool required) {
+    const json* v = find_path(plan, field);
+    if (!v || v->is_null()) {
+        if (required) bad_field(file, field, "an array of 1-based frame numbers");
+        return {};
+    }
+    if (!v->is_array()) bad_field(file, field, "an array of 1-based frame numbers");
+    std::vector<int> out;
+    for (const auto& x : *v) {
+        if (!x.is_number_integer() || x.get<long long>() < 1) bad_field(file, field, "an array of 1-based frame numbers");
+        out.push_back(x.get<int>());
+    }
+    return out;
+}
+
+MatrixRf points_of(const json& plan, const std::string& field, const std::string& file, bool required) {
+    const json* v = find_path(plan, field);
+    if (!v || v->is_null()) {
+        if (required) bad_field(file, field, "an array of latent points");
+        return {};
+    }
+    if (!v->is_array()) bad_field(file, field, "an array of latent points");
+    if (v->empty()) return {};
+    const std::size_t k = (*v)[0].is_array() ? (*v)[0].size() : 0;
+    if (k == 0) bad_field(file, field, "an array of latent points (arrays of numbers)");
+    MatrixRf out(v->size(), k);
+    for (std::size_t i = 0; i < v->size(); ++i) {
+        const json& row = (*v)[i];
+        if (!row.is_array() || row.size() != k) bad_field(file, field, "latent points of one length " + std::to_string(k));
+        for (std::size_t j = 0; j < k; ++j) {
+            if (!row[j].is_number()) bad_field(file, field, "numbers");
+            out(i, j) = row[j].get<float>();
+        }
+    }
+    return out;
+}
+
+}  // namespace
+
+PlanFigureData plan_figure_data(const json& plan, const std::string& key, const std::string& file) {
+    if (!plan.is_object()) throw_input_error(file, "expected a JSON object");
+    PlanFigureData p;
+    p.name = key;
+    const json* method = find_path(plan, "method");
+    if (!method || !method->is_string()) bad_field(file, "method", "a planner name");
+    p.method = method->get<std::string>();
+    p.path = points_of(plan, "path", file, true);
+    p.route = frames_of(plan, "route", file, true);
+    p.ideal_route = frames_of(plan, "ideal_route", file, false);
+    p.ideal_path = points_of(plan, "ideal_path", file, false);
+    p.distdiff_image = numbers(plan, "distdiff.image", file);
+    p.distdiff_latent = numbers(plan, "distdiff.latent", file);
+    p.route_image = numbers(plan, "neighbours.route_image", file);
+    p.ideal_image = numbers(plan, "neighbours.ideal_image", file);
+    p.route_latent = numbers(plan, "neighbours.route_latent", file);
+    p.ideal_latent = numbers(plan, "neighbours.ideal_latent", file);
+    p.history_length = numbers(plan, "history.length", file);
+    p.history_energy = numbers(plan, "history.energy", file);
+    if (p.path.rows() > 0 && p.ideal_path.rows() > 0 && p.path.cols() != p.ideal_path.cols())
+        bad_field(file, "ideal_path", "points of the same size as 'path'");
+    return p;
+}
+
+std::unique_ptr<FiguresRun> load_figures_run(const fs::path& dir) {
+    const RunFolder run = read_run_folder(dir);
+    auto out = std::make_unique<FiguresRun>();
+    RunFigureInputs& in = out->inputs;
+    in.run_name = run.name;
+    for (const auto& h : run.history) in.history.push_back({h.epoch, h.loss, h.reconstruction, h.kl, h.seconds});
+    if (run.config.contains("seed") && run.config["seed"].is_number_unsigned()) in.seed = run.config["seed"].get<std::uint64_t>();
+
+    if (run.has_model) {
+        out->vae.emplace(load_vae(dir / "model.lmv"));
+        const VaeConfig& c = out->vae->config();
+        in.shape = {c.width, c.height, c.channels};
+        in.decoder = &*out->vae;
+        in.layers = out->vae->describe();
+        in.input_shape = {c.channels, c.height, c.width};
+    } else if (run.config.contains("model") && run.config["model"].is_object()) {
+        const VaeConfig c = vae_config_from_json(run.config["model"], (dir / "config.json").string() + ": model");
+        in.shape = {c.width, c.height, c.channels};
+    }
+    if (fs::exists(dir / "latent.csv")) in.latent_mu = read_latent_means(dir / "latent.csv");
+
+    if (run.data_found) {
+        // Frames at the model's size, read as PNG (what `house` and `frames` write).
+        if (!run.frame_files.empty()) {
+            MatrixRf frames(run.frame_files.size(), in.shape.size());
+            bool ok = true;
+            for (std::size_t i = 0; i < run.frame_files.size() && ok; ++i) {
+                const fs::path file = run.frame_files[i];
+                if (file.extension() != ".png" && file.extension() != ".PNG") {
+                    out->notes.push_back(file.string() + ": not a PNG; real-frame figures skipped");
+                    ok = false;
+                    break;
+                }
+                const Image8 im = read_png(file).image;
+                if (im.width != in.shape.width || im.height != in.shape.height) {
+                    out->notes.push_back(file.string() + ": " + std::to_string(im.width) + "x" + std::to_string(im.height) +
+                                         ", the model expects " + std::to_string(in.shape.width) + "x" + std::to_string(in.shape.height) +
+                                         "; real-frame figures skipped");
+                    ok = false;
+                    break;
+                }
+                const int plane = im.width * im.height;
+                for (int y = 0; y < im.height; ++y)
+                    for (int x = 0; x < im.width; ++x)
+                        for (int c = 0; c < in.shape.channels; ++c) {
+                            const int source = im.channels >= 3 ? std::min(c, 2) : 0;
+                            frames(i, c * plane + y * im.width + x) = im.at(x, y, source) / 255.f;
+                        }
+            }
+            if (ok) {
+                out->frames = std::move(frames);
+                in.frames = &out->frames;
+            }
+        }
+        if (run.has_poses) in.poses = read_poses_csv(run.data_dir / "poses.csv");
+        if (run.has_floorplan) in.floorplan = read_floorplan(run.data_dir / "floorplan.json");
+    } else if (run.has_config) {
+        out->notes.push_back("data set folder named by config.json not found; real-frame figures skipped");
+    }
+
+    for (const auto& plan : run.plans) in.plans.push_back(plan_figure_data(plan.json, plan.key, plan.file.string()));
+
+    if (run.benchmark) {
+        const std::string file = (dir / "benchmark.json").string();
+        const json& b = *run.benchmark;
+        if (!b.contains("planners") || !b["planners"].is_array()) throw_input_error(file, "field 'planners': expected an array");
+        for (const auto& p : b["planners"]) {
+            BenchmarkRow r;
+            if (!p.contains("method") || !p["method"].is_string()) throw_input_error(file, "field 'planners[].method': expected a name");
+            r.method = p["method"].get<std::string>();
+            auto number = [&](const char* field, double& v) {
+                if (!p.contains(field) || p[field].is_null()) return false;
+                if (!p[field].is_number()) throw_input_error(file, std::string("field 'planners[].") + field + "': expected a number");
+                v = p[field].get<double>();
+                return true;
+            };
+            r.has_followable = number("followable_rate", r.followable_rate);
+            number("median_distinct_ratio", r.median_distinct_ratio);
+            number("ms_per_plan", r.ms_per_plan);
+            in.benchmark.push_back(r);
+        }
+    }
+    return out;
+}
+
+}  // namespace lm

@@ -1,0 +1,33 @@
+// Reads a run folder into the plain figure inputs of render/figures (RunFigureInputs):
+// history, model (load_vae), latent.csv, the data set's frames/poses/floor plan, plans and
+// benchmark. Absent files leave their part empty (figures are then skipped); a file that is
+// present but damaged throws InputError naming the file (and the field or line).
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/model/vae.h"
+#include "render/figures/run_figures.h"
+
+namespace lm {
+
+struct FiguresRun {
+    std::optional<Vae> vae;
+    MatrixRf frames;
+    RunFigureInputs inputs;      // points into vae and frames
+    std::vector<std::string> notes;  // why some inputs are missing (frames of another size, …)
+};
+
+std::unique_ptr<FiguresRun> load_figures_run(const std::filesystem::path& run);
+
+// RUN/latent.csv → means (frames x k). throws InputError naming the file and line.
+MatrixRf read_latent_means(const std::filesystem::path& file);
+
+// One plan file's JSON → figure data. throws InputError "<file>: field '<f>': expected …".
+PlanFigureData plan_figure_data(const nlohmann::json& plan, const std::string& key, const std::string& file);
+
+}  // namespace lm
