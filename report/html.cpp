@@ -120,11 +120,11 @@ Cell json_cell(const nlohmann::json& value) { return Cell{value_text(value), val
 Cell raw_cell(const std::string& html, bool numeric) { return Cell{html, numeric, true, ""}; }
 
 std::string table(const std::vector<std::string>& header, const std::vector<std::vector<Cell>>& rows,
-                  const std::string& caption) {
+                  const std::string& caption, bool align_numbers) {
     std::string out = "<div class=\"table-wrap\"><table>\n";
     if (!caption.empty()) out += "<caption>" + escape(caption) + "</caption>\n";
     // A column is numeric (right-aligned header) when every non-empty cell in it is.
-    std::vector<bool> numeric(header.size(), !rows.empty());
+    std::vector<bool> numeric(header.size(), !rows.empty() && align_numbers);
     for (const auto& row : rows)
         for (size_t c = 0; c < row.size() && c < header.size(); ++c)
             if (!row[c].numeric && row[c].content != "—") numeric[c] = false;
@@ -137,7 +137,7 @@ std::string table(const std::vector<std::string>& header, const std::vector<std:
         for (size_t c = 0; c < row.size(); ++c) {
             const Cell& cell = row[c];
             const bool dash_in_numbers = cell.content == "—" && c < numeric.size() && numeric[c];
-            std::string cls = cell.numeric || dash_in_numbers ? "num" : "";
+            std::string cls = (cell.numeric && align_numbers) || dash_in_numbers ? "num" : "";
             if (!cell.css_class.empty()) cls += (cls.empty() ? "" : " ") + cell.css_class;
             out += cls.empty() ? "<td>" : "<td class=\"" + cls + "\">";
             out += cell.raw ? cell.content : escape(cell.content);

@@ -131,7 +131,7 @@ std::string data_section(const RunFolder& run, ReportBuilder& b) {
     rows.push_back({html::text_cell("floor plan"),
                     html::text_cell(run.has_floorplan ? "yes (" + std::to_string(std::max(rooms, 0)) + " rooms)" : "no")});
     rows.push_back({html::text_cell("data hash (SHA-256)"), html::raw_cell("<code>" + html::escape(html::value_text(field(run.config, "data_hash"))) + "</code>")});
-    out += html::table({"", "value"}, rows, "Counts");
+    out += html::table({"", "value"}, rows, "Counts", false);
 
     if (!run.data_found) {
         out += b.note_html(run.data_dir.empty() ? "config.json names no data set: no sample frames, counts or provenance."
@@ -143,7 +143,7 @@ std::string data_section(const RunFolder& run, ReportBuilder& b) {
             flatten(run.provenance, "", items);
             std::vector<std::vector<html::Cell>> prov;
             for (const auto& [key, value] : items) prov.push_back({html::Cell{key, false, false, "key"}, html::json_cell(value)});
-            out += "<h3>Provenance</h3>\n" + html::table({"dataset.json", "value"}, prov);
+            out += "<h3>Provenance</h3>\n" + html::table({"dataset.json", "value"}, prov, "", false);
         } else {
             out += b.note_html("The data set has no dataset.json: provenance unknown.");
         }
@@ -306,7 +306,7 @@ std::string navigation_section(const RunFolder& run, ReportBuilder& b) {
                                  "</code>: generated images over their nearest real frames (" +
                                  html::escape(html::value_text(field(plan->json, "similarity"))) +
                                  " similarity); repeated frames are marked.",
-                             case_thesis(key, 0), true, "pixel");
+                             case_thesis(key, 0), true, "span");
         }
         bool ideal = false, distdiff = false, neighbours = false, history = false;
         for (const PlanFile* plan : plans) {
@@ -320,10 +320,10 @@ std::string navigation_section(const RunFolder& run, ReportBuilder& b) {
         figs += b.figure("route-" + key + "-ideal.png",
                          "The ideal route" + std::string(points ? " (" + std::to_string(points) + " frames)" : "") +
                              ": given with --ideal, or the shortest path through the pose graph.",
-                         case_thesis(key, 1), ideal && run.data_found, "pixel");
+                         case_thesis(key, 1), ideal && run.data_found, "span");
         figs += b.figure("route-" + key + "-reconstructed.png",
                          "The ideal route's frames fed through encoder and decoder.", case_thesis(key, 2),
-                         ideal && run.has_model, "pixel");
+                         ideal && run.has_model, "span");
         figs += b.figure("overlay-" + key + ".png",
                          "Floor plan with each planner's route as numbered frames in order; steps over 0.5 m in red, "
                          "the ideal route dashed, start and goal marked.",
@@ -385,14 +385,14 @@ std::string run_card_section(const RunFolder& run, const json& versions) {
     std::vector<std::vector<html::Cell>> rows;
     for (const auto& [key, value] : items) rows.push_back({html::Cell{key, false, false, "key"}, html::json_cell(value)});
     if (rows.empty()) out += "<p class=\"note\">No config.json in the run: parameters unknown.</p>\n";
-    else out += html::table({"parameter", "value"}, rows, "Parameters (config.json)");
+    else out += html::table({"parameter", "value"}, rows, "Parameters (config.json)", false);
     std::vector<std::vector<html::Cell>> ids = {
         {html::text_cell("training seed"), html::json_cell(field(run.config, "seed"))},
         {html::text_cell("benchmark seed"), html::json_cell(run.benchmark ? field(*run.benchmark, "seed") : k_null)},
         {html::text_cell("data hash"), html::raw_cell("<code>" + html::escape(html::value_text(field(run.config, "data_hash"))) + "</code>")},
         {html::text_cell("revision"), html::raw_cell("<code>" + html::escape(LATENTMAP_REVISION) + "</code>")},
     };
-    out += html::table({"", "value"}, ids, "Seeds and identity");
+    out += html::table({"", "value"}, ids, "Seeds and identity", false);
     std::vector<std::vector<html::Cell>> libs;
     for (auto it = versions.begin(); it != versions.end(); ++it)
         libs.push_back({html::text_cell(it.key()), html::text_cell(it.value().get<std::string>())});
