@@ -49,6 +49,7 @@ std::string delta_text(const json& base, const json& value) {
     };
     double a = 0, b = 0;
     if (!as_number(base, a) || !as_number(value, b)) return "";
+    if (a == b) return "no change";
     std::string text = "Δ " + signed_number(b - a);
     if (a != 0) text += " (" + signed_number(100.0 * (b - a) / std::fabs(a)) + "%)";
     return text;
@@ -74,7 +75,8 @@ std::string metric_table(const std::vector<std::string>& run_names, const std::v
                 const std::string delta = delta_text(row.values[0], row.values[i]);
                 if (!delta.empty()) content += "<span class=\"delta\">" + html::escape(delta) + "</span>";
             }
-            line.push_back(html::raw_cell(content, row.values[i].is_number() || row.values[i].is_null()));
+            const json& v = row.values[i];
+            line.push_back(html::raw_cell(content, v.is_number() || v.is_null() || v.is_boolean()));
         }
         cells.push_back(line);
     }
@@ -324,7 +326,8 @@ CompareResult write_comparison(const std::vector<fs::path>& run_dirs, const fs::
         std::vector<std::string> header = {"parameter"};
         header.insert(header.end(), names.begin(), names.end());
         body += html::table(header, param_rows,
-                            options.all_parameters ? "All parameters (differing ones marked)" : "Parameters that differ");
+                            options.all_parameters ? "All parameters (differing ones marked)" : "Parameters that differ",
+                            false);
     }
     body += "</section>\n<section id=\"metrics\">\n<h2>Metrics</h2>\n";
     body += metric_table(names, training, "Training (last row of history.csv)");
@@ -377,7 +380,7 @@ CompareResult write_comparison(const std::vector<fs::path>& run_dirs, const fs::
             md += " " + html::value_text(row.values[i]);
             if (i > 0) {
                 const std::string delta = delta_text(row.values[0], row.values[i]);
-                if (!delta.empty()) md += " (" + delta + ")";
+                if (!delta.empty() && delta != "no change") md += " (" + delta + ")";
             }
             md += " |";
         }

@@ -37,11 +37,12 @@ TEST_CASE("compare of two runs that differ in one parameter shows it and the del
     const std::string page = read_file(out / "index.html");
     CHECK(test::html_balance_error(page).empty());
     // Only lr differs (the data paths differ too, since each fixture has its own data folder).
-    CHECK(contains(page, "<td class=\"key differs\">lr</td><td class=\"num\">0.001</td><td class=\"num\">0.0005</td>"));
-    CHECK_FALSE(contains(page, ">epochs</td><td class=\"num\">3</td><td class=\"num\">3</td>"));
+    CHECK(contains(page, "<td class=\"key differs\">lr</td><td>0.001</td><td>0.0005</td>"));
+    CHECK_FALSE(contains(page, "<td class=\"key\">epochs</td>"));  // same in both: not listed without --all
     CHECK_FALSE(contains(page, "key differs\">model.latent<"));
     CHECK(contains(page, "Δ +10 (+8%)"));
     CHECK(contains(page, "Δ -0.45 (-50%)"));
+    CHECK(contains(page, "3<span class=\"delta\">no change</span>"));
     CHECK_FALSE(contains(page, "class=\"warning\""));
     // Every image exists under DIR.
     for (const auto& src : test::img_sources(page)) {
@@ -55,7 +56,7 @@ TEST_CASE("compare of two runs that differ in one parameter shows it and the del
     const auto all = test::run_cli("compare '" + run_a.string() + "' '" + (dir.path() / "b" / "run-b").string() +
                                    "' --out '" + out.string() + "' --all");
     REQUIRE(all.exit_code == 0);
-    CHECK(contains(read_file(out / "index.html"), "<td class=\"key\">epochs</td><td class=\"num\">3</td><td class=\"num\">3</td>"));
+    CHECK(contains(read_file(out / "index.html"), "<td class=\"key\">epochs</td><td>3</td><td>3</td>"));
 }
 
 TEST_CASE("compare: identical figures give an all-zero difference image", "[report]") {
