@@ -62,7 +62,13 @@ target_include_directories(core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(core PUBLIC latentmap_flags Eigen3::Eigen nlohmann_json::nlohmann_json
   OpenMP::OpenMP_CXX Threads::Threads
   PRIVATE DNNL::dnnl ${OpenCV_LIBS} ZLIB::ZLIB OpenSSL::Crypto)
-target_include_directories(core PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_include_directories(core PRIVATE ${OpenCV_INCLUDE_DIRS} ${CMAKE_BINARY_DIR}/generated)
+# The source revision is refreshed on every build but rewritten only when it changes.
+add_custom_target(latentmap_revision
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/generated/revision.inc
+          -P ${CMAKE_SOURCE_DIR}/cmake/revision.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/revision.inc)
+add_dependencies(core latentmap_revision)
 
 # render: offscreen GL, fonts, PNG.
 file(GLOB_RECURSE RENDER_SOURCES CONFIGURE_DEPENDS render/*.cpp)
