@@ -2,6 +2,7 @@
 // checkpoint round trip and every kind of damaged checkpoint.
 #include <catch2/catch.hpp>
 
+#include <cstring>
 #include <fstream>
 
 #include "core/common/error.h"

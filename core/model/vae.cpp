@@ -2,6 +2,7 @@
 #include "core/model/vae.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "core/common/error.h"
@@ -123,10 +124,27 @@ std::vector<nn::Param*> Vae::Impl::parameters() {
     return out;
 }
 
+namespace {
+LayerProfile* g_profile = nullptr;
+double now_seconds() {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+}  // namespace
+
+void set_layer_profile(LayerProfile* profile) { g_profile = profile; }
+
 void Vae::Impl::forward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::size_t end, std::vector<Tensor>& acts,
                         const Pass& pass) {
     if (acts.size() < end + 1) acts.resize(end + 1);
-    for (std::size_t i = 0; i < end; ++i) layers[i]->forward(acts[i], acts[i + 1], pass);
+    for (std::size_t i = 0; i < end; ++i) {
+        const double t0 = g_profile ? now_seconds() : 0;
+        layers[i]->forward(acts[i], acts[i + 1], pass);
+        if (g_profile) {
+            auto& e = g_profile->layers[layers[i].get()];
+            e.forward += now_seconds() - t0;
+            ++e.calls;
+        }
+    }
 }
 
 void Vae::Impl::backward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::size_t end, std::vector<Tensor>& acts,
@@ -134,7 +152,9 @@ void Vae::Impl::backward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::s
     Tensor grad = dy, next;
     for (std::size_t i = end; i-- > 0;) {
         const bool need_dx = i > 0 || dx;
+        const double t0 = g_profile ? now_seconds() : 0;
         layers[i]->backward(acts[i], acts[i + 1], grad, need_dx ? &next : nullptr, param_grads);
+        if (g_profile) g_profile->layers[layers[i].get()].backward += now_seconds() - t0;
         if (need_dx) std::swap(grad, next);
     }
     if (dx) *dx = std::move(grad);

@@ -4,6 +4,7 @@
 // caller-owned vectors so inference (locked by `mutex`) and training never share buffers.
 #pragma once
 
+#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -43,6 +44,16 @@ struct Vae::Impl {
     // Encoder pass: acts (trunk) plus mu and logvar.
     void encode_pass(std::vector<nn::Tensor>& acts, nn::Tensor& mu, nn::Tensor& logvar, const nn::Pass& pass);
 };
+
+// Per-layer wall time of forward and backward passes, filled while set (benchmarks only).
+struct LayerProfile {
+    struct Entry {
+        double forward = 0, backward = 0;
+        long calls = 0;
+    };
+    std::map<const nn::Layer*, Entry> layers;
+};
+void set_layer_profile(LayerProfile* profile);  // null turns profiling off
 
 void validate_vae_config(const VaeConfig& config, const std::string& where);
 

@@ -1,9 +1,114 @@
-// Placeholder until the real benchmark lands.
-#include "core/common/error.h"
+// `latentmap bench train`: the thesis network (60x60x3, latent 4, batch 20) trained on
+// 1000 synthetic frames with 2 threads for a fixed number of steps (one epoch), then a
+// profiled pass for per-layer forward/backward times. Prints images/s, s/epoch, GFLOP/s
+// and peak memory; --json prints one object.
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+#include "core/data/synthetic.h"
+#include "core/model/trainer.h"
+#include "core/model/vae_impl.h"
 #include "report/cli/commands.h"
 
 namespace lm::cli {
 
-nlohmann::json bench_train(bool) { throw InputError("bench: train not implemented yet"); }
+namespace {
+
+// Multiply-adds x2 of one forward pass of a layer, per image.
+double forward_flops(const nn::Layer& layer) {
+    const auto& in = layer.input_shape();
+    const auto& out = layer.output_shape();
+    if (auto* c = dynamic_cast<const nn::Conv2D*>(&layer))
+        return 2.0 * out.size() * in.c * c->kernel() * c->kernel();
+    if (auto* t = dynamic_cast<const nn::ConvTranspose2D*>(&layer))
+        return 2.0 * in.size() * out.c * t->kernel() * t->kernel();
+    if (dynamic_cast<const nn::Dense*>(&layer)) return 2.0 * in.size() * out.size();
+    return 0;
+}
+
+}  // namespace
+
+nlohmann::json bench_train(bool json) {
+    constexpr int k_frames = 1000, k_batch = 20, k_threads = 2, k_warmup = 5, k_profile_steps = 10;
+    constexpr int k_steps = k_frames / k_batch;  // one epoch
+    nn::set_threads(k_threads);
+    const MatrixRf frames = synthetic_frames(k_frames, 60, 1);
+    Vae vae(VaeConfig{}, 1);
+    auto optimizer = nn::make_optimizer("rmsprop", 0.001f, 0.f, "bench");
+    nn::Rng rng(2);
+    auto step = [&](int s) {
+        const int begin = (s * k_batch) % k_frames;
+        return train_step(vae, *optimizer, frames.row(begin).data(), k_batch, rng);
+    };
+    for (int s = 0; s < k_warmup; ++s) step(s);
+    const auto t0 = std::chrono::steady_clock::now();
+    double loss = 0;
+    for (int s = 0; s < k_steps; ++s) loss = step(s).loss / k_batch;
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+    auto& impl = vae.impl();
+    double flops_per_image = 0;
+    auto add_flops = [&](const nn::Layer& l) { flops_per_image += 3 * forward_flops(l); };  // fwd + bwd data + bwd weights
+    for (auto& l : impl.encoder) add_flops(*l);
+    add_flops(*impl.mu_head);
+    add_flops(*impl.logvar_head);
+    for (auto& l : impl.decoder) add_flops(*l);
+
+    LayerProfile profile;
+    set_layer_profile(&profile);
+    const auto p0 = std::chrono::steady_clock::now();
+    for (int s = 0; s < k_profile_steps; ++s) step(s);
+    const double profiled = std::chrono::duration<double>(std::chrono::steady_clock::now() - p0).count();
+    set_layer_profile(nullptr);
+
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    const double images_per_s = k_steps * k_batch / seconds;
+    nlohmann::json result{{"images_per_s", images_per_s},
+                          {"seconds_per_epoch_1000", seconds},
+                          {"steps", k_steps},
+                          {"batch", k_batch},
+                          {"threads", k_threads},
+                          {"gflop_per_image", flops_per_image * 1e-9},
+                          {"gflop_per_s", flops_per_image * images_per_s * 1e-9},
+                          {"peak_memory_mb", double(usage.ru_maxrss) / 1024.0},
+                          {"final_loss", loss},
+                          {"parameters", vae.parameter_count()}};
+    nlohmann::json layers = nlohmann::json::array();
+    double accounted = 0;
+    auto list = [&](const char* part, auto& ls, const std::vector<std::string>& names) {
+        for (std::size_t i = 0; i < ls.size(); ++i) {
+            const auto it = profile.layers.find(ls[i].get());
+            if (it == profile.layers.end()) continue;
+            const double f = it->second.forward / k_profile_steps * 1e3, b = it->second.backward / k_profile_steps * 1e3;
+            accounted += f + b;
+            layers.push_back({{"part", part}, {"name", names[i]}, {"layer", ls[i]->describe()}, {"forward_ms", f},
+                              {"backward_ms", b}, {"gflop_per_s", f + b > 0 ? 3 * forward_flops(*ls[i]) * k_batch / ((f + b) * 1e-3) * 1e-9 : 0.0}});
+        }
+    };
+    list("encoder", impl.encoder, impl.encoder_names);
+    list("decoder", impl.decoder, impl.decoder_names);
+    result["layers"] = layers;
+    result["step_ms_profiled"] = profiled / k_profile_steps * 1e3;
+    result["other_ms"] = profiled / k_profile_steps * 1e3 - accounted;
+    if (!json) {
+        std::printf("train bench: thesis VAE (%lld parameters), batch %d, %d threads, %d steps on %d synthetic 60x60x3 frames\n",
+                    (long long)vae.parameter_count(), k_batch, k_threads, k_steps, k_frames);
+        std::printf("  %.1f images/s   %.2f s/epoch (1000 frames)   %.1f GFLOP/s (%.3f GFLOP/image)   peak memory %.0f MB\n",
+                    images_per_s, seconds, flops_per_image * images_per_s * 1e-9, flops_per_image * 1e-9,
+                    double(usage.ru_maxrss) / 1024.0);
+        std::printf("  per step (profiled, %d steps): %.1f ms\n", k_profile_steps, profiled / k_profile_steps * 1e3);
+        std::printf("  %-8s %-22s %-38s %10s %10s %8s\n", "part", "name", "layer", "fwd ms", "bwd ms", "GFLOP/s");
+        for (const auto& l : layers)
+            std::printf("  %-8s %-22s %-38s %10.2f %10.2f %8.1f\n", l["part"].get<std::string>().c_str(),
+                        l["name"].get<std::string>().c_str(), l["layer"].get<std::string>().c_str(),
+                        l["forward_ms"].get<double>(), l["backward_ms"].get<double>(), l["gflop_per_s"].get<double>());
+        std::printf("  other (loss, heads, optimiser): %.2f ms\n", result["other_ms"].get<double>());
+    }
+    return result;
+}
 
 }  // namespace lm::cli
