@@ -41,6 +41,7 @@ std::string FloorPlan::room_at(Point2 p) const {
     for (const Room& room : rooms) {
         bool inside = false;  // even-odd rule: count edge crossings of a ray towards +x
         const auto& poly = room.polygon;
+        if (poly.size() < 3) continue;
         for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
             const Point2 a = poly[i], b = poly[j];
             if ((a.y > p.y) != (b.y > p.y)) {

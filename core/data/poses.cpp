@@ -190,7 +190,9 @@ std::vector<Pose> read_7scenes_poses(const fs::path& folder) {
     for (const auto& entry : fs::directory_iterator(folder, ec)) {
         std::smatch m;
         const std::string name = entry.path().filename().string();
-        if (std::regex_match(name, m, pattern)) files[std::stol(m[1].str())] = entry.path();
+        if (!std::regex_match(name, m, pattern)) continue;
+        if (m[1].length() > 9) throw_input_error(entry.path().string(), "expected a frame number of at most 9 digits");
+        files[std::stol(m[1].str())] = entry.path();
     }
     if (files.empty()) throw_input_error(folder.string(), "expected frame-NNNNNN.pose.txt files, found none");
     std::vector<Pose> poses;

@@ -161,6 +161,7 @@ bool HousePlan::is_free(Point2 p, double margin) const {
 HousePlan house_plan_from_json(const json& j, const std::string& where) {
     if (!j.is_object()) throw_input_error(where, "expected a JSON object describing a house");
     HousePlan h;
+    if (j.contains("name") && !j["name"].is_string()) throw_input_error(where + ".name", "expected a string");
     h.name = j.value("name", std::string("house"));
     auto opt = [&](const char* key, double& v) {
         if (j.contains(key)) v = number(j[key], where + "." + key);
@@ -179,6 +180,8 @@ HousePlan house_plan_from_json(const json& j, const std::string& where) {
                                                         "carpet",  "fabric", "books", "painting", "window"};
     for (const auto& [name, m] : j["materials"].items()) {
         const std::string w = where + ".materials." + name;
+        if (!m.is_object()) throw_input_error(w, "expected an object {texture, color, ...}");
+        if (m.contains("texture") && !m["texture"].is_string()) throw_input_error(w + ".texture", "expected a string");
         Material mat;
         mat.texture = m.value("texture", std::string("plaster"));
         if (std::find(k_textures.begin(), k_textures.end(), mat.texture) == k_textures.end())
@@ -212,6 +215,8 @@ HousePlan house_plan_from_json(const json& j, const std::string& where) {
         room.floor_material = material(r, "floor", w);
         room.ceiling_material = material(r, "ceiling", w);
         if (r.contains("ambient")) room.ambient = colour(r["ambient"], w + ".ambient");
+        if (!r.is_object()) throw_input_error(w, "expected an object {name, rect, walls, floor, ceiling}");
+        if (r.contains("lights") && !r["lights"].is_array()) throw_input_error(w + ".lights", "expected an array");
         if (r.contains("lights")) {
             for (size_t k = 0; k < r["lights"].size(); ++k) {
                 const json& l = r["lights"][k];
@@ -235,12 +240,15 @@ HousePlan house_plan_from_json(const json& j, const std::string& where) {
         if (std::fabs(a.x - b.x) > 1e-9 && std::fabs(a.y - b.y) > 1e-9)
             throw_input_error(w, "expected a horizontal or vertical segment along a room edge");
     };
+    if (j.contains("doors") && !j["doors"].is_array()) throw_input_error(where + ".doors", "expected an array");
     if (j.contains("doors"))
         for (size_t i = 0; i < j["doors"].size(); ++i) {
             const json& d = j["doors"][i];
             const std::string w = where + ".doors[" + std::to_string(i) + "]";
             HouseDoor door;
-            if (!d.contains("rooms") || !d["rooms"].is_array() || d["rooms"].size() != 2)
+            if (!d.is_object()) throw_input_error(w, "expected an object {rooms, a, b}");
+            if (!d.contains("rooms") || !d["rooms"].is_array() || d["rooms"].size() != 2 || !d["rooms"][0].is_string() ||
+                !d["rooms"][1].is_string())
                 throw_input_error(w + ".rooms", "expected two room names");
             door.room_a = d["rooms"][0].get<std::string>();
             door.room_b = d["rooms"][1].get<std::string>();
@@ -249,13 +257,16 @@ HousePlan house_plan_from_json(const json& j, const std::string& where) {
             door.a = point(d.value("a", json()), w + ".a");
             door.b = point(d.value("b", json()), w + ".b");
             on_axis(door.a, door.b, w);
+            if (d.contains("closed") && !d["closed"].is_boolean()) throw_input_error(w + ".closed", "expected true or false");
             door.closed = d.value("closed", false);
             h.doors.push_back(door);
         }
+    if (j.contains("windows") && !j["windows"].is_array()) throw_input_error(where + ".windows", "expected an array");
     if (j.contains("windows"))
         for (size_t i = 0; i < j["windows"].size(); ++i) {
             const json& d = j["windows"][i];
             const std::string w = where + ".windows[" + std::to_string(i) + "]";
+            if (!d.is_object()) throw_input_error(w, "expected an object {room, a, b}");
             HouseWindow win;
             win.room = text(d, "room", w);
             known_room(win.room, w + ".room", false);
@@ -266,10 +277,13 @@ HousePlan house_plan_from_json(const json& j, const std::string& where) {
             if (d.contains("top")) win.top = number(d["top"], w + ".top");
             h.windows.push_back(win);
         }
+    if (j.contains("furniture") && !j["furniture"].is_array()) throw_input_error(where + ".furniture", "expected an array");
     if (j.contains("furniture"))
         for (size_t i = 0; i < j["furniture"].size(); ++i) {
             const json& f = j["furniture"][i];
             const std::string w = where + ".furniture[" + std::to_string(i) + "]";
+            if (!f.is_object()) throw_input_error(w, "expected an object");
+            if (f.contains("solid") && !f["solid"].is_boolean()) throw_input_error(w + ".solid", "expected true or false");
             Shape s;
             s.room = text(f, "room", w);
             known_room(s.room, w + ".room", false);
@@ -325,6 +339,7 @@ HousePlan house_plan_from_json(const json& j, const std::string& where) {
     for (size_t i = 0; i < j["tour"].size(); ++i) {
         const json& k = j["tour"][i];
         const std::string w = where + ".tour[" + std::to_string(i) + "]";
+        if (!k.is_object()) throw_input_error(w, "expected an object {frame, at, yaw}");
         TourKey key;
         key.frame = number(k.value("frame", json()), w + ".frame");
         Point2 at = point(k.value("at", json()), w + ".at");
