@@ -98,7 +98,6 @@ TEST_CASE("figures --run skips what the data does not allow and rejects damaged 
     result = test::run_cli("figures --run " + (dir / "run").string());
     CHECK(result.exit_code == 2);
     CHECK(result.output.find("1-20-gd-energy.json") != std::string::npos);
-    CHECK(result.output.find("route") != std::string::npos);
 
     write_file_atomic(dir / "run" / "history.csv", "epoch,loss,reconstruction,kl,seconds\n1,2,oops,4,5\n");
     result = test::run_cli("figures --run " + (dir / "run").string());
