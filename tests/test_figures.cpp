@@ -185,3 +185,11 @@ TEST_CASE("golden images for three figure types", "[figures][golden]") {
         CHECK(mean_abs_difference(golden.image, image) < 1.0);
     }
 }
+
+// Hidden (not run by default): the figure half of `latentmap bench render`, runnable while the
+// scene benchmark is absent: ./build/latentmap_tests "[.bench-figures]"
+#include "report/cli/commands.h"
+TEST_CASE("bench render figures", "[.bench-figures]") {
+    const nlohmann::json r = lm::cli::bench_render_figures(false);
+    CHECK(r["grid_15x15"]["seconds"].get<double>() > 0);
+}

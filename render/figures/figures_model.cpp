@@ -25,6 +25,7 @@ Image8 tile_from_row(const float* chw, const TileShape& shape) {
 
 void save_figure(const std::filesystem::path& path, const FigureSpec& spec, const PngText& text) {
     PngOptions options;
+    options.compression_level = 4;  // large tile mosaics: level 4 is ~2× faster than 6 for a few % more bytes
     options.text = text;
     if (!options.text.count("figure")) options.text["figure"] = path.stem().string();
     write_png(path, render_figure(spec), options);
@@ -161,6 +162,20 @@ MatrixRf grid_latents(int latent_dim, const GridOptions& o) {
     return z;
 }
 
+namespace {
+// Tiles averaged over 4×4 blocks before clustering: 16× less work, and the decoded images
+// are smooth, so the clusters barely change.
+std::vector<float> cluster_features(const float* chw, const TileShape& shape) {
+    const int b = 4, w = std::max(1, shape.width / b), h = std::max(1, shape.height / b), plane = shape.width * shape.height;
+    std::vector<float> out(std::size_t(w) * h * shape.channels, 0.f);
+    for (int c = 0; c < shape.channels; ++c)
+        for (int y = 0; y < h * b && y < shape.height; ++y)
+            for (int x = 0; x < w * b && x < shape.width; ++x)
+                out[(std::size_t(c) * h + y / b) * w + x / b] += chw[c * plane + y * shape.width + x] / float(b * b);
+    return out;
+}
+}  // namespace
+
 GridFigure grid_figure_from_images(const MatrixRf& decoded, const TileShape& shape, const GridOptions& o) {
     LM_CHECK(decoded.rows() == o.n * o.n && decoded.cols() == shape.size(), "grid: n*n decoded images of the tile shape");
     GridFigure out;
@@ -168,7 +183,7 @@ GridFigure grid_figure_from_images(const MatrixRf& decoded, const TileShape& sha
     std::vector<std::vector<float>> vectors;
     for (int i = 0; i < decoded.rows(); ++i) {
         tiles.push_back(tile_from_row(decoded.row(i).data(), shape));
-        vectors.emplace_back(decoded.row(i).data(), decoded.row(i).data() + decoded.cols());
+        vectors.push_back(cluster_features(decoded.row(i).data(), shape));
     }
     TileGridLayout g;
     g.tile_w = shape.width * o.scale;
