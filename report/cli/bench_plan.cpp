@@ -1,9 +1,123 @@
-// Placeholder until the real benchmark lands.
-#include "core/common/error.h"
+// `latentmap bench plan`: planner, graph and matching timings on the thesis network (a
+// randomly initialised Vae of the default config: timing does not depend on the weights).
+// Targets (issue 4): gd-length 50 points x 50 sweeps < 2 s; one graph query < 10 ms after the
+// build; graph build over 1000 frames < 10 s; matching 50 points against 1000 frames < 10 ms.
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <random>
+
+#include "core/model/vae.h"
+#include "core/nav/graph.h"
+#include "core/nav/planner.h"
+#include "core/nav/route.h"
 #include "report/cli/commands.h"
 
 namespace lm::cli {
 
-nlohmann::json bench_plan(bool) { throw InputError("bench: plan not implemented yet"); }
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+template <typename F>
+double time_seconds(F&& f, int repeats = 1) {
+    const auto start = Clock::now();
+    for (int i = 0; i < repeats; ++i) f();
+    return std::chrono::duration<double>(Clock::now() - start).count() / repeats;
+}
+
+MatrixRf random_matrix(int rows, int cols, std::mt19937& random, float scale) {
+    std::normal_distribution<float> normal(0.0f, scale);
+    MatrixRf m(rows, cols);
+    for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = normal(random);
+    return m;
+}
+
+}  // namespace
+
+nlohmann::json bench_plan(bool json) {
+    const VaeConfig config;
+    const Vae vae(config, 1);
+    std::mt19937 random(7);
+    const int frames = 1000;
+    const MatrixRf latents = random_matrix(frames, config.latent, random, 1.0f);
+
+    PlannerOptions options;
+    options.points = 50;
+    options.sweeps = 50;
+    options.tolerance = 0;  // force every sweep
+    PlanQuery query;
+    query.from = latents.row(0);
+    query.to = latents.row(1);
+    int length_sweeps = 0, energy_sweeps = 0;
+    const double decode_batch =
+        time_seconds([&] { vae.decode(MatrixRf(latents.topRows(50))); }, 3);
+    const double decode_single = time_seconds([&] { vae.decode(MatrixRf(latents.topRows(1))); }, 20);
+    const double vjp_single =
+        time_seconds([&] { vae.vjp(MatrixRf(latents.topRows(1)), MatrixRf::Ones(1, vae.output_dim())); }, 20);
+    const double gd_length = time_seconds([&] { length_sweeps = make_planner("gd-length", options)->plan(vae, query).sweeps; });
+    const double gd_energy = time_seconds([&] { energy_sweeps = make_planner("gd-energy", options)->plan(vae, query).sweeps; });
+
+    GraphOptions graph_options;
+    LatentGraph graph;
+    const double build = time_seconds([&] { graph = build_latent_graph(vae, latents, graph_options); });
+    graph_options.jvp = true;
+    const double build_jvp = time_seconds([&] { build_latent_graph(vae, latents, graph_options); });
+    auto graph_ptr = std::make_shared<const LatentGraph>(graph);
+    const auto graph_planner = make_planner("graph", options, graph_ptr);
+    std::uniform_int_distribution<int> pick(0, frames - 1);
+    const int queries = 50;
+    const double query_time = time_seconds([&] {
+        PlanQuery q;
+        q.from_node = pick(random);
+        q.to_node = pick(random);
+        q.from = latents.row(q.from_node);
+        q.to = latents.row(q.to_node);
+        graph_planner->plan(vae, q);
+    }, queries);
+
+    std::uniform_real_distribution<float> uniform(0, 1);
+    MatrixRf images(frames, vae.output_dim());
+    for (Eigen::Index i = 0; i < images.size(); ++i) images.data()[i] = uniform(random);
+    const FrameMatcher matcher(images, config.width, config.height, config.channels, latents);
+    const MatrixRf points = images.topRows(50) * 0.9f;
+    const double matching = time_seconds([&] { matcher.nearest_euclidean(points); }, 20);
+    const double matching_ssim = time_seconds([&] { matcher.nearest_ssim(points.topRows(5)); }) / 5.0 * 50.0;
+
+    nlohmann::json result = {
+        {"network", to_json(config)},
+        {"frames", frames},
+        {"decode_ms_per_image_batch50", 1000 * decode_batch / 50},
+        {"decode_ms_single", 1000 * decode_single},
+        {"vjp_ms_single", 1000 * vjp_single},
+        {"gd_length_50x50_s", gd_length},
+        {"gd_length_sweeps", length_sweeps},
+        {"gd_energy_50x50_s", gd_energy},
+        {"gd_energy_sweeps", energy_sweeps},
+        {"graph_build_1000_s", build},
+        {"graph_build_1000_jvp_s", build_jvp},
+        {"graph_edges", graph.edge_count()},
+        {"graph_query_ms", 1000 * query_time},
+        {"match_50x1000_ms", 1000 * matching},
+        {"match_ssim_50x1000_ms", 1000 * matching_ssim},
+        {"targets", {{"gd_length_50x50_s", 2.0}, {"graph_query_ms", 10.0}, {"graph_build_1000_s", 10.0},
+                     {"match_50x1000_ms", 10.0}}},
+        {"note", "wall-clock on a CPU shared with other processes; noisy"}};
+    if (!json) {
+        std::printf("bench plan (thesis network, random weights; CPU shared, numbers are noisy)\n");
+        std::printf("  decode, batch of 50        %8.2f ms/image\n", 1000 * decode_batch / 50);
+        std::printf("  decode, one image          %8.2f ms\n", 1000 * decode_single);
+        std::printf("  vjp, one image             %8.2f ms\n", 1000 * vjp_single);
+        std::printf("  gd-length 50 pts x %2d sw   %8.2f s    (target < 2 s)\n", length_sweeps, gd_length);
+        std::printf("  gd-energy 50 pts x %2d sw   %8.2f s\n", energy_sweeps, gd_energy);
+        std::printf("  graph build, 1000 frames   %8.2f s    (target < 10 s; %d edges, 1 midpoint each)\n", build,
+                    graph.edge_count());
+        std::printf("  graph build, JVP weights   %8.2f s\n", build_jvp);
+        std::printf("  graph query                %8.3f ms   (target < 10 ms)\n", 1000 * query_time);
+        std::printf("  match 50 x 1000 euclidean  %8.3f ms   (target < 10 ms)\n", 1000 * matching);
+        std::printf("  match 50 x 1000 ssim       %8.1f ms\n", 1000 * matching_ssim);
+    }
+    return result;
+}
 
 }  // namespace lm::cli
