@@ -41,6 +41,14 @@ nlohmann::json median_of(std::vector<double> values) {
     return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
+// The start and goal frames are given, so a route begins and ends on them even when the
+// decoded end points match other frames; the jump to the first matched frame is then measured.
+void pin_ends(std::vector<int>& route, int from, int to) {
+    if (route.empty()) return;
+    route.front() = from;
+    route.back() = to;
+}
+
 }  // namespace
 
 std::pair<int, int> thesis_case(const std::string& name) {
@@ -131,7 +139,8 @@ nlohmann::json NavSession::plan(int from, int to, const std::string& method, con
     query.from_node = from;
     query.to_node = to;
     const PlanResult result = planner->plan(*data_.decoder, query);
-    const std::vector<int> decoded = matcher_.route(*data_.decoder, result.path, settings.similarity);
+    std::vector<int> decoded = matcher_.route(*data_.decoder, result.path, settings.similarity);
+    pin_ends(decoded, from, to);
     const double seconds = seconds_since(start);
     const std::vector<int>& route = result.graph_route.empty() ? decoded : result.graph_route;
 
@@ -210,6 +219,7 @@ nlohmann::json NavSession::benchmark(int pairs, std::uint64_t seed, const std::v
                 const PlanResult result = planner->plan(*data_.decoder, query);
                 route = result.graph_route.empty() ? matcher_.route(*data_.decoder, result.path, settings.similarity)
                                                    : result.graph_route;
+                pin_ends(route, a, b);
             } catch (const InputError&) {
                 ++failures;  // disconnected graph: counted as not followable
             }

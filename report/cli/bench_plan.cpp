@@ -33,6 +33,11 @@ MatrixRf random_matrix(int rows, int cols, std::mt19937& random, float scale) {
     return m;
 }
 
+// One line per measurement as soon as it is taken (stderr), so a slow machine shows progress.
+void note(bool json, const char* what, double value, const char* unit) {
+    if (!json) std::fprintf(stderr, "  ... %-28s %10.3f %s\n", what, value, unit);
+}
+
 }  // namespace
 
 nlohmann::json bench_plan(bool json) {
@@ -53,14 +58,19 @@ nlohmann::json bench_plan(bool json) {
     const double decode_batch =
         time_seconds([&] { vae.decode(MatrixRf(latents.topRows(50))); }, 3);
     const double decode_single = time_seconds([&] { vae.decode(MatrixRf(latents.topRows(1))); }, 20);
+    note(json, "decode ms/image (batch 50)", 1000 * decode_batch / 50, "ms");
+    note(json, "decode one image", 1000 * decode_single, "ms");
     const double vjp_single =
         time_seconds([&] { vae.vjp(MatrixRf(latents.topRows(1)), MatrixRf::Ones(1, vae.output_dim())); }, 20);
+    note(json, "vjp one image", 1000 * vjp_single, "ms");
     const double gd_length = time_seconds([&] { length_sweeps = make_planner("gd-length", options)->plan(vae, query).sweeps; });
+    note(json, "gd-length 50x50", gd_length, "s");
     const double gd_energy = time_seconds([&] { energy_sweeps = make_planner("gd-energy", options)->plan(vae, query).sweeps; });
 
     GraphOptions graph_options;
     LatentGraph graph;
     const double build = time_seconds([&] { graph = build_latent_graph(vae, latents, graph_options); });
+    note(json, "graph build 1000 frames", build, "s");
     graph_options.jvp = true;
     const double build_jvp = time_seconds([&] { build_latent_graph(vae, latents, graph_options); });
     auto graph_ptr = std::make_shared<const LatentGraph>(graph);

@@ -1,13 +1,76 @@
-// Placeholder: registers `latentmap benchmark` until its real implementation lands.
+// `latentmap benchmark --run RUN [--pairs 200] [--seed S] [--methods LIST]`: every planner
+// on the same random start/goal pairs; RUN/benchmark.json and a table on stdout.
+#include <cstdio>
+#include <iostream>
+
 #include "core/common/error.h"
+#include "core/common/files.h"
 #include "report/cli/commands.h"
+#include "report/cli/nav_run.h"
 
 namespace lm::cli {
 
+namespace {
+
+struct BenchmarkFlags {
+    std::string run, methods, similarity = "euclidean";
+    int pairs = 200, points = 50, sweeps = 50, k = 10, samples = 1;
+    unsigned long long seed = 1;
+};
+
+std::string cell(const nlohmann::json& value, const char* format) {
+    if (value.is_null()) return "-";
+    char buffer[64];
+    std::snprintf(buffer, sizeof(buffer), format, value.get<double>());
+    return buffer;
+}
+
+void run_benchmark(const BenchmarkFlags& flags) {
+    std::vector<std::string> methods = flags.methods.empty() ? planner_names() : parse_name_list(flags.methods);
+    if (methods.empty()) throw_input_error("--methods", "expected planner names separated by commas");
+    for (const auto& m : methods) check_planner_name(m);
+    const Similarity similarity = parse_similarity(flags.similarity);
+    if (flags.pairs < 1) throw_input_error("--pairs", "expected at least 1");
+    if (flags.points < 2) throw_input_error("--points", "expected at least 2");
+    auto run = load_nav_run(flags.run);
+    NavSession& session = session_of(*run);
+    PlanSettings settings;
+    settings.planner.points = flags.points;
+    settings.planner.sweeps = flags.sweeps;
+    settings.planner.graph.k = flags.k;
+    settings.planner.graph.samples = flags.samples;
+    settings.similarity = similarity;
+    const nlohmann::json result = session.benchmark(flags.pairs, flags.seed, methods, settings,
+                                                    [](const std::string& line) { std::cerr << line << std::endl; });
+    const auto file = std::filesystem::path(flags.run) / "benchmark.json";
+    write_json_atomic(file, result);
+    std::printf("benchmark: %d random pairs, seed %llu, %d points, %s matching (ideal from poses: %d pairs)\n",
+                flags.pairs, flags.seed, flags.points, flags.similarity.c_str(), result["ideal_from_poses"].get<int>());
+    std::printf("%-11s %10s %9s %10s %9s %10s\n", "planner", "followable", "distinct", "max step", "length", "ms/plan");
+    for (const auto& p : result["planners"])
+        std::printf("%-11s %10s %9s %10s %9s %10.1f\n", p["method"].get<std::string>().c_str(),
+                    (p["followable_rate"].is_null() ? std::string("-") : cell(100.0 * p["followable_rate"].get<double>(), "%.1f%%")).c_str(), cell(p["median_distinct_ratio"], "%.2f").c_str(),
+                    cell(p["median_max_step_m"], "%.2f m").c_str(), cell(p["median_length_ratio"], "%.2f").c_str(),
+                    p["ms_per_plan"].get<double>());
+    std::printf("(followable = share of pairs whose every step is <= 0.5 m and <= 30 deg; medians over pairs)\n");
+    std::printf("-> %s\n", file.string().c_str());
+}
+
+}  // namespace
+
 void add_benchmark_command(CLI::App& app) {
-    auto* command = app.add_subcommand("benchmark", "(not implemented yet)");
-    command->allow_extras();
-    command->callback([] { throw InputError("benchmark: not implemented yet"); });
+    auto flags = std::make_shared<BenchmarkFlags>();
+    auto* command = app.add_subcommand("benchmark", "Every planner on random start/goal pairs, scored on ground truth");
+    command->add_option("--run", flags->run, "Run folder")->required();
+    command->add_option("--pairs", flags->pairs, "Random start/goal pairs")->capture_default_str();
+    command->add_option("--seed", flags->seed, "Seed of the pairs")->capture_default_str();
+    command->add_option("--methods", flags->methods, "Planners, comma separated (default: all)");
+    command->add_option("--points", flags->points, "Points on each path")->capture_default_str();
+    command->add_option("--similarity", flags->similarity, "euclidean | ssim | latent")->capture_default_str();
+    command->add_option("--sweeps", flags->sweeps, "Descent sweeps")->capture_default_str();
+    command->add_option("--k", flags->k, "Graph neighbours per frame")->capture_default_str();
+    command->add_option("--samples", flags->samples, "Interior samples per graph edge")->capture_default_str();
+    command->callback([flags] { run_benchmark(*flags); });
 }
 
 }  // namespace lm::cli

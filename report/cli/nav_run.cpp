@@ -1,0 +1,84 @@
+#include "report/cli/nav_run.h"
+
+#include <sstream>
+
+#include "core/common/error.h"
+#include "core/common/files.h"
+#include "core/data/dataset.h"
+#include "core/model/vae.h"
+
+namespace lm::cli {
+
+struct NavRun {
+    Vae vae;
+    std::unique_ptr<NavSession> session;
+    explicit NavRun(Vae v) : vae(std::move(v)) {}
+};
+
+NavSession& session_of(NavRun& run) { return *run.session; }
+
+std::shared_ptr<NavRun> load_nav_run(const std::filesystem::path& run) {
+    if (!std::filesystem::is_directory(run)) throw_input_error(run.string(), "expected a run folder");
+    const auto model_file = run / "model.lmv";
+    if (!std::filesystem::exists(model_file))
+        throw_input_error(model_file.string(), "no model in this run folder (train one with `latentmap train`)");
+    const auto config_file = run / "config.json";
+    const nlohmann::json config = read_json(config_file);
+    if (!config.contains("data") || !config["data"].is_string())
+        throw_input_error(config_file.string(), "field \"data\": expected the data set folder");
+    auto loaded = std::make_shared<NavRun>(load_vae(model_file));
+    const Vae& vae = loaded->vae;
+    const Dataset dataset = load_dataset(config["data"].get<std::string>(), vae.config().width);
+    if (dataset.frames.cols() != vae.output_dim())
+        throw_input_error(config["data"].get<std::string>(), "frames do not match the model's image size");
+
+    NavData data;
+    data.decoder = &loaded->vae;
+    data.width = dataset.width;
+    data.height = dataset.height;
+    data.channels = dataset.channels;
+    data.frames = dataset.frames;
+    data.latents.resize(dataset.count(), vae.latent_dim());
+    for (int start = 0; start < dataset.count(); start += 100) {
+        const int rows = std::min(100, dataset.count() - start);
+        MatrixRf mu, logvar;
+        vae.encode(dataset.frames.middleRows(start, rows), mu, logvar);
+        data.latents.middleRows(start, rows) = mu;
+    }
+    data.poses = dataset.poses;
+    data.key = sha256_file(model_file) + "|" + dataset.hash;
+    data.cache_folder = run;
+    loaded->session = std::make_unique<NavSession>(std::move(data));
+    return loaded;
+}
+
+std::vector<int> parse_frame_list(const std::string& option, const std::string& text, int count) {
+    std::vector<int> rows;
+    std::stringstream stream(text);
+    std::string token;
+    while (std::getline(stream, token, ',')) {
+        if (token.empty()) continue;
+        size_t used = 0;
+        long long frame = 0;
+        try {
+            frame = std::stoll(token, &used);
+        } catch (const std::exception&) {
+            used = 0;
+        }
+        if (used != token.size()) throw_input_error(option, "expected frame numbers separated by commas, got '" + token + "'");
+        rows.push_back(frame_row(option, frame, count));
+    }
+    if (rows.empty()) throw_input_error(option, "expected at least one frame number");
+    return rows;
+}
+
+std::vector<std::string> parse_name_list(const std::string& text) {
+    std::vector<std::string> names;
+    std::stringstream stream(text);
+    std::string token;
+    while (std::getline(stream, token, ','))
+        if (!token.empty()) names.push_back(token);
+    return names;
+}
+
+}  // namespace lm::cli

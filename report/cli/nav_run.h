@@ -1,0 +1,23 @@
+// Loads a run folder for the navigation commands (plan, benchmark): RUN/model.lmv, the data
+// set named by RUN/config.json's "data", the encoder means of every frame, and a NavSession
+// whose graphs are cached in RUN/. throws InputError naming the missing or bad file.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/nav/session.h"
+
+namespace lm::cli {
+
+struct NavRun;  // owns the model and data set behind the session
+std::shared_ptr<NavRun> load_nav_run(const std::filesystem::path& run);
+NavSession& session_of(NavRun& run);
+
+// "1,2,5" -> rows {0,1,4}; throws InputError naming `option` on a bad or out-of-range number.
+std::vector<int> parse_frame_list(const std::string& option, const std::string& text, int count);
+std::vector<std::string> parse_name_list(const std::string& text);
+
+}  // namespace lm::cli

@@ -1,0 +1,69 @@
+// End to end: a tiny house tour, a tiny model trained for a few epochs, then `plan` and
+// `benchmark`. Followable rates are printed (recorded), not asserted: thresholds belong to
+// the benchmark on the default house, not to timed tests.
+#include <catch2/catch.hpp>
+
+#include <iostream>
+
+#include "core/common/files.h"
+#include "tests/support.h"
+
+using namespace lm;
+
+TEST_CASE("plan and benchmark run end to end on a tiny trained run", "[nav][cli]") {
+    test::TempDir dir("navcli");
+    const std::string data = (dir / "data").string(), run = (dir / "run").string();
+    auto house = test::run_cli("house --out " + data + " --frames 60 --size 20 --seed 2");
+    REQUIRE(house.exit_code == 0);
+    auto train = test::run_cli("train --data " + data + " --out " + run +
+                               " --size 20 --filters 4 --hidden 16 --latent 2 --epochs 3 --threads 1 --seed 1");
+    INFO(train.output);
+    REQUIRE(train.exit_code == 0);
+
+    auto plan = test::run_cli("plan --run " + run + " --from 3 --to 50 --method gd-energy --points 20 --sweeps 5");
+    INFO(plan.output);
+    REQUIRE(plan.exit_code == 0);
+    const nlohmann::json j = read_json(dir / "run/plans/3-50-gd-energy.json");
+    for (const char* key : {"from", "to", "case", "method", "points", "similarity", "path", "route", "graph_route",
+                            "decoded_route", "ideal_route", "ideal_path", "metrics", "distdiff", "neighbours", "history",
+                            "seconds"})
+        CHECK(j.contains(key));
+    CHECK(j["route"].size() == 20);
+    CHECK(j["metrics"]["followable"].is_boolean());
+
+    auto graph = test::run_cli("plan --run " + run + " --from 3 --to 50 --method graph-tour --points 20");
+    INFO(graph.output);
+    REQUIRE(graph.exit_code == 0);
+    CHECK(std::filesystem::exists(dir / "run/graph-k10-tour.bin"));
+    CHECK(read_json(dir / "run/plans/3-50-graph-tour.json")["graph_route"].size() == 20);
+
+    auto bench = test::run_cli("benchmark --run " + run + " --pairs 8 --seed 2 --points 20 --sweeps 5");
+    INFO(bench.output);
+    REQUIRE(bench.exit_code == 0);
+    const nlohmann::json b = read_json(dir / "run/benchmark.json");
+    CHECK(b["pairs"] == 8);
+    REQUIRE(b["planners"].size() == 5);
+    for (const auto& p : b["planners"]) {
+        for (const char* key : {"method", "followable_rate", "median_distinct_ratio", "median_max_step_m",
+                                "median_length_ratio", "ms_per_plan", "followable", "distinct_ratio", "max_step_m",
+                                "length_ratio"})
+            CHECK(p.contains(key));
+        std::cout << "[nav] tiny run, " << p["method"].get<std::string>() << ": followable rate "
+                  << p["followable_rate"].dump() << std::endl;
+    }
+
+    // Bad input: exit 2 with one line naming the input.
+    auto out_of_range = test::run_cli("plan --run " + run + " --from 3 --to 61");
+    CHECK(out_of_range.exit_code == 2);
+    CHECK(out_of_range.output.find("--to") != std::string::npos);
+    auto unknown = test::run_cli("plan --run " + run + " --from 3 --to 5 --method teleport");
+    CHECK(unknown.exit_code == 2);
+    CHECK(unknown.output.find("--method") != std::string::npos);
+    auto no_model = test::run_cli("plan --run " + data + " --from 3 --to 5");
+    CHECK(no_model.exit_code == 2);
+    CHECK(no_model.output.find("model.lmv") != std::string::npos);
+    auto bad_case = test::run_cli("plan --run " + run + " --case case1");  // frame 300 of 60
+    CHECK(bad_case.exit_code == 2);
+    auto bad_methods = test::run_cli("benchmark --run " + run + " --methods straight,nope");
+    CHECK(bad_methods.exit_code == 2);
+}
