@@ -40,6 +40,14 @@ std::string case_thesis(const std::string& key, int offset) {
            " (another start/goal pair)";
 }
 
+// Which plan of a case the per-case figures come from: the thesis's planner first.
+int figure_rank(const std::string& method) {
+    static const char* k_order[] = {"gd-length", "gd-energy", "graph-tour", "graph", "straight"};
+    for (int i = 0; i < 5; ++i)
+        if (method == k_order[i]) return i;
+    return 9;
+}
+
 std::string pair_title(const std::string& key, const PlanFile& plan) {
     const std::string frames = "frame " + std::to_string(plan.from) + " → " + std::to_string(plan.to);
     const std::string title = case_title(key);
@@ -239,7 +247,8 @@ std::string map_section(const RunFolder& run, ReportBuilder& b) {
     figs += b.figure("samples.png", "Images decoded from samples of the prior N(0, I).",
                      "Fig 4.3 (the thesis shows MNIST samples of related work for comparison)", run.has_model);
     figs += b.figure("reconstructions.png", "Training frames beside their reconstructions through encoder and decoder.",
-                     "Fig 4.4 (the thesis shows related work's reconstructions)", run.has_model && run.data_found);
+                     "Fig 4.4 (the thesis shows related work's reconstructions)",
+                     run.has_model && run.data_found && run.has_latent);
     figs += b.figure("latent-map.png",
                      "Encoded training frames (two latent dimensions or PCA) coloured by room, the tour order as a "
                      "thin line, planned paths on top.",
@@ -306,16 +315,23 @@ std::string navigation_section(const RunFolder& run, ReportBuilder& b) {
                                  "</code>: generated images over their nearest real frames (" +
                                  html::escape(html::value_text(field(plan->json, "similarity"))) +
                                  " similarity); repeated frames are marked.",
-                             case_thesis(key, 0), true, "span");
+                             case_thesis(key, 0), run.data_found, "span");
         }
-        bool ideal = false, distdiff = false, neighbours = false, history = false;
+        // The per-case figures are drawn from one plan, the thesis's method first (as `figures` does).
+        const PlanFile* lead = *std::min_element(plans.begin(), plans.end(), [](const PlanFile* a, const PlanFile* c) {
+            return figure_rank(a->method) < figure_rank(c->method);
+        });
+        const bool ideal = nonempty_array(field(lead->json, "ideal_route"));
+        const bool ideal_path = nonempty_array(field(lead->json, "ideal_path"));
+        const json& dd = field(lead->json, "distdiff");
+        const bool distdiff = nonempty_array(field(dd, "image")) || nonempty_array(field(dd, "latent"));
+        const json& nb = field(lead->json, "neighbours");
+        const bool neighbours_image = nonempty_array(field(nb, "route_image"));
+        const bool neighbours_latent = nonempty_array(field(nb, "route_latent"));
+        bool history = false;
         for (const PlanFile* plan : plans) {
-            ideal = ideal || nonempty_array(field(plan->json, "ideal_route"));
-            const json& dd = field(plan->json, "distdiff");
-            distdiff = distdiff || nonempty_array(field(dd, "image")) || nonempty_array(field(dd, "latent"));
-            const json& nb = field(plan->json, "neighbours");
-            neighbours = neighbours || nonempty_array(field(nb, "route_image")) || nonempty_array(field(nb, "ideal_image"));
-            history = history || nonempty_array(field(field(plan->json, "history"), "length"));
+            const json& h = field(plan->json, "history");
+            history = history || nonempty_array(field(h, "length")) || nonempty_array(field(h, "energy"));
         }
         figs += b.figure("route-" + key + "-ideal.png",
                          "The ideal route" + std::string(points ? " (" + std::to_string(points) + " frames)" : "") +
@@ -323,7 +339,7 @@ std::string navigation_section(const RunFolder& run, ReportBuilder& b) {
                          case_thesis(key, 1), ideal && run.data_found, "span");
         figs += b.figure("route-" + key + "-reconstructed.png",
                          "The ideal route's frames fed through encoder and decoder.", case_thesis(key, 2),
-                         ideal && run.has_model, "span");
+                         ideal_path && run.has_model, "span");
         figs += b.figure("overlay-" + key + ".png",
                          "Floor plan with each planner's route as numbered frames in order; steps over 0.5 m in red, "
                          "the ideal route dashed, start and goal marked.",
@@ -336,10 +352,10 @@ std::string navigation_section(const RunFolder& run, ReportBuilder& b) {
         figs += b.figure("neighbours-image-" + key + ".png",
                          "Distances between neighbouring images: planned route (blue) against the ideal route (red), "
                          "shared bins.",
-                         case_thesis(key, 4), neighbours);
+                         case_thesis(key, 4), neighbours_image);
         figs += b.figure("neighbours-latent-" + key + ".png",
                          "Distances between neighbouring latent points: planned path (left) and ideal path (right).",
-                         case_thesis(key, 5), neighbours);
+                         case_thesis(key, 5), neighbours_latent);
         figs += b.figure("convergence-" + key + ".png", "Path length and curve energy per sweep of the descent planners.",
                          "", history);
         if (!figs.empty()) out += "<div class=\"figures\">\n" + figs + "</div>\n";
