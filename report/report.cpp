@@ -422,7 +422,7 @@ std::string md_cell(const json& value) { return html::value_text(value); }
 
 std::string summary_markdown(const RunFolder& run) {
     std::string md = "### latentmap run `" + run.name + "` (revision `" LATENTMAP_REVISION "`)\n\n";
-    md += "| | |\n|---|---:|\n";
+    md += "| run | `" + run.name + "` |\n|---|---:|\n";
     if (run.data_found) md += "| frames | " + std::to_string(run.frame_files.size()) + " |\n";
     md += "| latent size | " + html::number(run.latent_size()) + " |\n";
     if (!run.history.empty()) {
