@@ -40,6 +40,20 @@ std::string case_thesis(const std::string& key, int offset) {
            " (another start/goal pair)";
 }
 
+// Real-frame figures need PNG frames at the model's size (what `figures` loads); else it skips them.
+bool frames_usable(const RunFolder& run) {
+    if (!run.data_found || run.frame_files.empty()) return false;
+    const json& model = field(run.config, "model");
+    const int width = field(model, "width").is_number_integer() ? field(model, "width").get<int>() : 0;
+    const int height = field(model, "height").is_number_integer() ? field(model, "height").get<int>() : 0;
+    for (const auto& file : run.frame_files) {
+        const auto size = html::png_size(file);
+        if (!size) return false;
+        if (width > 0 && height > 0 && (size->width != width || size->height != height)) return false;
+    }
+    return true;
+}
+
 // Which plan of a case the per-case figures come from: the thesis's planner first.
 int figure_rank(const std::string& method) {
     static const char* k_order[] = {"gd-length", "gd-energy", "graph-tour", "graph", "straight"};
@@ -248,7 +262,7 @@ std::string map_section(const RunFolder& run, ReportBuilder& b) {
                      "Fig 4.3 (the thesis shows MNIST samples of related work for comparison)", run.has_model);
     figs += b.figure("reconstructions.png", "Training frames beside their reconstructions through encoder and decoder.",
                      "Fig 4.4 (the thesis shows related work's reconstructions)",
-                     run.has_model && run.data_found && run.has_latent);
+                     run.has_model && frames_usable(run) && run.has_latent);
     figs += b.figure("latent-map.png",
                      "Encoded training frames (two latent dimensions or PCA) coloured by room, the tour order as a "
                      "thin line, planned paths on top.",
@@ -281,6 +295,9 @@ std::string navigation_section(const RunFolder& run, ReportBuilder& b) {
         out += "</section>\n";
         return out;
     }
+    const bool frames_ok = frames_usable(run);
+    if (run.data_found && !frames_ok)
+        out += b.note_html("The data set's frames are not PNG files at the model's size: no real-frame route strips.");
     if (!run.has_poses) out += b.note_html("The data set has no poses: no overlay figures and no step, heading or length metrics.");
     else if (!run.has_floorplan) out += b.note_html("The data set has no floor plan: no overlay figures.");
     for (const auto& key : run.plan_keys()) {
@@ -315,7 +332,7 @@ std::string navigation_section(const RunFolder& run, ReportBuilder& b) {
                                  "</code>: generated images over their nearest real frames (" +
                                  html::escape(html::value_text(field(plan->json, "similarity"))) +
                                  " similarity); repeated frames are marked.",
-                             case_thesis(key, 0), run.data_found, "span");
+                             case_thesis(key, 0), frames_ok, "span");
         }
         // The per-case figures are drawn from one plan, the thesis's method first (as `figures` does).
         const PlanFile* lead = *std::min_element(plans.begin(), plans.end(), [](const PlanFile* a, const PlanFile* c) {
@@ -336,7 +353,7 @@ std::string navigation_section(const RunFolder& run, ReportBuilder& b) {
         figs += b.figure("route-" + key + "-ideal.png",
                          "The ideal route" + std::string(points ? " (" + std::to_string(points) + " frames)" : "") +
                              ": given with --ideal, or the shortest path through the pose graph.",
-                         case_thesis(key, 1), ideal && run.data_found, "span");
+                         case_thesis(key, 1), ideal && frames_ok, "span");
         figs += b.figure("route-" + key + "-reconstructed.png",
                          "The ideal route's frames fed through encoder and decoder.", case_thesis(key, 2),
                          ideal_path && run.has_model, "span");

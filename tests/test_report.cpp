@@ -204,3 +204,18 @@ TEST_CASE("base64 and number formatting give known answers", "[report]") {
     CHECK(test::html_balance_error("<p><b>x</p></b>") != "");
     CHECK(test::html_balance_error("<div><img src=\"a\"><br></div>") == "");
 }
+
+TEST_CASE("report does not demand real-frame figures when the frames do not fit the model", "[report]") {
+    test::TempDir dir("report");
+    const auto run = test::make_fixture_run(dir.path());
+    auto config = read_json(run / "config.json");
+    config["model"]["width"] = 16;  // the fixture's frames are 8x8: `figures` would skip real-frame strips
+    write_json_atomic(run / "config.json", config);
+    fs::remove(run / "figures" / "route-case1-graph.png");
+    fs::remove(run / "figures" / "route-case1-ideal.png");
+    const ReportResult result = write_report(run);
+    const std::string page = read_file(result.index);
+    CHECK(contains(page, "not PNG files at the model&#39;s size"));
+    CHECK_FALSE(contains(page, "route-case1-graph.png"));
+    CHECK(contains(page, "route-case1-gd-length.png"));  // present files are still shown
+}
