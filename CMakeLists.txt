@@ -44,14 +44,7 @@ if(LATENTMAP_SANITIZE)
   target_compile_options(latentmap_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(latentmap_flags INTERFACE -fsanitize=address,undefined)
 endif()
-# Sources this build was made from, for PNG text chunks and manifests.
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE LATENTMAP_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT LATENTMAP_REVISION)
-  set(LATENTMAP_REVISION "unknown")
-endif()
 target_compile_definitions(latentmap_flags INTERFACE
-  LATENTMAP_REVISION="${LATENTMAP_REVISION}"
   LATENTMAP_VERSION="${PROJECT_VERSION}"
   LATENTMAP_ASSET_DIR="${CMAKE_SOURCE_DIR}/assets")
 

@@ -1,3 +1,4 @@
+#include "core/common/version.h"
 #include "report/compare.h"
 
 #include <algorithm>
@@ -342,8 +343,8 @@ CompareResult write_comparison(const std::vector<fs::path>& run_dirs, const fs::
         body += "<h3>Figures in only some runs</h3>\n<ul class=\"compact\">\n" + partial_html + "</ul>\n";
     body += "</section>\n";
     const std::string page = html::page_begin("latentmap comparison") + body +
-                             html::page_end("Written by <code>latentmap compare</code> " LATENTMAP_VERSION
-                                            " (" LATENTMAP_REVISION ").");
+                             html::page_end("Written by <code>latentmap compare</code> " + std::string(lm::program_version()) +
+                                            " (" + lm::source_revision() + ").");
     result.index = out / "index.html";
     write_file_atomic(result.index, page);
 

@@ -1,3 +1,4 @@
+#include "core/common/version.h"
 #include "report/html.h"
 
 #include <cmath>
@@ -160,8 +161,8 @@ std::string figure(const std::string& src, const std::string& alt, const std::st
 
 nlohmann::json library_versions() {
     nlohmann::json v;
-    v["latentmap"] = LATENTMAP_VERSION;
-    v["revision"] = LATENTMAP_REVISION;
+    v["latentmap"] = lm::program_version();
+    v["revision"] = lm::source_revision();
     v["eigen"] = std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) + "." +
                  std::to_string(EIGEN_MINOR_VERSION);
     v["opencv"] = CV_VERSION;

@@ -1,3 +1,4 @@
+#include "core/common/version.h"
 #include "report/report.h"
 
 #include <algorithm>
@@ -423,7 +424,7 @@ std::string run_card_section(const RunFolder& run, const json& versions) {
         {html::text_cell("training seed"), html::json_cell(field(run.config, "seed"))},
         {html::text_cell("benchmark seed"), html::json_cell(run.benchmark ? field(*run.benchmark, "seed") : k_null)},
         {html::text_cell("data hash"), html::raw_cell("<code>" + html::escape(html::value_text(field(run.config, "data_hash"))) + "</code>")},
-        {html::text_cell("revision"), html::raw_cell("<code>" + html::escape(LATENTMAP_REVISION) + "</code>")},
+        {html::text_cell("revision"), html::raw_cell("<code>" + html::escape(lm::source_revision()) + "</code>")},
     };
     out += html::table({"", "value"}, ids, "Seeds and identity", false);
     std::vector<std::vector<html::Cell>> libs;
@@ -438,7 +439,7 @@ std::string run_card_section(const RunFolder& run, const json& versions) {
 std::string md_cell(const json& value) { return html::value_text(value); }
 
 std::string summary_markdown(const RunFolder& run) {
-    std::string md = "### latentmap run `" + run.name + "` (revision `" LATENTMAP_REVISION "`)\n\n";
+    std::string md = "### latentmap run `" + run.name + "` (revision `" + std::string(lm::source_revision()) + "`)\n\n";
     md += "| run | `" + run.name + "` |\n|---|---:|\n";
     if (run.data_found) md += "| frames | " + std::to_string(run.frame_files.size()) + " |\n";
     md += "| latent size | " + html::number(run.latent_size()) + " |\n";
@@ -494,7 +495,7 @@ json manifest_json(const RunFolder& run, const json& versions) {
     seeds["train"] = field(run.config, "seed");
     seeds["benchmark"] = run.benchmark ? field(*run.benchmark, "seed") : k_null;
     return {{"run", run.name},
-            {"revision", LATENTMAP_REVISION},
+            {"revision", lm::source_revision()},
             {"parameters", run.config},
             {"seeds", seeds},
             {"data", field(run.config, "data")},
@@ -539,7 +540,7 @@ ReportResult write_report(const fs::path& run_dir, const ReportOptions& options)
     std::string head = "<header>\n<h1>latentmap report: " + html::escape(run.name) + "</h1>\n";
     head += "<p class=\"subtitle\">A representation map of a camera tour learned by a variational autoencoder, and "
             "routes planned on it — after <i>Learning a Representation Map for Robot Navigation using Deep "
-            "Variational Autoencoder</i>. Revision <code>" LATENTMAP_REVISION "</code>.</p>\n";
+            "Variational Autoencoder</i>. Revision <code>" + std::string(lm::source_revision()) + "</code>.</p>\n";
     head += "<div class=\"headline\">";
     if (run.data_found) head += headline_item("frames", std::to_string(run.frame_files.size()));
     if (run.latent_size() > 0) head += headline_item("latent size", std::to_string(run.latent_size()));
@@ -558,7 +559,7 @@ ReportResult write_report(const fs::path& run_dir, const ReportOptions& options)
     head += "<nav class=\"toc\"><a href=\"#data\">1. Data set</a><a href=\"#training\">2. Training</a><a href=\"#map\">3. The "
             "map</a><a href=\"#navigation\">4. Navigation</a><a href=\"#benchmark\">5. Benchmark</a><a href=\"#run-card\">6. "
             "Run card</a></nav>\n</header>\n";
-    const std::string footer = "Written by <code>latentmap report</code> " LATENTMAP_VERSION " (" LATENTMAP_REVISION
+    const std::string footer = "Written by <code>latentmap report</code> " + std::string(lm::program_version()) + " (" + lm::source_revision() +
                                ") from <code>" + html::escape(run.dir.string()) + "</code>.";
     const std::string page = html::page_begin("latentmap report: " + run.name) + head + body + html::page_end(footer);
 

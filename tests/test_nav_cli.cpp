@@ -2,6 +2,7 @@
 // `benchmark`. Followable rates are printed (recorded), not asserted: thresholds belong to
 // the benchmark on the default house, not to timed tests.
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 
 #include <iostream>
 

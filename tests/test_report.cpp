@@ -1,6 +1,7 @@
 // The HTML report of a run: every figure its data allows, images that exist, balanced HTML,
 // tables holding the numbers of benchmark.json and the plans, the manifest, single-file mode,
 // and exit 2 naming a missing figure.
+#include "core/common/version.h"
 #include <catch2/catch.hpp>
 
 #include <nlohmann/json.hpp>
@@ -90,7 +91,7 @@ TEST_CASE("report tables hold the numbers of benchmark.json, the plans and histo
     // Run card: parameters, seeds, hash, revision, library versions.
     CHECK(contains(page, "<td class=\"key\">model.latent</td>"));
     CHECK(contains(page, "ab12cd34ef564"));
-    CHECK(contains(page, LATENTMAP_REVISION));
+    CHECK(contains(page, lm::source_revision()));
     for (const char* library : {"eigen", "opencv", "onednn", "libpng", "freetype"}) CHECK(contains(page, std::string("<td>") + library + "</td>"));
     // Provenance from dataset.json.
     CHECK(contains(page, "<td class=\"key\">source.kind</td><td>house</td>"));
@@ -104,7 +105,7 @@ TEST_CASE("report writes summary.md and a manifest of every file with its SHA-25
     CHECK(contains(summary, "| case1 | gd-length | 3/5 | 0.6 | no | 2.5 | 1.25 |"));
     CHECK(contains(summary, "| gd-energy | 0.9 | 0.8125 | 0.4375 | 1.188 | 35.5 |"));
     const auto manifest = read_json(result.manifest);
-    CHECK(manifest["revision"] == LATENTMAP_REVISION);
+    CHECK(manifest["revision"] == lm::source_revision());
     CHECK(manifest["parameters"]["lr"] == 0.001);
     CHECK(manifest["versions"].contains("opencv"));
     std::set<std::string> listed;

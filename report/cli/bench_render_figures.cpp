@@ -1,6 +1,7 @@
 // Figure timings for `latentmap bench render`: a 15×15 grid slice of the thesis network
 // (random weights; 225 decodes plus k-means, drawing and PNG encoding) and every figure of a
 // synthetic run (300 frames, 4-d latent, 50-point plans) written to a temporary folder.
+#include "core/common/version.h"
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -55,7 +56,7 @@ nlohmann::json bench_render_figures(bool json) {
     const std::filesystem::path folder =
         std::filesystem::temp_directory_path() / ("latentmap-bench-figures-" + std::to_string(std::random_device{}() % 1000000));
     start = std::chrono::steady_clock::now();
-    const auto outcomes = render_run_figures(run->inputs, folder, {{"revision", LATENTMAP_REVISION}});
+    const auto outcomes = render_run_figures(run->inputs, folder, {{"revision", lm::source_revision()}});
     const double all_s = since(start);
     std::error_code ec;
     std::filesystem::remove_all(folder, ec);

@@ -3,6 +3,7 @@
 // stage's command line and the keys of the stages it reads); a stage whose key matches the
 // one recorded after its last success, and whose output exists, is reused, so a second
 // demo finishes in seconds and a changed parameter reruns exactly what depends on it.
+#include "core/common/version.h"
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -44,7 +45,7 @@ public:
     // Returns the stage's key, for the stages that depend on it.
     std::string run(const std::string& name, const std::vector<std::string>& arguments,
                     const fs::path& output, const std::string& upstream_key) {
-        const std::string key = sha256_hex(std::string(LATENTMAP_REVISION) + "\n" + join(arguments) + "\n" + upstream_key);
+        const std::string key = sha256_hex(std::string(lm::source_revision()) + "\n" + join(arguments) + "\n" + upstream_key);
         const fs::path stamp = stamps_ / (name + ".key");
         std::error_code ec;
         ++index_;

@@ -1,5 +1,6 @@
 // `latentmap figures --run RUN`: every catalogue figure the run's files allow, into RUN/figures/.
 // Figures whose inputs are absent are listed as skipped with the reason; damaged inputs exit 2.
+#include "core/common/version.h"
 #include <chrono>
 #include <cstdio>
 
@@ -19,7 +20,7 @@ void add_figures_command(CLI::App& app) {
         if (!std::filesystem::is_directory(dir)) throw_input_error(dir.string(), "expected a run folder");
         auto loaded = load_figures_run(dir);
         for (const auto& note : loaded->notes) std::printf("note: %s\n", note.c_str());
-        const PngText text = {{"revision", LATENTMAP_REVISION}};
+        const PngText text = {{"revision", lm::source_revision()}};
         const auto outcomes = render_run_figures(loaded->inputs, dir / "figures", text);
         int written = 0, skipped = 0;
         for (const auto& o : outcomes) {

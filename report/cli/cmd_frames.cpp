@@ -2,6 +2,7 @@
 // folder (natural order), with optional ground-truth poses. Everything is read and checked
 // first, written into a temporary sibling folder, and renamed into place at the end, so bad
 // input leaves nothing half-written.
+#include "core/common/version.h"
 #include <unistd.h>
 
 #include <cstdio>
@@ -64,7 +65,7 @@ void run_frames(const FramesFlags& f) {
     }
     if (!poses.empty()) write_poses_csv(temporary / "poses.csv", poses);
     write_json_atomic(temporary / "dataset.json",
-                      {{"source", source}, {"size", f.size}, {"count", int(frames.images.size())}, {"revision", LATENTMAP_REVISION}});
+                      {{"source", source}, {"size", f.size}, {"count", int(frames.images.size())}, {"revision", lm::source_revision()}});
     // Swap the finished folder into place; an old DATA is moved aside first, then removed.
     const fs::path old = parent / ("." + out.filename().string() + ".old." + pid);
     const bool had_old = fs::exists(out, ec);

@@ -1,5 +1,6 @@
 // `latentmap house`: renders the built-in house tour into a data set folder
 // (frames/000001.png ..., poses.csv, floorplan.json, dataset.json; novel/ with --novel N).
+#include "core/common/version.h"
 #include <cstdio>
 #include <regex>
 
@@ -75,7 +76,7 @@ void run_house(const HouseFlags& f) {
         {"size", f.size},
         {"count", f.frames},
         {"novel", f.novel},
-        {"revision", LATENTMAP_REVISION}};
+        {"revision", lm::source_revision()}};
     if (f.novel > 0) {
         const std::vector<Pose> novel = novel_poses(plan, poses, f.novel, f.seed);
         render_set(renderer, novel, out / "novel", source + " novel", "house: novel views");
