@@ -29,6 +29,10 @@ struct DemoOptions {
 };
 
 const std::vector<std::string> k_methods = {"straight", "gd-length", "gd-energy", "graph", "graph-tour"};
+// The descent planners take seconds to minutes per plan at the thesis network's size, so the
+// benchmark's hundreds of pairs use the planners that answer in milliseconds; the three
+// cases are planned with all five.
+const std::string k_benchmark_methods = "straight,graph,graph-tour";
 const std::vector<std::string> k_cases = {"case1", "case2", "case3"};
 
 std::string join(const std::vector<std::string>& words) {
@@ -79,7 +83,7 @@ void run_demo(const DemoOptions& options) {
     const fs::path data = out / "house";
     const fs::path run = out / "run";
     const int frames = options.frames > 0 ? options.frames : (options.quick ? 240 : 1000);
-    const int epochs = options.epochs > 0 ? options.epochs : (options.quick ? 4 : 60);
+    const int epochs = options.epochs > 0 ? options.epochs : (options.quick ? 4 : 40);
     const int pairs = options.pairs > 0 ? options.pairs : (options.quick ? 12 : 200);
     const std::string seed = std::to_string(options.seed);
     fs::create_directories(out);
@@ -95,11 +99,16 @@ void run_demo(const DemoOptions& options) {
     std::string plans_key = train_key;
     for (const auto& name : k_cases)
         for (const auto& method : k_methods)
-            plans_key += stages.run("plan-" + name + "-" + method,
-                                    {"plan", "--run", run.string(), "--case", name, "--method", method},
-                                    run / "plans", train_key);
+        {
+            std::vector<std::string> arguments = {"plan", "--run", run.string(), "--case", name, "--method", method};
+            // The descent planners cost a batch-1 decode and VJP per point per sweep; --quick
+            // keeps them to a few sweeps so the whole study stays under a minute.
+            if (options.quick && method.rfind("gd-", 0) == 0) arguments.insert(arguments.end(), {"--sweeps", "5"});
+            plans_key += stages.run("plan-" + name + "-" + method, arguments, run / "plans", train_key);
+        }
     const std::string benchmark_key = stages.run(
-        "benchmark", {"benchmark", "--run", run.string(), "--pairs", std::to_string(pairs), "--seed", seed},
+        "benchmark",
+        {"benchmark", "--run", run.string(), "--pairs", std::to_string(pairs), "--seed", seed, "--methods", k_benchmark_methods},
         run / "benchmark.json", train_key);
     const std::string figures_key =
         stages.run("figures", {"figures", "--run", run.string()}, run / "figures", plans_key + benchmark_key);
@@ -116,7 +125,7 @@ void add_demo_command(CLI::App& app) {
     command->add_flag("--quick", options->quick, "Small and fast: 240 frames, 4 epochs, 12 benchmark pairs");
     command->add_option("--seed", options->seed, "Seed for the house, training and benchmark")->capture_default_str();
     command->add_option("--frames", options->frames, "Tour frames (default 1000, or 240 with --quick)")->check(CLI::Range(60, 20000));
-    command->add_option("--epochs", options->epochs, "Training epochs (default 60, or 4 with --quick)")->check(CLI::Range(1, 100000));
+    command->add_option("--epochs", options->epochs, "Training epochs (default 40, or 4 with --quick)")->check(CLI::Range(1, 100000));
     command->add_option("--pairs", options->pairs, "Benchmark pairs (default 200, or 12 with --quick)")->check(CLI::Range(1, 100000));
     command->callback([options] { run_demo(*options); });
 }
