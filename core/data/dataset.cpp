@@ -13,6 +13,7 @@
 
 #include "core/common/error.h"
 #include "core/common/files.h"
+#include "core/common/silenced_stderr.h"
 
 namespace lm {
 
@@ -31,6 +32,7 @@ cv::Mat decode_image(const std::string& bytes, const fs::path& file) {
     cv::Mat image;
     try {
         const cv::Mat raw(1, int(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data()));
+        SilencedStderr quiet;  // libpng's own complaint about a damaged file
         image = cv::imdecode(raw, cv::IMREAD_COLOR);
     } catch (const cv::Exception&) {
         image.release();

@@ -7,10 +7,14 @@
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/videoio.hpp>
+
 
 #include "core/common/error.h"
 #include "core/common/files.h"
+#include "core/common/silenced_stderr.h"
+
 
 namespace lm {
 
@@ -62,7 +66,12 @@ ImportedFrames import_video(const fs::path& file, double from_s, double to_s, in
     std::error_code ec;
     if (!fs::is_regular_file(file, ec)) throw_input_error(where, "no such video file");
     if (count < 1) throw_input_error("--count", "expected a positive number of frames");
-    cv::VideoCapture capture(file.string());
+    cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+    cv::VideoCapture capture;
+    {
+        lm::SilencedStderr quiet;
+        capture.open(file.string(), cv::CAP_FFMPEG);
+    }
     if (!capture.isOpened()) throw_input_error(where, "cannot open as a video");
     const double fps = capture.get(cv::CAP_PROP_FPS);
     const double frames = capture.get(cv::CAP_PROP_FRAME_COUNT);
@@ -124,7 +133,12 @@ ImportedFrames import_images(const fs::path& folder, int count, int size) {
     for (int k = 0; k < count; ++k) {
         const int i = int((long long)(k) * n / count);
         const fs::path file = folder / names[i];
-        out.images.push_back(to_image8(cv::imread(file.string(), cv::IMREAD_UNCHANGED), size, file.string()));
+        cv::Mat decoded;
+        {
+            lm::SilencedStderr quiet;
+            decoded = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
+        }
+        out.images.push_back(to_image8(decoded, size, file.string()));
         // TUM names images by their timestamp ("1305031102.175304.png"); 7-Scenes by number.
         std::string stem = names[i].substr(0, names[i].find_last_of('.'));
         char* end = nullptr;

@@ -12,11 +12,15 @@ namespace lm {
 
 namespace {
 
+// libpng's default handlers print to stderr; ours stay quiet (the caller reports one line).
+[[noreturn]] void quiet_error(png_structp png, png_const_charp) { png_longjmp(png, 1); }
+void quiet_warning(png_structp, png_const_charp) {}
+
 // Owns a png_struct and its info struct, for either direction.
 class PngWriteHandle {
 public:
     PngWriteHandle() {
-        png_ = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+        png_ = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, quiet_error, quiet_warning);
         if (png_) info_ = png_create_info_struct(png_);
     }
     ~PngWriteHandle() { png_destroy_write_struct(&png_, info_ ? &info_ : nullptr); }
@@ -33,7 +37,7 @@ private:
 class PngReadHandle {
 public:
     PngReadHandle() {
-        png_ = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+        png_ = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, quiet_error, quiet_warning);
         if (png_) info_ = png_create_info_struct(png_);
     }
     ~PngReadHandle() { png_destroy_read_struct(&png_, info_ ? &info_ : nullptr, nullptr); }
