@@ -1,6 +1,7 @@
 // `latentmap train`: trains the VAE on a data set folder into a run folder.
 #include <iostream>
 
+#include "core/common/run_lock.h"
 #include "core/common/error.h"
 #include "core/data/dataset.h"
 #include "core/model/trainer.h"
@@ -44,6 +45,7 @@ void add_train_command(CLI::App& app) {
         const Dataset data = load_dataset(flags->data, flags->size);
         std::cout << "training on " << data.count() << " frames of " << data.width << "x" << data.height << " from "
                   << data.folder.string() << std::endl;
+        const RunLock lock(flags->out);  // one writer per run folder
         const TrainResult result = train_run(data, flags->out, options, std::cout);
         if (!result.history.empty())
             std::cout << "final loss " << result.history.back().loss << " nats per image" << std::endl;
