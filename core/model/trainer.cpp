@@ -1,5 +1,7 @@
 #include "core/model/trainer.h"
 
+#include <csignal>
+
 #include <unistd.h>
 
 #include <chrono>
@@ -17,6 +19,12 @@
 #include "core/model/vae_impl.h"
 
 namespace lm {
+
+namespace {
+volatile std::sig_atomic_t g_stop_requested = 0;
+}  // namespace
+
+void request_training_stop() { g_stop_requested = 1; }
 
 namespace fs = std::filesystem;
 using nn::Pass;
@@ -300,7 +308,8 @@ TrainResult train_run(const Dataset& data, const fs::path& run, const TrainOptio
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         result.history.push_back({epoch, sum.loss / count, sum.reconstruction / count, sum.kl / count, seconds});
         write_history(run / "history.csv", result.history);
-        if (epoch % options.checkpoint_every == 0 || epoch == options.epochs) {
+        const bool stop_now = g_stop_requested != 0;
+        if (stop_now || epoch % options.checkpoint_every == 0 || epoch == options.epochs) {
             save_checkpoint(checkpoint, *vae, optimizer.get(), training_state(epoch));
             last_checkpoint = epoch;
         }
@@ -310,6 +319,13 @@ TrainResult train_run(const Dataset& data, const fs::path& run, const TrainOptio
                           options.epochs, result.history.back().loss, result.history.back().reconstruction,
                           result.history.back().kl, seconds);
             log << line << std::endl;
+        }
+        if (stop_now) {
+            if (bar) std::fprintf(stderr, "\n");
+            log << "interrupted: checkpoint of epoch " << epoch << " written to " << checkpoint.string()
+                << "; continue with --resume" << std::endl;
+            result.interrupted = true;
+            return result;
         }
         if (options.stop_after && epoch == options.stop_after) {
             if (bar) std::fprintf(stderr, "\n");

@@ -58,8 +58,13 @@ struct EpochRecord {
 
 struct TrainResult {
     std::vector<EpochRecord> history;  // every epoch so far, resumed ones included
-    bool completed = false;            // false when stopped by stop_after
+    bool completed = false;            // false when stopped by stop_after or request_training_stop
+    bool interrupted = false;          // stopped by request_training_stop
 };
+
+// Asks a running train_run to stop at the end of the current epoch, after writing a
+// checkpoint of that epoch (so --resume continues exactly). Async-signal-safe: SIGINT calls it.
+void request_training_stop();
 
 TrainResult train_run(const Dataset& data, const std::filesystem::path& run, const TrainOptions& options,
                       std::ostream& log);

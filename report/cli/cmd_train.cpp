@@ -2,6 +2,9 @@
 #include <iostream>
 
 #include "core/common/run_lock.h"
+#include "report/cli/app.h"
+
+#include <csignal>
 #include "core/common/error.h"
 #include "core/data/dataset.h"
 #include "core/model/trainer.h"
@@ -46,7 +49,15 @@ void add_train_command(CLI::App& app) {
         std::cout << "training on " << data.count() << " frames of " << data.width << "x" << data.height << " from "
                   << data.folder.string() << std::endl;
         const RunLock lock(flags->out);  // one writer per run folder
+        // SIGINT finishes the current epoch, writes its checkpoint and stops; a second SIGINT
+        // kills at once (every file is written atomically, so nothing is left half-written).
+        std::signal(SIGINT, [](int) {
+            request_training_stop();
+            std::signal(SIGINT, SIG_DFL);
+        });
         const TrainResult result = train_run(data, flags->out, options, std::cout);
+        std::signal(SIGINT, SIG_DFL);
+        if (result.interrupted) throw ExitCode{130};
         if (!result.history.empty())
             std::cout << "final loss " << result.history.back().loss << " nats per image" << std::endl;
         std::cout << "run folder: " << flags->out << std::endl;
