@@ -5,6 +5,8 @@
 
 #include <iostream>
 
+#include <nlohmann/json.hpp>
+
 #include "core/common/files.h"
 #include "tests/support.h"
 
