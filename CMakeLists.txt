@@ -44,14 +44,7 @@ if(LATENTMAP_SANITIZE)
   target_compile_options(latentmap_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(latentmap_flags INTERFACE -fsanitize=address,undefined)
 endif()
-# Sources this build was made from, for PNG text chunks and manifests.
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE LATENTMAP_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT LATENTMAP_REVISION)
-  set(LATENTMAP_REVISION "unknown")
-endif()
 target_compile_definitions(latentmap_flags INTERFACE
-  LATENTMAP_REVISION="${LATENTMAP_REVISION}"
   LATENTMAP_VERSION="${PROJECT_VERSION}"
   LATENTMAP_ASSET_DIR="${CMAKE_SOURCE_DIR}/assets")
 
@@ -62,7 +55,13 @@ target_include_directories(core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(core PUBLIC latentmap_flags Eigen3::Eigen nlohmann_json::nlohmann_json
   OpenMP::OpenMP_CXX Threads::Threads
   PRIVATE DNNL::dnnl ${OpenCV_LIBS} ZLIB::ZLIB OpenSSL::Crypto)
-target_include_directories(core PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_include_directories(core PRIVATE ${OpenCV_INCLUDE_DIRS} ${CMAKE_BINARY_DIR}/generated)
+# The source revision is refreshed on every build but rewritten only when it changes.
+add_custom_target(latentmap_revision
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/generated/revision.inc
+          -P ${CMAKE_SOURCE_DIR}/cmake/revision.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/revision.inc)
+add_dependencies(core latentmap_revision)
 
 # render: offscreen GL, fonts, PNG.
 file(GLOB_RECURSE RENDER_SOURCES CONFIGURE_DEPENDS render/*.cpp)

@@ -1,3 +1,4 @@
+#include "core/common/version.h"
 #include "report/report.h"
 
 #include <algorithm>
@@ -38,6 +39,28 @@ std::string case_thesis(const std::string& key, int offset) {
     if (index > 0) return fig_number(2 + 6 * (index - 1) + offset);
     return "like " + fig_number(2 + offset) + ", " + fig_number(8 + offset) + ", " + fig_number(14 + offset) +
            " (another start/goal pair)";
+}
+
+// Real-frame figures need PNG frames at the model's size (what `figures` loads); else it skips them.
+bool frames_usable(const RunFolder& run) {
+    if (!run.data_found || run.frame_files.empty()) return false;
+    const json& model = field(run.config, "model");
+    const int width = field(model, "width").is_number_integer() ? field(model, "width").get<int>() : 0;
+    const int height = field(model, "height").is_number_integer() ? field(model, "height").get<int>() : 0;
+    for (const auto& file : run.frame_files) {
+        const auto size = html::png_size(file);
+        if (!size) return false;
+        if (width > 0 && height > 0 && (size->width != width || size->height != height)) return false;
+    }
+    return true;
+}
+
+// Which plan of a case the per-case figures come from: the thesis's planner first.
+int figure_rank(const std::string& method) {
+    static const char* k_order[] = {"gd-length", "gd-energy", "graph-tour", "graph", "straight"};
+    for (int i = 0; i < 5; ++i)
+        if (method == k_order[i]) return i;
+    return 9;
 }
 
 std::string pair_title(const std::string& key, const PlanFile& plan) {
@@ -239,7 +262,8 @@ std::string map_section(const RunFolder& run, ReportBuilder& b) {
     figs += b.figure("samples.png", "Images decoded from samples of the prior N(0, I).",
                      "Fig 4.3 (the thesis shows MNIST samples of related work for comparison)", run.has_model);
     figs += b.figure("reconstructions.png", "Training frames beside their reconstructions through encoder and decoder.",
-                     "Fig 4.4 (the thesis shows related work's reconstructions)", run.has_model && run.data_found);
+                     "Fig 4.4 (the thesis shows related work's reconstructions)",
+                     run.has_model && frames_usable(run) && run.has_latent);
     figs += b.figure("latent-map.png",
                      "Encoded training frames (two latent dimensions or PCA) coloured by room, the tour order as a "
                      "thin line, planned paths on top.",
@@ -272,6 +296,9 @@ std::string navigation_section(const RunFolder& run, ReportBuilder& b) {
         out += "</section>\n";
         return out;
     }
+    const bool frames_ok = frames_usable(run);
+    if (run.data_found && !frames_ok)
+        out += b.note_html("The data set's frames are not PNG files at the model's size: no real-frame route strips.");
     if (!run.has_poses) out += b.note_html("The data set has no poses: no overlay figures and no step, heading or length metrics.");
     else if (!run.has_floorplan) out += b.note_html("The data set has no floor plan: no overlay figures.");
     for (const auto& key : run.plan_keys()) {
@@ -306,24 +333,31 @@ std::string navigation_section(const RunFolder& run, ReportBuilder& b) {
                                  "</code>: generated images over their nearest real frames (" +
                                  html::escape(html::value_text(field(plan->json, "similarity"))) +
                                  " similarity); repeated frames are marked.",
-                             case_thesis(key, 0), true, "span");
+                             case_thesis(key, 0), frames_ok, "span");
         }
-        bool ideal = false, distdiff = false, neighbours = false, history = false;
+        // The per-case figures are drawn from one plan, the thesis's method first (as `figures` does).
+        const PlanFile* lead = *std::min_element(plans.begin(), plans.end(), [](const PlanFile* a, const PlanFile* c) {
+            return figure_rank(a->method) < figure_rank(c->method);
+        });
+        const bool ideal = nonempty_array(field(lead->json, "ideal_route"));
+        const bool ideal_path = nonempty_array(field(lead->json, "ideal_path"));
+        const json& dd = field(lead->json, "distdiff");
+        const bool distdiff = nonempty_array(field(dd, "image")) || nonempty_array(field(dd, "latent"));
+        const json& nb = field(lead->json, "neighbours");
+        const bool neighbours_image = nonempty_array(field(nb, "route_image"));
+        const bool neighbours_latent = nonempty_array(field(nb, "route_latent"));
+        bool history = false;
         for (const PlanFile* plan : plans) {
-            ideal = ideal || nonempty_array(field(plan->json, "ideal_route"));
-            const json& dd = field(plan->json, "distdiff");
-            distdiff = distdiff || nonempty_array(field(dd, "image")) || nonempty_array(field(dd, "latent"));
-            const json& nb = field(plan->json, "neighbours");
-            neighbours = neighbours || nonempty_array(field(nb, "route_image")) || nonempty_array(field(nb, "ideal_image"));
-            history = history || nonempty_array(field(field(plan->json, "history"), "length"));
+            const json& h = field(plan->json, "history");
+            history = history || nonempty_array(field(h, "length")) || nonempty_array(field(h, "energy"));
         }
         figs += b.figure("route-" + key + "-ideal.png",
                          "The ideal route" + std::string(points ? " (" + std::to_string(points) + " frames)" : "") +
                              ": given with --ideal, or the shortest path through the pose graph.",
-                         case_thesis(key, 1), ideal && run.data_found, "span");
+                         case_thesis(key, 1), ideal && frames_ok, "span");
         figs += b.figure("route-" + key + "-reconstructed.png",
                          "The ideal route's frames fed through encoder and decoder.", case_thesis(key, 2),
-                         ideal && run.has_model, "span");
+                         ideal_path && run.has_model, "span");
         figs += b.figure("overlay-" + key + ".png",
                          "Floor plan with each planner's route as numbered frames in order; steps over 0.5 m in red, "
                          "the ideal route dashed, start and goal marked.",
@@ -336,10 +370,10 @@ std::string navigation_section(const RunFolder& run, ReportBuilder& b) {
         figs += b.figure("neighbours-image-" + key + ".png",
                          "Distances between neighbouring images: planned route (blue) against the ideal route (red), "
                          "shared bins.",
-                         case_thesis(key, 4), neighbours);
+                         case_thesis(key, 4), neighbours_image);
         figs += b.figure("neighbours-latent-" + key + ".png",
                          "Distances between neighbouring latent points: planned path (left) and ideal path (right).",
-                         case_thesis(key, 5), neighbours);
+                         case_thesis(key, 5), neighbours_latent);
         figs += b.figure("convergence-" + key + ".png", "Path length and curve energy per sweep of the descent planners.",
                          "", history);
         if (!figs.empty()) out += "<div class=\"figures\">\n" + figs + "</div>\n";
@@ -390,7 +424,7 @@ std::string run_card_section(const RunFolder& run, const json& versions) {
         {html::text_cell("training seed"), html::json_cell(field(run.config, "seed"))},
         {html::text_cell("benchmark seed"), html::json_cell(run.benchmark ? field(*run.benchmark, "seed") : k_null)},
         {html::text_cell("data hash"), html::raw_cell("<code>" + html::escape(html::value_text(field(run.config, "data_hash"))) + "</code>")},
-        {html::text_cell("revision"), html::raw_cell("<code>" + html::escape(LATENTMAP_REVISION) + "</code>")},
+        {html::text_cell("revision"), html::raw_cell("<code>" + html::escape(lm::source_revision()) + "</code>")},
     };
     out += html::table({"", "value"}, ids, "Seeds and identity", false);
     std::vector<std::vector<html::Cell>> libs;
@@ -405,8 +439,8 @@ std::string run_card_section(const RunFolder& run, const json& versions) {
 std::string md_cell(const json& value) { return html::value_text(value); }
 
 std::string summary_markdown(const RunFolder& run) {
-    std::string md = "### latentmap run `" + run.name + "` (revision `" LATENTMAP_REVISION "`)\n\n";
-    md += "| | |\n|---|---:|\n";
+    std::string md = "### latentmap run `" + run.name + "` (revision `" + std::string(lm::source_revision()) + "`)\n\n";
+    md += "| run | `" + run.name + "` |\n|---|---:|\n";
     if (run.data_found) md += "| frames | " + std::to_string(run.frame_files.size()) + " |\n";
     md += "| latent size | " + html::number(run.latent_size()) + " |\n";
     if (!run.history.empty()) {
@@ -461,7 +495,7 @@ json manifest_json(const RunFolder& run, const json& versions) {
     seeds["train"] = field(run.config, "seed");
     seeds["benchmark"] = run.benchmark ? field(*run.benchmark, "seed") : k_null;
     return {{"run", run.name},
-            {"revision", LATENTMAP_REVISION},
+            {"revision", lm::source_revision()},
             {"parameters", run.config},
             {"seeds", seeds},
             {"data", field(run.config, "data")},
@@ -506,7 +540,7 @@ ReportResult write_report(const fs::path& run_dir, const ReportOptions& options)
     std::string head = "<header>\n<h1>latentmap report: " + html::escape(run.name) + "</h1>\n";
     head += "<p class=\"subtitle\">A representation map of a camera tour learned by a variational autoencoder, and "
             "routes planned on it — after <i>Learning a Representation Map for Robot Navigation using Deep "
-            "Variational Autoencoder</i>. Revision <code>" LATENTMAP_REVISION "</code>.</p>\n";
+            "Variational Autoencoder</i>. Revision <code>" + std::string(lm::source_revision()) + "</code>.</p>\n";
     head += "<div class=\"headline\">";
     if (run.data_found) head += headline_item("frames", std::to_string(run.frame_files.size()));
     if (run.latent_size() > 0) head += headline_item("latent size", std::to_string(run.latent_size()));
@@ -525,7 +559,7 @@ ReportResult write_report(const fs::path& run_dir, const ReportOptions& options)
     head += "<nav class=\"toc\"><a href=\"#data\">1. Data set</a><a href=\"#training\">2. Training</a><a href=\"#map\">3. The "
             "map</a><a href=\"#navigation\">4. Navigation</a><a href=\"#benchmark\">5. Benchmark</a><a href=\"#run-card\">6. "
             "Run card</a></nav>\n</header>\n";
-    const std::string footer = "Written by <code>latentmap report</code> " LATENTMAP_VERSION " (" LATENTMAP_REVISION
+    const std::string footer = "Written by <code>latentmap report</code> " + std::string(lm::program_version()) + " (" + lm::source_revision() +
                                ") from <code>" + html::escape(run.dir.string()) + "</code>.";
     const std::string page = html::page_begin("latentmap report: " + run.name) + head + body + html::page_end(footer);
 
