@@ -72,6 +72,10 @@ TEST_CASE("a plan has every key of the plans schema", "[nav]") {
     CHECK_THROWS_AS(frame_row("--to", 61, 60), InputError);
     CHECK(frame_row("--to", 60, 60) == 59);
     CHECK(thesis_case("case3") == std::pair{300, 750});
+    CHECK(thesis_case("case3", 1000) == std::pair{300, 750});
+    CHECK(thesis_case("case1", 240) == std::pair{1, 73});     // 1 + round(299*239/999 = 71.5)
+    CHECK(thesis_case("case2", 240) == std::pair{73, 156});   // 649*239/999 = 155.3
+    CHECK(thesis_case("case3", 240).second == 180);           // 749*239/999 = 179.2
     CHECK_THROWS_AS(thesis_case("case4"), InputError);
     settings.ideal = {4, 10, 20, 30, 40};
     CHECK(session.plan(4, 40, "straight", settings)["ideal_source"] == "list");

@@ -58,6 +58,16 @@ std::pair<int, int> thesis_case(const std::string& name) {
     throw_input_error("--case", "unknown case '" + name + "', expected case1, case2 or case3");
 }
 
+std::pair<int, int> thesis_case(const std::string& name, int count) {
+    const auto [from, to] = thesis_case(name);
+    if (count == 1000 || count < 1) return {from, to};
+    // Frame k of N lies at tour time 1 + (k-1)*999/(N-1): invert that for the thesis frame.
+    const auto scale = [count](int f) {
+        return 1 + static_cast<int>(std::lround(static_cast<double>(f - 1) * (count - 1) / 999.0));
+    };
+    return {scale(from), scale(to)};
+}
+
 int frame_row(const std::string& option, long long frame, int count) {
     if (frame < 1 || frame > count)
         throw_input_error(option, "frame " + std::to_string(frame) + " is out of range, expected 1.." +
@@ -168,6 +178,7 @@ nlohmann::json NavSession::plan(int from, int to, const std::string& method, con
     j["neighbours"] = neighbour_distances(data_.frames, route, result.path, ideal, ideal_path);
     j["history"] = {{"length", result.length_history}, {"energy", result.energy_history}};
     j["sweeps"] = result.sweeps;
+    j["batched"] = options.batched;
     j["seconds"] = seconds;
     return j;
 }

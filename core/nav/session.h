@@ -40,8 +40,11 @@ struct PlanSettings {
     std::uint64_t seed = 1;               // random frames of the distance differences
 };
 
-// Thesis cases as 1-based (from, to); throws InputError("--case: ...") for an unknown name.
+// Thesis cases as 1-based (from, to) on the thesis's 1000-frame tour; throws InputError("--case: ...")
+// for an unknown name. With count frames (count != 1000) the tour is sampled at the same path
+// positions, so frame f maps to 1 + round((f-1)(count-1)/999).
 std::pair<int, int> thesis_case(const std::string& name);
+std::pair<int, int> thesis_case(const std::string& name, int count);
 
 class NavSession {
 public:

@@ -19,6 +19,7 @@ struct PlanFlags {
     long long from = 0, to = 0;
     int points = 50, sweeps = 50, k = 10, samples = 1;
     double step = 0.5, tolerance = 1e-5;
+    bool batched = false;
     bool jvp = false;
     unsigned long long seed = 1;
 };
@@ -49,16 +50,18 @@ void run_plan(const PlanFlags& flags) {
     if (flags.case_name.empty() && (flags.from == 0 || flags.to == 0))
         throw_input_error("plan", "expected --from and --to, or --case case1|case2|case3");
     long long from = flags.from, to = flags.to;
-    if (!flags.case_name.empty()) std::tie(from, to) = thesis_case(flags.case_name);
+    if (!flags.case_name.empty()) thesis_case(flags.case_name);  // unknown name fails before loading
     if (flags.points < 2) throw_input_error("--points", "expected at least 2");
 
     auto run = load_nav_run(flags.run);
     NavSession& session = session_of(*run);
+    if (!flags.case_name.empty()) std::tie(from, to) = thesis_case(flags.case_name, session.count());
     const int a = frame_row(flags.case_name.empty() ? "--from" : "--case", from, session.count());
     const int b = frame_row(flags.case_name.empty() ? "--to" : "--case", to, session.count());
     PlanSettings settings;
     settings.planner.points = flags.points;
     settings.planner.sweeps = flags.sweeps;
+    settings.planner.batched = flags.batched;
     settings.planner.step = flags.step;
     settings.planner.tolerance = flags.tolerance;
     settings.planner.graph.k = flags.k;
@@ -110,13 +113,17 @@ void add_plan_command(CLI::App& app) {
     command->add_option("--run", flags->run, "Run folder (with model.lmv and config.json)")->required();
     command->add_option("--from", flags->from, "Start frame number (1-based)");
     command->add_option("--to", flags->to, "Destination frame number (1-based)");
-    command->add_option("--case", flags->case_name, "Thesis pair: case1 (1->300), case2 (300->650), case3 (300->750)");
+    command->add_option("--case", flags->case_name, "Thesis pair: case1 (1->300), case2 (300->650), case3 (300->750) of the 1000-frame tour; "
+                        "with N frames each frame f becomes 1 + round((f-1)(N-1)/999), e.g. 300->73 at N=240");
     command->add_option("--method", flags->method, "straight | gd-length | gd-energy | graph | graph-tour")
         ->capture_default_str();
     command->add_option("--points", flags->points, "Points on the path")->capture_default_str();
     command->add_option("--ideal", flags->ideal, "Ideal route as frame numbers, e.g. 1,2,5 (default: pose graph)");
     command->add_option("--similarity", flags->similarity, "euclidean | ssim | latent")->capture_default_str();
     command->add_option("--sweeps", flags->sweeps, "Descent sweeps")->capture_default_str();
+    command->add_flag("--batched", flags->batched,
+                      "gd-length variant: red-black sweeps (all even middle points in one batched decode+VJP, "
+                      "then all odd) instead of the thesis's in-order sweep");
     command->add_option("--step", flags->step, "First trial step, fraction of the latent spacing")->capture_default_str();
     command->add_option("--tolerance", flags->tolerance, "Stop when a sweep gains less than this fraction")
         ->capture_default_str();
