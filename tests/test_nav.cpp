@@ -113,8 +113,10 @@ TEST_CASE("gd-length never increases the decoded length", "[nav]") {
     options.points = 30;
     options.sweeps = 40;
     options.tolerance = 0;
+    for (const bool batched : {false, true})
     for (const auto& [a, b] : {std::pair{row({60 * deg, -60 * deg}), row({60 * deg, 60 * deg})},
                                std::pair{row({20 * deg, 0}), row({150 * deg, 100 * deg})}}) {
+        options.batched = batched;  // the red-black variant keeps the same guarantees
         const PlanResult result = make_planner("gd-length", options)->plan(decoder, query_of(a, b));
         REQUIRE(result.length_history.size() >= 2);
         for (size_t i = 1; i < result.length_history.size(); ++i)
@@ -128,6 +130,7 @@ TEST_CASE("gd-length never increases the decoded length", "[nav]") {
     const Eigen::Vector3f p = test::SphereDecoder::point(60 * deg, -60 * deg), q = test::SphereDecoder::point(60 * deg, 60 * deg);
     const double arc = std::acos(static_cast<double>(p.dot(q)));
     // Gauss–Seidel on the length needs O(N²) sweeps: few points, many sweeps.
+    options.batched = false;
     options.points = 8;
     options.sweeps = 400;
     const PlanResult result = make_planner("gd-length", options)->plan(decoder, query_of(row({60 * deg, -60 * deg}), row({60 * deg, 60 * deg})));

@@ -25,4 +25,9 @@ double decoded_length(const LatentDecoder& decoder, const MatrixRf& path);
 // product (‖a‖² − 2a·b + ‖b‖², clamped at 0). b_norms may be precomputed (b.rowwise().squaredNorm()).
 MatrixRf squared_distances(const MatrixRf& a, const MatrixRf& b, const Eigen::VectorXf& b_norms);
 
+// For every row of a, the row of b nearest in squared Euclidean distance (lowest row on ties):
+// argmin_j ‖b_j‖² − 2 a·b_j (‖a‖² does not change the argmin). One float GEMM per block of b's
+// rows, the blocks split over at least 2 OpenMP threads; b_norms as for squared_distances.
+std::vector<int> nearest_rows(const MatrixRf& a, const MatrixRf& b, const Eigen::VectorXf& b_norms);
+
 }  // namespace lm

@@ -27,7 +27,9 @@ private:
 // Thesis Eq 5.2–5.3: Gauss–Seidel sweeps over the middle points, in order; each point steps
 // down the gradient of its two adjacent decoded segment lengths. The step is normalised to the
 // local latent spacing and backtracked, and kept only when those two lengths shrink, so the
-// total decoded length never increases.
+// total decoded length never increases. Per point: one VJP and one decode per trial step; the
+// neighbours' images are kept from earlier updates. options.batched swaps the in-order sweep
+// for a red-black one (a documented variant, not the thesis's order) with batched calls.
 class LengthPlanner : public Planner {
 public:
     explicit LengthPlanner(PlannerOptions options) : options_(options) {}
@@ -42,34 +44,13 @@ public:
         std::vector<double> trial_step(n, options_.step);
         for (int sweep = 0; sweep < options_.sweeps && n > 2; ++sweep) {
             const double before = length;
-            for (int i = 1; i + 1 < n; ++i) {
-                const float na = (x.row(i) - x.row(i - 1)).norm();
-                const float nb = (x.row(i + 1) - x.row(i)).norm();
-                MatrixRf u = MatrixRf::Zero(1, x.cols());
-                if (na > 0) u += (x.row(i) - x.row(i - 1)) / na;
-                if (nb > 0) u += (x.row(i) - x.row(i + 1)) / nb;
-                const MatrixRf zi = z.row(i);
-                const MatrixRf grad = decoder.vjp(zi, u);
-                const float gnorm = grad.norm();
-                const float spacing = 0.5f * (z.row(i + 1) - z.row(i - 1)).norm();
-                if (!(gnorm > 0) || !(spacing > 0)) continue;
-                const double f0 = static_cast<double>(na) + static_cast<double>(nb);
-                double t = trial_step[i];
-                bool accepted = false;
-                for (int attempt = 0; attempt < 6 && !accepted; ++attempt) {
-                    const MatrixRf candidate = zi - static_cast<float>(t * spacing / gnorm) * grad;
-                    const MatrixRf image = decoder.decode(candidate);
-                    const float ca = (image.row(0) - x.row(i - 1)).norm();
-                    const float cb = (x.row(i + 1) - image.row(0)).norm();
-                    if (static_cast<double>(ca) + static_cast<double>(cb) < f0) {
-                        z.row(i) = candidate.row(0);
-                        x.row(i) = image.row(0);
-                        accepted = true;
-                    } else {
-                        t *= 0.5;
-                    }
+            if (options_.batched) {
+                red_black_sweep(decoder, z, x, trial_step);
+            } else {
+                for (int i = 1; i + 1 < n; ++i) {
+                    const std::vector<int> one = {i};
+                    update_points(decoder, one, z, x, trial_step);
                 }
-                trial_step[i] = accepted ? std::min(2.0 * t, 1.0) : t;
             }
             length = polyline_length(x);
             result.length_history.push_back(length);
@@ -81,6 +62,75 @@ public:
     }
 
 private:
+    // Descends the given middle points at once (their neighbours must not be among them): one
+    // batched VJP, then up to 6 backtracking rounds, each decoding every still-pending candidate
+    // in one call. x holds g(z) for every row and is updated with each accepted point, so the
+    // neighbours' images are never decoded again.
+    static void update_points(const LatentDecoder& decoder, const std::vector<int>& index, MatrixRf& z, MatrixRf& x,
+                              std::vector<double>& trial_step) {
+        const int m = static_cast<int>(index.size());
+        if (m == 0) return;
+        MatrixRf zi(m, z.cols()), u = MatrixRf::Zero(m, x.cols());
+        std::vector<double> f0(m);
+        for (int r = 0; r < m; ++r) {
+            const int i = index[r];
+            zi.row(r) = z.row(i);
+            const float na = (x.row(i) - x.row(i - 1)).norm();
+            const float nb = (x.row(i + 1) - x.row(i)).norm();
+            if (na > 0) u.row(r) += (x.row(i) - x.row(i - 1)) / na;
+            if (nb > 0) u.row(r) += (x.row(i) - x.row(i + 1)) / nb;
+            f0[r] = static_cast<double>(na) + static_cast<double>(nb);
+        }
+        const MatrixRf grad = decoder.vjp(zi, u);
+        std::vector<int> pending;
+        std::vector<float> scale(m, 0.0f);  // latent step per unit t: spacing / |grad|
+        for (int r = 0; r < m; ++r) {
+            const int i = index[r];
+            const float gnorm = grad.row(r).norm();
+            const float spacing = 0.5f * (z.row(i + 1) - z.row(i - 1)).norm();
+            if (gnorm > 0 && spacing > 0) {
+                scale[r] = spacing / gnorm;
+                pending.push_back(r);
+            }
+        }
+        std::vector<double> t(m);
+        for (int r = 0; r < m; ++r) t[r] = trial_step[index[r]];
+        for (int attempt = 0; attempt < 6 && !pending.empty(); ++attempt) {
+            MatrixRf candidate(pending.size(), z.cols());
+            for (size_t p = 0; p < pending.size(); ++p) {
+                const int r = pending[p];
+                candidate.row(p) = zi.row(r) - static_cast<float>(t[r] * scale[r]) * grad.row(r);
+            }
+            const MatrixRf image = decoder.decode(candidate);
+            std::vector<int> still;
+            for (size_t p = 0; p < pending.size(); ++p) {
+                const int r = pending[p], i = index[r];
+                const float ca = (image.row(p) - x.row(i - 1)).norm();
+                const float cb = (x.row(i + 1) - image.row(p)).norm();
+                if (static_cast<double>(ca) + static_cast<double>(cb) < f0[r]) {
+                    z.row(i) = candidate.row(p);
+                    x.row(i) = image.row(p);
+                    trial_step[i] = std::min(2.0 * t[r], 1.0);
+                } else {
+                    t[r] *= 0.5;
+                    still.push_back(r);
+                }
+            }
+            pending = std::move(still);
+        }
+        for (const int r : pending) trial_step[index[r]] = t[r];
+    }
+
+    static void red_black_sweep(const LatentDecoder& decoder, MatrixRf& z, MatrixRf& x,
+                                std::vector<double>& trial_step) {
+        const int n = static_cast<int>(z.rows());
+        for (int parity = 0; parity < 2; ++parity) {
+            std::vector<int> index;
+            for (int i = 2 - parity; i + 1 < n; i += 2) index.push_back(i);  // even rows first, then odd
+            update_points(decoder, index, z, x, trial_step);
+        }
+    }
+
     PlannerOptions options_;
 };
 

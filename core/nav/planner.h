@@ -19,6 +19,9 @@ struct PlannerOptions {
     int sweeps = 50;          // descent sweeps (each sweep visits every middle point once)
     double step = 0.5;        // first trial step, as a fraction of the local latent spacing
     double tolerance = 1e-5;  // stop when a sweep lowers the objective by less than this fraction
+    // gd-length variant (not the thesis's order): red-black sweeps, all even middle points in one
+    // batched VJP + decode, then all odd ones (each half only moves points whose neighbours are fixed).
+    bool batched = false;
     GraphOptions graph;       // k-NN graph (graph planners; tour_edges is set by graph-tour)
 };
 

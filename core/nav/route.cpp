@@ -78,16 +78,6 @@ double ssim_of(const Stats& x, const Stats& y) {
     return total / x.image.channels();
 }
 
-std::vector<int> argmin_rows(const MatrixRf& d) {
-    std::vector<int> out(d.rows());
-    for (Eigen::Index r = 0; r < d.rows(); ++r) {
-        Eigen::Index best = 0;
-        d.row(r).minCoeff(&best);  // first minimum: lowest frame row on ties
-        out[r] = static_cast<int>(best);
-    }
-    return out;
-}
-
 }  // namespace
 
 struct FrameMatcher::SsimCache {
@@ -111,12 +101,12 @@ FrameMatcher::FrameMatcher(FrameMatcher&&) noexcept = default;
 
 std::vector<int> FrameMatcher::nearest_euclidean(const MatrixRf& images) const {
     LM_CHECK(images.cols() == frames_.cols(), "nearest_euclidean: image size");
-    return argmin_rows(squared_distances(images, frames_, norms_));
+    return nearest_rows(images, frames_, norms_);
 }
 
 std::vector<int> FrameMatcher::nearest_latent(const MatrixRf& z) const {
     LM_CHECK(latents_.size() > 0 && z.cols() == latents_.cols(), "nearest_latent: matcher has no latents");
-    return argmin_rows(squared_distances(z, latents_, latent_norms_));
+    return nearest_rows(z, latents_, latent_norms_);
 }
 
 double FrameMatcher::ssim(const float* a, const float* b) const {
