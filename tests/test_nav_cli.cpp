@@ -65,8 +65,13 @@ TEST_CASE("plan and benchmark run end to end on a tiny trained run", "[nav][cli]
     auto no_model = test::run_cli("plan --run " + data + " --from 3 --to 5");
     CHECK(no_model.exit_code == 2);
     CHECK(no_model.output.find("model.lmv") != std::string::npos);
-    auto bad_case = test::run_cli("plan --run " + run + " --case case1");  // frame 300 of 60
+    auto bad_case = test::run_cli("plan --run " + run + " --case case4");
     CHECK(bad_case.exit_code == 2);
+    CHECK(bad_case.output.find("--case") != std::string::npos);
+    // 60 frames: the thesis's 1 -> 300 scales to 1 -> 1 + round(299*59/999) = 19.
+    auto scaled_case = test::run_cli("plan --run " + run + " --case case1 --method straight --points 5");
+    CHECK(scaled_case.exit_code == 0);
+    CHECK(scaled_case.output.find("plan 1 -> 19") != std::string::npos);
     auto bad_methods = test::run_cli("benchmark --run " + run + " --methods straight,nope");
     CHECK(bad_methods.exit_code == 2);
 }
