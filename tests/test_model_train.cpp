@@ -70,6 +70,13 @@ TEST_CASE("ELBO gradients match finite differences of the loss", "[model]") {
     VaeConfig c = tiny_config(8);
     c.dropout = 0.3f;
     Vae vae(c, 5);
+    // Zero-initialised biases put every pixel whose receptive field is all zeros (after a
+    // ReLU) exactly on the next ReLU's kink, where central differences see half a slope; so
+    // check at a generic point with small nonzero biases.
+    nn::Rng jitter(11);
+    for (auto& [name, p] : vae.impl().named_parameters())
+        if (p->name == "bias")
+            for (float& v : p->value.data) v = float(0.1 * (jitter.uniform() - 0.5));
     const MatrixRf x = synthetic_frames(3, 8, 2);
     const nn::Rng start(17);
     auto loss_at = [&]() {
