@@ -5,6 +5,8 @@
 #include <chrono>
 #include <cmath>
 
+#include <omp.h>
+
 #include "core/common/error.h"
 #include "core/model/vae_impl.h"
 
@@ -171,6 +173,23 @@ void Vae::Impl::encode_pass(std::vector<Tensor>& acts, Tensor& mu, Tensor& logva
 namespace {
 constexpr int k_chunk = 64;  // inference batch: bounds memory, reuses cached primitives
 
+// Planners call the decoder one point at a time; at such sizes OpenMP fork/barrier spinning
+// (worse on a shared, oversubscribed CPU) costs ~10x the arithmetic, so run them on one thread.
+struct SmallBatchThreads {
+    int saved = 0;
+    explicit SmallBatchThreads(Eigen::Index rows) {
+        if (rows <= 8) {
+            saved = omp_get_max_threads();
+            omp_set_num_threads(1);
+        }
+    }
+    ~SmallBatchThreads() {
+        if (saved) omp_set_num_threads(saved);
+    }
+    SmallBatchThreads(const SmallBatchThreads&) = delete;
+    SmallBatchThreads& operator=(const SmallBatchThreads&) = delete;
+};
+
 Tensor rows_to_tensor(const MatrixRf& m, Eigen::Index begin, int n, Shape shape) {
     Tensor t(n, shape);
     std::copy(m.data() + begin * m.cols(), m.data() + (begin + n) * m.cols(), t.ptr());
@@ -233,6 +252,7 @@ std::vector<LayerSummary> Vae::describe() const {
 void Vae::encode(const MatrixRf& x, MatrixRf& mu, MatrixRf& logvar) const {
     LM_CHECK(x.cols() == output_dim(), "encode: x.cols() != C*H*W");
     std::lock_guard lock(impl_->mutex);
+    const SmallBatchThreads threads(x.rows());
     const int k = impl_->config.latent;
     mu.resize(x.rows(), k);
     logvar.resize(x.rows(), k);
@@ -250,6 +270,7 @@ void Vae::encode(const MatrixRf& x, MatrixRf& mu, MatrixRf& logvar) const {
 MatrixRf Vae::decode(const MatrixRf& z) const {
     LM_CHECK(z.cols() == latent_dim(), "decode: z.cols() != latent");
     std::lock_guard lock(impl_->mutex);
+    const SmallBatchThreads threads(z.rows());
     MatrixRf out(z.rows(), output_dim());
     std::vector<Tensor> acts(1);
     for (Eigen::Index begin = 0; begin < z.rows(); begin += k_chunk) {
@@ -264,6 +285,7 @@ MatrixRf Vae::decode(const MatrixRf& z) const {
 MatrixRf Vae::vjp(const MatrixRf& z, const MatrixRf& u) const {
     LM_CHECK(z.cols() == latent_dim() && u.rows() == z.rows() && u.cols() == output_dim(), "vjp: shapes");
     std::lock_guard lock(impl_->mutex);
+    const SmallBatchThreads threads(z.rows());
     MatrixRf out(z.rows(), latent_dim());
     std::vector<Tensor> acts(1);
     Tensor dz;
@@ -281,6 +303,7 @@ MatrixRf Vae::vjp(const MatrixRf& z, const MatrixRf& u) const {
 MatrixRf Vae::jvp(const MatrixRf& z, const MatrixRf& v) const {
     LM_CHECK(z.cols() == latent_dim() && v.rows() == z.rows() && v.cols() == latent_dim(), "jvp: shapes");
     std::lock_guard lock(impl_->mutex);
+    const SmallBatchThreads threads(z.rows());
     MatrixRf out(z.rows(), output_dim());
     std::vector<Tensor> acts(1);
     Tensor t, next;

@@ -129,7 +129,8 @@ struct Conv2D::Engine {
         : src(s), dst(d), kernel(k), stride(st), pt(t), pb(b), pl(l), pr(r), zero_bias(std::size_t(d.c), 0.f) {}
 
     Prims& get(int n) {
-        auto& slot = cache[n];
+        // Keyed by thread count too: oneDNN kernels must run with the threads they were made for.
+        auto& slot = cache[n * 4096 + omp_get_max_threads()];
         if (slot) return *slot;
         auto prims = std::make_unique<Prims>();
         const memory::dims src_dims{n, src.c, src.h, src.w}, dst_dims{n, dst.c, dst.h, dst.w};
@@ -348,7 +349,8 @@ struct Dense::Engine {
     Engine(int i, int o) : in(i), out(o), zero_bias(std::size_t(o), 0.f) {}
 
     Prims& get(int n) {
-        auto& slot = cache[n];
+        // Keyed by thread count too: oneDNN kernels must run with the threads they were made for.
+        auto& slot = cache[n * 4096 + omp_get_max_threads()];
         if (slot) return *slot;
         auto prims = std::make_unique<Prims>();
         const memory::desc src(memory::dims{n, in}, dt::f32, tag::nc), dst(memory::dims{n, out}, dt::f32, tag::nc);
