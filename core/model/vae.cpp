@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
 
 #include <omp.h>
 
@@ -151,15 +152,20 @@ void Vae::Impl::forward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::si
 
 void Vae::Impl::backward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::size_t end, std::vector<Tensor>& acts,
                          const Tensor& dy, Tensor* dx, bool param_grads) {
-    Tensor grad = dy, next;
+    // One gradient buffer per layer boundary, kept across calls: alternating two buffers of
+    // different sizes reallocated (and page-faulted) tens of MB every training step.
+    thread_local std::map<const void*, std::vector<Tensor>> pools;
+    std::vector<Tensor>& bufs = pools[&layers];
+    if (bufs.size() < end + 1) bufs.resize(end + 1);
+    const Tensor* grad = &dy;
     for (std::size_t i = end; i-- > 0;) {
         const bool need_dx = i > 0 || dx;
         const double t0 = g_profile ? now_seconds() : 0;
-        layers[i]->backward(acts[i], acts[i + 1], grad, need_dx ? &next : nullptr, param_grads);
+        layers[i]->backward(acts[i], acts[i + 1], *grad, need_dx ? &bufs[i] : nullptr, param_grads);
         if (g_profile) g_profile->layers[layers[i].get()].backward += now_seconds() - t0;
-        if (need_dx) std::swap(grad, next);
+        if (need_dx) grad = &bufs[i];
     }
-    if (dx) *dx = std::move(grad);
+    if (dx) *dx = *grad;
 }
 
 void Vae::Impl::encode_pass(std::vector<Tensor>& acts, Tensor& mu, Tensor& logvar, const Pass& pass) {
