@@ -4,6 +4,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
+
+#include <omp.h>
 
 #include "core/common/error.h"
 #include "core/model/vae_impl.h"
@@ -149,15 +152,20 @@ void Vae::Impl::forward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::si
 
 void Vae::Impl::backward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::size_t end, std::vector<Tensor>& acts,
                          const Tensor& dy, Tensor* dx, bool param_grads) {
-    Tensor grad = dy, next;
+    // One gradient buffer per layer boundary, kept across calls: alternating two buffers of
+    // different sizes reallocated (and page-faulted) tens of MB every training step.
+    thread_local std::map<const void*, std::vector<Tensor>> pools;
+    std::vector<Tensor>& bufs = pools[&layers];
+    if (bufs.size() < end + 1) bufs.resize(end + 1);
+    const Tensor* grad = &dy;
     for (std::size_t i = end; i-- > 0;) {
         const bool need_dx = i > 0 || dx;
         const double t0 = g_profile ? now_seconds() : 0;
-        layers[i]->backward(acts[i], acts[i + 1], grad, need_dx ? &next : nullptr, param_grads);
+        layers[i]->backward(acts[i], acts[i + 1], *grad, need_dx ? &bufs[i] : nullptr, param_grads);
         if (g_profile) g_profile->layers[layers[i].get()].backward += now_seconds() - t0;
-        if (need_dx) std::swap(grad, next);
+        if (need_dx) grad = &bufs[i];
     }
-    if (dx) *dx = std::move(grad);
+    if (dx) *dx = *grad;
 }
 
 void Vae::Impl::encode_pass(std::vector<Tensor>& acts, Tensor& mu, Tensor& logvar, const Pass& pass) {
@@ -170,6 +178,23 @@ void Vae::Impl::encode_pass(std::vector<Tensor>& acts, Tensor& mu, Tensor& logva
 
 namespace {
 constexpr int k_chunk = 64;  // inference batch: bounds memory, reuses cached primitives
+
+// Planners call the decoder one point at a time; at such sizes OpenMP fork/barrier spinning
+// (worse on a shared, oversubscribed CPU) costs ~10x the arithmetic, so run them on one thread.
+struct SmallBatchThreads {
+    int saved = 0;
+    explicit SmallBatchThreads(Eigen::Index rows) {
+        if (rows <= 8) {
+            saved = omp_get_max_threads();
+            omp_set_num_threads(1);
+        }
+    }
+    ~SmallBatchThreads() {
+        if (saved) omp_set_num_threads(saved);
+    }
+    SmallBatchThreads(const SmallBatchThreads&) = delete;
+    SmallBatchThreads& operator=(const SmallBatchThreads&) = delete;
+};
 
 Tensor rows_to_tensor(const MatrixRf& m, Eigen::Index begin, int n, Shape shape) {
     Tensor t(n, shape);
@@ -233,6 +258,7 @@ std::vector<LayerSummary> Vae::describe() const {
 void Vae::encode(const MatrixRf& x, MatrixRf& mu, MatrixRf& logvar) const {
     LM_CHECK(x.cols() == output_dim(), "encode: x.cols() != C*H*W");
     std::lock_guard lock(impl_->mutex);
+    const SmallBatchThreads threads(x.rows());
     const int k = impl_->config.latent;
     mu.resize(x.rows(), k);
     logvar.resize(x.rows(), k);
@@ -250,6 +276,7 @@ void Vae::encode(const MatrixRf& x, MatrixRf& mu, MatrixRf& logvar) const {
 MatrixRf Vae::decode(const MatrixRf& z) const {
     LM_CHECK(z.cols() == latent_dim(), "decode: z.cols() != latent");
     std::lock_guard lock(impl_->mutex);
+    const SmallBatchThreads threads(z.rows());
     MatrixRf out(z.rows(), output_dim());
     std::vector<Tensor> acts(1);
     for (Eigen::Index begin = 0; begin < z.rows(); begin += k_chunk) {
@@ -264,6 +291,7 @@ MatrixRf Vae::decode(const MatrixRf& z) const {
 MatrixRf Vae::vjp(const MatrixRf& z, const MatrixRf& u) const {
     LM_CHECK(z.cols() == latent_dim() && u.rows() == z.rows() && u.cols() == output_dim(), "vjp: shapes");
     std::lock_guard lock(impl_->mutex);
+    const SmallBatchThreads threads(z.rows());
     MatrixRf out(z.rows(), latent_dim());
     std::vector<Tensor> acts(1);
     Tensor dz;
@@ -281,6 +309,7 @@ MatrixRf Vae::vjp(const MatrixRf& z, const MatrixRf& u) const {
 MatrixRf Vae::jvp(const MatrixRf& z, const MatrixRf& v) const {
     LM_CHECK(z.cols() == latent_dim() && v.rows() == z.rows() && v.cols() == latent_dim(), "jvp: shapes");
     std::lock_guard lock(impl_->mutex);
+    const SmallBatchThreads threads(z.rows());
     MatrixRf out(z.rows(), output_dim());
     std::vector<Tensor> acts(1);
     Tensor t, next;
