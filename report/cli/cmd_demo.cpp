@@ -47,21 +47,33 @@ public:
 
     // Runs `arguments` unless the recorded key for `name` matches and `output` exists.
     // Returns the stage's key, for the stages that depend on it.
+    // optional: a stage whose failure (exit 2, e.g. a graph that does not connect the two
+    // frames) is reported and recorded, and the study goes on without it.
     std::string run(const std::string& name, const std::vector<std::string>& arguments,
-                    const fs::path& output, const std::string& upstream_key) {
+                    const fs::path& output, const std::string& upstream_key, bool optional = false) {
         const std::string key = sha256_hex(std::string(lm::source_revision()) + "\n" + join(arguments) + "\n" + upstream_key);
         const fs::path stamp = stamps_ / (name + ".key");
         std::error_code ec;
         ++index_;
-        if (fs::exists(output, ec) && fs::exists(stamp, ec) && read_file(stamp) == key) {
-            std::printf("demo: [%d] %s: up to date, reused\n", index_, name.c_str());
-            std::fflush(stdout);
-            return key;
+        if (fs::exists(output, ec) && fs::exists(stamp, ec)) {
+            const std::string recorded = read_file(stamp);
+            if (recorded == key || recorded == key + "\nfailed\n") {
+                std::printf("demo: [%d] %s: up to date, reused%s\n", index_, name.c_str(),
+                            recorded == key ? "" : " (it failed before; left out)");
+                std::fflush(stdout);
+                return key;
+            }
         }
         std::printf("demo: [%d] %s: latentmap %s\n", index_, name.c_str(), join(arguments).c_str());
         std::fflush(stdout);
         const auto start = std::chrono::steady_clock::now();
         const int code = run_command_line(arguments);
+        if (code == 2 && optional) {
+            std::printf("demo: [%d] %s: failed (see the line above); left out of the study\n", index_, name.c_str());
+            std::fflush(stdout);
+            write_file_atomic(stamp, key + "\nfailed\n");
+            return key;
+        }
         if (code != 0) {
             std::fprintf(stderr, "latentmap: demo: stage %s failed (exit %d)\n", name.c_str(), code);
             throw ExitCode{code};
@@ -104,7 +116,7 @@ void run_demo(const DemoOptions& options) {
             // The descent planners cost a batch-1 decode and VJP per point per sweep; --quick
             // keeps them to a few sweeps so the whole study stays under a minute.
             if (options.quick && method.rfind("gd-", 0) == 0) arguments.insert(arguments.end(), {"--sweeps", "5"});
-            plans_key += stages.run("plan-" + name + "-" + method, arguments, run / "plans", train_key);
+            plans_key += stages.run("plan-" + name + "-" + method, arguments, run / "plans", train_key, true);
         }
     const std::string benchmark_key = stages.run(
         "benchmark",
