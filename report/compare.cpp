@@ -21,13 +21,9 @@ using nlohmann::json;
 
 namespace {
 
-const json k_null = nullptr;
+const json& k_null = json_null();
 
-const json& field(const json& object, const std::string& key) {
-    if (!object.is_object()) return k_null;
-    auto it = object.find(key);
-    return it == object.end() ? k_null : *it;
-}
+const json& field(const json& object, const std::string& key) { return json_field(object, key); }
 
 void flatten(const json& value, const std::string& prefix, std::vector<std::pair<std::string, json>>& out) {
     if (value.is_object() && !value.empty()) {

@@ -20,13 +20,9 @@ using nlohmann::json;
 
 namespace {
 
-const json k_null = nullptr;
+const json& k_null = json_null();
 
-const json& field(const json& object, const std::string& key) {
-    if (!object.is_object()) return k_null;
-    auto it = object.find(key);
-    return it == object.end() ? k_null : *it;
-}
+const json& field(const json& object, const std::string& key) { return json_field(object, key); }
 
 bool nonempty_array(const json& value) { return value.is_array() && !value.empty(); }
 

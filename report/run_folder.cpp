@@ -236,4 +236,15 @@ RunFolder read_run_folder(const fs::path& dir) {
     return run;
 }
 
+const nlohmann::json& json_null() {
+    static const nlohmann::json null_value = nullptr;
+    return null_value;
+}
+
+const nlohmann::json& json_field(const nlohmann::json& object, const std::string& key) {
+    if (!object.is_object()) return json_null();
+    auto it = object.find(key);
+    return it == object.end() ? json_null() : *it;
+}
+
 }  // namespace lm

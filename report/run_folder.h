@@ -64,4 +64,8 @@ RunFolder read_run_folder(const std::filesystem::path& dir);
 std::string case_title(const std::string& key);
 int case_index(const std::string& key);  // 1..3, or 0
 
+// The member `key` of `object`, or a JSON null when object is not an object or lacks it.
+const nlohmann::json& json_field(const nlohmann::json& object, const std::string& key);
+const nlohmann::json& json_null();
+
 }  // namespace lm
