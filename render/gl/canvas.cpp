@@ -4,6 +4,8 @@
 #include <GL/gl.h>
 #include <GL/glext.h>
 
+#include "render/gl/shader.h"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -58,19 +60,7 @@ void main() {
     frag = mask == 1 ? vec4(v_color.rgb, v_color.a * t.r) : t * v_color;
 })";
 
-GLuint compile(GLenum kind, const char* source) {
-    const GLuint shader = glCreateShader(kind);
-    glShaderSource(shader, 1, &source, nullptr);
-    glCompileShader(shader);
-    GLint ok = 0;
-    glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-    if (!ok) {
-        char log[1024];
-        glGetShaderInfoLog(shader, sizeof log, nullptr, log);
-        throw std::runtime_error(std::string("canvas shader: ") + log);
-    }
-    return shader;
-}
+GLuint compile(GLenum kind, const char* source) { return compile_gl_shader(kind, source, "canvas"); }
 
 GLuint link(const char* vs, const char* fs) {
     const GLuint program = glCreateProgram();

@@ -4,6 +4,8 @@
 #include <GL/gl.h>
 #include <GL/glext.h>
 
+#include "render/gl/shader.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -190,19 +192,7 @@ void main() {
 }
 )";
 
-GLuint compile(GLenum type, const char* source) {
-    GLuint shader = glCreateShader(type);
-    glShaderSource(shader, 1, &source, nullptr);
-    glCompileShader(shader);
-    GLint ok = 0;
-    glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-    if (!ok) {
-        char log[2048];
-        glGetShaderInfoLog(shader, sizeof log, nullptr, log);
-        throw std::runtime_error(std::string("house shader: ") + log);
-    }
-    return shader;
-}
+GLuint compile(GLenum kind, const char* source) { return compile_gl_shader(kind, source, "house"); }
 
 }  // namespace
 
