@@ -14,13 +14,6 @@
 
 namespace lm {
 
-double step_metres(const Pose& a, const Pose& b) { return std::hypot(a.x - b.x, a.y - b.y); }
-
-double step_degrees(const Pose& a, const Pose& b) {
-    double d = std::fmod(std::abs(a.yaw_deg - b.yaw_deg), 360.0);
-    return d > 180.0 ? 360.0 - d : d;
-}
-
 std::vector<int> pose_graph_path(const std::vector<Pose>& poses, int from, int to, const PoseGraphOptions& options) {
     const int n = static_cast<int>(poses.size());
     LM_CHECK(from >= 0 && to >= 0 && from < n && to < n, "pose_graph_path: frame out of range");
@@ -41,9 +34,9 @@ std::vector<int> pose_graph_path(const std::vector<Pose>& poses, int from, int t
         if (u == to) break;
         for (int v = 0; v < n; ++v) {
             if (done[v]) continue;
-            const double m = step_metres(poses[u], poses[v]);
+            const double m = pose_distance_m(poses[u], poses[v]);
             if (m > options.max_step_m) continue;
-            const double deg = step_degrees(poses[u], poses[v]);
+            const double deg = pose_heading_change_deg(poses[u], poses[v]);
             if (deg > options.max_heading_deg) continue;
             const double candidate = d + m + options.metres_per_degree * deg + 1e-9;  // 1e-9: fewer hops on ties
             if (candidate < dist[v]) {
@@ -74,7 +67,7 @@ std::vector<int> ideal_route_from_poses(const std::vector<Pose>& poses, int from
                                         const PoseGraphOptions& options) {
     const std::vector<int> path = pose_graph_path(poses, from, to, options);
     std::vector<double> lengths;
-    for (size_t i = 0; i + 1 < path.size(); ++i) lengths.push_back(step_metres(poses[path[i]], poses[path[i + 1]]));
+    for (size_t i = 0; i + 1 < path.size(); ++i) lengths.push_back(pose_distance_m(poses[path[i]], poses[path[i + 1]]));
     return resample_frames(path, lengths, points);
 }
 
@@ -106,15 +99,15 @@ RouteMetrics route_metrics(const std::vector<int>& route, const std::vector<int>
     }
     double length = 0, ideal_length = 0, max_step = 0, max_heading = 0;
     for (size_t i = 0; i + 1 < route.size(); ++i) {
-        const double s = step_metres(poses.at(route[i]), poses.at(route[i + 1]));
-        const double h = step_degrees(poses.at(route[i]), poses.at(route[i + 1]));
+        const double s = pose_distance_m(poses.at(route[i]), poses.at(route[i + 1]));
+        const double h = pose_heading_change_deg(poses.at(route[i]), poses.at(route[i + 1]));
         m.step_m.push_back(s);
         m.heading_deg.push_back(h);
         length += s;
         max_step = std::max(max_step, s);
         max_heading = std::max(max_heading, h);
     }
-    for (size_t i = 0; i + 1 < ideal.size(); ++i) ideal_length += step_metres(poses.at(ideal[i]), poses.at(ideal[i + 1]));
+    for (size_t i = 0; i + 1 < ideal.size(); ++i) ideal_length += pose_distance_m(poses.at(ideal[i]), poses.at(ideal[i + 1]));
     m.max_step_m = max_step;
     m.max_heading_deg = max_heading;
     m.followable = max_step <= options.max_step_m && max_heading <= options.max_heading_deg;

@@ -21,8 +21,6 @@ struct PoseGraphOptions {
     double metres_per_degree = 0.005;  // turn cost in the pose graph: equally short paths prefer fewer turns
 };
 
-double step_metres(const Pose& a, const Pose& b);   // ground (x,y) distance
-double step_degrees(const Pose& a, const Pose& b);  // |Δyaw| wrapped to [0,180]
 
 // Shortest path through the pose graph (frames joined when within both limits), from..to
 // inclusive. throws InputError naming both frames when the goal is unreachable.

@@ -129,7 +129,7 @@ std::vector<int> NavSession::ideal_route(int from, int to, const PlanSettings& s
     const auto rows = tour_segment(from, to);
     std::vector<double> lengths;
     for (size_t i = 0; i + 1 < rows.size(); ++i)
-        lengths.push_back(data_.poses.empty() ? 1.0 : step_metres(data_.poses[rows[i]], data_.poses[rows[i + 1]]));
+        lengths.push_back(data_.poses.empty() ? 1.0 : pose_distance_m(data_.poses[rows[i]], data_.poses[rows[i + 1]]));
     return resample_frames(rows, lengths, points);
 }
 
