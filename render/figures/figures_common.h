@@ -19,6 +19,9 @@ struct TileGridLayout {
     int pad = 4;       // pixels between tiles
     int caption = 0;   // pixels reserved under each tile for a caption
 };
+// A panel whose data units are pixels, y downwards, with no axes or frame: for tile grids and
+// box diagrams that place their content by layout rather than by data.
+PanelSpec pixel_panel(double width, double height);
 PanelSpec tile_grid_panel(const std::vector<Image8>& tiles, int columns, const TileGridLayout& layout);
 
 }  // namespace lm

@@ -60,21 +60,26 @@ std::string subscript(int v) {
     return out;
 }
 
-PanelSpec tile_grid_panel(const std::vector<Image8>& tiles, int columns, const TileGridLayout& g) {
+PanelSpec pixel_panel(double width, double height) {
     PanelSpec p;
-    const int rows = (int(tiles.size()) + columns - 1) / columns;
-    const double cell_w = g.tile_w + g.pad, cell_h = g.tile_h + g.pad + g.caption;
-    p.fixed_plot_w = columns * cell_w - g.pad;
-    p.fixed_plot_h = rows * cell_h - g.pad;
+    p.fixed_plot_w = width;
+    p.fixed_plot_h = height;
     p.x.min = 0;
-    p.x.max = p.fixed_plot_w;
+    p.x.max = width;
     p.y.min = 0;
-    p.y.max = p.fixed_plot_h;
+    p.y.max = height;
     p.y.inverted = true;
     p.x.nice_limits = p.y.nice_limits = false;
     p.x.visible = p.y.visible = false;
     p.frame = false;
     p.clip = false;
+    return p;
+}
+
+PanelSpec tile_grid_panel(const std::vector<Image8>& tiles, int columns, const TileGridLayout& g) {
+    const int rows = (int(tiles.size()) + columns - 1) / columns;
+    const double cell_w = g.tile_w + g.pad, cell_h = g.tile_h + g.pad + g.caption;
+    PanelSpec p = pixel_panel(columns * cell_w - g.pad, rows * cell_h - g.pad);
     for (std::size_t i = 0; i < tiles.size(); ++i) {
         const int r = int(i) / columns, c = int(i) % columns;
         TileSpec t;
@@ -310,18 +315,7 @@ FigureSpec architecture_figure(const std::vector<LayerSummary>& layers, const st
         }
     }
     const std::size_t rows = std::max(encoder.size() + 1, decoder.size() + 1);
-    PanelSpec p;
-    p.fixed_plot_w = 2 * box_w + column_gap;
-    p.fixed_plot_h = header + rows * (box_h + gap);
-    p.x.min = 0;
-    p.x.max = p.fixed_plot_w;
-    p.y.min = 0;
-    p.y.max = p.fixed_plot_h;
-    p.y.inverted = true;
-    p.x.nice_limits = p.y.nice_limits = false;
-    p.x.visible = p.y.visible = false;
-    p.frame = false;
-    p.clip = false;
+    PanelSpec p = pixel_panel(2 * box_w + column_gap, header + rows * (box_h + gap));
     auto box = [&](double x, double y, Rgba fill, const std::string& line1, const std::string& line2) {
         ShapeSpec s;
         s.kind = ShapeKind::rect;
