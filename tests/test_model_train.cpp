@@ -113,7 +113,7 @@ TEST_CASE("ELBO gradients match finite differences of the loss", "[model]") {
     CHECK(agreed >= checked - 2);
 }
 
-TEST_CASE("training a tiny model lowers the loss by 30%; same seed gives the same history", "[train]") {
+TEST_CASE("training a tiny model lowers the loss by a third; same seed gives the same history", "[train]") {
     test::TempDir a("train-a"), b("train-b");
     const Dataset data = synthetic_dataset(40, 12, 4);
     TrainOptions o = tiny_options(12);
@@ -123,9 +123,19 @@ TEST_CASE("training a tiny model lowers the loss by 30%; same seed gives the sam
     REQUIRE(first.completed);
     REQUIRE(first.history.size() == 12);
     INFO(losses(first.history));
-    // This 12-pixel model's posterior collapses (KL ~0.003): it plateaus at the mean-image
-    // loss, ~0.665 of epoch 1's. 0.7 leaves margin above that floor yet fails if it stops learning.
-    CHECK(first.history.back().loss <= first.history.front().loss * 0.7);
+    // Before vs after: the untrained model (the same seed's initial weights) and the trained
+    // one, scored on all 40 frames with the same dropout masks and noise. Epoch 1's average
+    // is no baseline: the model learns most within it.
+    auto score = [&](Vae& vae) {
+        nn::Rng r(99);
+        return elbo_gradients(vae, data.frames.data(), int(data.frames.rows()), r).loss / double(data.frames.rows());
+    };
+    Vae untrained(o.model, o.seed);
+    Checkpoint trained = read_checkpoint(a / "model.lmv");
+    const double before = score(untrained), after = score(trained.vae);
+    INFO("loss per image before " << before << ", after " << after);
+    CHECK(after <= before * (2.0 / 3.0));
+    CHECK(first.history.back().loss < first.history.front().loss);
     CHECK(std::filesystem::exists(a / "model.lmv"));
     CHECK(std::filesystem::exists(a / "latent.csv"));
     const auto config = read_json(a / "config.json");
