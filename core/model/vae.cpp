@@ -196,10 +196,10 @@ struct SmallBatchThreads {
     SmallBatchThreads& operator=(const SmallBatchThreads&) = delete;
 };
 
-Tensor rows_to_tensor(const MatrixRf& m, Eigen::Index begin, int n, Shape shape) {
-    Tensor t(n, shape);
+// Rows [begin, begin+n) of m into t (reusing t's buffer when the size matches).
+void load_rows(Tensor& t, const MatrixRf& m, Eigen::Index begin, int n, Shape shape) {
+    t.resize(n, shape);
     std::copy(m.data() + begin * m.cols(), m.data() + (begin + n) * m.cols(), t.ptr());
-    return t;
 }
 }  // namespace
 
@@ -262,11 +262,11 @@ void Vae::encode(const MatrixRf& x, MatrixRf& mu, MatrixRf& logvar) const {
     const int k = impl_->config.latent;
     mu.resize(x.rows(), k);
     logvar.resize(x.rows(), k);
-    std::vector<Tensor> acts(1);
+    std::vector<Tensor> acts(1);  // the encoder is used once per run: no kept buffers
     Tensor m, lv;
     for (Eigen::Index begin = 0; begin < x.rows(); begin += k_chunk) {
         const int n = int(std::min<Eigen::Index>(k_chunk, x.rows() - begin));
-        acts[0] = rows_to_tensor(x, begin, n, impl_->input_shape());
+        load_rows(acts[0], x, begin, n, impl_->input_shape());
         impl_->encode_pass(acts, m, lv, Pass{});
         mu.middleRows(begin, n) = m.matrix();
         logvar.middleRows(begin, n) = lv.matrix();
@@ -278,10 +278,11 @@ MatrixRf Vae::decode(const MatrixRf& z) const {
     std::lock_guard lock(impl_->mutex);
     const SmallBatchThreads threads(z.rows());
     MatrixRf out(z.rows(), output_dim());
-    std::vector<Tensor> acts(1);
+    std::vector<Tensor>& acts = impl_->inference_acts;
+    if (acts.empty()) acts.resize(1);
     for (Eigen::Index begin = 0; begin < z.rows(); begin += k_chunk) {
         const int n = int(std::min<Eigen::Index>(k_chunk, z.rows() - begin));
-        acts[0] = rows_to_tensor(z, begin, n, impl_->latent_shape());
+        load_rows(acts[0], z, begin, n, impl_->latent_shape());
         Impl::forward(impl_->decoder, impl_->decoder.size(), acts, Pass{});
         out.middleRows(begin, n) = acts.back().matrix();
     }
@@ -293,13 +294,15 @@ MatrixRf Vae::vjp(const MatrixRf& z, const MatrixRf& u) const {
     std::lock_guard lock(impl_->mutex);
     const SmallBatchThreads threads(z.rows());
     MatrixRf out(z.rows(), latent_dim());
-    std::vector<Tensor> acts(1);
+    std::vector<Tensor>& acts = impl_->inference_acts;
+    if (acts.empty()) acts.resize(1);
     Tensor dz;
+    Tensor& du = impl_->inference_grad;
     for (Eigen::Index begin = 0; begin < z.rows(); begin += k_chunk) {
         const int n = int(std::min<Eigen::Index>(k_chunk, z.rows() - begin));
-        acts[0] = rows_to_tensor(z, begin, n, impl_->latent_shape());
+        load_rows(acts[0], z, begin, n, impl_->latent_shape());
         Impl::forward(impl_->decoder, impl_->decoder.size(), acts, Pass{});
-        const Tensor du = rows_to_tensor(u, begin, n, impl_->input_shape());
+        load_rows(du, u, begin, n, impl_->input_shape());
         Impl::backward(impl_->decoder, impl_->decoder.size(), acts, du, &dz, false);
         out.middleRows(begin, n) = dz.matrix();
     }
@@ -311,14 +314,16 @@ MatrixRf Vae::jvp(const MatrixRf& z, const MatrixRf& v) const {
     std::lock_guard lock(impl_->mutex);
     const SmallBatchThreads threads(z.rows());
     MatrixRf out(z.rows(), output_dim());
-    std::vector<Tensor> acts(1);
-    Tensor t, next;
+    std::vector<Tensor>& acts = impl_->inference_acts;
+    if (acts.empty()) acts.resize(1);
+    Tensor& t = impl_->inference_tangent;
+    Tensor& next = impl_->inference_next;
     for (Eigen::Index begin = 0; begin < z.rows(); begin += k_chunk) {
         const int n = int(std::min<Eigen::Index>(k_chunk, z.rows() - begin));
-        acts[0] = rows_to_tensor(z, begin, n, impl_->latent_shape());
+        load_rows(acts[0], z, begin, n, impl_->latent_shape());
         Impl::forward(impl_->decoder, impl_->decoder.size(), acts, Pass{});
         // Forward mode: push the tangent through each layer at the point just computed.
-        t = rows_to_tensor(v, begin, n, impl_->latent_shape());
+        load_rows(t, v, begin, n, impl_->latent_shape());
         for (std::size_t i = 0; i < impl_->decoder.size(); ++i) {
             impl_->decoder[i]->tangent(acts[i], acts[i + 1], t, next);
             std::swap(t, next);

@@ -23,6 +23,10 @@ struct Vae::Impl {
     std::vector<std::unique_ptr<nn::Layer>> decoder;  // last layer is the Sigmoid
     std::vector<std::string> decoder_names;
     mutable std::mutex mutex;
+    // Inference buffers (guarded by `mutex`), kept across calls: allocating and zero-filling
+    // ~25 MB of activations per decode cost more than the arithmetic (page faults, memset).
+    std::vector<nn::Tensor> inference_acts;
+    nn::Tensor inference_grad, inference_tangent, inference_next;
 
     explicit Impl(const VaeConfig& c);
 
