@@ -1,4 +1,3 @@
-#include "core/common/version.h"
 #include "report/report.h"
 
 #include <algorithm>
@@ -10,6 +9,8 @@
 
 #include "core/common/error.h"
 #include "core/common/files.h"
+#include "core/common/version.h"
+#include "core/nav/planner.h"
 #include "report/html.h"
 #include "report/run_folder.h"
 
@@ -49,14 +50,6 @@ bool frames_usable(const RunFolder& run) {
         if (width > 0 && height > 0 && (size->width != width || size->height != height)) return false;
     }
     return true;
-}
-
-// Which plan of a case the per-case figures come from: the thesis's planner first.
-int figure_rank(const std::string& method) {
-    static const char* k_order[] = {"gd-length", "gd-energy", "graph-tour", "graph", "straight"};
-    for (int i = 0; i < 5; ++i)
-        if (method == k_order[i]) return i;
-    return 9;
 }
 
 std::string pair_title(const std::string& key, const PlanFile& plan) {
@@ -333,7 +326,7 @@ std::string navigation_section(const RunFolder& run, ReportBuilder& b) {
         }
         // The per-case figures are drawn from one plan, the thesis's method first (as `figures` does).
         const PlanFile* lead = *std::min_element(plans.begin(), plans.end(), [](const PlanFile* a, const PlanFile* c) {
-            return figure_rank(a->method) < figure_rank(c->method);
+            return figure_preference(a->method) < figure_preference(c->method);
         });
         const bool ideal = nonempty_array(field(lead->json, "ideal_route"));
         const bool ideal_path = nonempty_array(field(lead->json, "ideal_path"));

@@ -5,6 +5,7 @@
 
 #include "core/common/error.h"
 #include "core/common/files.h"
+#include "core/nav/planner.h"
 
 namespace lm {
 
@@ -66,13 +67,6 @@ std::vector<HistoryRow> read_history(const fs::path& file, bool& cumulative) {
     for (size_t i = 1; i < rows.size() && cumulative; ++i) cumulative = rows[i].seconds > rows[i - 1].seconds;
     if (cumulative) cumulative = rows.back().seconds > 1.9 * rows.front().seconds;
     return rows;
-}
-
-int method_rank(const std::string& method) {
-    static const char* k_order[] = {"straight", "gd-length", "gd-energy", "graph", "graph-tour"};
-    for (int i = 0; i < 5; ++i)
-        if (method == k_order[i]) return i;
-    return 5;
 }
 
 bool key_less(const std::string& a, const std::string& b) {
@@ -193,7 +187,7 @@ RunFolder read_run_folder(const fs::path& dir) {
         for (const auto& file : files) run.plans.push_back(read_plan(file));
         std::stable_sort(run.plans.begin(), run.plans.end(), [](const PlanFile& a, const PlanFile& b) {
             if (a.key != b.key) return key_less(a.key, b.key);
-            if (method_rank(a.method) != method_rank(b.method)) return method_rank(a.method) < method_rank(b.method);
+            if (planner_order(a.method) != planner_order(b.method)) return planner_order(a.method) < planner_order(b.method);
             return a.method < b.method;
         });
     }

@@ -175,6 +175,45 @@ TEST_CASE("graph search finds the true shortest path on a hand-built graph", "[n
     CHECK(distinct == std::vector<int>{0, 3, 4, 5});
 }
 
+TEST_CASE("the tour planner follows the recorded tour and its route keeps every frame", "[nav]") {
+    // 30 latent points along a closed loop: frame 0 and 29 are neighbours in latent space,
+    // so a k-NN graph jumps the seam, while the tour alone walks the whole way round.
+    const int n = 30;
+    MatrixRf latents(n, 2);
+    for (int i = 0; i < n; ++i) {
+        const double t = 2 * M_PI * i / n;
+        latents(i, 0) = static_cast<float>(std::cos(t));
+        latents(i, 1) = static_cast<float>(std::sin(t));
+    }
+    test::LinearDecoder decoder(2, 4, 1);
+    GraphOptions base;
+    base.k = 2;
+    const GraphOptions tour_options = graph_options_for("tour", base);
+    CHECK(tour_options.k == 0);
+    CHECK(tour_options.tour_edges);
+    CHECK(graph_options_for("graph", base).k == 2);
+    CHECK_FALSE(graph_options_for("graph", base).tour_edges);
+    const auto tour_graph = std::make_shared<const LatentGraph>(build_latent_graph(decoder, latents, tour_options));
+    CHECK(tour_graph->edge_count() == n - 1);
+    const auto knn_graph = std::make_shared<const LatentGraph>(build_latent_graph(decoder, latents, base));
+
+    PlannerOptions options;
+    options.points = 10;  // fewer than the 28 frames between frame 1 and frame 28
+    const PlanQuery q = query_of(latents.row(1), latents.row(28), 1, 28);
+    const PlanResult tour = make_planner("tour", options, tour_graph)->plan(decoder, q);
+    std::vector<int> expected;
+    for (int i = 1; i <= 28; ++i) expected.push_back(i);
+    CHECK(tour.graph_nodes == expected);
+    CHECK(tour.graph_route == expected);  // all 28 frames, not 10 of them
+    CHECK(tour.path.rows() == 10);
+    const PlanResult knn = make_planner("graph", options, knn_graph)->plan(decoder, q);
+    CHECK(knn.graph_nodes == std::vector<int>{1, 0, 29, 28});  // across the seam
+    CHECK(knn.graph_route.size() == 10);                     // short paths are resampled up to N
+    CHECK(planner_order("tour") == 5);
+    CHECK(figure_preference("gd-length") < figure_preference("tour"));
+    CHECK(figure_preference("tour") < figure_preference("straight"));
+}
+
 TEST_CASE("graph edge weights are decoded segment lengths; the cache round-trips", "[nav]") {
     test::LinearDecoder decoder(2, 5, 3);
     MatrixRf latents(30, 2);

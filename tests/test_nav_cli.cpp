@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/common/files.h"
+#include "core/nav/planner.h"
 #include "tests/support.h"
 
 using namespace lm;
@@ -45,7 +46,7 @@ TEST_CASE("plan and benchmark run end to end on a tiny trained run", "[nav][cli]
     REQUIRE(bench.exit_code == 0);
     const nlohmann::json b = read_json(dir / "run/benchmark.json");
     CHECK(b["pairs"] == 8);
-    REQUIRE(b["planners"].size() == 5);
+    REQUIRE(b["planners"].size() == planner_names().size());
     for (const auto& p : b["planners"]) {
         for (const char* key : {"method", "followable_rate", "median_distinct_ratio", "median_max_step_m",
                                 "median_length_ratio", "ms_per_plan", "followable", "distinct_ratio", "max_step_m",

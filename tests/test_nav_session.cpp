@@ -54,7 +54,8 @@ TEST_CASE("a plan has every key of the plans schema", "[nav]") {
             CHECK(plan["metrics"].contains(key));
         CHECK(plan["from"] == 5);
         CHECK(plan["to"] == 41);
-        CHECK(plan["route"].size() == 20);
+        // The tour walks all 37 frames 5..41 and keeps them; every other route has N frames.
+        CHECK(plan["route"].size() == (method == "tour" ? 37u : 20u));
         CHECK(plan["path"].size() == 20);
         CHECK(plan["ideal_route"].size() == 20);
         CHECK(plan["ideal_source"] == "poses");
@@ -64,10 +65,11 @@ TEST_CASE("a plan has every key of the plans schema", "[nav]") {
         CHECK(plan["neighbours"]["route_latent"].size() == 19);
         CHECK(plan["metrics"]["rooms"] == nlohmann::json({"hall", "kitchen"}));
         CHECK(plan["graph_route"].is_null() == !is_graph_planner(method));
-        if (method == "graph-tour") CHECK(plan["metrics"]["followable"] == true);
+        if (method == "graph-tour" || method == "tour") CHECK(plan["metrics"]["followable"] == true);
     }
     CHECK(std::filesystem::exists(dir / "graph-k4.bin"));
     CHECK(std::filesystem::exists(dir / "graph-k4-tour.bin"));
+    CHECK(std::filesystem::exists(dir / "graph-k0-tour.bin"));
     CHECK_THROWS_AS(session.plan(0, 1, "teleport", settings), InputError);
     CHECK_THROWS_AS(frame_row("--to", 61, 60), InputError);
     CHECK(frame_row("--to", 60, 60) == 59);

@@ -64,14 +64,15 @@ LatentGraph graph_from_edges(MatrixRf nodes, const std::vector<Edge>& edges) {
 
 LatentGraph build_latent_graph(const LatentDecoder& decoder, const MatrixRf& latents, const GraphOptions& options) {
     const int n = static_cast<int>(latents.rows());
-    LM_CHECK(n >= 2 && options.k >= 1 && options.samples >= 0, "build_latent_graph: bad arguments");
+    LM_CHECK(n >= 2 && (options.k >= 1 || (options.k == 0 && options.tour_edges)) && options.samples >= 0,
+             "build_latent_graph: bad arguments");
     const int k = std::min(options.k, n - 1);
 
     // k nearest neighbours in latent space, symmetrised into a set of unique pairs (a < b).
     std::set<std::pair<int, int>> pairs;
     const Eigen::VectorXf norms = latents.rowwise().squaredNorm();
     std::vector<int> order(n);
-    for (int start = 0; start < n; start += 1024) {
+    for (int start = 0; k > 0 && start < n; start += 1024) {
         const int rows = std::min(1024, n - start);
         const MatrixRf d = squared_distances(latents.middleRows(start, rows), latents, norms);
         for (int r = 0; r < rows; ++r) {

@@ -16,7 +16,7 @@
 namespace lm {
 
 struct GraphOptions {
-    int k = 10;              // nearest neighbours per node in latent space (edges are symmetrised)
+    int k = 10;              // nearest neighbours per node in latent space (edges are symmetrised; 0: none)
     int samples = 1;         // interior sample points per edge for the decoded length
     bool jvp = false;        // weight by ‖J(z_mid) Δz‖ instead of sampled decoded length
     bool tour_edges = false; // also join consecutive rows (the tour's own order)
@@ -37,7 +37,8 @@ struct Edge {
 // Builds a graph from explicit edges (tests, and the tour edges). requires: indices in range.
 LatentGraph graph_from_edges(MatrixRf nodes, const std::vector<Edge>& edges);
 
-// k-NN graph over latents (rows), weighted through the decoder. requires: k >= 1, rows >= 2.
+// k-NN graph over latents (rows), weighted through the decoder. requires: rows >= 2, and
+// k >= 1, or k = 0 with tour_edges (the tour alone).
 LatentGraph build_latent_graph(const LatentDecoder& decoder, const MatrixRf& latents, const GraphOptions& options);
 
 struct GraphPath {

@@ -249,6 +249,7 @@ public:
         PlanResult result;
         result.graph_nodes = found.nodes;
         result.path = resample_node_path(graph_->nodes, found.nodes, lengths, options_.points, result.graph_route);
+        if (static_cast<int>(found.nodes.size()) > options_.points) result.graph_route = found.nodes;
         result.path.row(0) = query.from;
         result.path.row(options_.points - 1) = query.to;
         return result;
@@ -263,12 +264,28 @@ private:
 }  // namespace
 
 const std::vector<std::string>& planner_names() {
-    static const std::vector<std::string> names = {"straight", "gd-length", "gd-energy", "graph", "graph-tour"};
+    static const std::vector<std::string> names = {"straight", "gd-length", "gd-energy", "graph", "graph-tour", "tour"};
     return names;
 }
 
-bool is_graph_planner(const std::string& name) { return name == "graph" || name == "graph-tour"; }
-bool uses_tour_edges(const std::string& name) { return name == "graph-tour"; }
+int planner_order(const std::string& name) {
+    const auto& names = planner_names();
+    return static_cast<int>(std::find(names.begin(), names.end(), name) - names.begin());
+}
+
+int figure_preference(const std::string& name) {
+    static const std::vector<std::string> order = {"gd-length", "gd-energy", "tour", "graph-tour", "graph", "straight"};
+    return static_cast<int>(std::find(order.begin(), order.end(), name) - order.begin());
+}
+
+bool is_graph_planner(const std::string& name) { return name == "graph" || name == "graph-tour" || name == "tour"; }
+bool uses_tour_edges(const std::string& name) { return name == "graph-tour" || name == "tour"; }
+
+GraphOptions graph_options_for(const std::string& name, GraphOptions base) {
+    base.tour_edges = uses_tour_edges(name);
+    if (name == "tour") base.k = 0;
+    return base;
+}
 
 std::unique_ptr<Planner> make_planner(const std::string& name, const PlannerOptions& options,
                                       std::shared_ptr<const LatentGraph> graph) {

@@ -1,8 +1,11 @@
 // Planners of a latent path between two encoded frames, one interface, chosen by name:
-//   straight, gd-length (thesis Eq 5.2–5.3), gd-energy, graph, graph-tour (docs/design.md "Planners").
+//   straight, gd-length (thesis Eq 5.2–5.3), gd-energy, graph, graph-tour, tour
+//   (docs/design.md "Planners").
 // Every planner returns `points` latent rows whose first/last rows are exactly the query's ends.
 // Descent planners never increase their objective (a step is kept only when it lowers it).
-// Graph planners also return the graph's own frames (rows), resampled to `points` by arc length.
+// Graph planners also return the graph's own frames (rows) as the route: every frame of the
+// graph path when it has more than `points` (dropping frames would open gaps a robot cannot
+// follow), else resampled up to `points` by arc length.
 #pragma once
 
 #include <memory>
@@ -32,7 +35,7 @@ struct PlanQuery {
 
 struct PlanResult {
     MatrixRf path;                       // points x latent
-    std::vector<int> graph_route;        // graph planners: training-frame rows, one per path point; else empty
+    std::vector<int> graph_route;        // graph planners: training-frame rows of the route; else empty
     std::vector<int> graph_nodes;        // graph planners: the unresampled node path
     std::vector<double> length_history;  // decoded length after each sweep (first entry: initial curve)
     std::vector<double> energy_history;  // decoded energy after each sweep (gd-energy only)
@@ -48,8 +51,16 @@ public:
 
 // Names accepted by make_planner, in the order the benchmark reports them.
 const std::vector<std::string>& planner_names();
+// Position in planner_names() (tables list planners in this order); unknown names sort last.
+int planner_order(const std::string& name);
+// Which plan a one-per-case figure shows: the thesis's planner first, then gd-energy, tour,
+// graph-tour, graph, straight; unknown names last.
+int figure_preference(const std::string& name);
 bool is_graph_planner(const std::string& name);
-bool uses_tour_edges(const std::string& name);  // graph-tour
+bool uses_tour_edges(const std::string& name);  // graph-tour, tour
+// The graph a planner needs: `base` with tour edges for graph-tour and tour, and no k-NN
+// edges (k = 0) for tour, whose graph is the recorded tour alone.
+GraphOptions graph_options_for(const std::string& name, GraphOptions base);
 // throws InputError("--method: ...") naming the known planners when `name` is not one of them.
 void check_planner_name(const std::string& name);
 

@@ -136,7 +136,7 @@ std::vector<int> NavSession::ideal_route(int from, int to, const PlanSettings& s
 nlohmann::json NavSession::plan(int from, int to, const std::string& method, const PlanSettings& settings) {
     LM_CHECK(from >= 0 && to >= 0 && from < count() && to < count(), "plan: rows out of range");
     PlannerOptions options = settings.planner;
-    options.graph.tour_edges = uses_tour_edges(method);
+    options.graph = graph_options_for(method, options.graph);
     std::shared_ptr<const LatentGraph> graph_ptr;
     check_planner_name(method);  // before any graph is built
     if (is_graph_planner(method)) graph_ptr = graph(options.graph);
@@ -208,7 +208,7 @@ nlohmann::json NavSession::benchmark(int pairs, std::uint64_t seed, const std::v
     nlohmann::json planners = nlohmann::json::array();
     for (const auto& method : methods) {
         PlannerOptions options = settings.planner;
-        options.graph.tour_edges = uses_tour_edges(method);
+        options.graph = graph_options_for(method, options.graph);
         std::shared_ptr<const LatentGraph> graph_ptr;
         if (is_graph_planner(method)) graph_ptr = graph(options.graph, progress);
         const auto planner = make_planner(method, options, graph_ptr);

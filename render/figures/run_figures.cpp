@@ -5,6 +5,7 @@
 #include <map>
 #include <set>
 
+#include "core/nav/planner.h"
 #include "render/figures/figures_common.h"
 
 namespace lm {
@@ -13,11 +14,18 @@ bool decoder_matches(const LatentDecoder& decoder, const TileShape& shape) { ret
 
 namespace {
 
-// Preference when one figure per case must pick a planner: the thesis's method first.
-int method_rank(const std::string& m) {
-    static const std::map<std::string, int> rank = {{"gd-length", 0}, {"gd-energy", 1}, {"graph-tour", 2}, {"graph", 3}, {"straight", 4}};
-    auto it = rank.find(m);
-    return it == rank.end() ? 9 : it->second;
+// A strip shows at most 50 tiles (5 rows of 10); longer routes (graph routes keep every
+// frame) are shown as 50 evenly spaced frames, first and last included.
+constexpr std::size_t k_strip_tiles = 50;
+std::vector<int> strip_frames(const std::vector<int>& route) {
+    if (route.size() <= k_strip_tiles) return route;
+    std::vector<int> out;
+    for (std::size_t i = 0; i < k_strip_tiles; ++i) out.push_back(route[i * (route.size() - 1) / (k_strip_tiles - 1)]);
+    return out;
+}
+std::string strip_title(const std::string& title, const std::vector<int>& route) {
+    if (route.size() <= k_strip_tiles) return title;
+    return title + " (" + std::to_string(k_strip_tiles) + " of " + std::to_string(route.size()) + ", evenly spaced)";
 }
 
 MatrixRf rows_of(const MatrixRf& frames, const std::vector<int>& route) {
@@ -105,7 +113,7 @@ std::vector<FigureOutcome> render_run_figures(const RunFigureInputs& in, const s
         by_case[p.name].push_back(&p);
     }
     for (auto& [name, plans] : by_case)
-        std::stable_sort(plans.begin(), plans.end(), [](auto* a, auto* b) { return method_rank(a->method) < method_rank(b->method); });
+        std::stable_sort(plans.begin(), plans.end(), [](auto* a, auto* b) { return figure_preference(a->method) < figure_preference(b->method); });
     for (const auto& name : cases) {
         const auto& plans = by_case[name];
         for (const PlanFigureData* p : plans) {
@@ -114,7 +122,8 @@ std::vector<FigureOutcome> render_run_figures(const RunFigureInputs& in, const s
                 std::vector<TileBlock> blocks;
                 if (decoder && p->path.rows() > 0 && p->path.cols() == k)
                     blocks.push_back(decoded_block("generated images along the path", in.decoder->decode(p->path), in.shape));
-                blocks.push_back(route_frames_block("nearest real frames", *in.frames, p->route, in.shape));
+                const std::string title = is_graph_planner(p->method) ? "route: the graph's own frames" : "nearest real frames";
+                blocks.push_back(route_frames_block(strip_title(title, p->route), *in.frames, strip_frames(p->route), in.shape));
                 return route_strip_figure("Route " + name + ", " + p->method, blocks);
             });
         }

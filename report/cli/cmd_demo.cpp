@@ -28,11 +28,11 @@ struct DemoOptions {
     int pairs = 0;
 };
 
-const std::vector<std::string> k_methods = {"straight", "gd-length", "gd-energy", "graph", "graph-tour"};
+const std::vector<std::string> k_methods = {"straight", "gd-length", "gd-energy", "graph", "graph-tour", "tour"};
 // The descent planners take seconds to minutes per plan at the thesis network's size, so the
 // benchmark's hundreds of pairs use the planners that answer in milliseconds; the three
-// cases are planned with all five.
-const std::string k_benchmark_methods = "straight,graph,graph-tour";
+// cases are planned with all six.
+const std::string k_benchmark_methods = "straight,graph,graph-tour,tour";
 const std::vector<std::string> k_cases = {"case1", "case2", "case3"};
 
 std::string join(const std::vector<std::string>& words) {

@@ -72,9 +72,7 @@ void run_plan(const PlanFlags& flags) {
     if (!flags.case_name.empty()) settings.case_name = flags.case_name;
     if (!flags.ideal.empty()) settings.ideal = parse_frame_list("--ideal", flags.ideal, session.count());
     if (is_graph_planner(flags.method)) {
-        GraphOptions g = settings.planner.graph;
-        g.tour_edges = uses_tour_edges(flags.method);
-        session.graph(g, [](const std::string& line) { std::cerr << line << std::endl; });
+        session.graph(graph_options_for(flags.method, settings.planner.graph), [](const std::string& line) { std::cerr << line << std::endl; });
     }
     const nlohmann::json plan = session.plan(a, b, flags.method, settings);
     const auto file = std::filesystem::path(flags.run) / "plans" /
@@ -115,7 +113,7 @@ void add_plan_command(CLI::App& app) {
     command->add_option("--to", flags->to, "Destination frame number (1-based)");
     command->add_option("--case", flags->case_name, "Thesis pair: case1 (1->300), case2 (300->650), case3 (300->750) of the 1000-frame tour; "
                         "with N frames each frame f becomes 1 + round((f-1)(N-1)/999), e.g. 300->73 at N=240");
-    command->add_option("--method", flags->method, "straight | gd-length | gd-energy | graph | graph-tour")
+    command->add_option("--method", flags->method, "straight | gd-length | gd-energy | graph | graph-tour | tour")
         ->capture_default_str();
     command->add_option("--points", flags->points, "Points on the path")->capture_default_str();
     command->add_option("--ideal", flags->ideal, "Ideal route as frame numbers, e.g. 1,2,5 (default: pose graph)");
