@@ -159,6 +159,7 @@ RunFolder read_run_folder(const fs::path& dir) {
     if (fs::exists(dir / "config.json")) {
         run.config = read_json(dir / "config.json");
         if (!run.config.is_object()) throw_input_error((dir / "config.json").string(), "expected a JSON object");
+        check_run_format(run.config, dir / "config.json");
         run.has_config = true;
     } else {
         run.config = nlohmann::json::object();

@@ -28,8 +28,8 @@ TempDir::~TempDir() {
     if (!std::getenv("LATENTMAP_KEEP_TEST_DIRS")) std::filesystem::remove_all(path_, ec);
 }
 
-CommandResult run_cli(const std::string& arguments) {
-    const std::string command = std::string(LATENTMAP_BINARY) + " " + arguments + " 2>&1";
+CommandResult run_cli(const std::string& arguments, const std::string& shell_prefix) {
+    const std::string command = shell_prefix + " exec " + std::string(LATENTMAP_BINARY) + " " + arguments + " 2>&1";
     CommandResult result;
     FILE* pipe = ::popen(command.c_str(), "r");
     if (!pipe) return result;
@@ -39,6 +39,12 @@ CommandResult run_cli(const std::string& arguments) {
     const int status = ::pclose(pipe);
     result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     return result;
+}
+
+int error_lines(const std::string& output) {
+    int count = 0;
+    for (std::size_t at = output.find("latentmap:"); at != std::string::npos; at = output.find("latentmap:", at + 1)) ++count;
+    return count;
 }
 
 }  // namespace lm::test

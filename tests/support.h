@@ -25,7 +25,12 @@ struct CommandResult {
     std::string output;  // stdout and stderr together
 };
 
-// Runs `latentmap <arguments>` (arguments already shell-quoted as needed).
-CommandResult run_cli(const std::string& arguments);
+// Runs `latentmap <arguments>` (arguments already shell-quoted as needed). shell_prefix runs
+// in the same /bin/sh first, e.g. "trap '' XFSZ; ulimit -f 2;" to cap file sizes.
+CommandResult run_cli(const std::string& arguments, const std::string& shell_prefix = "");
+
+// How many "latentmap: …" error lines an output holds (progress lines on stdout may come
+// before or after the one error line, as the two streams share the pipe).
+int error_lines(const std::string& output);
 
 }  // namespace lm::test

@@ -99,6 +99,17 @@ nlohmann::json read_json(const fs::path& path) {
     }
 }
 
+void check_run_format(const nlohmann::json& config, const fs::path& file) {
+    if (!config.is_object() || !config.contains("format")) return;
+    const auto& f = config["format"];
+    if (!f.is_number_integer() || f.get<long long>() < 1)
+        throw_input_error(file.string(), "field \"format\": expected a positive integer");
+    if (f.get<long long>() > k_run_format)
+        throw_input_error(file.string(), "run folder format " + std::to_string(f.get<long long>()) +
+                                             " is newer than this latentmap reads (" + std::to_string(k_run_format) +
+                                             "); use a newer latentmap");
+}
+
 std::string sha256_hex(std::string_view bytes) {
     unsigned char digest[SHA256_DIGEST_LENGTH];
     SHA256(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), digest);

@@ -27,6 +27,11 @@ void write_json_atomic(const fs::path& path, const nlohmann::json& value);
 // throws InputError naming the path (and the parser's position) on malformed JSON.
 nlohmann::json read_json(const fs::path& path);
 
+// Run folders carry "format": k_run_format in config.json. A newer format is refused with an
+// InputError naming the file; a missing field reads as format 1 (runs made before it existed).
+constexpr int k_run_format = 1;
+void check_run_format(const nlohmann::json& config, const fs::path& file);
+
 // Hex SHA-256 of bytes / of a file's contents.
 std::string sha256_hex(std::string_view bytes);
 std::string sha256_file(const fs::path& path);

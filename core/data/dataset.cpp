@@ -29,6 +29,13 @@ bool is_image_name(const fs::path& p) {
 
 // Decodes bytes into an 8-bit BGR image; InputError naming the file when not an image.
 cv::Mat decode_image(const std::string& bytes, const fs::path& file) {
+    // libjpeg decodes a truncated JPEG with a warning and grey rows; refuse it instead.
+    if (bytes.size() >= 2 && std::uint8_t(bytes[0]) == 0xFF && std::uint8_t(bytes[1]) == 0xD8) {
+        std::size_t end = bytes.size();
+        while (end > 2 && (bytes[end - 1] == '\0' || bytes[end - 1] == '\n')) --end;  // padding some writers add
+        if (end < 4 || std::uint8_t(bytes[end - 2]) != 0xFF || std::uint8_t(bytes[end - 1]) != 0xD9)
+            throw_input_error(file.string(), "truncated or damaged JPEG (no end-of-image marker)");
+    }
     cv::Mat image;
     try {
         const cv::Mat raw(1, int(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data()));

@@ -212,6 +212,7 @@ TrainResult train_run(const Dataset& data, const fs::path& run, const TrainOptio
     int start_epoch = 0;
     if (options.resume) {
         if (!fs::exists(checkpoint)) throw_input_error(checkpoint.string(), "no checkpoint to resume from");
+        if (fs::exists(config_file)) check_run_format(read_json(config_file), config_file);
         Checkpoint saved = read_checkpoint(checkpoint);
         if (!saved.optimizer || !saved.training.is_object())
             throw_input_error(checkpoint.string(), "checkpoint holds no training state (cannot resume)");
@@ -237,7 +238,11 @@ TrainResult train_run(const Dataset& data, const fs::path& run, const TrainOptio
             throw_input_error(checkpoint.string(), std::string("bad training state: ") + e.what());
         }
         if (data.width != options.model.width || data.height != options.model.height)
-            throw_input_error(data.folder.string(), "frames do not match the checkpoint's model size");
+            throw_input_error(data.folder.string(), "frames are loaded at " + std::to_string(data.width) + "x" +
+                                                        std::to_string(data.height) + " but " + checkpoint.string() +
+                                                        " holds a " + std::to_string(options.model.width) + "x" +
+                                                        std::to_string(options.model.height) +
+                                                        " model (resume with its --size)");
         vae.emplace(std::move(saved.vae));
         optimizer = std::move(saved.optimizer);
         log << "resuming " << run.string() << " from epoch " << start_epoch << "\n";
@@ -246,6 +251,7 @@ TrainResult train_run(const Dataset& data, const fs::path& run, const TrainOptio
         optimizer = nn::make_optimizer(options.optimizer, options.lr, options.decay, "--optimizer");
     }
     nlohmann::json config = to_json(options);
+    config["format"] = k_run_format;
     config["data"] = data.folder.string();
     config["data_hash"] = data.hash;
     config["frames"] = data.count();

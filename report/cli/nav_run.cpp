@@ -24,6 +24,7 @@ std::shared_ptr<NavRun> load_nav_run(const std::filesystem::path& run) {
         throw_input_error(model_file.string(), "no model in this run folder (train one with `latentmap train`)");
     const auto config_file = run / "config.json";
     const nlohmann::json config = read_json(config_file);
+    check_run_format(config, config_file);
     if (!config.contains("data") || !config["data"].is_string())
         throw_input_error(config_file.string(), "field \"data\": expected the data set folder");
     auto loaded = std::make_shared<NavRun>(load_vae(model_file));
