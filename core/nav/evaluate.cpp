@@ -11,48 +11,28 @@
 
 #include "core/common/error.h"
 #include "core/nav/planner.h"
+#include "core/nav/shortest_path.h"
 
 namespace lm {
 
 std::vector<int> pose_graph_path(const std::vector<Pose>& poses, int from, int to, const PoseGraphOptions& options) {
     const int n = static_cast<int>(poses.size());
     LM_CHECK(from >= 0 && to >= 0 && from < n && to < n, "pose_graph_path: frame out of range");
-    // Dijkstra with edges found on the fly: O(n²) pair tests, cheap for thousands of frames.
-    constexpr double k_inf = std::numeric_limits<double>::infinity();
-    std::vector<double> dist(n, k_inf);
-    std::vector<int> previous(n, -1);
-    std::vector<char> done(n, 0);
-    using Item = std::pair<double, int>;
-    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
-    dist[from] = 0;
-    queue.push({0, from});
-    while (!queue.empty()) {
-        const auto [d, u] = queue.top();
-        queue.pop();
-        if (done[u]) continue;
-        done[u] = 1;
-        if (u == to) break;
+    // Edges found on the fly: O(n²) pair tests per query, cheap for thousands of frames.
+    const ShortestPath path = dijkstra(n, from, to, [&](int u, auto&& visit) {
         for (int v = 0; v < n; ++v) {
-            if (done[v]) continue;
+            if (v == u) continue;
             const double m = pose_distance_m(poses[u], poses[v]);
             if (m > options.max_step_m) continue;
             const double deg = pose_heading_change_deg(poses[u], poses[v]);
             if (deg > options.max_heading_deg) continue;
-            const double candidate = d + m + options.metres_per_degree * deg + 1e-9;  // 1e-9: fewer hops on ties
-            if (candidate < dist[v]) {
-                dist[v] = candidate;
-                previous[v] = u;
-                queue.push({candidate, v});
-            }
+            visit(v, m + options.metres_per_degree * deg + 1e-9);  // 1e-9: fewer hops on ties
         }
-    }
-    if (dist[to] == k_inf)
+    });
+    if (path.nodes.empty())
         throw_input_error("frames " + std::to_string(from + 1) + " and " + std::to_string(to + 1),
                           "no followable path joins them in the pose graph (steps of at most 0.5 m and 30 degrees)");
-    std::vector<int> path;
-    for (int v = to; v != -1; v = previous[v]) path.push_back(v);
-    std::reverse(path.begin(), path.end());
-    return path;
+    return path.nodes;
 }
 
 std::vector<int> resample_frames(const std::vector<int>& frames, const std::vector<double>& segment_lengths, int points) {

@@ -11,6 +11,7 @@
 #include "core/common/error.h"
 #include "core/common/files.h"
 #include "core/nav/curve.h"
+#include "core/nav/shortest_path.h"
 
 namespace lm {
 
@@ -142,36 +143,14 @@ LatentGraph build_latent_graph(const LatentDecoder& decoder, const MatrixRf& lat
 GraphPath shortest_path(const LatentGraph& graph, int from, int to) {
     const int n = graph.node_count();
     LM_CHECK(from >= 0 && to >= 0 && from < n && to < n, "shortest_path: node out of range");
-    constexpr double k_inf = std::numeric_limits<double>::infinity();
-    std::vector<double> dist(n, k_inf);
-    std::vector<int> previous(n, -1);
-    using Item = std::pair<double, int>;
-    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
-    dist[from] = 0;
-    queue.push({0.0, from});
-    while (!queue.empty()) {
-        const auto [d, u] = queue.top();
-        queue.pop();
-        if (d > dist[u]) continue;
-        if (u == to) break;
-        for (const auto& [v, w] : graph.adjacency[u]) {
-            const double candidate = d + w;
-            if (candidate < dist[v]) {
-                dist[v] = candidate;
-                previous[v] = u;
-                queue.push({candidate, v});
-            }
-        }
-    }
-    if (dist[to] == k_inf)
+    ShortestPath found = dijkstra(n, from, to, [&](int u, auto&& visit) {
+        for (const auto& [v, w] : graph.adjacency[u]) visit(v, w);
+    });
+    if (found.nodes.empty())
         throw_input_error("frames " + std::to_string(from + 1) + " and " + std::to_string(to + 1),
                           "start and goal are in different components of the planning graph "
                           "(try a larger k or the graph-tour method)");
-    GraphPath path;
-    path.length = dist[to];
-    for (int v = to; v != -1; v = previous[v]) path.nodes.push_back(v);
-    std::reverse(path.nodes.begin(), path.nodes.end());
-    return path;
+    return found;
 }
 
 std::vector<int> connected_components(const LatentGraph& graph) {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/nav/latent_decoder.h"
+#include "core/nav/shortest_path.h"
 
 namespace lm {
 
@@ -41,10 +42,7 @@ LatentGraph graph_from_edges(MatrixRf nodes, const std::vector<Edge>& edges);
 // k >= 1, or k = 0 with tour_edges (the tour alone).
 LatentGraph build_latent_graph(const LatentDecoder& decoder, const MatrixRf& latents, const GraphOptions& options);
 
-struct GraphPath {
-    std::vector<int> nodes;  // from ... to
-    double length = 0;
-};
+using GraphPath = ShortestPath;  // from ... to (never empty: unreachable goals throw)
 
 // Dijkstra. throws InputError naming both frames (1-based) when `to` is unreachable from `from`.
 GraphPath shortest_path(const LatentGraph& graph, int from, int to);
