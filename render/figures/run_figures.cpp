@@ -28,12 +28,6 @@ std::string strip_title(const std::string& title, const std::vector<int>& route)
     return title + " (" + std::to_string(k_strip_tiles) + " of " + std::to_string(route.size()) + ", evenly spaced)";
 }
 
-MatrixRf rows_of(const MatrixRf& frames, const std::vector<int>& route) {
-    MatrixRf out(route.size(), frames.cols());
-    for (std::size_t i = 0; i < route.size(); ++i) out.row(i) = frames.row(route[i] - 1);
-    return out;
-}
-
 bool route_in_range(const std::vector<int>& route, Eigen::Index frames) {
     for (int f : route)
         if (f < 1 || f > frames) return false;
