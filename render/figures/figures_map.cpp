@@ -213,7 +213,25 @@ FigureSpec overlay_figure(const FloorPlan& plan, const std::vector<PlannedRoute>
             const Vec2 v = route.positions[i];
             if (groups.empty() || std::hypot(groups.back().second.x - v.x, groups.back().second.y - v.y) > 1e-9) groups.push_back({i, v});
         }
+        // At most ~25 numbers, none closer than 4% of the plan's width to another (dense
+        // routes, e.g. the tour's, bunch where the camera slows down); the first and the last
+        // point are always numbered, the last displacing crowded neighbours.
         const std::size_t stride = std::max<std::size_t>(1, (groups.size() + 24) / 25);
+        const double min_gap = 0.04 * (b.x1 - b.x0);
+        auto near = [&](std::size_t g, std::size_t h) {
+            return std::hypot(groups[g].second.x - groups[h].second.x, groups[g].second.y - groups[h].second.y) < min_gap;
+        };
+        std::vector<std::size_t> numbered;
+        for (std::size_t g = 0; g < groups.size(); ++g) {
+            const bool last = g + 1 == groups.size();
+            if (g % stride != 0 && !last) continue;
+            if (last) {
+                while (numbered.size() > 1 && near(numbered.back(), g)) numbered.pop_back();
+                numbered.push_back(g);  // g > every entry, so never a duplicate
+                continue;
+            }
+            if (std::none_of(numbered.begin(), numbered.end(), [&](std::size_t h) { return near(h, g); })) numbered.push_back(g);
+        }
         for (std::size_t g = 0; g < groups.size(); ++g) {
             ShapeSpec dot;
             dot.kind = ShapeKind::circle;
@@ -223,17 +241,17 @@ FigureSpec overlay_figure(const FloorPlan& plan, const std::vector<PlannedRoute>
             dot.stroke = palette::k_white;
             dot.stroke_width = 1;
             p.shapes.push_back(dot);
-            if (g % stride == 0 || g + 1 == groups.size()) {
-                LabelSpec l;
-                l.text = std::to_string(groups[g].first + 1);
-                l.at = groups[g].second;
-                l.offset_px = {5, -5};
-                l.halign = HAlign::left;
-                l.valign = VAlign::bottom;
-                l.size = 10;
-                l.background = with_alpha(palette::k_white, 0.7);
-                p.labels.push_back(l);
-            }
+        }
+        for (const std::size_t g : numbered) {
+            LabelSpec l;
+            l.text = std::to_string(groups[g].first + 1);
+            l.at = groups[g].second;
+            l.offset_px = {5, -5};
+            l.halign = HAlign::left;
+            l.valign = VAlign::bottom;
+            l.size = 10;
+            l.background = with_alpha(palette::k_white, 0.7);
+            p.labels.push_back(l);
         }
         if (!route.positions.empty()) {
             ShapeSpec start, goal;

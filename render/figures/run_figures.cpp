@@ -1,9 +1,13 @@
 #include "render/figures/run_figures.h"
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <exception>
 #include <functional>
 #include <map>
 #include <set>
+#include <thread>
 
 #include "core/nav/planner.h"
 #include "render/figures/figures_common.h"
@@ -36,9 +40,50 @@ bool route_in_range(const std::vector<int>& route, Eigen::Index frames) {
 
 }  // namespace
 
+namespace {
+
+// A figure whose data is built and which waits to be drawn and written.
+struct DrawJob {
+    std::size_t outcome = 0;
+    std::filesystem::path file;
+    FigureSpec spec;
+    PngText text;
+    double build_seconds = 0, draw_seconds = 0;
+    std::exception_ptr error;
+};
+
+// Draws and writes the jobs on up to two threads (each with its own GL context and glyph
+// cache); every figure's bytes are the same on any thread. The first failure in catalogue
+// order is rethrown after all threads finish.
+void draw_jobs(std::vector<DrawJob>& jobs) {
+    const unsigned threads = std::clamp<unsigned>(std::thread::hardware_concurrency(), 1, 2);
+    std::atomic<std::size_t> next{0};
+    auto work = [&] {
+        for (std::size_t j = next++; j < jobs.size(); j = next++) {
+            const auto start = std::chrono::steady_clock::now();
+            try {
+                save_figure(jobs[j].file, jobs[j].spec, jobs[j].text);
+            } catch (...) {
+                jobs[j].error = std::current_exception();
+            }
+            jobs[j].draw_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        }
+    };
+    std::vector<std::thread> pool;
+    for (unsigned t = 1; t < std::min<std::size_t>(threads, jobs.size()); ++t) pool.emplace_back(work);
+    work();
+    for (auto& t : pool) t.join();
+    for (const auto& job : jobs)
+        if (job.error) std::rethrow_exception(job.error);
+}
+
+}  // namespace
+
 std::vector<FigureOutcome> render_run_figures(const RunFigureInputs& in, const std::filesystem::path& folder, const PngText& text) {
     std::vector<FigureOutcome> out;
+    std::vector<DrawJob> jobs;
     std::filesystem::create_directories(folder);
+    // Builds the figure's data now (decoding runs here, one call at a time); drawing waits.
     auto emit = [&](const std::string& name, const std::string& missing, const std::function<FigureSpec()>& build,
                     const std::string& parameters = "") {
         FigureOutcome o;
@@ -49,13 +94,16 @@ std::vector<FigureOutcome> render_run_figures(const RunFigureInputs& in, const s
             return;
         }
         const auto start = std::chrono::steady_clock::now();
-        PngText t = text;
-        t["figure"] = name.substr(0, name.size() - 4);
-        if (!in.run_name.empty()) t["run"] = in.run_name;
-        if (!parameters.empty()) t["parameters"] = parameters;
-        save_figure(folder / name, build(), t);
-        o.written = true;
-        o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        DrawJob job;
+        job.outcome = out.size();
+        job.file = folder / name;
+        job.text = text;
+        job.text["figure"] = name.substr(0, name.size() - 4);
+        if (!in.run_name.empty()) job.text["run"] = in.run_name;
+        if (!parameters.empty()) job.text["parameters"] = parameters;
+        job.spec = build();
+        job.build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        jobs.push_back(std::move(job));
         out.push_back(o);
     };
     const bool decoder = in.decoder && decoder_matches(*in.decoder, in.shape);
@@ -175,6 +223,11 @@ std::vector<FigureOutcome> render_run_figures(const RunFigureInputs& in, const s
         return latent_map_figure(m);
     });
     emit("benchmark.png", in.benchmark.empty() ? "no benchmark (benchmark.json)" : "", [&] { return benchmark_figure(in.benchmark); });
+    draw_jobs(jobs);
+    for (const auto& job : jobs) {
+        out[job.outcome].written = true;
+        out[job.outcome].seconds = job.build_seconds + job.draw_seconds;
+    }
     return out;
 }
 

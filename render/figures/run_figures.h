@@ -48,11 +48,13 @@ struct FigureOutcome {
     std::string name;       // file name, e.g. "grid-d12.png"
     bool written = false;
     std::string reason;     // why skipped
-    double seconds = 0;
+    double seconds = 0;     // building its data + drawing and writing it (drawing may overlap others)
 };
 
 // Renders every figure the inputs allow into `folder` (created when missing). `text` is added
-// to each PNG's tEXt chunks besides "figure". ensures: one outcome per catalogue entry tried.
+// to each PNG's tEXt chunks besides "figure". Figure data is built on the calling thread;
+// drawing and writing run on up to two threads, with the same bytes as on one.
+// ensures: one outcome per catalogue entry tried. throws: the first write failure.
 std::vector<FigureOutcome> render_run_figures(const RunFigureInputs& inputs, const std::filesystem::path& folder,
                                               const PngText& text);
 

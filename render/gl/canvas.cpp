@@ -106,7 +106,7 @@ struct GlState {
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
         GLint max_samples = 0;
         glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
-        samples = std::clamp(int(max_samples), 1, 8);
+        samples = std::clamp(int(max_samples), 1, 4);  // llvmpipe shades every sample: 8 cost ~2x 4 for no visible gain
     }
     ~GlState() {
         context.make_current();

@@ -94,6 +94,9 @@ std::string encode_png(const Image8& image, const PngOptions& options) {
     }
     png_set_write_fn(handle.png(), &out, write_to_string, nullptr);
     png_set_compression_level(handle.png(), options.compression_level);
+    // SUB/UP only: libpng's adaptive choice among all five filters cost ~10% of a figure run,
+    // and on flat chart colours and photo tiles these two compress as well or better.
+    png_set_filter(handle.png(), PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB | PNG_FILTER_UP);
     png_set_IHDR(handle.png(), handle.info(), image.width, image.height, 8, color_type_for(image.channels),
                  PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     for (const auto& [key, value] : options.text) {
