@@ -39,6 +39,9 @@ TEST_CASE("reading a missing or malformed file names it", "[common]") {
     CHECK_THROWS_WITH(read_json(dir / "bad.json"), Catch::Contains("bad.json") && Catch::Contains("malformed JSON"));
     write_json_atomic(dir / "good.json", nlohmann::json{{"a", 1}});
     CHECK(read_json(dir / "good.json")["a"] == 1);
+    // Found by fuzz_floorplan: a number beyond double's range is out_of_range, not a parse error.
+    write_file_atomic(dir / "huge.json", "422222222011e12200019.4");
+    CHECK_THROWS_WITH(read_json(dir / "huge.json"), Catch::Contains("huge.json") && Catch::Contains("malformed JSON"));
 }
 
 TEST_CASE("SHA-256 and CRC-32 have their known answers", "[common]") {

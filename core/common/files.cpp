@@ -94,7 +94,8 @@ nlohmann::json read_json(const fs::path& path) {
     const std::string text = read_file(path);
     try {
         return nlohmann::json::parse(text);
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) {
+        // parse_error, and out_of_range for numbers beyond double (found by fuzz_floorplan).
         throw_input_error(path.string(), std::string("malformed JSON (") + e.what() + ")");
     }
 }

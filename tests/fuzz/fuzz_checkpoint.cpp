@@ -1,7 +1,7 @@
-// libFuzzer target: model.lmv checkpoints.
-#include "core/model/checkpoint.h"
-#include "tests/fuzz/fuzz_support.h"
+// libFuzzer target "checkpoint": see tests/fuzz/fuzz_readers.h for the reader it feeds.
+#include "tests/fuzz/fuzz_readers.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
-    return lm::fuzz::read_expecting_input_errors(data, size, ".lmv", [](const auto& path) { lm::read_checkpoint(path); });
+    lm::fuzz::feed("checkpoint", data, size);
+    return 0;
 }

@@ -1,7 +1,7 @@
-// libFuzzer target: floorplan.json.
-#include "core/data/floorplan.h"
-#include "tests/fuzz/fuzz_support.h"
+// libFuzzer target "floorplan": see tests/fuzz/fuzz_readers.h for the reader it feeds.
+#include "tests/fuzz/fuzz_readers.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
-    return lm::fuzz::read_expecting_input_errors(data, size, ".json", [](const auto& path) { lm::read_floorplan(path); });
+    lm::fuzz::feed("floorplan", data, size);
+    return 0;
 }

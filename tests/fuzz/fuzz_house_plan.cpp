@@ -1,7 +1,7 @@
-// libFuzzer target: house plans (assets/houses/*.json, `latentmap house --plan FILE`).
-#include "render/scene/house_plan.h"
-#include "tests/fuzz/fuzz_support.h"
+// libFuzzer target "house_plan": see tests/fuzz/fuzz_readers.h for the reader it feeds.
+#include "tests/fuzz/fuzz_readers.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
-    return lm::fuzz::read_expecting_input_errors(data, size, ".json", [](const auto& path) { lm::load_house_plan(path); });
+    lm::fuzz::feed("house_plan", data, size);
+    return 0;
 }

@@ -1,7 +1,7 @@
-// libFuzzer target: poses.csv.
-#include "core/data/poses.h"
-#include "tests/fuzz/fuzz_support.h"
+// libFuzzer target "poses_csv": see tests/fuzz/fuzz_readers.h for the reader it feeds.
+#include "tests/fuzz/fuzz_readers.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
-    return lm::fuzz::read_expecting_input_errors(data, size, ".csv", [](const auto& path) { lm::read_poses_csv(path); });
+    lm::fuzz::feed("poses_csv", data, size);
+    return 0;
 }

@@ -1,6 +1,5 @@
-// Shared by the libFuzzer targets: feed bytes to a reader that takes a path, and treat
-// InputError as the expected outcome for bad bytes. Any other exception escapes and
-// aborts the fuzzer: a reader must turn every malformed input into an InputError.
+// Scratch files for the fuzz readers (fuzz_readers.h): one per process and suffix, reused
+// for every input.
 #pragma once
 
 #include <unistd.h>
@@ -8,17 +7,19 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <string>
 
 #include "core/common/error.h"
 
 namespace lm::fuzz {
 
-// A per-process scratch file, reused for every input.
-inline const std::filesystem::path& scratch_path(const char* suffix) {
-    static const std::filesystem::path path = std::filesystem::temp_directory_path() /
-                                              ("latentmap-fuzz-" + std::to_string(::getpid()) + suffix);
-    return path;
+// A per-process scratch path for `suffix`, the same on every call.
+inline const std::filesystem::path& scratch_path(const std::string& suffix) {
+    static std::map<std::string, std::filesystem::path> paths;
+    auto [it, added] = paths.try_emplace(suffix);
+    if (added) it->second = std::filesystem::temp_directory_path() / ("latentmap-fuzz-" + std::to_string(::getpid()) + suffix);
+    return it->second;
 }
 
 inline void write_scratch(const std::filesystem::path& path, const std::uint8_t* data, size_t size) {
@@ -26,17 +27,6 @@ inline void write_scratch(const std::filesystem::path& path, const std::uint8_t*
     if (!file) std::abort();
     if (size) std::fwrite(data, 1, size, file);
     std::fclose(file);
-}
-
-template <typename Reader>
-int read_expecting_input_errors(const std::uint8_t* data, size_t size, const char* suffix, Reader reader) {
-    const auto& path = scratch_path(suffix);
-    write_scratch(path, data, size);
-    try {
-        reader(path);
-    } catch (const lm::InputError&) {
-    }
-    return 0;
 }
 
 }  // namespace lm::fuzz

@@ -1,7 +1,7 @@
-// libFuzzer target: TUM groundtruth.txt.
-#include "core/data/poses.h"
-#include "tests/fuzz/fuzz_support.h"
+// libFuzzer target "tum": see tests/fuzz/fuzz_readers.h for the reader it feeds.
+#include "tests/fuzz/fuzz_readers.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
-    return lm::fuzz::read_expecting_input_errors(data, size, ".txt", [](const auto& path) { lm::read_tum_poses(path); });
+    lm::fuzz::feed("tum", data, size);
+    return 0;
 }

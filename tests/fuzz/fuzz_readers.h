@@ -1,0 +1,62 @@
+// Every reader of outside data, by fuzz-target name: feed(target, bytes) hands the bytes to
+// that reader (through a scratch file, as users give files) and swallows InputError, the
+// expected answer to bad bytes. Any other exception or a crash is a bug in the reader.
+// Used by the libFuzzer targets (tests/fuzz/fuzz_*.cpp) and by the normal test suite, which
+// replays every file of tests/fuzz/corpus/<target>/ (test_fuzz_corpus.cpp).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include "core/common/error.h"
+#include "core/data/floorplan.h"
+#include "core/data/poses.h"
+#include "core/model/checkpoint.h"
+#include "render/scene/house_plan.h"
+#include "report/run_folder.h"
+#include "tests/fuzz/fuzz_support.h"
+
+namespace lm::fuzz {
+
+// requires: target is one of the corpus folder names.
+inline void feed(const std::string& target, const std::uint8_t* data, std::size_t size) {
+    try {
+        if (target == "checkpoint") {
+            write_scratch(scratch_path(".lmv"), data, size);
+            read_checkpoint(scratch_path(".lmv"));
+        } else if (target == "poses_csv") {
+            write_scratch(scratch_path(".csv"), data, size);
+            read_poses_csv(scratch_path(".csv"));
+        } else if (target == "tum") {
+            write_scratch(scratch_path(".txt"), data, size);
+            read_tum_poses(scratch_path(".txt"));
+        } else if (target == "7scenes") {
+            const auto& folder = scratch_path("-7scenes");
+            std::filesystem::create_directories(folder);
+            write_scratch(folder / "frame-000000.pose.txt", data, size);
+            read_7scenes_poses(folder);
+        } else if (target == "floorplan") {
+            write_scratch(scratch_path(".json"), data, size);
+            read_floorplan(scratch_path(".json"));
+        } else if (target == "house_plan") {
+            write_scratch(scratch_path("-house.json"), data, size);
+            load_house_plan(scratch_path("-house.json"));
+        } else if (target == "run_folder") {
+            // The first byte picks which run-folder file the rest becomes.
+            if (size == 0) return;
+            static const char* names[] = {"config.json", "history.csv", "latent.csv", "plans/1-300-gd-length.json",
+                                          "benchmark.json"};
+            const auto& run = scratch_path("-run");
+            std::filesystem::remove_all(run);
+            std::filesystem::create_directories(run / "plans");
+            write_scratch(run / names[data[0] % 5], data + 1, size - 1);
+            read_run_folder(run);
+        } else {
+            LM_CHECK(false, "fuzz::feed: unknown target");
+        }
+    } catch (const InputError&) {
+    }
+}
+
+}  // namespace lm::fuzz
