@@ -31,6 +31,18 @@ struct Row {
     std::string expected;  // a part of the one line
 };
 
+// Exit 2 and a message holding row.expected. whole_output: the output is that one line and
+// nothing else; otherwise one error line among the command's progress lines.
+void check_refused(const Row& row, bool whole_output) {
+    INFO(row.arguments);
+    auto result = test::run_cli(row.arguments);
+    INFO(result.output);
+    CHECK(result.exit_code == 2);
+    CHECK(result.output.find(row.expected) != std::string::npos);
+    if (whole_output) CHECK(std::count(result.output.begin(), result.output.end(), '\n') == 1);
+    else CHECK(test::error_lines(result.output) == 1);
+}
+
 }  // namespace
 
 TEST_CASE("the bad-input matrix: exit 2 and one line naming the input", "[cli][bad-input]") {
@@ -66,13 +78,7 @@ TEST_CASE("the bad-input matrix: exit 2 and one line naming the input", "[cli][b
         {"report --run " + d + "/nope", "nope"},
     };
     for (const auto& row : rows) {
-        INFO(row.arguments);
-        auto result = test::run_cli(row.arguments);
-        INFO(result.output);
-        CHECK(result.exit_code == 2);
-        CHECK(result.output.find(row.expected) != std::string::npos);
-        // One line: the message, and nothing else.
-        CHECK(std::count(result.output.begin(), result.output.end(), '\n') == 1);
+        check_refused(row, true);
         CHECK_FALSE(fs::exists(dir / "v"));
     }
 }
@@ -96,14 +102,7 @@ TEST_CASE("bad input that needs a trained run: model size, newer run format, --p
         {"plan --run " + run + " --from 1 --to 2 --points 1", "--points"},
         {"plan --run " + run + " --from 1 --to 7", "--to"},
     };
-    for (const auto& row : rows) {
-        INFO(row.arguments);
-        auto result = test::run_cli(row.arguments);
-        INFO(result.output);
-        CHECK(result.exit_code == 2);
-        CHECK(result.output.find(row.expected) != std::string::npos);
-        CHECK(test::error_lines(result.output) == 1);
-    }
+    for (const auto& row : rows) check_refused(row, false);
 
     // A run folder written by a newer latentmap: every reader refuses it by name.
     nlohmann::json config = read_json(dir / "run/config.json");
@@ -111,14 +110,7 @@ TEST_CASE("bad input that needs a trained run: model size, newer run format, --p
     config["format"] = k_run_format + 1;
     write_json_atomic(dir / "run/config.json", config);
     for (const std::string arguments : {"plan --run " + run + " --from 1 --to 2", "report --run " + run, "figures --run " + run,
-                                        "train --data " + d + "/good --out " + run + tiny + " --resume --epochs 2"}) {
-        INFO(arguments);
-        auto result = test::run_cli(arguments);
-        INFO(result.output);
-        CHECK(result.exit_code == 2);
-        CHECK(result.output.find("config.json") != std::string::npos);
-        CHECK(result.output.find("newer") != std::string::npos);
-        CHECK(test::error_lines(result.output) == 1);
-    }
+                                        "train --data " + d + "/good --out " + run + tiny + " --resume --epochs 2"})
+        check_refused({arguments, "config.json: run folder format " + std::to_string(k_run_format + 1) + " is newer"}, false);
     CHECK(sha256_file(dir / "run/model.lmv") == model_before);
 }
