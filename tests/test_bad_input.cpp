@@ -109,7 +109,7 @@ TEST_CASE("bad input that needs a trained run: model size, newer run format, --p
     CHECK(config["format"] == k_run_format);
     config["format"] = k_run_format + 1;
     write_json_atomic(dir / "run/config.json", config);
-    for (const std::string arguments : {"plan --run " + run + " --from 1 --to 2", "report --run " + run, "figures --run " + run,
+    for (const std::string& arguments : {"plan --run " + run + " --from 1 --to 2", "report --run " + run, "figures --run " + run,
                                         "train --data " + d + "/good --out " + run + tiny + " --resume --epochs 2"})
         check_refused({arguments, "config.json: run folder format " + std::to_string(k_run_format + 1) + " is newer"}, false);
     CHECK(sha256_file(dir / "run/model.lmv") == model_before);

@@ -143,7 +143,7 @@ TEST_CASE("a read-only or full run folder fails with one line and keeps earlier 
 
     // Read-only: every writing command names the file it could not write.
     REQUIRE(mount.remount_read_only());
-    for (const std::string arguments : {train_arguments(dir / "data", run, 3) + " --resume", "figures --run " + run.string(),
+    for (const std::string& arguments : {train_arguments(dir / "data", run, 3) + " --resume", "figures --run " + run.string(),
                                         "report --run " + run.string()}) {
         INFO(arguments);
         const auto result = test::run_cli(arguments);

@@ -47,8 +47,11 @@ void write_file_atomic(const fs::path& path, std::string_view bytes) {
         fs::create_directories(path.parent_path(), ec);
         if (ec) throw_input_error(path.parent_path().string(), "cannot create folder: " + ec.message());
     }
-    const fs::path temporary =
-        path.parent_path() / ("." + path.filename().string() + ".tmp." + std::to_string(::getpid()));
+    std::string name = ".";  // built by appends: GCC 12 flags the operator+ chain (-Wrestrict, a false positive)
+    name += path.filename().string();
+    name += ".tmp.";
+    name += std::to_string(::getpid());
+    const fs::path temporary = path.parent_path() / name;
     FileDescriptor fd(::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644));
     if (fd.get() < 0) throw_input_error(path.string(), std::string("cannot write: ") + std::strerror(errno));
     size_t written = 0;
