@@ -218,7 +218,8 @@ FigureSpec benchmark_figure(const std::vector<BenchmarkRow>& rows) {
     distinct.legend = "median distinct-frame ratio";
     distinct.color = palette::k_orange;
     ms.color = palette::k_green;
-    bool any_followable = false;
+    bool any_followable = false, any_cut = false;
+    constexpr double k_ratio_top = 1.15;
     for (std::size_t i = 0; i < rows.size(); ++i) {
         const auto& r = rows[i];
         const double x = double(i);
@@ -231,8 +232,12 @@ FigureSpec benchmark_figure(const std::vector<BenchmarkRow>& rows) {
         }
         distinct.left.push_back(r.has_followable ? x + 0.02 : x - 0.2);
         distinct.right.push_back(r.has_followable ? x + 0.38 : x + 0.2);
-        distinct.height.push_back(r.median_distinct_ratio);
-        distinct.value_labels.push_back(fixed(r.median_distinct_ratio, 2));
+        // A route that keeps every frame of its path can have many more distinct frames than
+        // the 50-frame ideal: cut such bars at the axis top and say so in the label.
+        const bool cut = r.median_distinct_ratio > k_ratio_top;
+        any_cut = any_cut || cut;
+        distinct.height.push_back(cut ? k_ratio_top : r.median_distinct_ratio);
+        distinct.value_labels.push_back(fixed(r.median_distinct_ratio, 2) + (cut ? " \u2191" : ""));
         ms.left.push_back(x - 0.3);
         ms.right.push_back(x + 0.3);
         ms.height.push_back(r.ms_per_plan);
@@ -246,10 +251,11 @@ FigureSpec benchmark_figure(const std::vector<BenchmarkRow>& rows) {
     rates.bars.push_back(distinct);
     speed.bars.push_back(ms);
     rates.y.min = 0;
-    rates.y.max = 1.1;
+    rates.y.max = 1.25;
     rates.y.custom_ticks = {0, 0.2, 0.4, 0.6, 0.8, 1.0};
     rates.y.custom_labels = {"0", "0.2", "0.4", "0.6", "0.8", "1"};
-    rates.y.label = "fraction";
+    rates.y.label = "fraction / ratio";
+    if (any_cut) f.note = "\u2191: bar cut at 1.15; the label gives its value (routes that keep every frame of a graph path have more distinct frames than the 50-frame ideal route).";
     rates.legend = LegendPlace::below;
     speed.y.label = "ms per plan";
     speed.y.include_zero = true;
@@ -259,7 +265,7 @@ FigureSpec benchmark_figure(const std::vector<BenchmarkRow>& rows) {
         p->x.max = rows.empty() ? 0.6 : rows.size() - 0.4;
         p->x.nice_limits = false;
     }
-    if (!any_followable) f.note = "No poses in this run: followability is not measured.";
+    if (!any_followable) f.note = "No poses in this run: followability is not measured." + (f.note.empty() ? std::string() : " " + f.note);
     f.panels = {rates, speed};
     return f;
 }
