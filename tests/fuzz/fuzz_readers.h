@@ -19,29 +19,31 @@
 
 namespace lm::fuzz {
 
+// The bytes as the file `suffix` names, handed to `read`.
+template <typename Reader>
+void through_file(const std::string& suffix, const std::uint8_t* data, std::size_t size, Reader read) {
+    write_scratch(scratch_path(suffix), data, size);
+    read(scratch_path(suffix));
+}
+
 // requires: target is one of the corpus folder names.
 inline void feed(const std::string& target, const std::uint8_t* data, std::size_t size) {
     try {
         if (target == "checkpoint") {
-            write_scratch(scratch_path(".lmv"), data, size);
-            read_checkpoint(scratch_path(".lmv"));
+            through_file(".lmv", data, size, [](const auto& f) { read_checkpoint(f); });
         } else if (target == "poses_csv") {
-            write_scratch(scratch_path(".csv"), data, size);
-            read_poses_csv(scratch_path(".csv"));
+            through_file(".csv", data, size, [](const auto& f) { read_poses_csv(f); });
         } else if (target == "tum") {
-            write_scratch(scratch_path(".txt"), data, size);
-            read_tum_poses(scratch_path(".txt"));
+            through_file(".txt", data, size, [](const auto& f) { read_tum_poses(f); });
         } else if (target == "7scenes") {
             const auto& folder = scratch_path("-7scenes");
             std::filesystem::create_directories(folder);
             write_scratch(folder / "frame-000000.pose.txt", data, size);
             read_7scenes_poses(folder);
         } else if (target == "floorplan") {
-            write_scratch(scratch_path(".json"), data, size);
-            read_floorplan(scratch_path(".json"));
+            through_file(".json", data, size, [](const auto& f) { read_floorplan(f); });
         } else if (target == "house_plan") {
-            write_scratch(scratch_path("-house.json"), data, size);
-            load_house_plan(scratch_path("-house.json"));
+            through_file("-house.json", data, size, [](const auto& f) { load_house_plan(f); });
         } else if (target == "run_folder") {
             // The first byte picks which run-folder file the rest becomes.
             if (size == 0) return;
