@@ -2,7 +2,9 @@
 // SIGKILL at any moment leaves every file whole, and --resume continues from the checkpoint.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstdlib>
+#include <sstream>
 #include <string>
 
 #include "core/common/files.h"
@@ -61,11 +63,13 @@ TEST_CASE("SIGKILL mid-run leaves no truncated file and the run resumes", "[trai
     REQUIRE(fs::exists(run / "model.lmv"));
     CHECK_NOTHROW(read_checkpoint(run / "model.lmv"));
     CHECK_NOTHROW(read_json(run / "config.json"));
-    for (const auto& entry : fs::directory_iterator(run)) {
-        const std::string name = entry.path().filename().string();
-        const bool final_name_or_hidden_temporary = name.find(".tmp.") == std::string::npos || name.front() == '.';
-        CHECK(final_name_or_hidden_temporary);
-    }
+    // history.csv is rewritten whole after every epoch: each line after the header has all
+    // five fields (a torn write would leave a short last line).
+    const std::string history = read_file(run / "history.csv");
+    CHECK(history.rfind("epoch,loss,reconstruction,kl,seconds\n", 0) == 0);
+    CHECK(history.back() == '\n');
+    std::istringstream lines(history);
+    for (std::string line; std::getline(lines, line);) CHECK(std::count(line.begin(), line.end(), ',') == 4);
     // The killed process's lock is stale and is recovered by the resumed run.
     const int epoch = read_checkpoint(run / "model.lmv").training["epoch"].get<int>();
     auto resumed = test::run_cli("train " + common + " --out " + run.string() + " --epochs " + std::to_string(epoch + 1) + " --resume");

@@ -34,7 +34,7 @@ namespace {
 
 // Scratch buffers reused between steps of one model (training is single-caller).
 struct StepBuffers {
-    std::vector<Tensor> enc, dec;
+    std::vector<Tensor> enc, dec, enc_grads, dec_grads;
     Tensor mu, logvar, eps, dz, dmu, dlogvar, dh, dh2, da;
 };
 
@@ -98,7 +98,7 @@ BatchLoss elbo_gradients(Vae& vae, const float* x, int n, nn::Rng& rng) {
     }
     out.loss = out.reconstruction + out.kl;
 
-    Vae::Impl::backward(m.decoder, logits_end, b.dec, b.da, &b.dz, true);
+    Vae::Impl::backward(m.decoder, logits_end, b.dec, b.dec_grads, b.da, &b.dz, true);
     b.dmu.resize(n, m.latent_shape());
     b.dlogvar.resize(n, m.latent_shape());
     const auto sigma = (0.5f * lv).exp();
@@ -107,7 +107,7 @@ BatchLoss elbo_gradients(Vae& vae, const float* x, int n, nn::Rng& rng) {
     m.mu_head->backward(b.enc.back(), b.mu, b.dmu, &b.dh, true);
     m.logvar_head->backward(b.enc.back(), b.logvar, b.dlogvar, &b.dh2, true);
     b.dh.array() += b.dh2.array();
-    Vae::Impl::backward(m.encoder, m.encoder.size(), b.enc, b.dh, nullptr, true);
+    Vae::Impl::backward(m.encoder, m.encoder.size(), b.enc, b.enc_grads, b.dh, nullptr, true);
     return out;
 }
 

@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <map>
 
 #include <omp.h>
 
@@ -151,11 +150,7 @@ void Vae::Impl::forward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::si
 }
 
 void Vae::Impl::backward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::size_t end, std::vector<Tensor>& acts,
-                         const Tensor& dy, Tensor* dx, bool param_grads) {
-    // One gradient buffer per layer boundary, kept across calls: alternating two buffers of
-    // different sizes reallocated (and page-faulted) tens of MB every training step.
-    thread_local std::map<const void*, std::vector<Tensor>> pools;
-    std::vector<Tensor>& bufs = pools[&layers];
+                         std::vector<Tensor>& bufs, const Tensor& dy, Tensor* dx, bool param_grads) {
     if (bufs.size() < end + 1) bufs.resize(end + 1);
     const Tensor* grad = &dy;
     for (std::size_t i = end; i-- > 0;) {
@@ -303,7 +298,7 @@ MatrixRf Vae::vjp(const MatrixRf& z, const MatrixRf& u) const {
         load_rows(acts[0], z, begin, n, impl_->latent_shape());
         Impl::forward(impl_->decoder, impl_->decoder.size(), acts, Pass{});
         load_rows(du, u, begin, n, impl_->input_shape());
-        Impl::backward(impl_->decoder, impl_->decoder.size(), acts, du, &dz, false);
+        Impl::backward(impl_->decoder, impl_->decoder.size(), acts, impl_->inference_grads, du, &dz, false);
         out.middleRows(begin, n) = dz.matrix();
     }
     return out;

@@ -25,7 +25,7 @@ struct Vae::Impl {
     mutable std::mutex mutex;
     // Inference buffers (guarded by `mutex`), kept across calls: allocating and zero-filling
     // ~25 MB of activations per decode cost more than the arithmetic (page faults, memset).
-    std::vector<nn::Tensor> inference_acts;
+    std::vector<nn::Tensor> inference_acts, inference_grads;
     nn::Tensor inference_grad, inference_tangent, inference_next;
 
     explicit Impl(const VaeConfig& c);
@@ -41,9 +41,11 @@ struct Vae::Impl {
     static void forward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::size_t end,
                         std::vector<nn::Tensor>& acts, const nn::Pass& pass);
     // Backward through layers[0..end) from dy (gradient w.r.t. acts[end]); writes dx when
-    // non-null (gradient w.r.t. acts[0]).
+    // non-null (gradient w.r.t. acts[0]). grads: caller-owned, one buffer per layer boundary,
+    // kept across calls like acts (reallocating them cost page faults every step).
     static void backward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::size_t end,
-                         std::vector<nn::Tensor>& acts, const nn::Tensor& dy, nn::Tensor* dx, bool param_grads);
+                         std::vector<nn::Tensor>& acts, std::vector<nn::Tensor>& grads, const nn::Tensor& dy,
+                         nn::Tensor* dx, bool param_grads);
 
     // Encoder pass: acts (trunk) plus mu and logvar.
     void encode_pass(std::vector<nn::Tensor>& acts, nn::Tensor& mu, nn::Tensor& logvar, const nn::Pass& pass);

@@ -37,13 +37,6 @@ std::string compact_route(const nlohmann::json& route) {
     return out.str();
 }
 
-std::string number_or_dash(const nlohmann::json& value, const char* format) {
-    if (value.is_null()) return "-";
-    char buffer[64];
-    std::snprintf(buffer, sizeof(buffer), format, value.get<double>());
-    return buffer;
-}
-
 void run_plan(const PlanFlags& flags) {
     check_planner_name(flags.method);
     const Similarity similarity = parse_similarity(flags.similarity);

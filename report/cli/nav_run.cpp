@@ -1,5 +1,6 @@
 #include "report/cli/nav_run.h"
 
+#include <cstdio>
 #include <sstream>
 
 #include "core/common/error.h"
@@ -39,13 +40,8 @@ std::shared_ptr<NavRun> load_nav_run(const std::filesystem::path& run) {
     data.height = dataset.height;
     data.channels = dataset.channels;
     data.frames = dataset.frames;
-    data.latents.resize(dataset.count(), vae.latent_dim());
-    for (int start = 0; start < dataset.count(); start += 100) {
-        const int rows = std::min(100, dataset.count() - start);
-        MatrixRf mu, logvar;
-        vae.encode(dataset.frames.middleRows(start, rows), mu, logvar);
-        data.latents.middleRows(start, rows) = mu;
-    }
+    MatrixRf logvar;
+    vae.encode(dataset.frames, data.latents, logvar);  // encode batches internally
     data.poses = dataset.poses;
     data.key = sha256_file(model_file) + "|" + dataset.hash;
     data.cache_folder = run;
@@ -80,6 +76,13 @@ std::vector<std::string> parse_name_list(const std::string& text) {
     while (std::getline(stream, token, ','))
         if (!token.empty()) names.push_back(token);
     return names;
+}
+
+std::string number_or_dash(const nlohmann::json& value, const char* format) {
+    if (value.is_null()) return "-";
+    char buffer[64];
+    std::snprintf(buffer, sizeof(buffer), format, value.get<double>());
+    return buffer;
 }
 
 }  // namespace lm::cli
