@@ -8,9 +8,10 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include <nlohmann/json.hpp>
-#include <openssl/sha.h>
+#include <openssl/evp.h>
 #include <zlib.h>
 
 #include "core/common/error.h"
@@ -83,10 +84,19 @@ std::string read_file(const fs::path& path) {
     if (fs::is_directory(path, ec)) throw_input_error(path.string(), "expected a file, found a folder");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw_input_error(path.string(), "cannot read");
-    std::ostringstream buffer;
-    buffer << in.rdbuf();
+    // One read of the size on disk: streaming into an ostringstream regrew and copied its
+    // buffer ~27 times for a 118 MB checkpoint, and then copied it once more.
+    const auto expected = fs::file_size(path, ec);
+    std::string bytes(ec ? 0 : static_cast<std::size_t>(expected), '\0');
+    in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    bytes.resize(static_cast<std::size_t>(in.gcount()));
+    if (!in.bad() && in.good()) {  // the file grew since file_size: take the rest too
+        std::ostringstream rest;
+        rest << in.rdbuf();
+        bytes += rest.str();
+    }
     if (in.bad()) throw_input_error(path.string(), "read failed");
-    return buffer.str();
+    return bytes;
 }
 
 void write_json_atomic(const fs::path& path, const nlohmann::json& value) {
@@ -114,20 +124,59 @@ void check_run_format(const nlohmann::json& config, const fs::path& file) {
                                              "); use a newer latentmap");
 }
 
-std::string sha256_hex(std::string_view bytes) {
-    unsigned char digest[SHA256_DIGEST_LENGTH];
-    SHA256(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), digest);
-    static const char* hex = "0123456789abcdef";
-    std::string out;
-    out.reserve(2 * SHA256_DIGEST_LENGTH);
-    for (unsigned char c : digest) {
-        out.push_back(hex[c >> 4]);
-        out.push_back(hex[c & 15]);
+namespace {
+
+struct DigestContext {  // RAII for EVP_MD_CTX
+    EVP_MD_CTX* ctx = EVP_MD_CTX_new();
+    DigestContext() { LM_CHECK(ctx != nullptr && EVP_DigestInit_ex(ctx, EVP_sha256(), nullptr) == 1, "SHA-256 init"); }
+    ~DigestContext() { EVP_MD_CTX_free(ctx); }
+    DigestContext(const DigestContext&) = delete;
+    DigestContext& operator=(const DigestContext&) = delete;
+    void update(const char* data, std::size_t size) {
+        LM_CHECK(EVP_DigestUpdate(ctx, data, size) == 1, "SHA-256 update");
     }
-    return out;
+    std::string hex() {
+        unsigned char digest[EVP_MAX_MD_SIZE];
+        unsigned int length = 0;
+        LM_CHECK(EVP_DigestFinal_ex(ctx, digest, &length) == 1, "SHA-256 final");
+        return hex_of(digest, length);
+    }
+    static std::string hex_of(const unsigned char* digest, unsigned int length) {
+        static const char* digits = "0123456789abcdef";
+        std::string out;
+        for (unsigned int i = 0; i < length; ++i) {
+            out.push_back(digits[digest[i] >> 4]);
+            out.push_back(digits[digest[i] & 15]);
+        }
+        return out;
+    }
+};
+
+}  // namespace
+
+std::string sha256_hex(std::string_view bytes) {
+    DigestContext digest;
+    digest.update(bytes.data(), bytes.size());
+    return digest.hex();
 }
 
-std::string sha256_file(const fs::path& path) { return sha256_hex(read_file(path)); }
+// Streams the file in 1 MB pieces: reading a 118 MB checkpoint whole to hash it cost more
+// (allocation and page faults) than the hash.
+std::string sha256_file(const fs::path& path) {
+    std::error_code ec;
+    if (!fs::exists(path, ec)) throw_input_error(path.string(), "no such file");
+    if (fs::is_directory(path, ec)) throw_input_error(path.string(), "expected a file, found a folder");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw_input_error(path.string(), "cannot read");
+    DigestContext digest;
+    std::vector<char> buffer(1 << 20);
+    while (in) {
+        in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+        digest.update(buffer.data(), static_cast<std::size_t>(in.gcount()));
+    }
+    if (in.bad()) throw_input_error(path.string(), "read failed");
+    return digest.hex();
+}
 
 unsigned long crc32_of(std::string_view bytes) {
     return ::crc32(0L, reinterpret_cast<const Bytef*>(bytes.data()), static_cast<uInt>(bytes.size()));

@@ -56,7 +56,7 @@ struct Reader {
 
 struct StoredTensor {
     std::vector<std::int64_t> dims;
-    std::vector<float> values;
+    std::size_t offset = 0, size = 0;  // its floats, in the file's bytes (copied out once, by take)
 };
 
 }  // namespace
@@ -112,7 +112,7 @@ void save_checkpoint(const std::filesystem::path& file, Vae& vae, const nn::Opti
     write_file_atomic(file, out);
 }
 
-Checkpoint read_checkpoint(const std::filesystem::path& file) {
+Checkpoint read_checkpoint(const std::filesystem::path& file, bool optimizer_slots) {
     const std::string where = file.string();
     if (!std::filesystem::exists(file)) throw_input_error(where, "no such checkpoint file");
     const std::string bytes = read_file(file);
@@ -166,21 +166,21 @@ Checkpoint read_checkpoint(const std::filesystem::path& file) {
             size *= std::uint64_t(st.dims.back());
         }
         r.need(size * sizeof(float));
-        st.values.resize(size);
-        std::memcpy(st.values.data(), bytes.data() + r.pos, size * sizeof(float));
+        st.offset = r.pos;
+        st.size = size;
         r.pos += size * sizeof(float);
         tensors[name] = std::move(st);
     }
 
-    Checkpoint out{Vae(config, 0), nullptr, header.value("training", nlohmann::json())};
+    Checkpoint out{Vae::with_zero_weights(config), nullptr, header.value("training", nlohmann::json())};
     auto named = out.vae.impl().named_parameters();
     auto take = [&](const std::string& name, const std::vector<int>& dims, float* dest, std::size_t size) {
         auto it = tensors.find(name);
         if (it == tensors.end()) throw_input_error(where, "checkpoint has no tensor \"" + name + "\"");
         const std::vector<std::int64_t> want(dims.begin(), dims.end());
-        if (it->second.dims != want || it->second.values.size() != size)
+        if (it->second.dims != want || it->second.size != size)
             throw_input_error(where, "tensor \"" + name + "\" has the wrong shape for this architecture");
-        std::copy(it->second.values.begin(), it->second.values.end(), dest);
+        std::memcpy(dest, bytes.data() + it->second.offset, size * sizeof(float));
     };
     for (auto& [name, p] : named) take(name, p->dims, p->value.ptr(), p->value.size());
 
@@ -201,7 +201,7 @@ Checkpoint read_checkpoint(const std::filesystem::path& file) {
         } catch (const nlohmann::json::exception& e) {
             throw_input_error(where, std::string("bad optimizer state: ") + e.what());
         }
-        const bool has_slots = tensors.count("optimizer/" + out.optimizer->slot_names[0] + "/" + named[0].first) > 0;
+        const bool has_slots = optimizer_slots && tensors.count("optimizer/" + out.optimizer->slot_names[0] + "/" + named[0].first) > 0;
         if (has_slots) {
             out.optimizer->slots.assign(out.optimizer->slot_names.size(), {});
             for (std::size_t s = 0; s < out.optimizer->slot_names.size(); ++s) {
@@ -218,6 +218,6 @@ Checkpoint read_checkpoint(const std::filesystem::path& file) {
     return out;
 }
 
-Vae load_vae(const std::filesystem::path& checkpoint) { return std::move(read_checkpoint(checkpoint).vae); }
+Vae load_vae(const std::filesystem::path& checkpoint) { return std::move(read_checkpoint(checkpoint, false).vae); }
 
 }  // namespace lm

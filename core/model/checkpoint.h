@@ -29,6 +29,8 @@ struct Checkpoint {
     std::unique_ptr<nn::Optimizer> optimizer;  // null when the file holds none
     nlohmann::json training;                   // null when the file holds none
 };
-Checkpoint read_checkpoint(const std::filesystem::path& file);
+// optimizer_slots = false skips the optimiser's per-parameter state (inference needs only the
+// weights); the optimizer object and its settings are still read, and every check still runs.
+Checkpoint read_checkpoint(const std::filesystem::path& file, bool optimizer_slots = true);
 
 }  // namespace lm

@@ -5,8 +5,6 @@
 #include <chrono>
 #include <cmath>
 
-#include <omp.h>
-
 #include "core/common/error.h"
 #include "core/model/vae_impl.h"
 
@@ -174,23 +172,6 @@ void Vae::Impl::encode_pass(std::vector<Tensor>& acts, Tensor& mu, Tensor& logva
 namespace {
 constexpr int k_chunk = 64;  // inference batch: bounds memory, reuses cached primitives
 
-// Planners call the decoder one point at a time; at such sizes OpenMP fork/barrier spinning
-// (worse on a shared, oversubscribed CPU) costs ~10x the arithmetic, so run them on one thread.
-struct SmallBatchThreads {
-    int saved = 0;
-    explicit SmallBatchThreads(Eigen::Index rows) {
-        if (rows <= 8) {
-            saved = omp_get_max_threads();
-            omp_set_num_threads(1);
-        }
-    }
-    ~SmallBatchThreads() {
-        if (saved) omp_set_num_threads(saved);
-    }
-    SmallBatchThreads(const SmallBatchThreads&) = delete;
-    SmallBatchThreads& operator=(const SmallBatchThreads&) = delete;
-};
-
 // Rows [begin, begin+n) of m into t (reusing t's buffer when the size matches).
 void load_rows(Tensor& t, const MatrixRf& m, Eigen::Index begin, int n, Shape shape) {
     t.resize(n, shape);
@@ -206,6 +187,10 @@ Vae::Vae(const VaeConfig& config, std::uint64_t seed) : impl_(std::make_unique<I
     impl_->logvar_head->initialise(rng);
     for (auto& layer : impl_->decoder) layer->initialise(rng);
 }
+
+Vae::Vae(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
+Vae Vae::with_zero_weights(const VaeConfig& config) { return Vae(std::make_unique<Impl>(config)); }
 
 Vae::~Vae() = default;
 Vae::Vae(Vae&&) noexcept = default;
@@ -253,7 +238,6 @@ std::vector<LayerSummary> Vae::describe() const {
 void Vae::encode(const MatrixRf& x, MatrixRf& mu, MatrixRf& logvar) const {
     LM_CHECK(x.cols() == output_dim(), "encode: x.cols() != C*H*W");
     std::lock_guard lock(impl_->mutex);
-    const SmallBatchThreads threads(x.rows());
     const int k = impl_->config.latent;
     mu.resize(x.rows(), k);
     logvar.resize(x.rows(), k);
@@ -271,7 +255,6 @@ void Vae::encode(const MatrixRf& x, MatrixRf& mu, MatrixRf& logvar) const {
 MatrixRf Vae::decode(const MatrixRf& z) const {
     LM_CHECK(z.cols() == latent_dim(), "decode: z.cols() != latent");
     std::lock_guard lock(impl_->mutex);
-    const SmallBatchThreads threads(z.rows());
     MatrixRf out(z.rows(), output_dim());
     std::vector<Tensor>& acts = impl_->inference_acts;
     if (acts.empty()) acts.resize(1);
@@ -287,7 +270,6 @@ MatrixRf Vae::decode(const MatrixRf& z) const {
 MatrixRf Vae::vjp(const MatrixRf& z, const MatrixRf& u) const {
     LM_CHECK(z.cols() == latent_dim() && u.rows() == z.rows() && u.cols() == output_dim(), "vjp: shapes");
     std::lock_guard lock(impl_->mutex);
-    const SmallBatchThreads threads(z.rows());
     MatrixRf out(z.rows(), latent_dim());
     std::vector<Tensor>& acts = impl_->inference_acts;
     if (acts.empty()) acts.resize(1);
@@ -307,7 +289,6 @@ MatrixRf Vae::vjp(const MatrixRf& z, const MatrixRf& u) const {
 MatrixRf Vae::jvp(const MatrixRf& z, const MatrixRf& v) const {
     LM_CHECK(z.cols() == latent_dim() && v.rows() == z.rows() && v.cols() == latent_dim(), "jvp: shapes");
     std::lock_guard lock(impl_->mutex);
-    const SmallBatchThreads threads(z.rows());
     MatrixRf out(z.rows(), output_dim());
     std::vector<Tensor>& acts = impl_->inference_acts;
     if (acts.empty()) acts.resize(1);

@@ -38,6 +38,9 @@ struct LayerSummary {
 class Vae : public LatentDecoder {
 public:
     Vae(const VaeConfig& config, std::uint64_t seed);  // Glorot-uniform weights, zero biases
+    // Every weight zero: for readers that then fill each parameter (checkpoints), without
+    // drawing 14.8 M random numbers first.
+    static Vae with_zero_weights(const VaeConfig& config);
     ~Vae() override;
     Vae(Vae&&) noexcept;
     Vae& operator=(Vae&&) noexcept;
@@ -58,6 +61,7 @@ public:
     Impl& impl();  // for the trainer and checkpoint code in core/model only
 
 private:
+    explicit Vae(std::unique_ptr<Impl> impl);
     std::unique_ptr<Impl> impl_;
 };
 

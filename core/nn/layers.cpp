@@ -5,6 +5,7 @@
 
 #include <omp.h>
 
+#include <array>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -47,18 +48,31 @@ dnnl::stream& cpu_stream() {
     return stream;
 }
 
+// Reordered copies of arguments live in per-thread arenas, one per argument position, reused
+// by every layer and batch size. Memory of their own per primitive (a new set for every batch
+// size) cost a page fault per 4 KB on first use: the first call at a new batch size took 10x
+// a warm one. Positions are distinct within a primitive, and a copy is dead after execute.
+float* arena(int position, std::size_t bytes) {
+    thread_local std::array<FloatBuffer, 4> buffers;
+    FloatBuffer& b = buffers[std::size_t(position)];
+    if (b.size() * sizeof(float) < bytes) b = FloatBuffer((bytes + sizeof(float) - 1) / sizeof(float));
+    return b.data();
+}
+
 // One argument of a primitive: the caller's plain buffer, and the primitive's own layout
-// when that differs (then a cached reorder moves data across).
+// when that differs (then a cached reorder moves data across, through arena `position`).
 struct Slot {
     memory user, inner;
     bool reorder_needed = false;
+    int position = 0;
     dnnl::reorder to_inner, to_user;
 
-    void init(const memory::desc& plain, const memory::desc& want) {
+    void init(const memory::desc& plain, const memory::desc& want, int arena_position) {
         user = memory(plain, cpu_engine(), DNNL_MEMORY_NONE);
         reorder_needed = !(plain == want);
+        position = arena_position;
         if (reorder_needed) {
-            inner = memory(want, cpu_engine());
+            inner = memory(want, cpu_engine(), DNNL_MEMORY_NONE);
             to_inner = dnnl::reorder(user, inner);
             to_user = dnnl::reorder(inner, user);
         }
@@ -66,12 +80,15 @@ struct Slot {
     memory& in(const float* p) {
         user.set_data_handle(const_cast<float*>(p));
         if (!reorder_needed) return user;
+        inner.set_data_handle(arena(position, inner.get_desc().get_size()));
         to_inner.execute(cpu_stream(), user, inner);
         return inner;
     }
     memory& out(float* p) {
         user.set_data_handle(p);
-        return reorder_needed ? inner : user;
+        if (!reorder_needed) return user;
+        inner.set_data_handle(arena(position, inner.get_desc().get_size()));
+        return inner;
     }
     void done() {
         if (reorder_needed) to_user.execute(cpu_stream(), inner, user);
@@ -91,7 +108,6 @@ Param make_param(const std::string& name, std::vector<int> dims) {
     for (int d : dims) size *= d;
     p.shape = Shape{size, 1, 1};
     p.value = Tensor(1, p.shape);
-    p.grad = Tensor(1, p.shape);
     return p;
 }
 
@@ -146,27 +162,27 @@ struct Conv2D::Engine {
                                            src_any, wei_any, bias_plain, dst_any, strides, pad_l, pad_r);
         dnnl::convolution_forward::primitive_desc fpd(fd, eng);
         prims->fwd = dnnl::convolution_forward(fpd);
-        prims->f_src.init(src_plain, fpd.src_desc());
-        prims->f_wei.init(wei_plain, fpd.weights_desc());
-        prims->f_bias.init(bias_plain, fpd.bias_desc());
-        prims->f_dst.init(dst_plain, fpd.dst_desc());
+        prims->f_src.init(src_plain, fpd.src_desc(), 0);
+        prims->f_wei.init(wei_plain, fpd.weights_desc(), 1);
+        prims->f_bias.init(bias_plain, fpd.bias_desc(), 2);
+        prims->f_dst.init(dst_plain, fpd.dst_desc(), 3);
 
         dnnl::convolution_backward_data::desc bd(dnnl::algorithm::convolution_direct, src_any, wei_any, dst_any,
                                                  strides, pad_l, pad_r);
         dnnl::convolution_backward_data::primitive_desc bpd(bd, eng, fpd);
         prims->bwd_data = dnnl::convolution_backward_data(bpd);
-        prims->d_ddst.init(dst_plain, bpd.diff_dst_desc());
-        prims->d_wei.init(wei_plain, bpd.weights_desc());
-        prims->d_dsrc.init(src_plain, bpd.diff_src_desc());
+        prims->d_ddst.init(dst_plain, bpd.diff_dst_desc(), 0);
+        prims->d_wei.init(wei_plain, bpd.weights_desc(), 1);
+        prims->d_dsrc.init(src_plain, bpd.diff_src_desc(), 2);
 
         dnnl::convolution_backward_weights::desc wd(dnnl::algorithm::convolution_direct, src_any, wei_any,
                                                     bias_plain, dst_any, strides, pad_l, pad_r);
         dnnl::convolution_backward_weights::primitive_desc wpd(wd, eng, fpd);
         prims->bwd_weights = dnnl::convolution_backward_weights(wpd);
-        prims->w_src.init(src_plain, wpd.src_desc());
-        prims->w_ddst.init(dst_plain, wpd.diff_dst_desc());
-        prims->w_dwei.init(wei_plain, wpd.diff_weights_desc());
-        prims->w_dbias.init(bias_plain, wpd.diff_bias_desc());
+        prims->w_src.init(src_plain, wpd.src_desc(), 0);
+        prims->w_ddst.init(dst_plain, wpd.diff_dst_desc(), 1);
+        prims->w_dwei.init(wei_plain, wpd.diff_weights_desc(), 2);
+        prims->w_dbias.init(bias_plain, wpd.diff_bias_desc(), 3);
         slot = std::move(prims);
         return *slot;
     }
@@ -247,7 +263,7 @@ void Conv2D::forward(const Tensor& x, Tensor& y, const Pass&) {
 }
 
 void Conv2D::backward(const Tensor& x, const Tensor&, const Tensor& dy, Tensor* dx, bool param_grads) {
-    if (param_grads) engine_->backward_weights(x.n, x.ptr(), dy.ptr(), weight_.grad.ptr(), bias_.grad.ptr());
+    if (param_grads) engine_->backward_weights(x.n, x.ptr(), dy.ptr(), weight_.gradient().ptr(), bias_.gradient().ptr());
     if (dx) {
         dx->resize(x.n, input_);
         engine_->backward_data(x.n, dy.ptr(), weight_.value.ptr(), dx->ptr());
@@ -309,7 +325,7 @@ void ConvTranspose2D::forward(const Tensor& x, Tensor& y, const Pass&) {
 void ConvTranspose2D::backward(const Tensor& x, const Tensor&, const Tensor& dy, Tensor* dx, bool param_grads) {
     if (param_grads) {
         // d weight: the matching convolution's weight gradient with src = dy, diff_dst = x.
-        engine_->backward_weights(x.n, dy.ptr(), x.ptr(), weight_.grad.ptr(), nullptr);
+        engine_->backward_weights(x.n, dy.ptr(), x.ptr(), weight_.gradient().ptr(), nullptr);
         const int plane = output_.h * output_.w;
         for (int c = 0; c < output_.c; ++c) {
             double sum = 0;
@@ -317,7 +333,7 @@ void ConvTranspose2D::backward(const Tensor& x, const Tensor&, const Tensor& dy,
                 const float* p = dy.ptr() + (std::size_t(i) * output_.c + c) * plane;
                 for (int k = 0; k < plane; ++k) sum += p[k];
             }
-            bias_.grad.data[std::size_t(c)] = float(sum);
+            bias_.gradient().data[std::size_t(c)] = float(sum);
         }
     }
     if (dx) {
@@ -360,23 +376,23 @@ struct Dense::Engine {
         dnnl::inner_product_forward::desc fd(dnnl::prop_kind::forward_training, src, wei, bias, dst);
         dnnl::inner_product_forward::primitive_desc fpd(fd, eng);
         prims->fwd = dnnl::inner_product_forward(fpd);
-        prims->f_src.init(src, fpd.src_desc());
-        prims->f_wei.init(wei, fpd.weights_desc());
-        prims->f_bias.init(bias, fpd.bias_desc());
-        prims->f_dst.init(dst, fpd.dst_desc());
+        prims->f_src.init(src, fpd.src_desc(), 0);
+        prims->f_wei.init(wei, fpd.weights_desc(), 1);
+        prims->f_bias.init(bias, fpd.bias_desc(), 2);
+        prims->f_dst.init(dst, fpd.dst_desc(), 3);
         dnnl::inner_product_backward_data::desc bd(src, wei, dst);
         dnnl::inner_product_backward_data::primitive_desc bpd(bd, eng, fpd);
         prims->bwd_data = dnnl::inner_product_backward_data(bpd);
-        prims->d_ddst.init(dst, bpd.diff_dst_desc());
-        prims->d_wei.init(wei, bpd.weights_desc());
-        prims->d_dsrc.init(src, bpd.diff_src_desc());
+        prims->d_ddst.init(dst, bpd.diff_dst_desc(), 0);
+        prims->d_wei.init(wei, bpd.weights_desc(), 1);
+        prims->d_dsrc.init(src, bpd.diff_src_desc(), 2);
         dnnl::inner_product_backward_weights::desc wd(src, wei, bias, dst);
         dnnl::inner_product_backward_weights::primitive_desc wpd(wd, eng, fpd);
         prims->bwd_weights = dnnl::inner_product_backward_weights(wpd);
-        prims->w_src.init(src, wpd.src_desc());
-        prims->w_ddst.init(dst, wpd.diff_dst_desc());
-        prims->w_dwei.init(wei, wpd.diff_weights_desc());
-        prims->w_dbias.init(bias, wpd.diff_bias_desc());
+        prims->w_src.init(src, wpd.src_desc(), 0);
+        prims->w_ddst.init(dst, wpd.diff_dst_desc(), 1);
+        prims->w_dwei.init(wei, wpd.diff_weights_desc(), 2);
+        prims->w_dbias.init(bias, wpd.diff_bias_desc(), 3);
         slot = std::move(prims);
         return *slot;
     }
@@ -417,8 +433,8 @@ void Dense::backward(const Tensor& x, const Tensor&, const Tensor& dy, Tensor* d
     if (param_grads) {
         p.bwd_weights.execute(s, {{DNNL_ARG_SRC, p.w_src.in(x.ptr())},
                                   {DNNL_ARG_DIFF_DST, p.w_ddst.in(dy.ptr())},
-                                  {DNNL_ARG_DIFF_WEIGHTS, p.w_dwei.out(weight_.grad.ptr())},
-                                  {DNNL_ARG_DIFF_BIAS, p.w_dbias.out(bias_.grad.ptr())}});
+                                  {DNNL_ARG_DIFF_WEIGHTS, p.w_dwei.out(weight_.gradient().ptr())},
+                                  {DNNL_ARG_DIFF_BIAS, p.w_dbias.out(bias_.gradient().ptr())}});
         p.w_dwei.done();
         p.w_dbias.done();
     }

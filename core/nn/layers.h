@@ -18,7 +18,13 @@ struct Param {
     std::string name;  // e.g. "weight", "bias"; the model prefixes the layer name
     Shape shape;       // logical shape; weights of convolutions are {out, in, k, k} flattened
     std::vector<int> dims;
-    Tensor value, grad;
+    Tensor value, grad;  // grad is sized by the first backward with parameter gradients
+
+    // grad, sized on first use: inference never pays for it (14.8 M floats in the thesis VAE).
+    Tensor& gradient() {
+        if (grad.size() != value.size()) grad.resize(1, shape);
+        return grad;
+    }
 };
 
 enum class Padding { same, valid };

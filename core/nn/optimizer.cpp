@@ -28,7 +28,7 @@ void RmsProp::step(const std::vector<Param*>& params) {
     const float lr = learning_rate / (1.f + decay * float(iterations));
     for (std::size_t i = 0; i < params.size(); ++i) {
         float* p = params[i]->value.ptr();
-        const float* g = params[i]->grad.ptr();
+        const float* g = params[i]->gradient().ptr();
         float* a = slots[0][i].data();
         const std::int64_t n = std::int64_t(params[i]->value.size());
         const float r = rho, eps = epsilon;
@@ -54,7 +54,7 @@ void Adam::step(const std::vector<Param*>& params) {
     const float lr = float(lr0 * std::sqrt(1.0 - std::pow(double(beta2), t)) / (1.0 - std::pow(double(beta1), t)));
     for (std::size_t i = 0; i < params.size(); ++i) {
         float* p = params[i]->value.ptr();
-        const float* g = params[i]->grad.ptr();
+        const float* g = params[i]->gradient().ptr();
         float* m = slots[0][i].data();
         float* v = slots[1][i].data();
         const std::int64_t n = std::int64_t(params[i]->value.size());

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <new>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -26,6 +27,16 @@ struct AlignedAllocator {
         return static_cast<T*>(p);
     }
     void deallocate(T* p, std::size_t) { ::operator delete(p, std::align_val_t(64)); }
+    // resize(n) and FloatBuffer(n) leave new floats uninitialised: every tensor is written
+    // before it is read, and zero-filling cost a memset of tens of MB whenever a batch grew.
+    template <class U>
+    void construct(U* p) noexcept {
+        ::new (static_cast<void*>(p)) U;
+    }
+    template <class U, class... Args>
+    void construct(U* p, Args&&... args) {
+        ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+    }
     template <class U>
     bool operator==(const AlignedAllocator<U>&) const { return true; }
 };
