@@ -106,6 +106,29 @@ TEST_CASE("gd-energy on an embedded sphere converges to the great circle", "[nav
         CHECK(energy.energy_history[i] <= energy.energy_history[i - 1]);
 }
 
+// The wavefront batches updates j + 2s = const; each must see what the in-order sweep gives it.
+// The sphere decoder works row by row, so batching cannot change its rounding: results are equal.
+TEST_CASE("gd-length's wavefront makes exactly the in-order sweep's updates", "[nav]") {
+    test::SphereDecoder decoder;
+    const float deg = static_cast<float>(M_PI / 180.0);
+    const PlanQuery query = query_of(row({20 * deg, 0}), row({150 * deg, 100 * deg}));
+    for (const double tolerance : {0.0, 2e-3}) {
+        PlannerOptions options;
+        options.points = 13;
+        options.sweeps = 30;
+        options.tolerance = tolerance;
+        const PlanResult wavefront = make_planner("gd-length", options)->plan(decoder, query);
+        options.sequential = true;
+        const PlanResult in_order = make_planner("gd-length", options)->plan(decoder, query);
+        INFO("tolerance " << tolerance << ", sweeps " << in_order.sweeps);
+        CHECK(wavefront.sweeps == in_order.sweeps);
+        CHECK(wavefront.length_history == in_order.length_history);
+        CHECK(wavefront.path == in_order.path);
+        if (tolerance > 0) CHECK(in_order.sweeps < 30);  // the stop (and the wavefront's rollback) ran
+        else CHECK(in_order.sweeps == 30);
+    }
+}
+
 TEST_CASE("gd-length never increases the decoded length", "[nav]") {
     test::SphereDecoder decoder;
     const float deg = static_cast<float>(M_PI / 180.0);
@@ -113,10 +136,10 @@ TEST_CASE("gd-length never increases the decoded length", "[nav]") {
     options.points = 30;
     options.sweeps = 40;
     options.tolerance = 0;
-    for (const bool batched : {false, true})
+    for (const bool sequential : {false, true})
     for (const auto& [a, b] : {std::pair{row({60 * deg, -60 * deg}), row({60 * deg, 60 * deg})},
                                std::pair{row({20 * deg, 0}), row({150 * deg, 100 * deg})}}) {
-        options.batched = batched;  // the red-black variant keeps the same guarantees
+        options.sequential = sequential;
         const PlanResult result = make_planner("gd-length", options)->plan(decoder, query_of(a, b));
         REQUIRE(result.length_history.size() >= 2);
         for (size_t i = 1; i < result.length_history.size(); ++i)
@@ -130,7 +153,6 @@ TEST_CASE("gd-length never increases the decoded length", "[nav]") {
     const Eigen::Vector3f p = test::SphereDecoder::point(60 * deg, -60 * deg), q = test::SphereDecoder::point(60 * deg, 60 * deg);
     const double arc = std::acos(static_cast<double>(p.dot(q)));
     // Gauss–Seidel on the length needs O(N²) sweeps: few points, many sweeps.
-    options.batched = false;
     options.points = 8;
     options.sweeps = 400;
     const PlanResult result = make_planner("gd-length", options)->plan(decoder, query_of(row({60 * deg, -60 * deg}), row({60 * deg, 60 * deg})));

@@ -28,8 +28,13 @@ private:
 // down the gradient of its two adjacent decoded segment lengths. The step is normalised to the
 // local latent spacing and backtracked, and kept only when those two lengths shrink, so the
 // total decoded length never increases. Per point: one VJP and one decode per trial step; the
-// neighbours' images are kept from earlier updates. options.batched swaps the in-order sweep
-// for a red-black one (a documented variant, not the thesis's order) with batched calls.
+// neighbours' images are kept from earlier updates.
+//
+// The sweeps run as a wavefront (Lamport's hyperplane method): the update of point j in sweep s
+// reads point j−1 of sweep s and point j+1 of sweep s−1, so every update with the same j + 2s
+// can run in one batched call, and each still sees exactly the values the in-order sweep gives
+// it. 50 points × 50 sweeps take 146 batched steps instead of 2 400 single-point ones.
+// options.sequential runs the same updates one point per call (the reference for tests).
 class LengthPlanner : public Planner {
 public:
     explicit LengthPlanner(PlannerOptions options) : options_(options) {}
@@ -39,29 +44,69 @@ public:
         PlanResult result;
         MatrixRf z = straight_path(query.from, query.to, n);
         MatrixRf x = decoder.decode(z);
-        double length = polyline_length(x);
-        result.length_history.push_back(length);
-        std::vector<double> trial_step(n, options_.step);
-        for (int sweep = 0; sweep < options_.sweeps && n > 2; ++sweep) {
-            const double before = length;
-            if (options_.batched) {
-                red_black_sweep(decoder, z, x, trial_step);
-            } else {
-                for (int i = 1; i + 1 < n; ++i) {
-                    const std::vector<int> one = {i};
-                    update_points(decoder, one, z, x, trial_step);
-                }
-            }
-            length = polyline_length(x);
-            result.length_history.push_back(length);
-            result.sweeps = sweep + 1;
-            if (before - length <= options_.tolerance * before) break;
+        result.length_history.push_back(polyline_length(x));
+        if (n > 2 && options_.sweeps > 0) {
+            if (options_.sequential)
+                sequential_sweeps(decoder, z, x, result);
+            else
+                wavefront_sweeps(decoder, z, x, result);
         }
         result.path = std::move(z);
         return result;
     }
 
 private:
+    bool should_stop(double before, double after) const { return before - after <= options_.tolerance * before; }
+
+    void sequential_sweeps(const LatentDecoder& decoder, MatrixRf& z, MatrixRf& x, PlanResult& result) const {
+        const int n = static_cast<int>(z.rows());
+        std::vector<double> trial_step(n, options_.step);
+        for (int sweep = 0; sweep < options_.sweeps; ++sweep) {
+            for (int i = 1; i + 1 < n; ++i) update_points(decoder, {i}, z, x, trial_step);
+            const double before = result.length_history.back();
+            result.length_history.push_back(polyline_length(x));
+            result.sweeps = sweep + 1;
+            if (should_stop(before, result.length_history.back())) break;
+        }
+    }
+
+    void wavefront_sweeps(const LatentDecoder& decoder, MatrixRf& z, MatrixRf& x, PlanResult& result) const {
+        const int n = static_cast<int>(z.rows());
+        std::vector<double> trial_step(n, options_.step);
+        // Per sweep: every point's value after it, and the decoded segment lengths, filled as the
+        // wavefront passes (segment j joins points j and j+1).
+        std::vector<MatrixRf> z_after(options_.sweeps, z);
+        std::vector<std::vector<double>> segment(options_.sweeps, std::vector<double>(n - 1, 0.0));
+        int last_sweep = options_.sweeps - 1;  // lowered when a sweep meets the tolerance
+        std::vector<int> index, sweep_of;
+        for (int front = 0; result.sweeps <= last_sweep; ++front) {
+            index.clear();
+            sweep_of.clear();
+            for (int s = std::min(last_sweep, front / 2); s >= 0; --s) {
+                const int j = 1 + front - 2 * s;
+                if (j > n - 2) break;
+                index.push_back(j);
+                sweep_of.push_back(s);
+            }
+            update_points(decoder, index, z, x, trial_step);
+            for (size_t r = 0; r < index.size(); ++r) {
+                const int j = index[r], s = sweep_of[r];
+                z_after[s].row(j) = z.row(j);
+                segment[s][j - 1] = (x.row(j) - x.row(j - 1)).norm();
+                if (j != n - 2) continue;
+                segment[s][j] = (x.row(j + 1) - x.row(j)).norm();
+                double length = 0;  // summed in polyline_length's order, so both give the same number
+                for (const double piece : segment[s]) length += piece;
+                const double before = result.length_history.back();
+                result.length_history.push_back(length);
+                result.sweeps = s + 1;
+                if (should_stop(before, length)) last_sweep = s;
+            }
+        }
+        // Later sweeps may have begun on the first points before the last kept sweep ended.
+        z.middleRows(1, n - 2) = z_after[result.sweeps - 1].middleRows(1, n - 2);
+    }
+
     // Descends the given middle points at once (their neighbours must not be among them): one
     // batched VJP, then up to 6 backtracking rounds, each decoding every still-pending candidate
     // in one call. x holds g(z) for every row and is updated with each accepted point, so the
@@ -119,16 +164,6 @@ private:
             pending = std::move(still);
         }
         for (const int r : pending) trial_step[index[r]] = t[r];
-    }
-
-    static void red_black_sweep(const LatentDecoder& decoder, MatrixRf& z, MatrixRf& x,
-                                std::vector<double>& trial_step) {
-        const int n = static_cast<int>(z.rows());
-        for (int parity = 0; parity < 2; ++parity) {
-            std::vector<int> index;
-            for (int i = 2 - parity; i + 1 < n; i += 2) index.push_back(i);  // even rows first, then odd
-            update_points(decoder, index, z, x, trial_step);
-        }
     }
 
     PlannerOptions options_;

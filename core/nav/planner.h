@@ -22,9 +22,9 @@ struct PlannerOptions {
     int sweeps = 50;          // descent sweeps (each sweep visits every middle point once)
     double step = 0.5;        // first trial step, as a fraction of the local latent spacing
     double tolerance = 1e-5;  // stop when a sweep lowers the objective by less than this fraction
-    // gd-length variant (not the thesis's order): red-black sweeps, all even middle points in one
-    // batched VJP + decode, then all odd ones (each half only moves points whose neighbours are fixed).
-    bool batched = false;
+    // gd-length: one point per decoder call instead of the batched wavefront. Same updates in the
+    // same order (equal results up to the rounding of batched kernels); the reference for tests.
+    bool sequential = false;
     GraphOptions graph;       // k-NN graph (graph planners; tour_edges is set by graph-tour)
 };
 

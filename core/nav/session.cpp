@@ -178,7 +178,6 @@ nlohmann::json NavSession::plan(int from, int to, const std::string& method, con
     j["neighbours"] = neighbour_distances(data_.frames, route, result.path, ideal, ideal_path);
     j["history"] = {{"length", result.length_history}, {"energy", result.energy_history}};
     j["sweeps"] = result.sweeps;
-    j["batched"] = options.batched;
     j["seconds"] = seconds;
     return j;
 }

@@ -54,7 +54,7 @@ nlohmann::json bench_plan(bool json) {
     PlanQuery query;
     query.from = latents.row(0);
     query.to = latents.row(1);
-    int length_sweeps = 0, energy_sweeps = 0, batched_sweeps = 0;
+    int length_sweeps = 0, energy_sweeps = 0, sequential_sweeps = 0;
     vae.decode(MatrixRf(latents.topRows(50)));  // warm-up: oneDNN builds its kernels on first use
     const double decode_batch =
         time_seconds([&] { vae.decode(MatrixRf(latents.topRows(50))); }, 3);
@@ -66,11 +66,11 @@ nlohmann::json bench_plan(bool json) {
     note(json, "vjp one image", 1000 * vjp_single, "ms");
     const double gd_length = time_seconds([&] { length_sweeps = make_planner("gd-length", options)->plan(vae, query).sweeps; });
     note(json, "gd-length 50x50", gd_length, "s");
-    PlannerOptions batched = options;
-    batched.batched = true;
-    const double gd_length_batched =
-        time_seconds([&] { batched_sweeps = make_planner("gd-length", batched)->plan(vae, query).sweeps; });
-    note(json, "gd-length --batched 50x50", gd_length_batched, "s");
+    PlannerOptions sequential = options;
+    sequential.sequential = true;
+    const double gd_length_sequential =
+        time_seconds([&] { sequential_sweeps = make_planner("gd-length", sequential)->plan(vae, query).sweeps; });
+    note(json, "gd-length one point per call", gd_length_sequential, "s");
     const double gd_energy = time_seconds([&] { energy_sweeps = make_planner("gd-energy", options)->plan(vae, query).sweeps; });
 
     GraphOptions graph_options;
@@ -108,8 +108,8 @@ nlohmann::json bench_plan(bool json) {
         {"vjp_ms_single", 1000 * vjp_single},
         {"gd_length_50x50_s", gd_length},
         {"gd_length_sweeps", length_sweeps},
-        {"gd_length_batched_50x50_s", gd_length_batched},
-        {"gd_length_batched_sweeps", batched_sweeps},
+        {"gd_length_sequential_50x50_s", gd_length_sequential},
+        {"gd_length_sequential_sweeps", sequential_sweeps},
         {"gd_energy_50x50_s", gd_energy},
         {"gd_energy_sweeps", energy_sweeps},
         {"graph_build_1000_s", build},
@@ -127,7 +127,8 @@ nlohmann::json bench_plan(bool json) {
         std::printf("  decode, one image          %8.2f ms\n", 1000 * decode_single);
         std::printf("  vjp, one image             %8.2f ms\n", 1000 * vjp_single);
         std::printf("  gd-length 50 pts x %2d sw   %8.2f s    (target < 2 s)\n", length_sweeps, gd_length);
-        std::printf("  gd-length --batched x %2d sw %6.2f s    (red-black order)\n", batched_sweeps, gd_length_batched);
+        std::printf("  gd-length, 1 point/call x %2d %5.2f s    (same updates, no wavefront)\n", sequential_sweeps,
+                    gd_length_sequential);
         std::printf("  gd-energy 50 pts x %2d sw   %8.2f s\n", energy_sweeps, gd_energy);
         std::printf("  graph build, 1000 frames   %8.2f s    (target < 10 s; %d edges, 1 midpoint each)\n", build,
                     graph.edge_count());

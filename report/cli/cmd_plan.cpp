@@ -19,7 +19,6 @@ struct PlanFlags {
     long long from = 0, to = 0;
     int points = 50, sweeps = 50, k = 10, samples = 1;
     double step = 0.5, tolerance = 1e-5;
-    bool batched = false;
     bool jvp = false;
     unsigned long long seed = 1;
 };
@@ -54,7 +53,6 @@ void run_plan(const PlanFlags& flags) {
     PlanSettings settings;
     settings.planner.points = flags.points;
     settings.planner.sweeps = flags.sweeps;
-    settings.planner.batched = flags.batched;
     settings.planner.step = flags.step;
     settings.planner.tolerance = flags.tolerance;
     settings.planner.graph.k = flags.k;
@@ -112,9 +110,6 @@ void add_plan_command(CLI::App& app) {
     command->add_option("--ideal", flags->ideal, "Ideal route as frame numbers, e.g. 1,2,5 (default: pose graph)");
     command->add_option("--similarity", flags->similarity, "euclidean | ssim | latent")->capture_default_str();
     command->add_option("--sweeps", flags->sweeps, "Descent sweeps")->capture_default_str();
-    command->add_flag("--batched", flags->batched,
-                      "gd-length variant: red-black sweeps (all even middle points in one batched decode+VJP, "
-                      "then all odd) instead of the thesis's in-order sweep");
     command->add_option("--step", flags->step, "First trial step, fraction of the latent spacing")->capture_default_str();
     command->add_option("--tolerance", flags->tolerance, "Stop when a sweep gains less than this fraction")
         ->capture_default_str();
