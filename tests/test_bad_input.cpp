@@ -72,6 +72,7 @@ TEST_CASE("the bad-input matrix: exit 2 and one line naming the input", "[cli][b
         {"train --data " + d + "/truncated --out " + d + "/r", "000001.png"},
         {"train --data " + d + "/truncated-jpeg --out " + d + "/r", "000001.jpg: truncated or damaged JPEG"},
         {"frames --video " + d + "/video.mp4 --out " + d + "/v", "video.mp4"},
+        {"frames --images " + d + "/truncated-jpeg/frames --out " + d + "/v", "000001.jpg: truncated or damaged JPEG"},
         {"train --data " + d + "/good --out " + d + "/r --epochs -1", "--epochs"},
         {"train --data " + d + "/good --out " + d + "/r --lr nan", "--lr"},
         {"plan --run " + d + "/empty --from 1 --to 2", "model.lmv"},

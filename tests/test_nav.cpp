@@ -273,6 +273,19 @@ TEST_CASE("graph edge weights are decoded segment lengths; the cache round-trips
         bytes[bytes.size() / 2] ^= 0x5a;
         write_file_atomic(file, bytes);
         CHECK_FALSE(load_graph(file, "model-abc"));
+
+        // The latent cache shares the framing: round trip, another key, damage.
+        const auto latents_file = dir / "latents.bin";
+        save_latents(latents_file, latents, "model-abc|data");
+        const auto read_back = load_latents(latents_file, "model-abc|data");
+        REQUIRE(read_back);
+        CHECK(*read_back == latents);
+        CHECK_FALSE(load_latents(latents_file, "model-abc|other"));
+        CHECK_FALSE(load_latents(file, "model-abc"));  // a graph file is not a latent file
+        bytes = read_file(latents_file);
+        bytes[bytes.size() - 9] ^= 0x01;
+        write_file_atomic(latents_file, bytes);
+        CHECK_FALSE(load_latents(latents_file, "model-abc|data"));
     }
 }
 

@@ -35,6 +35,13 @@ TEST_CASE("plan and benchmark run end to end on a tiny trained run", "[nav][cli]
     CHECK(j["route"].size() == 20);
     CHECK(j["metrics"]["followable"].is_boolean());
 
+    // The first plan cached the encoder means; a plan from the cache equals one that encodes.
+    REQUIRE(std::filesystem::exists(dir / "run/latents.bin"));
+    REQUIRE(test::run_cli("plan --run " + run + " --from 3 --to 50 --method gd-energy --points 20 --sweeps 5").exit_code == 0);
+    const nlohmann::json from_cache = read_json(dir / "run/plans/3-50-gd-energy.json");
+    CHECK(from_cache["path"] == j["path"]);
+    CHECK(from_cache["route"] == j["route"]);
+
     auto graph = test::run_cli("plan --run " + run + " --from 3 --to 50 --method graph-tour --points 20");
     INFO(graph.output);
     REQUIRE(graph.exit_code == 0);

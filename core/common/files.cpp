@@ -124,39 +124,33 @@ void check_run_format(const nlohmann::json& config, const fs::path& file) {
                                              "); use a newer latentmap");
 }
 
-namespace {
+Sha256::Sha256() : context_(EVP_MD_CTX_new()) {
+    LM_CHECK(context_ != nullptr && EVP_DigestInit_ex(static_cast<EVP_MD_CTX*>(context_), EVP_sha256(), nullptr) == 1,
+             "SHA-256 init");
+}
 
-struct DigestContext {  // RAII for EVP_MD_CTX
-    EVP_MD_CTX* ctx = EVP_MD_CTX_new();
-    DigestContext() { LM_CHECK(ctx != nullptr && EVP_DigestInit_ex(ctx, EVP_sha256(), nullptr) == 1, "SHA-256 init"); }
-    ~DigestContext() { EVP_MD_CTX_free(ctx); }
-    DigestContext(const DigestContext&) = delete;
-    DigestContext& operator=(const DigestContext&) = delete;
-    void update(const char* data, std::size_t size) {
-        LM_CHECK(EVP_DigestUpdate(ctx, data, size) == 1, "SHA-256 update");
-    }
-    std::string hex() {
-        unsigned char digest[EVP_MAX_MD_SIZE];
-        unsigned int length = 0;
-        LM_CHECK(EVP_DigestFinal_ex(ctx, digest, &length) == 1, "SHA-256 final");
-        return hex_of(digest, length);
-    }
-    static std::string hex_of(const unsigned char* digest, unsigned int length) {
-        static const char* digits = "0123456789abcdef";
-        std::string out;
-        for (unsigned int i = 0; i < length; ++i) {
-            out.push_back(digits[digest[i] >> 4]);
-            out.push_back(digits[digest[i] & 15]);
-        }
-        return out;
-    }
-};
+Sha256::~Sha256() { EVP_MD_CTX_free(static_cast<EVP_MD_CTX*>(context_)); }
 
-}  // namespace
+void Sha256::update(std::string_view bytes) {
+    LM_CHECK(EVP_DigestUpdate(static_cast<EVP_MD_CTX*>(context_), bytes.data(), bytes.size()) == 1, "SHA-256 update");
+}
+
+std::string Sha256::hex() {
+    unsigned char digest[EVP_MAX_MD_SIZE];
+    unsigned int length = 0;
+    LM_CHECK(EVP_DigestFinal_ex(static_cast<EVP_MD_CTX*>(context_), digest, &length) == 1, "SHA-256 final");
+    static const char* digits = "0123456789abcdef";
+    std::string out;
+    for (unsigned int i = 0; i < length; ++i) {
+        out.push_back(digits[digest[i] >> 4]);
+        out.push_back(digits[digest[i] & 15]);
+    }
+    return out;
+}
 
 std::string sha256_hex(std::string_view bytes) {
-    DigestContext digest;
-    digest.update(bytes.data(), bytes.size());
+    Sha256 digest;
+    digest.update(bytes);
     return digest.hex();
 }
 
@@ -168,11 +162,11 @@ std::string sha256_file(const fs::path& path) {
     if (fs::is_directory(path, ec)) throw_input_error(path.string(), "expected a file, found a folder");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw_input_error(path.string(), "cannot read");
-    DigestContext digest;
+    Sha256 digest;
     std::vector<char> buffer(1 << 20);
     while (in) {
         in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
-        digest.update(buffer.data(), static_cast<std::size_t>(in.gcount()));
+        digest.update(std::string_view(buffer.data(), static_cast<std::size_t>(in.gcount())));
     }
     if (in.bad()) throw_input_error(path.string(), "read failed");
     return digest.hex();

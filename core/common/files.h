@@ -32,7 +32,22 @@ nlohmann::json read_json(const fs::path& path);
 constexpr int k_run_format = 1;
 void check_run_format(const nlohmann::json& config, const fs::path& file);
 
-// Hex SHA-256 of bytes / of a file's contents.
+// Incremental SHA-256 (OpenSSL's EVP behind a small type): update() any number of times,
+// then hex() once.
+class Sha256 {
+public:
+    Sha256();
+    ~Sha256();
+    Sha256(const Sha256&) = delete;
+    Sha256& operator=(const Sha256&) = delete;
+    void update(std::string_view bytes);
+    std::string hex();  // lower-case hex digest; ends the hash
+
+private:
+    void* context_;  // EVP_MD_CTX
+};
+
+// Hex SHA-256 of bytes / of a file's contents (the file streamed, not read whole).
 std::string sha256_hex(std::string_view bytes);
 std::string sha256_file(const fs::path& path);
 

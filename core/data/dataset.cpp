@@ -2,7 +2,6 @@
 // optional poses and floor plan (read by core/data/poses.cpp and floorplan.cpp).
 #include "core/data/dataset.h"
 
-#include <openssl/evp.h>
 
 #include <algorithm>
 #include <cctype>
@@ -29,13 +28,7 @@ bool is_image_name(const fs::path& p) {
 
 // Decodes bytes into an 8-bit BGR image; InputError naming the file when not an image.
 cv::Mat decode_image(const std::string& bytes, const fs::path& file) {
-    // libjpeg decodes a truncated JPEG with a warning and grey rows; refuse it instead.
-    if (bytes.size() >= 2 && std::uint8_t(bytes[0]) == 0xFF && std::uint8_t(bytes[1]) == 0xD8) {
-        std::size_t end = bytes.size();
-        while (end > 2 && (bytes[end - 1] == '\0' || bytes[end - 1] == '\n')) --end;  // padding some writers add
-        if (end < 4 || std::uint8_t(bytes[end - 2]) != 0xFF || std::uint8_t(bytes[end - 1]) != 0xD9)
-            throw_input_error(file.string(), "truncated or damaged JPEG (no end-of-image marker)");
-    }
+    check_jpeg_complete(bytes, file);
     cv::Mat image;
     try {
         const cv::Mat raw(1, int(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data()));
@@ -61,11 +54,15 @@ Image to_image(const cv::Mat& bgr, int width, int height) {
     return out;
 }
 
-struct DigestDeleter {
-    void operator()(EVP_MD_CTX* c) const { EVP_MD_CTX_free(c); }
-};
-
 }  // namespace
+
+void check_jpeg_complete(std::string_view bytes, const fs::path& file) {
+    if (bytes.size() < 2 || std::uint8_t(bytes[0]) != 0xFF || std::uint8_t(bytes[1]) != 0xD8) return;
+    std::size_t end = bytes.size();
+    while (end > 2 && (bytes[end - 1] == '\0' || bytes[end - 1] == '\n')) --end;  // padding some writers add
+    if (end < 4 || std::uint8_t(bytes[end - 2]) != 0xFF || std::uint8_t(bytes[end - 1]) != 0xD9)
+        throw_input_error(file.string(), "truncated or damaged JPEG (no end-of-image marker)");
+}
 
 std::vector<fs::path> list_image_files(const fs::path& folder) {
     std::error_code ec;
@@ -98,12 +95,11 @@ Dataset load_dataset(const fs::path& folder, int size) {
     data.width = data.height = size;
     data.channels = 3;
     data.frames.resize(Eigen::Index(files.size()), 3 * size * size);
-    std::unique_ptr<EVP_MD_CTX, DigestDeleter> digest(EVP_MD_CTX_new());
-    EVP_DigestInit_ex(digest.get(), EVP_sha256(), nullptr);
+    Sha256 digest;
     int first_w = 0, first_h = 0;
     for (std::size_t i = 0; i < files.size(); ++i) {
         const std::string bytes = read_file(files[i]);
-        EVP_DigestUpdate(digest.get(), bytes.data(), bytes.size());
+        digest.update(bytes);
         const cv::Mat bgr = decode_image(bytes, files[i]);
         if (i == 0) {
             first_w = bgr.cols;
@@ -121,7 +117,7 @@ Dataset load_dataset(const fs::path& folder, int size) {
     const fs::path poses = folder / "poses.csv";
     if (fs::exists(poses)) {
         const std::string bytes = read_file(poses);
-        EVP_DigestUpdate(digest.get(), bytes.data(), bytes.size());
+        digest.update(bytes);
         data.poses = read_poses_csv(poses);
         if (data.poses.size() != files.size())
             throw_input_error(poses.string(), std::to_string(data.poses.size()) + " poses for " +
@@ -131,14 +127,7 @@ Dataset load_dataset(const fs::path& folder, int size) {
     if (fs::exists(plan)) data.floorplan = read_floorplan(plan);
     const fs::path provenance = folder / "dataset.json";
     data.provenance = fs::exists(provenance) ? read_json(provenance) : nlohmann::json::object();
-    unsigned char hash[EVP_MAX_MD_SIZE];
-    unsigned int length = 0;
-    EVP_DigestFinal_ex(digest.get(), hash, &length);
-    static const char* hex = "0123456789abcdef";
-    for (unsigned int i = 0; i < length; ++i) {
-        data.hash += hex[hash[i] >> 4];
-        data.hash += hex[hash[i] & 15];
-    }
+    data.hash = digest.hex();
     return data;
 }
 

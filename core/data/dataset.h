@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -38,6 +39,10 @@ struct Dataset {
 // Lists the image files (png/jpg/jpeg, any case) of a folder in natural order.
 // throws InputError: missing folder, no images.
 std::vector<std::filesystem::path> list_image_files(const std::filesystem::path& folder);
+
+// throws InputError naming `file` when `bytes` start a JPEG that has no end-of-image marker:
+// libjpeg decodes a truncated JPEG with a warning and fills the missing rows with grey.
+void check_jpeg_complete(std::string_view bytes, const std::filesystem::path& file);
 
 // Reads an image file as float HWC RGB, resized with area interpolation to width x height
 // (no resize when width == 0). throws InputError naming the file when unreadable.

@@ -14,6 +14,7 @@
 #include "core/common/error.h"
 #include "core/common/files.h"
 #include "core/common/silenced_stderr.h"
+#include "core/data/dataset.h"
 
 
 namespace lm {
@@ -133,10 +134,15 @@ ImportedFrames import_images(const fs::path& folder, int count, int size) {
     for (int k = 0; k < count; ++k) {
         const int i = int((long long)(k) * n / count);
         const fs::path file = folder / names[i];
+        const std::string bytes = read_file(file);
+        check_jpeg_complete(bytes, file);
         cv::Mat decoded;
-        {
+        try {
+            const cv::Mat raw(1, int(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data()));
             lm::SilencedStderr quiet;
-            decoded = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
+            decoded = cv::imdecode(raw, cv::IMREAD_UNCHANGED);
+        } catch (const cv::Exception&) {
+            decoded.release();
         }
         out.images.push_back(to_image8(decoded, size, file.string()));
         // TUM names images by their timestamp ("1305031102.175304.png"); 7-Scenes by number.

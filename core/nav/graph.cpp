@@ -17,7 +17,8 @@ namespace lm {
 
 namespace {
 
-constexpr char k_magic[8] = {'L', 'M', 'G', 'R', 'A', 'P', 'H', '1'};
+constexpr char k_graph_magic[8] = {'L', 'M', 'G', 'R', 'A', 'P', 'H', '1'};
+constexpr char k_latents_magic[8] = {'L', 'M', 'L', 'A', 'T', 'N', 'T', '1'};
 constexpr int k_chunk = 256;  // rows per decoder call: bounds memory, keeps GEMMs large
 
 MatrixRf decode_chunked(const LatentDecoder& decoder, const MatrixRf& z) {
@@ -39,6 +40,55 @@ bool take(const std::string& in, size_t& at, T& value) {
     if (at + sizeof(T) > in.size()) return false;
     std::memcpy(&value, in.data() + at, sizeof(T));
     at += sizeof(T);
+    return true;
+}
+
+// Cache files: magic, u32 key length, key, payload, CRC-32 of everything before it.
+std::string begin_cache(const char (&magic)[8], const std::string& key) {
+    std::string out(magic, sizeof(magic));
+    put(out, static_cast<std::uint32_t>(key.size()));
+    return out + key;
+}
+
+void finish_cache(const std::filesystem::path& file, std::string& out) {
+    put(out, static_cast<std::uint32_t>(crc32_of(out)));
+    write_file_atomic(file, out);
+}
+
+// The payload's offset in `in`, or nothing when the file is missing, damaged, or made for
+// another key (the caller then rebuilds).
+std::optional<size_t> open_cache(const std::filesystem::path& file, const char (&magic)[8], const std::string& key,
+                                 std::string& in) {
+    std::error_code ec;
+    if (!std::filesystem::exists(file, ec)) return std::nullopt;
+    in = read_file(file);
+    if (in.size() < sizeof(magic) + 4 || std::memcmp(in.data(), magic, sizeof(magic)) != 0) return std::nullopt;
+    std::uint32_t stored_crc = 0;
+    std::memcpy(&stored_crc, in.data() + in.size() - 4, 4);
+    if (crc32_of(std::string_view(in.data(), in.size() - 4)) != stored_crc) return std::nullopt;
+    in.resize(in.size() - 4);
+    size_t at = sizeof(magic);
+    std::uint32_t key_size = 0;
+    if (!take(in, at, key_size) || key_size != key.size() || at + key_size > in.size() ||
+        in.compare(at, key_size, key) != 0)
+        return std::nullopt;
+    return at + key_size;
+}
+
+void put_matrix(std::string& out, const MatrixRf& m) {
+    put(out, static_cast<std::int32_t>(m.rows()));
+    put(out, static_cast<std::int32_t>(m.cols()));
+    out.append(reinterpret_cast<const char*>(m.data()), m.size() * sizeof(float));
+}
+
+bool take_matrix(const std::string& in, size_t& at, MatrixRf& m) {
+    std::int32_t rows = 0, cols = 0;
+    if (!take(in, at, rows) || !take(in, at, cols) || rows < 0 || cols < 0) return false;
+    const size_t bytes = static_cast<size_t>(rows) * static_cast<size_t>(cols) * sizeof(float);
+    if (at + bytes > in.size()) return false;
+    m.resize(rows, cols);
+    std::memcpy(m.data(), in.data() + at, bytes);
+    at += bytes;
     return true;
 }
 
@@ -175,12 +225,8 @@ std::vector<int> connected_components(const LatentGraph& graph) {
 }
 
 void save_graph(const std::filesystem::path& file, const LatentGraph& graph, const std::string& key) {
-    std::string out(k_magic, sizeof(k_magic));
-    put(out, static_cast<std::uint32_t>(key.size()));
-    out += key;
-    put(out, static_cast<std::int32_t>(graph.nodes.rows()));
-    put(out, static_cast<std::int32_t>(graph.nodes.cols()));
-    out.append(reinterpret_cast<const char*>(graph.nodes.data()), graph.nodes.size() * sizeof(float));
+    std::string out = begin_cache(k_graph_magic, key);
+    put_matrix(out, graph.nodes);
     for (const auto& list : graph.adjacency) {
         put(out, static_cast<std::int32_t>(list.size()));
         for (const auto& [v, w] : list) {
@@ -188,32 +234,17 @@ void save_graph(const std::filesystem::path& file, const LatentGraph& graph, con
             put(out, w);
         }
     }
-    put(out, static_cast<std::uint32_t>(crc32_of(out)));
-    write_file_atomic(file, out);
+    finish_cache(file, out);
 }
 
 std::optional<LatentGraph> load_graph(const std::filesystem::path& file, const std::string& key) {
-    std::error_code ec;
-    if (!std::filesystem::exists(file, ec)) return std::nullopt;
-    const std::string in = read_file(file);
-    if (in.size() < sizeof(k_magic) + 4 || std::memcmp(in.data(), k_magic, sizeof(k_magic)) != 0) return std::nullopt;
-    std::uint32_t stored_crc = 0;
-    std::memcpy(&stored_crc, in.data() + in.size() - 4, 4);
-    if (crc32_of(std::string_view(in.data(), in.size() - 4)) != stored_crc) return std::nullopt;
-    size_t at = sizeof(k_magic);
-    std::uint32_t key_size = 0;
-    if (!take(in, at, key_size) || at + key_size > in.size() || in.compare(at, key_size, key) != 0 ||
-        key_size != key.size())
-        return std::nullopt;
-    at += key_size;
-    std::int32_t rows = 0, cols = 0;
-    if (!take(in, at, rows) || !take(in, at, cols) || rows < 0 || cols < 0) return std::nullopt;
-    const size_t bytes = static_cast<size_t>(rows) * cols * sizeof(float);
-    if (at + bytes > in.size()) return std::nullopt;
+    std::string in;
+    const auto start = open_cache(file, k_graph_magic, key, in);
+    if (!start) return std::nullopt;
+    size_t at = *start;
     LatentGraph graph;
-    graph.nodes.resize(rows, cols);
-    std::memcpy(graph.nodes.data(), in.data() + at, bytes);
-    at += bytes;
+    if (!take_matrix(in, at, graph.nodes)) return std::nullopt;
+    const auto rows = graph.nodes.rows();
     graph.adjacency.resize(rows);
     for (auto& list : graph.adjacency) {
         std::int32_t degree = 0;
@@ -225,7 +256,24 @@ std::optional<LatentGraph> load_graph(const std::filesystem::path& file, const s
             v = index;
         }
     }
+    if (at != in.size()) return std::nullopt;
     return graph;
+}
+
+void save_latents(const std::filesystem::path& file, const MatrixRf& latents, const std::string& key) {
+    std::string out = begin_cache(k_latents_magic, key);
+    put_matrix(out, latents);
+    finish_cache(file, out);
+}
+
+std::optional<MatrixRf> load_latents(const std::filesystem::path& file, const std::string& key) {
+    std::string in;
+    const auto start = open_cache(file, k_latents_magic, key, in);
+    if (!start) return std::nullopt;
+    size_t at = *start;
+    MatrixRf latents;
+    if (!take_matrix(in, at, latents) || at != in.size()) return std::nullopt;
+    return latents;
 }
 
 std::string graph_cache_name(const GraphOptions& options) {

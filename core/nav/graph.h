@@ -55,6 +55,12 @@ void save_graph(const std::filesystem::path& file, const LatentGraph& graph, con
 // Returns nothing when the file is missing, damaged or was built for another key.
 std::optional<LatentGraph> load_graph(const std::filesystem::path& file, const std::string& key);
 
+// Encoder means of the training frames, cached as RUN/latents.bin so a plan process need not
+// re-encode the data set: magic, key (model + data hash), matrix, CRC-32. save is atomic;
+// load returns nothing when the file is missing, damaged or was made for another key.
+void save_latents(const std::filesystem::path& file, const MatrixRf& latents, const std::string& key);
+std::optional<MatrixRf> load_latents(const std::filesystem::path& file, const std::string& key);
+
 // Cache file name for options, e.g. "graph-k10.bin", "graph-k10-s1-tour.bin".
 std::string graph_cache_name(const GraphOptions& options);
 std::string graph_cache_key(const GraphOptions& options, const std::string& model_and_data_hash);

@@ -7,6 +7,7 @@
 #include "core/common/files.h"
 #include "core/data/dataset.h"
 #include "core/model/vae.h"
+#include "core/nav/graph.h"
 
 namespace lm::cli {
 
@@ -40,10 +41,17 @@ std::shared_ptr<NavRun> load_nav_run(const std::filesystem::path& run) {
     data.height = dataset.height;
     data.channels = dataset.channels;
     data.frames = dataset.frames;
-    MatrixRf logvar;
-    vae.encode(dataset.frames, data.latents, logvar);  // encode batches internally
-    data.poses = dataset.poses;
     data.key = sha256_file(model_file) + "|" + dataset.hash;
+    const auto latents_file = run / "latents.bin";
+    if (auto cached = load_latents(latents_file, data.key);
+        cached && cached->rows() == dataset.frames.rows() && cached->cols() == vae.latent_dim()) {
+        data.latents = std::move(*cached);
+    } else {
+        MatrixRf logvar;
+        vae.encode(dataset.frames, data.latents, logvar);  // encode batches internally
+        save_latents(latents_file, data.latents, data.key);
+    }
+    data.poses = dataset.poses;
     data.cache_folder = run;
     loaded->session = std::make_unique<NavSession>(std::move(data));
     return loaded;
