@@ -30,7 +30,7 @@ TEST_CASE("every fuzz corpus input is read or refused with an InputError", "[fuz
             ++inputs;
         }
     }
-    CHECK(targets == 7);
+    CHECK(targets == 8);
     CHECK(inputs >= 8);
     const std::string prefix = "latentmap-fuzz-" + std::to_string(::getpid());
     for (const auto& e : fs::directory_iterator(fs::temp_directory_path()))

@@ -83,9 +83,10 @@ void put_matrix(std::string& out, const MatrixRf& m) {
 
 bool take_matrix(const std::string& in, size_t& at, MatrixRf& m) {
     std::int32_t rows = 0, cols = 0;
-    if (!take(in, at, rows) || !take(in, at, cols) || rows < 0 || cols < 0) return false;
+    if (!take(in, at, rows) || !take(in, at, cols) || rows < 0 || cols < 0 || (cols == 0 && rows > 0)) return false;
+    const size_t left = (in.size() - at) / sizeof(float);  // bounds rows x cols without overflow
+    if (cols > 0 && static_cast<size_t>(rows) > left / static_cast<size_t>(cols)) return false;
     const size_t bytes = static_cast<size_t>(rows) * static_cast<size_t>(cols) * sizeof(float);
-    if (at + bytes > in.size()) return false;
     m.resize(rows, cols);
     std::memcpy(m.data(), in.data() + at, bytes);
     at += bytes;
@@ -248,7 +249,9 @@ std::optional<LatentGraph> load_graph(const std::filesystem::path& file, const s
     graph.adjacency.resize(rows);
     for (auto& list : graph.adjacency) {
         std::int32_t degree = 0;
-        if (!take(in, at, degree) || degree < 0) return std::nullopt;
+        constexpr size_t edge_bytes = sizeof(std::int32_t) + sizeof(float);
+        if (!take(in, at, degree) || degree < 0 || static_cast<size_t>(degree) > (in.size() - at) / edge_bytes)
+            return std::nullopt;
         list.resize(degree);
         for (auto& [v, w] : list) {
             std::int32_t index = 0;

@@ -1,4 +1,4 @@
-// Every reader of outside data, by fuzz-target name: feed(target, bytes) hands the bytes to
+// Every reader of outside data (and of the run folder's caches), by fuzz-target name: feed(target, bytes) hands the bytes to
 // that reader (through a scratch file, as users give files) and swallows InputError, the
 // expected answer to bad bytes. Any other exception or a crash is a bug in the reader.
 // Used by the libFuzzer targets (tests/fuzz/fuzz_*.cpp) and by the normal test suite, which
@@ -10,9 +10,11 @@
 #include <string>
 
 #include "core/common/error.h"
+#include "core/common/files.h"
 #include "core/data/floorplan.h"
 #include "core/data/poses.h"
 #include "core/model/checkpoint.h"
+#include "core/nav/graph.h"
 #include "render/scene/house_plan.h"
 #include "report/run_folder.h"
 #include "tests/fuzz/fuzz_support.h"
@@ -54,6 +56,17 @@ inline void feed(const std::string& target, const std::uint8_t* data, std::size_
             std::filesystem::create_directories(run / "plans");
             write_scratch(run / names[data[0] % 5], data + 1, size - 1);
             read_run_folder(run);
+        } else if (target == "cache") {
+            // The first byte picks the cache reader; both must answer bad bytes with nothing. The
+            // CRC-32 is appended here, so the fuzzer explores the parser behind the checksum.
+            if (size == 0) return;
+            std::string bytes(reinterpret_cast<const char*>(data) + 1, size - 1);
+            const auto crc = static_cast<std::uint32_t>(crc32_of(bytes));
+            bytes.append(reinterpret_cast<const char*>(&crc), sizeof(crc));
+            const auto& file = scratch_path(".bin");
+            write_scratch(file, reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
+            if (data[0] % 2 == 0) load_graph(file, "fuzz-key");
+            else load_latents(file, "fuzz-key");
         } else {
             LM_CHECK(false, "fuzz::feed: unknown target");
         }
