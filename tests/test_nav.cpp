@@ -112,20 +112,21 @@ TEST_CASE("gd-length's wavefront makes exactly the in-order sweep's updates", "[
     test::SphereDecoder decoder;
     const float deg = static_cast<float>(M_PI / 180.0);
     const PlanQuery query = query_of(row({20 * deg, 0}), row({150 * deg, 100 * deg}));
+    for (const int points : {3, 4, 13})
     for (const double tolerance : {0.0, 2e-3}) {
         PlannerOptions options;
-        options.points = 13;
+        options.points = points;
         options.sweeps = 30;
         options.tolerance = tolerance;
         const PlanResult wavefront = make_planner("gd-length", options)->plan(decoder, query);
         options.sequential = true;
         const PlanResult in_order = make_planner("gd-length", options)->plan(decoder, query);
-        INFO("tolerance " << tolerance << ", sweeps " << in_order.sweeps);
+        INFO(points << " points, tolerance " << tolerance << ", sweeps " << in_order.sweeps);
         CHECK(wavefront.sweeps == in_order.sweeps);
         CHECK(wavefront.length_history == in_order.length_history);
         CHECK(wavefront.path == in_order.path);
-        if (tolerance > 0) CHECK(in_order.sweeps < 30);  // the stop (and the wavefront's rollback) ran
-        else CHECK(in_order.sweeps == 30);
+        if (tolerance == 0) CHECK(in_order.sweeps == 30);
+        else if (points == 13) CHECK(in_order.sweeps < 30);  // the stop (and the wavefront's rollback) ran
     }
 }
 

@@ -73,10 +73,12 @@ private:
     void wavefront_sweeps(const LatentDecoder& decoder, MatrixRf& z, MatrixRf& x, PlanResult& result) const {
         const int n = static_cast<int>(z.rows());
         std::vector<double> trial_step(n, options_.step);
-        // Per sweep: every point's value after it, and the decoded segment lengths, filled as the
-        // wavefront passes (segment j joins points j and j+1).
-        std::vector<MatrixRf> z_after(options_.sweeps, z);
-        std::vector<std::vector<double>> segment(options_.sweeps, std::vector<double>(n - 1, 0.0));
+        // Per sweep in flight: every point's value after it, and the decoded segment lengths,
+        // filled as the wavefront passes (segment j joins points j and j+1). At most n/2 + 1
+        // sweeps are in flight, so a ring of n/2 + 2 holds each until its sweep has ended.
+        const int window = std::min(options_.sweeps, n / 2 + 2);
+        std::vector<MatrixRf> z_after(window, z);
+        std::vector<std::vector<double>> segment(window, std::vector<double>(n - 1, 0.0));
         int last_sweep = options_.sweeps - 1;  // lowered when a sweep meets the tolerance
         std::vector<int> index, sweep_of;
         for (int front = 0; result.sweeps <= last_sweep; ++front) {
@@ -90,13 +92,13 @@ private:
             }
             update_points(decoder, index, z, x, trial_step);
             for (size_t r = 0; r < index.size(); ++r) {
-                const int j = index[r], s = sweep_of[r];
-                z_after[s].row(j) = z.row(j);
-                segment[s][j - 1] = (x.row(j) - x.row(j - 1)).norm();
+                const int j = index[r], s = sweep_of[r], slot = s % window;
+                z_after[slot].row(j) = z.row(j);
+                segment[slot][j - 1] = (x.row(j) - x.row(j - 1)).norm();
                 if (j != n - 2) continue;
-                segment[s][j] = (x.row(j + 1) - x.row(j)).norm();
+                segment[slot][j] = (x.row(j + 1) - x.row(j)).norm();
                 double length = 0;  // summed in polyline_length's order, so both give the same number
-                for (const double piece : segment[s]) length += piece;
+                for (const double piece : segment[slot]) length += piece;
                 const double before = result.length_history.back();
                 result.length_history.push_back(length);
                 result.sweeps = s + 1;
@@ -104,7 +106,7 @@ private:
             }
         }
         // Later sweeps may have begun on the first points before the last kept sweep ended.
-        z.middleRows(1, n - 2) = z_after[result.sweeps - 1].middleRows(1, n - 2);
+        z.middleRows(1, n - 2) = z_after[(result.sweeps - 1) % window].middleRows(1, n - 2);
     }
 
     // Descends the given middle points at once (their neighbours must not be among them): one

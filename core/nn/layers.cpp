@@ -49,9 +49,9 @@ dnnl::stream& cpu_stream() {
 }
 
 // Reordered copies of arguments live in per-thread arenas, one per argument position, reused
-// by every layer and batch size. Memory of their own per primitive (a new set for every batch
-// size) cost a page fault per 4 KB on first use: the first call at a new batch size took 10x
-// a warm one. Positions are distinct within a primitive, and a copy is dead after execute.
+// by every layer and batch size. Memory of their own per primitive meant a new, never freed
+// set for every batch size, page-faulted in on first use, and planners call the decoder at
+// dozens of sizes. Positions are distinct within a primitive; a copy is dead after execute.
 float* arena(int position, std::size_t bytes) {
     thread_local std::array<FloatBuffer, 4> buffers;
     FloatBuffer& b = buffers[std::size_t(position)];
