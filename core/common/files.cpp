@@ -78,14 +78,25 @@ void write_file_atomic(const fs::path& path, std::string_view bytes) {
     }
 }
 
-std::string read_file(const fs::path& path) {
+namespace {
+
+// The file opened for binary reading; InputError naming it when missing, a folder, or unreadable.
+std::ifstream open_for_reading(const fs::path& path) {
     std::error_code ec;
     if (!fs::exists(path, ec)) throw_input_error(path.string(), "no such file");
     if (fs::is_directory(path, ec)) throw_input_error(path.string(), "expected a file, found a folder");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw_input_error(path.string(), "cannot read");
+    return in;
+}
+
+}  // namespace
+
+std::string read_file(const fs::path& path) {
+    std::ifstream in = open_for_reading(path);
     // One read of the size on disk: streaming into an ostringstream regrew and copied its
-    // buffer ~27 times for a 118 MB checkpoint, and then copied it once more.
+    // buffer at every doubling up to the file's size, and then copied it once more.
+    std::error_code ec;
     const auto expected = fs::file_size(path, ec);
     std::string bytes(ec ? 0 : static_cast<std::size_t>(expected), '\0');
     in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
@@ -157,11 +168,7 @@ std::string sha256_hex(std::string_view bytes) {
 // Streams the file in 1 MB pieces: reading a 118 MB checkpoint whole to hash it cost more
 // (allocation and page faults) than the hash.
 std::string sha256_file(const fs::path& path) {
-    std::error_code ec;
-    if (!fs::exists(path, ec)) throw_input_error(path.string(), "no such file");
-    if (fs::is_directory(path, ec)) throw_input_error(path.string(), "expected a file, found a folder");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw_input_error(path.string(), "cannot read");
+    std::ifstream in = open_for_reading(path);
     Sha256 digest;
     std::vector<char> buffer(1 << 20);
     while (in) {
