@@ -35,12 +35,20 @@ TEST_CASE("plan and benchmark run end to end on a tiny trained run", "[nav][cli]
     CHECK(j["route"].size() == 20);
     CHECK(j["metrics"]["followable"].is_boolean());
 
-    // The first plan cached the encoder means; a plan from the cache equals one that encodes.
-    REQUIRE(std::filesystem::exists(dir / "run/latents.bin"));
-    REQUIRE(test::run_cli("plan --run " + run + " --from 3 --to 50 --method gd-energy --points 20 --sweeps 5").exit_code == 0);
-    const nlohmann::json from_cache = read_json(dir / "run/plans/3-50-gd-energy.json");
-    CHECK(from_cache["path"] == j["path"]);
-    CHECK(from_cache["route"] == j["route"]);
+    // The first plan cached the encoder means. The next one reads them (the file is not
+    // rewritten) and plans the same; a cache made for another model is ignored and replaced.
+    const auto cache = dir / "run/latents.bin";
+    const std::string replan = "plan --run " + run + " --from 3 --to 50 --method gd-energy --points 20 --sweeps 5";
+    REQUIRE(std::filesystem::exists(cache));
+    const auto written = std::filesystem::last_write_time(cache);
+    REQUIRE(test::run_cli(replan).exit_code == 0);
+    CHECK(std::filesystem::last_write_time(cache) == written);
+    CHECK(read_json(dir / "run/plans/3-50-gd-energy.json")["path"] == j["path"]);
+    save_latents(cache, MatrixRf::Zero(60, 2), "another model");
+    const std::string stale = read_file(cache);
+    REQUIRE(test::run_cli(replan).exit_code == 0);
+    CHECK(read_file(cache) != stale);
+    CHECK(read_json(dir / "run/plans/3-50-gd-energy.json")["path"] == j["path"]);
 
     auto graph = test::run_cli("plan --run " + run + " --from 3 --to 50 --method graph-tour --points 20");
     INFO(graph.output);

@@ -101,7 +101,7 @@ std::string read_file(const fs::path& path) {
     std::string bytes(ec ? 0 : static_cast<std::size_t>(expected), '\0');
     in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
     bytes.resize(static_cast<std::size_t>(in.gcount()));
-    if (!in.bad() && in.good()) {  // the file grew since file_size: take the rest too
+    if (in.good() && in.peek() != std::ifstream::traits_type::eof()) {  // it grew since file_size
         std::ostringstream rest;
         rest << in.rdbuf();
         bytes += rest.str();

@@ -2,10 +2,8 @@
 // optional poses and floor plan (read by core/data/poses.cpp and floorplan.cpp).
 #include "core/data/dataset.h"
 
-
 #include <algorithm>
 #include <cctype>
-#include <memory>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>

@@ -201,7 +201,8 @@ Checkpoint read_checkpoint(const std::filesystem::path& file, bool optimizer_slo
         } catch (const nlohmann::json::exception& e) {
             throw_input_error(where, std::string("bad optimizer state: ") + e.what());
         }
-        const bool has_slots = optimizer_slots && tensors.count("optimizer/" + out.optimizer->slot_names[0] + "/" + named[0].first) > 0;
+        const std::string first_slot = "optimizer/" + out.optimizer->slot_names[0] + "/" + named[0].first;
+        const bool has_slots = optimizer_slots && tensors.count(first_slot) > 0;
         if (has_slots) {
             out.optimizer->slots.assign(out.optimizer->slot_names.size(), {});
             for (std::size_t s = 0; s < out.optimizer->slot_names.size(); ++s) {

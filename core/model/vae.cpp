@@ -180,8 +180,7 @@ void load_rows(Tensor& t, const MatrixRf& m, Eigen::Index begin, int n, Shape sh
 }  // namespace
 
 Vae::Vae(const VaeConfig& config, std::uint64_t seed) : impl_(std::make_unique<Impl>(config)) {
-    nn::Rng rng(seed);
-    for (nn::Param* p : impl_->parameters()) p->value.zero();
+    nn::Rng rng(seed);  // make_param zero-filled every value; initialise draws the weights
     for (auto& layer : impl_->encoder) layer->initialise(rng);
     impl_->mu_head->initialise(rng);
     impl_->logvar_head->initialise(rng);

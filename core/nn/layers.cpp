@@ -263,7 +263,8 @@ void Conv2D::forward(const Tensor& x, Tensor& y, const Pass&) {
 }
 
 void Conv2D::backward(const Tensor& x, const Tensor&, const Tensor& dy, Tensor* dx, bool param_grads) {
-    if (param_grads) engine_->backward_weights(x.n, x.ptr(), dy.ptr(), weight_.gradient().ptr(), bias_.gradient().ptr());
+    if (param_grads)
+        engine_->backward_weights(x.n, x.ptr(), dy.ptr(), weight_.gradient().ptr(), bias_.gradient().ptr());
     if (dx) {
         dx->resize(x.n, input_);
         engine_->backward_data(x.n, dy.ptr(), weight_.value.ptr(), dx->ptr());

@@ -8,6 +8,16 @@
 
 namespace lm::nn {
 
+namespace {
+
+// A step reads the gradients the last backward wrote; before any backward there are none.
+const float* gradient_of(const Param& p) {
+    LM_CHECK(p.grad.size() == p.value.size(), "optimizer step before a backward with parameter gradients");
+    return p.grad.ptr();
+}
+
+}  // namespace
+
 void Optimizer::ensure_slots(const std::vector<Param*>& params) {
     if (slots.size() == slot_names.size() && !slots.empty() && slots[0].size() == params.size()) return;
     slots.assign(slot_names.size(), {});
@@ -28,7 +38,7 @@ void RmsProp::step(const std::vector<Param*>& params) {
     const float lr = learning_rate / (1.f + decay * float(iterations));
     for (std::size_t i = 0; i < params.size(); ++i) {
         float* p = params[i]->value.ptr();
-        const float* g = params[i]->gradient().ptr();
+        const float* g = gradient_of(*params[i]);
         float* a = slots[0][i].data();
         const std::int64_t n = std::int64_t(params[i]->value.size());
         const float r = rho, eps = epsilon;
@@ -54,7 +64,7 @@ void Adam::step(const std::vector<Param*>& params) {
     const float lr = float(lr0 * std::sqrt(1.0 - std::pow(double(beta2), t)) / (1.0 - std::pow(double(beta1), t)));
     for (std::size_t i = 0; i < params.size(); ++i) {
         float* p = params[i]->value.ptr();
-        const float* g = params[i]->gradient().ptr();
+        const float* g = gradient_of(*params[i]);
         float* m = slots[0][i].data();
         float* v = slots[1][i].data();
         const std::int64_t n = std::int64_t(params[i]->value.size());

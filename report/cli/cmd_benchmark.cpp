@@ -42,8 +42,10 @@ void run_benchmark(const BenchmarkFlags& flags) {
     std::printf("%-11s %10s %9s %10s %9s %10s\n", "planner", "followable", "distinct", "max step", "length", "ms/plan");
     for (const auto& p : result["planners"])
         std::printf("%-11s %10s %9s %10s %9s %10.1f\n", p["method"].get<std::string>().c_str(),
-                    (p["followable_rate"].is_null() ? std::string("-") : number_or_dash(100.0 * p["followable_rate"].get<double>(), "%.1f%%")).c_str(), number_or_dash(p["median_distinct_ratio"], "%.2f").c_str(),
-                    number_or_dash(p["median_max_step_m"], "%.2f m").c_str(), number_or_dash(p["median_length_ratio"], "%.2f").c_str(),
+                    number_or_dash(p["followable_rate"], "%.1f%%", 100.0).c_str(),
+                    number_or_dash(p["median_distinct_ratio"], "%.2f").c_str(),
+                    number_or_dash(p["median_max_step_m"], "%.2f m").c_str(),
+                    number_or_dash(p["median_length_ratio"], "%.2f").c_str(),
                     p["ms_per_plan"].get<double>());
     std::printf("(followable = share of pairs whose every step is <= 0.5 m and <= 30 deg; medians over pairs)\n");
     std::printf("-> %s\n", file.string().c_str());

@@ -86,10 +86,10 @@ std::vector<std::string> parse_name_list(const std::string& text) {
     return names;
 }
 
-std::string number_or_dash(const nlohmann::json& value, const char* format) {
+std::string number_or_dash(const nlohmann::json& value, const char* format, double scale) {
     if (value.is_null()) return "-";
     char buffer[64];
-    std::snprintf(buffer, sizeof(buffer), format, value.get<double>());
+    std::snprintf(buffer, sizeof(buffer), format, scale * value.get<double>());
     return buffer;
 }
 

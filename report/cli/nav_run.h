@@ -20,7 +20,7 @@ NavSession& session_of(NavRun& run);
 std::vector<int> parse_frame_list(const std::string& option, const std::string& text, int count);
 std::vector<std::string> parse_name_list(const std::string& text);
 
-// A JSON number printed with a printf format ("%.2f m"), or "-" when it is null.
-std::string number_or_dash(const nlohmann::json& value, const char* format);
+// A JSON number times `scale`, printed with a printf format ("%.2f m"), or "-" when it is null.
+std::string number_or_dash(const nlohmann::json& value, const char* format, double scale = 1.0);
 
 }  // namespace lm::cli
