@@ -324,6 +324,21 @@ TEST_CASE("route matching equals brute force", "[nav]") {
     CHECK(matcher.ssim(frames.row(2).data(), frames.row(2).data()) == Approx(1.0).epsilon(1e-5));
     CHECK(parse_similarity("ssim") == Similarity::ssim);
     CHECK_THROWS_AS(parse_similarity("cosine"), InputError);
+
+    // The benchmark's shape class (50 queries against 1000 frames), where the GEMM runs its
+    // large-matrix kernels on both threads.
+    MatrixRf many(1000, 300), asked(50, 300);
+    for (int i = 0; i < many.size(); ++i) many.data()[i] = uniform(random);
+    for (int i = 0; i < asked.size(); ++i) asked.data()[i] = uniform(random);
+    asked.row(7) = many.row(999);
+    const Eigen::VectorXf norms = many.rowwise().squaredNorm();
+    const auto nearest = nearest_rows(asked, many, norms);
+    for (int q = 0; q < 50; ++q) {
+        Eigen::Index best = 0;
+        (many.rowwise() - asked.row(q)).rowwise().squaredNorm().minCoeff(&best);
+        CHECK(nearest[q] == best);
+    }
+    CHECK(nearest[7] == 999);
 }
 
 TEST_CASE("resampling keeps every node of a short path and spaces a long one by arc length", "[nav]") {

@@ -26,8 +26,8 @@ double decoded_length(const LatentDecoder& decoder, const MatrixRf& path);
 MatrixRf squared_distances(const MatrixRf& a, const MatrixRf& b, const Eigen::VectorXf& b_norms);
 
 // For every row of a, the row of b nearest in squared Euclidean distance (lowest row on ties):
-// argmin_j ‖b_j‖² − 2 a·b_j (‖a‖² does not change the argmin). One float GEMM per block of b's
-// rows, the blocks split over at least 2 OpenMP threads; b_norms as for squared_distances.
+// argmin_j ‖b_j‖² − 2 a·b_j (‖a‖² does not change the argmin). One float GEMM (oneDNN's,
+// on the OpenMP threads); b_norms as for squared_distances.
 std::vector<int> nearest_rows(const MatrixRf& a, const MatrixRf& b, const Eigen::VectorXf& b_norms);
 
 }  // namespace lm
