@@ -9,6 +9,7 @@
 #include "core/common/files.h"
 #include "core/model/checkpoint.h"
 #include "core/model/vae.h"
+#include "core/model/vae_impl.h"
 #include "core/nn/rng.h"
 #include "tests/support.h"
 
@@ -129,6 +130,27 @@ TEST_CASE("checkpoint round trip gives a bit-identical decode", "[model]") {
     INFO("max diff " << (a - b).cwiseAbs().maxCoeff());
     CHECK(std::memcmp(a.data(), b.data(), sizeof(float) * a.size()) == 0);
     CHECK(back.config().filters == 4);
+}
+
+TEST_CASE("inference uses the weights as they are after every change through impl()", "[model]") {
+    // Inference keeps transposed copies of the dense weights; impl() must drop them.
+    Vae vae(small_config(), 23);
+    const MatrixRf z = random_matrix(5, 3, 4);
+    const MatrixRf before = vae.decode(z);
+    MatrixRf mu_before, logvar_before, mu_after, logvar_after;
+    const MatrixRf images = before;
+    vae.encode(images, mu_before, logvar_before);
+    for (auto& [name, p] : vae.impl().named_parameters())
+        if (name.find("weight") != std::string::npos) p->value.array() *= 1.5f;
+    const MatrixRf after = vae.decode(z);
+    vae.encode(images, mu_after, logvar_after);
+    CHECK((after - before).cwiseAbs().maxCoeff() > 1e-3f);
+    CHECK((mu_after - mu_before).cwiseAbs().maxCoeff() > 1e-3f);
+    // The same weights in a fresh model (which never kept a copy) decode the same images.
+    test::TempDir dir("kept");
+    save_checkpoint(dir / "model.lmv", vae, nullptr, nullptr);
+    const Vae fresh = load_vae(dir / "model.lmv");
+    CHECK((fresh.decode(z) - after).cwiseAbs().maxCoeff() == 0.0f);
 }
 
 TEST_CASE("damaged checkpoints are rejected naming the file and the problem", "[model]") {

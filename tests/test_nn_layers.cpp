@@ -191,6 +191,21 @@ TEST_CASE("Dense matches the direct loop and its gradients match finite differen
                                                      as_vector(params[1]->value))) < 1e-5);
     check_gradients(layer, 3, 8);
     CHECK(layer.parameter_count() == 65);
+
+    // The inference copy (transposed weights) gives the same forward and tangent.
+    Tensor v(4, layer.input_shape()), t_plain, t_kept, y_kept;
+    fill_normal(v, rng);
+    layer.forward(x, y, Pass{});  // check_gradients ran other inputs through the layer
+    layer.tangent(x, y, v, t_plain);
+    layer.keep_inference_weights();
+    layer.forward(x, y_kept, Pass{});
+    layer.tangent(x, y_kept, v, t_kept);
+    CHECK(max_rel_diff(as_vector(y_kept), as_vector(y)) < 1e-5);
+    CHECK(max_rel_diff(as_vector(t_kept), as_vector(t_plain)) < 1e-5);
+    layer.drop_inference_weights();
+    params[0]->value.data[0] += 1.0f;  // dropped: a changed weight is seen
+    layer.forward(x, y_kept, Pass{});
+    CHECK(y_kept.data[0] == Approx(y.data[0] + x.data[0]).epsilon(1e-4));
 }
 
 TEST_CASE("ReLU, Sigmoid, Dropout and Reshape: reference values and finite differences", "[nn]") {

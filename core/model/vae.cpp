@@ -198,7 +198,28 @@ Vae& Vae::operator=(Vae&&) noexcept = default;
 const VaeConfig& Vae::config() const { return impl_->config; }
 int Vae::latent_dim() const { return impl_->config.latent; }
 int Vae::output_dim() const { return impl_->input_shape().size(); }
-Vae::Impl& Vae::impl() { return *impl_; }
+Vae::Impl& Vae::impl() {
+    std::lock_guard lock(impl_->mutex);
+    impl_->keep_inference_weights(false);
+    return *impl_;
+}
+
+void Vae::Impl::keep_inference_weights(bool keep) {
+    if (inference_weights_kept == keep) return;
+    auto apply = [keep](nn::Layer& layer) {
+        if (auto* dense = dynamic_cast<nn::Dense*>(&layer)) {
+            if (keep)
+                dense->keep_inference_weights();
+            else
+                dense->drop_inference_weights();
+        }
+    };
+    for (auto& layer : encoder) apply(*layer);
+    apply(*mu_head);
+    apply(*logvar_head);
+    for (auto& layer : decoder) apply(*layer);
+    inference_weights_kept = keep;
+}
 
 std::int64_t Vae::parameter_count() const {
     std::int64_t count = 0;
@@ -237,6 +258,7 @@ std::vector<LayerSummary> Vae::describe() const {
 void Vae::encode(const MatrixRf& x, MatrixRf& mu, MatrixRf& logvar) const {
     LM_CHECK(x.cols() == output_dim(), "encode: x.cols() != C*H*W");
     std::lock_guard lock(impl_->mutex);
+    impl_->keep_inference_weights(true);
     const int k = impl_->config.latent;
     mu.resize(x.rows(), k);
     logvar.resize(x.rows(), k);
@@ -254,6 +276,7 @@ void Vae::encode(const MatrixRf& x, MatrixRf& mu, MatrixRf& logvar) const {
 MatrixRf Vae::decode(const MatrixRf& z) const {
     LM_CHECK(z.cols() == latent_dim(), "decode: z.cols() != latent");
     std::lock_guard lock(impl_->mutex);
+    impl_->keep_inference_weights(true);
     MatrixRf out(z.rows(), output_dim());
     std::vector<Tensor>& acts = impl_->inference_acts;
     if (acts.empty()) acts.resize(1);
@@ -269,6 +292,7 @@ MatrixRf Vae::decode(const MatrixRf& z) const {
 MatrixRf Vae::vjp(const MatrixRf& z, const MatrixRf& u) const {
     LM_CHECK(z.cols() == latent_dim() && u.rows() == z.rows() && u.cols() == output_dim(), "vjp: shapes");
     std::lock_guard lock(impl_->mutex);
+    impl_->keep_inference_weights(true);
     MatrixRf out(z.rows(), latent_dim());
     std::vector<Tensor>& acts = impl_->inference_acts;
     if (acts.empty()) acts.resize(1);
@@ -288,6 +312,7 @@ MatrixRf Vae::vjp(const MatrixRf& z, const MatrixRf& u) const {
 MatrixRf Vae::jvp(const MatrixRf& z, const MatrixRf& v) const {
     LM_CHECK(z.cols() == latent_dim() && v.rows() == z.rows() && v.cols() == latent_dim(), "jvp: shapes");
     std::lock_guard lock(impl_->mutex);
+    impl_->keep_inference_weights(true);
     MatrixRf out(z.rows(), output_dim());
     std::vector<Tensor>& acts = impl_->inference_acts;
     if (acts.empty()) acts.resize(1);

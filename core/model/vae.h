@@ -58,7 +58,9 @@ public:
     MatrixRf jvp(const MatrixRf& z, const MatrixRf& v) const override;     // rows J(z_i) v_i
 
     struct Impl;
-    Impl& impl();  // for the trainer and checkpoint code in core/model only
+    // For the trainer and checkpoint code in core/model only. Drops the inference copies of the
+    // weights, so take it anew for every change of weights that follows an inference call.
+    Impl& impl();
 
 private:
     explicit Vae(std::unique_ptr<Impl> impl);

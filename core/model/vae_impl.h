@@ -27,6 +27,10 @@ struct Vae::Impl {
     // ~25 MB of activations per decode cost more than the arithmetic (page faults, memset).
     std::vector<nn::Tensor> inference_acts, inference_grads;
     nn::Tensor inference_grad, inference_tangent, inference_next;
+    // Whether the dense layers hold their inference copies of the weights (Dense::
+    // keep_inference_weights): made by the first inference call, dropped by Vae::impl().
+    bool inference_weights_kept = false;
+    void keep_inference_weights(bool keep);
 
     explicit Impl(const VaeConfig& c);
 

@@ -397,6 +397,41 @@ struct Dense::Engine {
         slot = std::move(prims);
         return *slot;
     }
+
+    // Inference forward reading the transposed weights ({in, out}, tag io).
+    struct Transposed {
+        dnnl::inner_product_forward fwd;
+        Slot src, wei, bias, dst;
+    };
+    std::map<int, std::unique_ptr<Transposed>> transposed_cache;
+
+    Transposed& get_transposed(int n) {
+        auto& slot = transposed_cache[n * 4096 + omp_get_max_threads()];
+        if (slot) return *slot;
+        auto prims = std::make_unique<Transposed>();
+        const memory::desc src(memory::dims{n, in}, dt::f32, tag::nc), dst(memory::dims{n, out}, dt::f32, tag::nc);
+        const memory::desc wei(memory::dims{out, in}, dt::f32, tag::io), bias(memory::dims{out}, dt::f32, tag::x);
+        dnnl::inner_product_forward::desc fd(dnnl::prop_kind::forward_inference, src, wei, bias, dst);
+        dnnl::inner_product_forward::primitive_desc fpd(fd, cpu_engine());
+        prims->fwd = dnnl::inner_product_forward(fpd);
+        prims->src.init(src, fpd.src_desc(), 0);
+        prims->wei.init(wei, fpd.weights_desc(), 1);
+        prims->bias.init(bias, fpd.bias_desc(), 2);
+        prims->dst.init(dst, fpd.dst_desc(), 3);
+        slot = std::move(prims);
+        return *slot;
+    }
+
+    void forward_transposed(int n, const float* x, const float* w_io, const float* b, float* y) {
+        Transposed& p = get_transposed(n);
+        auto& s = cpu_stream();
+        p.fwd.execute(s, {{DNNL_ARG_SRC, p.src.in(x)},
+                          {DNNL_ARG_WEIGHTS, p.wei.in(w_io)},
+                          {DNNL_ARG_BIAS, p.bias.in(b)},
+                          {DNNL_ARG_DST, p.dst.out(y)}});
+        p.dst.done();
+        s.wait();
+    }
 };
 
 Dense::Dense(Shape input, int units) : Layer(input) {
@@ -411,13 +446,31 @@ Dense::~Dense() = default;
 std::string Dense::describe() const { return "Dense " + std::to_string(input_.size()) + "→" + std::to_string(output_.c); }
 
 void Dense::initialise(Rng& rng) {
+    drop_inference_weights();
     glorot(weight_, input_.size(), output_.c, rng);
     bias_.value.zero();
+}
+
+void Dense::keep_inference_weights() {
+    if (transposed_kept_) return;
+    const int in = input_.size(), out = output_.c;
+    transposed_.resize(std::size_t(in) * out);
+    MatrixMap(transposed_.data(), in, out) = ConstMatrixMap(weight_.value.ptr(), out, in).transpose();
+    transposed_kept_ = true;
+}
+
+void Dense::drop_inference_weights() {
+    transposed_kept_ = false;
+    FloatBuffer().swap(transposed_);
 }
 
 void Dense::forward(const Tensor& x, Tensor& y, const Pass&) {
     LM_CHECK(x.shape.size() == input_.size(), "Dense input size");
     y.resize(x.n, output_);
+    if (transposed_kept_) {
+        engine_->forward_transposed(x.n, x.ptr(), transposed_.data(), bias_.value.ptr(), y.ptr());
+        return;
+    }
     auto& p = engine_->get(x.n);
     auto& s = cpu_stream();
     p.fwd.execute(s, {{DNNL_ARG_SRC, p.f_src.in(x.ptr())},
@@ -451,6 +504,10 @@ void Dense::backward(const Tensor& x, const Tensor&, const Tensor& dy, Tensor* d
 
 void Dense::tangent(const Tensor&, const Tensor&, const Tensor& dx, Tensor& dy) {
     dy.resize(dx.n, output_);
+    if (transposed_kept_) {
+        engine_->forward_transposed(dx.n, dx.ptr(), transposed_.data(), engine_->zero_bias.data(), dy.ptr());
+        return;
+    }
     auto& p = engine_->get(dx.n);
     auto& s = cpu_stream();
     p.fwd.execute(s, {{DNNL_ARG_SRC, p.f_src.in(dx.ptr())},

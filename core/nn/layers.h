@@ -131,10 +131,20 @@ public:
     std::vector<Param*> parameters() override { return {&weight_, &bias_}; }
     void initialise(Rng& rng) override;
 
+    // An inference copy of the weights, transposed ({inputs, units}): oneDNN's forward GEMM
+    // reads that layout 2–3x faster than the stored {units, inputs} from batch 4 up (the
+    // decoder's 256→28800 layer: 3.7 → 1.2 ms at batch 24). forward and tangent use it while it
+    // is kept; backward does not. requires: the weights do not change while it is kept (Vae
+    // keeps it for its inference calls and drops it in Vae::impl(), the way to its weights).
+    void keep_inference_weights();
+    void drop_inference_weights();
+
     struct Engine;
 
 private:
     Param weight_, bias_;
+    FloatBuffer transposed_;  // {inputs, units}, while kept
+    bool transposed_kept_ = false;
     std::unique_ptr<Engine> engine_;
 };
 

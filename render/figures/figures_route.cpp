@@ -58,7 +58,10 @@ TileBlock route_frames_block(const std::string& title, const MatrixRf& frames, c
         const int frame = route[i];
         LM_CHECK(frame >= 1 && frame <= frames.rows(), "route frame out of range");
         b.tiles.push_back(tile_from_row(frames.row(frame - 1).data(), shape));
-        b.captions.push_back("#" + std::to_string(frame));
+        // Appended, not "#" + to_string: GCC 12 warns falsely (-Wrestrict) on that operator+.
+        std::string caption = "#";
+        caption += std::to_string(frame);
+        b.captions.push_back(std::move(caption));
         b.marked.push_back(i > 0 && route[i - 1] == frame);
     }
     return b;
