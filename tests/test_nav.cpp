@@ -130,6 +130,67 @@ TEST_CASE("gd-length's wavefront makes exactly the in-order sweep's updates", "[
     }
 }
 
+namespace {
+
+// The thesis's update written plainly (Eq 5.2–5.3, one point at a time, in order, with the
+// planner's step rule): trial step t of the local spacing along the normalised gradient,
+// halved up to 6 times until the point's two segments shrink; the next trial is 2t, at most 1.
+MatrixRf plain_gd_length(const LatentDecoder& decoder, const PlanQuery& query, int points, int sweeps, double step) {
+    MatrixRf z = straight_path(query.from, query.to, points);
+    MatrixRf x = decoder.decode(z);
+    std::vector<double> trial(points, step);
+    for (int s = 0; s < sweeps; ++s)
+        for (int i = 1; i + 1 < points; ++i) {
+            const float na = (x.row(i) - x.row(i - 1)).norm(), nb = (x.row(i + 1) - x.row(i)).norm();
+            MatrixRf u = MatrixRf::Zero(1, x.cols());
+            if (na > 0) u.row(0) += (x.row(i) - x.row(i - 1)) / na;
+            if (nb > 0) u.row(0) += (x.row(i) - x.row(i + 1)) / nb;
+            const double f0 = static_cast<double>(na) + static_cast<double>(nb);
+            const MatrixRf zi = z.row(i);
+            const MatrixRf grad = decoder.vjp(zi, u);
+            const float gnorm = grad.norm(), spacing = 0.5f * (z.row(i + 1) - z.row(i - 1)).norm();
+            if (!(gnorm > 0 && spacing > 0)) continue;
+            const float scale = spacing / gnorm;
+            double t = trial[i];
+            bool accepted = false;
+            for (int attempt = 0; attempt < 6 && !accepted; ++attempt) {
+                const MatrixRf candidate = zi - static_cast<float>(t * scale) * grad;
+                const MatrixRf image = decoder.decode(candidate);
+                const float ca = (image.row(0) - x.row(i - 1)).norm(), cb = (x.row(i + 1) - image.row(0)).norm();
+                if (static_cast<double>(ca) + static_cast<double>(cb) < f0) {
+                    z.row(i) = candidate.row(0);
+                    x.row(i) = image.row(0);
+                    trial[i] = std::min(2.0 * t, 1.0);
+                    accepted = true;
+                } else {
+                    t *= 0.5;
+                }
+            }
+            if (!accepted) trial[i] = t;
+        }
+    return z;
+}
+
+}  // namespace
+
+TEST_CASE("gd-length makes the plain in-order update's steps, whatever it batches", "[nav]") {
+    // The sphere decoder works row by row, so batching cannot change its rounding: the
+    // wavefront, with its batched VJPs and backtracking rounds, must give the plain update's
+    // path bit for bit.
+    test::SphereDecoder decoder;
+    const float deg = static_cast<float>(M_PI / 180.0);
+    const PlanQuery query = query_of(row({20 * deg, 0}), row({150 * deg, 100 * deg}));
+    for (const int points : {3, 13, 30}) {
+        PlannerOptions options;
+        options.points = points;
+        options.sweeps = 25;
+        options.tolerance = 0;
+        const PlanResult planned = make_planner("gd-length", options)->plan(decoder, query);
+        INFO(points << " points");
+        CHECK(planned.path == plain_gd_length(decoder, query, points, 25, options.step));
+    }
+}
+
 TEST_CASE("gd-length never increases the decoded length", "[nav]") {
     test::SphereDecoder decoder;
     const float deg = static_cast<float>(M_PI / 180.0);

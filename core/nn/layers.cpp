@@ -119,6 +119,31 @@ std::pair<int, int> same_padding(int in, int out, int kernel, int stride) {
 
 const tag k_layout = std::getenv("LM_PLAIN") ? tag::nchw : tag::any;
 
+// Runs f(begin, end) over [0, n) in one block per OpenMP thread (one block when small). Block
+// edges are multiples of 64 floats, so Eigen takes the same packet and scalar paths as on the
+// whole array and the values do not depend on the thread count. Element-wise layers on one
+// thread left the other idle: ReLU's backward on the decoder's 32x61x61 output took 0.075 ms
+// per image at batch 24.
+template <class F>
+void for_blocks(std::size_t n, F f) {
+    constexpr std::size_t k_align = 64, k_serial = 1 << 16;
+    const int blocks = n < k_serial ? 1 : omp_get_max_threads();
+    if (blocks == 1) return f(std::size_t(0), n);
+    const std::size_t step = ((n + blocks - 1) / blocks + k_align - 1) / k_align * k_align;
+#pragma omp parallel for schedule(static, 1) num_threads(blocks)
+    for (int b = 0; b < blocks; ++b) {
+        const std::size_t begin = std::min(n, b * step), end = std::min(n, begin + step);
+        if (begin < end) f(begin, end);
+    }
+}
+
+ArrayMap segment(Tensor& t, std::size_t begin, std::size_t end) {
+    return ArrayMap(t.ptr() + begin, Eigen::Index(end - begin));
+}
+ConstArrayMap segment(const Tensor& t, std::size_t begin, std::size_t end) {
+    return ConstArrayMap(t.ptr() + begin, Eigen::Index(end - begin));
+}
+
 const char* padding_name(Padding p) { return p == Padding::same ? "same" : "valid"; }
 
 }  // namespace
@@ -315,6 +340,7 @@ void ConvTranspose2D::forward(const Tensor& x, Tensor& y, const Pass&) {
     y.resize(x.n, output_);
     engine_->backward_data(x.n, x.ptr(), weight_.value.ptr(), y.ptr());
     const int plane = output_.h * output_.w;
+#pragma omp parallel for collapse(2) schedule(static) if (std::size_t(x.n) * output_.c * plane >= (1 << 16))
     for (int i = 0; i < x.n; ++i)
         for (int c = 0; c < output_.c; ++c) {
             float* p = y.ptr() + (std::size_t(i) * output_.c + c) * plane;
@@ -522,34 +548,44 @@ void Dense::tangent(const Tensor&, const Tensor&, const Tensor& dx, Tensor& dy) 
 
 void ReLU::forward(const Tensor& x, Tensor& y, const Pass&) {
     y.resize(x.n, output_);
-    y.array() = x.array().max(0.f);
+    for_blocks(y.size(), [&](std::size_t b, std::size_t e) { segment(y, b, e) = segment(x, b, e).max(0.f); });
 }
 
 void ReLU::backward(const Tensor& x, const Tensor& y, const Tensor& dy, Tensor* dx, bool) {
     if (!dx) return;
     dx->resize(x.n, input_);
-    dx->array() = (y.array() > 0.f).select(dy.array(), 0.f);
+    for_blocks(dx->size(), [&](std::size_t b, std::size_t e) {
+        segment(*dx, b, e) = (segment(y, b, e) > 0.f).select(segment(dy, b, e), 0.f);
+    });
 }
 
 void ReLU::tangent(const Tensor&, const Tensor& y, const Tensor& dx, Tensor& dy) {
     dy.resize(dx.n, output_);
-    dy.array() = (y.array() > 0.f).select(dx.array(), 0.f);
+    for_blocks(dy.size(), [&](std::size_t b, std::size_t e) {
+        segment(dy, b, e) = (segment(y, b, e) > 0.f).select(segment(dx, b, e), 0.f);
+    });
 }
 
 void Sigmoid::forward(const Tensor& x, Tensor& y, const Pass&) {
     y.resize(x.n, output_);
-    y.array() = 1.f / (1.f + (-x.array()).exp());
+    for_blocks(y.size(), [&](std::size_t b, std::size_t e) {
+        segment(y, b, e) = 1.f / (1.f + (-segment(x, b, e)).exp());
+    });
 }
 
 void Sigmoid::backward(const Tensor& x, const Tensor& y, const Tensor& dy, Tensor* dx, bool) {
     if (!dx) return;
     dx->resize(x.n, input_);
-    dx->array() = dy.array() * y.array() * (1.f - y.array());
+    for_blocks(dx->size(), [&](std::size_t b, std::size_t e) {
+        segment(*dx, b, e) = segment(dy, b, e) * segment(y, b, e) * (1.f - segment(y, b, e));
+    });
 }
 
 void Sigmoid::tangent(const Tensor&, const Tensor& y, const Tensor& dx, Tensor& dy) {
     dy.resize(dx.n, output_);
-    dy.array() = dx.array() * y.array() * (1.f - y.array());
+    for_blocks(dy.size(), [&](std::size_t b, std::size_t e) {
+        segment(dy, b, e) = segment(dx, b, e) * segment(y, b, e) * (1.f - segment(y, b, e));
+    });
 }
 
 std::string Dropout::describe() const {
