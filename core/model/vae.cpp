@@ -200,25 +200,41 @@ int Vae::latent_dim() const { return impl_->config.latent; }
 int Vae::output_dim() const { return impl_->input_shape().size(); }
 Vae::Impl& Vae::impl() {
     std::lock_guard lock(impl_->mutex);
-    impl_->keep_inference_weights(false);
+    impl_->drop_inference_weights();
     return *impl_;
 }
 
-void Vae::Impl::keep_inference_weights(bool keep) {
-    if (inference_weights_kept == keep) return;
-    auto apply = [keep](nn::Layer& layer) {
-        if (auto* dense = dynamic_cast<nn::Dense*>(&layer)) {
-            if (keep)
-                dense->keep_inference_weights();
-            else
-                dense->drop_inference_weights();
-        }
-    };
-    for (auto& layer : encoder) apply(*layer);
-    apply(*mu_head);
-    apply(*logvar_head);
-    for (auto& layer : decoder) apply(*layer);
-    inference_weights_kept = keep;
+namespace {
+void set_inference_weights(nn::Layer& layer, bool keep) {
+    if (auto* dense = dynamic_cast<nn::Dense*>(&layer)) {
+        if (keep)
+            dense->keep_inference_weights();
+        else
+            dense->drop_inference_weights();
+    }
+}
+}  // namespace
+
+void Vae::Impl::keep_encoder_weights() {
+    if (encoder_weights_kept) return;
+    for (auto& layer : encoder) set_inference_weights(*layer, true);
+    set_inference_weights(*mu_head, true);
+    set_inference_weights(*logvar_head, true);
+    encoder_weights_kept = true;
+}
+
+void Vae::Impl::keep_decoder_weights() {
+    if (decoder_weights_kept) return;
+    for (auto& layer : decoder) set_inference_weights(*layer, true);
+    decoder_weights_kept = true;
+}
+
+void Vae::Impl::drop_inference_weights() {
+    for (auto& layer : encoder) set_inference_weights(*layer, false);
+    set_inference_weights(*mu_head, false);
+    set_inference_weights(*logvar_head, false);
+    for (auto& layer : decoder) set_inference_weights(*layer, false);
+    encoder_weights_kept = decoder_weights_kept = false;
 }
 
 std::int64_t Vae::parameter_count() const {
@@ -258,7 +274,7 @@ std::vector<LayerSummary> Vae::describe() const {
 void Vae::encode(const MatrixRf& x, MatrixRf& mu, MatrixRf& logvar) const {
     LM_CHECK(x.cols() == output_dim(), "encode: x.cols() != C*H*W");
     std::lock_guard lock(impl_->mutex);
-    impl_->keep_inference_weights(true);
+    impl_->keep_encoder_weights();
     const int k = impl_->config.latent;
     mu.resize(x.rows(), k);
     logvar.resize(x.rows(), k);
@@ -276,7 +292,7 @@ void Vae::encode(const MatrixRf& x, MatrixRf& mu, MatrixRf& logvar) const {
 MatrixRf Vae::decode(const MatrixRf& z) const {
     LM_CHECK(z.cols() == latent_dim(), "decode: z.cols() != latent");
     std::lock_guard lock(impl_->mutex);
-    impl_->keep_inference_weights(true);
+    impl_->keep_decoder_weights();
     MatrixRf out(z.rows(), output_dim());
     std::vector<Tensor>& acts = impl_->inference_acts;
     if (acts.empty()) acts.resize(1);
@@ -292,7 +308,7 @@ MatrixRf Vae::decode(const MatrixRf& z) const {
 MatrixRf Vae::vjp(const MatrixRf& z, const MatrixRf& u) const {
     LM_CHECK(z.cols() == latent_dim() && u.rows() == z.rows() && u.cols() == output_dim(), "vjp: shapes");
     std::lock_guard lock(impl_->mutex);
-    impl_->keep_inference_weights(true);
+    impl_->keep_decoder_weights();
     MatrixRf out(z.rows(), latent_dim());
     std::vector<Tensor>& acts = impl_->inference_acts;
     if (acts.empty()) acts.resize(1);
@@ -312,7 +328,7 @@ MatrixRf Vae::vjp(const MatrixRf& z, const MatrixRf& u) const {
 MatrixRf Vae::jvp(const MatrixRf& z, const MatrixRf& v) const {
     LM_CHECK(z.cols() == latent_dim() && v.rows() == z.rows() && v.cols() == latent_dim(), "jvp: shapes");
     std::lock_guard lock(impl_->mutex);
-    impl_->keep_inference_weights(true);
+    impl_->keep_decoder_weights();
     MatrixRf out(z.rows(), output_dim());
     std::vector<Tensor>& acts = impl_->inference_acts;
     if (acts.empty()) acts.resize(1);
