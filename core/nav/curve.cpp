@@ -3,9 +3,8 @@
 #include <algorithm>
 #include <limits>
 
-#include <dnnl.h>
-
 #include "core/common/error.h"
+#include "core/nn/gemm.h"
 
 namespace lm {
 
@@ -56,8 +55,7 @@ std::vector<int> nearest_rows(const MatrixRf& a, const MatrixRf& b, const Eigen:
     // streams the large b once in its own row layout and packs only the small a: 50 x 1000
     // frames of 60x60x3 take 5 ms, against 9 ms for Eigen's a b^T on two threads.
     MatrixRf scores(m, n);
-    const dnnl_status_t status = dnnl_sgemm('N', 'T', m, n, d, 1.0f, b.data(), d, a.data(), d, 0.0f, scores.data(), n);
-    LM_CHECK(status == dnnl_success, "nearest_rows: oneDNN sgemm failed");
+    nn::multiply_transposed(b.data(), a.data(), scores.data(), m, n, d);
     // |a - b|^2 without |a|^2, which is the same for every candidate b; strict < keeps the
     // lowest row of b on ties.
     std::vector<float> best(static_cast<size_t>(n), std::numeric_limits<float>::infinity());
