@@ -95,6 +95,18 @@ struct Slot {
     }
 };
 
+// Runs a forward primitive (convolution or inner product) from plain buffers: src x, weights w,
+// bias b, dst y.
+template <class Primitive>
+void run_forward(Primitive& prim, Slot& src, Slot& wei, Slot& bias, Slot& dst, const float* x, const float* w,
+                 const float* b, float* y) {
+    auto& s = cpu_stream();
+    prim.execute(s, {{DNNL_ARG_SRC, src.in(x)}, {DNNL_ARG_WEIGHTS, wei.in(w)}, {DNNL_ARG_BIAS, bias.in(b)},
+                     {DNNL_ARG_DST, dst.out(y)}});
+    dst.done();
+    s.wait();
+}
+
 void glorot(Param& p, int fan_in, int fan_out, Rng& rng) {
     const double limit = std::sqrt(6.0 / double(fan_in + fan_out));
     for (float& v : p.value.data) v = float((2.0 * rng.uniform() - 1.0) * limit);
@@ -214,13 +226,7 @@ struct Conv2D::Engine {
 
     void forward(int n, const float* x, const float* w, const float* b, float* y) {
         Prims& p = get(n);
-        auto& s = cpu_stream();
-        p.fwd.execute(s, {{DNNL_ARG_SRC, p.f_src.in(x)},
-                          {DNNL_ARG_WEIGHTS, p.f_wei.in(w)},
-                          {DNNL_ARG_BIAS, p.f_bias.in(b ? b : zero_bias.data())},
-                          {DNNL_ARG_DST, p.f_dst.out(y)}});
-        p.f_dst.done();
-        s.wait();
+        run_forward(p.fwd, p.f_src, p.f_wei, p.f_bias, p.f_dst, x, w, b ? b : zero_bias.data(), y);
     }
     void backward_data(int n, const float* dy, const float* w, float* dx) {
         Prims& p = get(n);
@@ -448,15 +454,15 @@ struct Dense::Engine {
         return *slot;
     }
 
-    void forward_transposed(int n, const float* x, const float* w_io, const float* b, float* y) {
-        Transposed& p = get_transposed(n);
-        auto& s = cpu_stream();
-        p.fwd.execute(s, {{DNNL_ARG_SRC, p.src.in(x)},
-                          {DNNL_ARG_WEIGHTS, p.wei.in(w_io)},
-                          {DNNL_ARG_BIAS, p.bias.in(b)},
-                          {DNNL_ARG_DST, p.dst.out(y)}});
-        p.dst.done();
-        s.wait();
+    // y = W x + b from the stored weights w ({out, in}), or from their transposed copy w_io.
+    void forward(int n, const float* x, const float* w, const float* w_io, const float* b, float* y) {
+        if (w_io) {
+            Transposed& p = get_transposed(n);
+            run_forward(p.fwd, p.src, p.wei, p.bias, p.dst, x, w_io, b, y);
+        } else {
+            Prims& p = get(n);
+            run_forward(p.fwd, p.f_src, p.f_wei, p.f_bias, p.f_dst, x, w, b, y);
+        }
     }
 };
 
@@ -493,18 +499,8 @@ void Dense::drop_inference_weights() {
 void Dense::forward(const Tensor& x, Tensor& y, const Pass&) {
     LM_CHECK(x.shape.size() == input_.size(), "Dense input size");
     y.resize(x.n, output_);
-    if (transposed_kept_) {
-        engine_->forward_transposed(x.n, x.ptr(), transposed_.data(), bias_.value.ptr(), y.ptr());
-        return;
-    }
-    auto& p = engine_->get(x.n);
-    auto& s = cpu_stream();
-    p.fwd.execute(s, {{DNNL_ARG_SRC, p.f_src.in(x.ptr())},
-                      {DNNL_ARG_WEIGHTS, p.f_wei.in(weight_.value.ptr())},
-                      {DNNL_ARG_BIAS, p.f_bias.in(bias_.value.ptr())},
-                      {DNNL_ARG_DST, p.f_dst.out(y.ptr())}});
-    p.f_dst.done();
-    s.wait();
+    engine_->forward(x.n, x.ptr(), weight_.value.ptr(), transposed_kept_ ? transposed_.data() : nullptr,
+                     bias_.value.ptr(), y.ptr());
 }
 
 void Dense::backward(const Tensor& x, const Tensor&, const Tensor& dy, Tensor* dx, bool param_grads) {
@@ -530,18 +526,8 @@ void Dense::backward(const Tensor& x, const Tensor&, const Tensor& dy, Tensor* d
 
 void Dense::tangent(const Tensor&, const Tensor&, const Tensor& dx, Tensor& dy) {
     dy.resize(dx.n, output_);
-    if (transposed_kept_) {
-        engine_->forward_transposed(dx.n, dx.ptr(), transposed_.data(), engine_->zero_bias.data(), dy.ptr());
-        return;
-    }
-    auto& p = engine_->get(dx.n);
-    auto& s = cpu_stream();
-    p.fwd.execute(s, {{DNNL_ARG_SRC, p.f_src.in(dx.ptr())},
-                      {DNNL_ARG_WEIGHTS, p.f_wei.in(weight_.value.ptr())},
-                      {DNNL_ARG_BIAS, p.f_bias.in(engine_->zero_bias.data())},
-                      {DNNL_ARG_DST, p.f_dst.out(dy.ptr())}});
-    p.f_dst.done();
-    s.wait();
+    engine_->forward(dx.n, dx.ptr(), weight_.value.ptr(), transposed_kept_ ? transposed_.data() : nullptr,
+                     engine_->zero_bias.data(), dy.ptr());
 }
 
 // ---------------------------------------------------------------------------------------
