@@ -146,7 +146,8 @@ TEST_CASE("inference uses the weights as they are after every change through imp
     vae.encode(images, mu_after, logvar_after);
     CHECK((after - before).cwiseAbs().maxCoeff() > 1e-3f);
     CHECK((mu_after - mu_before).cwiseAbs().maxCoeff() > 1e-3f);
-    // The same weights in a fresh model (which never kept a copy) decode the same images.
+    // A model loaded fresh with the same weights decodes the same images: the copies were
+    // made from the changed weights, not kept from before.
     test::TempDir dir("kept");
     save_checkpoint(dir / "model.lmv", vae, nullptr, nullptr);
     const Vae fresh = load_vae(dir / "model.lmv");

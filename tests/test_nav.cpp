@@ -187,6 +187,7 @@ TEST_CASE("gd-length makes the plain in-order update's steps, whatever it batche
         options.tolerance = 0;
         const PlanResult planned = make_planner("gd-length", options)->plan(decoder, query);
         INFO(points << " points");
+        REQUIRE(planned.sweeps == 25);  // the reference runs every sweep
         CHECK(planned.path == plain_gd_length(decoder, query, points, 25, options.step));
     }
 }

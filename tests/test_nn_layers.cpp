@@ -220,6 +220,27 @@ TEST_CASE("ReLU, Sigmoid, Dropout and Reshape: reference values and finite diffe
     Sigmoid sigmoid(x.shape);
     sigmoid.forward(x, y, Pass{});
     CHECK(max_rel_diff(as_vector(y), test::sigmoid_ref(as_vector(x))) < 1e-6);
+
+    {
+        // Large tensors run in one block per thread; the values must equal one whole-array pass.
+        Tensor big(3, Shape{7, 61, 61}), dy(3, Shape{7, 61, 61}), y_blocks, dx_blocks;
+        fill_normal(big, rng);
+        fill_normal(dy, rng);
+        REQUIRE(big.size() > (1u << 16));
+        ReLU big_relu(big.shape);
+        big_relu.forward(big, y_blocks, Pass{});
+        big_relu.backward(big, y_blocks, dy, &dx_blocks, false);
+        CHECK(as_vector(y_blocks) == test::relu_ref(as_vector(big)));
+        Eigen::ArrayXf dx_whole = (y_blocks.array() > 0.f).select(dy.array(), 0.f);
+        CHECK(std::equal(dx_blocks.data.begin(), dx_blocks.data.end(), dx_whole.data()));
+        Sigmoid big_sigmoid(big.shape);
+        big_sigmoid.forward(big, y_blocks, Pass{});
+        Eigen::ArrayXf y_whole = 1.f / (1.f + (-big.array()).exp());
+        CHECK(std::equal(y_blocks.data.begin(), y_blocks.data.end(), y_whole.data()));
+        big_sigmoid.backward(big, y_blocks, dy, &dx_blocks, false);
+        dx_whole = dy.array() * y_blocks.array() * (1.f - y_blocks.array());
+        CHECK(std::equal(dx_blocks.data.begin(), dx_blocks.data.end(), dx_whole.data()));
+    }
     check_gradients(sigmoid, 2, 11);
 
     Dropout dropout(Shape{1000, 1, 1}, 0.5f);
