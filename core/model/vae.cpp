@@ -205,36 +205,26 @@ Vae::Impl& Vae::impl() {
 }
 
 namespace {
-void set_inference_weights(nn::Layer& layer, bool keep) {
-    if (auto* dense = dynamic_cast<nn::Dense*>(&layer)) {
-        if (keep)
-            dense->keep_inference_weights();
-        else
-            dense->drop_inference_weights();
-    }
+void each_dense(std::vector<std::unique_ptr<nn::Layer>>& layers, void (nn::Dense::*action)()) {
+    for (auto& layer : layers)
+        if (auto* dense = dynamic_cast<nn::Dense*>(layer.get())) (dense->*action)();
 }
 }  // namespace
 
+// Dense::keep_inference_weights returns at once when the copy exists, so every call may ask.
 void Vae::Impl::keep_encoder_weights() {
-    if (encoder_weights_kept) return;
-    for (auto& layer : encoder) set_inference_weights(*layer, true);
-    set_inference_weights(*mu_head, true);
-    set_inference_weights(*logvar_head, true);
-    encoder_weights_kept = true;
+    each_dense(encoder, &nn::Dense::keep_inference_weights);
+    mu_head->keep_inference_weights();
+    logvar_head->keep_inference_weights();
 }
 
-void Vae::Impl::keep_decoder_weights() {
-    if (decoder_weights_kept) return;
-    for (auto& layer : decoder) set_inference_weights(*layer, true);
-    decoder_weights_kept = true;
-}
+void Vae::Impl::keep_decoder_weights() { each_dense(decoder, &nn::Dense::keep_inference_weights); }
 
 void Vae::Impl::drop_inference_weights() {
-    for (auto& layer : encoder) set_inference_weights(*layer, false);
-    set_inference_weights(*mu_head, false);
-    set_inference_weights(*logvar_head, false);
-    for (auto& layer : decoder) set_inference_weights(*layer, false);
-    encoder_weights_kept = decoder_weights_kept = false;
+    each_dense(encoder, &nn::Dense::drop_inference_weights);
+    mu_head->drop_inference_weights();
+    logvar_head->drop_inference_weights();
+    each_dense(decoder, &nn::Dense::drop_inference_weights);
 }
 
 std::int64_t Vae::parameter_count() const {

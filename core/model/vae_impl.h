@@ -27,10 +27,9 @@ struct Vae::Impl {
     // ~25 MB of activations per decode cost more than the arithmetic (page faults, memset).
     std::vector<nn::Tensor> inference_acts, inference_grads;
     nn::Tensor inference_grad, inference_tangent, inference_next;
-    // Whether the dense layers of the encoder (with its heads) and of the decoder hold their
-    // inference copies of the weights (Dense::keep_inference_weights): made by the first
-    // inference call that runs the part, dropped by Vae::impl().
-    bool encoder_weights_kept = false, decoder_weights_kept = false;
+    // The inference copies of the dense weights (Dense::keep_inference_weights) of the encoder
+    // (with its heads) or of the decoder: made by the first inference call that runs the part,
+    // dropped by Vae::impl().
     void keep_encoder_weights();
     void keep_decoder_weights();
     void drop_inference_weights();

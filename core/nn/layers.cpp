@@ -484,22 +484,18 @@ void Dense::initialise(Rng& rng) {
 }
 
 void Dense::keep_inference_weights() {
-    if (transposed_kept_) return;
+    if (!transposed_.empty()) return;
     const int in = input_.size(), out = output_.c;
     transposed_.resize(std::size_t(in) * out);
     MatrixMap(transposed_.data(), in, out) = ConstMatrixMap(weight_.value.ptr(), out, in).transpose();
-    transposed_kept_ = true;
 }
 
-void Dense::drop_inference_weights() {
-    transposed_kept_ = false;
-    FloatBuffer().swap(transposed_);
-}
+void Dense::drop_inference_weights() { FloatBuffer().swap(transposed_); }
 
 void Dense::forward(const Tensor& x, Tensor& y, const Pass&) {
     LM_CHECK(x.shape.size() == input_.size(), "Dense input size");
     y.resize(x.n, output_);
-    engine_->forward(x.n, x.ptr(), weight_.value.ptr(), transposed_kept_ ? transposed_.data() : nullptr,
+    engine_->forward(x.n, x.ptr(), weight_.value.ptr(), transposed_.empty() ? nullptr : transposed_.data(),
                      bias_.value.ptr(), y.ptr());
 }
 
@@ -526,7 +522,7 @@ void Dense::backward(const Tensor& x, const Tensor&, const Tensor& dy, Tensor* d
 
 void Dense::tangent(const Tensor&, const Tensor&, const Tensor& dx, Tensor& dy) {
     dy.resize(dx.n, output_);
-    engine_->forward(dx.n, dx.ptr(), weight_.value.ptr(), transposed_kept_ ? transposed_.data() : nullptr,
+    engine_->forward(dx.n, dx.ptr(), weight_.value.ptr(), transposed_.empty() ? nullptr : transposed_.data(),
                      engine_->zero_bias.data(), dy.ptr());
 }
 

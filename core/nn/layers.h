@@ -143,8 +143,7 @@ public:
 
 private:
     Param weight_, bias_;
-    FloatBuffer transposed_;  // {inputs, units}, while kept
-    bool transposed_kept_ = false;
+    FloatBuffer transposed_;  // {inputs, units} while kept, else empty
     std::unique_ptr<Engine> engine_;
 };
 
