@@ -177,6 +177,88 @@ TEST_CASE("ConvTranspose2D matches the direct loop and its gradients match finit
     }
 }
 
+TEST_CASE("Winograd 3x3 convolutions (16 channels and up) match the direct loop and finite differences", "[nn]") {
+    // oneDNN runs Winograd only from 16 channels; smaller layers above take the direct kernels.
+    Rng rng(31);
+    Conv2D conv(Shape{16, 10, 10}, 16, 3, 1, Padding::same);
+    ConvTranspose2D deconv(Shape{16, 10, 10}, 16, 3, 1, Padding::same);
+    for (Layer* layer : {static_cast<Layer*>(&conv), static_cast<Layer*>(&deconv)}) {
+        auto params = layer->parameters();
+        fill_normal(params[0]->value, rng, 0.2);
+        fill_normal(params[1]->value, rng);
+        Tensor x(2, layer->input_shape()), y;
+        fill_normal(x, rng);
+        layer->forward(x, y, Pass{});
+        const auto& o = layer->output_shape();
+        const test::ConvGeometry g{2, 16, 10, 10, o.c, o.h, o.w, 3, 1, 1, 1};
+        const auto w = as_vector(params[0]->value), b = as_vector(params[1]->value);
+        const auto expected = layer == &conv ? test::conv2d_ref(g, as_vector(x), w, b)
+                                             : test::conv_transpose_ref(g, as_vector(x), w, b);
+        INFO(layer->describe());
+        CHECK(max_rel_diff(as_vector(y), expected) < 1e-5);
+        check_gradients(*layer, 2, 32);
+    }
+}
+
+TEST_CASE("keep_channel_blocks keeps convolution outputs blocked and changes no value, bit for bit", "[nn]") {
+    // conv → ReLU → strided transposed conv → ReLU → conv to 3 channels → sigmoid: the first two
+    // outputs can stay blocked; the 3-channel one and the list's output cannot.
+    auto make = [] {
+        std::vector<std::unique_ptr<Layer>> list;
+        list.push_back(std::make_unique<Conv2D>(Shape{3, 9, 9}, 16, 3, 1, Padding::same));
+        list.push_back(std::make_unique<ReLU>(list.back()->output_shape()));
+        list.push_back(std::make_unique<ConvTranspose2D>(list.back()->output_shape(), 32, 3, 2, Padding::valid));
+        list.push_back(std::make_unique<ReLU>(list.back()->output_shape()));
+        list.push_back(std::make_unique<Conv2D>(list.back()->output_shape(), 3, 2, 1, Padding::valid));
+        list.push_back(std::make_unique<Sigmoid>(list.back()->output_shape()));
+        Rng rng(41);
+        for (auto& layer : list)
+            for (Param* p : layer->parameters()) fill_normal(p->value, rng, 0.3);
+        return list;
+    };
+    struct Outputs {
+        std::vector<float> y, dx, tangent;
+        std::vector<std::vector<float>> grads;
+        std::vector<bool> blocked;
+    };
+    auto run = [](std::vector<std::unique_ptr<Layer>>& list) {
+        Rng rng(42);
+        std::vector<Tensor> acts(list.size() + 1);
+        acts[0] = Tensor(2, list[0]->input_shape());
+        fill_normal(acts[0], rng);
+        for (std::size_t i = 0; i < list.size(); ++i) list[i]->forward(acts[i], acts[i + 1], Pass{});
+        Outputs out;
+        for (const Tensor& t : acts) out.blocked.push_back(t.channel_blocks);
+        out.y = as_vector(acts.back());
+        Tensor grad(2, list.back()->output_shape()), next;
+        fill_normal(grad, rng);
+        for (std::size_t i = list.size(); i-- > 0;) {
+            list[i]->backward(acts[i], acts[i + 1], grad, &next, true);
+            std::swap(grad, next);
+        }
+        out.dx = as_vector(grad);
+        for (auto& layer : list)
+            for (Param* p : layer->parameters()) out.grads.push_back(as_vector(p->grad));
+        Tensor t(2, list[0]->input_shape());
+        fill_normal(t, rng);
+        for (std::size_t i = 0; i < list.size(); ++i) {
+            list[i]->tangent(acts[i], acts[i + 1], t, next);
+            std::swap(t, next);
+        }
+        out.tangent = as_vector(t);
+        return out;
+    };
+    auto plain_list = make(), blocked_list = make();
+    keep_channel_blocks(blocked_list);
+    const Outputs plain = run(plain_list), blocked = run(blocked_list);
+    CHECK(plain.blocked == std::vector<bool>(7, false));
+    CHECK(blocked.blocked == std::vector<bool>{false, true, true, true, true, false, false});
+    CHECK(blocked.y == plain.y);
+    CHECK(blocked.dx == plain.dx);
+    CHECK(blocked.grads == plain.grads);
+    CHECK(blocked.tangent == plain.tangent);
+}
+
 TEST_CASE("Dense matches the direct loop and its gradients match finite differences", "[nn]") {
     Dense layer(Shape{3, 2, 2}, 5);
     Rng rng(7);

@@ -104,6 +104,8 @@ Vae::Impl::Impl(const VaeConfig& c) : config(c) {
     s = add(decoder, decoder_names, std::make_unique<nn::Conv2D>(s, c.channels, 2, 1, Padding::valid));
     s = add(decoder, decoder_names, std::make_unique<nn::Sigmoid>(s));
     LM_CHECK(s == input_shape(), "decoder output shape differs from the input shape");
+    nn::keep_channel_blocks(encoder);
+    nn::keep_channel_blocks(decoder);
 }
 
 std::vector<std::pair<std::string, nn::Param*>> Vae::Impl::named_parameters() {
@@ -175,6 +177,7 @@ constexpr int k_chunk = 64;  // inference batch: bounds memory, reuses cached pr
 // Rows [begin, begin+n) of m into t (reusing t's buffer when the size matches).
 void load_rows(Tensor& t, const MatrixRf& m, Eigen::Index begin, int n, Shape shape) {
     t.resize(n, shape);
+    t.channel_blocks = false;
     std::copy(m.data() + begin * m.cols(), m.data() + (begin + n) * m.cols(), t.ptr());
 }
 }  // namespace

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <map>
 #include <sstream>
+#include <tuple>
 
 #include <dnnl.hpp>
 
@@ -163,6 +164,11 @@ const char* padding_name(Padding p) { return p == Padding::same ? "same" : "vali
 // ---------------------------------------------------------------------------------------
 // Convolution engine: src {n, ic, ih, iw} --conv(w {oc, ic, k, k}, stride, pads)--> dst.
 
+// Which of a convolution's two activation buffers (src, dst) the caller holds channel-blocked.
+struct Blocks {
+    bool src = false, dst = false;
+};
+
 struct Conv2D::Engine {
     Shape src, dst;
     int kernel, stride, pt, pb, pl, pr;
@@ -176,26 +182,47 @@ struct Conv2D::Engine {
         dnnl::convolution_backward_weights bwd_weights;
         Slot w_src, w_ddst, w_dwei, w_dbias;
     };
-    std::map<int, std::unique_ptr<Prims>> cache;
+    // Keyed by batch, thread count (oneDNN kernels must run with the threads they were made
+    // for) and whether the caller's src and dst buffers are channel-blocked.
+    std::map<std::tuple<int, int, bool, bool>, std::unique_ptr<Prims>> cache;
 
     Engine(Shape s, Shape d, int k, int st, int t, int b, int l, int r)
         : src(s), dst(d), kernel(k), stride(st), pt(t), pb(b), pl(l), pr(r), zero_bias(std::size_t(d.c), 0.f) {}
 
-    Prims& get(int n) {
-        // Keyed by thread count too: oneDNN kernels must run with the threads they were made for.
-        auto& slot = cache[n * 4096 + omp_get_max_threads()];
+    Prims& get(int n, Blocks blocks) {
+        auto& slot = cache[{n, omp_get_max_threads(), blocks.src, blocks.dst}];
         if (slot) return *slot;
+        LM_CHECK((!blocks.src || src.c % 16 == 0) && (!blocks.dst || dst.c % 16 == 0),
+                 "channel blocks need a multiple of 16 channels");
+        // Winograd F(4x4, 3x3) for 3x3 stride-1 kernels: 2.25x fewer multiplies, rounding well
+        // within the layer tests' 1e-5. The thesis VAE trains at 297 instead of 267 images/s and
+        // decodes at batch 24 in 0.32 instead of 0.34-0.36 ms per image. oneDNN has it only for
+        // some CPUs and shapes (16 channels and up); elsewhere the direct kernels run.
+        if (kernel == 3 && stride == 1) {
+            try {
+                slot = build(n, blocks, dnnl::algorithm::convolution_winograd);
+                return *slot;
+            } catch (const dnnl::error&) {
+            }
+        }
+        slot = build(n, blocks, dnnl::algorithm::convolution_direct);
+        return *slot;
+    }
+
+    std::unique_ptr<Prims> build(int n, Blocks blocks, dnnl::algorithm algorithm) const {
         auto prims = std::make_unique<Prims>();
         const memory::dims src_dims{n, src.c, src.h, src.w}, dst_dims{n, dst.c, dst.h, dst.w};
         const memory::dims wei_dims{dst.c, src.c, kernel, kernel}, bias_dims{dst.c};
         const memory::dims strides{stride, stride}, pad_l{pt, pl}, pad_r{pb, pr};
-        const memory::desc src_plain(src_dims, dt::f32, tag::nchw), dst_plain(dst_dims, dt::f32, tag::nchw);
+        // The caller's layouts: what Slot reorders from and to when the kernel wants another.
+        const memory::desc src_plain(src_dims, dt::f32, blocks.src ? tag::nChw16c : tag::nchw);
+        const memory::desc dst_plain(dst_dims, dt::f32, blocks.dst ? tag::nChw16c : tag::nchw);
         const memory::desc wei_plain(wei_dims, dt::f32, tag::oihw), bias_plain(bias_dims, dt::f32, tag::x);
         const memory::desc src_any(src_dims, dt::f32, k_layout), dst_any(dst_dims, dt::f32, k_layout);
         const memory::desc wei_any(wei_dims, dt::f32, k_layout == tag::any ? tag::any : tag::oihw);
         auto& eng = cpu_engine();
 
-        dnnl::convolution_forward::desc fd(dnnl::prop_kind::forward_training, dnnl::algorithm::convolution_direct,
+        dnnl::convolution_forward::desc fd(dnnl::prop_kind::forward_training, algorithm,
                                            src_any, wei_any, bias_plain, dst_any, strides, pad_l, pad_r);
         dnnl::convolution_forward::primitive_desc fpd(fd, eng);
         prims->fwd = dnnl::convolution_forward(fpd);
@@ -204,7 +231,7 @@ struct Conv2D::Engine {
         prims->f_bias.init(bias_plain, fpd.bias_desc(), 2);
         prims->f_dst.init(dst_plain, fpd.dst_desc(), 3);
 
-        dnnl::convolution_backward_data::desc bd(dnnl::algorithm::convolution_direct, src_any, wei_any, dst_any,
+        dnnl::convolution_backward_data::desc bd(algorithm, src_any, wei_any, dst_any,
                                                  strides, pad_l, pad_r);
         dnnl::convolution_backward_data::primitive_desc bpd(bd, eng, fpd);
         prims->bwd_data = dnnl::convolution_backward_data(bpd);
@@ -212,7 +239,7 @@ struct Conv2D::Engine {
         prims->d_wei.init(wei_plain, bpd.weights_desc(), 1);
         prims->d_dsrc.init(src_plain, bpd.diff_src_desc(), 2);
 
-        dnnl::convolution_backward_weights::desc wd(dnnl::algorithm::convolution_direct, src_any, wei_any,
+        dnnl::convolution_backward_weights::desc wd(algorithm, src_any, wei_any,
                                                     bias_plain, dst_any, strides, pad_l, pad_r);
         dnnl::convolution_backward_weights::primitive_desc wpd(wd, eng, fpd);
         prims->bwd_weights = dnnl::convolution_backward_weights(wpd);
@@ -220,16 +247,15 @@ struct Conv2D::Engine {
         prims->w_ddst.init(dst_plain, wpd.diff_dst_desc(), 1);
         prims->w_dwei.init(wei_plain, wpd.diff_weights_desc(), 2);
         prims->w_dbias.init(bias_plain, wpd.diff_bias_desc(), 3);
-        slot = std::move(prims);
-        return *slot;
+        return prims;
     }
 
-    void forward(int n, const float* x, const float* w, const float* b, float* y) {
-        Prims& p = get(n);
+    void forward(int n, Blocks blocks, const float* x, const float* w, const float* b, float* y) {
+        Prims& p = get(n, blocks);
         run_forward(p.fwd, p.f_src, p.f_wei, p.f_bias, p.f_dst, x, w, b ? b : zero_bias.data(), y);
     }
-    void backward_data(int n, const float* dy, const float* w, float* dx) {
-        Prims& p = get(n);
+    void backward_data(int n, Blocks blocks, const float* dy, const float* w, float* dx) {
+        Prims& p = get(n, blocks);
         auto& s = cpu_stream();
         p.bwd_data.execute(s, {{DNNL_ARG_DIFF_DST, p.d_ddst.in(dy)},
                                {DNNL_ARG_WEIGHTS, p.d_wei.in(w)},
@@ -237,8 +263,8 @@ struct Conv2D::Engine {
         p.d_dsrc.done();
         s.wait();
     }
-    void backward_weights(int n, const float* x, const float* dy, float* dw, float* db) {
-        Prims& p = get(n);
+    void backward_weights(int n, Blocks blocks, const float* x, const float* dy, float* dw, float* db) {
+        Prims& p = get(n, blocks);
         auto& s = cpu_stream();
         FloatBuffer scratch;
         if (!db) {
@@ -287,24 +313,34 @@ void Conv2D::initialise(Rng& rng) {
     bias_.value.zero();
 }
 
+void Conv2D::set_blocked_output(bool on) {
+    LM_CHECK(!on || output_.c % 16 == 0, "Conv2D blocked output needs a multiple of 16 filters");
+    blocked_output_ = on;
+}
+
 void Conv2D::forward(const Tensor& x, Tensor& y, const Pass&) {
     LM_CHECK(x.shape == input_, "Conv2D input shape");
     y.resize(x.n, output_);
-    engine_->forward(x.n, x.ptr(), weight_.value.ptr(), bias_.value.ptr(), y.ptr());
+    y.channel_blocks = blocked_output_;
+    engine_->forward(x.n, {x.channel_blocks, y.channel_blocks}, x.ptr(), weight_.value.ptr(), bias_.value.ptr(),
+                     y.ptr());
 }
 
 void Conv2D::backward(const Tensor& x, const Tensor&, const Tensor& dy, Tensor* dx, bool param_grads) {
+    const Blocks blocks{x.channel_blocks, dy.channel_blocks};
     if (param_grads)
-        engine_->backward_weights(x.n, x.ptr(), dy.ptr(), weight_.gradient().ptr(), bias_.gradient().ptr());
+        engine_->backward_weights(x.n, blocks, x.ptr(), dy.ptr(), weight_.gradient().ptr(), bias_.gradient().ptr());
     if (dx) {
         dx->resize(x.n, input_);
-        engine_->backward_data(x.n, dy.ptr(), weight_.value.ptr(), dx->ptr());
+        dx->channel_blocks = x.channel_blocks;
+        engine_->backward_data(x.n, blocks, dy.ptr(), weight_.value.ptr(), dx->ptr());
     }
 }
 
 void Conv2D::tangent(const Tensor&, const Tensor&, const Tensor& dx, Tensor& dy) {
     dy.resize(dx.n, output_);
-    engine_->forward(dx.n, dx.ptr(), weight_.value.ptr(), nullptr, dy.ptr());
+    dy.channel_blocks = blocked_output_;
+    engine_->forward(dx.n, {dx.channel_blocks, dy.channel_blocks}, dx.ptr(), weight_.value.ptr(), nullptr, dy.ptr());
 }
 
 // ---------------------------------------------------------------------------------------
@@ -341,43 +377,69 @@ void ConvTranspose2D::initialise(Rng& rng) {
     bias_.value.zero();
 }
 
+void ConvTranspose2D::set_blocked_output(bool on) {
+    LM_CHECK(!on || output_.c % 16 == 0, "ConvTranspose2D blocked output needs a multiple of 16 filters");
+    blocked_output_ = on;
+}
+
+// The engine's src is this layer's output and its dst this layer's input.
 void ConvTranspose2D::forward(const Tensor& x, Tensor& y, const Pass&) {
     LM_CHECK(x.shape == input_, "ConvTranspose2D input shape");
     y.resize(x.n, output_);
-    engine_->backward_data(x.n, x.ptr(), weight_.value.ptr(), y.ptr());
-    const int plane = output_.h * output_.w;
-#pragma omp parallel for collapse(2) schedule(static) if (std::size_t(x.n) * output_.c * plane >= (1 << 16))
+    y.channel_blocks = blocked_output_;
+    engine_->backward_data(x.n, {y.channel_blocks, x.channel_blocks}, x.ptr(), weight_.value.ptr(), y.ptr());
+    // Bias: channel c of image i is one plane (NCHW), or lane c % 16 of block c / 16.
+    const int plane = output_.h * output_.w, channels = output_.c;
+    const bool blocked = y.channel_blocks;
+    const int outer = blocked ? channels / 16 : channels;
+#pragma omp parallel for collapse(2) schedule(static) if (std::size_t(x.n) * channels * plane >= (1 << 16))
     for (int i = 0; i < x.n; ++i)
-        for (int c = 0; c < output_.c; ++c) {
-            float* p = y.ptr() + (std::size_t(i) * output_.c + c) * plane;
-            const float b = bias_.value.data[std::size_t(c)];
-            for (int k = 0; k < plane; ++k) p[k] += b;
+        for (int c = 0; c < outer; ++c) {
+            if (blocked) {
+                float* p = y.ptr() + (std::size_t(i) * outer + c) * plane * 16;
+                const float* b = bias_.value.ptr() + c * 16;
+                for (int k = 0; k < plane; ++k)
+                    for (int lane = 0; lane < 16; ++lane) p[k * 16 + lane] += b[lane];
+            } else {
+                float* p = y.ptr() + (std::size_t(i) * channels + c) * plane;
+                const float b = bias_.value.data[std::size_t(c)];
+                for (int k = 0; k < plane; ++k) p[k] += b;
+            }
         }
 }
 
 void ConvTranspose2D::backward(const Tensor& x, const Tensor&, const Tensor& dy, Tensor* dx, bool param_grads) {
+    const Blocks blocks{dy.channel_blocks, x.channel_blocks};
     if (param_grads) {
         // d weight: the matching convolution's weight gradient with src = dy, diff_dst = x.
-        engine_->backward_weights(x.n, dy.ptr(), x.ptr(), weight_.gradient().ptr(), nullptr);
-        const int plane = output_.h * output_.w;
-        for (int c = 0; c < output_.c; ++c) {
+        engine_->backward_weights(x.n, blocks, dy.ptr(), x.ptr(), weight_.gradient().ptr(), nullptr);
+        // d bias: summed over images, then pixels, in that order in either layout.
+        const int plane = output_.h * output_.w, channels = output_.c;
+        for (int c = 0; c < channels; ++c) {
             double sum = 0;
             for (int i = 0; i < x.n; ++i) {
-                const float* p = dy.ptr() + (std::size_t(i) * output_.c + c) * plane;
-                for (int k = 0; k < plane; ++k) sum += p[k];
+                if (dy.channel_blocks) {
+                    const float* p = dy.ptr() + ((std::size_t(i) * (channels / 16) + c / 16) * plane) * 16 + c % 16;
+                    for (int k = 0; k < plane; ++k) sum += p[k * 16];
+                } else {
+                    const float* p = dy.ptr() + (std::size_t(i) * channels + c) * plane;
+                    for (int k = 0; k < plane; ++k) sum += p[k];
+                }
             }
             bias_.gradient().data[std::size_t(c)] = float(sum);
         }
     }
     if (dx) {
         dx->resize(x.n, input_);
-        engine_->forward(x.n, dy.ptr(), weight_.value.ptr(), nullptr, dx->ptr());
+        dx->channel_blocks = x.channel_blocks;
+        engine_->forward(x.n, blocks, dy.ptr(), weight_.value.ptr(), nullptr, dx->ptr());
     }
 }
 
 void ConvTranspose2D::tangent(const Tensor&, const Tensor&, const Tensor& dx, Tensor& dy) {
     dy.resize(dx.n, output_);
-    engine_->backward_data(dx.n, dx.ptr(), weight_.value.ptr(), dy.ptr());
+    dy.channel_blocks = blocked_output_;
+    engine_->backward_data(dx.n, {dy.channel_blocks, dx.channel_blocks}, dx.ptr(), weight_.value.ptr(), dy.ptr());
 }
 
 // ---------------------------------------------------------------------------------------
@@ -493,13 +555,15 @@ void Dense::keep_inference_weights() {
 void Dense::drop_inference_weights() { FloatBuffer().swap(transposed_); }
 
 void Dense::forward(const Tensor& x, Tensor& y, const Pass&) {
-    LM_CHECK(x.shape.size() == input_.size(), "Dense input size");
+    LM_CHECK(x.shape.size() == input_.size() && !x.channel_blocks, "Dense input size (NCHW)");
     y.resize(x.n, output_);
+    y.channel_blocks = false;
     engine_->forward(x.n, x.ptr(), weight_.value.ptr(), transposed_.empty() ? nullptr : transposed_.data(),
                      bias_.value.ptr(), y.ptr());
 }
 
 void Dense::backward(const Tensor& x, const Tensor&, const Tensor& dy, Tensor* dx, bool param_grads) {
+    LM_CHECK(!dy.channel_blocks, "Dense gradient must be NCHW");
     auto& p = engine_->get(x.n);
     auto& s = cpu_stream();
     if (param_grads) {
@@ -512,6 +576,7 @@ void Dense::backward(const Tensor& x, const Tensor&, const Tensor& dy, Tensor* d
     }
     if (dx) {
         dx->resize(x.n, input_);
+        dx->channel_blocks = false;
         p.bwd_data.execute(s, {{DNNL_ARG_DIFF_DST, p.d_ddst.in(dy.ptr())},
                                {DNNL_ARG_WEIGHTS, p.d_wei.in(weight_.value.ptr())},
                                {DNNL_ARG_DIFF_SRC, p.d_dsrc.out(dx->ptr())}});
@@ -521,7 +586,9 @@ void Dense::backward(const Tensor& x, const Tensor&, const Tensor& dy, Tensor* d
 }
 
 void Dense::tangent(const Tensor&, const Tensor&, const Tensor& dx, Tensor& dy) {
+    LM_CHECK(!dx.channel_blocks, "Dense tangent must be NCHW");
     dy.resize(dx.n, output_);
+    dy.channel_blocks = false;
     engine_->forward(dx.n, dx.ptr(), weight_.value.ptr(), transposed_.empty() ? nullptr : transposed_.data(),
                      engine_->zero_bias.data(), dy.ptr());
 }
@@ -530,12 +597,14 @@ void Dense::tangent(const Tensor&, const Tensor&, const Tensor& dx, Tensor& dy) 
 
 void ReLU::forward(const Tensor& x, Tensor& y, const Pass&) {
     y.resize(x.n, output_);
+    y.channel_blocks = x.channel_blocks;
     for_blocks(y.size(), [&](std::size_t b, std::size_t e) { segment(y, b, e) = segment(x, b, e).max(0.f); });
 }
 
 void ReLU::backward(const Tensor& x, const Tensor& y, const Tensor& dy, Tensor* dx, bool) {
     if (!dx) return;
     dx->resize(x.n, input_);
+    dx->channel_blocks = dy.channel_blocks;
     for_blocks(dx->size(), [&](std::size_t b, std::size_t e) {
         segment(*dx, b, e) = (segment(y, b, e) > 0.f).select(segment(dy, b, e), 0.f);
     });
@@ -543,6 +612,7 @@ void ReLU::backward(const Tensor& x, const Tensor& y, const Tensor& dy, Tensor* 
 
 void ReLU::tangent(const Tensor&, const Tensor& y, const Tensor& dx, Tensor& dy) {
     dy.resize(dx.n, output_);
+    dy.channel_blocks = dx.channel_blocks;
     for_blocks(dy.size(), [&](std::size_t b, std::size_t e) {
         segment(dy, b, e) = (segment(y, b, e) > 0.f).select(segment(dx, b, e), 0.f);
     });
@@ -550,6 +620,7 @@ void ReLU::tangent(const Tensor&, const Tensor& y, const Tensor& dx, Tensor& dy)
 
 void Sigmoid::forward(const Tensor& x, Tensor& y, const Pass&) {
     y.resize(x.n, output_);
+    y.channel_blocks = x.channel_blocks;
     for_blocks(y.size(), [&](std::size_t b, std::size_t e) {
         segment(y, b, e) = 1.f / (1.f + (-segment(x, b, e)).exp());
     });
@@ -558,6 +629,7 @@ void Sigmoid::forward(const Tensor& x, Tensor& y, const Pass&) {
 void Sigmoid::backward(const Tensor& x, const Tensor& y, const Tensor& dy, Tensor* dx, bool) {
     if (!dx) return;
     dx->resize(x.n, input_);
+    dx->channel_blocks = dy.channel_blocks;
     for_blocks(dx->size(), [&](std::size_t b, std::size_t e) {
         segment(*dx, b, e) = segment(dy, b, e) * segment(y, b, e) * (1.f - segment(y, b, e));
     });
@@ -565,6 +637,7 @@ void Sigmoid::backward(const Tensor& x, const Tensor& y, const Tensor& dy, Tenso
 
 void Sigmoid::tangent(const Tensor&, const Tensor& y, const Tensor& dx, Tensor& dy) {
     dy.resize(dx.n, output_);
+    dy.channel_blocks = dx.channel_blocks;
     for_blocks(dy.size(), [&](std::size_t b, std::size_t e) {
         segment(dy, b, e) = segment(dx, b, e) * segment(y, b, e) * (1.f - segment(y, b, e));
     });
@@ -578,6 +651,7 @@ std::string Dropout::describe() const {
 
 void Dropout::forward(const Tensor& x, Tensor& y, const Pass& pass) {
     y.resize(x.n, output_);
+    y.channel_blocks = x.channel_blocks;
     last_train_ = pass.train && rate_ > 0.f;
     if (!last_train_) {
         y.data = x.data;
@@ -593,6 +667,7 @@ void Dropout::forward(const Tensor& x, Tensor& y, const Pass& pass) {
 void Dropout::backward(const Tensor& x, const Tensor&, const Tensor& dy, Tensor* dx, bool) {
     if (!dx) return;
     dx->resize(x.n, input_);
+    dx->channel_blocks = dy.channel_blocks;
     if (!last_train_) {
         dx->data = dy.data;
         return;
@@ -602,6 +677,7 @@ void Dropout::backward(const Tensor& x, const Tensor&, const Tensor& dy, Tensor*
 
 void Dropout::tangent(const Tensor&, const Tensor&, const Tensor& dx, Tensor& dy) {
     dy.resize(dx.n, output_);
+    dy.channel_blocks = dx.channel_blocks;
     if (!last_train_) {
         dy.data = dx.data;
         return;
@@ -619,19 +695,44 @@ std::string Reshape::describe() const {
 }
 
 void Reshape::forward(const Tensor& x, Tensor& y, const Pass&) {
+    LM_CHECK(!x.channel_blocks, "Reshape input must be NCHW");
     y.resize(x.n, output_);
+    y.channel_blocks = false;
     y.data = x.data;
 }
 
 void Reshape::backward(const Tensor& x, const Tensor&, const Tensor& dy, Tensor* dx, bool) {
     if (!dx) return;
+    LM_CHECK(!dy.channel_blocks, "Reshape gradient must be NCHW");
     dx->resize(x.n, input_);
+    dx->channel_blocks = false;
     dx->data = dy.data;
 }
 
 void Reshape::tangent(const Tensor&, const Tensor&, const Tensor& dx, Tensor& dy) {
+    LM_CHECK(!dx.channel_blocks, "Reshape tangent must be NCHW");
     dy.resize(dx.n, output_);
+    dy.channel_blocks = false;
     dy.data = dx.data;
+}
+
+void keep_channel_blocks(const std::vector<std::unique_ptr<Layer>>& layers) {
+    auto convolution = [](Layer* layer) {
+        return dynamic_cast<Conv2D*>(layer) != nullptr || dynamic_cast<ConvTranspose2D*>(layer) != nullptr;
+    };
+    auto element_wise = [](Layer* layer) {
+        const std::string kind = layer->kind();
+        return kind == "relu" || kind == "sigmoid" || kind == "dropout";
+    };
+    for (std::size_t i = 0; i < layers.size(); ++i) {
+        if (!convolution(layers[i].get())) continue;
+        std::size_t next = i + 1;
+        while (next < layers.size() && element_wise(layers[next].get())) ++next;
+        const bool keep = layers[i]->output_shape().c % 16 == 0 && next < layers.size() &&
+                          convolution(layers[next].get());
+        if (auto* conv = dynamic_cast<Conv2D*>(layers[i].get())) conv->set_blocked_output(keep);
+        if (auto* deconv = dynamic_cast<ConvTranspose2D*>(layers[i].get())) deconv->set_blocked_output(keep);
+    }
 }
 
 void set_threads(int threads) {

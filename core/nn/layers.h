@@ -1,5 +1,5 @@
-// Network layers over NCHW Tensors. Each layer is built for a fixed per-image input shape
-// and any batch size. forward(x) → y; backward(x, y, dy) → dx and (optionally) the
+// Network layers over NCHW (or channel-blocked) Tensors. Each layer is built for a fixed
+// per-image input shape and any batch size. forward(x) → y; backward(x, y, dy) → dx and (optionally) the
 // parameter gradients, overwriting Param::grad; tangent(x, y, dx) → dy is the exact
 // forward-mode derivative (Jacobian–vector product) at the point of the last forward.
 // Conv2D, ConvTranspose2D and Dense run on oneDNN; the rest on Eigen.
@@ -80,6 +80,10 @@ public:
     Padding padding() const { return padding_; }
     int pad_top() const { return pad_t_; }
     int pad_left() const { return pad_l_; }
+    // Output (and the gradient it gets back) channel-blocked; see keep_channel_blocks.
+    // requires: filters % 16 == 0 when on.
+    void set_blocked_output(bool on);
+    bool blocked_output() const { return blocked_output_; }
 
     struct Engine;
 
@@ -87,6 +91,7 @@ private:
     int kernel_, stride_;
     Padding padding_;
     int pad_t_, pad_b_, pad_l_, pad_r_;
+    bool blocked_output_ = false;
     Param weight_, bias_;  // weight {filters, in_channels, k, k}
     std::unique_ptr<Engine> engine_;
 };
@@ -109,11 +114,14 @@ public:
     Padding padding() const { return padding_; }
     int pad_top() const { return pad_t_; }
     int pad_left() const { return pad_l_; }
+    void set_blocked_output(bool on);  // as Conv2D's
+    bool blocked_output() const { return blocked_output_; }
 
 private:
     int kernel_, stride_;
     Padding padding_;
     int pad_t_, pad_b_, pad_l_, pad_r_;
+    bool blocked_output_ = false;
     Param weight_, bias_;  // weight {in_channels, filters, k, k}: the matching convolution's layout
     std::unique_ptr<Conv2D::Engine> engine_;
 };
@@ -198,6 +206,14 @@ public:
 private:
     bool flatten_;
 };
+
+// Keeps the activations between consecutive convolutions of a layer list channel-blocked:
+// sets blocked output on every Conv2D or ConvTranspose2D with a multiple of 16 filters whose
+// output reaches another of them through element-wise layers only (ReLU, sigmoid, dropout).
+// Values are unchanged, bit for bit: the same oneDNN kernels run on the same numbers, minus
+// the layout conversions around each convolution (the thesis decoder at batch 24: 0.40-0.43
+// → 0.37 ms per image). Every other layer output, and so the list's input and output, stay NCHW.
+void keep_channel_blocks(const std::vector<std::unique_ptr<Layer>>& layers);
 
 // Number of threads used by the layers (OpenMP for oneDNN and Eigen).
 void set_threads(int threads);
