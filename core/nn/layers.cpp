@@ -281,6 +281,121 @@ struct Conv2D::Engine {
     }
 };
 
+// A convolution with few outputs (filters x k x k <= 16) at stride 1, as a 1x1 convolution
+// from the input to one 16-channel block of tap planes, Z[p][(ky k + kx) filters + o] = Σ_c
+// W[o][c][ky][kx] X[p][c], then y[o][y][x] = b[o] + Σ_taps Z[(y + ky − pt, x + kx − pl)][tap, o].
+// oneDNN's direct kernels pad the outputs to 16 channels: for the decoder's 32→3 k2 layer they
+// did 16 channels of work for 3. `latentmap bench train`: that layer's forward + backward took
+// 1.4 + 13.2 ms of a 64 ms step, and takes 0.6 + 1.2 ms this way.
+struct Conv2D::Taps {
+    static constexpr int k_planes = 16;
+    Shape input, output;
+    int kernel, pad_top, pad_left;
+    Engine engine;          // 1x1, input → k_planes channels, output channel-blocked
+    FloatBuffer weights;    // {k_planes, input.c}, rows past filters x k x k are zero
+    FloatBuffer gradient;   // the same layout, for the weight gradient
+    Tensor planes, planes_gradient;
+
+    Taps(Shape in, Shape out, int k, int pt, int pl)
+        : input(in), output(out), kernel(k), pad_top(pt), pad_left(pl),
+          engine(in, Shape{k_planes, in.h, in.w}, 1, 1, 0, 0, 0, 0),
+          weights(std::size_t(k_planes) * in.c, 0.f), gradient(weights.size()) {}
+
+    int plane_of(int o, int ky, int kx) const { return (ky * kernel + kx) * output.c + o; }
+
+    void load_weights(const float* w) {
+        for (int o = 0; o < output.c; ++o)
+            for (int c = 0; c < input.c; ++c)
+                for (int ky = 0; ky < kernel; ++ky)
+                    for (int kx = 0; kx < kernel; ++kx)
+                        weights[std::size_t(plane_of(o, ky, kx)) * input.c + c] =
+                            w[((std::size_t(o) * input.c + c) * kernel + ky) * kernel + kx];
+    }
+
+    // y (NCHW) = bias + the shifted sum of the planes of x.
+    void forward(const Tensor& x, const float* w, const float* bias, Tensor& y) {
+        load_weights(w);
+        planes.resize(x.n, Shape{k_planes, input.h, input.w});
+        planes.channel_blocks = true;
+        engine.forward(x.n, {x.channel_blocks, true}, x.ptr(), weights.data(), nullptr, planes.ptr());
+        const int n = x.n;
+#pragma omp parallel for collapse(2) schedule(static)
+        for (int i = 0; i < n; ++i)
+            for (int row = 0; row < output.h; ++row)
+                for (int o = 0; o < output.c; ++o) {
+                    float* out = y.ptr() + ((std::size_t(i) * output.c + o) * output.h + row) * output.w;
+                    for (int col = 0; col < output.w; ++col) out[col] = bias ? bias[o] : 0.f;
+                    for (int ky = 0; ky < kernel; ++ky) {
+                        const int iy = row + ky - pad_top;
+                        if (iy < 0 || iy >= input.h) continue;
+                        for (int kx = 0; kx < kernel; ++kx) {
+                            const float* z = planes.ptr() + (std::size_t(i) * input.h + iy) * input.w * k_planes +
+                                             plane_of(o, ky, kx);
+                            const int first = std::max(0, pad_left - kx);
+                            const int last = std::min(output.w, input.w + pad_left - kx);
+                            for (int col = first; col < last; ++col) out[col] += z[(col + kx - pad_left) * k_planes];
+                        }
+                    }
+                }
+    }
+
+    // The planes' gradient from dy (NCHW): each plane value feeds at most one output.
+    void gather(const Tensor& dy) {
+        planes_gradient.resize(dy.n, Shape{k_planes, input.h, input.w});
+        planes_gradient.channel_blocks = true;
+        const int n = dy.n;
+#pragma omp parallel for collapse(2) schedule(static)
+        for (int i = 0; i < n; ++i)
+            for (int iy = 0; iy < input.h; ++iy) {
+                float* dz = planes_gradient.ptr() + (std::size_t(i) * input.h + iy) * input.w * k_planes;
+                std::fill(dz, dz + std::size_t(input.w) * k_planes, 0.f);
+                for (int ky = 0; ky < kernel; ++ky) {
+                    const int row = iy - ky + pad_top;
+                    if (row < 0 || row >= output.h) continue;
+                    for (int kx = 0; kx < kernel; ++kx) {
+                        const int first = std::max(0, kx - pad_left);
+                        const int last = std::min(input.w, output.w + kx - pad_left);
+                        for (int o = 0; o < output.c; ++o) {
+                            const float* g = dy.ptr() + ((std::size_t(i) * output.c + o) * output.h + row) * output.w;
+                            float* d = dz + plane_of(o, ky, kx);
+                            for (int ix = first; ix < last; ++ix) d[ix * k_planes] = g[ix - kx + pad_left];
+                        }
+                    }
+                }
+            }
+    }
+
+    void backward(const Tensor& x, const Tensor& dy, const float* w, Tensor* dx, float* dw, float* db) {
+        LM_CHECK(!dy.channel_blocks, "Conv2D gradient must be NCHW");
+        load_weights(w);
+        gather(dy);
+        if (dw) {
+            engine.backward_weights(x.n, {x.channel_blocks, true}, x.ptr(), planes_gradient.ptr(), gradient.data(),
+                                    nullptr);
+            for (int o = 0; o < output.c; ++o)
+                for (int c = 0; c < input.c; ++c)
+                    for (int ky = 0; ky < kernel; ++ky)
+                        for (int kx = 0; kx < kernel; ++kx)
+                            dw[((std::size_t(o) * input.c + c) * kernel + ky) * kernel + kx] =
+                                gradient[std::size_t(plane_of(o, ky, kx)) * input.c + c];
+            const int plane = output.h * output.w;
+            for (int o = 0; o < output.c; ++o) {
+                double sum = 0;
+                for (int i = 0; i < x.n; ++i) {
+                    const float* p = dy.ptr() + (std::size_t(i) * output.c + o) * plane;
+                    for (int k = 0; k < plane; ++k) sum += p[k];
+                }
+                db[o] = float(sum);
+            }
+        }
+        if (dx) {
+            dx->resize(x.n, input);
+            dx->channel_blocks = x.channel_blocks;
+            engine.backward_data(x.n, {x.channel_blocks, true}, planes_gradient.ptr(), weights.data(), dx->ptr());
+        }
+    }
+};
+
 Conv2D::Conv2D(Shape input, int filters, int kernel, int stride, Padding padding)
     : Layer(input), kernel_(kernel), stride_(stride), padding_(padding) {
     LM_CHECK(kernel >= 1 && stride >= 1 && filters >= 1, "bad Conv2D geometry");
@@ -295,7 +410,10 @@ Conv2D::Conv2D(Shape input, int filters, int kernel, int stride, Padding padding
     }
     weight_ = make_param("weight", {filters, input.c, kernel, kernel});
     bias_ = make_param("bias", {filters});
-    engine_ = std::make_unique<Engine>(input_, output_, kernel, stride, pad_t_, pad_b_, pad_l_, pad_r_);
+    if (stride == 1 && kernel >= 2 && filters * kernel * kernel <= Taps::k_planes)
+        taps_ = std::make_unique<Taps>(input_, output_, kernel, pad_t_, pad_l_);
+    else
+        engine_ = std::make_unique<Engine>(input_, output_, kernel, stride, pad_t_, pad_b_, pad_l_, pad_r_);
 }
 
 Conv2D::~Conv2D() = default;
@@ -314,7 +432,7 @@ void Conv2D::initialise(Rng& rng) {
 }
 
 void Conv2D::set_blocked_output(bool on) {
-    LM_CHECK(!on || output_.c % 16 == 0, "Conv2D blocked output needs a multiple of 16 filters");
+    LM_CHECK(!on || (output_.c % 16 == 0 && !taps_), "Conv2D blocked output needs a multiple of 16 filters");
     blocked_output_ = on;
 }
 
@@ -322,11 +440,17 @@ void Conv2D::forward(const Tensor& x, Tensor& y, const Pass&) {
     LM_CHECK(x.shape == input_, "Conv2D input shape");
     y.resize(x.n, output_);
     y.channel_blocks = blocked_output_;
+    if (taps_) return taps_->forward(x, weight_.value.ptr(), bias_.value.ptr(), y);
     engine_->forward(x.n, {x.channel_blocks, y.channel_blocks}, x.ptr(), weight_.value.ptr(), bias_.value.ptr(),
                      y.ptr());
 }
 
 void Conv2D::backward(const Tensor& x, const Tensor&, const Tensor& dy, Tensor* dx, bool param_grads) {
+    if (taps_) {
+        if (param_grads)
+            return taps_->backward(x, dy, weight_.value.ptr(), dx, weight_.gradient().ptr(), bias_.gradient().ptr());
+        return taps_->backward(x, dy, weight_.value.ptr(), dx, nullptr, nullptr);
+    }
     const Blocks blocks{x.channel_blocks, dy.channel_blocks};
     if (param_grads)
         engine_->backward_weights(x.n, blocks, x.ptr(), dy.ptr(), weight_.gradient().ptr(), bias_.gradient().ptr());
@@ -340,6 +464,7 @@ void Conv2D::backward(const Tensor& x, const Tensor&, const Tensor& dy, Tensor* 
 void Conv2D::tangent(const Tensor&, const Tensor&, const Tensor& dx, Tensor& dy) {
     dy.resize(dx.n, output_);
     dy.channel_blocks = blocked_output_;
+    if (taps_) return taps_->forward(dx, weight_.value.ptr(), nullptr, dy);
     engine_->forward(dx.n, {dx.channel_blocks, dy.channel_blocks}, dx.ptr(), weight_.value.ptr(), nullptr, dy.ptr());
 }
 

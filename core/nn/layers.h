@@ -94,6 +94,10 @@ private:
     bool blocked_output_ = false;
     Param weight_, bias_;  // weight {filters, in_channels, k, k}
     std::unique_ptr<Engine> engine_;
+    // Set when filters x k x k <= 16 at stride 1 (the decoder's last layer, 32→3 k2): one 1x1
+    // convolution to the filters x k x k tap planes, then a shifted sum of the planes.
+    struct Taps;
+    std::unique_ptr<Taps> taps_;
 };
 
 // Keras Conv2DTranspose: 'valid' output (in-1)*stride + k; 'same' output in*stride.
