@@ -1,7 +1,7 @@
 // Network layers over NCHW (or channel-blocked) Tensors. Each layer is built for a fixed
-// per-image input shape and any batch size. forward(x) → y; backward(x, y, dy) → dx and (optionally) the
-// parameter gradients, overwriting Param::grad; tangent(x, y, dx) → dy is the exact
-// forward-mode derivative (Jacobian–vector product) at the point of the last forward.
+// per-image input shape and any batch size. forward(x) → y; backward(x, y, dy) → dx and
+// (optionally) the parameter gradients, overwriting Param::grad; tangent(x, y, dx) → dy is
+// the exact forward-mode derivative (Jacobian–vector product) at the point of the last forward.
 // Conv2D, ConvTranspose2D and Dense run on oneDNN; the rest on Eigen.
 #pragma once
 
