@@ -37,6 +37,9 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
 add_library(latentmap_flags INTERFACE)
 target_compile_options(latentmap_flags INTERFACE -Wall -Wextra -Wno-unused-parameter $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
+# Nothing reads errno after a math call; without it GCC vectorises loops over std::sqrt (the
+# optimiser step over 14.8 M parameters ran scalar square roots: 20 ms of a 60 ms training step).
+target_compile_options(latentmap_flags INTERFACE -fno-math-errno)
 if(LATENTMAP_NATIVE)
   target_compile_options(latentmap_flags INTERFACE -march=native)
 endif()
