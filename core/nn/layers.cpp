@@ -538,20 +538,30 @@ void ConvTranspose2D::backward(const Tensor& x, const Tensor&, const Tensor& dy,
     if (param_grads) {
         // d weight: the matching convolution's weight gradient with src = dy, diff_dst = x.
         engine_->backward_weights(x.n, blocks, dy.ptr(), x.ptr(), weight_.gradient().ptr(), nullptr);
-        // d bias: summed over images, then pixels, in that order in either layout.
+        // d bias: each channel summed over images, then pixels, in that order in either layout.
+        // Blocked, the 16 channels of a block are summed side by side (one vector of sums, not
+        // 16 chains of dependent additions: 3 of the 6 ms of this layer's training backward).
         const int plane = output_.h * output_.w, channels = output_.c;
-        for (int c = 0; c < channels; ++c) {
-            double sum = 0;
-            for (int i = 0; i < x.n; ++i) {
-                if (dy.channel_blocks) {
-                    const float* p = dy.ptr() + ((std::size_t(i) * (channels / 16) + c / 16) * plane) * 16 + c % 16;
-                    for (int k = 0; k < plane; ++k) sum += p[k * 16];
-                } else {
+        float* db = bias_.gradient().ptr();
+        if (dy.channel_blocks) {
+            for (int block = 0; block < channels / 16; ++block) {
+                double sum[16] = {};
+                for (int i = 0; i < x.n; ++i) {
+                    const float* p = dy.ptr() + (std::size_t(i) * (channels / 16) + block) * plane * 16;
+                    for (int k = 0; k < plane; ++k)
+                        for (int lane = 0; lane < 16; ++lane) sum[lane] += p[k * 16 + lane];
+                }
+                for (int lane = 0; lane < 16; ++lane) db[block * 16 + lane] = float(sum[lane]);
+            }
+        } else {
+            for (int c = 0; c < channels; ++c) {
+                double sum = 0;
+                for (int i = 0; i < x.n; ++i) {
                     const float* p = dy.ptr() + (std::size_t(i) * channels + c) * plane;
                     for (int k = 0; k < plane; ++k) sum += p[k];
                 }
+                db[c] = float(sum);
             }
-            bias_.gradient().data[std::size_t(c)] = float(sum);
         }
     }
     if (dx) {
