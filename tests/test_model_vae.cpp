@@ -83,18 +83,29 @@ TEST_CASE("28x28x1 latent-2 VAE builds and runs", "[model]") {
 }
 
 TEST_CASE("decoder VJP and JVP: u^T(Jv) = (J^T u)^T v and both match finite differences", "[model]") {
-    Vae vae(small_config(), 7);
+    // 4 filters: NCHW throughout; 16: channel-blocked activations between the convolutions.
+    const int filters = GENERATE(4, 16);
+    VaeConfig config = small_config();
+    config.filters = filters;
+    Vae vae(config, 7);
     const MatrixRf z = random_matrix(5, 3, 11);
     const MatrixRf v = random_matrix(5, 3, 12);
     const MatrixRf u = random_matrix(5, vae.output_dim(), 13);
     const MatrixRf jv = vae.jvp(z, v);
     const MatrixRf jtu = vae.vjp(z, u);
+    // Inference reuses its buffers: the same calls again, after a decode, give the same values.
+    vae.decode(z);
+    CHECK(vae.jvp(z, v) == jv);
+    CHECK(vae.vjp(z, u) == jtu);
     for (int i = 0; i < 5; ++i) {
         const double a = double(u.row(i).dot(jv.row(i)));
         const double b = double(jtu.row(i).dot(v.row(i)));
         CHECK(a == Approx(b).epsilon(1e-4).margin(1e-6));
     }
     // Central differences of decode along v, in double-ish precision via a modest step.
+    // Finite differences in float only resolve the 4-filter net: at 16 filters this random
+    // decoder's JVP is 270x smaller than its output (norms), below float rounding over 2h.
+    if (filters != 4) return;
     const float h = 1e-3f;
     const MatrixRf fd = (vae.decode(z + h * v) - vae.decode(z - h * v)) / (2 * h);
     const double err = (fd - jv).norm() / std::max(1e-12, double(jv.norm()));

@@ -198,31 +198,56 @@ TEST_CASE("Winograd 3x3 convolutions (16 channels and up) match the direct loop 
         CHECK(max_rel_diff(as_vector(y), expected) < 1e-5);
         check_gradients(*layer, 2, 32);
     }
+    // oneDNN 2.6 has Winograd for AVX-512 only; elsewhere the direct kernels stand in.
+    if (__builtin_cpu_supports("avx512f")) {
+        CHECK(conv.kernel_name(2).find("wino") != std::string::npos);
+        CHECK(deconv.kernel_name(2).find("wino") != std::string::npos);
+    }
 }
 
 TEST_CASE("keep_channel_blocks keeps convolution outputs blocked and changes no value, bit for bit", "[nn]") {
-    // conv → ReLU → strided transposed conv → ReLU → conv to 3 channels → sigmoid: the first two
-    // outputs can stay blocked; the 3-channel one and the list's output cannot.
-    auto make = [] {
-        std::vector<std::unique_ptr<Layer>> list;
-        list.push_back(std::make_unique<Conv2D>(Shape{3, 9, 9}, 16, 3, 1, Padding::same));
-        list.push_back(std::make_unique<ReLU>(list.back()->output_shape()));
-        list.push_back(std::make_unique<ConvTranspose2D>(list.back()->output_shape(), 32, 3, 2, Padding::valid));
-        list.push_back(std::make_unique<ReLU>(list.back()->output_shape()));
-        list.push_back(std::make_unique<Conv2D>(list.back()->output_shape(), 3, 2, 1, Padding::valid));
-        list.push_back(std::make_unique<Sigmoid>(list.back()->output_shape()));
-        Rng rng(41);
-        for (auto& layer : list)
-            for (Param* p : layer->parameters()) fill_normal(p->value, rng, 0.3);
+    using List = std::vector<std::unique_ptr<Layer>>;
+    auto add = [](List& list, auto layer) {
+        list.push_back(std::move(layer));
+        return list.back()->output_shape();
+    };
+    // A: conv (NCHW in) → ReLU → strided transposed conv → ReLU → conv to 3 channels (taps) →
+    // sigmoid: the first two outputs can stay blocked, the 3-channel one cannot.
+    auto make_a = [&] {
+        List list;
+        Shape s = add(list, std::make_unique<Conv2D>(Shape{3, 9, 9}, 16, 3, 1, Padding::same));
+        s = add(list, std::make_unique<ReLU>(s));
+        s = add(list, std::make_unique<ConvTranspose2D>(s, 32, 3, 2, Padding::valid));
+        s = add(list, std::make_unique<ReLU>(s));
+        s = add(list, std::make_unique<Conv2D>(s, 3, 2, 1, Padding::valid));
+        add(list, std::make_unique<Sigmoid>(s));
+        return list;
+    };
+    // B, as the thesis decoder begins: reshape → transposed conv (NCHW in, blocked out) → ReLU →
+    // 16-channel Winograd conv (blocked both sides) → dropout (ends the blocks) → transposed conv
+    // → ReLU → a padded 3x3 conv to one channel (taps) → sigmoid.
+    auto make_b = [&] {
+        List list;
+        Shape s = add(list, std::make_unique<Reshape>(Shape{3 * 7 * 6, 1, 1}, Shape{3, 7, 6}, false));
+        s = add(list, std::make_unique<ConvTranspose2D>(s, 16, 3, 1, Padding::same));
+        s = add(list, std::make_unique<ReLU>(s));
+        s = add(list, std::make_unique<Conv2D>(s, 16, 3, 1, Padding::same));
+        s = add(list, std::make_unique<Dropout>(s, 0.5f));
+        s = add(list, std::make_unique<ConvTranspose2D>(s, 16, 3, 1, Padding::same));
+        s = add(list, std::make_unique<ReLU>(s));
+        s = add(list, std::make_unique<Conv2D>(s, 1, 3, 1, Padding::same));
+        add(list, std::make_unique<Sigmoid>(s));
         return list;
     };
     struct Outputs {
         std::vector<float> y, dx, tangent;
         std::vector<std::vector<float>> grads;
-        std::vector<bool> blocked;
+        std::vector<bool> blocked;  // of each activation, then of dx and of the tangent
     };
-    auto run = [](std::vector<std::unique_ptr<Layer>>& list) {
+    auto run = [](List& list) {
         Rng rng(42);
+        for (auto& layer : list)
+            for (Param* p : layer->parameters()) fill_normal(p->value, rng, 0.3);
         std::vector<Tensor> acts(list.size() + 1);
         acts[0] = Tensor(2, list[0]->input_shape());
         fill_normal(acts[0], rng);
@@ -237,6 +262,7 @@ TEST_CASE("keep_channel_blocks keeps convolution outputs blocked and changes no 
             std::swap(grad, next);
         }
         out.dx = as_vector(grad);
+        out.blocked.push_back(grad.channel_blocks);
         for (auto& layer : list)
             for (Param* p : layer->parameters()) out.grads.push_back(as_vector(p->grad));
         Tensor t(2, list[0]->input_shape());
@@ -246,17 +272,24 @@ TEST_CASE("keep_channel_blocks keeps convolution outputs blocked and changes no 
             std::swap(t, next);
         }
         out.tangent = as_vector(t);
+        out.blocked.push_back(t.channel_blocks);
         return out;
     };
-    auto plain_list = make(), blocked_list = make();
-    keep_channel_blocks(blocked_list);
-    const Outputs plain = run(plain_list), blocked = run(blocked_list);
-    CHECK(plain.blocked == std::vector<bool>(7, false));
-    CHECK(blocked.blocked == std::vector<bool>{false, true, true, true, true, false, false});
-    CHECK(blocked.y == plain.y);
-    CHECK(blocked.dx == plain.dx);
-    CHECK(blocked.grads == plain.grads);
-    CHECK(blocked.tangent == plain.tangent);
+    const std::vector<std::pair<std::vector<bool>, std::function<List()>>> cases = {
+        {{false, true, true, true, true, false, false, false, false}, make_a},
+        {{false, false, true, true, false, false, true, true, false, false, false, false}, make_b},
+    };
+    for (const auto& [expected_blocks, make] : cases) {
+        List plain_list = make(), blocked_list = make();
+        keep_channel_blocks(blocked_list);
+        const Outputs plain = run(plain_list), blocked = run(blocked_list);
+        CHECK(plain.blocked == std::vector<bool>(expected_blocks.size(), false));
+        CHECK(blocked.blocked == expected_blocks);
+        CHECK(blocked.y == plain.y);
+        CHECK(blocked.dx == plain.dx);
+        CHECK(blocked.grads == plain.grads);
+        CHECK(blocked.tangent == plain.tangent);
+    }
 }
 
 TEST_CASE("Dense matches the direct loop and its gradients match finite differences", "[nn]") {

@@ -181,6 +181,7 @@ struct Conv2D::Engine {
         Slot d_ddst, d_wei, d_dsrc;
         dnnl::convolution_backward_weights bwd_weights;
         Slot w_src, w_ddst, w_dwei, w_dbias;
+        std::string forward_kernel, backward_data_kernel;  // oneDNN's implementation names
     };
     // Keyed by batch, thread count (oneDNN kernels must run with the threads they were made
     // for) and whether the caller's src and dst buffers are channel-blocked.
@@ -226,6 +227,7 @@ struct Conv2D::Engine {
                                            src_any, wei_any, bias_plain, dst_any, strides, pad_l, pad_r);
         dnnl::convolution_forward::primitive_desc fpd(fd, eng);
         prims->fwd = dnnl::convolution_forward(fpd);
+        prims->forward_kernel = fpd.impl_info_str();
         prims->f_src.init(src_plain, fpd.src_desc(), 0);
         prims->f_wei.init(wei_plain, fpd.weights_desc(), 1);
         prims->f_bias.init(bias_plain, fpd.bias_desc(), 2);
@@ -235,6 +237,7 @@ struct Conv2D::Engine {
                                                  strides, pad_l, pad_r);
         dnnl::convolution_backward_data::primitive_desc bpd(bd, eng, fpd);
         prims->bwd_data = dnnl::convolution_backward_data(bpd);
+        prims->backward_data_kernel = bpd.impl_info_str();
         prims->d_ddst.init(dst_plain, bpd.diff_dst_desc(), 0);
         prims->d_wei.init(wei_plain, bpd.weights_desc(), 1);
         prims->d_dsrc.init(src_plain, bpd.diff_src_desc(), 2);
@@ -436,6 +439,11 @@ void Conv2D::set_blocked_output(bool on) {
     blocked_output_ = on;
 }
 
+std::string Conv2D::kernel_name(int batch) {
+    if (taps_) return "taps + " + taps_->engine.get(batch, {false, true}).forward_kernel;
+    return engine_->get(batch, {false, blocked_output_}).forward_kernel;
+}
+
 void Conv2D::forward(const Tensor& x, Tensor& y, const Pass&) {
     LM_CHECK(x.shape == input_, "Conv2D input shape");
     y.resize(x.n, output_);
@@ -451,6 +459,7 @@ void Conv2D::backward(const Tensor& x, const Tensor&, const Tensor& dy, Tensor* 
             return taps_->backward(x, dy, weight_.value.ptr(), dx, weight_.gradient().ptr(), bias_.gradient().ptr());
         return taps_->backward(x, dy, weight_.value.ptr(), dx, nullptr, nullptr);
     }
+    LM_CHECK(dy.channel_blocks == blocked_output_, "Conv2D gradient layout differs from its output's");
     const Blocks blocks{x.channel_blocks, dy.channel_blocks};
     if (param_grads)
         engine_->backward_weights(x.n, blocks, x.ptr(), dy.ptr(), weight_.gradient().ptr(), bias_.gradient().ptr());
@@ -507,6 +516,10 @@ void ConvTranspose2D::set_blocked_output(bool on) {
     blocked_output_ = on;
 }
 
+std::string ConvTranspose2D::kernel_name(int batch) {
+    return engine_->get(batch, {blocked_output_, false}).backward_data_kernel;
+}
+
 // The engine's src is this layer's output and its dst this layer's input.
 void ConvTranspose2D::forward(const Tensor& x, Tensor& y, const Pass&) {
     LM_CHECK(x.shape == input_, "ConvTranspose2D input shape");
@@ -534,6 +547,7 @@ void ConvTranspose2D::forward(const Tensor& x, Tensor& y, const Pass&) {
 }
 
 void ConvTranspose2D::backward(const Tensor& x, const Tensor&, const Tensor& dy, Tensor* dx, bool param_grads) {
+    LM_CHECK(dy.channel_blocks == blocked_output_, "ConvTranspose2D gradient layout differs from its output's");
     const Blocks blocks{dy.channel_blocks, x.channel_blocks};
     if (param_grads) {
         // d weight: the matching convolution's weight gradient with src = dy, diff_dst = x.
@@ -738,6 +752,7 @@ void ReLU::forward(const Tensor& x, Tensor& y, const Pass&) {
 
 void ReLU::backward(const Tensor& x, const Tensor& y, const Tensor& dy, Tensor* dx, bool) {
     if (!dx) return;
+    LM_CHECK(dy.channel_blocks == y.channel_blocks, "ReLU gradient layout differs from its output's");
     dx->resize(x.n, input_);
     dx->channel_blocks = dy.channel_blocks;
     for_blocks(dx->size(), [&](std::size_t b, std::size_t e) {
@@ -746,6 +761,7 @@ void ReLU::backward(const Tensor& x, const Tensor& y, const Tensor& dy, Tensor* 
 }
 
 void ReLU::tangent(const Tensor&, const Tensor& y, const Tensor& dx, Tensor& dy) {
+    LM_CHECK(dx.channel_blocks == y.channel_blocks, "ReLU tangent layout differs from its output's");
     dy.resize(dx.n, output_);
     dy.channel_blocks = dx.channel_blocks;
     for_blocks(dy.size(), [&](std::size_t b, std::size_t e) {
@@ -763,6 +779,7 @@ void Sigmoid::forward(const Tensor& x, Tensor& y, const Pass&) {
 
 void Sigmoid::backward(const Tensor& x, const Tensor& y, const Tensor& dy, Tensor* dx, bool) {
     if (!dx) return;
+    LM_CHECK(dy.channel_blocks == y.channel_blocks, "Sigmoid gradient layout differs from its output's");
     dx->resize(x.n, input_);
     dx->channel_blocks = dy.channel_blocks;
     for_blocks(dx->size(), [&](std::size_t b, std::size_t e) {
@@ -771,6 +788,7 @@ void Sigmoid::backward(const Tensor& x, const Tensor& y, const Tensor& dy, Tenso
 }
 
 void Sigmoid::tangent(const Tensor&, const Tensor& y, const Tensor& dx, Tensor& dy) {
+    LM_CHECK(dx.channel_blocks == y.channel_blocks, "Sigmoid tangent layout differs from its output's");
     dy.resize(dx.n, output_);
     dy.channel_blocks = dx.channel_blocks;
     for_blocks(dy.size(), [&](std::size_t b, std::size_t e) {
@@ -857,7 +875,7 @@ void keep_channel_blocks(const std::vector<std::unique_ptr<Layer>>& layers) {
     };
     auto element_wise = [](Layer* layer) {
         const std::string kind = layer->kind();
-        return kind == "relu" || kind == "sigmoid" || kind == "dropout";
+        return kind == "relu" || kind == "sigmoid";
     };
     for (std::size_t i = 0; i < layers.size(); ++i) {
         if (!convolution(layers[i].get())) continue;

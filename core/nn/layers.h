@@ -84,6 +84,8 @@ public:
     // requires: filters % 16 == 0 when on.
     void set_blocked_output(bool on);
     bool blocked_output() const { return blocked_output_; }
+    // The oneDNN kernel of the forward pass at this batch, e.g. "jit_wino_4x3:avx512_core".
+    std::string kernel_name(int batch);
 
     struct Engine;
 
@@ -120,6 +122,7 @@ public:
     int pad_left() const { return pad_l_; }
     void set_blocked_output(bool on);  // as Conv2D's
     bool blocked_output() const { return blocked_output_; }
+    std::string kernel_name(int batch);  // as Conv2D's
 
 private:
     int kernel_, stride_;
@@ -213,7 +216,8 @@ private:
 
 // Keeps the activations between consecutive convolutions of a layer list channel-blocked:
 // sets blocked output on every Conv2D or ConvTranspose2D with a multiple of 16 filters whose
-// output reaches another of them through element-wise layers only (ReLU, sigmoid, dropout).
+// output reaches another of them through ReLU and sigmoid layers only. (Not through dropout:
+// its training masks follow buffer order, so a blocked layout would drop other values.)
 // Values are unchanged, bit for bit: the same oneDNN kernels run on the same numbers, minus
 // the layout conversions around each convolution (the thesis decoder at batch 24: 0.40-0.43
 // → 0.37 ms per image). Every other layer output, and so the list's input and output, stay NCHW.
