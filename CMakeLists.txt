@@ -45,6 +45,9 @@ if(LATENTMAP_NATIVE)
 endif()
 if(LATENTMAP_SANITIZE)
   target_compile_options(latentmap_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # GCC 12 reports its own AVX-512 intrinsics (inlined from Eigen) as reading an uninitialised
+  # value in this build, 124 times; the normal build keeps the warning and shows none.
+  target_compile_options(latentmap_flags INTERFACE $<$<CXX_COMPILER_ID:GNU>:-Wno-uninitialized>)
   target_link_options(latentmap_flags INTERFACE -fsanitize=address,undefined)
 endif()
 target_compile_definitions(latentmap_flags INTERFACE
