@@ -164,6 +164,38 @@ const char* padding_name(Padding p) { return p == Padding::same ? "same" : "vali
 // ---------------------------------------------------------------------------------------
 // Convolution engine: src {n, ic, ih, iw} --conv(w {oc, ic, k, k}, stride, pads)--> dst.
 
+namespace {
+
+// Bias gradient: each channel of dy summed over images, then pixels, in that order in either
+// layout (so blocked and NCHW give the same bits). Blocked, the 16 channels of a block are
+// summed side by side: one vector of sums, not 16 chains of dependent additions (3 of the 6 ms
+// of the decoder's strided transposed layer in a training step).
+void sum_channels(const Tensor& dy, float* db) {
+    const int channels = dy.shape.c, plane = dy.shape.h * dy.shape.w;
+    if (dy.channel_blocks) {
+        for (int block = 0; block < channels / 16; ++block) {
+            double sum[16] = {};
+            for (int i = 0; i < dy.n; ++i) {
+                const float* p = dy.ptr() + (std::size_t(i) * (channels / 16) + block) * plane * 16;
+                for (int k = 0; k < plane; ++k)
+                    for (int lane = 0; lane < 16; ++lane) sum[lane] += p[k * 16 + lane];
+            }
+            for (int lane = 0; lane < 16; ++lane) db[block * 16 + lane] = float(sum[lane]);
+        }
+        return;
+    }
+    for (int c = 0; c < channels; ++c) {
+        double sum = 0;
+        for (int i = 0; i < dy.n; ++i) {
+            const float* p = dy.ptr() + (std::size_t(i) * channels + c) * plane;
+            for (int k = 0; k < plane; ++k) sum += p[k];
+        }
+        db[c] = float(sum);
+    }
+}
+
+}  // namespace
+
 // Which of a convolution's two activation buffers (src, dst) the caller holds channel-blocked.
 struct Blocks {
     bool src = false, dst = false;
@@ -368,9 +400,9 @@ struct Conv2D::Taps {
             }
     }
 
+    // dx, dw and db may be null (not wanted); dw and db are the layer's {o, c, ky, kx} and {o}.
     void backward(const Tensor& x, const Tensor& dy, const float* w, Tensor* dx, float* dw, float* db) {
         LM_CHECK(!dy.channel_blocks, "Conv2D gradient must be NCHW");
-        load_weights(w);
         gather(dy);
         if (dw) {
             engine.backward_weights(x.n, {x.channel_blocks, true}, x.ptr(), planes_gradient.ptr(), gradient.data(),
@@ -381,17 +413,10 @@ struct Conv2D::Taps {
                         for (int kx = 0; kx < kernel; ++kx)
                             dw[((std::size_t(o) * input.c + c) * kernel + ky) * kernel + kx] =
                                 gradient[std::size_t(plane_of(o, ky, kx)) * input.c + c];
-            const int plane = output.h * output.w;
-            for (int o = 0; o < output.c; ++o) {
-                double sum = 0;
-                for (int i = 0; i < x.n; ++i) {
-                    const float* p = dy.ptr() + (std::size_t(i) * output.c + o) * plane;
-                    for (int k = 0; k < plane; ++k) sum += p[k];
-                }
-                db[o] = float(sum);
-            }
+            sum_channels(dy, db);
         }
         if (dx) {
+            load_weights(w);
             dx->resize(x.n, input);
             dx->channel_blocks = x.channel_blocks;
             engine.backward_data(x.n, {x.channel_blocks, true}, planes_gradient.ptr(), weights.data(), dx->ptr());
@@ -454,11 +479,9 @@ void Conv2D::forward(const Tensor& x, Tensor& y, const Pass&) {
 }
 
 void Conv2D::backward(const Tensor& x, const Tensor&, const Tensor& dy, Tensor* dx, bool param_grads) {
-    if (taps_) {
-        if (param_grads)
-            return taps_->backward(x, dy, weight_.value.ptr(), dx, weight_.gradient().ptr(), bias_.gradient().ptr());
-        return taps_->backward(x, dy, weight_.value.ptr(), dx, nullptr, nullptr);
-    }
+    if (taps_)
+        return taps_->backward(x, dy, weight_.value.ptr(), dx, param_grads ? weight_.gradient().ptr() : nullptr,
+                               param_grads ? bias_.gradient().ptr() : nullptr);
     LM_CHECK(dy.channel_blocks == blocked_output_, "Conv2D gradient layout differs from its output's");
     const Blocks blocks{x.channel_blocks, dy.channel_blocks};
     if (param_grads)
@@ -552,31 +575,7 @@ void ConvTranspose2D::backward(const Tensor& x, const Tensor&, const Tensor& dy,
     if (param_grads) {
         // d weight: the matching convolution's weight gradient with src = dy, diff_dst = x.
         engine_->backward_weights(x.n, blocks, dy.ptr(), x.ptr(), weight_.gradient().ptr(), nullptr);
-        // d bias: each channel summed over images, then pixels, in that order in either layout.
-        // Blocked, the 16 channels of a block are summed side by side (one vector of sums, not
-        // 16 chains of dependent additions: 3 of the 6 ms of this layer's training backward).
-        const int plane = output_.h * output_.w, channels = output_.c;
-        float* db = bias_.gradient().ptr();
-        if (dy.channel_blocks) {
-            for (int block = 0; block < channels / 16; ++block) {
-                double sum[16] = {};
-                for (int i = 0; i < x.n; ++i) {
-                    const float* p = dy.ptr() + (std::size_t(i) * (channels / 16) + block) * plane * 16;
-                    for (int k = 0; k < plane; ++k)
-                        for (int lane = 0; lane < 16; ++lane) sum[lane] += p[k * 16 + lane];
-                }
-                for (int lane = 0; lane < 16; ++lane) db[block * 16 + lane] = float(sum[lane]);
-            }
-        } else {
-            for (int c = 0; c < channels; ++c) {
-                double sum = 0;
-                for (int i = 0; i < x.n; ++i) {
-                    const float* p = dy.ptr() + (std::size_t(i) * channels + c) * plane;
-                    for (int k = 0; k < plane; ++k) sum += p[k];
-                }
-                db[c] = float(sum);
-            }
-        }
+        sum_channels(dy, bias_.gradient().ptr());
     }
     if (dx) {
         dx->resize(x.n, input_);
