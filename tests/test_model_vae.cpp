@@ -10,6 +10,7 @@
 #include "core/model/checkpoint.h"
 #include "core/model/vae.h"
 #include "core/model/vae_impl.h"
+#include "core/nav/planner.h"
 #include "core/nn/rng.h"
 #include "tests/support.h"
 
@@ -119,6 +120,116 @@ TEST_CASE("decoder VJP and JVP: u^T(Jv) = (J^T u)^T v and both match finite diff
             const double fdi = double(u.row(i).dot(up.row(i) - down.row(i))) / (2 * h);
             CHECK(fdi == Approx(double(jtu(i, d))).epsilon(3e-2).margin(1e-3));
         }
+    }
+}
+
+namespace {
+
+long forward_calls(const LayerProfile& profile) {
+    long calls = 0;
+    for (const auto& [layer, entry] : profile.layers) calls += entry.calls;
+    return calls;
+}
+
+}  // namespace
+
+TEST_CASE("vjp_kept equals vjp, and skips the forward pass only where every row is kept", "[model]") {
+    const int filters = GENERATE(4, 16);
+    VaeConfig config = small_config();
+    config.filters = filters;
+    Vae vae(config, 7);
+    const MatrixRf z = random_matrix(10, 3, 31);
+    const auto cache = vae.make_forward_cache(8);
+    REQUIRE(cache);
+    // Rows from two decode calls, kept in slots out of order.
+    vae.decode(z.topRows(6));
+    for (int r = 0; r < 6; ++r) CHECK(vae.keep_decoded(*cache, r, r));
+    vae.decode(z.bottomRows(4));
+    CHECK(vae.keep_decoded(*cache, 1, 6));  // z row 7
+    CHECK(vae.keep_decoded(*cache, 3, 7));  // z row 9
+    const std::vector<int> slots = {7, 0, 6, 3, 5};
+    MatrixRf points(5, 3);
+    for (const auto& [r, from] : {std::pair{0, 9}, {1, 0}, {2, 7}, {3, 3}, {4, 5}}) points.row(r) = z.row(from);
+    const MatrixRf u = random_matrix(5, vae.output_dim(), 32);
+    const MatrixRf expected = vae.vjp(points, u);
+
+    LayerProfile profile;
+    set_layer_profile(&profile);
+    const MatrixRf kept = vae.vjp_kept(cache.get(), slots, points, u);
+    const long after_kept = forward_calls(profile);
+    // A slot holding another point, an empty slot, and no cache: each recomputes.
+    std::vector<int> wrong = slots;
+    wrong[2] = 4;
+    const MatrixRf wrong_slot = vae.vjp_kept(cache.get(), wrong, points, u);
+    const long after_wrong = forward_calls(profile);
+    wrong[2] = -1;
+    const MatrixRf no_slot = vae.vjp_kept(cache.get(), wrong, points, u);
+    const MatrixRf no_cache = vae.vjp_kept(nullptr, slots, points, u);
+    set_layer_profile(nullptr);
+    CHECK(after_kept == 0);
+    CHECK(after_wrong > 0);
+    CHECK(kept == expected);  // the same masks and kernels: bit for bit
+    CHECK(wrong_slot == expected);
+    CHECK(no_slot == expected);
+    CHECK(no_cache == expected);
+
+    // The forward state is gone after another call, and beyond the last 64-row chunk.
+    vae.vjp(points, u);
+    CHECK_FALSE(vae.keep_decoded(*cache, 0, 0));
+    CHECK(vae.vjp_kept(cache.get(), {0}, z.topRows(1), u.topRows(1)) == vae.vjp(z.topRows(1), u.topRows(1)));
+    vae.decode(random_matrix(70, 3, 33));
+    CHECK_FALSE(vae.keep_decoded(*cache, 5, 1));
+    CHECK(vae.keep_decoded(*cache, 65, 1));
+
+    // New weights make every kept slot stale.
+    vae.decode(z.topRows(6));
+    for (int r = 0; r < 6; ++r) REQUIRE(vae.keep_decoded(*cache, r, r));
+    for (auto& [name, p] : vae.impl().named_parameters())
+        if (name.find("weight") != std::string::npos) p->value.array() *= 1.25f;
+    const std::vector<int> first = {0, 1, 2};
+    CHECK(vae.vjp_kept(cache.get(), first, z.topRows(3), u.topRows(3)) == vae.vjp(z.topRows(3), u.topRows(3)));
+}
+
+namespace {
+
+// The VAE without forward-pass reuse: LatentDecoder's defaults recompute every VJP.
+class Recomputing : public LatentDecoder {
+public:
+    explicit Recomputing(const LatentDecoder& d) : d_(d) {}
+    int latent_dim() const override { return d_.latent_dim(); }
+    int output_dim() const override { return d_.output_dim(); }
+    MatrixRf decode(const MatrixRf& z) const override { return d_.decode(z); }
+    MatrixRf vjp(const MatrixRf& z, const MatrixRf& u) const override { return d_.vjp(z, u); }
+    MatrixRf jvp(const MatrixRf& z, const MatrixRf& v) const override { return d_.jvp(z, v); }
+
+private:
+    const LatentDecoder& d_;
+};
+
+}  // namespace
+
+TEST_CASE("descent planners on the VAE take the same steps with and without kept forward passes", "[model]") {
+    VaeConfig config = small_config();
+    config.filters = 16;
+    const Vae vae(config, 9);
+    const Recomputing recomputing(vae);
+    const MatrixRf ends = random_matrix(2, 3, 41, 2.0);
+    PlanQuery query;
+    query.from = ends.row(0);
+    query.to = ends.row(1);
+    PlannerOptions options;
+    options.points = 13;
+    options.sweeps = 8;
+    options.tolerance = 0;
+    for (const std::string method : {"gd-length", "gd-energy"})
+    for (const bool sequential : {false, true}) {
+        options.sequential = sequential;
+        const PlanResult kept = make_planner(method, options)->plan(vae, query);
+        const PlanResult plain = make_planner(method, options)->plan(recomputing, query);
+        INFO(method << (sequential ? ", one point per call" : ""));
+        CHECK(kept.length_history.back() < kept.length_history.front());
+        CHECK(kept.path == plain.path);
+        CHECK(kept.length_history == plain.length_history);
     }
 }
 

@@ -204,6 +204,7 @@ int Vae::output_dim() const { return impl_->input_shape().size(); }
 Vae::Impl& Vae::impl() {
     std::lock_guard lock(impl_->mutex);
     impl_->drop_inference_weights();
+    ++impl_->weights_version;
     return *impl_;
 }
 
@@ -294,6 +295,8 @@ MatrixRf Vae::decode(const MatrixRf& z) const {
         load_rows(acts[0], z, begin, n, impl_->latent_shape());
         Impl::forward(impl_->decoder, impl_->decoder.size(), acts, Pass{});
         out.middleRows(begin, n) = acts.back().matrix();
+        impl_->decoded_begin = begin;
+        impl_->decoded_rows = n;
     }
     return out;
 }
@@ -305,6 +308,7 @@ MatrixRf Vae::vjp(const MatrixRf& z, const MatrixRf& u) const {
     MatrixRf out(z.rows(), latent_dim());
     std::vector<Tensor>& acts = impl_->inference_acts;
     if (acts.empty()) acts.resize(1);
+    impl_->decoded_rows = 0;
     Tensor dz;
     Tensor& du = impl_->inference_grad;
     for (Eigen::Index begin = 0; begin < z.rows(); begin += k_chunk) {
@@ -325,6 +329,7 @@ MatrixRf Vae::jvp(const MatrixRf& z, const MatrixRf& v) const {
     MatrixRf out(z.rows(), output_dim());
     std::vector<Tensor>& acts = impl_->inference_acts;
     if (acts.empty()) acts.resize(1);
+    impl_->decoded_rows = 0;
     Tensor& t = impl_->inference_tangent;
     Tensor& next = impl_->inference_next;
     for (Eigen::Index begin = 0; begin < z.rows(); begin += k_chunk) {
@@ -338,6 +343,141 @@ MatrixRf Vae::jvp(const MatrixRf& z, const MatrixRf& v) const {
             std::swap(t, next);
         }
         out.middleRows(begin, n) = t.matrix();
+    }
+    return out;
+}
+
+// ---------------------------------------------------------------------------------------
+// Forward-pass reuse. With the weights fixed, the backward pass of a VJP needs from its forward
+// pass only the ReLU masks and the sigmoid's output: convolutions, dense layers, reshapes and
+// (evaluation) dropout need the weights and the shapes alone for their input gradients.
+
+namespace {
+
+struct VaeForwardCache : LatentDecoder::ForwardCache {
+    const void* owner = nullptr;        // the Vae::Impl whose decoder filled it
+    std::uint64_t weights_version = 0;  // of every filled slot: one model, one set of weights
+    std::vector<std::size_t> mask_offset;  // per decoder layer: its ReLU mask's offset in a slot, or npos
+    std::size_t mask_bytes = 0;            // per slot
+    std::vector<bool> blocked;             // per activation: channel-blocked (fixed per model)
+    std::vector<std::uint8_t> masks;       // slots x mask_bytes: 1 where the ReLU output is > 0
+    MatrixRf images, points;               // slots x output_dim, slots x latent
+    std::vector<char> full;                // per slot
+    int slots() const { return static_cast<int>(full.size()); }
+};
+
+constexpr std::size_t k_no_mask = static_cast<std::size_t>(-1);
+
+}  // namespace
+
+std::unique_ptr<LatentDecoder::ForwardCache> Vae::make_forward_cache(int slots) const {
+    LM_CHECK(slots >= 0, "make_forward_cache: negative slots");
+    auto cache = std::make_unique<VaeForwardCache>();
+    cache->owner = impl_.get();
+    for (const auto& layer : impl_->decoder) {
+        const bool relu = layer->kind() == "relu";
+        cache->mask_offset.push_back(relu ? cache->mask_bytes : k_no_mask);
+        if (relu) cache->mask_bytes += static_cast<std::size_t>(layer->output_shape().size());
+    }
+    cache->masks.resize(static_cast<std::size_t>(slots) * cache->mask_bytes);
+    cache->images.resize(slots, output_dim());
+    cache->points.resize(slots, latent_dim());
+    cache->full.assign(slots, 0);
+    return cache;
+}
+
+bool Vae::keep_decoded(ForwardCache& base, int row, int slot) const {
+    auto* cache = dynamic_cast<VaeForwardCache*>(&base);
+    LM_CHECK(cache && cache->owner == impl_.get(), "keep_decoded: cache of another decoder");
+    LM_CHECK(slot >= 0 && slot < cache->slots(), "keep_decoded: slot out of range");
+    std::lock_guard lock(impl_->mutex);
+    cache->full[slot] = 0;
+    const Eigen::Index local = row - impl_->decoded_begin;
+    if (local < 0 || local >= impl_->decoded_rows) return false;
+    if (cache->weights_version != impl_->weights_version) {  // kept under older weights: stale
+        std::fill(cache->full.begin(), cache->full.end(), 0);
+        cache->weights_version = impl_->weights_version;
+    }
+    const std::vector<Tensor>& acts = impl_->inference_acts;
+    cache->blocked.resize(impl_->decoder.size() + 1);
+    for (std::size_t i = 0; i < cache->blocked.size(); ++i) cache->blocked[i] = acts[i].channel_blocks;
+    std::uint8_t* mask = cache->masks.data() + static_cast<std::size_t>(slot) * cache->mask_bytes;
+    for (std::size_t i = 0; i < impl_->decoder.size(); ++i) {
+        if (cache->mask_offset[i] == k_no_mask) continue;
+        const std::size_t size = static_cast<std::size_t>(acts[i + 1].shape.size());
+        const float* values = acts[i + 1].ptr() + static_cast<std::size_t>(local) * size;
+        std::uint8_t* out = mask + cache->mask_offset[i];
+        for (std::size_t e = 0; e < size; ++e) out[e] = values[e] > 0.f;
+    }
+    cache->images.row(slot) = acts.back().matrix().row(local);
+    cache->points.row(slot) = acts.front().matrix().row(local);
+    cache->full[slot] = 1;
+    return true;
+}
+
+MatrixRf Vae::vjp_kept(const ForwardCache* base, const std::vector<int>& slots, const MatrixRf& z,
+                       const MatrixRf& u) const {
+    LM_CHECK(z.cols() == latent_dim() && u.rows() == z.rows() && u.cols() == output_dim() &&
+                 Eigen::Index(slots.size()) == z.rows(),
+             "vjp_kept: shapes");
+    const auto* cache = dynamic_cast<const VaeForwardCache*>(base);
+    LM_CHECK(!base || (cache && cache->owner == impl_.get()), "vjp_kept: cache of another decoder");
+    for (const int slot : slots) LM_CHECK(slot >= -1 && (!cache || slot < cache->slots()), "vjp_kept: slot out of range");
+    std::unique_lock lock(impl_->mutex);
+    bool kept = cache && cache->weights_version == impl_->weights_version;
+    for (Eigen::Index r = 0; kept && r < z.rows(); ++r)
+        kept = slots[r] >= 0 && cache->full[slots[r]] && cache->points.row(slots[r]) == z.row(r);
+    if (!kept) {
+        lock.unlock();
+        return vjp(z, u);
+    }
+    impl_->keep_decoder_weights();
+    impl_->decoded_rows = 0;
+    std::vector<std::unique_ptr<nn::Layer>>& layers = impl_->decoder;
+    std::vector<Tensor>& acts = impl_->inference_acts;
+    std::vector<Tensor>& bufs = impl_->inference_grads;
+    if (acts.size() < layers.size() + 1) acts.resize(layers.size() + 1);
+    if (bufs.size() < layers.size() + 1) bufs.resize(layers.size() + 1);
+    MatrixRf out(z.rows(), latent_dim());
+    for (Eigen::Index begin = 0; begin < z.rows(); begin += k_chunk) {
+        const int n = int(std::min<Eigen::Index>(k_chunk, z.rows() - begin));
+        const int* slot = slots.data() + begin;
+        // Shapes and layouts only, except the image, which the sigmoid's backward reads.
+        load_rows(acts[0], z, begin, n, impl_->latent_shape());
+        for (std::size_t i = 0; i < layers.size(); ++i) {
+            acts[i + 1].resize(n, layers[i]->output_shape());
+            acts[i + 1].channel_blocks = cache->blocked[i + 1];
+        }
+        for (int r = 0; r < n; ++r) acts.back().matrix().row(r) = cache->images.row(slot[r]);
+        load_rows(impl_->inference_grad, u, begin, n, impl_->input_shape());
+        const Tensor* grad = &impl_->inference_grad;
+        for (std::size_t i = layers.size(); i-- > 0;) {
+            nn::Layer& layer = *layers[i];
+            Tensor& dx = bufs[i];
+            if (cache->mask_offset[i] != k_no_mask) {  // ReLU: the kept mask for its output
+                LM_CHECK(grad->channel_blocks == acts[i + 1].channel_blocks, "vjp_kept: ReLU gradient layout");
+                dx.resize(n, layer.input_shape());
+                dx.channel_blocks = grad->channel_blocks;
+                const std::size_t size = static_cast<std::size_t>(layer.output_shape().size());
+                const std::size_t offset = cache->mask_offset[i];
+#pragma omp parallel for schedule(static)
+                for (int r = 0; r < n; ++r) {
+                    const std::uint8_t* mask =
+                        cache->masks.data() + static_cast<std::size_t>(slot[r]) * cache->mask_bytes + offset;
+                    const float* g = grad->ptr() + static_cast<std::size_t>(r) * size;
+                    float* d = dx.ptr() + static_cast<std::size_t>(r) * size;
+                    for (std::size_t e = 0; e < size; ++e) d[e] = mask[e] ? g[e] : 0.f;
+                }
+            } else if (layer.kind() == "dropout") {  // evaluation mode: identity
+                dx.resize(n, layer.input_shape());
+                dx.channel_blocks = grad->channel_blocks;
+                dx.data = grad->data;
+            } else {
+                layer.backward(acts[i], acts[i + 1], *grad, &dx, false);
+            }
+            grad = &dx;
+        }
+        out.middleRows(begin, n) = grad->matrix();
     }
     return out;
 }

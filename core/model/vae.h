@@ -56,6 +56,12 @@ public:
     MatrixRf decode(const MatrixRf& z) const override;                     // batch x (C*H*W)
     MatrixRf vjp(const MatrixRf& z, const MatrixRf& u) const override;     // rows J(z_i)^T u_i
     MatrixRf jvp(const MatrixRf& z, const MatrixRf& v) const override;     // rows J(z_i) v_i
+    // Forward-pass reuse (LatentDecoder): a slot keeps the point, the ReLU masks and the image,
+    // about 0.25 MB in the thesis VAE. The rows of a decode's last 64-row chunk can be kept.
+    std::unique_ptr<ForwardCache> make_forward_cache(int slots) const override;
+    bool keep_decoded(ForwardCache& cache, int row, int slot) const override;
+    MatrixRf vjp_kept(const ForwardCache* cache, const std::vector<int>& slots, const MatrixRf& z,
+                      const MatrixRf& u) const override;
 
     struct Impl;
     // For the trainer and checkpoint code in core/model only. Drops the inference copies of the

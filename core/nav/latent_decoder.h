@@ -7,6 +7,9 @@
 // flattened order as the data set's frames (CHW for images).
 #pragma once
 
+#include <memory>
+#include <vector>
+
 #include <Eigen/Core>
 
 namespace lm {
@@ -29,6 +32,35 @@ public:
     // Jacobian–vector product, row by row: result.row(i) = J(z_i) v_i.
     // requires: v is z.rows() x latent_dim(). ensures: result is z.rows() x output_dim().
     virtual MatrixRf jvp(const MatrixRf& z, const MatrixRf& v) const = 0;
+
+    // Optional reuse of forward passes. A VJP at a point the caller has just decoded repeats
+    // that decode's forward pass; a decoder may instead keep what the backward pass needs in a
+    // caller-owned cache of numbered slots. The defaults keep nothing and recompute; either
+    // way the results are vjp's (up to the rounding of batched kernels).
+    class ForwardCache {
+    public:
+        virtual ~ForwardCache() = default;
+    };
+    // ensures: null when this decoder keeps nothing; else a cache of `slots` empty slots.
+    virtual std::unique_ptr<ForwardCache> make_forward_cache(int slots) const {
+        (void)slots;
+        return nullptr;
+    }
+    // Keeps the forward state of row `row` of the latest decode() call in `slot`, replacing
+    // what the slot held. ensures: false, and the slot emptied, when that state is gone (another
+    // call came in between, or the decoder keeps only part of a large batch).
+    virtual bool keep_decoded(ForwardCache& cache, int row, int slot) const {
+        (void)cache, (void)row, (void)slot;
+        return false;
+    }
+    // = vjp(z, u). requires: cache is null or from this decoder; slots.size() == z.rows(), each
+    // a slot of the cache or -1. When every row's slot holds exactly z.row(i), with the weights
+    // it was kept under, the forward pass is skipped.
+    virtual MatrixRf vjp_kept(const ForwardCache* cache, const std::vector<int>& slots, const MatrixRf& z,
+                              const MatrixRf& u) const {
+        (void)cache, (void)slots;
+        return vjp(z, u);
+    }
 };
 
 }  // namespace lm

@@ -28,7 +28,8 @@ private:
 // down the gradient of its two adjacent decoded segment lengths. The step is normalised to the
 // local latent spacing and backtracked, and kept only when those two lengths shrink, so the
 // total decoded length never increases. Per point: one VJP and one decode per trial step; the
-// neighbours' images are kept from earlier updates.
+// neighbours' images are kept from earlier updates, and so is each point's forward pass, which
+// its next VJP reuses when the decoder offers that (LatentDecoder::ForwardCache).
 //
 // The sweeps run as a wavefront (Lamport's hyperplane method): the update of point j in sweep s
 // reads point j−1 of sweep s and point j+1 of sweep s−1, so every update with the same j + 2s
@@ -45,11 +46,15 @@ public:
         MatrixRf z = straight_path(query.from, query.to, n);
         MatrixRf x = decoder.decode(z);
         result.length_history.push_back(polyline_length(x));
+        // Slot i keeps the forward pass of point i's latest decode, for its next VJP.
+        const std::unique_ptr<LatentDecoder::ForwardCache> cache = decoder.make_forward_cache(n);
+        if (cache)
+            for (int i = 1; i + 1 < n; ++i) decoder.keep_decoded(*cache, i, i);
         if (n > 2 && options_.sweeps > 0) {
             if (options_.sequential)
-                sequential_sweeps(decoder, z, x, result);
+                sequential_sweeps(decoder, cache.get(), z, x, result);
             else
-                wavefront_sweeps(decoder, z, x, result);
+                wavefront_sweeps(decoder, cache.get(), z, x, result);
         }
         result.path = std::move(z);
         return result;
@@ -58,11 +63,12 @@ public:
 private:
     bool should_stop(double before, double after) const { return before - after <= options_.tolerance * before; }
 
-    void sequential_sweeps(const LatentDecoder& decoder, MatrixRf& z, MatrixRf& x, PlanResult& result) const {
+    void sequential_sweeps(const LatentDecoder& decoder, LatentDecoder::ForwardCache* cache, MatrixRf& z, MatrixRf& x,
+                           PlanResult& result) const {
         const int n = static_cast<int>(z.rows());
         std::vector<double> trial_step(n, options_.step);
         for (int sweep = 0; sweep < options_.sweeps; ++sweep) {
-            for (int i = 1; i + 1 < n; ++i) update_points(decoder, {i}, z, x, trial_step);
+            for (int i = 1; i + 1 < n; ++i) update_points(decoder, cache, {i}, z, x, trial_step);
             const double before = result.length_history.back();
             result.length_history.push_back(polyline_length(x));
             result.sweeps = sweep + 1;
@@ -70,7 +76,8 @@ private:
         }
     }
 
-    void wavefront_sweeps(const LatentDecoder& decoder, MatrixRf& z, MatrixRf& x, PlanResult& result) const {
+    void wavefront_sweeps(const LatentDecoder& decoder, LatentDecoder::ForwardCache* cache, MatrixRf& z, MatrixRf& x,
+                          PlanResult& result) const {
         const int n = static_cast<int>(z.rows());
         std::vector<double> trial_step(n, options_.step);
         // Per sweep in flight: every point's value after it, and the decoded segment lengths,
@@ -90,7 +97,7 @@ private:
                 index.push_back(j);
                 sweep_of.push_back(s);
             }
-            update_points(decoder, index, z, x, trial_step);
+            update_points(decoder, cache, index, z, x, trial_step);
             for (size_t r = 0; r < index.size(); ++r) {
                 const int j = index[r], s = sweep_of[r], slot = s % window;
                 z_after[slot].row(j) = z.row(j);
@@ -110,11 +117,11 @@ private:
     }
 
     // Descends the given middle points at once (their neighbours must not be among them): one
-    // batched VJP, then up to 6 backtracking rounds, each decoding every still-pending candidate
-    // in one call. x holds g(z) for every row and is updated with each accepted point, so the
+    // batched VJP, then up to 3 backtracking rounds of two trial steps each, each round decoding
+    // every still-pending candidate in one call. x holds g(z) for every row and is updated with each accepted point, so the
     // neighbours' images are never decoded again.
-    static void update_points(const LatentDecoder& decoder, const std::vector<int>& index, MatrixRf& z, MatrixRf& x,
-                              std::vector<double>& trial_step) {
+    static void update_points(const LatentDecoder& decoder, LatentDecoder::ForwardCache* cache,
+                              const std::vector<int>& index, MatrixRf& z, MatrixRf& x, std::vector<double>& trial_step) {
         const int m = static_cast<int>(index.size());
         if (m == 0) return;
         MatrixRf zi(m, z.cols()), u = MatrixRf::Zero(m, x.cols());
@@ -128,7 +135,7 @@ private:
             if (nb > 0) u.row(r) += (x.row(i) - x.row(i + 1)) / nb;
             f0[r] = static_cast<double>(na) + static_cast<double>(nb);
         }
-        const MatrixRf grad = decoder.vjp(zi, u);
+        const MatrixRf grad = decoder.vjp_kept(cache, index, zi, u);
         std::vector<int> pending;
         std::vector<float> scale(m, 0.0f);  // latent step per unit t: spacing / |grad|
         for (int r = 0; r < m; ++r) {
@@ -142,26 +149,36 @@ private:
         }
         std::vector<double> t(m);
         for (int r = 0; r < m; ++r) t[r] = trial_step[index[r]];
-        for (int attempt = 0; attempt < 6 && !pending.empty(); ++attempt) {
-            MatrixRf candidate(pending.size(), z.cols());
+        // Most updates reject their trial step and keep half of it, so each round decodes both
+        // t and t/2 of every pending point in one call; the first of them that shrinks the two
+        // segments is kept, as if they had been tried one after the other.
+        for (int round = 0; round < 3 && !pending.empty(); ++round) {
+            MatrixRf candidate(2 * pending.size(), z.cols());
             for (size_t p = 0; p < pending.size(); ++p) {
                 const int r = pending[p];
-                candidate.row(p) = zi.row(r) - static_cast<float>(t[r] * scale[r]) * grad.row(r);
+                candidate.row(2 * p) = zi.row(r) - static_cast<float>(t[r] * scale[r]) * grad.row(r);
+                candidate.row(2 * p + 1) = zi.row(r) - static_cast<float>(0.5 * t[r] * scale[r]) * grad.row(r);
             }
             const MatrixRf image = decoder.decode(candidate);
             std::vector<int> still;
             for (size_t p = 0; p < pending.size(); ++p) {
                 const int r = pending[p], i = index[r];
-                const float ca = (image.row(p) - x.row(i - 1)).norm();
-                const float cb = (x.row(i + 1) - image.row(p)).norm();
-                if (static_cast<double>(ca) + static_cast<double>(cb) < f0[r]) {
-                    z.row(i) = candidate.row(p);
-                    x.row(i) = image.row(p);
-                    trial_step[i] = std::min(2.0 * t[r], 1.0);
-                } else {
-                    t[r] *= 0.5;
-                    still.push_back(r);
+                bool accepted = false;
+                for (int half = 0; half < 2 && !accepted; ++half) {
+                    const Eigen::Index c = static_cast<Eigen::Index>(2 * p + half);
+                    const float ca = (image.row(c) - x.row(i - 1)).norm();
+                    const float cb = (x.row(i + 1) - image.row(c)).norm();
+                    if (static_cast<double>(ca) + static_cast<double>(cb) < f0[r]) {
+                        z.row(i) = candidate.row(c);
+                        x.row(i) = image.row(c);
+                        if (cache) decoder.keep_decoded(*cache, static_cast<int>(c), i);
+                        trial_step[i] = std::min(2.0 * t[r], 1.0);
+                        accepted = true;
+                    } else {
+                        t[r] *= 0.5;
+                    }
                 }
+                if (!accepted) still.push_back(r);
             }
             pending = std::move(still);
         }
@@ -211,6 +228,13 @@ public:
         MatrixRf x = decoder.decode(z);
         double energy = polyline_energy(x);
         result.energy_history.push_back(energy);
+        // Slot i keeps the forward pass of point i's latest decode, for the next sweep's VJP.
+        const std::unique_ptr<LatentDecoder::ForwardCache> cache = decoder.make_forward_cache(n);
+        std::vector<int> slots;
+        for (int i = 1; i + 1 < n; ++i) {
+            slots.push_back(i);
+            if (cache) decoder.keep_decoded(*cache, i, i);
+        }
         result.length_history.push_back(polyline_length(x));
         const float spacing = (query.to - query.from).norm() / static_cast<float>(n - 1);
         double t = options_.step;
@@ -219,7 +243,7 @@ public:
             MatrixRf u(m, x.cols());
             for (int i = 1; i + 1 < n; ++i) u.row(i - 1) = 2.0f * (2.0f * x.row(i) - x.row(i - 1) - x.row(i + 1));
             const MatrixRf middle = z.middleRows(1, m);
-            const MatrixRf direction = solve_second_difference(decoder.vjp(middle, u));
+            const MatrixRf direction = solve_second_difference(decoder.vjp_kept(cache.get(), slots, middle, u));
             const float largest = direction.rowwise().norm().maxCoeff();
             if (!(largest > 0)) break;
             bool accepted = false;
@@ -232,6 +256,8 @@ public:
                 images.middleRows(1, m) = decoder.decode(candidate);
                 const double e = polyline_energy(images);
                 if (e < energy) {
+                    if (cache)
+                        for (int i = 1; i + 1 < n; ++i) decoder.keep_decoded(*cache, i - 1, i);
                     z.middleRows(1, m) = candidate;
                     x = std::move(images);
                     energy = e;
