@@ -168,15 +168,32 @@ TEST_CASE("vjp_kept equals vjp, and skips the forward pass only where every row 
     set_layer_profile(nullptr);
     CHECK(after_kept == 0);
     CHECK(after_wrong > 0);
-    CHECK(kept == expected);  // the same masks and kernels: bit for bit
+    // The recomputing calls run the same forward and backward kernels: equal, bit for bit. The
+    // kept masks and image came from decodes at other batch sizes; oneDNN does not promise
+    // batch-invariant rounding (here they agree bit for bit too).
     CHECK(wrong_slot == expected);
     CHECK(no_slot == expected);
     CHECK(no_cache == expected);
+    CHECK((kept - expected).norm() <= 1e-5f * expected.norm());
 
-    // The forward state is gone after another call, and beyond the last 64-row chunk.
+    // The forward state is gone after any other call, after new weights, beyond the last 64-row
+    // chunk, and after an empty decode.
     vae.vjp(points, u);
     CHECK_FALSE(vae.keep_decoded(*cache, 0, 0));
     CHECK(vae.vjp_kept(cache.get(), {0}, z.topRows(1), u.topRows(1)) == vae.vjp(z.topRows(1), u.topRows(1)));
+    vae.decode(z.topRows(2));
+    vae.jvp(z.topRows(2), z.topRows(2));
+    CHECK_FALSE(vae.keep_decoded(*cache, 0, 0));
+    vae.decode(z.topRows(2));
+    vae.vjp_kept(cache.get(), {7}, z.row(9), u.topRows(1));
+    CHECK_FALSE(vae.keep_decoded(*cache, 0, 0));
+    vae.decode(z.topRows(2));
+    vae.impl();
+    CHECK_FALSE(vae.keep_decoded(*cache, 0, 0));
+    vae.decode(z.topRows(2));
+    vae.decode(MatrixRf(0, 3));
+    CHECK_FALSE(vae.keep_decoded(*cache, 0, 0));
+    CHECK(vae.max_kept_rows() == 64);
     vae.decode(random_matrix(70, 3, 33));
     CHECK_FALSE(vae.keep_decoded(*cache, 5, 1));
     CHECK(vae.keep_decoded(*cache, 65, 1));
@@ -199,14 +216,44 @@ public:
     int latent_dim() const override { return d_.latent_dim(); }
     int output_dim() const override { return d_.output_dim(); }
     MatrixRf decode(const MatrixRf& z) const override { return d_.decode(z); }
-    MatrixRf vjp(const MatrixRf& z, const MatrixRf& u) const override { return d_.vjp(z, u); }
+    MatrixRf vjp(const MatrixRf& z, const MatrixRf& u) const override {
+        ++vjp_calls;
+        return d_.vjp(z, u);
+    }
     MatrixRf jvp(const MatrixRf& z, const MatrixRf& v) const override { return d_.jvp(z, v); }
+    mutable long vjp_calls = 0;
 
 private:
     const LatentDecoder& d_;
 };
 
 }  // namespace
+
+TEST_CASE("vjp_kept over more than one 64-row chunk", "[model]") {
+    Vae vae(small_config(), 8);
+    const MatrixRf z = random_matrix(70, 3, 34);
+    const MatrixRf u = random_matrix(70, vae.output_dim(), 35);
+    const auto cache = vae.make_forward_cache(70);
+    vae.decode(z.topRows(64));
+    for (int r = 0; r < 64; ++r) REQUIRE(vae.keep_decoded(*cache, r, r));
+    vae.decode(z.bottomRows(6));
+    for (int r = 0; r < 6; ++r) REQUIRE(vae.keep_decoded(*cache, r, 64 + r));
+    // Rows in reverse order: the second chunk reads slots 5..0.
+    MatrixRf points(70, 3), gradients(70, vae.output_dim());
+    std::vector<int> slots(70);
+    for (int r = 0; r < 70; ++r) {
+        slots[r] = 69 - r;
+        points.row(r) = z.row(69 - r);
+        gradients.row(r) = u.row(69 - r);
+    }
+    LayerProfile profile;
+    set_layer_profile(&profile);
+    const MatrixRf kept = vae.vjp_kept(cache.get(), slots, points, gradients);
+    set_layer_profile(nullptr);
+    CHECK(forward_calls(profile) == 0);
+    const MatrixRf expected = vae.vjp(points, gradients);
+    CHECK((kept - expected).norm() <= 1e-5f * expected.norm());
+}
 
 TEST_CASE("descent planners on the VAE take the same steps with and without kept forward passes", "[model]") {
     VaeConfig config = small_config();
@@ -221,15 +268,34 @@ TEST_CASE("descent planners on the VAE take the same steps with and without kept
     options.points = 13;
     options.sweeps = 8;
     options.tolerance = 0;
-    for (const std::string method : {"gd-length", "gd-energy"})
-    for (const bool sequential : {false, true}) {
+    LayerProfile profile;
+    set_layer_profile(&profile);
+    vae.decode(ends.topRows(1));
+    const long per_pass = forward_calls(profile);  // one forward call per decoder layer
+    set_layer_profile(nullptr);
+    // The wavefront and one point per call (gd-length), and gd-energy, each with and without reuse.
+    for (const auto& [method, sequential] : {std::pair{"gd-length", false}, {"gd-length", true}, {"gd-energy", false}}) {
         options.sequential = sequential;
+        recomputing.vjp_calls = 0;
+        profile.layers.clear();
+        set_layer_profile(&profile);
         const PlanResult kept = make_planner(method, options)->plan(vae, query);
+        const long kept_forwards = forward_calls(profile);
         const PlanResult plain = make_planner(method, options)->plan(recomputing, query);
-        INFO(method << (sequential ? ", one point per call" : ""));
-        CHECK(kept.length_history.back() < kept.length_history.front());
-        CHECK(kept.path == plain.path);
-        CHECK(kept.length_history == plain.length_history);
+        const long plain_forwards = forward_calls(profile) - kept_forwards;
+        set_layer_profile(nullptr);
+        INFO(method << (sequential ? ", one point per call" : "") << ": forward passes " << kept_forwards << " vs "
+                    << plain_forwards);
+        const std::vector<double>& objective = std::string(method) == "gd-energy" ? kept.energy_history : kept.length_history;
+        CHECK(objective.back() < objective.front());
+        // Every VJP reused its forward pass: only the decodes ran forward.
+        CHECK(recomputing.vjp_calls > 0);
+        CHECK(plain_forwards - kept_forwards == recomputing.vjp_calls * per_pass);
+        // Equal steps: bit for bit here, where decodes at different batch sizes round alike;
+        // the bound leaves room for kernels that do not.
+        CHECK((kept.path - plain.path).cwiseAbs().maxCoeff() <= 1e-4f);
+        REQUIRE(kept.length_history.size() == plain.length_history.size());
+        CHECK(kept.length_history.back() == Approx(plain.length_history.back()).epsilon(1e-5));
     }
 }
 

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdint>
 #include <functional>
 
 #include "core/nn/layers.h"
@@ -110,6 +111,25 @@ const ConvCase k_conv_cases[] = {
 };
 
 }  // namespace
+
+TEST_CASE("float buffers: 64-byte aligned, 2 MB aligned from 2 MB, and they keep their values", "[nn]") {
+    for (const std::size_t floats : {std::size_t(1), std::size_t(1000), std::size_t(524287), std::size_t(524288),
+                                     std::size_t(3) << 20}) {
+        nn::FloatBuffer buffer(floats);
+        const auto address = reinterpret_cast<std::uintptr_t>(buffer.data());
+        INFO(floats << " floats");
+        CHECK(address % 64 == 0);
+        if (floats * sizeof(float) >= (std::size_t(2) << 20)) CHECK(address % (std::size_t(2) << 20) == 0);
+        for (std::size_t i = 0; i < floats; i += 4093) buffer[i] = float(i);
+        buffer.resize(floats * 2);  // moves to a bigger buffer, perhaps across the 2 MB line
+        const auto moved = reinterpret_cast<std::uintptr_t>(buffer.data());
+        CHECK(moved % 64 == 0);
+        if (buffer.capacity() * sizeof(float) >= (std::size_t(2) << 20)) CHECK(moved % (std::size_t(2) << 20) == 0);
+        bool kept = true;
+        for (std::size_t i = 0; i < floats; i += 4093) kept = kept && buffer[i] == float(i);
+        CHECK(kept);
+    }
+}
 
 TEST_CASE("Conv2D output shapes: TF 'same' pads right/bottom for even kernels", "[nn]") {
     Conv2D a(Shape{3, 60, 60}, 3, 2, 1, Padding::same);

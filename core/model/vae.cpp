@@ -2,6 +2,7 @@
 #include "core/model/vae.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 
@@ -51,7 +52,11 @@ void validate_vae_config(const VaeConfig& c, const std::string& where) {
     if (!(c.dropout >= 0.f && c.dropout < 1.f)) bad("dropout", "expected a number in [0,1)");
 }
 
-Vae::Impl::Impl(const VaeConfig& c) : config(c) {
+namespace {
+std::atomic<std::uint64_t> g_next_model_id{1};
+}  // namespace
+
+Vae::Impl::Impl(const VaeConfig& c) : config(c), id(g_next_model_id++) {
     validate_vae_config(c, "model");
     int counts[16] = {};
     auto name_of = [&](const nn::Layer& layer) {
@@ -205,6 +210,7 @@ Vae::Impl& Vae::impl() {
     std::lock_guard lock(impl_->mutex);
     impl_->drop_inference_weights();
     ++impl_->weights_version;
+    impl_->decoded_rows = 0;  // a decode before this access ran on the old weights
     return *impl_;
 }
 
@@ -290,6 +296,7 @@ MatrixRf Vae::decode(const MatrixRf& z) const {
     MatrixRf out(z.rows(), output_dim());
     std::vector<Tensor>& acts = impl_->inference_acts;
     if (acts.empty()) acts.resize(1);
+    impl_->decoded_rows = 0;
     for (Eigen::Index begin = 0; begin < z.rows(); begin += k_chunk) {
         const int n = int(std::min<Eigen::Index>(k_chunk, z.rows() - begin));
         load_rows(acts[0], z, begin, n, impl_->latent_shape());
@@ -355,7 +362,7 @@ MatrixRf Vae::jvp(const MatrixRf& z, const MatrixRf& v) const {
 namespace {
 
 struct VaeForwardCache : LatentDecoder::ForwardCache {
-    const void* owner = nullptr;        // the Vae::Impl whose decoder filled it
+    std::uint64_t owner = 0;            // Vae::Impl::id of the model that made it
     std::uint64_t weights_version = 0;  // of every filled slot: one model, one set of weights
     std::vector<std::size_t> mask_offset;  // per decoder layer: its ReLU mask's offset in a slot, or npos
     std::size_t mask_bytes = 0;            // per slot
@@ -370,10 +377,12 @@ constexpr std::size_t k_no_mask = static_cast<std::size_t>(-1);
 
 }  // namespace
 
+int Vae::max_kept_rows() const { return k_chunk; }
+
 std::unique_ptr<LatentDecoder::ForwardCache> Vae::make_forward_cache(int slots) const {
     LM_CHECK(slots >= 0, "make_forward_cache: negative slots");
     auto cache = std::make_unique<VaeForwardCache>();
-    cache->owner = impl_.get();
+    cache->owner = impl_->id;
     for (const auto& layer : impl_->decoder) {
         const bool relu = layer->kind() == "relu";
         cache->mask_offset.push_back(relu ? cache->mask_bytes : k_no_mask);
@@ -388,7 +397,7 @@ std::unique_ptr<LatentDecoder::ForwardCache> Vae::make_forward_cache(int slots) 
 
 bool Vae::keep_decoded(ForwardCache& base, int row, int slot) const {
     auto* cache = dynamic_cast<VaeForwardCache*>(&base);
-    LM_CHECK(cache && cache->owner == impl_.get(), "keep_decoded: cache of another decoder");
+    LM_CHECK(cache && cache->owner == impl_->id, "keep_decoded: cache of another decoder");
     LM_CHECK(slot >= 0 && slot < cache->slots(), "keep_decoded: slot out of range");
     std::lock_guard lock(impl_->mutex);
     cache->full[slot] = 0;
@@ -421,7 +430,7 @@ MatrixRf Vae::vjp_kept(const ForwardCache* base, const std::vector<int>& slots, 
                  Eigen::Index(slots.size()) == z.rows(),
              "vjp_kept: shapes");
     const auto* cache = dynamic_cast<const VaeForwardCache*>(base);
-    LM_CHECK(!base || (cache && cache->owner == impl_.get()), "vjp_kept: cache of another decoder");
+    LM_CHECK(!base || (cache && cache->owner == impl_->id), "vjp_kept: cache of another decoder");
     for (const int slot : slots) LM_CHECK(slot >= -1 && (!cache || slot < cache->slots()), "vjp_kept: slot out of range");
     std::unique_lock lock(impl_->mutex);
     bool kept = cache && cache->weights_version == impl_->weights_version;
@@ -460,13 +469,16 @@ MatrixRf Vae::vjp_kept(const ForwardCache* base, const std::vector<int>& slots, 
                 dx.channel_blocks = grad->channel_blocks;
                 const std::size_t size = static_cast<std::size_t>(layer.output_shape().size());
                 const std::size_t offset = cache->mask_offset[i];
+                // Two halves per row, so that one row (sequential planners) still uses two cores.
 #pragma omp parallel for schedule(static)
-                for (int r = 0; r < n; ++r) {
+                for (int part = 0; part < 2 * n; ++part) {
+                    const int r = part / 2;
+                    const std::size_t from = part % 2 ? size / 2 : 0, to = part % 2 ? size : size / 2;
                     const std::uint8_t* mask =
                         cache->masks.data() + static_cast<std::size_t>(slot[r]) * cache->mask_bytes + offset;
                     const float* g = grad->ptr() + static_cast<std::size_t>(r) * size;
                     float* d = dx.ptr() + static_cast<std::size_t>(r) * size;
-                    for (std::size_t e = 0; e < size; ++e) d[e] = mask[e] ? g[e] : 0.f;
+                    for (std::size_t e = from; e < to; ++e) d[e] = mask[e] ? g[e] : 0.f;
                 }
             } else if (layer.kind() == "dropout") {  // evaluation mode: identity
                 dx.resize(n, layer.input_shape());

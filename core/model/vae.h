@@ -58,6 +58,7 @@ public:
     MatrixRf jvp(const MatrixRf& z, const MatrixRf& v) const override;     // rows J(z_i) v_i
     // Forward-pass reuse (LatentDecoder): a slot keeps the point, the ReLU masks and the image,
     // about 0.25 MB in the thesis VAE. The rows of a decode's last 64-row chunk can be kept.
+    int max_kept_rows() const override;  // 64
     std::unique_ptr<ForwardCache> make_forward_cache(int slots) const override;
     bool keep_decoded(ForwardCache& cache, int row, int slot) const override;
     MatrixRf vjp_kept(const ForwardCache* cache, const std::vector<int>& slots, const MatrixRf& z,

@@ -28,11 +28,14 @@ struct Vae::Impl {
     std::vector<nn::Tensor> inference_acts, inference_grads;
     nn::Tensor inference_grad, inference_tangent, inference_next;
     // Which rows inference_acts hold after a decode (Vae::keep_decoded): rows [begin, begin+n)
-    // of that call; n = 0 once another call has used the buffers.
+    // of that call; n = 0 when the latest inference call was not a decode, or the weights
+    // changed after it (Vae::impl()).
     Eigen::Index decoded_begin = 0;
     int decoded_rows = 0;
     // Raised by every mutable access (Vae::impl()): kept forward states of older weights are stale.
     std::uint64_t weights_version = 0;
+    // Unique per model in this process (a forward cache names its model by it, not by address).
+    const std::uint64_t id;
     // The inference copies of the dense weights (Dense::keep_inference_weights) of the encoder
     // (with its heads) or of the decoder: made by the first inference call that runs the part,
     // dropped by Vae::impl().

@@ -41,6 +41,9 @@ public:
     public:
         virtual ~ForwardCache() = default;
     };
+    // Every row of a decode() call of at most this many rows can be kept; 0 when the decoder
+    // keeps nothing.
+    virtual int max_kept_rows() const { return 0; }
     // ensures: null when this decoder keeps nothing; else a cache of `slots` empty slots.
     virtual std::unique_ptr<ForwardCache> make_forward_cache(int slots) const {
         (void)slots;

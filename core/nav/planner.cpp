@@ -10,6 +10,12 @@ namespace lm {
 
 namespace {
 
+// A cache of one slot per point when the decoder can keep every row of a decode of `points`
+// rows (the most the descent planners decode at once); else null, and every VJP recomputes.
+std::unique_ptr<LatentDecoder::ForwardCache> forward_cache_for(const LatentDecoder& decoder, int points) {
+    return points <= decoder.max_kept_rows() ? decoder.make_forward_cache(points) : nullptr;
+}
+
 class StraightPlanner : public Planner {
 public:
     explicit StraightPlanner(PlannerOptions options) : options_(options) {}
@@ -27,9 +33,9 @@ private:
 // Thesis Eq 5.2–5.3: Gauss–Seidel sweeps over the middle points, in order; each point steps
 // down the gradient of its two adjacent decoded segment lengths. The step is normalised to the
 // local latent spacing and backtracked, and kept only when those two lengths shrink, so the
-// total decoded length never increases. Per point: one VJP and one decode per trial step; the
-// neighbours' images are kept from earlier updates, and so is each point's forward pass, which
-// its next VJP reuses when the decoder offers that (LatentDecoder::ForwardCache).
+// total decoded length never increases. Per point: one VJP, and trial steps decoded two at a
+// time; the neighbours' images are kept from earlier updates, and so is each point's forward
+// pass, which its next VJP reuses when the decoder offers that (LatentDecoder::ForwardCache).
 //
 // The sweeps run as a wavefront (Lamport's hyperplane method): the update of point j in sweep s
 // reads point j−1 of sweep s and point j+1 of sweep s−1, so every update with the same j + 2s
@@ -46,8 +52,9 @@ public:
         MatrixRf z = straight_path(query.from, query.to, n);
         MatrixRf x = decoder.decode(z);
         result.length_history.push_back(polyline_length(x));
-        // Slot i keeps the forward pass of point i's latest decode, for its next VJP.
-        const std::unique_ptr<LatentDecoder::ForwardCache> cache = decoder.make_forward_cache(n);
+        // Slot i keeps the forward pass of point i's latest decode, for its next VJP. No decode
+        // call here has more than n rows (the wavefront is at most n/2 points wide, two trials each).
+        const std::unique_ptr<LatentDecoder::ForwardCache> cache = forward_cache_for(decoder, n);
         if (cache)
             for (int i = 1; i + 1 < n; ++i) decoder.keep_decoded(*cache, i, i);
         if (n > 2 && options_.sweeps > 0) {
@@ -229,7 +236,7 @@ public:
         double energy = polyline_energy(x);
         result.energy_history.push_back(energy);
         // Slot i keeps the forward pass of point i's latest decode, for the next sweep's VJP.
-        const std::unique_ptr<LatentDecoder::ForwardCache> cache = decoder.make_forward_cache(n);
+        const std::unique_ptr<LatentDecoder::ForwardCache> cache = forward_cache_for(decoder, n);
         std::vector<int> slots;
         for (int i = 1; i + 1 < n; ++i) {
             slots.push_back(i);

@@ -4,8 +4,10 @@
 #include "core/nn/layers.h"
 
 #include <omp.h>
+#include <sys/mman.h>
 
 #include <array>
+#include <cerrno>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -20,6 +22,29 @@ namespace lm::nn {
 using dnnl::memory;
 using tag = dnnl::memory::format_tag;
 using dt = dnnl::memory::data_type;
+
+namespace {
+constexpr std::size_t k_huge_page = std::size_t(2) << 20;
+std::align_val_t buffer_alignment(std::size_t bytes) {
+    return std::align_val_t(bytes >= k_huge_page ? k_huge_page : 64);
+}
+}  // namespace
+
+void* allocate_buffer(std::size_t bytes) {
+    void* p = ::operator new(bytes, buffer_alignment(bytes));
+#ifdef MADV_HUGEPAGE
+    // Advice only: without transparent huge pages the buffer keeps 4 KB pages. errno is kept,
+    // so a refused advice leaves no trace for code that reads errno after its system calls.
+    if (bytes >= k_huge_page) {
+        const int saved = errno;
+        madvise(p, bytes / k_huge_page * k_huge_page, MADV_HUGEPAGE);
+        errno = saved;
+    }
+#endif
+    return p;
+}
+
+void free_buffer(void* p, std::size_t bytes) noexcept { ::operator delete(p, buffer_alignment(bytes)); }
 
 std::vector<int> Shape::dims() const {
     if (h == 1 && w == 1) return {c};

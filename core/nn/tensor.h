@@ -15,6 +15,12 @@
 
 namespace lm::nn {
 
+// Storage for FloatBuffer: 64-byte aligned; buffers of 2 MB and more are 2 MB aligned and
+// asked to live on transparent huge pages (madvise): page faults and TLB misses of the large
+// activations and weights (a 50 x 50 gd-length plan: 84 000 page faults before, 27 000 after).
+void* allocate_buffer(std::size_t bytes);
+void free_buffer(void* p, std::size_t bytes) noexcept;
+
 // 64-byte aligned storage: oneDNN's GEMM kernels round differently on differently aligned
 // buffers, and identical inputs must give bit-identical outputs.
 template <class T>
@@ -23,11 +29,8 @@ struct AlignedAllocator {
     AlignedAllocator() = default;
     template <class U>
     AlignedAllocator(const AlignedAllocator<U>&) {}
-    T* allocate(std::size_t n) {
-        void* p = ::operator new(n * sizeof(T), std::align_val_t(64));
-        return static_cast<T*>(p);
-    }
-    void deallocate(T* p, std::size_t) { ::operator delete(p, std::align_val_t(64)); }
+    T* allocate(std::size_t n) { return static_cast<T*>(allocate_buffer(n * sizeof(T))); }
+    void deallocate(T* p, std::size_t n) { free_buffer(p, n * sizeof(T)); }
     // resize(n) and FloatBuffer(n) leave new floats uninitialised: every tensor is written
     // before it is read, and zero-filling cost a memset of tens of MB whenever a batch grew.
     template <class U>
