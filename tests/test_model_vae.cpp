@@ -25,11 +25,12 @@ MatrixRf random_matrix(int rows, int cols, std::uint64_t seed, double scale = 1.
     return m;
 }
 
-VaeConfig small_config() {
+// 4 filters: NCHW throughout; 16: channel-blocked activations between the convolutions.
+VaeConfig small_config(int filters = 4) {
     VaeConfig c;
     c.width = c.height = 8;
     c.channels = 2;
-    c.filters = 4;
+    c.filters = filters;
     c.hidden = 16;
     c.latent = 3;
     return c;
@@ -84,11 +85,8 @@ TEST_CASE("28x28x1 latent-2 VAE builds and runs", "[model]") {
 }
 
 TEST_CASE("decoder VJP and JVP: u^T(Jv) = (J^T u)^T v and both match finite differences", "[model]") {
-    // 4 filters: NCHW throughout; 16: channel-blocked activations between the convolutions.
     const int filters = GENERATE(4, 16);
-    VaeConfig config = small_config();
-    config.filters = filters;
-    Vae vae(config, 7);
+    Vae vae(small_config(filters), 7);
     const MatrixRf z = random_matrix(5, 3, 11);
     const MatrixRf v = random_matrix(5, 3, 12);
     const MatrixRf u = random_matrix(5, vae.output_dim(), 13);
@@ -135,9 +133,7 @@ long forward_calls(const LayerProfile& profile) {
 
 TEST_CASE("vjp_kept equals vjp, and skips the forward pass only where every row is kept", "[model]") {
     const int filters = GENERATE(4, 16);
-    VaeConfig config = small_config();
-    config.filters = filters;
-    Vae vae(config, 7);
+    Vae vae(small_config(filters), 7);
     const MatrixRf z = random_matrix(10, 3, 31);
     const auto cache = vae.make_forward_cache(8);
     REQUIRE(cache);
@@ -256,9 +252,7 @@ TEST_CASE("vjp_kept over more than one 64-row chunk", "[model]") {
 }
 
 TEST_CASE("descent planners on the VAE take the same steps with and without kept forward passes", "[model]") {
-    VaeConfig config = small_config();
-    config.filters = 16;
-    const Vae vae(config, 9);
+    const Vae vae(small_config(16), 9);
     const Recomputing recomputing(vae);
     const MatrixRf ends = random_matrix(2, 3, 41, 2.0);
     PlanQuery query;
