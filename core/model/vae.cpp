@@ -155,13 +155,15 @@ void Vae::Impl::forward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::si
 }
 
 void Vae::Impl::backward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::size_t end, std::vector<Tensor>& acts,
-                         std::vector<Tensor>& bufs, const Tensor& dy, Tensor* dx, bool param_grads) {
+                         std::vector<Tensor>& bufs, const Tensor& dy, Tensor* dx, bool param_grads,
+                         const BackwardReplacement& replace) {
     if (bufs.size() < end + 1) bufs.resize(end + 1);
     const Tensor* grad = &dy;
     for (std::size_t i = end; i-- > 0;) {
         const bool need_dx = i > 0 || dx;
         const double t0 = g_profile ? now_seconds() : 0;
-        layers[i]->backward(acts[i], acts[i + 1], *grad, need_dx ? &bufs[i] : nullptr, param_grads);
+        if (!(replace && need_dx && !param_grads && replace(i, *grad, bufs[i])))
+            layers[i]->backward(acts[i], acts[i + 1], *grad, need_dx ? &bufs[i] : nullptr, param_grads);
         if (g_profile) g_profile->layers[layers[i].get()].backward += now_seconds() - t0;
         if (need_dx) grad = &bufs[i];
     }
@@ -357,7 +359,9 @@ MatrixRf Vae::jvp(const MatrixRf& z, const MatrixRf& v) const {
 // ---------------------------------------------------------------------------------------
 // Forward-pass reuse. With the weights fixed, the backward pass of a VJP needs from its forward
 // pass only the ReLU masks and the sigmoid's output: convolutions, dense layers, reshapes and
-// (evaluation) dropout need the weights and the shapes alone for their input gradients.
+// dropout need the weights and the shapes alone for their input gradients. (Dropout is the
+// identity here: its last forward was the decode that filled the slot, in evaluation mode; any
+// training since went through impl(), which made the slot stale.)
 
 namespace {
 
@@ -444,10 +448,9 @@ MatrixRf Vae::vjp_kept(const ForwardCache* base, const std::vector<int>& slots, 
     impl_->decoded_rows = 0;
     std::vector<std::unique_ptr<nn::Layer>>& layers = impl_->decoder;
     std::vector<Tensor>& acts = impl_->inference_acts;
-    std::vector<Tensor>& bufs = impl_->inference_grads;
     if (acts.size() < layers.size() + 1) acts.resize(layers.size() + 1);
-    if (bufs.size() < layers.size() + 1) bufs.resize(layers.size() + 1);
     MatrixRf out(z.rows(), latent_dim());
+    Tensor dz;
     for (Eigen::Index begin = 0; begin < z.rows(); begin += k_chunk) {
         const int n = int(std::min<Eigen::Index>(k_chunk, z.rows() - begin));
         const int* slot = slots.data() + begin;
@@ -458,38 +461,31 @@ MatrixRf Vae::vjp_kept(const ForwardCache* base, const std::vector<int>& slots, 
             acts[i + 1].channel_blocks = cache->blocked[i + 1];
         }
         for (int r = 0; r < n; ++r) acts.back().matrix().row(r) = cache->images.row(slot[r]);
-        load_rows(impl_->inference_grad, u, begin, n, impl_->input_shape());
-        const Tensor* grad = &impl_->inference_grad;
-        for (std::size_t i = layers.size(); i-- > 0;) {
-            nn::Layer& layer = *layers[i];
-            Tensor& dx = bufs[i];
-            if (cache->mask_offset[i] != k_no_mask) {  // ReLU: the kept mask for its output
-                LM_CHECK(grad->channel_blocks == acts[i + 1].channel_blocks, "vjp_kept: ReLU gradient layout");
-                dx.resize(n, layer.input_shape());
-                dx.channel_blocks = grad->channel_blocks;
-                const std::size_t size = static_cast<std::size_t>(layer.output_shape().size());
-                const std::size_t offset = cache->mask_offset[i];
-                // Two halves per row, so that one row (sequential planners) still uses two cores.
+        // Each ReLU passes the gradient where its kept mask is set.
+        auto kept_relu = [&](std::size_t i, const Tensor& dy, Tensor& dx) {
+            if (cache->mask_offset[i] == k_no_mask) return false;
+            LM_CHECK(dy.channel_blocks == acts[i + 1].channel_blocks, "vjp_kept: ReLU gradient layout");
+            dx.resize(n, layers[i]->input_shape());
+            dx.channel_blocks = dy.channel_blocks;
+            const std::size_t size = static_cast<std::size_t>(layers[i]->output_shape().size());
+            // Two halves per row, so that one row (sequential planners) still uses two cores.
 #pragma omp parallel for schedule(static)
-                for (int part = 0; part < 2 * n; ++part) {
-                    const int r = part / 2;
-                    const std::size_t from = part % 2 ? size / 2 : 0, to = part % 2 ? size : size / 2;
-                    const std::uint8_t* mask =
-                        cache->masks.data() + static_cast<std::size_t>(slot[r]) * cache->mask_bytes + offset;
-                    const float* g = grad->ptr() + static_cast<std::size_t>(r) * size;
-                    float* d = dx.ptr() + static_cast<std::size_t>(r) * size;
-                    for (std::size_t e = from; e < to; ++e) d[e] = mask[e] ? g[e] : 0.f;
-                }
-            } else if (layer.kind() == "dropout") {  // evaluation mode: identity
-                dx.resize(n, layer.input_shape());
-                dx.channel_blocks = grad->channel_blocks;
-                dx.data = grad->data;
-            } else {
-                layer.backward(acts[i], acts[i + 1], *grad, &dx, false);
+            for (int part = 0; part < 2 * n; ++part) {
+                const int r = part / 2;
+                const std::size_t from = part % 2 ? size / 2 : 0, to = part % 2 ? size : size / 2;
+                const std::uint8_t* mask = cache->masks.data() +
+                                           static_cast<std::size_t>(slot[r]) * cache->mask_bytes +
+                                           cache->mask_offset[i];
+                const float* g = dy.ptr() + static_cast<std::size_t>(r) * size;
+                float* d = dx.ptr() + static_cast<std::size_t>(r) * size;
+                for (std::size_t e = from; e < to; ++e) d[e] = mask[e] ? g[e] : 0.f;
             }
-            grad = &dx;
-        }
-        out.middleRows(begin, n) = grad->matrix();
+            return true;
+        };
+        load_rows(impl_->inference_grad, u, begin, n, impl_->input_shape());
+        Impl::backward(layers, layers.size(), acts, impl_->inference_grads, impl_->inference_grad, &dz, false,
+                       kept_relu);
+        out.middleRows(begin, n) = dz.matrix();
     }
     return out;
 }

@@ -4,6 +4,7 @@
 // caller-owned vectors so inference (locked by `mutex`) and training never share buffers.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -58,9 +59,12 @@ struct Vae::Impl {
     // Backward through layers[0..end) from dy (gradient w.r.t. acts[end]); writes dx when
     // non-null (gradient w.r.t. acts[0]). grads: caller-owned, one buffer per layer boundary,
     // kept across calls like acts (reallocating them cost page faults every step).
+    // replace, when set, is offered each layer's input gradient first (layer index, dy, dx) and
+    // returns true when it wrote dx itself (Vae::vjp_kept: ReLUs from kept masks).
+    using BackwardReplacement = std::function<bool(std::size_t, const nn::Tensor&, nn::Tensor&)>;
     static void backward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::size_t end,
                          std::vector<nn::Tensor>& acts, std::vector<nn::Tensor>& grads, const nn::Tensor& dy,
-                         nn::Tensor* dx, bool param_grads);
+                         nn::Tensor* dx, bool param_grads, const BackwardReplacement& replace = {});
 
     // Encoder pass: acts (trunk) plus mu and logvar.
     void encode_pass(std::vector<nn::Tensor>& acts, nn::Tensor& mu, nn::Tensor& logvar, const nn::Pass& pass);

@@ -125,8 +125,8 @@ private:
 
     // Descends the given middle points at once (their neighbours must not be among them): one
     // batched VJP, then up to 3 backtracking rounds of two trial steps each, each round decoding
-    // every still-pending candidate in one call. x holds g(z) for every row and is updated with each accepted point, so the
-    // neighbours' images are never decoded again.
+    // every still-pending candidate in one call. x holds g(z) for every row and is updated with
+    // each accepted point, so the neighbours' images are never decoded again.
     static void update_points(const LatentDecoder& decoder, LatentDecoder::ForwardCache* cache,
                               const std::vector<int>& index, MatrixRf& z, MatrixRf& x, std::vector<double>& trial_step) {
         const int m = static_cast<int>(index.size());
