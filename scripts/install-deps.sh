@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Installs the Debian packages latentmap builds with; does nothing when all are present.
+# ocl-icd-opencl-dev: Debian's oneDNN is built with the OpenCL GPU runtime, so its CMake config
+# asks for OpenCL; libdnnl-dev only recommends it, and recommends are not installed here.
 set -euo pipefail
 packages=(build-essential cmake pkg-config git ccache
-          libeigen3-dev libdnnl-dev libopencv-dev libosmesa6-dev libpng-dev zlib1g-dev
+          libeigen3-dev libdnnl-dev ocl-icd-opencl-dev libopencv-dev libosmesa6-dev libpng-dev zlib1g-dev
           catch2 libfreetype-dev fonts-dejavu-core nlohmann-json3-dev libcli11-dev libssl-dev)
 missing=()
 for p in "${packages[@]}"; do
