@@ -33,6 +33,50 @@ MatrixRf random_matrix(int rows, int cols, std::mt19937& random, float scale) {
     return m;
 }
 
+// Passes every call through to the decoder, counting rows and wall time of its decodes and VJPs:
+// what a plan's time is made of (decoded rows × cost per row, VJP rows × cost per row).
+class CountingDecoder : public LatentDecoder {
+public:
+    explicit CountingDecoder(const LatentDecoder& decoder) : decoder_(decoder) {}
+    int latent_dim() const override { return decoder_.latent_dim(); }
+    int output_dim() const override { return decoder_.output_dim(); }
+    MatrixRf decode(const MatrixRf& z) const override {
+        decode_rows += z.rows();
+        ++decode_calls;
+        return timed(decode_s, [&] { return decoder_.decode(z); });
+    }
+    MatrixRf vjp(const MatrixRf& z, const MatrixRf& u) const override {
+        vjp_rows += z.rows();
+        return timed(vjp_s, [&] { return decoder_.vjp(z, u); });
+    }
+    MatrixRf jvp(const MatrixRf& z, const MatrixRf& v) const override { return decoder_.jvp(z, v); }
+    int max_kept_rows() const override { return decoder_.max_kept_rows(); }
+    std::unique_ptr<ForwardCache> make_forward_cache(int slots) const override {
+        return decoder_.make_forward_cache(slots);
+    }
+    bool keep_decoded(ForwardCache& cache, int row, int slot) const override {
+        return decoder_.keep_decoded(cache, row, slot);
+    }
+    MatrixRf vjp_kept(const ForwardCache* cache, const std::vector<int>& slots, const MatrixRf& z,
+                      const MatrixRf& u) const override {
+        vjp_rows += z.rows();
+        return timed(vjp_s, [&] { return decoder_.vjp_kept(cache, slots, z, u); });
+    }
+
+    mutable long decode_rows = 0, decode_calls = 0, vjp_rows = 0;
+    mutable double decode_s = 0, vjp_s = 0;
+
+private:
+    template <typename F>
+    static MatrixRf timed(double& total, F&& f) {
+        const auto start = Clock::now();
+        MatrixRf result = f();
+        total += std::chrono::duration<double>(Clock::now() - start).count();
+        return result;
+    }
+    const LatentDecoder& decoder_;
+};
+
 // One line per measurement as soon as it is taken (stderr), so a slow machine shows progress.
 void note(bool json, const char* what, double value, const char* unit) {
     if (!json) std::fprintf(stderr, "  ... %-28s %10.3f %s\n", what, value, unit);
@@ -64,7 +108,9 @@ nlohmann::json bench_plan(bool json) {
     const double vjp_single =
         time_seconds([&] { vae.vjp(MatrixRf(latents.topRows(1)), MatrixRf::Ones(1, vae.output_dim())); }, 20);
     note(json, "vjp one image", 1000 * vjp_single, "ms");
-    const double gd_length = time_seconds([&] { length_sweeps = make_planner("gd-length", options)->plan(vae, query).sweeps; });
+    const CountingDecoder counted(vae);
+    const double gd_length =
+        time_seconds([&] { length_sweeps = make_planner("gd-length", options)->plan(counted, query).sweeps; });
     note(json, "gd-length 50x50", gd_length, "s");
     PlannerOptions sequential = options;
     sequential.sequential = true;
@@ -108,6 +154,11 @@ nlohmann::json bench_plan(bool json) {
         {"vjp_ms_single", 1000 * vjp_single},
         {"gd_length_50x50_s", gd_length},
         {"gd_length_sweeps", length_sweeps},
+        {"gd_length_decoded_rows", counted.decode_rows},
+        {"gd_length_decode_calls", counted.decode_calls},
+        {"gd_length_decode_s", counted.decode_s},
+        {"gd_length_vjp_rows", counted.vjp_rows},
+        {"gd_length_vjp_s", counted.vjp_s},
         {"gd_length_sequential_50x50_s", gd_length_sequential},
         {"gd_length_sequential_sweeps", sequential_sweeps},
         {"gd_energy_50x50_s", gd_energy},
@@ -127,6 +178,9 @@ nlohmann::json bench_plan(bool json) {
         std::printf("  decode, one image          %8.2f ms\n", 1000 * decode_single);
         std::printf("  vjp, one image             %8.2f ms\n", 1000 * vjp_single);
         std::printf("  gd-length 50 pts x %2d sw   %8.2f s    (target < 2 s)\n", length_sweeps, gd_length);
+        std::printf("    of which decodes          %8.2f s    (%ld rows in %ld calls)\n", counted.decode_s,
+                    counted.decode_rows, counted.decode_calls);
+        std::printf("    of which VJPs             %8.2f s    (%ld rows)\n", counted.vjp_s, counted.vjp_rows);
         std::printf("  gd-length, 1 point/call x %2d %5.2f s    (same updates, no wavefront)\n", sequential_sweeps,
                     gd_length_sequential);
         std::printf("  gd-energy 50 pts x %2d sw   %8.2f s\n", energy_sweeps, gd_energy);
