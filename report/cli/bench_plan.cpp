@@ -112,6 +112,10 @@ nlohmann::json bench_plan(bool json) {
     const double gd_length =
         time_seconds([&] { length_sweeps = make_planner("gd-length", options)->plan(counted, query).sweeps; });
     note(json, "gd-length 50x50", gd_length, "s");
+    // The same plan again: what a process that plans more than once (benchmark, demo) pays once
+    // oneDNN has built its kernels for every batch size and the buffers have grown.
+    const double gd_length_again = time_seconds([&] { make_planner("gd-length", options)->plan(vae, query); });
+    note(json, "gd-length 50x50, second plan", gd_length_again, "s");
     PlannerOptions sequential = options;
     sequential.sequential = true;
     const double gd_length_sequential =
@@ -154,6 +158,7 @@ nlohmann::json bench_plan(bool json) {
         {"vjp_ms_single", 1000 * vjp_single},
         {"gd_length_50x50_s", gd_length},
         {"gd_length_sweeps", length_sweeps},
+        {"gd_length_50x50_second_s", gd_length_again},
         {"gd_length_decoded_rows", counted.decode_rows},
         {"gd_length_decode_calls", counted.decode_calls},
         {"gd_length_decode_s", counted.decode_s},
@@ -181,6 +186,7 @@ nlohmann::json bench_plan(bool json) {
         std::printf("    of which decodes          %8.2f s    (%ld rows in %ld calls)\n", counted.decode_s,
                     counted.decode_rows, counted.decode_calls);
         std::printf("    of which VJPs             %8.2f s    (%ld rows)\n", counted.vjp_s, counted.vjp_rows);
+        std::printf("  gd-length, the same again  %8.2f s    (second plan in this process)\n", gd_length_again);
         std::printf("  gd-length, 1 point/call x %2d %5.2f s    (same updates, no wavefront)\n", sequential_sweeps,
                     gd_length_sequential);
         std::printf("  gd-energy 50 pts x %2d sw   %8.2f s\n", energy_sweeps, gd_energy);
