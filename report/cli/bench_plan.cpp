@@ -43,11 +43,15 @@ public:
     MatrixRf decode(const MatrixRf& z) const override {
         decode_rows += z.rows();
         ++decode_calls;
-        return timed(decode_s, [&] { return decoder_.decode(z); });
+        MatrixRf x;
+        decode_s += time_seconds([&] { x = decoder_.decode(z); });
+        return x;
     }
     MatrixRf vjp(const MatrixRf& z, const MatrixRf& u) const override {
         vjp_rows += z.rows();
-        return timed(vjp_s, [&] { return decoder_.vjp(z, u); });
+        MatrixRf g;
+        vjp_s += time_seconds([&] { g = decoder_.vjp(z, u); });
+        return g;
     }
     MatrixRf jvp(const MatrixRf& z, const MatrixRf& v) const override { return decoder_.jvp(z, v); }
     int max_kept_rows() const override { return decoder_.max_kept_rows(); }
@@ -60,20 +64,15 @@ public:
     MatrixRf vjp_kept(const ForwardCache* cache, const std::vector<int>& slots, const MatrixRf& z,
                       const MatrixRf& u) const override {
         vjp_rows += z.rows();
-        return timed(vjp_s, [&] { return decoder_.vjp_kept(cache, slots, z, u); });
+        MatrixRf g;
+        vjp_s += time_seconds([&] { g = decoder_.vjp_kept(cache, slots, z, u); });
+        return g;
     }
 
     mutable long decode_rows = 0, decode_calls = 0, vjp_rows = 0;
     mutable double decode_s = 0, vjp_s = 0;
 
 private:
-    template <typename F>
-    static MatrixRf timed(double& total, F&& f) {
-        const auto start = Clock::now();
-        MatrixRf result = f();
-        total += std::chrono::duration<double>(Clock::now() - start).count();
-        return result;
-    }
     const LatentDecoder& decoder_;
 };
 
@@ -112,7 +111,7 @@ nlohmann::json bench_plan(bool json) {
     const double gd_length =
         time_seconds([&] { length_sweeps = make_planner("gd-length", options)->plan(counted, query).sweeps; });
     note(json, "gd-length 50x50", gd_length, "s");
-    // The same plan again: what a process that plans more than once (benchmark, demo) pays once
+    // The same plan again, on the same model: what `latentmap benchmark` pays per plan once
     // oneDNN has built its kernels for every batch size and the buffers have grown.
     const double gd_length_again = time_seconds([&] { make_planner("gd-length", options)->plan(vae, query); });
     note(json, "gd-length 50x50, second plan", gd_length_again, "s");
