@@ -7,6 +7,7 @@
 
 #include "core/common/error.h"
 #include "core/common/files.h"
+#include "core/model/affine_pieces.h"
 #include "core/model/checkpoint.h"
 #include "core/model/vae.h"
 #include "core/model/vae_impl.h"
@@ -291,6 +292,163 @@ TEST_CASE("descent planners on the VAE take the same steps with and without kept
         REQUIRE(kept.length_history.size() == plain.length_history.size());
         CHECK(kept.length_history.back() == Approx(plain.length_history.back()).epsilon(1e-5));
     }
+}
+
+namespace {
+
+// The head Dense → ReLU → Dense in double precision, straight from the weights.
+struct PlainHead {
+    int latent = 3, hidden = 70, units = 1100;  // 70: two key words; 1100: a partial output block
+    std::vector<float> w1, b1, w2t, b2;
+    explicit PlainHead(std::uint64_t seed) {
+        nn::Rng rng(seed);
+        auto draw = [&](std::size_t size, double scale) {
+            std::vector<float> v(size);
+            for (float& x : v) x = float(scale * rng.normal());
+            return v;
+        };
+        w1 = draw(std::size_t(hidden) * latent, 1.0);
+        b1 = draw(hidden, 0.5);
+        w2t = draw(std::size_t(hidden) * units, 0.2);
+        b2 = draw(units, 0.1);
+    }
+    AffineHead head() const { return {w1.data(), b1.data(), w2t.data(), b2.data(), latent, hidden, units}; }
+    std::vector<std::uint8_t> active(const MatrixRf& z) const {
+        std::vector<std::uint8_t> a(std::size_t(z.rows()) * hidden);
+        for (Eigen::Index r = 0; r < z.rows(); ++r)
+            for (int k = 0; k < hidden; ++k) a[std::size_t(r) * hidden + k] = pre(z, r, k) > 0;
+        return a;
+    }
+    double pre(const MatrixRf& z, Eigen::Index r, int k) const {
+        double h = b1[k];
+        for (int d = 0; d < latent; ++d) h += double(w1[std::size_t(k) * latent + d]) * z(r, d);
+        return h;
+    }
+    Eigen::MatrixXd forward(const MatrixRf& z) const {
+        Eigen::MatrixXd y(z.rows(), units);
+        for (Eigen::Index r = 0; r < z.rows(); ++r)
+            for (int j = 0; j < units; ++j) {
+                double sum = b2[j];
+                for (int k = 0; k < hidden; ++k) sum += double(w2t[std::size_t(k) * units + j]) * std::max(0.0, pre(z, r, k));
+                y(r, j) = sum;
+            }
+        return y;
+    }
+    // dz = J^T dy, J = W2 diag(active) W1.
+    Eigen::MatrixXd backward(const MatrixRf& z, const MatrixRf& dy) const {
+        Eigen::MatrixXd dz = Eigen::MatrixXd::Zero(z.rows(), latent);
+        for (Eigen::Index r = 0; r < z.rows(); ++r)
+            for (int k = 0; k < hidden; ++k) {
+                if (!(pre(z, r, k) > 0)) continue;
+                double g = 0;
+                for (int j = 0; j < units; ++j) g += double(w2t[std::size_t(k) * units + j]) * dy(r, j);
+                for (int d = 0; d < latent; ++d) dz(r, d) += g * w1[std::size_t(k) * latent + d];
+            }
+        return dz;
+    }
+};
+
+double relative_error(const MatrixRf& got, const Eigen::MatrixXd& want) {
+    return (got.cast<double>() - want).norm() / want.norm();
+}
+
+}  // namespace
+
+TEST_CASE("affine pieces: the dense head's output and gradient, whatever the table held before", "[model]") {
+    const PlainHead plain(51);
+    const AffineHead head = plain.head();
+    AffinePieces pieces(4);
+    // Points along a line meet patterns one or a few units apart (entries derived from their
+    // neighbours); far points are summed from the weights. 4 entries: most calls evict.
+    const MatrixRf ends = random_matrix(2, plain.latent, 52, 2.0);
+    const MatrixRf far = random_matrix(6, plain.latent, 53, 2.0);
+    MatrixRf line(300, plain.latent);
+    for (int i = 0; i < 300; ++i) line.row(i) = ends.row(0) + (ends.row(1) - ends.row(0)) * (i / 299.0f);
+    int patterns = 1;
+    const std::vector<std::uint8_t> line_active = plain.active(line);
+    for (int i = 1; i < 300; ++i)
+        patterns += !std::equal(line_active.begin() + (i - 1) * plain.hidden, line_active.begin() + i * plain.hidden,
+                                line_active.begin() + i * plain.hidden);
+    INFO("patterns along the line: " << patterns);
+    CHECK(patterns > 8);
+    auto run = [&](const MatrixRf& z) {
+        const std::vector<std::uint8_t> active = plain.active(z);
+        MatrixRf y(z.rows(), plain.units);
+        pieces.forward(head, int(z.rows()), z.data(), active.data(), y.data());
+        CHECK(pieces.size() <= 4);
+        return y;
+    };
+    const MatrixRf first_far = run(far.topRows(3));
+    CHECK(relative_error(first_far, plain.forward(far.topRows(3))) < 1e-5);
+    for (int i = 0; i < 300; i += 3) {
+        const MatrixRf z = line.middleRows(i, 3);
+        CHECK(relative_error(run(z), plain.forward(z)) < 1e-5);
+    }
+    // The far points again, after a long chain of updates and evictions: still the plain values.
+    const MatrixRf again = run(far.topRows(3));
+    CHECK(relative_error(again, plain.forward(far.topRows(3))) < 1e-5);
+    CHECK(relative_error(run(far.bottomRows(3)), plain.forward(far.bottomRows(3))) < 1e-5);
+
+    // Gradients for rows whose patterns are in the table; false when one is not.
+    const MatrixRf z = line.middleRows(100, 3);
+    run(z);
+    const MatrixRf dy = random_matrix(3, plain.units, 54);
+    const std::vector<std::uint8_t> active = plain.active(z);
+    const std::uint8_t* rows[3] = {active.data(), active.data() + plain.hidden, active.data() + 2 * plain.hidden};
+    MatrixRf dz(3, plain.latent);
+    REQUIRE(pieces.backward(head, 3, rows, dy.data(), dz.data()));
+    CHECK(relative_error(dz, plain.backward(z, dy)) < 1e-5);
+    const std::vector<std::uint8_t> far_active = plain.active(far.topRows(1));
+    const std::uint8_t* far_rows[1] = {far_active.data()};
+    dz.setConstant(7.f);
+    CHECK_FALSE(pieces.backward(head, 1, far_rows, dy.data(), dz.data()));
+    CHECK(dz(0, 0) == 7.f);
+    pieces.clear();
+    CHECK(pieces.size() == 0);
+}
+
+TEST_CASE("decode_cached equals decode, and vjp_kept then uses the same pieces", "[model]") {
+    Vae vae(small_config(16), 23);
+    const auto cache = vae.make_forward_cache(64);
+    REQUIRE(cache);
+    const MatrixRf z = random_matrix(40, 3, 61);
+    const MatrixRf plain = vae.decode(z);
+    const MatrixRf cached = vae.decode_cached(cache.get(), z);
+    CHECK((cached - plain).norm() <= 1e-5f * plain.norm());
+    // Another order, after the table is full of other patterns: the same images.
+    MatrixRf reversed = z.colwise().reverse();
+    vae.decode_cached(cache.get(), random_matrix(64, 3, 62));
+    vae.decode_cached(cache.get(), random_matrix(64, 3, 63));
+    const MatrixRf cached_reversed = vae.decode_cached(cache.get(), reversed);
+    CHECK((cached_reversed.colwise().reverse() - plain).norm() <= 1e-5f * plain.norm());
+    CHECK(vae.decode_cached(nullptr, z) == plain);
+
+    // Kept rows of a decode_cached call: the VJP skips the forward pass and the head's layers.
+    const MatrixRf again = vae.decode_cached(cache.get(), z.topRows(10));
+    std::vector<int> slots;
+    for (int r = 0; r < 10; ++r) {
+        REQUIRE(vae.keep_decoded(*cache, r, r));
+        slots.push_back(r);
+    }
+    const MatrixRf u = random_matrix(10, vae.output_dim(), 64);
+    LayerProfile profile;
+    set_layer_profile(&profile);
+    const MatrixRf kept = vae.vjp_kept(cache.get(), slots, z.topRows(10), u);
+    set_layer_profile(nullptr);
+    CHECK(forward_calls(profile) == 0);
+    const MatrixRf expected = vae.vjp(z.topRows(10), u);
+    CHECK((kept - expected).norm() <= 1e-5f * expected.norm());
+    long head_backward = 0;
+    auto& layers = vae.impl().decoder;
+    for (int i = 0; i < 4; ++i) head_backward += profile.layers.count(layers[i].get());
+    CHECK(head_backward == 0);
+
+    // New weights: the table is rebuilt from them.
+    for (auto& [name, p] : vae.impl().named_parameters())
+        if (name.find("dense") != std::string::npos) p->value.array() *= 1.5f;
+    const MatrixRf scaled = vae.decode(z);
+    CHECK((scaled - plain).norm() > 1e-3f * plain.norm());
+    CHECK((vae.decode_cached(cache.get(), z) - scaled).norm() <= 1e-5f * scaled.norm());
 }
 
 TEST_CASE("checkpoint round trip gives a bit-identical decode", "[model]") {

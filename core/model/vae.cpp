@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "core/common/error.h"
+#include "core/model/affine_pieces.h"
 #include "core/model/vae_impl.h"
 
 namespace lm {
@@ -140,10 +141,10 @@ double now_seconds() {
 
 void set_layer_profile(LayerProfile* profile) { g_profile = profile; }
 
-void Vae::Impl::forward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::size_t end, std::vector<Tensor>& acts,
-                        const Pass& pass) {
+void Vae::Impl::forward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::size_t begin, std::size_t end,
+                        std::vector<Tensor>& acts, const Pass& pass) {
     if (acts.size() < end + 1) acts.resize(end + 1);
-    for (std::size_t i = 0; i < end; ++i) {
+    for (std::size_t i = begin; i < end; ++i) {
         const double t0 = g_profile ? now_seconds() : 0;
         layers[i]->forward(acts[i], acts[i + 1], pass);
         if (g_profile) {
@@ -154,13 +155,13 @@ void Vae::Impl::forward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::si
     }
 }
 
-void Vae::Impl::backward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::size_t end, std::vector<Tensor>& acts,
-                         std::vector<Tensor>& bufs, const Tensor& dy, Tensor* dx, bool param_grads,
-                         const BackwardReplacement& replace) {
+void Vae::Impl::backward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::size_t begin, std::size_t end,
+                         std::vector<Tensor>& acts, std::vector<Tensor>& bufs, const Tensor& dy, Tensor* dx,
+                         bool param_grads, const BackwardReplacement& replace) {
     if (bufs.size() < end + 1) bufs.resize(end + 1);
     const Tensor* grad = &dy;
-    for (std::size_t i = end; i-- > 0;) {
-        const bool need_dx = i > 0 || dx;
+    for (std::size_t i = end; i-- > begin;) {
+        const bool need_dx = i > begin || dx;
         const double t0 = g_profile ? now_seconds() : 0;
         if (!(replace && need_dx && !param_grads && replace(i, *grad, bufs[i])))
             layers[i]->backward(acts[i], acts[i + 1], *grad, need_dx ? &bufs[i] : nullptr, param_grads);
@@ -374,10 +375,38 @@ struct VaeForwardCache : LatentDecoder::ForwardCache {
     std::vector<std::uint8_t> masks;       // slots x mask_bytes: 1 where the ReLU output is > 0
     MatrixRf images, points;               // slots x output_dim, slots x latent
     std::vector<char> full;                // per slot
+    std::unique_ptr<AffinePieces> pieces;  // decode_cached's table; null without a dense head
     int slots() const { return static_cast<int>(full.size()); }
 };
 
 constexpr std::size_t k_no_mask = static_cast<std::size_t>(-1);
+
+// The decoder's first layers, Dense → ReLU → Dropout → Dense, are what AffinePieces replaces:
+// acts[k_head_layers] is the second Dense's output, and acts[2] the hidden ReLU's.
+constexpr std::size_t k_head_layers = 4;
+constexpr int k_pieces = 128;  // patterns kept per cache (576 KB each in the thesis VAE)
+
+bool has_affine_head(const std::vector<std::unique_ptr<nn::Layer>>& layers) {
+    return layers.size() > k_head_layers && layers[0]->kind() == "dense" && layers[1]->kind() == "relu" &&
+           layers[2]->kind() == "dropout" && layers[3]->kind() == "dense";
+}
+
+// requires: has_affine_head, and the decoder's inference weights kept.
+AffineHead affine_head(const std::vector<std::unique_ptr<nn::Layer>>& layers) {
+    const auto first = layers[0]->parameters(), second = layers[3]->parameters();
+    const float* w2t = dynamic_cast<const nn::Dense&>(*layers[3]).inference_weights();
+    LM_CHECK(w2t, "affine_head: the inference weights are not kept");
+    return {first[0]->value.ptr(),        first[1]->value.ptr(), w2t, second[1]->value.ptr(),
+            layers[0]->input_shape().size(), layers[0]->output_shape().size(), layers[3]->output_shape().size()};
+}
+
+// Empties every slot and the table when the weights changed since the cache was last filled.
+void refresh(VaeForwardCache& cache, std::uint64_t weights_version) {
+    if (cache.weights_version == weights_version) return;
+    std::fill(cache.full.begin(), cache.full.end(), 0);
+    if (cache.pieces) cache.pieces->clear();
+    cache.weights_version = weights_version;
+}
 
 }  // namespace
 
@@ -396,7 +425,48 @@ std::unique_ptr<LatentDecoder::ForwardCache> Vae::make_forward_cache(int slots) 
     cache->images.resize(slots, output_dim());
     cache->points.resize(slots, latent_dim());
     cache->full.assign(slots, 0);
+    if (has_affine_head(impl_->decoder)) cache->pieces = std::make_unique<AffinePieces>(k_pieces);
     return cache;
+}
+
+MatrixRf Vae::decode_cached(ForwardCache* base, const MatrixRf& z) const {
+    auto* cache = dynamic_cast<VaeForwardCache*>(base);
+    LM_CHECK(!base || (cache && cache->owner == impl_->id), "decode_cached: cache of another decoder");
+    if (!cache || !cache->pieces) return decode(z);
+    LM_CHECK(z.cols() == latent_dim(), "decode_cached: z.cols() != latent");
+    std::lock_guard lock(impl_->mutex);
+    impl_->keep_decoder_weights();
+    refresh(*cache, impl_->weights_version);
+    std::vector<std::unique_ptr<nn::Layer>>& layers = impl_->decoder;
+    const AffineHead head = affine_head(layers);
+    MatrixRf out(z.rows(), output_dim());
+    std::vector<Tensor>& acts = impl_->inference_acts;
+    if (acts.size() < layers.size() + 1) acts.resize(layers.size() + 1);
+    impl_->decoded_rows = 0;
+    std::vector<std::uint8_t> active;
+    for (Eigen::Index begin = 0; begin < z.rows(); begin += k_chunk) {
+        const int n = int(std::min<Eigen::Index>(k_chunk, z.rows() - begin));
+        load_rows(acts[0], z, begin, n, impl_->latent_shape());
+        Impl::forward(layers, 0, k_head_layers - 1, acts, Pass{});  // the hidden units, for their pattern
+        const double t0 = g_profile ? now_seconds() : 0;
+        const float* hidden = acts[2].ptr();
+        active.resize(acts[2].size());
+        for (std::size_t e = 0; e < active.size(); ++e) active[e] = hidden[e] > 0.f;
+        Tensor& y = acts[k_head_layers];
+        y.resize(n, layers[k_head_layers - 1]->output_shape());
+        y.channel_blocks = false;
+        cache->pieces->forward(head, n, acts[0].ptr(), active.data(), y.ptr());
+        if (g_profile) {
+            auto& e = g_profile->layers[layers[k_head_layers - 1].get()];
+            e.forward += now_seconds() - t0;
+            ++e.calls;
+        }
+        Impl::forward(layers, k_head_layers, layers.size(), acts, Pass{});
+        out.middleRows(begin, n) = acts.back().matrix();
+        impl_->decoded_begin = begin;
+        impl_->decoded_rows = n;
+    }
+    return out;
 }
 
 bool Vae::keep_decoded(ForwardCache& base, int row, int slot) const {
@@ -407,10 +477,7 @@ bool Vae::keep_decoded(ForwardCache& base, int row, int slot) const {
     cache->full[slot] = 0;
     const Eigen::Index local = row - impl_->decoded_begin;
     if (local < 0 || local >= impl_->decoded_rows) return false;
-    if (cache->weights_version != impl_->weights_version) {  // kept under older weights: stale
-        std::fill(cache->full.begin(), cache->full.end(), 0);
-        cache->weights_version = impl_->weights_version;
-    }
+    refresh(*cache, impl_->weights_version);  // slots kept under older weights are stale
     const std::vector<Tensor>& acts = impl_->inference_acts;
     cache->blocked.resize(impl_->decoder.size() + 1);
     for (std::size_t i = 0; i < cache->blocked.size(); ++i) cache->blocked[i] = acts[i].channel_blocks;
@@ -483,8 +550,24 @@ MatrixRf Vae::vjp_kept(const ForwardCache* base, const std::vector<int>& slots, 
             return true;
         };
         load_rows(impl_->inference_grad, u, begin, n, impl_->input_shape());
-        Impl::backward(layers, layers.size(), acts, impl_->inference_grads, impl_->inference_grad, &dz, false,
-                       kept_relu);
+        if (cache->pieces) {
+            // Down to the dense head's output, then through its affine pieces when the table has
+            // every row's pattern (rows decoded by decode_cached), else through its layers.
+            Tensor& head_grad = impl_->inference_next;
+            Impl::backward(layers, k_head_layers, layers.size(), acts, impl_->inference_grads, impl_->inference_grad,
+                           &head_grad, false, kept_relu);
+            std::vector<const std::uint8_t*> active(n);
+            for (int r = 0; r < n; ++r)
+                active[r] = cache->masks.data() + static_cast<std::size_t>(slot[r]) * cache->mask_bytes +
+                            cache->mask_offset[1];
+            dz.resize(n, impl_->latent_shape());
+            if (!cache->pieces->backward(affine_head(layers), n, active.data(), head_grad.ptr(), dz.ptr()))
+                Impl::backward(layers, 0, k_head_layers, acts, impl_->inference_grads, head_grad, &dz, false,
+                               kept_relu);
+        } else {
+            Impl::backward(layers, layers.size(), acts, impl_->inference_grads, impl_->inference_grad, &dz, false,
+                           kept_relu);
+        }
         out.middleRows(begin, n) = dz.matrix();
     }
     return out;

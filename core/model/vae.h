@@ -60,6 +60,9 @@ public:
     // about 0.25 MB in the thesis VAE. The rows of a decode's last 64-row chunk can be kept.
     int max_kept_rows() const override;  // 64
     std::unique_ptr<ForwardCache> make_forward_cache(int slots) const override;
+    // Through the cache's table of the dense head's affine pieces (core/model/affine_pieces.h),
+    // up to 128 patterns (74 MB in the thesis VAE); vjp_kept then uses them too.
+    MatrixRf decode_cached(ForwardCache* cache, const MatrixRf& z) const override;
     bool keep_decoded(ForwardCache& cache, int row, int slot) const override;
     MatrixRf vjp_kept(const ForwardCache* cache, const std::vector<int>& slots, const MatrixRf& z,
                       const MatrixRf& u) const override;

@@ -55,6 +55,11 @@ struct Vae::Impl {
 
     // acts[0] must hold the input; on return acts[i+1] is the output of layers[i], i < end.
     static void forward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::size_t end,
+                        std::vector<nn::Tensor>& acts, const nn::Pass& pass) {
+        forward(layers, 0, end, acts, pass);
+    }
+    // Layers [begin, end) only: acts[begin] must hold their input.
+    static void forward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::size_t begin, std::size_t end,
                         std::vector<nn::Tensor>& acts, const nn::Pass& pass);
     // Backward through layers[0..end) from dy (gradient w.r.t. acts[end]); writes dx when
     // non-null (gradient w.r.t. acts[0]). grads: caller-owned, one buffer per layer boundary,
@@ -63,6 +68,12 @@ struct Vae::Impl {
     // returns true when it wrote dx itself (Vae::vjp_kept: ReLUs from kept masks).
     using BackwardReplacement = std::function<bool(std::size_t, const nn::Tensor&, nn::Tensor&)>;
     static void backward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::size_t end,
+                         std::vector<nn::Tensor>& acts, std::vector<nn::Tensor>& grads, const nn::Tensor& dy,
+                         nn::Tensor* dx, bool param_grads, const BackwardReplacement& replace = {}) {
+        backward(layers, 0, end, acts, grads, dy, dx, param_grads, replace);
+    }
+    // Layers [begin, end) only: dx is then the gradient w.r.t. acts[begin].
+    static void backward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::size_t begin, std::size_t end,
                          std::vector<nn::Tensor>& acts, std::vector<nn::Tensor>& grads, const nn::Tensor& dy,
                          nn::Tensor* dx, bool param_grads, const BackwardReplacement& replace = {});
 

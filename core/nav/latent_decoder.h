@@ -49,12 +49,20 @@ public:
         (void)slots;
         return nullptr;
     }
-    // Keeps the forward state of row `row` of the latest decode() call in `slot`, replacing
+    // Keeps the forward state of row `row` of the latest decode (or decode_cached) call in `slot`, replacing
     // what the slot held. ensures: false, and the slot emptied, when that state is gone (another
     // call came in between, or the decoder keeps only part of a large batch).
     virtual bool keep_decoded(ForwardCache& cache, int row, int slot) const {
         (void)cache, (void)row, (void)slot;
         return false;
+    }
+    // = decode(z), up to rounding. A decoder may keep in the cache what makes decodes of nearby
+    // points cheaper (the Vae: its dense head's affine pieces); the last bits may then depend on
+    // the calls before, the same calls giving the same numbers. requires: cache is null or from
+    // this decoder.
+    virtual MatrixRf decode_cached(ForwardCache* cache, const MatrixRf& z) const {
+        (void)cache;
+        return decode(z);
     }
     // = vjp(z, u). requires: cache is null or from this decoder; slots.size() == z.rows(), each
     // a slot of the cache or -1. When every row's slot holds exactly z.row(i), with the weights

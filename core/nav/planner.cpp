@@ -36,6 +36,8 @@ private:
 // total decoded length never increases. Per point: one VJP, and trial steps decoded two at a
 // time; the neighbours' images are kept from earlier updates, and so is each point's forward
 // pass, which its next VJP reuses when the decoder offers that (LatentDecoder::ForwardCache).
+// Decodes go through that cache too (decode_cached): neighbouring trials share most of a
+// decoder's state (the Vae's dense head, 534 patterns in 6 000 rows of the demo's case1).
 //
 // The sweeps run as a wavefront (Lamport's hyperplane method): the update of point j in sweep s
 // reads point j−1 of sweep s and point j+1 of sweep s−1, so every update with the same j + 2s
@@ -50,11 +52,11 @@ public:
         const int n = options_.points;
         PlanResult result;
         MatrixRf z = straight_path(query.from, query.to, n);
-        MatrixRf x = decoder.decode(z);
-        result.length_history.push_back(polyline_length(x));
         // Slot i keeps the forward pass of point i's latest decode, for its next VJP. No decode
         // call here has more than n rows (the wavefront is at most n/2 points wide, two trials each).
         const std::unique_ptr<LatentDecoder::ForwardCache> cache = forward_cache_for(decoder, n);
+        MatrixRf x = decoder.decode_cached(cache.get(), z);
+        result.length_history.push_back(polyline_length(x));
         if (cache)
             for (int i = 1; i + 1 < n; ++i) decoder.keep_decoded(*cache, i, i);
         if (n > 2 && options_.sweeps > 0) {
@@ -166,7 +168,7 @@ private:
                 candidate.row(2 * p) = zi.row(r) - static_cast<float>(t[r] * scale[r]) * grad.row(r);
                 candidate.row(2 * p + 1) = zi.row(r) - static_cast<float>(0.5 * t[r] * scale[r]) * grad.row(r);
             }
-            const MatrixRf image = decoder.decode(candidate);
+            const MatrixRf image = decoder.decode_cached(cache, candidate);
             std::vector<int> still;
             for (size_t p = 0; p < pending.size(); ++p) {
                 const int r = pending[p], i = index[r];
@@ -236,6 +238,8 @@ public:
         double energy = polyline_energy(x);
         result.energy_history.push_back(energy);
         // Slot i keeps the forward pass of point i's latest decode, for the next sweep's VJP.
+        // Decodes here do not go through decode_cached: every sweep moves every point, so most
+        // would meet new affine pieces (6 random bench pairs: 5.8 s that way against 3.4 s).
         const std::unique_ptr<LatentDecoder::ForwardCache> cache = forward_cache_for(decoder, n);
         std::vector<int> slots;
         for (int i = 1; i + 1 < n; ++i) {

@@ -153,6 +153,7 @@ public:
     // keeps it for its inference calls and drops it in Vae::impl(), the way to its weights).
     void keep_inference_weights();
     void drop_inference_weights();
+    const float* inference_weights() const { return transposed_.empty() ? nullptr : transposed_.data(); }
 
     struct Engine;
 

@@ -47,6 +47,13 @@ public:
         decode_s += time_seconds([&] { x = decoder_.decode(z); });
         return x;
     }
+    MatrixRf decode_cached(ForwardCache* cache, const MatrixRf& z) const override {
+        decode_rows += z.rows();
+        ++decode_calls;
+        MatrixRf x;
+        decode_s += time_seconds([&] { x = decoder_.decode_cached(cache, z); });
+        return x;
+    }
     MatrixRf vjp(const MatrixRf& z, const MatrixRf& u) const override {
         vjp_rows += z.rows();
         MatrixRf g;
