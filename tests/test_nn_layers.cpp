@@ -3,6 +3,8 @@
 // strides 1 and 2, 'same' and 'valid', even and odd kernels; optimiser steps.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -190,6 +192,26 @@ TEST_CASE("ConvTranspose2D matches the direct loop and its gradients match finit
         CHECK(max_rel_diff(as_vector(y), test::conv_transpose_ref(g, as_vector(x), as_vector(params[0]->value),
                                                                   as_vector(params[1]->value))) < 1e-5);
         check_gradients(layer, 2, 400 + index);
+    }
+}
+
+TEST_CASE("ConvTranspose2D::forward_relu equals forward then ReLU, bit for bit", "[nn]") {
+    for (const bool blocked : {false, true}) {
+        ConvTranspose2D layer(Shape{16, 6, 6}, 16, 3, 2, Padding::valid);
+        layer.set_blocked_output(blocked);
+        ReLU relu(layer.output_shape());
+        Rng rng(blocked ? 71 : 72);
+        for (Param* p : layer.parameters()) fill_normal(p->value, rng);
+        Tensor x(3, layer.input_shape()), y, activated, fused_y, fused;
+        fill_normal(x, rng);
+        layer.forward(x, y, Pass{});
+        relu.forward(y, activated, Pass{});
+        layer.forward_relu(x, fused_y, fused);
+        INFO((blocked ? "channel-blocked" : "NCHW") << " output");
+        CHECK(fused.channel_blocks == blocked);
+        CHECK(fused_y.shape == y.shape);
+        CHECK(fused.data == activated.data);
+        CHECK(std::count(fused.data.begin(), fused.data.end(), 0.f) > 0);  // the ReLU cut something
     }
 }
 

@@ -146,12 +146,22 @@ void Vae::Impl::forward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::si
     if (acts.size() < end + 1) acts.resize(end + 1);
     for (std::size_t i = begin; i < end; ++i) {
         const double t0 = g_profile ? now_seconds() : 0;
-        layers[i]->forward(acts[i], acts[i + 1], pass);
+        // At inference a transposed convolution and its ReLU run as one pass over the output
+        // (the decoder's three: about 0.1 s of a 50 × 50 gd-length plan). Training keeps them
+        // apart, so that its numbers stay those of the layers as written.
+        auto* transposed = dynamic_cast<nn::ConvTranspose2D*>(layers[i].get());
+        const bool fused = !pass.train && transposed && i + 1 < end && layers[i + 1]->kind() == "relu";
+        if (fused)
+            transposed->forward_relu(acts[i], acts[i + 1], acts[i + 2]);
+        else
+            layers[i]->forward(acts[i], acts[i + 1], pass);
         if (g_profile) {
             auto& e = g_profile->layers[layers[i].get()];
             e.forward += now_seconds() - t0;
             ++e.calls;
+            if (fused) ++g_profile->layers[layers[i + 1].get()].calls;
         }
+        i += fused;
     }
 }
 

@@ -9,6 +9,7 @@
 #include <array>
 #include <cerrno>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <sstream>
 #include <tuple>
@@ -236,8 +237,11 @@ struct Conv2D::Engine {
         Slot f_src, f_wei, f_bias, f_dst;
         dnnl::convolution_backward_data bwd_data;
         Slot d_ddst, d_wei, d_dsrc;
+        // Made by the first backward_weights: inference never needs it, and it is a third of
+        // the kernels that a new batch size builds.
         dnnl::convolution_backward_weights bwd_weights;
         Slot w_src, w_ddst, w_dwei, w_dbias;
+        std::function<void(Prims&)> make_bwd_weights;
         std::string forward_kernel, backward_data_kernel;  // oneDNN's implementation names
     };
     // Keyed by batch, thread count (oneDNN kernels must run with the threads they were made
@@ -299,14 +303,16 @@ struct Conv2D::Engine {
         prims->d_wei.init(wei_plain, bpd.weights_desc(), 1);
         prims->d_dsrc.init(src_plain, bpd.diff_src_desc(), 2);
 
-        dnnl::convolution_backward_weights::desc wd(algorithm, src_any, wei_any,
-                                                    bias_plain, dst_any, strides, pad_l, pad_r);
-        dnnl::convolution_backward_weights::primitive_desc wpd(wd, eng, fpd);
-        prims->bwd_weights = dnnl::convolution_backward_weights(wpd);
-        prims->w_src.init(src_plain, wpd.src_desc(), 0);
-        prims->w_ddst.init(dst_plain, wpd.diff_dst_desc(), 1);
-        prims->w_dwei.init(wei_plain, wpd.diff_weights_desc(), 2);
-        prims->w_dbias.init(bias_plain, wpd.diff_bias_desc(), 3);
+        prims->make_bwd_weights = [=](Prims& p) {
+            dnnl::convolution_backward_weights::desc wd(algorithm, src_any, wei_any,
+                                                        bias_plain, dst_any, strides, pad_l, pad_r);
+            dnnl::convolution_backward_weights::primitive_desc wpd(wd, cpu_engine(), fpd);
+            p.bwd_weights = dnnl::convolution_backward_weights(wpd);
+            p.w_src.init(src_plain, wpd.src_desc(), 0);
+            p.w_ddst.init(dst_plain, wpd.diff_dst_desc(), 1);
+            p.w_dwei.init(wei_plain, wpd.diff_weights_desc(), 2);
+            p.w_dbias.init(bias_plain, wpd.diff_bias_desc(), 3);
+        };
         return prims;
     }
 
@@ -325,6 +331,7 @@ struct Conv2D::Engine {
     }
     void backward_weights(int n, Blocks blocks, const float* x, const float* dy, float* dw, float* db) {
         Prims& p = get(n, blocks);
+        if (!p.bwd_weights) p.make_bwd_weights(p);
         auto& s = cpu_stream();
         FloatBuffer scratch;
         if (!db) {
@@ -574,22 +581,43 @@ void ConvTranspose2D::forward(const Tensor& x, Tensor& y, const Pass&) {
     y.resize(x.n, output_);
     y.channel_blocks = blocked_output_;
     engine_->backward_data(x.n, {y.channel_blocks, x.channel_blocks}, x.ptr(), weight_.value.ptr(), y.ptr());
-    // Bias: channel c of image i is one plane (NCHW), or lane c % 16 of block c / 16.
-    const int plane = output_.h * output_.w, channels = output_.c;
+    add_bias(y, nullptr);
+}
+
+void ConvTranspose2D::forward_relu(const Tensor& x, Tensor& y, Tensor& activated) {
+    LM_CHECK(x.shape == input_, "ConvTranspose2D input shape");
+    y.resize(x.n, output_);
+    y.channel_blocks = blocked_output_;
+    engine_->backward_data(x.n, {y.channel_blocks, x.channel_blocks}, x.ptr(), weight_.value.ptr(), y.ptr());
+    activated.resize(x.n, output_);
+    activated.channel_blocks = y.channel_blocks;
+    add_bias(y, &activated);
+}
+
+void ConvTranspose2D::add_bias(Tensor& y, Tensor* activated) const {
+    // Channel c of image i is one plane (NCHW), or lane c % 16 of block c / 16.
+    const int plane = output_.h * output_.w, channels = output_.c, n = y.n;
     const bool blocked = y.channel_blocks;
     const int outer = blocked ? channels / 16 : channels;
-#pragma omp parallel for collapse(2) schedule(static) if (std::size_t(x.n) * channels * plane >= (1 << 16))
-    for (int i = 0; i < x.n; ++i)
+#pragma omp parallel for collapse(2) schedule(static) if (std::size_t(n) * channels * plane >= (1 << 16))
+    for (int i = 0; i < n; ++i)
         for (int c = 0; c < outer; ++c) {
+            const std::size_t offset = (std::size_t(i) * outer + c) * plane * (blocked ? 16 : 1);
+            float* p = y.ptr() + offset;
+            float* out = activated ? activated->ptr() + offset : p;
             if (blocked) {
-                float* p = y.ptr() + (std::size_t(i) * outer + c) * plane * 16;
                 const float* b = bias_.value.ptr() + c * 16;
                 for (int k = 0; k < plane; ++k)
-                    for (int lane = 0; lane < 16; ++lane) p[k * 16 + lane] += b[lane];
+                    for (int lane = 0; lane < 16; ++lane) {
+                        const float v = p[k * 16 + lane] + b[lane];
+                        out[k * 16 + lane] = activated ? std::max(v, 0.f) : v;
+                    }
             } else {
-                float* p = y.ptr() + (std::size_t(i) * channels + c) * plane;
                 const float b = bias_.value.data[std::size_t(c)];
-                for (int k = 0; k < plane; ++k) p[k] += b;
+                for (int k = 0; k < plane; ++k) {
+                    const float v = p[k] + b;
+                    out[k] = activated ? std::max(v, 0.f) : v;
+                }
             }
         }
 }

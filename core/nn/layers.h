@@ -123,8 +123,14 @@ public:
     void set_blocked_output(bool on);  // as Conv2D's
     bool blocked_output() const { return blocked_output_; }
     std::string kernel_name(int batch);  // as Conv2D's
+    // forward, then a ReLU into `activated`, adding the bias on the way: one pass over the
+    // output instead of two. y keeps its shape and layout but not the bias, which no later step
+    // reads (the ReLU's backward and tangent read only its output). Equal, bit for bit, to
+    // forward followed by ReLU::forward.
+    void forward_relu(const Tensor& x, Tensor& y, Tensor& activated);
 
 private:
+    void add_bias(Tensor& y, Tensor* activated) const;  // activated: max(y + b, 0) there instead
     int kernel_, stride_;
     Padding padding_;
     int pad_t_, pad_b_, pad_l_, pad_r_;
