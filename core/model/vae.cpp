@@ -181,6 +181,17 @@ void Vae::Impl::backward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::s
     if (dx) *dx = *grad;
 }
 
+void Vae::Impl::reserve_vjp_buffers(int rows) {
+    if (vjp_buffers_reserved) return;
+    vjp_buffers_reserved = true;
+    if (inference_grads.size() < decoder.size() + 1) inference_grads.resize(decoder.size() + 1);
+    if (inference_acts.size() < decoder.size() + 1) inference_acts.resize(decoder.size() + 1);
+    for (std::size_t i = 0; i < decoder.size(); ++i) {
+        inference_grads[i].data.reserve(std::size_t(rows) * decoder[i]->input_shape().size());
+        inference_acts[i + 1].data.reserve(std::size_t(rows) * decoder[i]->output_shape().size());
+    }
+}
+
 void Vae::Impl::encode_pass(std::vector<Tensor>& acts, Tensor& mu, Tensor& logvar, const Pass& pass) {
     forward(encoder, encoder.size(), acts, pass);
     mu_head->forward(acts.back(), mu, pass);
@@ -329,6 +340,7 @@ MatrixRf Vae::vjp(const MatrixRf& z, const MatrixRf& u) const {
     std::vector<Tensor>& acts = impl_->inference_acts;
     if (acts.empty()) acts.resize(1);
     impl_->decoded_rows = 0;
+    impl_->reserve_vjp_buffers(k_chunk);
     Tensor dz;
     Tensor& du = impl_->inference_grad;
     for (Eigen::Index begin = 0; begin < z.rows(); begin += k_chunk) {
@@ -382,7 +394,9 @@ struct VaeForwardCache : LatentDecoder::ForwardCache {
     std::vector<std::size_t> mask_offset;  // per decoder layer: its ReLU mask's offset in a slot, or npos
     std::size_t mask_bytes = 0;            // per slot
     std::vector<bool> blocked;             // per activation: channel-blocked (fixed per model)
-    std::vector<std::uint8_t> masks;       // slots x mask_bytes: 1 where the ReLU output is > 0
+    // slots x mask_bytes: 1 where the ReLU output is > 0. Left unset until kept (10 MB for 50
+    // slots of the thesis VAE: zero-filling them cost 2 500 page faults per plan).
+    std::vector<std::uint8_t, nn::AlignedAllocator<std::uint8_t>> masks;
     MatrixRf images, points;               // slots x output_dim, slots x latent
     std::vector<char> full;                // per slot
     std::unique_ptr<AffinePieces> pieces;  // decode_cached's table; null without a dense head
@@ -526,6 +540,7 @@ MatrixRf Vae::vjp_kept(const ForwardCache* base, const std::vector<int>& slots, 
     std::vector<std::unique_ptr<nn::Layer>>& layers = impl_->decoder;
     std::vector<Tensor>& acts = impl_->inference_acts;
     if (acts.size() < layers.size() + 1) acts.resize(layers.size() + 1);
+    impl_->reserve_vjp_buffers(k_chunk);
     MatrixRf out(z.rows(), latent_dim());
     Tensor dz;
     for (Eigen::Index begin = 0; begin < z.rows(); begin += k_chunk) {
