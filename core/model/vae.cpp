@@ -506,13 +506,19 @@ bool Vae::keep_decoded(ForwardCache& base, int row, int slot) const {
     cache->blocked.resize(impl_->decoder.size() + 1);
     for (std::size_t i = 0; i < cache->blocked.size(); ++i) cache->blocked[i] = acts[i].channel_blocks;
     std::uint8_t* mask = cache->masks.data() + static_cast<std::size_t>(slot) * cache->mask_bytes;
-    for (std::size_t i = 0; i < impl_->decoder.size(); ++i) {
-        if (cache->mask_offset[i] == k_no_mask) continue;
-        const std::size_t size = static_cast<std::size_t>(acts[i + 1].shape.size());
-        const float* values = acts[i + 1].ptr() + static_cast<std::size_t>(local) * size;
-        std::uint8_t* out = mask + cache->mask_offset[i];
-        for (std::size_t e = 0; e < size; ++e) out[e] = values[e] > 0.f;
-    }
+    // Two halves of every ReLU's output, one per core: 205 000 values a row in the thesis VAE
+    // (41 µs on one core, 2 400 kept rows per gd-length plan).
+    const int layers = static_cast<int>(impl_->decoder.size());
+#pragma omp parallel for collapse(2) schedule(static, 1)
+    for (int i = 0; i < layers; ++i)
+        for (int half = 0; half < 2; ++half) {
+            if (cache->mask_offset[i] == k_no_mask) continue;
+            const std::size_t size = static_cast<std::size_t>(acts[i + 1].shape.size());
+            const std::size_t from = half ? size / 2 : 0, to = half ? size : size / 2;
+            const float* values = acts[i + 1].ptr() + static_cast<std::size_t>(local) * size;
+            std::uint8_t* out = mask + cache->mask_offset[i];
+            for (std::size_t e = from; e < to; ++e) out[e] = values[e] > 0.f;
+        }
     cache->images.row(slot) = acts.back().matrix().row(local);
     cache->points.row(slot) = acts.front().matrix().row(local);
     cache->full[slot] = 1;

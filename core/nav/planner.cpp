@@ -33,8 +33,8 @@ private:
 // Thesis Eq 5.2–5.3: Gauss–Seidel sweeps over the middle points, in order; each point steps
 // down the gradient of its two adjacent decoded segment lengths. The step is normalised to the
 // local latent spacing and backtracked, and kept only when those two lengths shrink, so the
-// total decoded length never increases. Per point: one VJP, and trial steps decoded two at a
-// time; the neighbours' images are kept from earlier updates, and so is each point's forward
+// total decoded length never increases. Per point: one VJP, and up to six trial steps (t, t/2,
+// …, t/32) until one is kept; the neighbours' images are kept from earlier updates, and so is each point's forward
 // pass, which its next VJP reuses when the decoder offers that (LatentDecoder::ForwardCache).
 // Decodes go through that cache too (decode_cached): neighbouring trials share most of a
 // decoder's state (the Vae's dense head, 534 patterns in 6 000 rows of the demo's case1).
@@ -53,7 +53,7 @@ public:
         PlanResult result;
         MatrixRf z = straight_path(query.from, query.to, n);
         // Slot i keeps the forward pass of point i's latest decode, for its next VJP. No decode
-        // call here has more than n rows (the wavefront is at most n/2 points wide, two trials each).
+        // call here has more than n rows (this first one; the wavefront is at most n/2 wide).
         const std::unique_ptr<LatentDecoder::ForwardCache> cache = forward_cache_for(decoder, n);
         MatrixRf x = decoder.decode_cached(cache.get(), z);
         result.length_history.push_back(polyline_length(x));
@@ -126,9 +126,11 @@ private:
     }
 
     // Descends the given middle points at once (their neighbours must not be among them): one
-    // batched VJP, then up to 3 backtracking rounds of two trial steps each, each round decoding
-    // every still-pending candidate in one call. x holds g(z) for every row and is updated with
+    // batched VJP, then up to k_trials backtracking rounds, each decoding every still-pending
+    // point's trial in one call. x holds g(z) for every row and is updated with
     // each accepted point, so the neighbours' images are never decoded again.
+    static constexpr int k_trials = 6;  // trial steps per update: t, t/2, …, t/32
+
     static void update_points(const LatentDecoder& decoder, LatentDecoder::ForwardCache* cache,
                               const std::vector<int>& index, MatrixRf& z, MatrixRf& x, std::vector<double>& trial_step) {
         const int m = static_cast<int>(index.size());
@@ -158,36 +160,32 @@ private:
         }
         std::vector<double> t(m);
         for (int r = 0; r < m; ++r) t[r] = trial_step[index[r]];
-        // Most updates reject their trial step and keep half of it, so each round decodes both
-        // t and t/2 of every pending point in one call; the first of them that shrinks the two
-        // segments is kept, as if they had been tried one after the other.
-        for (int round = 0; round < 3 && !pending.empty(); ++round) {
-            MatrixRf candidate(2 * pending.size(), z.cols());
+        // One trial per pending point and round, all in one call, halving t after each miss.
+        // Decoding t and t/2 together (the first that shrinks kept) made the same choices with
+        // 18% more rows: 6 568 against 5 570 in `latentmap bench plan`, where a round of few
+        // rows now costs about as much a row as a full one (0.36 against 0.28–0.32 ms).
+        for (int round = 0; round < k_trials && !pending.empty(); ++round) {
+            MatrixRf candidate(pending.size(), z.cols());
             for (size_t p = 0; p < pending.size(); ++p) {
                 const int r = pending[p];
-                candidate.row(2 * p) = zi.row(r) - static_cast<float>(t[r] * scale[r]) * grad.row(r);
-                candidate.row(2 * p + 1) = zi.row(r) - static_cast<float>(0.5 * t[r] * scale[r]) * grad.row(r);
+                candidate.row(p) = zi.row(r) - static_cast<float>(t[r] * scale[r]) * grad.row(r);
             }
             const MatrixRf image = decoder.decode_cached(cache, candidate);
             std::vector<int> still;
             for (size_t p = 0; p < pending.size(); ++p) {
                 const int r = pending[p], i = index[r];
-                bool accepted = false;
-                for (int half = 0; half < 2 && !accepted; ++half) {
-                    const Eigen::Index c = static_cast<Eigen::Index>(2 * p + half);
-                    const float ca = (image.row(c) - x.row(i - 1)).norm();
-                    const float cb = (x.row(i + 1) - image.row(c)).norm();
-                    if (static_cast<double>(ca) + static_cast<double>(cb) < f0[r]) {
-                        z.row(i) = candidate.row(c);
-                        x.row(i) = image.row(c);
-                        if (cache) decoder.keep_decoded(*cache, static_cast<int>(c), i);
-                        trial_step[i] = std::min(2.0 * t[r], 1.0);
-                        accepted = true;
-                    } else {
-                        t[r] *= 0.5;
-                    }
+                const Eigen::Index c = static_cast<Eigen::Index>(p);
+                const float ca = (image.row(c) - x.row(i - 1)).norm();
+                const float cb = (x.row(i + 1) - image.row(c)).norm();
+                if (static_cast<double>(ca) + static_cast<double>(cb) < f0[r]) {
+                    z.row(i) = candidate.row(c);
+                    x.row(i) = image.row(c);
+                    if (cache) decoder.keep_decoded(*cache, static_cast<int>(c), i);
+                    trial_step[i] = std::min(2.0 * t[r], 1.0);
+                } else {
+                    t[r] *= 0.5;
+                    still.push_back(r);
                 }
-                if (!accepted) still.push_back(r);
             }
             pending = std::move(still);
         }
