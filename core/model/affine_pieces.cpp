@@ -10,6 +10,18 @@
 
 namespace lm {
 
+namespace {
+
+// f(begin, end) over blocks of `block` outputs, the blocks shared among the threads.
+template <class F>
+void for_output_blocks(int units, int block, F f) {
+    const int blocks = (units + block - 1) / block;
+#pragma omp parallel for schedule(static)
+    for (int b = 0; b < blocks; ++b) f(b * block, std::min(units, b * block + block));
+}
+
+}  // namespace
+
 AffinePieces::AffinePieces(int capacity) : capacity_(capacity) {
     LM_CHECK(capacity > 0, "AffinePieces: capacity must be positive");
 }
@@ -46,15 +58,11 @@ int AffinePieces::find(const std::vector<std::uint64_t>& key) const {
 // fresh entries. Each output's sum has one fixed order whatever the block or thread.
 void AffinePieces::fill(const AffineHead& head, const std::vector<int>& fresh) {
     const int rows = head.latent + 1, units = head.units;
-    constexpr int block = 512;
-    const int blocks = (units + block - 1) / block;
     for (const int e : fresh) {
         std::fill(entries_[e].affine, entries_[e].affine + entry_floats_, 0.f);
         entries_[e].flips = 0;
     }
-#pragma omp parallel for schedule(static)
-    for (int b = 0; b < blocks; ++b) {
-        const int begin = b * block, end = std::min(units, begin + block);
+    for_output_blocks(units, 512, [&](int begin, int end) {
         for (int k = 0; k < head.hidden; ++k) {
             const float* w = head.w2t + static_cast<std::size_t>(k) * units;
             for (const int e : fresh) {
@@ -71,7 +79,7 @@ void AffinePieces::fill(const AffineHead& head, const std::vector<int>& fresh) {
             float* c = entries_[e].affine + static_cast<std::size_t>(head.latent) * units;
             for (int j = begin; j < end; ++j) c[j] += head.b2[j];
         }
-    }
+    });
 }
 
 int AffinePieces::distance(const std::vector<std::uint64_t>& a, const std::vector<std::uint64_t>& b) {
@@ -92,11 +100,7 @@ void AffinePieces::derive(const AffineHead& head, Entry& out, const Entry& paren
         flips.push_back(k);
         sign.push_back(now ? 1.f : -1.f);
     }
-    constexpr int block = 1024;
-    const int blocks = (units + block - 1) / block;
-#pragma omp parallel for schedule(static)
-    for (int b = 0; b < blocks; ++b) {
-        const int begin = b * block, end = std::min(units, begin + block);
+    for_output_blocks(units, 1024, [&](int begin, int end) {
         for (int d = 0; d < rows; ++d) {
             const std::size_t offset = static_cast<std::size_t>(d) * units;
             std::copy(parent.affine + offset + begin, parent.affine + offset + end, out.affine + offset + begin);
@@ -111,7 +115,7 @@ void AffinePieces::derive(const AffineHead& head, Entry& out, const Entry& paren
                 for (int j = begin; j < end; ++j) a[j] += s * w[j];
             }
         }
-    }
+    });
     out.flips = parent.flips + static_cast<int>(flips.size());
 }
 
@@ -154,12 +158,8 @@ void AffinePieces::forward(const AffineHead& head, int n, const float* z, const 
         entry_of[r] = e;
     }
     const int units = head.units, latent = head.latent;
-    constexpr int block = 1024;
-    const int blocks = (units + block - 1) / block;
     // Blocks of outputs per thread, every row: a thread reads the same slice of each entry.
-#pragma omp parallel for schedule(static)
-    for (int b = 0; b < blocks; ++b) {
-        const int begin = b * block, end = std::min(units, begin + block);
+    for_output_blocks(units, 1024, [&](int begin, int end) {
         for (int r = 0; r < n; ++r) {
             const float* affine = entries_[entry_of[r]].affine;
             const float* zr = z + static_cast<std::size_t>(r) * latent;
@@ -172,7 +172,7 @@ void AffinePieces::forward(const AffineHead& head, int n, const float* z, const 
                 for (int j = begin; j < end; ++j) yr[j] += a[j] * s;
             }
         }
-    }
+    });
 }
 
 bool AffinePieces::backward(const AffineHead& head, int n, const std::uint8_t* const* active_rows, const float* dy,
