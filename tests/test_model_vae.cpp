@@ -286,8 +286,8 @@ TEST_CASE("descent planners on the VAE take the same steps with and without kept
         // Every VJP reused its forward pass: only the decodes ran forward.
         CHECK(recomputing.vjp_calls > 0);
         CHECK(plain_forwards - kept_forwards == recomputing.vjp_calls * per_pass);
-        // Equal steps: bit for bit here, where decodes at different batch sizes round alike;
-        // the bound leaves room for kernels that do not.
+        // Equal steps up to rounding: the kept run decodes through the affine pieces, which
+        // round differently from the dense layers of the recomputing run.
         CHECK((kept.path - plain.path).cwiseAbs().maxCoeff() <= 1e-4f);
         REQUIRE(kept.length_history.size() == plain.length_history.size());
         CHECK(kept.length_history.back() == Approx(plain.length_history.back()).epsilon(1e-5));
@@ -405,6 +405,28 @@ TEST_CASE("affine pieces: the dense head's output and gradient, whatever the tab
     CHECK(dz(0, 0) == 7.f);
     pieces.clear();
     CHECK(pieces.size() == 0);
+}
+
+TEST_CASE("decode fuses each transposed convolution with its ReLU and gets the layers' values, bit for bit", "[model]") {
+    for (const int filters : {4, 16}) {  // NCHW, and channel-blocked between the convolutions
+        Vae vae(small_config(filters), 29);
+        const MatrixRf z = random_matrix(5, 3, 71);
+        const MatrixRf decoded = vae.decode(z);
+        auto& layers = vae.impl().decoder;
+        for (auto& layer : layers)  // as decode has them: the dense layers' inference copies
+            if (auto* dense = dynamic_cast<nn::Dense*>(layer.get())) dense->keep_inference_weights();
+        std::vector<nn::Tensor> acts(layers.size() + 1);
+        acts[0].resize(5, layers[0]->input_shape());
+        std::copy(z.data(), z.data() + z.size(), acts[0].ptr());
+        int transposed = 0;
+        for (std::size_t i = 0; i < layers.size(); ++i) {
+            layers[i]->forward(acts[i], acts[i + 1], nn::Pass{});
+            transposed += layers[i]->kind() == "conv2d_transpose" && layers[i + 1]->kind() == "relu";
+        }
+        INFO(filters << " filters");
+        CHECK(transposed == 3);
+        CHECK(acts.back().matrix() == decoded);
+    }
 }
 
 TEST_CASE("decode_cached equals decode, and vjp_kept then uses the same pieces", "[model]") {

@@ -182,6 +182,9 @@ bool AffinePieces::backward(const AffineHead& head, int n, const std::uint8_t* c
         entry_of[r] = find(key_of(head, active_rows[r]));
         if (entry_of[r] < 0) return false;
     }
+    // A VJP's patterns count as used too: a point's entry then outlives the decodes that come
+    // between its keep_decoded and its next VJP.
+    for (const int e : entry_of) entries_[e].used = calls_;
     const int units = head.units, latent = head.latent;
 #pragma omp parallel for collapse(2) schedule(static) if (n * latent >= 4)
     for (int r = 0; r < n; ++r)

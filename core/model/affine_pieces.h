@@ -7,9 +7,9 @@
 // need a new entry, so only callers that decode nearby points use it (Vae::decode_cached).
 //
 // A new entry is derived from the nearest one (adding the rank-1 terms of the units that
-// differ) or summed from the weights. Either way y is the head's output up to rounding (1e-6
-// relative), though the last bits depend on which entries came before: the same sequence of
-// calls gives the same numbers.
+// differ) or summed from the weights. Either way y is the head's output up to rounding (the
+// tests hold it within 1e-5 relative), though the last bits depend on which entries came
+// before: the same sequence of calls gives the same numbers.
 #pragma once
 
 #include <cstddef>
@@ -54,7 +54,8 @@ private:
     };
     // A new pattern starts from the nearest entry when at most k_max_flips units differ, as
     // long as the entry's chain of updates stays within k_max_drift (rounding accumulates);
-    // else it is summed from the weights (about 0.9 ms in the thesis VAE, an update 10 µs).
+    // else it is summed from the weights (0.9 ms in the thesis VAE; an update costs 5 x 28 800
+    // multiply-adds per differing unit, the sum that many per active unit).
     static constexpr int k_max_flips = 32, k_max_drift = 512;
     static int distance(const std::vector<std::uint64_t>& a, const std::vector<std::uint64_t>& b);
     void derive(const AffineHead& head, Entry& out, const Entry& parent);

@@ -40,14 +40,14 @@ struct Vae::Impl {
     // The inference copies of the dense weights (Dense::keep_inference_weights) of the encoder
     // (with its heads) or of the decoder: made by the first inference call that runs the part,
     // dropped by Vae::impl().
-    // Capacity for `rows` rows in every decoder inference buffer a VJP uses, once: growing
-    // them with the batch sizes of a plan cost ~12 000 page faults (0.2-0.3 s) in its first
-    // plan. Only what is written gets memory (the buffers are not filled).
-    void reserve_vjp_buffers(int rows);
-    bool vjp_buffers_reserved = false;
     void keep_encoder_weights();
     void keep_decoder_weights();
     void drop_inference_weights();
+    // Capacity for `rows` rows in every decoder inference buffer a VJP uses, once: growing
+    // them with the batch sizes of a plan cost about 7 000 page faults (19 100 → 11 600–13 100)
+    // and 0.2–0.3 s in its first plan. Only what is written gets memory (nothing is filled).
+    void reserve_vjp_buffers(int rows);
+    bool vjp_buffers_reserved = false;
 
     explicit Impl(const VaeConfig& c);
 

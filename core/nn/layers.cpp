@@ -329,9 +329,25 @@ struct Conv2D::Engine {
         p.d_dsrc.done();
         s.wait();
     }
-    void backward_weights(int n, Blocks blocks, const float* x, const float* dy, float* dw, float* db) {
+    // get(), with the backward-weights kernel made. Where oneDNN has Winograd forward and
+    // backward-data kernels but no Winograd weight gradient, the whole set falls back to the
+    // direct kernels, as get() does when any Winograd kernel is missing.
+    Prims& get_with_weights(int n, Blocks blocks) {
         Prims& p = get(n, blocks);
-        if (!p.bwd_weights) p.make_bwd_weights(p);
+        if (p.bwd_weights) return p;
+        try {
+            p.make_bwd_weights(p);
+            return p;
+        } catch (const dnnl::error&) {
+        }
+        auto& slot = cache[{n, omp_get_max_threads(), blocks.src, blocks.dst}];
+        slot = build(n, blocks, dnnl::algorithm::convolution_direct);
+        slot->make_bwd_weights(*slot);
+        return *slot;
+    }
+
+    void backward_weights(int n, Blocks blocks, const float* x, const float* dy, float* dw, float* db) {
+        Prims& p = get_with_weights(n, blocks);
         auto& s = cpu_stream();
         FloatBuffer scratch;
         if (!db) {
