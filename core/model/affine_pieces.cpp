@@ -20,6 +20,11 @@ void for_output_blocks(int units, int block, F f) {
     for (int b = 0; b < blocks; ++b) f(b * block, std::min(units, b * block + block));
 }
 
+// The factor of w2t row k in row d of an entry: w1[k][d] for A^T, b1[k] for c (d = latent).
+float coefficient(const AffineHead& head, int k, int d) {
+    return d < head.latent ? head.w1[static_cast<std::size_t>(k) * head.latent + d] : head.b1[k];
+}
+
 }  // namespace
 
 AffinePieces::AffinePieces(int capacity) : capacity_(capacity) {
@@ -54,31 +59,23 @@ int AffinePieces::find(const std::vector<std::uint64_t>& key) const {
 }
 
 // A^T row d = Σ_k w1[k][d] · w2t[k] and c = Σ_k b1[k] · w2t[k] + b2, over the active k in
-// ascending order, block by block of outputs so that each w2t block is read once for all the
-// fresh entries. Each output's sum has one fixed order whatever the block or thread.
-void AffinePieces::fill(const AffineHead& head, const std::vector<int>& fresh) {
+// ascending order. Each output's sum has one fixed order whatever the block or thread.
+void AffinePieces::fill(const AffineHead& head, Entry& entry) {
     const int rows = head.latent + 1, units = head.units;
-    for (const int e : fresh) {
-        std::fill(entries_[e].affine, entries_[e].affine + entry_floats_, 0.f);
-        entries_[e].flips = 0;
-    }
+    std::fill(entry.affine, entry.affine + entry_floats_, 0.f);
+    entry.flips = 0;
     for_output_blocks(units, 512, [&](int begin, int end) {
         for (int k = 0; k < head.hidden; ++k) {
+            if (!(entry.key[k / 64] >> (k % 64) & 1)) continue;
             const float* w = head.w2t + static_cast<std::size_t>(k) * units;
-            for (const int e : fresh) {
-                Entry& entry = entries_[e];
-                if (!(entry.key[k / 64] >> (k % 64) & 1)) continue;
-                for (int d = 0; d < rows; ++d) {
-                    const float s = d < head.latent ? head.w1[static_cast<std::size_t>(k) * head.latent + d] : head.b1[k];
-                    float* a = entry.affine + static_cast<std::size_t>(d) * units;
-                    for (int j = begin; j < end; ++j) a[j] += s * w[j];
-                }
+            for (int d = 0; d < rows; ++d) {
+                const float s = coefficient(head, k, d);
+                float* a = entry.affine + static_cast<std::size_t>(d) * units;
+                for (int j = begin; j < end; ++j) a[j] += s * w[j];
             }
         }
-        for (const int e : fresh) {
-            float* c = entries_[e].affine + static_cast<std::size_t>(head.latent) * units;
-            for (int j = begin; j < end; ++j) c[j] += head.b2[j];
-        }
+        float* c = entry.affine + static_cast<std::size_t>(head.latent) * units;
+        for (int j = begin; j < end; ++j) c[j] += head.b2[j];
     });
 }
 
@@ -109,14 +106,45 @@ void AffinePieces::derive(const AffineHead& head, Entry& out, const Entry& paren
             const int k = flips[f];
             const float* w = head.w2t + static_cast<std::size_t>(k) * units;
             for (int d = 0; d < rows; ++d) {
-                const float s =
-                    sign[f] * (d < head.latent ? head.w1[static_cast<std::size_t>(k) * head.latent + d] : head.b1[k]);
+                const float s = sign[f] * coefficient(head, k, d);
                 float* a = out.affine + static_cast<std::size_t>(d) * units;
                 for (int j = begin; j < end; ++j) a[j] += s * w[j];
             }
         }
     });
     out.flips = parent.flips + static_cast<int>(flips.size());
+}
+
+// A slot for a new pattern (a free one, else the least recently used entry not needed by this
+// call), derived from the nearest entry when few units differ and its rounding has not drifted
+// far, else summed from the weights.
+int AffinePieces::add(const AffineHead& head, std::vector<std::uint64_t> key, std::uint64_t call) {
+    int e = -1;
+    if (static_cast<int>(entries_.size()) < capacity_) {
+        if (!arena_) allocate(static_cast<std::size_t>(head.latent + 1) * head.units);
+        e = static_cast<int>(entries_.size());
+        entries_.push_back({});
+        entries_[e].affine = arena_.get() + static_cast<std::size_t>(e) * entry_floats_;
+    } else {
+        for (std::size_t i = 0; i < entries_.size(); ++i)
+            if (entries_[i].used < call && (e < 0 || entries_[i].used < entries_[e].used)) e = int(i);
+        LM_CHECK(e >= 0, "AffinePieces::forward: no entry to evict");
+    }
+    entries_[e].key = std::move(key);
+    int parent = -1, best = k_max_flips + 1;
+    for (std::size_t i = 0; i < entries_.size(); ++i) {
+        if (int(i) == e) continue;
+        const int bits = distance(entries_[i].key, entries_[e].key);
+        if (bits < best && entries_[i].flips + bits <= k_max_drift) {
+            best = bits;
+            parent = int(i);
+        }
+    }
+    if (parent >= 0)
+        derive(head, entries_[e], entries_[parent]);
+    else
+        fill(head, entries_[e]);
+    return e;
 }
 
 void AffinePieces::forward(const AffineHead& head, int n, const float* z, const std::uint8_t* active, float* y) {
@@ -126,34 +154,7 @@ void AffinePieces::forward(const AffineHead& head, int n, const float* z, const 
     for (int r = 0; r < n; ++r) {
         std::vector<std::uint64_t> key = key_of(head, active + static_cast<std::size_t>(r) * head.hidden);
         int e = find(key);
-        if (e < 0) {
-            if (static_cast<int>(entries_.size()) < capacity_) {
-                if (!arena_) allocate(static_cast<std::size_t>(head.latent + 1) * head.units);
-                entries_.push_back({});
-                e = static_cast<int>(entries_.size()) - 1;
-                entries_[e].affine = arena_.get() + static_cast<std::size_t>(e) * entry_floats_;
-            } else {  // the least recently used entry not needed by this call
-                e = -1;
-                for (std::size_t i = 0; i < entries_.size(); ++i)
-                    if (entries_[i].used < call && (e < 0 || entries_[i].used < entries_[e].used)) e = int(i);
-                LM_CHECK(e >= 0, "AffinePieces::forward: no entry to evict");
-            }
-            entries_[e].key = std::move(key);
-            // The nearest entry, when few units differ and its rounding has not drifted far.
-            int parent = -1, best = k_max_flips + 1;
-            for (std::size_t i = 0; i < entries_.size(); ++i) {
-                if (int(i) == e || entries_[i].key.empty()) continue;
-                const int bits = distance(entries_[i].key, entries_[e].key);
-                if (bits < best && entries_[i].flips + bits <= k_max_drift) {
-                    best = bits;
-                    parent = int(i);
-                }
-            }
-            if (parent >= 0)
-                derive(head, entries_[e], entries_[parent]);
-            else
-                fill(head, {e});
-        }
+        if (e < 0) e = add(head, std::move(key), call);
         entries_[e].used = call;
         entry_of[r] = e;
     }

@@ -61,7 +61,8 @@ private:
     void derive(const AffineHead& head, Entry& out, const Entry& parent);
     std::vector<std::uint64_t> key_of(const AffineHead& head, const std::uint8_t* active) const;
     int find(const std::vector<std::uint64_t>& key) const;  // -1 when absent
-    void fill(const AffineHead& head, const std::vector<int>& fresh);
+    void fill(const AffineHead& head, Entry& entry);
+    int add(const AffineHead& head, std::vector<std::uint64_t> key, std::uint64_t call);
 
     void allocate(std::size_t entry_floats);
     struct Free {

@@ -141,6 +141,16 @@ double now_seconds() {
 
 void set_layer_profile(LayerProfile* profile) { g_profile = profile; }
 
+namespace {
+// One forward call of `layer` that began at t0 (now_seconds()), when profiling.
+void profile_forward(const nn::Layer* layer, double t0) {
+    if (!g_profile) return;
+    auto& e = g_profile->layers[layer];
+    e.forward += now_seconds() - t0;
+    ++e.calls;
+}
+}  // namespace
+
 void Vae::Impl::forward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::size_t begin, std::size_t end,
                         std::vector<Tensor>& acts, const Pass& pass) {
     if (acts.size() < end + 1) acts.resize(end + 1);
@@ -155,12 +165,8 @@ void Vae::Impl::forward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::si
             transposed->forward_relu(acts[i], acts[i + 1], acts[i + 2]);
         else
             layers[i]->forward(acts[i], acts[i + 1], pass);
-        if (g_profile) {
-            auto& e = g_profile->layers[layers[i].get()];
-            e.forward += now_seconds() - t0;
-            ++e.calls;
-            if (fused) ++g_profile->layers[layers[i + 1].get()].calls;
-        }
+        profile_forward(layers[i].get(), t0);
+        if (g_profile && fused) ++g_profile->layers[layers[i + 1].get()].calls;
         i += fused;
     }
 }
@@ -313,23 +319,15 @@ void Vae::encode(const MatrixRf& x, MatrixRf& mu, MatrixRf& logvar) const {
     }
 }
 
+namespace {
+MatrixRf decode_chunks(Vae::Impl& impl, const MatrixRf& z, AffinePieces* pieces);  // below
+}  // namespace
+
 MatrixRf Vae::decode(const MatrixRf& z) const {
     LM_CHECK(z.cols() == latent_dim(), "decode: z.cols() != latent");
     std::lock_guard lock(impl_->mutex);
     impl_->keep_decoder_weights();
-    MatrixRf out(z.rows(), output_dim());
-    std::vector<Tensor>& acts = impl_->inference_acts;
-    if (acts.empty()) acts.resize(1);
-    impl_->decoded_rows = 0;
-    for (Eigen::Index begin = 0; begin < z.rows(); begin += k_chunk) {
-        const int n = int(std::min<Eigen::Index>(k_chunk, z.rows() - begin));
-        load_rows(acts[0], z, begin, n, impl_->latent_shape());
-        Impl::forward(impl_->decoder, impl_->decoder.size(), acts, Pass{});
-        out.middleRows(begin, n) = acts.back().matrix();
-        impl_->decoded_begin = begin;
-        impl_->decoded_rows = n;
-    }
-    return out;
+    return decode_chunks(*impl_, z, nullptr);
 }
 
 MatrixRf Vae::vjp(const MatrixRf& z, const MatrixRf& u) const {
@@ -432,6 +430,39 @@ void refresh(VaeForwardCache& cache, std::uint64_t weights_version) {
     cache.weights_version = weights_version;
 }
 
+// decode and decode_cached, in 64-row chunks (the last one's forward state stays for
+// keep_decoded); with pieces, the dense head runs through them. requires: the lock held and
+// the decoder's inference weights kept.
+MatrixRf decode_chunks(Vae::Impl& impl, const MatrixRf& z, AffinePieces* pieces) {
+    std::vector<std::unique_ptr<nn::Layer>>& layers = impl.decoder;
+    MatrixRf out(z.rows(), impl.input_shape().size());
+    std::vector<Tensor>& acts = impl.inference_acts;
+    if (acts.size() < layers.size() + 1) acts.resize(layers.size() + 1);
+    impl.decoded_rows = 0;
+    std::vector<std::uint8_t> active;
+    for (Eigen::Index begin = 0; begin < z.rows(); begin += k_chunk) {
+        const int n = int(std::min<Eigen::Index>(k_chunk, z.rows() - begin));
+        load_rows(acts[0], z, begin, n, impl.latent_shape());
+        if (pieces) {
+            Vae::Impl::forward(layers, 0, k_head_layers - 1, acts, Pass{});  // the hidden units' pattern
+            const double t0 = g_profile ? now_seconds() : 0;
+            const float* hidden = acts[2].ptr();
+            active.resize(acts[2].size());
+            for (std::size_t e = 0; e < active.size(); ++e) active[e] = hidden[e] > 0.f;
+            Tensor& y = acts[k_head_layers];
+            y.resize(n, layers[k_head_layers - 1]->output_shape());
+            y.channel_blocks = false;
+            pieces->forward(affine_head(layers), n, acts[0].ptr(), active.data(), y.ptr());
+            profile_forward(layers[k_head_layers - 1].get(), t0);
+        }
+        Vae::Impl::forward(layers, pieces ? k_head_layers : 0, layers.size(), acts, Pass{});
+        out.middleRows(begin, n) = acts.back().matrix();
+        impl.decoded_begin = begin;
+        impl.decoded_rows = n;
+    }
+    return out;
+}
+
 }  // namespace
 
 int Vae::max_kept_rows() const { return k_chunk; }
@@ -461,36 +492,7 @@ MatrixRf Vae::decode_cached(ForwardCache* base, const MatrixRf& z) const {
     std::lock_guard lock(impl_->mutex);
     impl_->keep_decoder_weights();
     refresh(*cache, impl_->weights_version);
-    std::vector<std::unique_ptr<nn::Layer>>& layers = impl_->decoder;
-    const AffineHead head = affine_head(layers);
-    MatrixRf out(z.rows(), output_dim());
-    std::vector<Tensor>& acts = impl_->inference_acts;
-    if (acts.size() < layers.size() + 1) acts.resize(layers.size() + 1);
-    impl_->decoded_rows = 0;
-    std::vector<std::uint8_t> active;
-    for (Eigen::Index begin = 0; begin < z.rows(); begin += k_chunk) {
-        const int n = int(std::min<Eigen::Index>(k_chunk, z.rows() - begin));
-        load_rows(acts[0], z, begin, n, impl_->latent_shape());
-        Impl::forward(layers, 0, k_head_layers - 1, acts, Pass{});  // the hidden units, for their pattern
-        const double t0 = g_profile ? now_seconds() : 0;
-        const float* hidden = acts[2].ptr();
-        active.resize(acts[2].size());
-        for (std::size_t e = 0; e < active.size(); ++e) active[e] = hidden[e] > 0.f;
-        Tensor& y = acts[k_head_layers];
-        y.resize(n, layers[k_head_layers - 1]->output_shape());
-        y.channel_blocks = false;
-        cache->pieces->forward(head, n, acts[0].ptr(), active.data(), y.ptr());
-        if (g_profile) {
-            auto& e = g_profile->layers[layers[k_head_layers - 1].get()];
-            e.forward += now_seconds() - t0;
-            ++e.calls;
-        }
-        Impl::forward(layers, k_head_layers, layers.size(), acts, Pass{});
-        out.middleRows(begin, n) = acts.back().matrix();
-        impl_->decoded_begin = begin;
-        impl_->decoded_rows = n;
-    }
-    return out;
+    return decode_chunks(*impl_, z, cache->pieces.get());
 }
 
 bool Vae::keep_decoded(ForwardCache& base, int row, int slot) const {

@@ -49,9 +49,10 @@ public:
         (void)slots;
         return nullptr;
     }
-    // Keeps the forward state of row `row` of the latest decode (or decode_cached) call in `slot`, replacing
-    // what the slot held. ensures: false, and the slot emptied, when that state is gone (another
-    // call came in between, or the decoder keeps only part of a large batch).
+    // Keeps the forward state of row `row` of the latest decode (or decode_cached) call in
+    // `slot`, replacing what the slot held. ensures: false, and the slot emptied, when that
+    // state is gone (another call came in between, or the decoder keeps only part of a large
+    // batch).
     virtual bool keep_decoded(ForwardCache& cache, int row, int slot) const {
         (void)cache, (void)row, (void)slot;
         return false;

@@ -34,8 +34,9 @@ private:
 // down the gradient of its two adjacent decoded segment lengths. The step is normalised to the
 // local latent spacing and backtracked, and kept only when those two lengths shrink, so the
 // total decoded length never increases. Per point: one VJP, and up to six trial steps (t, t/2,
-// …, t/32) until one is kept; the neighbours' images are kept from earlier updates, and so is each point's forward
-// pass, which its next VJP reuses when the decoder offers that (LatentDecoder::ForwardCache).
+// …, t/32) until one is kept; the neighbours' images are kept from earlier updates, and so is
+// each point's forward pass, which its next VJP reuses when the decoder offers that
+// (LatentDecoder::ForwardCache).
 // Decodes go through that cache too (decode_cached): neighbouring trials share most of a
 // decoder's state (the Vae's dense head, 534 patterns in 6 000 rows of the demo's case1).
 //
@@ -127,8 +128,8 @@ private:
 
     // Descends the given middle points at once (their neighbours must not be among them): one
     // batched VJP, then up to k_trials backtracking rounds, each decoding every still-pending
-    // point's trial in one call. x holds g(z) for every row and is updated with
-    // each accepted point, so the neighbours' images are never decoded again.
+    // point's trial in one call. x holds g(z) for every row and is updated with each accepted
+    // point, so the neighbours' images are never decoded again.
     static constexpr int k_trials = 6;  // trial steps per update: t, t/2, …, t/32
 
     static void update_points(const LatentDecoder& decoder, LatentDecoder::ForwardCache* cache,

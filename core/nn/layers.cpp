@@ -592,19 +592,20 @@ std::string ConvTranspose2D::kernel_name(int batch) {
 }
 
 // The engine's src is this layer's output and its dst this layer's input.
-void ConvTranspose2D::forward(const Tensor& x, Tensor& y, const Pass&) {
+void ConvTranspose2D::convolve(const Tensor& x, Tensor& y) {
     LM_CHECK(x.shape == input_, "ConvTranspose2D input shape");
     y.resize(x.n, output_);
     y.channel_blocks = blocked_output_;
     engine_->backward_data(x.n, {y.channel_blocks, x.channel_blocks}, x.ptr(), weight_.value.ptr(), y.ptr());
+}
+
+void ConvTranspose2D::forward(const Tensor& x, Tensor& y, const Pass&) {
+    convolve(x, y);
     add_bias(y, nullptr);
 }
 
 void ConvTranspose2D::forward_relu(const Tensor& x, Tensor& y, Tensor& activated) {
-    LM_CHECK(x.shape == input_, "ConvTranspose2D input shape");
-    y.resize(x.n, output_);
-    y.channel_blocks = blocked_output_;
-    engine_->backward_data(x.n, {y.channel_blocks, x.channel_blocks}, x.ptr(), weight_.value.ptr(), y.ptr());
+    convolve(x, y);
     activated.resize(x.n, output_);
     activated.channel_blocks = y.channel_blocks;
     add_bias(y, &activated);
@@ -653,11 +654,7 @@ void ConvTranspose2D::backward(const Tensor& x, const Tensor&, const Tensor& dy,
     }
 }
 
-void ConvTranspose2D::tangent(const Tensor&, const Tensor&, const Tensor& dx, Tensor& dy) {
-    dy.resize(dx.n, output_);
-    dy.channel_blocks = blocked_output_;
-    engine_->backward_data(dx.n, {dy.channel_blocks, dx.channel_blocks}, dx.ptr(), weight_.value.ptr(), dy.ptr());
-}
+void ConvTranspose2D::tangent(const Tensor&, const Tensor&, const Tensor& dx, Tensor& dy) { convolve(dx, dy); }
 
 // ---------------------------------------------------------------------------------------
 

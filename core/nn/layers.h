@@ -130,6 +130,7 @@ public:
     void forward_relu(const Tensor& x, Tensor& y, Tensor& activated);
 
 private:
+    void convolve(const Tensor& x, Tensor& y);           // the transposed convolution, no bias
     void add_bias(Tensor& y, Tensor* activated) const;  // activated: max(y + b, 0) there instead
     int kernel_, stride_;
     Padding padding_;

@@ -41,24 +41,13 @@ public:
     int latent_dim() const override { return decoder_.latent_dim(); }
     int output_dim() const override { return decoder_.output_dim(); }
     MatrixRf decode(const MatrixRf& z) const override {
-        decode_rows += z.rows();
-        ++decode_calls;
-        MatrixRf x;
-        decode_s += time_seconds([&] { x = decoder_.decode(z); });
-        return x;
+        return counted(z, decode_rows, decode_s, [&] { return decoder_.decode(z); }, &decode_calls);
     }
     MatrixRf decode_cached(ForwardCache* cache, const MatrixRf& z) const override {
-        decode_rows += z.rows();
-        ++decode_calls;
-        MatrixRf x;
-        decode_s += time_seconds([&] { x = decoder_.decode_cached(cache, z); });
-        return x;
+        return counted(z, decode_rows, decode_s, [&] { return decoder_.decode_cached(cache, z); }, &decode_calls);
     }
     MatrixRf vjp(const MatrixRf& z, const MatrixRf& u) const override {
-        vjp_rows += z.rows();
-        MatrixRf g;
-        vjp_s += time_seconds([&] { g = decoder_.vjp(z, u); });
-        return g;
+        return counted(z, vjp_rows, vjp_s, [&] { return decoder_.vjp(z, u); });
     }
     MatrixRf jvp(const MatrixRf& z, const MatrixRf& v) const override { return decoder_.jvp(z, v); }
     int max_kept_rows() const override { return decoder_.max_kept_rows(); }
@@ -70,16 +59,22 @@ public:
     }
     MatrixRf vjp_kept(const ForwardCache* cache, const std::vector<int>& slots, const MatrixRf& z,
                       const MatrixRf& u) const override {
-        vjp_rows += z.rows();
-        MatrixRf g;
-        vjp_s += time_seconds([&] { g = decoder_.vjp_kept(cache, slots, z, u); });
-        return g;
+        return counted(z, vjp_rows, vjp_s, [&] { return decoder_.vjp_kept(cache, slots, z, u); });
     }
 
     mutable long decode_rows = 0, decode_calls = 0, vjp_rows = 0;
     mutable double decode_s = 0, vjp_s = 0;
 
 private:
+    template <typename F>
+    static MatrixRf counted(const MatrixRf& z, long& rows, double& seconds, F call, long* calls = nullptr) {
+        rows += z.rows();
+        if (calls) ++*calls;
+        MatrixRf out;
+        seconds += time_seconds([&] { out = call(); });
+        return out;
+    }
+
     const LatentDecoder& decoder_;
 };
 
