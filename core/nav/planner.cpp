@@ -165,12 +165,23 @@ private:
         // Decoding t and t/2 together (the first that shrinks kept) made the same choices with
         // 18% more rows: 6 568 against 5 570 in `latentmap bench plan`, where a round of few
         // rows now costs about as much a row as a full one (0.36 against 0.28–0.32 ms).
+        // A trial that rounds back to the point itself cannot shorten anything, nor can the
+        // smaller ones after it: such a point misses its remaining rounds without a decode.
+        // Points whose every trial missed carry t/64 on, and reach this within a few sweeps; in
+        // `latentmap bench plan` their decodes were 12% of the rows (692 of 5 570).
         for (int round = 0; round < k_trials && !pending.empty(); ++round) {
             MatrixRf candidate(pending.size(), z.cols());
-            for (size_t p = 0; p < pending.size(); ++p) {
-                const int r = pending[p];
-                candidate.row(p) = zi.row(r) - static_cast<float>(t[r] * scale[r]) * grad.row(r);
+            size_t moving = 0;
+            for (const int r : pending) {
+                candidate.row(Eigen::Index(moving)) = zi.row(r) - static_cast<float>(t[r] * scale[r]) * grad.row(r);
+                if (candidate.row(Eigen::Index(moving)) == zi.row(r))
+                    trial_step[index[r]] = std::ldexp(t[r], round - k_trials);
+                else
+                    pending[moving++] = r;
             }
+            pending.resize(moving);
+            if (pending.empty()) break;
+            candidate.conservativeResize(Eigen::Index(moving), Eigen::NoChange);
             const MatrixRf image = decoder.decode_cached(cache, candidate);
             std::vector<int> still;
             for (size_t p = 0; p < pending.size(); ++p) {
