@@ -160,7 +160,7 @@ MatrixRf plain_gd_length(const LatentDecoder& decoder, const PlanQuery& query, i
                 if (static_cast<double>(ca) + static_cast<double>(cb) < f0) {
                     z.row(i) = candidate.row(0);
                     x.row(i) = image.row(0);
-                    trial[i] = std::min(2.0 * t, 1.0);
+                    trial[i] = std::min(1.5 * t, 1.0);
                     accepted = true;
                 } else {
                     t *= 0.5;

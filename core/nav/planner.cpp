@@ -131,6 +131,11 @@ private:
     // point's trial in one call. x holds g(z) for every row and is updated with each accepted
     // point, so the neighbours' images are never decoded again.
     static constexpr int k_trials = 6;  // trial steps per update: t, t/2, …, t/32
+    // A point's next update tries 1.5 × the step it kept. Doubling it missed that first trial
+    // three times in four. On 30 demo pairs, 50 sweeps at 1.5 × decode 3 956 rows a plan and
+    // end at a mean length of 33.64; doubling needs 3 763–4 143 rows for 33.74–33.69 (38–42
+    // sweeps), and 4 898 for 33.61 over the same 50 sweeps (0.1% shorter, median).
+    static constexpr double k_growth = 1.5;
 
     static void update_points(const LatentDecoder& decoder, LatentDecoder::ForwardCache* cache,
                               const std::vector<int>& index, MatrixRf& z, MatrixRf& x, std::vector<double>& trial_step) {
@@ -193,7 +198,7 @@ private:
                     z.row(i) = candidate.row(c);
                     x.row(i) = image.row(c);
                     if (cache) decoder.keep_decoded(*cache, static_cast<int>(c), i);
-                    trial_step[i] = std::min(2.0 * t[r], 1.0);
+                    trial_step[i] = std::min(k_growth * t[r], 1.0);
                 } else {
                     t[r] *= 0.5;
                     still.push_back(r);
