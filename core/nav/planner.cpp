@@ -168,8 +168,8 @@ private:
         for (int r = 0; r < m; ++r) t[r] = trial_step[index[r]];
         // One trial per pending point and round, all in one call, halving t after each miss.
         // Decoding t and t/2 together (the first that shrinks kept) made the same choices with
-        // 18% more rows: 6 568 against 5 570 in `latentmap bench plan`, where a round of few
-        // rows now costs about as much a row as a full one (0.36 against 0.28–0.32 ms).
+        // 18% more rows (15 Dec: 6 568 against 5 570 in `latentmap bench plan`), where a round
+        // of few rows now costs about as much a row as a full one (0.36 against 0.28–0.32 ms).
         // A trial that rounds back to the point itself cannot shorten anything, nor can the
         // smaller ones after it: such a point misses its remaining rounds without a decode.
         // Points whose every trial missed carry t/64 on, and reach this within a few sweeps; in
