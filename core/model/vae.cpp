@@ -192,10 +192,15 @@ void Vae::Impl::reserve_vjp_buffers(int rows) {
     vjp_buffers_reserved = true;
     if (inference_grads.size() < decoder.size() + 1) inference_grads.resize(decoder.size() + 1);
     if (inference_acts.size() < decoder.size() + 1) inference_acts.resize(decoder.size() + 1);
+    std::size_t widest = 0;
     for (std::size_t i = 0; i < decoder.size(); ++i) {
         inference_grads[i].data.reserve(std::size_t(rows) * decoder[i]->input_shape().size());
         inference_acts[i + 1].data.reserve(std::size_t(rows) * decoder[i]->output_shape().size());
+        widest = std::max(widest, std::size_t(decoder[i]->output_shape().size()));
     }
+    // vjp_kept copies the gradient at the dense head's output into it: grown a batch size at a
+    // time, that copy took about 2 200 page faults in the first gd-length plan.
+    inference_next.data.reserve(std::size_t(rows) * widest);
 }
 
 void Vae::Impl::encode_pass(std::vector<Tensor>& acts, Tensor& mu, Tensor& logvar, const Pass& pass) {

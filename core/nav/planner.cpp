@@ -143,6 +143,9 @@ private:
         if (m == 0) return;
         MatrixRf zi(m, z.cols()), u = MatrixRf::Zero(m, x.cols());
         std::vector<double> f0(m);
+        // Rows are independent (no point in `index` is another's neighbour), so both cores share
+        // these passes over the images; each row's arithmetic is the same on any thread.
+#pragma omp parallel for schedule(static) if (m > 1)
         for (int r = 0; r < m; ++r) {
             const int i = index[r];
             zi.row(r) = z.row(i);
@@ -188,13 +191,20 @@ private:
             if (pending.empty()) break;
             candidate.conservativeResize(Eigen::Index(moving), Eigen::NoChange);
             const MatrixRf image = decoder.decode_cached(cache, candidate);
+            const int trials = static_cast<int>(pending.size());
+            std::vector<char> shorter(pending.size());
+#pragma omp parallel for schedule(static) if (trials > 1)
+            for (int p = 0; p < trials; ++p) {
+                const int i = index[pending[p]];
+                const float ca = (image.row(p) - x.row(i - 1)).norm();
+                const float cb = (x.row(i + 1) - image.row(p)).norm();
+                shorter[p] = static_cast<double>(ca) + static_cast<double>(cb) < f0[pending[p]];
+            }
             std::vector<int> still;
             for (size_t p = 0; p < pending.size(); ++p) {
                 const int r = pending[p], i = index[r];
                 const Eigen::Index c = static_cast<Eigen::Index>(p);
-                const float ca = (image.row(c) - x.row(i - 1)).norm();
-                const float cb = (x.row(i + 1) - image.row(c)).norm();
-                if (static_cast<double>(ca) + static_cast<double>(cb) < f0[r]) {
+                if (shorter[p]) {
                     z.row(i) = candidate.row(c);
                     x.row(i) = image.row(c);
                     if (cache) decoder.keep_decoded(*cache, static_cast<int>(c), i);
