@@ -224,8 +224,8 @@ private:
     const LatentDecoder& d_;
 };
 
-// The Vae itself, forward caches and all, counting decode calls (each at most 64 rows, so one
-// forward call per decoder layer).
+// The Vae itself, forward caches and all, counting decode calls (each within one chunk of
+// max_kept_rows, so one forward call per decoder layer).
 class CountingDecodes : public LatentDecoder {
 public:
     explicit CountingDecodes(const Vae& d) : d_(d) {}
@@ -252,7 +252,7 @@ public:
 
 private:
     void count(const MatrixRf& z) const {
-        REQUIRE(z.rows() <= 64);
+        REQUIRE(z.rows() <= d_.max_kept_rows());
         ++decode_calls;
     }
     const Vae& d_;

@@ -184,7 +184,7 @@ void Vae::Impl::backward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::s
         if (g_profile) g_profile->layers[layers[i].get()].backward += now_seconds() - t0;
         if (need_dx) grad = &bufs[i];
     }
-    if (dx) *dx = *grad;
+    if (dx && dx != grad) *dx = *grad;
 }
 
 void Vae::Impl::reserve_vjp_buffers(int rows) {
@@ -192,15 +192,10 @@ void Vae::Impl::reserve_vjp_buffers(int rows) {
     vjp_buffers_reserved = true;
     if (inference_grads.size() < decoder.size() + 1) inference_grads.resize(decoder.size() + 1);
     if (inference_acts.size() < decoder.size() + 1) inference_acts.resize(decoder.size() + 1);
-    std::size_t widest = 0;
     for (std::size_t i = 0; i < decoder.size(); ++i) {
         inference_grads[i].data.reserve(std::size_t(rows) * decoder[i]->input_shape().size());
         inference_acts[i + 1].data.reserve(std::size_t(rows) * decoder[i]->output_shape().size());
-        widest = std::max(widest, std::size_t(decoder[i]->output_shape().size()));
     }
-    // vjp_kept copies the gradient at the dense head's output into it: grown a batch size at a
-    // time, that copy took about 2 200 page faults in the first gd-length plan.
-    inference_next.data.reserve(std::size_t(rows) * widest);
 }
 
 void Vae::Impl::encode_pass(std::vector<Tensor>& acts, Tensor& mu, Tensor& logvar, const Pass& pass) {
@@ -591,7 +586,9 @@ MatrixRf Vae::vjp_kept(const ForwardCache* base, const std::vector<int>& slots, 
         if (cache->pieces) {
             // Down to the dense head's output, then through its affine pieces when the table has
             // every row's pattern (rows decoded by decode_cached), else through its layers.
-            Tensor& head_grad = impl_->inference_next;
+            // The head's gradient stays in its reserved buffer: a copy into a buffer of its
+            // own grew a batch size at a time (about 2 200 page faults in a first plan).
+            Tensor& head_grad = impl_->inference_grads[k_head_layers];
             Impl::backward(layers, k_head_layers, layers.size(), acts, impl_->inference_grads, impl_->inference_grad,
                            &head_grad, false, kept_relu);
             std::vector<const std::uint8_t*> active(n);

@@ -77,7 +77,8 @@ struct Vae::Impl {
                          nn::Tensor* dx, bool param_grads, const BackwardReplacement& replace = {}) {
         backward(layers, 0, end, acts, grads, dy, dx, param_grads, replace);
     }
-    // Layers [begin, end) only: dx is then the gradient w.r.t. acts[begin].
+    // Layers [begin, end) only: dx is then the gradient w.r.t. acts[begin]; dx may be
+    // &grads[begin], which then holds it without a copy.
     static void backward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::size_t begin, std::size_t end,
                          std::vector<nn::Tensor>& acts, std::vector<nn::Tensor>& grads, const nn::Tensor& dy,
                          nn::Tensor* dx, bool param_grads, const BackwardReplacement& replace = {});
