@@ -138,7 +138,9 @@ namespace {
 MatrixRf plain_gd_length(const LatentDecoder& decoder, const PlanQuery& query, int points, int sweeps, double step) {
     MatrixRf z = straight_path(query.from, query.to, points);
     MatrixRf x = decoder.decode(z);
-    std::vector<double> trial(points, step);
+    // Per point: the first trial without a curvature, and the curvature of the quadratic
+    // through the last kept step (0: none). The planner's rule, written out plainly.
+    std::vector<double> trial(points, step), curvature(points, 0.0);
     for (int s = 0; s < sweeps; ++s)
         for (int i = 1; i + 1 < points; ++i) {
             const float na = (x.row(i) - x.row(i - 1)).norm(), nb = (x.row(i + 1) - x.row(i)).norm();
@@ -152,15 +154,20 @@ MatrixRf plain_gd_length(const LatentDecoder& decoder, const PlanQuery& query, i
             if (!(gnorm > 0 && spacing > 0)) continue;
             const float scale = spacing / gnorm;
             double t = trial[i];
+            if (curvature[i] > 0)
+                t = std::min({1.5 * gnorm / (curvature[i] * spacing), 4.0 * trial[i], 1.0});
             bool accepted = false;
             for (int attempt = 0; attempt < 6 && !accepted; ++attempt) {
                 const MatrixRf candidate = zi - static_cast<float>(t * scale) * grad;
                 const MatrixRf image = decoder.decode(candidate);
                 const float ca = (image.row(0) - x.row(i - 1)).norm(), cb = (x.row(i + 1) - image.row(0)).norm();
-                if (static_cast<double>(ca) + static_cast<double>(cb) < f0) {
+                const double f = static_cast<double>(ca) + static_cast<double>(cb);
+                if (f < f0) {
                     z.row(i) = candidate.row(0);
                     x.row(i) = image.row(0);
                     trial[i] = std::min(1.5 * t, 1.0);
+                    const double d = t * spacing;
+                    curvature[i] = std::max(0.0, 2 * (f - f0 + gnorm * d) / (d * d));
                     accepted = true;
                 } else {
                     t *= 0.5;

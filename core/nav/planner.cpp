@@ -34,7 +34,8 @@ private:
 // down the gradient of its two adjacent decoded segment lengths. The step is normalised to the
 // local latent spacing and backtracked, and kept only when those two lengths shrink, so the
 // total decoded length never increases. Per point: one VJP, and up to six trial steps (t, t/2,
-// …, t/32) until one is kept; the neighbours' images are kept from earlier updates, and so is
+// …, t/32) until one is kept, t chosen from what the point's last kept step showed of the
+// curvature (StepMemory); the neighbours' images are kept from earlier updates, and so is
 // each point's forward pass, which its next VJP reuses when the decoder offers that
 // (LatentDecoder::ForwardCache).
 // Decodes go through that cache too (decode_cached): neighbouring trials share most of a
@@ -76,9 +77,9 @@ private:
     void sequential_sweeps(const LatentDecoder& decoder, LatentDecoder::ForwardCache* cache, MatrixRf& z, MatrixRf& x,
                            PlanResult& result) const {
         const int n = static_cast<int>(z.rows());
-        std::vector<double> trial_step(n, options_.step);
+        std::vector<StepMemory> memory(n, StepMemory{options_.step});
         for (int sweep = 0; sweep < options_.sweeps; ++sweep) {
-            for (int i = 1; i + 1 < n; ++i) update_points(decoder, cache, {i}, z, x, trial_step);
+            for (int i = 1; i + 1 < n; ++i) update_points(decoder, cache, {i}, z, x, memory);
             const double before = result.length_history.back();
             result.length_history.push_back(polyline_length(x));
             result.sweeps = sweep + 1;
@@ -89,7 +90,7 @@ private:
     void wavefront_sweeps(const LatentDecoder& decoder, LatentDecoder::ForwardCache* cache, MatrixRf& z, MatrixRf& x,
                           PlanResult& result) const {
         const int n = static_cast<int>(z.rows());
-        std::vector<double> trial_step(n, options_.step);
+        std::vector<StepMemory> memory(n, StepMemory{options_.step});
         // Per sweep in flight: every point's value after it, and the decoded segment lengths,
         // filled as the wavefront passes (segment j joins points j and j+1). At most n/2 + 1
         // sweeps are in flight, so a ring of n/2 + 2 holds each until its sweep has ended.
@@ -107,7 +108,7 @@ private:
                 index.push_back(j);
                 sweep_of.push_back(s);
             }
-            update_points(decoder, cache, index, z, x, trial_step);
+            update_points(decoder, cache, index, z, x, memory);
             for (size_t r = 0; r < index.size(); ++r) {
                 const int j = index[r], s = sweep_of[r], slot = s % window;
                 z_after[slot].row(j) = z.row(j);
@@ -131,14 +132,29 @@ private:
     // point's trial in one call. x holds g(z) for every row and is updated with each accepted
     // point, so the neighbours' images are never decoded again.
     static constexpr int k_trials = 6;  // trial steps per update: t, t/2, …, t/32
-    // A point's next update tries 1.5 × the step it kept. Doubling it missed that first trial
-    // three times in four. On 30 demo pairs, 50 sweeps at 1.5 × decode 3 956 rows a plan and
-    // end at a mean length of 33.64; doubling needs 3 763–4 143 rows for 33.74–33.69 (38–42
-    // sweeps), and 4 898 for 33.61 over the same 50 sweeps (0.1% shorter, median).
+
+    // What a point's updates carry to its next one.
+    //  - trial: the first trial step without a curvature, as a fraction of the local latent
+    //    spacing: 1.5 × the step kept (doubling missed three times in four), or the last
+    //    halving after six misses.
+    //  - curvature: c of the quadratic f0 − |g| d + c d² / 2 through the last kept step (its
+    //    latent length d and two-segment length f); 0 when none, or when it was not convex.
+    // With a curvature the first trial goes to k_overshoot × its minimum, |g| / c, but at most
+    // k_model_cap × trial and at most the spacing. The two segments' length is a sum of two
+    // norms, which curve less the farther they reach, so the minimum lies past the quadratic's;
+    // twice the quadratic's is where it stops shortening. In `latentmap bench plan` this cut
+    // the rows a plan decodes from 3 925 to 3 055, and on 30 demo pairs from 3 956 to 2 871
+    // while ending shorter (mean 33.630 against 33.641; 18 of 30 shorter).
+    struct StepMemory {
+        double trial = 0.5;
+        double curvature = 0;
+    };
     static constexpr double k_growth = 1.5;
+    static constexpr double k_overshoot = 1.5;
+    static constexpr double k_model_cap = 4.0;
 
     static void update_points(const LatentDecoder& decoder, LatentDecoder::ForwardCache* cache,
-                              const std::vector<int>& index, MatrixRf& z, MatrixRf& x, std::vector<double>& trial_step) {
+                              const std::vector<int>& index, MatrixRf& z, MatrixRf& x, std::vector<StepMemory>& memory) {
         const int m = static_cast<int>(index.size());
         if (m == 0) return;
         MatrixRf zi(m, z.cols()), u = MatrixRf::Zero(m, x.cols());
@@ -158,17 +174,20 @@ private:
         const MatrixRf grad = decoder.vjp_kept(cache, index, zi, u);
         std::vector<int> pending;
         std::vector<float> scale(m, 0.0f);  // latent step per unit t: spacing / |grad|
+        std::vector<double> t(m), gnorm(m), spacing(m);
         for (int r = 0; r < m; ++r) {
             const int i = index[r];
-            const float gnorm = grad.row(r).norm();
-            const float spacing = 0.5f * (z.row(i + 1) - z.row(i - 1)).norm();
-            if (gnorm > 0 && spacing > 0) {
-                scale[r] = spacing / gnorm;
+            gnorm[r] = grad.row(r).norm();
+            spacing[r] = 0.5f * (z.row(i + 1) - z.row(i - 1)).norm();
+            if (gnorm[r] > 0 && spacing[r] > 0) {
+                scale[r] = static_cast<float>(spacing[r]) / static_cast<float>(gnorm[r]);
                 pending.push_back(r);
             }
+            const StepMemory& kept = memory[i];
+            t[r] = kept.trial;
+            if (kept.curvature > 0 && spacing[r] > 0)
+                t[r] = std::min({k_overshoot * gnorm[r] / (kept.curvature * spacing[r]), k_model_cap * kept.trial, 1.0});
         }
-        std::vector<double> t(m);
-        for (int r = 0; r < m; ++r) t[r] = trial_step[index[r]];
         // One trial per pending point and round, all in one call, halving t after each miss.
         // Decoding t and t/2 together (the first that shrinks kept) made the same choices with
         // 18% more rows (15 Dec: 6 568 against 5 570 in `latentmap bench plan`), where a round
@@ -183,7 +202,7 @@ private:
             for (const int r : pending) {
                 candidate.row(Eigen::Index(moving)) = zi.row(r) - static_cast<float>(t[r] * scale[r]) * grad.row(r);
                 if (candidate.row(Eigen::Index(moving)) == zi.row(r))
-                    trial_step[index[r]] = std::ldexp(t[r], round - k_trials);
+                    memory[index[r]].trial = std::ldexp(t[r], round - k_trials);
                 else
                     pending[moving++] = r;
             }
@@ -192,23 +211,25 @@ private:
             candidate.conservativeResize(Eigen::Index(moving), Eigen::NoChange);
             const MatrixRf image = decoder.decode_cached(cache, candidate);
             const int trials = static_cast<int>(pending.size());
-            std::vector<char> shorter(pending.size());
+            std::vector<double> f(pending.size());  // the trials' two-segment lengths
 #pragma omp parallel for schedule(static) if (trials > 1)
             for (int p = 0; p < trials; ++p) {
                 const int i = index[pending[p]];
                 const float ca = (image.row(p) - x.row(i - 1)).norm();
                 const float cb = (x.row(i + 1) - image.row(p)).norm();
-                shorter[p] = static_cast<double>(ca) + static_cast<double>(cb) < f0[pending[p]];
+                f[p] = static_cast<double>(ca) + static_cast<double>(cb);
             }
             std::vector<int> still;
             for (size_t p = 0; p < pending.size(); ++p) {
                 const int r = pending[p], i = index[r];
                 const Eigen::Index c = static_cast<Eigen::Index>(p);
-                if (shorter[p]) {
+                if (f[p] < f0[r]) {
                     z.row(i) = candidate.row(c);
                     x.row(i) = image.row(c);
                     if (cache) decoder.keep_decoded(*cache, static_cast<int>(c), i);
-                    trial_step[i] = std::min(k_growth * t[r], 1.0);
+                    const double d = t[r] * spacing[r];
+                    memory[i].trial = std::min(k_growth * t[r], 1.0);
+                    memory[i].curvature = std::max(0.0, 2 * (f[p] - f0[r] + gnorm[r] * d) / (d * d));
                 } else {
                     t[r] *= 0.5;
                     still.push_back(r);
@@ -216,7 +237,7 @@ private:
             }
             pending = std::move(still);
         }
-        for (const int r : pending) trial_step[index[r]] = t[r];
+        for (const int r : pending) memory[index[r]].trial = t[r];
     }
 
     PlannerOptions options_;
