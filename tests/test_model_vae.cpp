@@ -237,6 +237,7 @@ public:
     }
     MatrixRf decode_cached(ForwardCache* cache, const MatrixRf& z) const override {
         count(z);
+        cached_calls += cache != nullptr;
         return d_.decode_cached(cache, z);
     }
     MatrixRf vjp(const MatrixRf& z, const MatrixRf& u) const override { return d_.vjp(z, u); }
@@ -248,7 +249,7 @@ public:
                       const MatrixRf& u) const override {
         return d_.vjp_kept(cache, slots, z, u);
     }
-    mutable long decode_calls = 0;
+    mutable long decode_calls = 0, cached_calls = 0;  // all decodes; those with a cache
 
 private:
     void count(const MatrixRf& z) const {
@@ -301,6 +302,11 @@ TEST_CASE("descent planners on the VAE take the same steps with and without kept
     set_layer_profile(&profile);
     vae.decode(ends.topRows(1));
     const long per_pass = forward_calls(profile);  // one forward call per decoder layer
+    profile.layers.clear();
+    const auto fresh = vae.make_forward_cache(1);
+    vae.decode_cached(fresh.get(), ends.topRows(1));
+    const long per_cached_pass = forward_calls(profile);  // less the head's ReLU and Reshape
+    CHECK(per_cached_pass < per_pass);
     set_layer_profile(nullptr);
     // The wavefront and one point per call (gd-length), and gd-energy, each with and without reuse.
     for (const auto& [method, sequential] : {std::pair{"gd-length", false}, {"gd-length", true}, {"gd-energy", false}}) {
@@ -319,7 +325,8 @@ TEST_CASE("descent planners on the VAE take the same steps with and without kept
         CHECK(objective.back() < objective.front());
         // Every VJP reused its forward pass: only the decodes ran forward.
         CHECK(recomputing.vjp_calls > 0);
-        CHECK(kept_forwards == counted.decode_calls * per_pass);
+        CHECK(kept_forwards ==
+              counted.cached_calls * per_cached_pass + (counted.decode_calls - counted.cached_calls) * per_pass);
         // The same steps up to rounding: the kept run decodes through the affine pieces, which
         // round differently from the recomputing run's dense layers. gd-length's line search
         // compares lengths, so one comparison that falls within rounding (as with the ASan

@@ -147,7 +147,8 @@ int AffinePieces::add(const AffineHead& head, std::vector<std::uint64_t> key, st
     return e;
 }
 
-void AffinePieces::forward(const AffineHead& head, int n, const float* z, const std::uint8_t* active, float* y) {
+void AffinePieces::forward(const AffineHead& head, int n, const float* z, const std::uint8_t* active, float* y,
+                           bool rectified) {
     LM_CHECK(n <= capacity_, "AffinePieces::forward: more rows than the table holds");
     const std::uint64_t call = ++calls_;
     std::vector<int> entry_of(n);
@@ -172,12 +173,14 @@ void AffinePieces::forward(const AffineHead& head, int n, const float* z, const 
                 const float s = zr[d];
                 for (int j = begin; j < end; ++j) yr[j] += a[j] * s;
             }
+            if (rectified)
+                for (int j = begin; j < end; ++j) yr[j] = std::max(yr[j], 0.f);
         }
     });
 }
 
 bool AffinePieces::backward(const AffineHead& head, int n, const std::uint8_t* const* active_rows, const float* dy,
-                            float* dz) {
+                            float* dz, const std::uint8_t* const* output_rows) {
     std::vector<int> entry_of(n);
     for (int r = 0; r < n; ++r) {
         entry_of[r] = find(key_of(head, active_rows[r]));
@@ -193,8 +196,14 @@ bool AffinePieces::backward(const AffineHead& head, int n, const std::uint8_t* c
             const float* a = entries_[entry_of[r]].affine + static_cast<std::size_t>(d) * units;
             const float* g = dy + static_cast<std::size_t>(r) * units;
             float sum = 0.f;
+            if (output_rows) {
+                const std::uint8_t* on = output_rows[r];
 #pragma omp simd reduction(+ : sum)
-            for (int j = 0; j < units; ++j) sum += a[j] * g[j];
+                for (int j = 0; j < units; ++j) sum += on[j] ? a[j] * g[j] : 0.f;
+            } else {
+#pragma omp simd reduction(+ : sum)
+                for (int j = 0; j < units; ++j) sum += a[j] * g[j];
+            }
             dz[static_cast<std::size_t>(r) * latent + d] = sum;
         }
     return true;

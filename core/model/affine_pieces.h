@@ -34,13 +34,17 @@ public:
     explicit AffinePieces(int capacity);
 
     // y.row(r) = head(z.row(r)), where active is n x hidden with active[r*hidden + k] != 0 when
-    // hidden unit k of row r is > 0. Adds the missing patterns, evicting the least recently used.
+    // hidden unit k of row r is > 0; rectified, max(0, head(z.row(r))) (the ReLU after the
+    // head, in the same pass). Adds the missing patterns, evicting the least recently used.
     // z: n x latent, y: n x units, row-major.
-    void forward(const AffineHead& head, int n, const float* z, const std::uint8_t* active, float* y);
-    // dz.row(r) = A_r^T dy.row(r), for row r's pattern given by active_rows[r] (hidden bytes).
+    void forward(const AffineHead& head, int n, const float* z, const std::uint8_t* active, float* y,
+                 bool rectified = false);
+    // dz.row(r) = A_r^T dy.row(r), for row r's pattern given by active_rows[r] (hidden bytes);
+    // with output_rows, dy.row(r) is taken as 0 where output_rows[r] (units bytes) is 0 (the
+    // backward pass of that ReLU).
     // ensures: false, and nothing written, when some row's pattern is not in the table.
     bool backward(const AffineHead& head, int n, const std::uint8_t* const* active_rows, const float* dy,
-                  float* dz);
+                  float* dz, const std::uint8_t* const* output_rows = nullptr);
 
     void clear();
     int size() const { return static_cast<int>(entries_.size()); }

@@ -390,6 +390,7 @@ struct VaeForwardCache : LatentDecoder::ForwardCache {
     std::uint64_t owner = 0;            // Vae::Impl::id of the model that made it
     std::uint64_t weights_version = 0;  // of every filled slot: one model, one set of weights
     std::vector<std::size_t> mask_offset;  // per decoder layer: its ReLU mask's offset in a slot, or npos
+    std::vector<std::size_t> mask_source;  // per decoder layer: the activation its mask is read from
     std::size_t mask_bytes = 0;            // per slot
     std::vector<bool> blocked;             // per activation: channel-blocked (fixed per model)
     // slots x mask_bytes: 1 where the ReLU output is > 0. Left unset until kept (10 MB for 50
@@ -404,13 +405,18 @@ struct VaeForwardCache : LatentDecoder::ForwardCache {
 constexpr std::size_t k_no_mask = static_cast<std::size_t>(-1);
 
 // The decoder's first layers, Dense → ReLU → Dropout → Dense, are what AffinePieces replaces:
-// acts[k_head_layers] is the second Dense's output, and acts[2] the hidden ReLU's.
+// acts[k_head_layers] is the second Dense's output, and acts[2] the hidden ReLU's. The ReLU and
+// Reshape after them run in the same pass over the outputs (decode_cached writes
+// acts[k_fused_layers] only; the ReLU's mask is read from there), and so do their backward
+// passes (vjp_kept): three passes over 28 800 values a row fewer, some 75 ms of a gd-length plan.
 constexpr std::size_t k_head_layers = 4;
+constexpr std::size_t k_fused_layers = 6;
 constexpr int k_pieces = 128;  // patterns kept per cache (576 KB each in the thesis VAE)
 
 bool has_affine_head(const std::vector<std::unique_ptr<nn::Layer>>& layers) {
-    return layers.size() > k_head_layers && layers[0]->kind() == "dense" && layers[1]->kind() == "relu" &&
-           layers[2]->kind() == "dropout" && layers[3]->kind() == "dense";
+    return layers.size() > k_fused_layers && layers[0]->kind() == "dense" && layers[1]->kind() == "relu" &&
+           layers[2]->kind() == "dropout" && layers[3]->kind() == "dense" && layers[4]->kind() == "relu" &&
+           layers[5]->kind() == "reshape";
 }
 
 // requires: has_affine_head, and the decoder's inference weights kept.
@@ -449,13 +455,13 @@ MatrixRf decode_chunks(Vae::Impl& impl, const MatrixRf& z, AffinePieces* pieces)
             const float* hidden = acts[2].ptr();
             active.resize(acts[2].size());
             for (std::size_t e = 0; e < active.size(); ++e) active[e] = hidden[e] > 0.f;
-            Tensor& y = acts[k_head_layers];
-            y.resize(n, layers[k_head_layers - 1]->output_shape());
+            Tensor& y = acts[k_fused_layers];
+            y.resize(n, layers[k_fused_layers - 1]->output_shape());
             y.channel_blocks = false;
-            pieces->forward(affine_head(layers), n, acts[0].ptr(), active.data(), y.ptr());
+            pieces->forward(affine_head(layers), n, acts[0].ptr(), active.data(), y.ptr(), true);
             profile_forward(layers[k_head_layers - 1].get(), t0);
         }
-        Vae::Impl::forward(layers, pieces ? k_head_layers : 0, layers.size(), acts, Pass{});
+        Vae::Impl::forward(layers, pieces ? k_fused_layers : 0, layers.size(), acts, Pass{});
         out.middleRows(begin, n) = acts.back().matrix();
         impl.decoded_begin = begin;
         impl.decoded_rows = n;
@@ -471,16 +477,20 @@ std::unique_ptr<LatentDecoder::ForwardCache> Vae::make_forward_cache(int slots) 
     LM_CHECK(slots >= 0, "make_forward_cache: negative slots");
     auto cache = std::make_unique<VaeForwardCache>();
     cache->owner = impl_->id;
-    for (const auto& layer : impl_->decoder) {
+    const bool head = has_affine_head(impl_->decoder);
+    for (std::size_t i = 0; i < impl_->decoder.size(); ++i) {
+        const auto& layer = impl_->decoder[i];
         const bool relu = layer->kind() == "relu";
         cache->mask_offset.push_back(relu ? cache->mask_bytes : k_no_mask);
+        // The head's ReLU output is also the Reshape's (a copy), which every decode writes.
+        cache->mask_source.push_back(head && i == k_head_layers ? k_fused_layers : i + 1);
         if (relu) cache->mask_bytes += static_cast<std::size_t>(layer->output_shape().size());
     }
     cache->masks.resize(static_cast<std::size_t>(slots) * cache->mask_bytes);
     cache->images.resize(slots, output_dim());
     cache->points.resize(slots, latent_dim());
     cache->full.assign(slots, 0);
-    if (has_affine_head(impl_->decoder)) cache->pieces = std::make_unique<AffinePieces>(k_pieces);
+    if (head) cache->pieces = std::make_unique<AffinePieces>(k_pieces);
     return cache;
 }
 
@@ -515,9 +525,10 @@ bool Vae::keep_decoded(ForwardCache& base, int row, int slot) const {
     for (int i = 0; i < layers; ++i)
         for (int half = 0; half < 2; ++half) {
             if (cache->mask_offset[i] == k_no_mask) continue;
-            const std::size_t size = static_cast<std::size_t>(acts[i + 1].shape.size());
+            const Tensor& output = acts[cache->mask_source[i]];
+            const std::size_t size = static_cast<std::size_t>(output.shape.size());
             const std::size_t from = half ? size / 2 : 0, to = half ? size : size / 2;
-            const float* values = acts[i + 1].ptr() + static_cast<std::size_t>(local) * size;
+            const float* values = output.ptr() + static_cast<std::size_t>(local) * size;
             std::uint8_t* out = mask + cache->mask_offset[i];
             for (std::size_t e = from; e < to; ++e) out[e] = values[e] > 0.f;
         }
@@ -584,20 +595,22 @@ MatrixRf Vae::vjp_kept(const ForwardCache* base, const std::vector<int>& slots, 
         };
         load_rows(impl_->inference_grad, u, begin, n, impl_->input_shape());
         if (cache->pieces) {
-            // Down to the dense head's output, then through its affine pieces when the table has
-            // every row's pattern (rows decoded by decode_cached), else through its layers.
-            // The head's gradient stays in its reserved buffer: a copy into a buffer of its
-            // own grew a batch size at a time (about 2 200 page faults in a first plan).
-            Tensor& head_grad = impl_->inference_grads[k_head_layers];
-            Impl::backward(layers, k_head_layers, layers.size(), acts, impl_->inference_grads, impl_->inference_grad,
+            // Down to the Reshape's output, then through the head's ReLU and affine pieces when
+            // the table has every row's pattern (rows decoded by decode_cached), else through
+            // its layers. The gradient stays in its reserved buffer: a copy into a buffer of
+            // its own grew a batch size at a time (about 2 200 page faults in a first plan).
+            Tensor& head_grad = impl_->inference_grads[k_fused_layers];
+            Impl::backward(layers, k_fused_layers, layers.size(), acts, impl_->inference_grads, impl_->inference_grad,
                            &head_grad, false, kept_relu);
-            std::vector<const std::uint8_t*> active(n);
-            for (int r = 0; r < n; ++r)
-                active[r] = cache->masks.data() + static_cast<std::size_t>(slot[r]) * cache->mask_bytes +
-                            cache->mask_offset[1];
+            std::vector<const std::uint8_t*> active(n), output(n);
+            for (int r = 0; r < n; ++r) {
+                const std::uint8_t* kept = cache->masks.data() + static_cast<std::size_t>(slot[r]) * cache->mask_bytes;
+                active[r] = kept + cache->mask_offset[1];
+                output[r] = kept + cache->mask_offset[k_head_layers];
+            }
             dz.resize(n, impl_->latent_shape());
-            if (!cache->pieces->backward(affine_head(layers), n, active.data(), head_grad.ptr(), dz.ptr()))
-                Impl::backward(layers, 0, k_head_layers, acts, impl_->inference_grads, head_grad, &dz, false,
+            if (!cache->pieces->backward(affine_head(layers), n, active.data(), head_grad.ptr(), dz.ptr(), output.data()))
+                Impl::backward(layers, 0, k_fused_layers, acts, impl_->inference_grads, head_grad, &dz, false,
                                kept_relu);
         } else {
             Impl::backward(layers, layers.size(), acts, impl_->inference_grads, impl_->inference_grad, &dz, false,
