@@ -445,6 +445,25 @@ TEST_CASE("affine pieces: the dense head's output and gradient, whatever the tab
     MatrixRf dz(3, plain.latent);
     REQUIRE(pieces.backward(head, 3, rows, dy.data(), dz.data()));
     CHECK(relative_error(dz, plain.backward(z, dy)) < 1e-5);
+
+    // With the ReLU after the head: its forward clamps at 0, its backward drops dy where the
+    // output was not positive.
+    MatrixRf rectified(3, plain.units);
+    pieces.forward(head, 3, z.data(), active.data(), rectified.data(), true);
+    const Eigen::MatrixXd y = plain.forward(z);
+    CHECK(relative_error(rectified, y.cwiseMax(0.0)) < 1e-5);
+    CHECK(rectified.minCoeff() == 0.f);
+    std::vector<std::uint8_t> positive(3 * std::size_t(plain.units));
+    MatrixRf masked_dy = dy;
+    for (int r = 0; r < 3; ++r)
+        for (int j = 0; j < plain.units; ++j) {
+            positive[std::size_t(r) * plain.units + j] = rectified(r, j) > 0;  // as the Vae keeps it
+            if (!(rectified(r, j) > 0)) masked_dy(r, j) = 0.f;
+        }
+    const std::uint8_t* outputs[3] = {positive.data(), positive.data() + plain.units, positive.data() + 2 * plain.units};
+    REQUIRE(pieces.backward(head, 3, rows, dy.data(), dz.data(), outputs));
+    CHECK(relative_error(dz, plain.backward(z, masked_dy)) < 1e-5);
+    CHECK(relative_error(dz, plain.backward(z, dy)) > 1e-3);  // the mask mattered
     const std::vector<std::uint8_t> far_active = plain.active(far.topRows(1));
     const std::uint8_t* far_rows[1] = {far_active.data()};
     dz.setConstant(7.f);
