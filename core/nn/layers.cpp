@@ -9,6 +9,7 @@
 #include <array>
 #include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <map>
 #include <sstream>
@@ -86,18 +87,31 @@ float* arena(int position, std::size_t bytes) {
     return b.data();
 }
 
+// Weights in a kernel's layout, with the plain values they were reordered from: while the
+// caller's buffer holds the same bytes, the reordered copy serves again. Inference runs the
+// same weights call after call (a gd-length plan reordered them about 2 300 times, some 30 ms);
+// training changes them every step, and then pays a comparison and a copy per call.
+struct KeptWeights {
+    memory::desc want;
+    const float* source = nullptr;
+    FloatBuffer plain, reordered;
+};
+
 // One argument of a primitive: the caller's plain buffer, and the primitive's own layout
-// when that differs (then a cached reorder moves data across, through arena `position`).
+// when that differs (then a cached reorder moves data across, through arena `position`, or
+// into `kept` for weights).
 struct Slot {
     memory user, inner;
     bool reorder_needed = false;
     int position = 0;
     dnnl::reorder to_inner, to_user;
+    KeptWeights* kept = nullptr;
 
-    void init(const memory::desc& plain, const memory::desc& want, int arena_position) {
+    void init(const memory::desc& plain, const memory::desc& want, int arena_position, KeptWeights* weights = nullptr) {
         user = memory(plain, cpu_engine(), DNNL_MEMORY_NONE);
         reorder_needed = !(plain == want);
         position = arena_position;
+        kept = weights;
         if (reorder_needed) {
             inner = memory(want, cpu_engine(), DNNL_MEMORY_NONE);
             to_inner = dnnl::reorder(user, inner);
@@ -107,8 +121,21 @@ struct Slot {
     memory& in(const float* p) {
         user.set_data_handle(const_cast<float*>(p));
         if (!reorder_needed) return user;
+        if (kept) return in_kept(p);
         inner.set_data_handle(arena(position, inner.get_desc().get_size()));
         to_inner.execute(cpu_stream(), user, inner);
+        return inner;
+    }
+    memory& in_kept(const float* p) {
+        const std::size_t count = user.get_desc().get_size() / sizeof(float);
+        const bool same = kept->source == p && kept->plain.size() == count &&
+                          std::memcmp(kept->plain.data(), p, count * sizeof(float)) == 0;
+        if (kept->reordered.empty()) kept->reordered.resize(inner.get_desc().get_size() / sizeof(float));
+        inner.set_data_handle(kept->reordered.data());
+        if (same) return inner;
+        to_inner.execute(cpu_stream(), user, inner);
+        kept->plain.assign(p, p + count);
+        kept->source = p;
         return inner;
     }
     memory& out(float* p) {
@@ -231,6 +258,15 @@ struct Conv2D::Engine {
     Shape src, dst;
     int kernel, stride, pt, pb, pl, pr;
     FloatBuffer zero_bias;
+    // Reordered weights, one per layout the kernels want (shared by every batch size).
+    std::vector<std::unique_ptr<KeptWeights>> kept_weights;
+    KeptWeights* kept_for(const memory::desc& want) {
+        for (const auto& k : kept_weights)
+            if (k->want == want) return k.get();
+        kept_weights.push_back(std::make_unique<KeptWeights>());
+        kept_weights.back()->want = want;
+        return kept_weights.back().get();
+    }
 
     struct Prims {
         dnnl::convolution_forward fwd;
@@ -271,7 +307,7 @@ struct Conv2D::Engine {
         return *slot;
     }
 
-    std::unique_ptr<Prims> build(int n, Blocks blocks, dnnl::algorithm algorithm) const {
+    std::unique_ptr<Prims> build(int n, Blocks blocks, dnnl::algorithm algorithm) {
         auto prims = std::make_unique<Prims>();
         const memory::dims src_dims{n, src.c, src.h, src.w}, dst_dims{n, dst.c, dst.h, dst.w};
         const memory::dims wei_dims{dst.c, src.c, kernel, kernel}, bias_dims{dst.c};
@@ -290,7 +326,7 @@ struct Conv2D::Engine {
         prims->fwd = dnnl::convolution_forward(fpd);
         prims->forward_kernel = fpd.impl_info_str();
         prims->f_src.init(src_plain, fpd.src_desc(), 0);
-        prims->f_wei.init(wei_plain, fpd.weights_desc(), 1);
+        prims->f_wei.init(wei_plain, fpd.weights_desc(), 1, kept_for(fpd.weights_desc()));
         prims->f_bias.init(bias_plain, fpd.bias_desc(), 2);
         prims->f_dst.init(dst_plain, fpd.dst_desc(), 3);
 
@@ -300,7 +336,7 @@ struct Conv2D::Engine {
         prims->bwd_data = dnnl::convolution_backward_data(bpd);
         prims->backward_data_kernel = bpd.impl_info_str();
         prims->d_ddst.init(dst_plain, bpd.diff_dst_desc(), 0);
-        prims->d_wei.init(wei_plain, bpd.weights_desc(), 1);
+        prims->d_wei.init(wei_plain, bpd.weights_desc(), 1, kept_for(bpd.weights_desc()));
         prims->d_dsrc.init(src_plain, bpd.diff_src_desc(), 2);
 
         prims->make_bwd_weights = [=](Prims& p) {
