@@ -142,9 +142,9 @@ private:
     // With a curvature the first trial goes to k_overshoot × its minimum, |g| / c, but at most
     // k_model_cap × trial and at most the spacing. The two segments' length is a sum of two
     // norms, which curve less the farther they reach, so the minimum lies past the quadratic's;
-    // twice the quadratic's is where it stops shortening. In `latentmap bench plan` this cut
-    // the rows a plan decodes from 3 925 to 3 055, and on 30 demo pairs from 3 956 to 2 871
-    // while ending shorter (mean 33.630 against 33.641; 18 of 30 shorter).
+    // twice the quadratic's is where it stops shortening. `latentmap bench plan` decoded 3 151
+    // rows instead of 3 956 with it, and 30 demo pairs 2 871 a plan instead of 3 956, ending
+    // shorter over the same 50 sweeps (mean 33.625 against 33.641; 20 of 30 shorter).
     struct StepMemory {
         double trial = 0.5;
         double curvature = 0;
