@@ -528,7 +528,8 @@ TEST_CASE("decode_cached equals decode, and vjp_kept then uses the same pieces",
     CHECK((kept - expected).norm() <= 1e-5f * expected.norm());
     long head_backward = 0;
     auto& layers = vae.impl().decoder;
-    for (int i = 0; i < 4; ++i) head_backward += profile.layers.count(layers[i].get());
+    // Nor the head's ReLU and Reshape: the pieces' backward masks the gradient itself.
+    for (int i = 0; i < 6; ++i) head_backward += profile.layers.count(layers[i].get());
     CHECK(head_backward == 0);
 
     // New weights: the table is rebuilt from them.

@@ -134,7 +134,8 @@ namespace {
 
 // The thesis's update written plainly (Eq 5.2–5.3, one point at a time, in order, with the
 // planner's step rule): trial step t of the local spacing along the normalised gradient,
-// halved up to 6 times until the point's two segments shrink; the next trial is 1.5t, at most 1.
+// halved up to 6 times until the point's two segments shrink; the next trial is 1.5t, at most
+// 1, or, once a kept step gave a convex fit, the curvature rule written out below.
 MatrixRf plain_gd_length(const LatentDecoder& decoder, const PlanQuery& query, int points, int sweeps, double step) {
     MatrixRf z = straight_path(query.from, query.to, points);
     MatrixRf x = decoder.decode(z);

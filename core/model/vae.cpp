@@ -405,10 +405,11 @@ struct VaeForwardCache : LatentDecoder::ForwardCache {
 constexpr std::size_t k_no_mask = static_cast<std::size_t>(-1);
 
 // The decoder's first layers, Dense → ReLU → Dropout → Dense, are what AffinePieces replaces:
-// acts[k_head_layers] is the second Dense's output, and acts[2] the hidden ReLU's. The ReLU and
-// Reshape after them run in the same pass over the outputs (decode_cached writes
-// acts[k_fused_layers] only; the ReLU's mask is read from there), and so do their backward
-// passes (vjp_kept): three passes over 28 800 values a row fewer, some 75 ms of a gd-length plan.
+// acts[2] is the hidden ReLU's output. The ReLU and Reshape after them run in the same pass
+// over the outputs: decode_cached writes acts[k_fused_layers] and leaves acts[4..5] stale (the
+// plain decode writes all three), so that ReLU's mask is read from acts[k_fused_layers]; their
+// backward passes go the same way (vjp_kept). Three passes over 28 800 values a row fewer, some
+// 75 ms of a gd-length plan (`LayerProfile`: ReLU and Reshape 41 ms forward, 33 ms backward).
 constexpr std::size_t k_head_layers = 4;
 constexpr std::size_t k_fused_layers = 6;
 constexpr int k_pieces = 128;  // patterns kept per cache (576 KB each in the thesis VAE)

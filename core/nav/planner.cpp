@@ -194,8 +194,9 @@ private:
         // of few rows now costs about as much a row as a full one (0.36 against 0.28–0.32 ms).
         // A trial that rounds back to the point itself cannot shorten anything, nor can the
         // smaller ones after it: such a point misses its remaining rounds without a decode.
-        // Points whose every trial missed carry t/64 on, and reach this within a few sweeps; in
-        // `latentmap bench plan` their decodes were 12% of the rows (692 of 5 570).
+        // Points whose every trial missed carry t/64 on (and keep their curvature, so the next
+        // first trial is at most 4 × t/64), and reach this within a few sweeps; in
+        // `latentmap bench plan` their decodes were 12% of the rows (692 of 5 570, under 2 × growth).
         for (int round = 0; round < k_trials && !pending.empty(); ++round) {
             MatrixRf candidate(pending.size(), z.cols());
             size_t moving = 0;

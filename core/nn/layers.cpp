@@ -90,7 +90,8 @@ float* arena(int position, std::size_t bytes) {
 // Weights in a kernel's layout, with the plain values they were reordered from: while the
 // caller's buffer holds the same bytes, the reordered copy serves again. Inference runs the
 // same weights call after call (a gd-length plan reordered them about 2 300 times, some 30 ms);
-// training changes them every step, and then pays a comparison and a copy per call.
+// training changes them every step, and then pays a comparison and a copy per call. Shared
+// state of the layer's engine, like its kernels: one caller at a time (the Vae's lock).
 struct KeptWeights {
     memory::desc want;
     const float* source = nullptr;
