@@ -94,7 +94,6 @@ float* arena(int position, std::size_t bytes) {
 // state of the layer's engine, like its kernels: one caller at a time (the Vae's lock).
 struct KeptWeights {
     memory::desc want;
-    const float* source = nullptr;
     FloatBuffer plain, reordered;
 };
 
@@ -129,14 +128,13 @@ struct Slot {
     }
     memory& in_kept(const float* p) {
         const std::size_t count = user.get_desc().get_size() / sizeof(float);
-        const bool same = kept->source == p && kept->plain.size() == count &&
-                          std::memcmp(kept->plain.data(), p, count * sizeof(float)) == 0;
+        // The bytes decide, not the buffer: equal bytes reorder to equal weights.
+        const bool same = kept->plain.size() == count && std::memcmp(kept->plain.data(), p, count * sizeof(float)) == 0;
         if (kept->reordered.empty()) kept->reordered.resize(inner.get_desc().get_size() / sizeof(float));
         inner.set_data_handle(kept->reordered.data());
         if (same) return inner;
         to_inner.execute(cpu_stream(), user, inner);
         kept->plain.assign(p, p + count);
-        kept->source = p;
         return inner;
     }
     memory& out(float* p) {
