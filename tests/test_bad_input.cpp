@@ -102,6 +102,9 @@ TEST_CASE("bad input that needs a trained run: model size, newer run format, --p
         {"train --data " + d + "/good --out " + run + " --resume --epochs 2 --size 8 --filters 4 --hidden 16 --latent 2", "12x12 model"},
         {"plan --run " + run + " --from 1 --to 2 --points 1", "--points"},
         {"plan --run " + run + " --from 1 --to 7", "--to"},
+        // Frame numbers are 1-based: 0 is out of range, not a missing option.
+        {"plan --run " + run + " --from 0 --to 2", "--from: frame 0 is out of range"},
+        {"plan --run " + run + " --from 1", "expected --from and --to"},
     };
     for (const auto& row : rows) check_refused(row, false);
 

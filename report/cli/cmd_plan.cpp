@@ -17,6 +17,7 @@ namespace {
 struct PlanFlags {
     std::string run, case_name, method = "gd-length", ideal, similarity = "euclidean";
     long long from = 0, to = 0;
+    bool has_from = false, has_to = false;  // given (--from 0 is out of range, not missing)
     int points = 50, sweeps = 50, k = 10, samples = 1;
     double step = 0.5, tolerance = 1e-5;
     bool jvp = false;
@@ -39,7 +40,7 @@ std::string compact_route(const nlohmann::json& route) {
 void run_plan(const PlanFlags& flags) {
     check_planner_name(flags.method);
     const Similarity similarity = parse_similarity(flags.similarity);
-    if (flags.case_name.empty() && (flags.from == 0 || flags.to == 0))
+    if (flags.case_name.empty() && !(flags.has_from && flags.has_to))
         throw_input_error("plan", "expected --from and --to, or --case case1|case2|case3");
     long long from = flags.from, to = flags.to;
     if (!flags.case_name.empty()) thesis_case(flags.case_name);  // unknown name fails before loading
@@ -100,8 +101,8 @@ void add_plan_command(CLI::App& app) {
     auto flags = std::make_shared<PlanFlags>();
     auto* command = app.add_subcommand("plan", "Plan a route between two frames on the latent map");
     command->add_option("--run", flags->run, "Run folder (with model.lmv and config.json)")->required();
-    command->add_option("--from", flags->from, "Start frame number (1-based)");
-    command->add_option("--to", flags->to, "Destination frame number (1-based)");
+    auto* from_option = command->add_option("--from", flags->from, "Start frame number (1-based)");
+    auto* to_option = command->add_option("--to", flags->to, "Destination frame number (1-based)");
     command->add_option("--case", flags->case_name, "Thesis pair: case1 (1->300), case2 (300->650), case3 (300->750) of the 1000-frame tour; "
                         "with N frames each frame f becomes 1 + round((f-1)(N-1)/999), e.g. 300->73 at N=240");
     command->add_option("--method", flags->method, "straight | gd-length | gd-energy | graph | graph-tour | tour")
@@ -117,7 +118,11 @@ void add_plan_command(CLI::App& app) {
     command->add_option("--samples", flags->samples, "Interior samples per graph edge")->capture_default_str();
     command->add_flag("--jvp", flags->jvp, "Weight graph edges by |J(z_mid) dz| instead of sampled length");
     command->add_option("--seed", flags->seed, "Seed of the distance-difference random frames")->capture_default_str();
-    command->callback([flags] { run_plan(*flags); });
+    command->callback([flags, from_option, to_option] {
+        flags->has_from = from_option->count() > 0;
+        flags->has_to = to_option->count() > 0;
+        run_plan(*flags);
+    });
 }
 
 }  // namespace lm::cli
