@@ -45,6 +45,9 @@ private:
 // reads point j−1 of sweep s and point j+1 of sweep s−1, so every update with the same j + 2s
 // can run in one batched call, and each still sees exactly the values the in-order sweep gives
 // it. 50 points × 50 sweeps take 146 batched steps instead of 2 400 single-point ones.
+// Starting each update as soon as the two it reads have ended (not front by front) made the
+// same updates in 489 decode calls instead of 585 but 457 VJP calls instead of 146, and was no
+// faster (`latentmap bench plan`, 17 Dec, four runs each, alternating).
 // options.sequential runs the same updates one point per call (the reference for tests).
 class LengthPlanner : public Planner {
 public:
