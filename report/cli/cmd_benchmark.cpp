@@ -40,13 +40,16 @@ void run_benchmark(const BenchmarkFlags& flags) {
     std::printf("benchmark: %d random pairs, seed %llu, %d points, %s matching (ideal from poses: %d pairs)\n",
                 flags.pairs, flags.seed, flags.points, flags.similarity.c_str(), result["ideal_from_poses"].get<int>());
     std::printf("%-11s %10s %9s %10s %9s %10s\n", "planner", "followable", "distinct", "max step", "length", "ms/plan");
-    for (const auto& p : result["planners"])
-        std::printf("%-11s %10s %9s %10s %9s %10.1f\n", p["method"].get<std::string>().c_str(),
+    for (const auto& p : result["planners"]) {
+        const double ms = p["ms_per_plan"].get<double>();
+        // A graph query takes a tenth of a millisecond: three decimals, so it does not read 0.0.
+        std::printf(ms < 1 ? "%-11s %10s %9s %10s %9s %10.3f\n" : "%-11s %10s %9s %10s %9s %10.1f\n",
+                    p["method"].get<std::string>().c_str(),
                     number_or_dash(p["followable_rate"], "%.1f%%", 100.0).c_str(),
                     number_or_dash(p["median_distinct_ratio"], "%.2f").c_str(),
                     number_or_dash(p["median_max_step_m"], "%.2f m").c_str(),
-                    number_or_dash(p["median_length_ratio"], "%.2f").c_str(),
-                    p["ms_per_plan"].get<double>());
+                    number_or_dash(p["median_length_ratio"], "%.2f").c_str(), ms);
+    }
     std::printf("(followable = share of pairs whose every step is <= 0.5 m and <= 30 deg; medians over pairs)\n");
     std::printf("-> %s\n", file.string().c_str());
 }
