@@ -145,9 +145,10 @@ private:
     // With a curvature the first trial goes to k_overshoot × its minimum, |g| / c, but at most
     // k_model_cap × trial and at most the spacing. The two segments' length is a sum of two
     // norms, which curve less the farther they reach, so the minimum lies past the quadratic's;
-    // twice the quadratic's is where it stops shortening. `latentmap bench plan` decoded 3 151
-    // rows instead of 3 956 with it, and 30 demo pairs 2 871 a plan instead of 3 956, ending
-    // shorter over the same 50 sweeps (mean 33.625 against 33.641; 20 of 30 shorter).
+    // twice the quadratic's is where it stops shortening. With it (and the fused head)
+    // `latentmap bench plan` decodes 2 959 rows instead of 3 956, and 30 demo pairs 2 869 trial
+    // rows a plan instead of 3 956, ending shorter over the same 50 sweeps (mean 33.629 against
+    // 33.641; 17 shorter, 12 longer, one equal).
     struct StepMemory {
         double trial = 0.5;
         double curvature = 0;
@@ -176,16 +177,12 @@ private:
         }
         const MatrixRf grad = decoder.vjp_kept(cache, index, zi, u);
         std::vector<int> pending;
-        std::vector<float> scale(m, 0.0f);  // latent step per unit t: spacing / |grad|
         std::vector<double> t(m), gnorm(m), spacing(m);
         for (int r = 0; r < m; ++r) {
             const int i = index[r];
             gnorm[r] = grad.row(r).norm();
             spacing[r] = 0.5f * (z.row(i + 1) - z.row(i - 1)).norm();
-            if (gnorm[r] > 0 && spacing[r] > 0) {
-                scale[r] = static_cast<float>(spacing[r]) / static_cast<float>(gnorm[r]);
-                pending.push_back(r);
-            }
+            if (gnorm[r] > 0 && spacing[r] > 0) pending.push_back(r);
             const StepMemory& kept = memory[i];
             t[r] = kept.trial;
             if (kept.curvature > 0 && spacing[r] > 0)
@@ -204,7 +201,9 @@ private:
             MatrixRf candidate(pending.size(), z.cols());
             size_t moving = 0;
             for (const int r : pending) {
-                candidate.row(Eigen::Index(moving)) = zi.row(r) - static_cast<float>(t[r] * scale[r]) * grad.row(r);
+                // The latent step per unit t is spacing / |grad|, in float as the point is.
+                const float scale = static_cast<float>(spacing[r]) / static_cast<float>(gnorm[r]);
+                candidate.row(Eigen::Index(moving)) = zi.row(r) - static_cast<float>(t[r] * scale) * grad.row(r);
                 if (candidate.row(Eigen::Index(moving)) == zi.row(r))
                     memory[index[r]].trial = std::ldexp(t[r], round - k_trials);
                 else
