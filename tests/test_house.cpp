@@ -3,6 +3,9 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -19,6 +22,39 @@ namespace {
 const HousePlan& default_plan() {
     static const HousePlan plan = load_house_plan(default_house_plan_path());
     return plan;
+}
+
+const HousePlan& second_plan() {
+    static const HousePlan plan =
+        load_house_plan(fs::path(LATENTMAP_SOURCE_DIR) / "assets" / "houses" / "second.json");
+    return plan;
+}
+
+// What each built-in plan's tour must show: rooms at given frames and its look-alike pair.
+struct PlanCase {
+    const HousePlan& (*plan)();
+    std::vector<std::pair<int, std::string>> rooms_at;  // frame of the 1000-frame tour -> room
+    std::pair<int, std::string> short_tour_room;        // frame of the 100-frame tour -> room
+    std::pair<std::string, std::string> alike;          // closest rooms in pixel space, sorted
+};
+
+const PlanCase& plan_case(int which) {
+    static const std::vector<PlanCase> cases = {
+        {default_plan,
+         {{1, "entrance"}, {300, "kitchen"}, {650, "bedroom"}, {750, "bathroom"}},
+         {30, "kitchen"},  // frame 30 of 100 sits near frame ~294 of 1000
+         {"bathroom", "kitchen"}},
+        {second_plan,
+         {{1, "entrance"},
+          {100, "corridor"},
+          {200, "living room"},
+          {700, "kids room 2"},
+          {880, "kids room 1"},
+          {1000, "living room"}},
+         {70, "kids room 2"},  // frame 70 of 100 sits near frame ~697 of 1000
+         {"kids room 1", "kids room 2"}},
+    };
+    return cases.at(size_t(which));
 }
 
 double pixel_distance(const Image8& a, const Image8& b) {
@@ -58,8 +94,30 @@ TEST_CASE("default house: seven rooms joined by doors, a floor plan with walls",
     CHECK_FALSE(plan.is_free({2.3, 2.4}, 0.1));  // dining table
 }
 
-TEST_CASE("tour: free, smooth, every room, thesis cases in the right rooms", "[house]") {
-    const HousePlan& plan = default_plan();
+TEST_CASE("second house: eight rooms off a long corridor, a floor plan with walls", "[house]") {
+    const HousePlan& plan = second_plan();
+    std::set<std::string> names;
+    for (const auto& r : plan.rooms) names.insert(r.name);
+    for (const char* n : {"entrance", "corridor", "living room", "kitchen", "kids room 1",
+                          "kids room 2", "bathroom", "bedroom"})
+        CHECK(names.count(n));
+    CHECK(plan.rooms.size() == 8);
+    const FloorPlan floor = plan.floorplan();
+    CHECK(floor.doors.size() == 9);
+    CHECK(floor.room_at({1.7, 1.9}) == "kids room 1");
+    CHECK(floor.room_at({5.0, 1.9}) == "kids room 2");
+    CHECK(floor.room_at({8.0, 4.5}) == "corridor");
+    // The kids rooms' doors are open, the wall between them is not; beds are solid.
+    CHECK(plan.is_free({2.75, 3.8}, 0.2));
+    CHECK_FALSE(plan.is_free({3.4, 1.9}, 0.1));
+    CHECK_FALSE(plan.is_free({0.5, 2.5}, 0.1));
+    CHECK_FALSE(plan.is_free({6.1, 1.0}, 0.1));
+}
+
+TEST_CASE("tour: free, smooth, every room, revisits, the right rooms at given frames", "[house]") {
+    const PlanCase& c = plan_case(GENERATE(0, 1));
+    const HousePlan& plan = c.plan();
+    INFO("plan " << plan.name);
     const auto poses = tour_poses(plan, 1000, 1);
     REQUIRE(poses.size() == 1000);
     std::set<std::string> rooms;
@@ -81,17 +139,25 @@ TEST_CASE("tour: free, smooth, every room, thesis cases in the right rooms", "[h
     CHECK(worst_turn < 20);
     CHECK(rooms.size() == plan.rooms.size());
     CHECK_FALSE(rooms.count(""));
-    CHECK(poses[0].room == "entrance");
-    CHECK(poses[299].room == "kitchen");
-    CHECK(poses[649].room == "bedroom");
-    CHECK(poses[749].room == "bathroom");
-    // Other counts sample the same path: frame 30 of 100 sits near frame ~294 of 1000.
+    for (const auto& [frame, room] : c.rooms_at) CHECK(poses[size_t(frame - 1)].room == room);
+    // Other counts sample the same path.
     const auto short_tour = tour_poses(plan, 100, 1);
-    CHECK(short_tour[29].room == "kitchen");
+    CHECK(short_tour[size_t(c.short_tour_room.first - 1)].room == c.short_tour_room.second);
+    // Places passed again later in the same direction (what a planner can take shortcuts
+    // through): frame pairs over 20 apart within 0.5 m and 30 degrees.
+    int revisits = 0;
+    for (size_t i = 0; i < poses.size(); ++i)
+        for (size_t j = i + 21; j < poses.size(); ++j)
+            if (pose_distance_m(poses[i], poses[j]) <= 0.5 &&
+                pose_heading_change_deg(poses[i], poses[j]) <= 30)
+                ++revisits;
+    CHECK(revisits > 800);
 }
 
 TEST_CASE("tour: same seed same poses, another seed another hand-held motion", "[house]") {
-    const auto a = tour_poses(default_plan(), 300, 1), b = tour_poses(default_plan(), 300, 1), c = tour_poses(default_plan(), 300, 2);
+    const HousePlan& plan = plan_case(GENERATE(0, 1)).plan();
+    const auto a = tour_poses(plan, 300, 1), b = tour_poses(plan, 300, 1),
+               c = tour_poses(plan, 300, 2);
     double same = 0, other = 0;
     for (size_t i = 0; i < a.size(); ++i) {
         same += std::fabs(a[i].x - b[i].x) + std::fabs(a[i].yaw_deg - b[i].yaw_deg);
@@ -103,17 +169,21 @@ TEST_CASE("tour: same seed same poses, another seed another hand-held motion", "
 }
 
 TEST_CASE("novel poses are free and off the tour", "[house]") {
-    const auto tour = tour_poses(default_plan(), 1000, 1);
-    const auto novel = novel_poses(default_plan(), tour, 20, 7);
+    const HousePlan& plan = plan_case(GENERATE(0, 1)).plan();
+    const auto tour = tour_poses(plan, 1000, 1);
+    const auto novel = novel_poses(plan, tour, 20, 7);
     REQUIRE(novel.size() == 20);
     for (const Pose& p : novel) {
-        CHECK(default_plan().is_free({p.x, p.y}, 0.29));
+        CHECK(plan.is_free({p.x, p.y}, 0.29));
         CHECK_FALSE(p.room.empty());
     }
 }
 
-TEST_CASE("rendered tour: no blank frames, continuous, rooms distinct except kitchen and bathroom", "[house]") {
-    const HousePlan& plan = default_plan();
+TEST_CASE("rendered tour: no blank frames, continuous, rooms distinct except the look-alike pair",
+          "[house]") {
+    const PlanCase& c = plan_case(GENERATE(0, 1));
+    const HousePlan& plan = c.plan();
+    INFO("plan " << plan.name);
     const auto poses = tour_poses(plan, 1000, 1);
     HouseRenderer renderer(plan, 32);
     std::vector<Image8> sample, next;
@@ -152,7 +222,7 @@ TEST_CASE("rendered tour: no blank frames, continuous, rooms distinct except kit
     double best = 1e18;
     for (const auto& [key, s] : pair_sum)
         if (key.first != key.second && s.first / s.second < best) best = s.first / s.second, closest = key;
-    CHECK(closest == std::make_pair(std::string("bathroom"), std::string("kitchen")));
+    CHECK(closest == c.alike);
     // Same pose, fresh renderer: identical bytes.
     HouseRenderer again(plan, 32);
     CHECK(again.render(poses[300]).data == sample[30].data);
