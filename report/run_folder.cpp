@@ -46,19 +46,23 @@ double parse_double(const std::string& text, const std::string& where) {
 
 std::vector<HistoryRow> read_history(const fs::path& file, bool& cumulative) {
     const auto lines = lines_of(read_file(file));
-    if (lines.empty() || lines[0] != "epoch,loss,reconstruction,kl,seconds")
-        throw_input_error(file.string() + ":1", "expected the header 'epoch,loss,reconstruction,kl,seconds'");
+    const bool temporal = !lines.empty() && lines[0] == "epoch,loss,reconstruction,kl,seconds,temporal";
+    if (lines.empty() || (lines[0] != "epoch,loss,reconstruction,kl,seconds" && !temporal))
+        throw_input_error(file.string() + ":1", "expected the header 'epoch,loss,reconstruction,kl,seconds' "
+                                                "(with ',temporal' for a run trained with --temporal)");
+    const size_t columns = temporal ? 6 : 5;
     std::vector<HistoryRow> rows;
     for (size_t i = 1; i < lines.size(); ++i) {
         const std::string where = file.string() + ":" + std::to_string(i + 1);
         const auto cells = split(lines[i], ',');
-        if (cells.size() != 5) throw_input_error(where, "expected 5 comma-separated values");
+        if (cells.size() != columns) throw_input_error(where, "expected " + std::to_string(columns) + " comma-separated values");
         HistoryRow row;
         row.epoch = static_cast<int>(parse_double(cells[0], where));
         row.loss = parse_double(cells[1], where);
         row.reconstruction = parse_double(cells[2], where);
         row.kl = parse_double(cells[3], where);
         row.seconds = parse_double(cells[4], where);
+        if (temporal) row.temporal = parse_double(cells[5], where);
         rows.push_back(row);
     }
     // The schema does not say whether "seconds" is per epoch or a clock; a column that rises

@@ -16,6 +16,7 @@ namespace lm {
 struct HistoryRow {
     int epoch = 0;
     double loss = 0, reconstruction = 0, kl = 0, seconds = 0;
+    std::optional<double> temporal;  // the time-contrastive part (runs trained with --temporal)
 };
 
 struct PlanFile {

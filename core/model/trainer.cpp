@@ -50,7 +50,7 @@ StepBuffers& buffers_for(Vae& vae) {
 
 }  // namespace
 
-BatchLoss elbo_gradients(Vae& vae, const float* x, int n, nn::Rng& rng) {
+BatchLoss elbo_gradients(Vae& vae, const float* x, int n, nn::Rng& rng, const TemporalBatch& temporal) {
     auto& m = vae.impl();
     auto& b = buffers_for(vae);
     const int k = m.config.latent;
@@ -104,6 +104,11 @@ BatchLoss elbo_gradients(Vae& vae, const float* x, int n, nn::Rng& rng) {
     const auto sigma = (0.5f * lv).exp();
     b.dmu.array() = b.dz.array() + mu * inv_n;
     b.dlogvar.array() = b.dz.array() * b.eps.array() * 0.5f * sigma + 0.5f * (lv.exp() - 1.f) * inv_n;
+    if (temporal.options && temporal.options->enabled()) {
+        LM_CHECK(temporal.frames != nullptr, "elbo_gradients: the temporal term needs the batch's frames");
+        out.temporal = temporal_term(b.mu.ptr(), temporal.frames, n, k, *temporal.options, b.dmu.ptr());
+        out.loss += out.temporal;
+    }
     m.mu_head->backward(b.enc.back(), b.mu, b.dmu, &b.dh, true);
     m.logvar_head->backward(b.enc.back(), b.logvar, b.dlogvar, &b.dh2, true);
     b.dh.array() += b.dh2.array();
@@ -111,8 +116,9 @@ BatchLoss elbo_gradients(Vae& vae, const float* x, int n, nn::Rng& rng) {
     return out;
 }
 
-BatchLoss train_step(Vae& vae, nn::Optimizer& optimizer, const float* x, int n, nn::Rng& rng) {
-    const BatchLoss loss = elbo_gradients(vae, x, n, rng);
+BatchLoss train_step(Vae& vae, nn::Optimizer& optimizer, const float* x, int n, nn::Rng& rng,
+                     const TemporalBatch& temporal) {
+    const BatchLoss loss = elbo_gradients(vae, x, n, rng, temporal);
     if (std::isfinite(loss.loss)) optimizer.step(vae.impl().parameters());
     return loss;
 }
@@ -127,12 +133,15 @@ void validate(const TrainOptions& o) {
         throw_input_error("--optimizer", "expected rmsprop or adam, got \"" + o.optimizer + "\"");
     if (o.threads < 1 || o.threads > 256) throw_input_error("--threads", "expected an integer in 1..256");
     if (o.checkpoint_every < 1) throw_input_error("--checkpoint-every", "expected an integer >= 1");
+    validate(o.temporal);
 }
 
 nlohmann::json to_json(const TrainOptions& o) {
-    return {{"model", to_json(o.model)}, {"epochs", o.epochs},   {"batch", o.batch},
-            {"optimizer", o.optimizer},  {"lr", o.lr},           {"decay", o.decay},
-            {"seed", o.seed},            {"threads", o.threads}, {"checkpoint_every", o.checkpoint_every}};
+    nlohmann::json j = {{"model", to_json(o.model)}, {"epochs", o.epochs},   {"batch", o.batch},
+                        {"optimizer", o.optimizer},  {"lr", o.lr},           {"decay", o.decay},
+                        {"seed", o.seed},            {"threads", o.threads}, {"checkpoint_every", o.checkpoint_every}};
+    if (o.temporal.enabled()) j["temporal"] = to_json(o.temporal);  // absent: the thesis's loss
+    return j;
 }
 
 void write_latent_csv(const fs::path& file, const Vae& vae, const MatrixRf& frames) {
@@ -154,9 +163,12 @@ void write_latent_csv(const fs::path& file, const Vae& vae, const MatrixRf& fram
 
 namespace {
 
-nlohmann::json history_json(const std::vector<EpochRecord>& h) {
+nlohmann::json history_json(const std::vector<EpochRecord>& h, bool temporal) {
     nlohmann::json out = nlohmann::json::array();
-    for (const auto& r : h) out.push_back({r.epoch, r.loss, r.reconstruction, r.kl, r.seconds});
+    for (const auto& r : h) {
+        out.push_back({r.epoch, r.loss, r.reconstruction, r.kl, r.seconds});
+        if (temporal) out.back().push_back(r.temporal);
+    }
     return out;
 }
 
@@ -164,7 +176,7 @@ std::vector<EpochRecord> history_from_json(const nlohmann::json& j) {
     std::vector<EpochRecord> out;
     for (const auto& r : j)
         out.push_back({r.at(0).get<int>(), r.at(1).get<double>(), r.at(2).get<double>(), r.at(3).get<double>(),
-                       r.at(4).get<double>()});
+                       r.at(4).get<double>(), r.size() > 5 ? r.at(5).get<double>() : 0.0});
     return out;
 }
 
@@ -173,10 +185,15 @@ nlohmann::json rng_json(const nn::Rng& rng) {
     return {{"words", s.words}, {"has_spare", s.has_spare}, {"spare", s.spare}};
 }
 
-void write_history(const fs::path& file, const std::vector<EpochRecord>& h) {
+// The thesis's columns; a run with the time-contrastive term appends its part as "temporal".
+void write_history(const fs::path& file, const std::vector<EpochRecord>& h, bool temporal) {
     std::ostringstream out;
-    out << "epoch,loss,reconstruction,kl,seconds\n" << std::setprecision(10);
-    for (const auto& r : h) out << r.epoch << "," << r.loss << "," << r.reconstruction << "," << r.kl << "," << r.seconds << "\n";
+    out << "epoch,loss,reconstruction,kl,seconds" << (temporal ? ",temporal" : "") << "\n" << std::setprecision(10);
+    for (const auto& r : h) {
+        out << r.epoch << "," << r.loss << "," << r.reconstruction << "," << r.kl << "," << r.seconds;
+        if (temporal) out << "," << r.temporal;
+        out << "\n";
+    }
     write_file_atomic(file, out.str());
 }
 
@@ -224,6 +241,7 @@ TrainResult train_run(const Dataset& data, const fs::path& run, const TrainOptio
             options.optimizer = o.at("optimizer").get<std::string>();
             options.lr = o.at("lr").get<float>();
             options.decay = o.at("decay").get<float>();
+            options.temporal = temporal_from_json(o.value("temporal", nlohmann::json()));
             options.seed = o.at("seed").get<std::uint64_t>();
             start_epoch = t.at("epoch").get<int>();
             nn::Rng::State s;
@@ -262,14 +280,14 @@ TrainResult train_run(const Dataset& data, const fs::path& run, const TrainOptio
         return nlohmann::json{{"epoch", epoch},
                               {"options", o},
                               {"rng", rng_json(rng)},
-                              {"history", history_json(result.history)},
+                              {"history", history_json(result.history, options.temporal.enabled())},
                               {"data", data.folder.string()},
                               {"data_hash", data.hash}};
     };
 
     const int count = data.count();
     const int d = int(data.frames.cols());
-    std::vector<int> order(static_cast<std::size_t>(count));
+    std::vector<int> order(static_cast<std::size_t>(count)), temporal_order;
     std::vector<float> batch(static_cast<std::size_t>(options.batch) * d);
     const bool bar = options.progress && ::isatty(2);
     const auto run_start = std::chrono::steady_clock::now();
@@ -278,14 +296,17 @@ TrainResult train_run(const Dataset& data, const fs::path& run, const TrainOptio
         const auto t0 = std::chrono::steady_clock::now();
         std::iota(order.begin(), order.end(), 0);
         for (int i = count - 1; i > 0; --i) std::swap(order[std::size_t(i)], order[rng.below(std::uint64_t(i) + 1)]);
+        if (options.temporal.enabled()) temporal_order = temporal_epoch_order(order, count, options.temporal, rng);
+        const std::vector<int>& batches = options.temporal.enabled() ? temporal_order : order;
         BatchLoss sum;
         const int steps = (count + options.batch - 1) / options.batch;
         for (int s = 0; s < steps; ++s) {
             const int begin = s * options.batch, n = std::min(options.batch, count - begin);
             for (int i = 0; i < n; ++i)
-                std::copy(data.frames.row(order[std::size_t(begin + i)]).data(),
-                          data.frames.row(order[std::size_t(begin + i)]).data() + d, batch.data() + std::size_t(i) * d);
-            const BatchLoss l = train_step(*vae, *optimizer, batch.data(), n, rng);
+                std::copy(data.frames.row(batches[std::size_t(begin + i)]).data(),
+                          data.frames.row(batches[std::size_t(begin + i)]).data() + d, batch.data() + std::size_t(i) * d);
+            const TemporalBatch temporal{&options.temporal, batches.data() + begin};
+            const BatchLoss l = train_step(*vae, *optimizer, batch.data(), n, rng, temporal);
             if (!std::isfinite(l.loss)) {
                 if (bar) std::fprintf(stderr, "\n");
                 throw_input_error(run.string(), "training stopped: the loss became " +
@@ -299,6 +320,7 @@ TrainResult train_run(const Dataset& data, const fs::path& run, const TrainOptio
             sum.loss += l.loss;
             sum.reconstruction += l.reconstruction;
             sum.kl += l.kl;
+            sum.temporal += l.temporal;
             if (bar) {
                 const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start).count();
                 const double done = double(epoch - 1 - start_epoch) + double(s + 1) / steps;
@@ -312,8 +334,9 @@ TrainResult train_run(const Dataset& data, const fs::path& run, const TrainOptio
             }
         }
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        result.history.push_back({epoch, sum.loss / count, sum.reconstruction / count, sum.kl / count, seconds});
-        write_history(run / "history.csv", result.history);
+        result.history.push_back(
+            {epoch, sum.loss / count, sum.reconstruction / count, sum.kl / count, seconds, sum.temporal / count});
+        write_history(run / "history.csv", result.history, options.temporal.enabled());
         const bool stop_now = g_stop_requested != 0;
         if (stop_now || epoch % options.checkpoint_every == 0 || epoch == options.epochs) {
             save_checkpoint(checkpoint, *vae, optimizer.get(), training_state(epoch));
@@ -321,9 +344,11 @@ TrainResult train_run(const Dataset& data, const fs::path& run, const TrainOptio
         }
         if (!bar) {
             char line[200];
-            std::snprintf(line, sizeof(line), "epoch %d/%d loss %.3f (reconstruction %.3f, kl %.3f) %.2f s", epoch,
-                          options.epochs, result.history.back().loss, result.history.back().reconstruction,
-                          result.history.back().kl, seconds);
+            const EpochRecord& r = result.history.back();
+            char temporal_part[48] = "";
+            if (options.temporal.enabled()) std::snprintf(temporal_part, sizeof(temporal_part), ", temporal %.3f", r.temporal);
+            std::snprintf(line, sizeof(line), "epoch %d/%d loss %.3f (reconstruction %.3f, kl %.3f%s) %.2f s", epoch,
+                          options.epochs, r.loss, r.reconstruction, r.kl, temporal_part, seconds);
             log << line << std::endl;
         }
         if (stop_now) {

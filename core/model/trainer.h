@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/data/dataset.h"
+#include "core/model/temporal.h"
 #include "core/model/vae.h"
 #include "core/nn/optimizer.h"
 #include "core/nn/rng.h"
@@ -23,15 +24,23 @@ namespace lm {
 
 // Sums over a batch of the per-image terms (nats).
 struct BatchLoss {
-    double loss = 0, reconstruction = 0, kl = 0;
+    double loss = 0, reconstruction = 0, kl = 0, temporal = 0;  // loss = the sum of the parts
+};
+
+// The tour positions of a batch's images, for the time-contrastive term (off when null).
+struct TemporalBatch {
+    const TemporalOptions* options = nullptr;
+    const int* frames = nullptr;  // 0-based data set rows of the n images
 };
 
 // Negative ELBO of n images (rows of x, CHW flattened) with dropout masks and ε drawn from
-// rng, and its gradients (of the batch mean) left in every parameter's grad.
-BatchLoss elbo_gradients(Vae& vae, const float* x, int n, nn::Rng& rng);
+// rng, plus the time-contrastive term when `temporal` is on, and its gradients (of the batch
+// mean) left in every parameter's grad.
+BatchLoss elbo_gradients(Vae& vae, const float* x, int n, nn::Rng& rng, const TemporalBatch& temporal = {});
 
 // elbo_gradients followed by one optimiser step.
-BatchLoss train_step(Vae& vae, nn::Optimizer& optimizer, const float* x, int n, nn::Rng& rng);
+BatchLoss train_step(Vae& vae, nn::Optimizer& optimizer, const float* x, int n, nn::Rng& rng,
+                     const TemporalBatch& temporal = {});
 
 struct TrainOptions {
     VaeConfig model;
@@ -40,6 +49,7 @@ struct TrainOptions {
     std::string optimizer = "rmsprop";
     float lr = 0.001f;
     float decay = 0.f;  // Keras-style learning-rate decay per step
+    TemporalOptions temporal;  // train --temporal W (off: the thesis)
     std::uint64_t seed = 1;
     int threads = 2;
     int checkpoint_every = 10;
@@ -54,6 +64,7 @@ nlohmann::json to_json(const TrainOptions& options);
 struct EpochRecord {
     int epoch = 0;
     double loss = 0, reconstruction = 0, kl = 0, seconds = 0;
+    double temporal = 0;  // the time-contrastive part of loss (0 when off)
 };
 
 struct TrainResult {

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,7 @@ void save_figure(const std::filesystem::path& path, const FigureSpec& spec, cons
 struct EpochRow {
     int epoch = 0;
     double loss = 0, reconstruction = 0, kl = 0, seconds = 0;
+    std::optional<double> temporal;  // time-contrastive part, drawn beside the KL when present
 };
 FigureSpec loss_figure(const std::vector<EpochRow>& history, bool log_y);
 

@@ -110,7 +110,7 @@ FigureSpec loss_figure(const std::vector<EpochRow>& history, bool log_y) {
         p->y.scale = log_y ? AxisScale::log : AxisScale::linear;
         p->y.grid = true;
     }
-    LineSpec loss, recon, kl;
+    LineSpec loss, recon, kl, temporal;
     loss.legend = "loss";
     loss.color = palette::k_blue;
     recon.legend = "reconstruction";
@@ -118,14 +118,23 @@ FigureSpec loss_figure(const std::vector<EpochRow>& history, bool log_y) {
     recon.dash = {7, 4};
     kl.legend = "KL";
     kl.color = palette::k_red;
+    temporal.legend = "temporal term";
+    temporal.color = palette::k_orange;
+    temporal.dash = {3, 3};
     for (const auto& row : history) {
         loss.points.push_back({double(row.epoch), row.loss});
         recon.points.push_back({double(row.epoch), row.reconstruction});
         kl.points.push_back({double(row.epoch), row.kl});
+        if (row.temporal) temporal.points.push_back({double(row.epoch), *row.temporal});
     }
-    if (history.size() < 30) loss.marker_radius = recon.marker_radius = kl.marker_radius = 2.5;
+    if (history.size() < 30)
+        loss.marker_radius = recon.marker_radius = kl.marker_radius = temporal.marker_radius = 2.5;
     left.lines = {loss, recon};
     right.lines = {kl};
+    if (!temporal.points.empty()) {
+        right.title = "KL divergence and temporal term";
+        right.lines.push_back(temporal);
+    }
     f.panels = {left, right};
     return f;
 }

@@ -1,7 +1,7 @@
 // `latentmap bench train`: the thesis network (60x60x3, latent 4, batch 20) trained on
 // 1000 synthetic frames with 2 threads for a fixed number of steps (one epoch), then a
 // profiled pass for per-layer forward/backward times. Prints images/s, s/epoch, GFLOP/s
-// and peak memory; --json prints one object.
+// and peak memory, and the time-contrastive term's cost per epoch; --json prints one object.
 #include <sys/resource.h>
 
 #include <chrono>
@@ -29,6 +29,44 @@ double forward_flops(const nn::Layer& layer) {
     return 0;
 }
 
+// One epoch of shuffled batches, as train_run draws them; with the time-contrastive term on,
+// the anchor/partner batches it trains on. Returns the seconds.
+double timed_epoch(Vae& vae, nn::Optimizer& optimizer, const MatrixRf& frames, nn::Rng& rng,
+                   const TemporalOptions& temporal, int batch) {
+    const int count = int(frames.rows()), d = int(frames.cols());
+    std::vector<int> order(count);
+    for (int i = 0; i < count; ++i) order[i] = i;
+    for (int i = count - 1; i > 0; --i) std::swap(order[i], order[rng.below(std::uint64_t(i) + 1)]);
+    if (temporal.enabled()) order = temporal_epoch_order(order, count, temporal, rng);
+    std::vector<float> x(std::size_t(batch) * d);
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int begin = 0; begin < count; begin += batch) {
+        const int n = std::min(batch, count - begin);
+        for (int i = 0; i < n; ++i)
+            std::copy(frames.row(order[begin + i]).data(), frames.row(order[begin + i]).data() + d,
+                      x.data() + std::size_t(i) * d);
+        train_step(vae, optimizer, x.data(), n, rng, TemporalBatch{&temporal, order.data() + begin});
+    }
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Thesis epochs and epochs with the time-contrastive term (the demo's weight), alternating, so
+// both see the same machine; the ratio of the fastest of each is the term's cost.
+nlohmann::json bench_temporal_epochs(Vae& vae, nn::Optimizer& optimizer, const MatrixRf& frames, nn::Rng& rng) {
+    constexpr int k_rounds = 2, k_batch = 20;
+    TemporalOptions temporal;
+    temporal.weight = k_demo_temporal_weight;
+    double thesis = 1e30, with_term = 1e30;
+    for (int r = 0; r < k_rounds; ++r) {
+        thesis = std::min(thesis, timed_epoch(vae, optimizer, frames, rng, TemporalOptions{}, k_batch));
+        with_term = std::min(with_term, timed_epoch(vae, optimizer, frames, rng, temporal, k_batch));
+    }
+    return {{"weight", temporal.weight},
+            {"thesis_epoch_s", thesis},
+            {"temporal_epoch_s", with_term},
+            {"ratio", with_term / thesis}};
+}
+
 }  // namespace
 
 nlohmann::json bench_train(bool json) {
@@ -48,6 +86,7 @@ nlohmann::json bench_train(bool json) {
     double loss = 0;
     for (int s = 0; s < k_steps; ++s) loss = step(s).loss / k_batch;
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const nlohmann::json temporal = bench_temporal_epochs(vae, *optimizer, frames, rng);
 
     auto& impl = vae.impl();
     double flops_per_image = 0;
@@ -76,7 +115,8 @@ nlohmann::json bench_train(bool json) {
                           {"gflop_per_s", flops_per_image * images_per_s * 1e-9},
                           {"peak_memory_mb", double(usage.ru_maxrss) / 1024.0},
                           {"final_loss", loss},
-                          {"parameters", vae.parameter_count()}};
+                          {"parameters", vae.parameter_count()},
+                          {"temporal", temporal}};
     nlohmann::json layers = nlohmann::json::array();
     double accounted = 0;
     auto list = [&](const char* part, auto& ls, const std::vector<std::string>& names) {
@@ -101,6 +141,9 @@ nlohmann::json bench_train(bool json) {
                     images_per_s, seconds, flops_per_image * images_per_s * 1e-9, flops_per_image * 1e-9,
                     double(usage.ru_maxrss) / 1024.0);
         std::printf("  per step (profiled, %d steps): %.1f ms\n", k_profile_steps, profiled / k_profile_steps * 1e3);
+        std::printf("  with --temporal %g: %.2f s/epoch against %.2f s (thesis), ratio %.2f (fastest of %d each, alternating)\n",
+                    temporal["weight"].get<double>(), temporal["temporal_epoch_s"].get<double>(),
+                    temporal["thesis_epoch_s"].get<double>(), temporal["ratio"].get<double>(), 2);
         std::printf("  %-8s %-22s %-38s %10s %10s %8s\n", "part", "name", "layer", "fwd ms", "bwd ms", "GFLOP/s");
         for (const auto& l : layers)
             std::printf("  %-8s %-22s %-38s %10.2f %10.2f %8.1f\n", l["part"].get<std::string>().c_str(),

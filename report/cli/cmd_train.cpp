@@ -37,6 +37,15 @@ void add_train_command(CLI::App& app) {
     command->add_option("--filters", o.model.filters, "Convolution channels")->capture_default_str();
     command->add_option("--hidden", o.model.hidden, "Dense width")->capture_default_str();
     command->add_option("--dropout", o.model.dropout, "Dropout rate")->capture_default_str();
+    command->add_option("--temporal", o.temporal.weight,
+                        "Weight of the time-contrastive term learned from the tour order (0: the thesis's loss)")
+        ->capture_default_str();
+    command->add_option("--temporal-window", o.temporal.window, "Frames this many tour steps apart or fewer are near")
+        ->capture_default_str();
+    command->add_option("--temporal-far", o.temporal.far, "Frames more than this many tour steps apart are far")
+        ->capture_default_str();
+    command->add_option("--temporal-margin", o.temporal.margin, "Far frames are pushed this far apart in latent space")
+        ->capture_default_str();
     command->add_option("--stop-after", o.stop_after, "Stop after this epoch as if interrupted (for tests)")->group("");
     command->callback([flags] {
         auto options = flags->options;

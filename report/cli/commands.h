@@ -21,6 +21,10 @@ void add_compare_command(CLI::App& app);    // report: runs side by side
 void add_demo_command(CLI::App& app);       // report: the whole study on the built-in house
 void add_bench_command(CLI::App& app);      // benchmarks: train | plan | render
 
+// The time-contrastive weight of the demo's temporal runs (train --temporal), which
+// `bench train` also times against the thesis epoch.
+inline constexpr double k_demo_temporal_weight = 50;
+
 // Benchmarks, one per area; each returns one JSON object and prints its table when !json.
 nlohmann::json bench_train(bool json);
 nlohmann::json bench_plan(bool json);
