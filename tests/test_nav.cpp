@@ -302,7 +302,7 @@ TEST_CASE("the tour planner follows the recorded tour and its route keeps every 
     const PlanResult knn = make_planner("graph", options, knn_graph)->plan(decoder, q);
     CHECK(knn.graph_nodes == std::vector<int>{1, 0, 29, 28});  // across the seam
     CHECK(knn.graph_route.size() == 10);                     // short paths are resampled up to N
-    CHECK(planner_order("tour") == 5);
+    CHECK(planner_order("tour") == 6);
     CHECK(figure_preference("gd-length") < figure_preference("tour"));
     CHECK(figure_preference("tour") < figure_preference("straight"));
 }

@@ -55,7 +55,8 @@ TEST_CASE("a plan has every key of the plans schema", "[nav]") {
         CHECK(plan["from"] == 5);
         CHECK(plan["to"] == 41);
         // The tour walks all 37 frames 5..41 and keeps them; every other route has N frames.
-        CHECK(plan["route"].size() == (method == "tour" ? 37u : 20u));
+        // graph-verified finds no shortcut on a corridor walked once: it walks the tour too.
+        CHECK(plan["route"].size() == (method == "tour" || method == "graph-verified" ? 37u : 20u));
         CHECK(plan["path"].size() == 20);
         CHECK(plan["ideal_route"].size() == 20);
         CHECK(plan["ideal_source"] == "poses");
@@ -65,7 +66,9 @@ TEST_CASE("a plan has every key of the plans schema", "[nav]") {
         CHECK(plan["neighbours"]["route_latent"].size() == 19);
         CHECK(plan["metrics"]["rooms"] == nlohmann::json({"hall", "kitchen"}));
         CHECK(plan["graph_route"].is_null() == !is_graph_planner(method));
-        if (method == "graph-tour" || method == "tour") CHECK(plan["metrics"]["followable"] == true);
+        if (uses_tour_edges(method)) CHECK(plan["metrics"]["followable"] == true);
+        CHECK(plan["metrics"]["spl"].is_number());
+        CHECK(plan["graph"].is_null() == !is_graph_planner(method));
     }
     CHECK(std::filesystem::exists(dir / "graph-k4.bin"));
     CHECK(std::filesystem::exists(dir / "graph-k4-tour.bin"));
@@ -96,9 +99,9 @@ TEST_CASE("the benchmark scores every planner over random pairs", "[nav]") {
     CHECK(bench["points"] == 30);
     REQUIRE(bench["planners"].size() == planner_names().size());
     for (const auto& p : bench["planners"]) {
-        for (const char* key : {"method", "followable_rate", "median_distinct_ratio", "median_max_step_m",
-                                "median_length_ratio", "ms_per_plan", "followable", "distinct_ratio", "max_step_m",
-                                "length_ratio"})
+        for (const char* key : {"method", "followable_rate", "spl", "success_shortcut", "spl_shortcut",
+                                "median_distinct_ratio", "median_max_step_m", "median_length_ratio", "ms_per_plan",
+                                "graph", "followable", "spl_values", "distinct_ratio", "max_step_m", "length_ratio"})
             CHECK(p.contains(key));
         CHECK(p["followable"].size() == 12);
     }

@@ -35,6 +35,52 @@ std::vector<int> pose_graph_path(const std::vector<Pose>& poses, int from, int t
     return path.nodes;
 }
 
+std::optional<double> shortest_walk_m(const std::vector<Pose>& poses, int from, int to,
+                                      const PoseGraphOptions& options) {
+    const int n = static_cast<int>(poses.size());
+    LM_CHECK(from >= 0 && to >= 0 && from < n && to < n, "shortest_walk_m: frame out of range");
+    const ShortestPath path = dijkstra(n, from, to, [&](int u, auto&& visit) {
+        for (int v = 0; v < n; ++v) {
+            if (v == u) continue;
+            const double m = pose_distance_m(poses[u], poses[v]);
+            if (m > options.max_step_m || pose_heading_change_deg(poses[u], poses[v]) > options.max_heading_deg)
+                continue;
+            visit(v, m + 1e-9);  // 1e-9: fewer hops on ties
+        }
+    });
+    if (path.nodes.empty()) return std::nullopt;
+    double metres = 0;
+    for (size_t i = 0; i + 1 < path.nodes.size(); ++i) metres += pose_distance_m(poses[path.nodes[i]], poses[path.nodes[i + 1]]);
+    return metres;
+}
+
+double tour_walk_m(const std::vector<Pose>& poses, int from, int to) {
+    LM_CHECK(from >= 0 && to >= 0 && from < int(poses.size()) && to < int(poses.size()), "tour_walk_m: frame out of range");
+    double metres = 0;
+    for (int r = std::min(from, to); r < std::max(from, to); ++r) metres += pose_distance_m(poses[r], poses[r + 1]);
+    return metres;
+}
+
+double spl(bool success, double shortest_m, double walked_m) {
+    if (!success) return 0;
+    const double longest = std::max(walked_m, shortest_m);
+    return longest > 0 ? shortest_m / longest : 1.0;
+}
+
+std::optional<double> shortcut_precision(const std::vector<std::pair<int, int>>& edges, const std::vector<Pose>& poses,
+                                         int& shortcuts, const PoseGraphOptions& options) {
+    shortcuts = 0;
+    int good = 0;
+    for (const auto& [a, b] : edges) {
+        if (std::abs(a - b) <= 1) continue;
+        ++shortcuts;
+        good += pose_distance_m(poses.at(a), poses.at(b)) <= options.max_step_m &&
+                pose_heading_change_deg(poses.at(a), poses.at(b)) <= options.max_heading_deg;
+    }
+    if (shortcuts == 0) return std::nullopt;
+    return static_cast<double>(good) / shortcuts;
+}
+
 std::vector<int> resample_frames(const std::vector<int>& frames, const std::vector<double>& segment_lengths, int points) {
     LM_CHECK(!frames.empty(), "resample_frames: empty route");
     const int top = *std::max_element(frames.begin(), frames.end()) + 1;
@@ -66,12 +112,29 @@ std::vector<int> tour_segment(int from, int to) {
     return rows;
 }
 
+namespace {
+
+// The route at the ideal's density: a route of more frames than the ideal route has distinct
+// frames is resampled to that many points by arc length (metres with poses, frames without).
+std::vector<int> route_at_ideal_sampling(const std::vector<int>& route, size_t points, const std::vector<Pose>& poses) {
+    if (route.size() <= points || points < 2) return route;
+    std::vector<double> lengths;
+    for (size_t i = 0; i + 1 < route.size(); ++i)
+        lengths.push_back(poses.empty() ? 1.0 : pose_distance_m(poses.at(route[i]), poses.at(route[i + 1])) + 1e-9);
+    return resample_frames(route, lengths, static_cast<int>(points));
+}
+
+int distinct_count(const std::vector<int>& rows) { return static_cast<int>(std::set<int>(rows.begin(), rows.end()).size()); }
+
+}  // namespace
+
 RouteMetrics route_metrics(const std::vector<int>& route, const std::vector<int>& ideal, const std::vector<Pose>& poses,
-                           const PoseGraphOptions& options) {
+                           const PoseGraphOptions& options, std::optional<double> shortest_m) {
     RouteMetrics m;
-    m.distinct_frames = static_cast<int>(std::set<int>(route.begin(), route.end()).size());
-    m.distinct_ideal = static_cast<int>(std::set<int>(ideal.begin(), ideal.end()).size());
-    m.distinct_ratio = m.distinct_ideal > 0 ? static_cast<double>(m.distinct_frames) / m.distinct_ideal : 0.0;
+    m.distinct_frames = distinct_count(route);
+    m.distinct_ideal = distinct_count(ideal);
+    m.distinct_sampled = distinct_count(route_at_ideal_sampling(route, size_t(m.distinct_ideal), poses));
+    m.distinct_ratio = m.distinct_ideal > 0 ? static_cast<double>(m.distinct_sampled) / m.distinct_ideal : 0.0;
     if (poses.empty()) return m;
     for (int r : route) {
         const std::string& room = poses.at(r).room;
@@ -95,6 +158,10 @@ RouteMetrics route_metrics(const std::vector<int>& route, const std::vector<int>
     m.ideal_length_m = ideal_length;
     if (ideal_length > 0) m.length_ratio = length / ideal_length;
     else if (length == 0) m.length_ratio = 1.0;
+    if (shortest_m) {
+        m.shortest_m = *shortest_m;
+        m.spl = spl(*m.followable, *shortest_m, length);
+    }
     return m;
 }
 
@@ -103,6 +170,7 @@ nlohmann::json to_json(const RouteMetrics& m) {
     nlohmann::json j;
     j["distinct_frames"] = m.distinct_frames;
     j["distinct_ideal"] = m.distinct_ideal;
+    j["distinct_sampled"] = m.distinct_sampled;
     j["distinct_ratio"] = m.distinct_ratio;
     j["distinct_rooms"] = m.rooms.size();
     j["rooms"] = m.rooms;
@@ -111,6 +179,8 @@ nlohmann::json to_json(const RouteMetrics& m) {
     j["max_step_m"] = opt(m.max_step_m);
     j["max_heading_deg"] = opt(m.max_heading_deg);
     j["followable"] = opt(m.followable);
+    j["shortest_m"] = opt(m.shortest_m);
+    j["spl"] = opt(m.spl);
     j["length_m"] = opt(m.length_m);
     j["ideal_length_m"] = opt(m.ideal_length_m);
     j["length_ratio"] = opt(m.length_ratio);

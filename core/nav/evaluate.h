@@ -26,6 +26,19 @@ struct PoseGraphOptions {
 // inclusive. throws InputError naming both frames when the goal is unreachable.
 std::vector<int> pose_graph_path(const std::vector<Pose>& poses, int from, int to, const PoseGraphOptions& options = {});
 
+// ℓ of SPL: the length in metres of the shortest followable walk from..to through the pose
+// graph (metres alone; among equal lengths, fewer hops). Nothing when no walk joins them.
+std::optional<double> shortest_walk_m(const std::vector<Pose>& poses, int from, int to,
+                                      const PoseGraphOptions& options = {});
+// The recorded tour's walk from..to in metres (its consecutive steps).
+double tour_walk_m(const std::vector<Pose>& poses, int from, int to);
+// Success weighted by path length (Anderson et al. 2018): S · ℓ / max(p, ℓ).
+double spl(bool success, double shortest_m, double walked_m);
+// The share of a graph's non-tour edges (rows more than one step apart) that join places
+// within both limits; nothing when it has none. Also counts them.
+std::optional<double> shortcut_precision(const std::vector<std::pair<int, int>>& edges, const std::vector<Pose>& poses,
+                                         int& shortcuts, const PoseGraphOptions& options = {});
+
 // Resamples a frame sequence to `points` by cumulative segment length; when the sequence has
 // at most `points` frames every frame appears, in order (repeats fill the longest segments).
 std::vector<int> resample_frames(const std::vector<int>& frames, const std::vector<double>& segment_lengths, int points);
@@ -39,15 +52,22 @@ std::vector<int> tour_segment(int from, int to);
 
 struct RouteMetrics {
     int distinct_frames = 0, distinct_ideal = 0;
+    // distinct_ratio: distinct frames of the route at the ideal's density over the ideal's. A
+    // route of more frames than the ideal has distinct frames is first resampled to that many
+    // points by arc length, so the ratio is at most 1 and a 300-frame tour segment compares
+    // like with like (1: as many distinct places as the ideal route).
+    int distinct_sampled = 0;
     double distinct_ratio = 0;
     std::vector<std::string> rooms;  // in order of first visit; empty without poses/rooms
     std::vector<double> step_m, heading_deg;
     std::optional<double> max_step_m, max_heading_deg, length_m, ideal_length_m, length_ratio;
-    std::optional<bool> followable;
+    std::optional<bool> followable;           // success
+    std::optional<double> shortest_m, spl;    // ℓ and SPL, when ℓ is given
 };
 
+// With poses, `shortest_m` (ℓ, shortest_walk_m) gives SPL against the route's walked length.
 RouteMetrics route_metrics(const std::vector<int>& route, const std::vector<int>& ideal, const std::vector<Pose>& poses,
-                           const PoseGraphOptions& options = {});
+                           const PoseGraphOptions& options = {}, std::optional<double> shortest_m = {});
 nlohmann::json to_json(const RouteMetrics& metrics);
 
 // Thesis Fig 6.5 data: for each step of the ideal route, neighbour distance minus distance to

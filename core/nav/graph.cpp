@@ -114,13 +114,11 @@ LatentGraph graph_from_edges(MatrixRf nodes, const std::vector<Edge>& edges) {
     return graph;
 }
 
-LatentGraph build_latent_graph(const LatentDecoder& decoder, const MatrixRf& latents, const GraphOptions& options) {
-    const int n = static_cast<int>(latents.rows());
-    LM_CHECK(n >= 2 && (options.k >= 1 || (options.k == 0 && options.tour_edges)) && options.samples >= 0,
-             "build_latent_graph: bad arguments");
-    const int k = std::min(options.k, n - 1);
+namespace {
 
-    // k nearest neighbours in latent space, symmetrised into a set of unique pairs (a < b).
+// k nearest neighbours in latent space, symmetrised into a set of unique pairs (a < b).
+std::set<std::pair<int, int>> nearest_neighbour_pairs(const MatrixRf& latents, int k) {
+    const int n = static_cast<int>(latents.rows());
     std::set<std::pair<int, int>> pairs;
     const Eigen::VectorXf norms = latents.rowwise().squaredNorm();
     std::vector<int> order(n);
@@ -137,6 +135,23 @@ LatentGraph build_latent_graph(const LatentDecoder& decoder, const MatrixRf& lat
             std::partial_sort(order.begin(), order.begin() + k, order.end(), closer);
             for (int j = 0; j < k; ++j) pairs.insert({std::min(self, order[j]), std::max(self, order[j])});
         }
+    }
+    return pairs;
+}
+
+}  // namespace
+
+LatentGraph build_latent_graph(const LatentDecoder& decoder, const MatrixRf& latents, const GraphOptions& options,
+                               const MatrixRf* features) {
+    const int n = static_cast<int>(latents.rows());
+    LM_CHECK(n >= 2 && (options.k >= 1 || (options.k == 0 && options.tour_edges)) && options.samples >= 0,
+             "build_latent_graph: bad arguments");
+    LM_CHECK(!options.verified || (features && features->rows() == n), "build_latent_graph: features per frame");
+    std::set<std::pair<int, int>> pairs;
+    if (options.verified) {
+        for (const auto& pair : verified_shortcuts(*features, latents, options.shortcuts)) pairs.insert(pair);
+    } else {
+        pairs = nearest_neighbour_pairs(latents, std::min(options.k, n - 1));
     }
     if (options.tour_edges)
         for (int i = 0; i + 1 < n; ++i) pairs.insert({i, i + 1});
@@ -280,7 +295,8 @@ std::optional<MatrixRf> load_latents(const std::filesystem::path& file, const st
 }
 
 std::string graph_cache_name(const GraphOptions& options) {
-    std::string name = "graph-k" + std::to_string(options.k);
+    std::string name = options.verified ? "graph-verified-w" + std::to_string(options.shortcuts.window)
+                                        : "graph-k" + std::to_string(options.k);
     if (options.jvp) name += "-jvp";
     else if (options.samples != 1) name += "-s" + std::to_string(options.samples);
     if (options.tour_edges) name += "-tour";
@@ -288,8 +304,17 @@ std::string graph_cache_name(const GraphOptions& options) {
 }
 
 std::string graph_cache_key(const GraphOptions& options, const std::string& model_and_data_hash) {
-    return model_and_data_hash + "|k=" + std::to_string(options.k) + "|samples=" + std::to_string(options.samples) +
-           "|jvp=" + std::to_string(options.jvp) + "|tour=" + std::to_string(options.tour_edges);
+    std::string key = model_and_data_hash + "|k=" + std::to_string(options.k) +
+                      "|samples=" + std::to_string(options.samples) + "|jvp=" + std::to_string(options.jvp) +
+                      "|tour=" + std::to_string(options.tour_edges);
+    if (options.verified) {
+        const ShortcutOptions& s = options.shortcuts;
+        key += "|verified w=" + std::to_string(s.window) + " m=" + std::to_string(s.neighbours) +
+               " slack=" + std::to_string(s.slack) + " agree=" + std::to_string(s.agreement) +
+               " gap=" + std::to_string(s.min_gap) + " patch=" + std::to_string(s.patch) +
+               " near=" + std::to_string(s.near_latent);
+    }
+    return key;
 }
 
 }  // namespace lm

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/nav/latent_decoder.h"
+#include "core/nav/shortcuts.h"
 #include "core/nav/shortest_path.h"
 
 namespace lm {
@@ -21,6 +22,8 @@ struct GraphOptions {
     int samples = 1;         // interior sample points per edge for the decoded length
     bool jvp = false;        // weight by ‖J(z_mid) Δz‖ instead of sampled decoded length
     bool tour_edges = false; // also join consecutive rows (the tour's own order)
+    bool verified = false;   // non-tour edges are verified shortcuts (shortcuts.h), not k-NN edges
+    ShortcutOptions shortcuts;
 };
 
 struct LatentGraph {
@@ -38,9 +41,12 @@ struct Edge {
 // Builds a graph from explicit edges (tests, and the tour edges). requires: indices in range.
 LatentGraph graph_from_edges(MatrixRf nodes, const std::vector<Edge>& edges);
 
-// k-NN graph over latents (rows), weighted through the decoder. requires: rows >= 2, and
-// k >= 1, or k = 0 with tour_edges (the tour alone).
-LatentGraph build_latent_graph(const LatentDecoder& decoder, const MatrixRf& latents, const GraphOptions& options);
+// k-NN graph over latents (rows), weighted through the decoder; with options.verified, the
+// verified shortcuts between `features` rows (appearance_features of the frames) instead of
+// the k-NN edges. requires: rows >= 2, and k >= 1, or k = 0 with tour_edges (the tour
+// alone); features with one row per latent when verified.
+LatentGraph build_latent_graph(const LatentDecoder& decoder, const MatrixRf& latents, const GraphOptions& options,
+                               const MatrixRf* features = nullptr);
 
 using GraphPath = ShortestPath;  // from ... to (never empty: unreachable goals throw)
 
@@ -61,7 +67,7 @@ std::optional<LatentGraph> load_graph(const std::filesystem::path& file, const s
 void save_latents(const std::filesystem::path& file, const MatrixRf& latents, const std::string& key);
 std::optional<MatrixRf> load_latents(const std::filesystem::path& file, const std::string& key);
 
-// Cache file name for options, e.g. "graph-k10.bin", "graph-k10-s1-tour.bin".
+// Cache file name for options, e.g. "graph-k10.bin", "graph-k10-s1-tour.bin", "graph-verified-w4-tour.bin".
 std::string graph_cache_name(const GraphOptions& options);
 std::string graph_cache_key(const GraphOptions& options, const std::string& model_and_data_hash);
 

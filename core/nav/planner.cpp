@@ -387,7 +387,8 @@ private:
 }  // namespace
 
 const std::vector<std::string>& planner_names() {
-    static const std::vector<std::string> names = {"straight", "gd-length", "gd-energy", "graph", "graph-tour", "tour"};
+    static const std::vector<std::string> names = {"straight",   "gd-length",      "gd-energy", "graph",
+                                                   "graph-tour", "graph-verified", "tour"};
     return names;
 }
 
@@ -397,15 +398,19 @@ int planner_order(const std::string& name) {
 }
 
 int figure_preference(const std::string& name) {
-    static const std::vector<std::string> order = {"gd-length", "gd-energy", "tour", "graph-tour", "graph", "straight"};
+    static const std::vector<std::string> order = {"gd-length",  "gd-energy", "tour",    "graph-verified",
+                                                   "graph-tour", "graph",     "straight"};
     return static_cast<int>(std::find(order.begin(), order.end(), name) - order.begin());
 }
 
-bool is_graph_planner(const std::string& name) { return name == "graph" || name == "graph-tour" || name == "tour"; }
-bool uses_tour_edges(const std::string& name) { return name == "graph-tour" || name == "tour"; }
+bool is_graph_planner(const std::string& name) {
+    return name == "graph" || name == "graph-tour" || name == "graph-verified" || name == "tour";
+}
+bool uses_tour_edges(const std::string& name) { return name == "graph-tour" || name == "graph-verified" || name == "tour"; }
 
 GraphOptions graph_options_for(const std::string& name, GraphOptions base) {
     base.tour_edges = uses_tour_edges(name);
+    base.verified = name == "graph-verified";
     if (name == "tour") base.k = 0;
     return base;
 }

@@ -1,5 +1,5 @@
 // Planners of a latent path between two encoded frames, one interface, chosen by name:
-//   straight, gd-length (thesis Eq 5.2–5.3), gd-energy, graph, graph-tour, tour
+//   straight, gd-length (thesis Eq 5.2–5.3), gd-energy, graph, graph-tour, graph-verified, tour
 //   (docs/design.md "Planners").
 // Every planner returns `points` latent rows whose first/last rows are exactly the query's ends.
 // Descent planners never increase their objective (a step is kept only when it lowers it).
@@ -57,9 +57,10 @@ int planner_order(const std::string& name);
 // graph-tour, graph, straight; unknown names last.
 int figure_preference(const std::string& name);
 bool is_graph_planner(const std::string& name);
-bool uses_tour_edges(const std::string& name);  // graph-tour, tour
-// The graph a planner needs: `base` with tour edges for graph-tour and tour, and no k-NN
-// edges (k = 0) for tour, whose graph is the recorded tour alone.
+bool uses_tour_edges(const std::string& name);  // graph-tour, graph-verified, tour
+// The graph a planner needs: `base` with tour edges for graph-tour, graph-verified and tour;
+// verified shortcuts instead of k-NN edges for graph-verified; no k-NN edges (k = 0) for
+// tour, whose graph is the recorded tour alone.
 GraphOptions graph_options_for(const std::string& name, GraphOptions base);
 // throws InputError("--method: ...") naming the known planners when `name` is not one of them.
 void check_planner_name(const std::string& name);

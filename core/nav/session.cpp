@@ -85,8 +85,22 @@ NavSession::NavSession(NavData data)
 
 NavSession::~NavSession() = default;
 
-std::shared_ptr<const LatentGraph> NavSession::graph(const GraphOptions& options,
+GraphOptions NavSession::with_learned_proximity(GraphOptions options) const {
+    if (options.verified && data_.temporal_margin > 0) options.shortcuts.near_latent = 0.5 * data_.temporal_margin;
+    return options;
+}
+
+const MatrixRf& NavSession::appearance(int patch) {
+    if (!appearance_ || appearance_patch_ != patch) {
+        appearance_ = appearance_features(data_.frames, data_.width, data_.height, data_.channels, patch);
+        appearance_patch_ = patch;
+    }
+    return *appearance_;
+}
+
+std::shared_ptr<const LatentGraph> NavSession::graph(const GraphOptions& requested,
                                                      const std::function<void(const std::string&)>& progress) {
+    const GraphOptions options = with_learned_proximity(requested);
     const std::string name = graph_cache_name(options);
     if (auto found = graphs_.find(name); found != graphs_.end()) return found->second;
     const std::string key = graph_cache_key(options, data_.key);
@@ -100,7 +114,8 @@ std::shared_ptr<const LatentGraph> NavSession::graph(const GraphOptions& options
             progress("graph: building " + name + " over " + std::to_string(count()) + " frames (k=" +
                      std::to_string(options.k) + ")");
         const auto start = Clock::now();
-        loaded = build_latent_graph(*data_.decoder, data_.latents, options);
+        loaded = build_latent_graph(*data_.decoder, data_.latents, options,
+                                    options.verified ? &appearance(options.shortcuts.patch) : nullptr);
         if (!file.empty()) save_graph(file, *loaded, key);
         if (progress)
             progress("graph: " + std::to_string(loaded->edge_count()) + " edges in " +
@@ -173,7 +188,11 @@ nlohmann::json NavSession::plan(int from, int to, const std::string& method, con
     j["ideal_route"] = rows_to_frames(ideal);
     j["ideal_source"] = source;
     j["ideal_path"] = matrix_rows(ideal_path);
-    j["metrics"] = to_json(route_metrics(route, ideal, data_.poses));
+    std::optional<double> shortest;
+    if (!data_.poses.empty()) shortest = shortest_walk_m(data_.poses, from, to);
+    j["metrics"] = to_json(route_metrics(route, ideal, data_.poses, {}, shortest));
+    j["metrics"]["tour_m"] = data_.poses.empty() ? nlohmann::json(nullptr) : nlohmann::json(tour_walk_m(data_.poses, from, to));
+    j["graph"] = graph_ptr ? graph_summary(*graph_ptr) : nlohmann::json(nullptr);
     j["distdiff"] = distance_differences(data_.frames, data_.latents, ideal, settings.seed);
     j["neighbours"] = neighbour_distances(data_.frames, route, result.path, ideal, ideal_path);
     j["history"] = {{"length", result.length_history}, {"energy", result.energy_history}};
@@ -182,107 +201,179 @@ nlohmann::json NavSession::plan(int from, int to, const std::string& method, con
     return j;
 }
 
+namespace {
+
+// Mean of the values at the marked positions (all when `only` is empty); null when none.
+nlohmann::json mean_of(const std::vector<double>& values, const std::vector<bool>& only = {}) {
+    double sum = 0;
+    int count = 0;
+    for (size_t i = 0; i < values.size(); ++i)
+        if (only.empty() || only[i]) {
+            sum += values[i];
+            ++count;
+        }
+    return count ? nlohmann::json(sum / count) : nlohmann::json(nullptr);
+}
+
+nlohmann::json optional_json(const std::optional<double>& value) {
+    return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
+}
+
+}  // namespace
+
+std::vector<std::pair<int, int>> random_pairs(int count, int pairs, std::uint64_t seed) {
+    std::mt19937_64 random(seed);
+    std::uniform_int_distribution<int> pick(0, count - 1);
+    std::vector<std::pair<int, int>> list;
+    while (static_cast<int>(list.size()) < pairs) {
+        const int a = pick(random), b = pick(random);
+        if (a != b) list.push_back({a, b});
+    }
+    return list;
+}
+
+nlohmann::json NavSession::graph_summary(const LatentGraph& graph) const {
+    std::vector<std::pair<int, int>> edges;
+    for (int a = 0; a < graph.node_count(); ++a)
+        for (const auto& [b, w] : graph.adjacency[a])
+            if (a < b) edges.push_back({a, b});
+    int shortcuts = 0;
+    std::optional<double> precision;
+    if (!data_.poses.empty()) {
+        precision = shortcut_precision(edges, data_.poses, shortcuts);
+    } else {
+        for (const auto& [a, b] : edges) shortcuts += std::abs(a - b) > 1;
+    }
+    return {{"edges", edges.size()}, {"shortcuts", shortcuts}, {"shortcut_precision", optional_json(precision)}};
+}
+
+std::vector<BenchmarkPair> NavSession::benchmark_pairs(const std::vector<std::pair<int, int>>& rows,
+                                                       const PlanSettings& settings) const {
+    PlanSettings quiet = settings;
+    quiet.ideal.clear();
+    std::vector<BenchmarkPair> out;
+    for (const auto& [a, b] : rows) {
+        BenchmarkPair p;
+        p.from = a;
+        p.to = b;
+        p.ideal = ideal_route(a, b, quiet, p.ideal_source);
+        if (!data_.poses.empty()) {
+            p.shortest_m = shortest_walk_m(data_.poses, a, b);
+            p.tour_m = tour_walk_m(data_.poses, a, b);
+            p.shortcut_pair = p.shortest_m && *p.tour_m >= k_shortcut_pair_ratio * *p.shortest_m;
+        }
+        out.push_back(std::move(p));
+    }
+    return out;
+}
+
+nlohmann::json NavSession::benchmark_planner(const std::string& method, const std::vector<BenchmarkPair>& pairs,
+                                             const PlanSettings& settings,
+                                             const std::function<void(const std::string&)>& progress) {
+    PlannerOptions options = settings.planner;
+    options.graph = graph_options_for(method, options.graph);
+    std::shared_ptr<const LatentGraph> graph_ptr;
+    if (is_graph_planner(method)) graph_ptr = graph(options.graph, progress);
+    const auto planner = make_planner(method, options, graph_ptr);
+    nlohmann::json followable = nlohmann::json::array(), distinct = nlohmann::json::array(),
+                   max_step = nlohmann::json::array(), length_ratio = nlohmann::json::array(),
+                   spl_json = nlohmann::json::array();
+    std::vector<double> distinct_values, step_values, ratio_values, success_values, spl_values;
+    std::vector<bool> success_subset, spl_subset;  // aligned with success_values, spl_values
+    int failures = 0;
+    double total_seconds = 0;
+    for (size_t p = 0; p < pairs.size(); ++p) {
+        const BenchmarkPair& pair = pairs[p];
+        PlanQuery query;
+        query.from = data_.latents.row(pair.from);
+        query.to = data_.latents.row(pair.to);
+        query.from_node = pair.from;
+        query.to_node = pair.to;
+        std::vector<int> route;
+        const auto start = Clock::now();
+        try {
+            const PlanResult result = planner->plan(*data_.decoder, query);
+            route = result.graph_route.empty() ? matcher_.route(*data_.decoder, result.path, settings.similarity)
+                                               : result.graph_route;
+            pin_ends(route, pair.from, pair.to);
+        } catch (const InputError&) {
+            ++failures;  // disconnected graph: counted as not followable
+        }
+        total_seconds += seconds_since(start);
+        const bool judged = !data_.poses.empty();
+        RouteMetrics m;
+        if (!route.empty()) m = route_metrics(route, pair.ideal, data_.poses, {}, pair.shortest_m);
+        else if (judged) m.followable = false;
+        distinct.push_back(m.distinct_ratio);
+        distinct_values.push_back(m.distinct_ratio);
+        followable.push_back(m.followable ? nlohmann::json(*m.followable) : nlohmann::json(nullptr));
+        max_step.push_back(optional_json(m.max_step_m));
+        length_ratio.push_back(optional_json(m.length_ratio));
+        if (m.max_step_m) step_values.push_back(*m.max_step_m);
+        if (m.length_ratio) ratio_values.push_back(*m.length_ratio);
+        if (m.followable) {
+            success_values.push_back(*m.followable ? 1.0 : 0.0);
+            success_subset.push_back(pair.shortcut_pair);
+        }
+        if (m.followable && pair.shortest_m) {  // SPL needs ℓ: pairs no walk joins are left out
+            spl_values.push_back(m.spl ? *m.spl : 0.0);
+            spl_subset.push_back(pair.shortcut_pair);
+            spl_json.push_back(spl_values.back());
+        } else {
+            spl_json.push_back(nullptr);
+        }
+        if (progress && (p + 1) % 25 == 0)
+            progress(method + ": " + std::to_string(p + 1) + "/" + std::to_string(pairs.size()) + " pairs");
+    }
+    nlohmann::json entry;
+    entry["method"] = method;
+    entry["followable_rate"] = mean_of(success_values);
+    entry["spl"] = mean_of(spl_values);
+    entry["success_shortcut"] = mean_of(success_values, success_subset);
+    entry["spl_shortcut"] = mean_of(spl_values, spl_subset);
+    entry["median_distinct_ratio"] = median_of(distinct_values);
+    entry["median_max_step_m"] = median_of(step_values);
+    entry["median_length_ratio"] = median_of(ratio_values);
+    entry["ms_per_plan"] = 1000.0 * total_seconds / static_cast<double>(pairs.size());
+    entry["failures"] = failures;
+    entry["graph"] = graph_ptr ? graph_summary(*graph_ptr) : nlohmann::json(nullptr);
+    entry["followable"] = followable;
+    entry["spl_values"] = spl_json;
+    entry["distinct_ratio"] = distinct;
+    entry["max_step_m"] = max_step;
+    entry["length_ratio"] = length_ratio;
+    return entry;
+}
+
 nlohmann::json NavSession::benchmark(int pairs, std::uint64_t seed, const std::vector<std::string>& methods,
                                      const PlanSettings& settings,
                                      const std::function<void(const std::string&)>& progress) {
     if (count() < 2) throw_input_error("benchmark", "needs at least two frames");
     if (pairs < 1) throw_input_error("--pairs", "expected at least 1");
     for (const auto& m : methods) check_planner_name(m);  // unknown names fail before any work
-    std::mt19937_64 random(seed);
-    std::uniform_int_distribution<int> pick(0, count() - 1);
-    std::vector<std::pair<int, int>> list;
-    while (static_cast<int>(list.size()) < pairs) {
-        const int a = pick(random), b = pick(random);
-        if (a != b) list.push_back({a, b});
-    }
-    PlanSettings quiet = settings;
-    quiet.ideal.clear();
-    std::vector<std::vector<int>> ideals;
-    std::vector<std::string> sources;
-    for (const auto& [a, b] : list) {
-        std::string source;
-        ideals.push_back(ideal_route(a, b, quiet, source));
-        sources.push_back(source);
-    }
+    const std::vector<BenchmarkPair> truth = benchmark_pairs(random_pairs(count(), pairs, seed), settings);
     nlohmann::json planners = nlohmann::json::array();
-    for (const auto& method : methods) {
-        PlannerOptions options = settings.planner;
-        options.graph = graph_options_for(method, options.graph);
-        std::shared_ptr<const LatentGraph> graph_ptr;
-        if (is_graph_planner(method)) graph_ptr = graph(options.graph, progress);
-        const auto planner = make_planner(method, options, graph_ptr);
-        nlohmann::json followable = nlohmann::json::array(), distinct = nlohmann::json::array(),
-                       max_step = nlohmann::json::array(), length_ratio = nlohmann::json::array();
-        std::vector<double> distinct_values, step_values, ratio_values;
-        int followable_count = 0, judged = 0, failures = 0;
-        double total_seconds = 0;
-        for (size_t p = 0; p < list.size(); ++p) {
-            const auto [a, b] = list[p];
-            PlanQuery query;
-            query.from = data_.latents.row(a);
-            query.to = data_.latents.row(b);
-            query.from_node = a;
-            query.to_node = b;
-            std::vector<int> route;
-            const auto start = Clock::now();
-            try {
-                const PlanResult result = planner->plan(*data_.decoder, query);
-                route = result.graph_route.empty() ? matcher_.route(*data_.decoder, result.path, settings.similarity)
-                                                   : result.graph_route;
-                pin_ends(route, a, b);
-            } catch (const InputError&) {
-                ++failures;  // disconnected graph: counted as not followable
-            }
-            total_seconds += seconds_since(start);
-            if (route.empty()) {
-                followable.push_back(data_.poses.empty() ? nlohmann::json(nullptr) : nlohmann::json(false));
-                if (!data_.poses.empty()) ++judged;
-                distinct.push_back(0.0);
-                distinct_values.push_back(0.0);
-                max_step.push_back(nullptr);
-                length_ratio.push_back(nullptr);
-                continue;
-            }
-            const RouteMetrics m = route_metrics(route, ideals[p], data_.poses);
-            distinct.push_back(m.distinct_ratio);
-            distinct_values.push_back(m.distinct_ratio);
-            followable.push_back(m.followable ? nlohmann::json(*m.followable) : nlohmann::json(nullptr));
-            if (m.followable) {
-                ++judged;
-                followable_count += *m.followable;
-            }
-            max_step.push_back(m.max_step_m ? nlohmann::json(*m.max_step_m) : nlohmann::json(nullptr));
-            if (m.max_step_m) step_values.push_back(*m.max_step_m);
-            length_ratio.push_back(m.length_ratio ? nlohmann::json(*m.length_ratio) : nlohmann::json(nullptr));
-            if (m.length_ratio) ratio_values.push_back(*m.length_ratio);
-            if (progress && (p + 1) % 25 == 0)
-                progress(method + ": " + std::to_string(p + 1) + "/" + std::to_string(list.size()) + " pairs");
-        }
-        nlohmann::json entry;
-        entry["method"] = method;
-        entry["followable_rate"] = judged > 0 ? nlohmann::json(static_cast<double>(followable_count) / judged)
-                                              : nlohmann::json(nullptr);
-        entry["median_distinct_ratio"] = median_of(distinct_values);
-        entry["median_max_step_m"] = median_of(step_values);
-        entry["median_length_ratio"] = median_of(ratio_values);
-        entry["ms_per_plan"] = 1000.0 * total_seconds / static_cast<double>(list.size());
-        entry["failures"] = failures;
-        entry["followable"] = followable;
-        entry["distinct_ratio"] = distinct;
-        entry["max_step_m"] = max_step;
-        entry["length_ratio"] = length_ratio;
-        planners.push_back(entry);
+    for (const auto& method : methods) planners.push_back(benchmark_planner(method, truth, settings, progress));
+    nlohmann::json pair_json = nlohmann::json::array(), shortest = nlohmann::json::array(),
+                   tour = nlohmann::json::array();
+    int ideal_from_poses = 0, shortcut_count = 0;
+    for (const auto& p : truth) {
+        pair_json.push_back({p.from + 1, p.to + 1});
+        shortest.push_back(optional_json(p.shortest_m));
+        tour.push_back(optional_json(p.tour_m));
+        ideal_from_poses += p.ideal_source == "poses";
+        shortcut_count += p.shortcut_pair;
     }
-    nlohmann::json pair_json = nlohmann::json::array();
-    for (const auto& [a, b] : list) pair_json.push_back({a + 1, b + 1});
-    int ideal_from_poses = 0;
-    for (const auto& s : sources) ideal_from_poses += s == "poses";
     return {{"pairs", pairs},
             {"seed", seed},
             {"points", settings.planner.points},
             {"similarity", similarity_name(settings.similarity)},
             {"pair_frames", pair_json},
             {"ideal_from_poses", ideal_from_poses},
+            {"shortest_m", shortest},
+            {"tour_m", tour},
+            {"shortcut_pairs", data_.poses.empty() ? nlohmann::json(nullptr) : nlohmann::json(shortcut_count)},
+            {"shortcut_pair_ratio", k_shortcut_pair_ratio},
             {"planners", planners}};
 }
 

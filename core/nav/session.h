@@ -22,6 +22,9 @@
 
 namespace lm {
 
+// Pairs whose tour walk is at least this many times ℓ: where a map can beat the tour.
+inline constexpr double k_shortcut_pair_ratio = 1.3;
+
 struct NavData {
     const LatentDecoder* decoder = nullptr;  // must outlive the session
     MatrixRf frames;                          // training frames, CHW rows
@@ -30,6 +33,7 @@ struct NavData {
     std::vector<Pose> poses;                  // empty, or one per frame
     std::string key;                          // identifies model + data for the graph cache
     std::filesystem::path cache_folder;       // empty: graphs are not cached on disk
+    double temporal_margin = 0;               // the model's --temporal-margin; 0: trained without the term
 };
 
 struct PlanSettings {
@@ -39,6 +43,18 @@ struct PlanSettings {
     std::optional<std::string> case_name;
     std::uint64_t seed = 1;               // random frames of the distance differences
 };
+
+// What ground truth says about one benchmark pair (0-based rows).
+struct BenchmarkPair {
+    int from = 0, to = 0;
+    std::vector<int> ideal;
+    std::string ideal_source;                  // "poses", "tour"
+    std::optional<double> shortest_m, tour_m;  // ℓ and the recorded tour's walk (with poses)
+    bool shortcut_pair = false;                // tour walk >= k_shortcut_pair_ratio · ℓ
+};
+
+// `pairs` random distinct (from, to) rows of `count` frames, from the seed.
+std::vector<std::pair<int, int>> random_pairs(int count, int pairs, std::uint64_t seed);
 
 // Thesis cases as 1-based (from, to) on the thesis's 1000-frame tour; throws InputError("--case: ...")
 // for an unknown name. With count frames (count != 1000) the tour is sampled at the same path
@@ -56,8 +72,13 @@ public:
     const FrameMatcher& matcher() const { return matcher_; }
 
     // Builds or loads the graph for these options; `progress` (may be empty) hears one line.
+    // A verified graph of a temporal model also asks the learned proximity (half its margin).
     std::shared_ptr<const LatentGraph> graph(const GraphOptions& options,
                                              const std::function<void(const std::string&)>& progress = {});
+
+    // A graph's edge count, its non-tour edges and, with poses, the share of those that join
+    // places within the followable limits: {"edges", "shortcuts", "shortcut_precision"}.
+    nlohmann::json graph_summary(const LatentGraph& graph) const;
 
     // One plan as the JSON of RUN/plans/<from>-<to>-<method>.json. from/to are 0-based rows.
     // throws InputError for rows out of range, an unknown method, a disconnected graph.
@@ -66,15 +87,31 @@ public:
     // The ideal route (rows) for a pair, and where it came from ("list", "poses", "tour").
     std::vector<int> ideal_route(int from, int to, const PlanSettings& settings, std::string& source) const;
 
-    // Random distinct pairs (seeded), every method; RUN/benchmark.json. `progress` hears one line per pair.
+    // Random distinct pairs (seeded), every method; RUN/benchmark.json. With poses: success
+    // (followable), SPL against ℓ, and both again over the shortcut subset (pairs whose tour
+    // walk is at least 1.3 ℓ). `progress` hears one line per 25 pairs.
     nlohmann::json benchmark(int pairs, std::uint64_t seed, const std::vector<std::string>& methods,
                              const PlanSettings& settings, const std::function<void(const std::string&)>& progress = {});
 
+    // Ground truth for pairs of rows: ideal route, ℓ, the tour's walk, the shortcut subset.
+    std::vector<BenchmarkPair> benchmark_pairs(const std::vector<std::pair<int, int>>& rows,
+                                               const PlanSettings& settings) const;
+
 private:
+    nlohmann::json benchmark_planner(const std::string& method, const std::vector<BenchmarkPair>& pairs,
+                                     const PlanSettings& settings,
+                                     const std::function<void(const std::string&)>& progress);
+    GraphOptions with_learned_proximity(GraphOptions options) const;
+    const MatrixRf& appearance(int patch);
+
     NavData data_;
     FrameMatcher matcher_;
     std::map<std::string, std::shared_ptr<const LatentGraph>> graphs_;
+    std::optional<MatrixRf> appearance_;  // appearance_features of the frames, on first use
+    int appearance_patch_ = 0;
 };
+
+
 
 // Checks a 1-based frame number against the count; throws InputError naming the option.
 int frame_row(const std::string& option, long long frame, int count);

@@ -14,7 +14,7 @@ namespace {
 
 struct BenchmarkFlags {
     std::string run, methods, similarity = "euclidean";
-    int pairs = 200, points = 50, sweeps = 50, k = 10, samples = 1;
+    int pairs = 200, points = 50, sweeps = 50, k = 10, samples = 1, window = ShortcutOptions{}.window;
     unsigned long long seed = 1;
 };
 
@@ -25,6 +25,7 @@ void run_benchmark(const BenchmarkFlags& flags) {
     const Similarity similarity = parse_similarity(flags.similarity);
     if (flags.pairs < 1) throw_input_error("--pairs", "expected at least 1");
     if (flags.points < 2) throw_input_error("--points", "expected at least 2");
+    if (flags.window < 0 || flags.window > 1000) throw_input_error("--window", "expected tour steps in 0..1000");
     auto run = load_nav_run(flags.run);
     NavSession& session = session_of(*run);
     PlanSettings settings;
@@ -32,6 +33,7 @@ void run_benchmark(const BenchmarkFlags& flags) {
     settings.planner.sweeps = flags.sweeps;
     settings.planner.graph.k = flags.k;
     settings.planner.graph.samples = flags.samples;
+    settings.planner.graph.shortcuts.window = flags.window;
     settings.similarity = similarity;
     const nlohmann::json result = session.benchmark(flags.pairs, flags.seed, methods, settings,
                                                     [](const std::string& line) { std::cerr << line << std::endl; });
@@ -39,18 +41,27 @@ void run_benchmark(const BenchmarkFlags& flags) {
     write_json_atomic(file, result);
     std::printf("benchmark: %d random pairs, seed %llu, %d points, %s matching (ideal from poses: %d pairs)\n",
                 flags.pairs, flags.seed, flags.points, flags.similarity.c_str(), result["ideal_from_poses"].get<int>());
-    std::printf("%-11s %10s %9s %10s %9s %10s\n", "planner", "followable", "distinct", "max step", "length", "ms/plan");
+    std::printf("%-15s %8s %6s %14s %10s %9s %9s %9s %10s\n", "planner", "success", "SPL", "SPL shortcut",
+                "precision", "distinct", "max step", "length", "ms/plan");
     for (const auto& p : result["planners"]) {
         const double ms = p["ms_per_plan"].get<double>();
+        const nlohmann::json& graph = p["graph"];
+        const nlohmann::json precision = graph.is_object() ? graph["shortcut_precision"] : nlohmann::json(nullptr);
         // A graph query takes a tenth of a millisecond: three decimals, so it does not read 0.0.
-        std::printf(ms < 1 ? "%-11s %10s %9s %10s %9s %10.3f\n" : "%-11s %10s %9s %10s %9s %10.1f\n",
+        std::printf(ms < 1 ? "%-15s %8s %6s %14s %10s %9s %9s %9s %10.3f\n"
+                           : "%-15s %8s %6s %14s %10s %9s %9s %9s %10.1f\n",
                     p["method"].get<std::string>().c_str(),
                     number_or_dash(p["followable_rate"], "%.1f%%", 100.0).c_str(),
+                    number_or_dash(p["spl"], "%.3f").c_str(), number_or_dash(p["spl_shortcut"], "%.3f").c_str(),
+                    number_or_dash(precision, "%.1f%%", 100.0).c_str(),
                     number_or_dash(p["median_distinct_ratio"], "%.2f").c_str(),
                     number_or_dash(p["median_max_step_m"], "%.2f m").c_str(),
                     number_or_dash(p["median_length_ratio"], "%.2f").c_str(), ms);
     }
-    std::printf("(followable = share of pairs whose every step is <= 0.5 m and <= 30 deg; medians over pairs)\n");
+    std::printf("(success = every step <= 0.5 m and <= 30 deg; SPL = success x shortest walk / max(walked, shortest), "
+                "mean over pairs;\n SPL shortcut: the %s pairs whose tour walk is >= 1.3 x the shortest; precision: "
+                "non-tour graph edges joining places within both limits; medians of the rest)\n",
+                number_or_dash(result["shortcut_pairs"], "%.0f").c_str());
     std::printf("-> %s\n", file.string().c_str());
 }
 
@@ -68,6 +79,8 @@ void add_benchmark_command(CLI::App& app) {
     command->add_option("--sweeps", flags->sweeps, "Descent sweeps")->capture_default_str();
     command->add_option("--k", flags->k, "Graph neighbours per frame")->capture_default_str();
     command->add_option("--samples", flags->samples, "Interior samples per graph edge")->capture_default_str();
+    command->add_option("--window", flags->window, "graph-verified: a shortcut must match over frames i-W..i+W")
+        ->capture_default_str();
     command->callback([flags] { run_benchmark(*flags); });
 }
 

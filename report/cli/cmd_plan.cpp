@@ -18,20 +18,38 @@ struct PlanFlags {
     std::string run, case_name, method = "gd-length", ideal, similarity = "euclidean";
     long long from = 0, to = 0;
     bool has_from = false, has_to = false;  // given (--from 0 is out of range, not missing)
-    int points = 50, sweeps = 50, k = 10, samples = 1;
+    int points = 50, sweeps = 50, k = 10, samples = 1, window = ShortcutOptions{}.window;
     double step = 0.5, tolerance = 1e-5;
     bool jvp = false;
     unsigned long long seed = 1;
 };
 
-// "12 12 12 13 40" -> "12x3 13 40": a route on one line.
+// "12 12 12 13 40 41 42 43 9" -> "12x3 13 40-43 9": a route on one line; runs of three or
+// more consecutive frames (either way along the tour) shown by their ends.
 std::string compact_route(const nlohmann::json& route) {
-    std::ostringstream out;
+    std::vector<std::pair<int, int>> items;  // (frame, repeats)
     for (size_t i = 0; i < route.size();) {
         size_t j = i;
         while (j < route.size() && route[j] == route[i]) ++j;
-        out << (i ? " " : "") << route[i].get<int>();
-        if (j - i > 1) out << "x" << (j - i);
+        items.push_back({route[i].get<int>(), int(j - i)});
+        i = j;
+    }
+    std::ostringstream out;
+    for (size_t i = 0; i < items.size();) {
+        size_t j = i + 1;
+        const int direction = j < items.size() ? items[j].first - items[i].first : 0;
+        if (direction == 1 || direction == -1)
+            while (j < items.size() && items[j].first - items[j - 1].first == direction && items[j - 1].second == 1 &&
+                   items[j].second == 1)
+                ++j;
+        out << (i ? " " : "");
+        if (j - i >= 3 && items[i].second == 1) {
+            out << items[i].first << "-" << items[j - 1].first;
+        } else {
+            j = i + 1;
+            out << items[i].first;
+            if (items[i].second > 1) out << "x" << items[i].second;
+        }
         i = j;
     }
     return out.str();
@@ -45,6 +63,7 @@ void run_plan(const PlanFlags& flags) {
     long long from = flags.from, to = flags.to;
     if (!flags.case_name.empty()) thesis_case(flags.case_name);  // unknown name fails before loading
     if (flags.points < 2) throw_input_error("--points", "expected at least 2");
+    if (flags.window < 0 || flags.window > 1000) throw_input_error("--window", "expected tour steps in 0..1000");
 
     auto run = load_nav_run(flags.run);
     NavSession& session = session_of(*run);
@@ -59,6 +78,7 @@ void run_plan(const PlanFlags& flags) {
     settings.planner.graph.k = flags.k;
     settings.planner.graph.samples = flags.samples;
     settings.planner.graph.jvp = flags.jvp;
+    settings.planner.graph.shortcuts.window = flags.window;
     settings.similarity = similarity;
     settings.seed = flags.seed;
     if (!flags.case_name.empty()) settings.case_name = flags.case_name;
@@ -83,14 +103,23 @@ void run_plan(const PlanFlags& flags) {
     if (!plan["graph_route"].is_null()) std::printf("  decoded      %s\n", compact_route(plan["decoded_route"]).c_str());
     std::printf("  ideal (%s)  %s\n", plan["ideal_source"].get<std::string>().c_str(),
                 compact_route(plan["ideal_route"]).c_str());
-    std::printf("  distinct frames %d / %d (%.2f)  rooms %zu\n", m["distinct_frames"].get<int>(),
-                m["distinct_ideal"].get<int>(), m["distinct_ratio"].get<double>(), m["rooms"].size());
-    if (!m["followable"].is_null())
+    std::printf("  distinct frames %d (%d at the ideal's density) / %d (%.2f)  rooms %s\n",
+                m["distinct_frames"].get<int>(), m["distinct_sampled"].get<int>(), m["distinct_ideal"].get<int>(),
+                m["distinct_ratio"].get<double>(), m["rooms"].empty() ? "-" : std::to_string(m["rooms"].size()).c_str());
+    if (plan["graph"].is_object())
+        std::printf("  graph: %s edges, %s non-tour (shortcut precision %s)\n",
+                    number_or_dash(plan["graph"]["edges"], "%.0f").c_str(),
+                    number_or_dash(plan["graph"]["shortcuts"], "%.0f").c_str(),
+                    number_or_dash(plan["graph"]["shortcut_precision"], "%.1f%%", 100.0).c_str());
+    if (!m["followable"].is_null()) {
         std::printf("  max step %s m, %s deg  length %s m / ideal %s m (ratio %s)  followable: %s\n",
                     number_or_dash(m["max_step_m"], "%.2f").c_str(), number_or_dash(m["max_heading_deg"], "%.0f").c_str(),
                     number_or_dash(m["length_m"], "%.2f").c_str(), number_or_dash(m["ideal_length_m"], "%.2f").c_str(),
                     number_or_dash(m["length_ratio"], "%.2f").c_str(), m["followable"].get<bool>() ? "yes" : "no");
-    else
+        std::printf("  success %s  SPL %s (shortest walk %s m; the tour walks %s m)\n",
+                    m["followable"].get<bool>() ? "1" : "0", number_or_dash(m["spl"], "%.3f").c_str(),
+                    number_or_dash(m["shortest_m"], "%.2f").c_str(), number_or_dash(m["tour_m"], "%.2f").c_str());
+    } else
         std::printf("  no poses: step lengths and followability not measured\n");
     std::printf("  %.3f s  -> %s\n", plan["seconds"].get<double>(), file.string().c_str());
 }
@@ -105,7 +134,8 @@ void add_plan_command(CLI::App& app) {
     auto* to_option = command->add_option("--to", flags->to, "Destination frame number (1-based)");
     command->add_option("--case", flags->case_name, "Thesis pair: case1 (1->300), case2 (300->650), case3 (300->750) of the 1000-frame tour; "
                         "with N frames each frame f becomes 1 + round((f-1)(N-1)/999), e.g. 300->73 at N=240");
-    command->add_option("--method", flags->method, "straight | gd-length | gd-energy | graph | graph-tour | tour")
+    command->add_option("--method", flags->method,
+                        "straight | gd-length | gd-energy | graph | graph-tour | graph-verified | tour")
         ->capture_default_str();
     command->add_option("--points", flags->points, "Points on the path")->capture_default_str();
     command->add_option("--ideal", flags->ideal, "Ideal route as frame numbers, e.g. 1,2,5 (default: pose graph)");
@@ -116,6 +146,8 @@ void add_plan_command(CLI::App& app) {
         ->capture_default_str();
     command->add_option("--k", flags->k, "Graph neighbours per frame")->capture_default_str();
     command->add_option("--samples", flags->samples, "Interior samples per graph edge")->capture_default_str();
+    command->add_option("--window", flags->window, "graph-verified: a shortcut must match over frames i-W..i+W")
+        ->capture_default_str();
     command->add_flag("--jvp", flags->jvp, "Weight graph edges by |J(z_mid) dz| instead of sampled length");
     command->add_option("--seed", flags->seed, "Seed of the distance-difference random frames")->capture_default_str();
     command->callback([flags, from_option, to_option] {

@@ -53,6 +53,9 @@ std::shared_ptr<NavRun> load_nav_run(const std::filesystem::path& run) {
     }
     data.poses = dataset.poses;
     data.cache_folder = run;
+    // A model trained with the time-contrastive term: its margin says what the latent calls near.
+    if (config.contains("temporal") && config["temporal"].is_object())
+        data.temporal_margin = config["temporal"].value("margin", 0.0);
     loaded->session = std::make_unique<NavSession>(std::move(data));
     return loaded;
 }

@@ -1,0 +1,137 @@
+#include "core/nav/shortcuts.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <numeric>
+
+#include "core/common/error.h"
+#include "core/nav/curve.h"
+
+namespace lm {
+
+namespace {
+
+// Spread below this (in [0,1] intensity) is not scaled up: a plain block's rendering noise
+// must not look like texture.
+constexpr double k_spread_floor = 0.02;
+constexpr int k_chunk = 512;  // rows per distance block: bounds memory at 10 000 frames
+
+// Normalises one block of a grey image in place.
+void normalise_block(float* grey, int width, int x0, int y0, int x1, int y1) {
+    double sum = 0, squares = 0;
+    const int count = (x1 - x0) * (y1 - y0);
+    for (int y = y0; y < y1; ++y)
+        for (int x = x0; x < x1; ++x) sum += grey[y * width + x];
+    const double mean = sum / count;
+    for (int y = y0; y < y1; ++y)
+        for (int x = x0; x < x1; ++x)
+            squares += (grey[y * width + x] - mean) * (grey[y * width + x] - mean);
+    const double spread = std::sqrt(squares / count) + k_spread_floor;
+    for (int y = y0; y < y1; ++y)
+        for (int x = x0; x < x1; ++x)
+            grey[y * width + x] = float((grey[y * width + x] - mean) / spread);
+}
+
+// For every frame, its `count` nearest frames more than `gap` tour steps away (nearest first),
+// among those nearer than the tour's own frames just past the gap: on a stretch that merely
+// changes slowly (a long plain corridor), the nearest far frame is the one at the gap's edge,
+// at every offset alike, and must not pass for a revisit.
+std::vector<std::vector<int>> nearest_far_frames(const MatrixRf& features, int count, int gap) {
+    const int n = int(features.rows());
+    const Eigen::VectorXf norms = features.rowwise().squaredNorm();
+    std::vector<std::vector<int>> out(n);
+    std::vector<int> order;
+    for (int start = 0; start < n; start += k_chunk) {
+        const int rows = std::min(k_chunk, n - start);
+        const MatrixRf d = squared_distances(features.middleRows(start, rows), features, norms);
+        for (int r = 0; r < rows; ++r) {
+            const int self = start + r;
+            float edge = std::numeric_limits<float>::infinity();
+            for (const int j : {self - gap - 1, self + gap + 1})
+                if (j >= 0 && j < n) edge = std::min(edge, d(r, j));
+            order.clear();
+            for (int j = 0; j < n; ++j)
+                if (std::abs(j - self) > gap && d(r, j) < edge) order.push_back(j);
+            const int keep = std::min<int>(count, int(order.size()));
+            std::partial_sort(order.begin(), order.begin() + keep, order.end(), [&](int a, int b) {
+                return d(r, a) < d(r, b) || (d(r, a) == d(r, b) && a < b);
+            });
+            out[self].assign(order.begin(), order.begin() + keep);
+        }
+    }
+    return out;
+}
+
+// Does frame `to` (± slack) appear among the matches of frame `from`?
+bool matches(const std::vector<std::vector<int>>& nearest, int from, int to, int slack) {
+    for (int f : nearest[from])
+        if (std::abs(f - to) <= slack) return true;
+    return false;
+}
+
+// The window test: offsets q where both i+q and j+q exist, and the share that match both ways.
+bool holds_over_window(const std::vector<std::vector<int>>& nearest, int i, int j,
+                       const ShortcutOptions& o) {
+    const int n = int(nearest.size());
+    int valid = 0, agreeing = 0;
+    for (int q = -o.window; q <= o.window; ++q) {
+        const int a = i + q, b = j + q;
+        if (a < 0 || b < 0 || a >= n || b >= n) continue;
+        ++valid;
+        agreeing += matches(nearest, a, b, o.slack) && matches(nearest, b, a, o.slack);
+    }
+    // At a tour's end the window is cut; at least half of it plus one must remain.
+    return valid >= o.window + 1 && agreeing >= o.agreement * valid;
+}
+
+}  // namespace
+
+MatrixRf appearance_features(const MatrixRf& frames, int width, int height, int channels,
+                             int patch) {
+    LM_CHECK(patch >= 2 && width > 0 && height > 0 && channels > 0 &&
+                 frames.cols() == Eigen::Index(width) * height * channels,
+             "appearance_features: bad arguments");
+    const int pixels = width * height;
+    MatrixRf out(frames.rows(), pixels);
+    for (Eigen::Index r = 0; r < frames.rows(); ++r) {
+        float* grey = out.row(r).data();
+        const float* image = frames.row(r).data();
+        for (int p = 0; p < pixels; ++p) {
+            float sum = 0;
+            for (int c = 0; c < channels; ++c) sum += image[c * pixels + p];
+            grey[p] = sum / float(channels);
+        }
+        for (int y0 = 0; y0 < height; y0 += patch)
+            for (int x0 = 0; x0 < width; x0 += patch)
+                normalise_block(grey, width, x0, y0, std::min(width, x0 + patch),
+                                std::min(height, y0 + patch));
+    }
+    return out;
+}
+
+std::vector<std::pair<int, int>> verified_shortcuts(const MatrixRf& features,
+                                                    const MatrixRf& latents,
+                                                    const ShortcutOptions& o) {
+    LM_CHECK(o.window >= 0 && o.neighbours >= 1 && o.slack >= 0 && o.agreement >= 0 &&
+                 o.agreement <= 1 && o.min_gap >= 1,
+             "verified_shortcuts: bad options");
+    LM_CHECK(o.near_latent <= 0 || latents.rows() == features.rows(),
+             "verified_shortcuts: one latent per frame");
+    const std::vector<std::vector<int>> nearest =
+        nearest_far_frames(features, o.neighbours, o.min_gap);
+    std::vector<std::pair<int, int>> out;
+    for (int i = 0; i < int(nearest.size()); ++i)
+        for (int j : nearest[i]) {
+            if (!holds_over_window(nearest, i, j, o)) continue;
+            if (o.near_latent > 0 && (latents.row(i) - latents.row(j)).norm() > o.near_latent)
+                continue;
+            out.push_back({std::min(i, j), std::max(i, j)});
+        }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+}
+
+}  // namespace lm

@@ -1,0 +1,206 @@
+// Verified shortcuts (graph-verified) and the navigation metrics the field uses: patch
+// normalisation, the window test against a true revisit and a single-frame look-alike, the
+// learned-proximity filter; ℓ, the tour's walk, SPL and shortcut precision by hand; and a
+// session on a tour that laps its loop, where graph-verified beats the tour's SPL.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+#include "core/nav/evaluate.h"
+#include "core/nav/session.h"
+#include "core/nav/shortcuts.h"
+#include "tests/nav_decoders.h"
+
+using namespace lm;
+
+namespace {
+
+// A walk of `count` feature rows (dimension 16) from `start`: steps in one random direction
+// plus noise, so that frames farther apart in the walk look farther apart (distinct places).
+MatrixRf random_walk(int count, std::mt19937& random, const Eigen::RowVectorXf& start) {
+    std::normal_distribution<float> normal;
+    Eigen::RowVectorXf drift(start.size());
+    for (int j = 0; j < drift.size(); ++j) drift[j] = normal(random);
+    drift *= 0.4f / drift.norm();
+    MatrixRf out(count, start.size());
+    Eigen::RowVectorXf x = start;
+    for (int i = 0; i < count; ++i) {
+        for (int j = 0; j < x.size(); ++j) x[j] += drift[j] + 0.1f * normal(random);
+        out.row(i) = x;
+    }
+    return out;
+}
+
+// 120 frames: A (0..29) and B (30..59) are places walked once; 60..80 walk A's frames 5..25
+// again in order (a true revisit), 81..119 a new place, in which frame 100 alone looks exactly
+// like frame 15 (a single-frame look-alike).
+MatrixRf revisit_features() {
+    std::mt19937 random(5);
+    std::normal_distribution<float> normal;
+    MatrixRf f(120, 16);
+    f.topRows(60) = random_walk(60, random, Eigen::RowVectorXf::Zero(16));
+    for (int u = 0; u <= 20; ++u)
+        for (int j = 0; j < 16; ++j) f(60 + u, j) = f(5 + u, j) + 0.03f * normal(random);
+    f.bottomRows(39) = random_walk(39, random, Eigen::RowVectorXf::Constant(16, 8.f));
+    f.row(100) = f.row(15);
+    return f;
+}
+
+// Poses of a circular loop (radius 1.3 m) walked once in 80 frames of 0.1 m and 4.5 degrees,
+// facing along the walk, then its first 40 poses again (80..119): a second lap over the same
+// places in the same direction.
+std::vector<Pose> lap_poses() {
+    std::vector<Pose> poses;
+    for (int i = 0; i < 120; ++i) {
+        const double angle = 2 * M_PI * (i % 80) / 80.0;
+        poses.push_back({i + 1, 1.3 * std::cos(angle), 1.3 * std::sin(angle), 0,
+                         angle * 180 / M_PI + 90, 0, i % 80 < 40 ? "east" : "west"});
+    }
+    return poses;
+}
+
+}  // namespace
+
+TEST_CASE("appearance features: grey patches at mean 0, and a plain image is all zeros", "[nav]") {
+    MatrixRf frames(2, 8 * 8 * 3);
+    std::mt19937 random(1);
+    std::uniform_real_distribution<float> uniform(0.f, 1.f);
+    for (int i = 0; i < frames.cols(); ++i) frames(0, i) = uniform(random);
+    frames.row(1).setConstant(0.7f);
+    const MatrixRf f = appearance_features(frames, 8, 8, 3, 4);
+    REQUIRE(f.rows() == 2);
+    REQUIRE(f.cols() == 64);
+    for (int by = 0; by < 8; by += 4)
+        for (int bx = 0; bx < 8; bx += 4) {
+            double sum = 0;
+            for (int y = by; y < by + 4; ++y)
+                for (int x = bx; x < bx + 4; ++x) sum += f(0, y * 8 + x);
+            CHECK(sum == Approx(0).margin(1e-4));
+        }
+    CHECK(f.row(0).norm() > 1.f);
+    CHECK(f.row(1).norm() == Approx(0).margin(1e-5));
+}
+
+TEST_CASE("verified shortcuts keep a revisit walked in order and drop a one-frame look-alike",
+          "[nav]") {
+    const MatrixRf f = revisit_features();
+    ShortcutOptions o;
+    const auto pairs = verified_shortcuts(f, MatrixRf(), o);
+    int revisit = 0;
+    for (const auto& [a, b] : pairs) {
+        INFO(a << "-" << b);
+        CHECK(a >= 5 - o.slack);
+        CHECK(a <= 25 + o.slack);
+        CHECK(std::abs(b - (a + 55)) <= o.slack);
+        CHECK(b != 100);
+        ++revisit;
+    }
+    CHECK(revisit >= 10);
+    // The plain nearest-neighbour match takes the look-alike: frame 15's nearest far frame is 100.
+    const Eigen::VectorXf d = (f.rowwise() - f.row(15)).rowwise().norm();
+    int nearest = -1;
+    for (int j = 0; j < f.rows(); ++j)
+        if (std::abs(j - 15) > o.min_gap && (nearest < 0 || d[j] < d[nearest])) nearest = j;
+    CHECK(nearest == 100);
+
+    SECTION("a learned proximity that calls the revisit far removes it") {
+        MatrixRf latents = MatrixRf::Zero(120, 2);
+        for (int i = 60; i < 120; ++i) latents(i, 0) = 5;
+        o.near_latent = 1;
+        CHECK(verified_shortcuts(f, latents, o).empty());
+    }
+    SECTION("a window of one frame (w = 0) takes the look-alike too") {
+        o.window = 0;
+        o.neighbours = 1;
+        bool alias = false;
+        for (const auto& [a, b] : verified_shortcuts(f, MatrixRf(), o)) alias = alias || b == 100;
+        CHECK(alias);
+    }
+}
+
+TEST_CASE("shortest walk, the tour's walk, SPL and shortcut precision by hand", "[nav]") {
+    const std::vector<Pose> poses = {{1, 0.0, 0, 0, 0, 0, ""}, {2, 0.4, 0, 0, 0, 0, ""},
+                                     {3, 0.8, 0, 0, 0, 0, ""}, {4, 0.1, 0, 0, 0, 0, ""},
+                                     {5, 5.0, 0, 0, 0, 0, ""}, {6, 0.2, 0, 0, 90, 0, ""}};
+    CHECK(*shortest_walk_m(poses, 0, 2) == Approx(0.8));
+    CHECK(*shortest_walk_m(poses, 0, 3) == Approx(0.1));
+    CHECK_FALSE(shortest_walk_m(poses, 0, 4).has_value());  // 4.2 m from anything
+    CHECK_FALSE(shortest_walk_m(poses, 0, 5).has_value());  // a quarter turn away
+    CHECK(tour_walk_m(poses, 0, 3) == Approx(0.4 + 0.4 + 0.7));
+    CHECK(tour_walk_m(poses, 3, 0) == Approx(1.5));
+    CHECK(spl(true, 2, 4) == Approx(0.5));
+    CHECK(spl(true, 2, 1) == Approx(1.0));  // a walk shorter than ℓ (rounding) counts as ℓ
+    CHECK(spl(false, 2, 2) == 0.0);
+    int shortcuts = 0;
+    const auto precision = shortcut_precision({{0, 1}, {0, 3}, {0, 2}, {2, 3}}, poses, shortcuts);
+    CHECK(shortcuts == 2);  // (0,1) and (2,3) are tour edges
+    CHECK(*precision == Approx(0.5));
+    CHECK_FALSE(shortcut_precision({{0, 1}, {1, 2}}, poses, shortcuts).has_value());
+    const RouteMetrics m = route_metrics({0, 1, 2}, {0, 1, 2}, poses, {}, 0.8);
+    CHECK(*m.spl == Approx(1.0));
+    const RouteMetrics detour = route_metrics({0, 3, 1, 2, 1, 2}, {0, 1, 2}, poses, {}, 0.8);
+    CHECK(*detour.spl == Approx(0.8 / 1.6));
+}
+
+TEST_CASE("distinct ratio compares like with like: a long tour segment is not > 1", "[nav]") {
+    std::vector<Pose> poses;
+    for (int i = 0; i < 300; ++i) poses.push_back({i + 1, 0.05 * i, 0, 0, 0, 0, ""});
+    std::vector<int> segment(300), ideal;
+    for (int i = 0; i < 300; ++i) segment[i] = i;
+    for (int i = 0; i < 300; i += 10) ideal.push_back(i);  // 30 distinct frames, 0.5 m apart
+    const RouteMetrics m = route_metrics(segment, ideal, poses);
+    CHECK(m.distinct_frames == 300);
+    CHECK(m.distinct_sampled == 30);
+    CHECK(m.distinct_ratio == Approx(1.0));
+    CHECK(route_metrics({0, 0, 0, 299}, ideal, poses).distinct_ratio == Approx(2.0 / 30));
+}
+
+TEST_CASE("graph-verified on a tour that laps its loop: shortcuts right, SPL above the tour's",
+          "[nav]") {
+    test::LinearDecoder decoder(3, 12 * 12 * 3, 2);
+    const std::vector<Pose> poses = lap_poses();
+    NavData data;
+    data.decoder = &decoder;
+    data.width = data.height = 12;
+    data.channels = 3;
+    data.poses = poses;
+    data.latents.resize(120, 3);
+    // Images are a fixed random function of the pose, so the second lap sees what the first saw.
+    std::mt19937 random(9);
+    std::normal_distribution<float> normal;
+    Eigen::MatrixXf phase(432, 4);
+    for (int i = 0; i < phase.size(); ++i) phase.data()[i] = normal(random);
+    data.frames.resize(120, 432);
+    for (int i = 0; i < 120; ++i) {
+        const Pose& p = poses[i];
+        const double yaw = p.yaw_deg * M_PI / 180;
+        data.latents.row(i) << float(p.x), float(p.y), float(0.3 * std::cos(yaw));
+        for (int c = 0; c < 432; ++c)
+            data.frames(i, c) =
+                float(0.5 + 0.4 * std::sin(2.5 * phase(c, 0) * p.x + 2.5 * phase(c, 1) * p.y +
+                                           phase(c, 2) * std::cos(yaw) + phase(c, 3)));
+    }
+    data.key = "test-lap";
+    NavSession session(std::move(data));
+    PlanSettings settings;
+    settings.planner.points = 20;
+    settings.planner.graph.shortcuts.patch = 4;
+    const nlohmann::json plan = session.plan(110, 10, "graph-verified", settings);
+    REQUIRE(plan["graph"]["shortcuts"].get<int>() > 0);
+    CHECK(plan["graph"]["shortcut_precision"] == 1.0);
+    CHECK(plan["metrics"]["followable"] == true);
+    CHECK(plan["route"].size() < 30);  // across the laps, not 100 frames back along the tour
+    CHECK(plan["metrics"]["spl"].get<double>() > 0.9);
+
+    const nlohmann::json bench = session.benchmark(30, 2, {"graph-verified", "tour"}, settings);
+    CHECK(bench["shortcut_pairs"].get<int>() > 0);
+    const auto& verified = bench["planners"][0];
+    const auto& tour = bench["planners"][1];
+    CHECK(verified["followable_rate"] == 1.0);
+    CHECK(tour["followable_rate"] == 1.0);
+    CHECK(verified["spl"].get<double>() > tour["spl"].get<double>());
+    CHECK(verified["spl_shortcut"].get<double>() > tour["spl_shortcut"].get<double>() + 0.15);
+    CHECK(verified["graph"]["shortcut_precision"] == 1.0);
+    CHECK(tour["graph"]["shortcuts"] == 0);
+}
