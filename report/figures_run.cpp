@@ -57,6 +57,27 @@ MatrixRf read_latent_means(const fs::path& file) {
 
 namespace {
 
+// ablation.json's houses as figure panels: each row's label, success and SPLs.
+std::vector<AblationPanel> ablation_panels(const json& ablation) {
+    std::vector<AblationPanel> panels;
+    for (const auto& house : ablation["houses"]) {
+        AblationPanel panel;
+        panel.house = house["house"].get<std::string>();
+        for (const auto& row : house["rows"]) {
+            BenchmarkRow r;
+            r.method = row.value("row", std::string("?"));
+            r.has_followable = row.contains("success") && row["success"].is_number();
+            if (r.has_followable) r.followable_rate = row["success"].get<double>();
+            if (row.contains("spl") && row["spl"].is_number()) r.spl = row["spl"].get<double>();
+            if (row.contains("spl_shortcut") && row["spl_shortcut"].is_number())
+                r.spl_shortcut = row["spl_shortcut"].get<double>();
+            panel.rows.push_back(r);
+        }
+        panels.push_back(panel);
+    }
+    return panels;
+}
+
 [[noreturn]] void bad_field(const std::string& file, const std::string& field, const std::string& what) {
     throw_input_error(file, "field '" + field + "': expected " + what);
 }
@@ -227,9 +248,13 @@ std::unique_ptr<FiguresRun> load_figures_run(const fs::path& dir) {
             r.has_followable = number("followable_rate", r.followable_rate);
             number("median_distinct_ratio", r.median_distinct_ratio);
             number("ms_per_plan", r.ms_per_plan);
+            double value = 0;
+            if (number("spl", value)) r.spl = value;
+            if (number("spl_shortcut", value)) r.spl_shortcut = value;
             in.benchmark.push_back(r);
         }
     }
+    if (run.ablation) in.ablation = ablation_panels(*run.ablation);
     return out;
 }
 

@@ -298,7 +298,7 @@ std::string navigation_section(const RunFolder& run, ReportBuilder& b) {
         for (const PlanFile* plan : plans) {
             const json& m = field(plan->json, "metrics");
             const json& rooms = field(m, "rooms");
-            std::string room_text = html::value_text(field(m, "distinct_rooms"));
+            std::string room_text = nonempty_array(rooms) ? html::value_text(field(m, "distinct_rooms")) : "—";
             if (nonempty_array(rooms)) {
                 room_text += " (";
                 for (size_t i = 0; i < rooms.size(); ++i) room_text += (i ? ", " : "") + html::value_text(rooms[i]);
@@ -308,11 +308,11 @@ std::string navigation_section(const RunFolder& run, ReportBuilder& b) {
                             html::json_cell(field(m, "distinct_ideal")), html::json_cell(field(m, "distinct_ratio")),
                             html::text_cell(room_text), html::json_cell(field(m, "max_step_m")),
                             html::json_cell(field(m, "max_heading_deg")), followable_cell(field(m, "followable")),
-                            html::json_cell(field(m, "length_m")), html::json_cell(field(m, "length_ratio")),
-                            html::json_cell(field(plan->json, "seconds"))});
+                            html::json_cell(field(m, "spl")), html::json_cell(field(m, "length_m")),
+                            html::json_cell(field(m, "length_ratio")), html::json_cell(field(plan->json, "seconds"))});
         }
         out += html::table({"method", "distinct frames", "distinct ideal", "distinct ratio", "rooms", "max step (m)",
-                            "max heading (°)", "followable", "length (m)", "length ratio", "seconds"},
+                            "max heading (°)", "success", "SPL", "length (m)", "length ratio", "seconds"},
                            rows, "Evaluation of every planner (from RUN/plans/*.json; thesis: 4/50, 3/50, 2/50)");
         const int points = field(first.json, "points").is_number() ? field(first.json, "points").get<int>() : 0;
         std::string figs;
@@ -373,6 +373,83 @@ std::string navigation_section(const RunFolder& run, ReportBuilder& b) {
     return out;
 }
 
+// "91 %" for 0.911; "—" for null.
+std::string percent_text(const json& value) {
+    if (!value.is_number()) return "—";
+    char text[32];
+    std::snprintf(text, sizeof text, "%.0f %%", 100.0 * value.get<double>());
+    return text;
+}
+
+html::Cell percent_cell(const json& value) { return html::Cell{percent_text(value), value.is_number(), false, ""}; }
+
+json graph_field(const json& planner, const char* name) {
+    const json& graph = field(planner, "graph");
+    return graph.is_object() ? field(graph, name) : k_null;
+}
+
+// The map-based planner (any but tour) with the highest SPL, else the highest success.
+const json* best_map_planner(const json& bench) {
+    const json* best = nullptr;
+    auto score = [](const json& p) {
+        const json& spl = field(p, "spl");
+        const json& success = field(p, "followable_rate");
+        return std::pair{spl.is_number() ? spl.get<double>() : -1.0, success.is_number() ? success.get<double>() : -1.0};
+    };
+    for (const auto& p : field(bench, "planners"))
+        if (field(p, "method") != "tour" && (!best || score(p) > score(*best))) best = &p;
+    return best;
+}
+
+const json* planner_named(const json& bench, const std::string& name) {
+    for (const auto& p : field(bench, "planners"))
+        if (field(p, "method") == name) return &p;
+    return nullptr;
+}
+
+std::string novel_section(const json& novel) {
+    std::string out = "<h3>Starts and goals the tour has not seen</h3>\n<p>" +
+                      html::escape(html::value_text(field(novel, "views"))) + " novel views (<code>house --novel</code>, " +
+                      "drawn off the tour), of which " + html::escape(html::value_text(field(novel, "localisable"))) +
+                      " have a tour frame within 0.5 m and 30° at all; localised by " +
+                      html::escape(html::value_text(field(novel, "localise"))) + " nearest frame: " +
+                      html::escape(html::value_text(field(novel, "localised"))) + " of those (" +
+                      html::escape(percent_text(field(novel, "localisation_rate"))) + "). Routes run view → map → view over " +
+                      html::escape(html::value_text(field(novel, "pairs"))) + " random pairs of views.</p>\n";
+    std::vector<std::vector<html::Cell>> rows;
+    for (const auto& p : field(novel, "planners"))
+        rows.push_back({html::text_cell(html::value_text(field(p, "method"))), percent_cell(field(p, "success")),
+                        percent_cell(field(p, "spl"))});
+    return out + html::table({"method", "success", "SPL"}, rows, "From novel views (benchmark.json, \"novel\")");
+}
+
+std::string ablation_section(const RunFolder& run, ReportBuilder& b) {
+    if (!run.ablation) return "";
+    std::string out = "<section id=\"ablation\">\n<h2>6. Ablation: what each part adds</h2>\n";
+    out += "<p>The same benchmark on each house for four maps: the thesis VAE's plain k-NN graph with the tour's "
+           "edges (<code>graph-tour</code>); + shortcuts verified over a window of frames before they are trusted "
+           "(<code>graph-verified</code>); + the time-contrastive term in training (<code>train --temporal</code>, "
+           "plain graph); both. Localisation and the novel-view columns come from <code>benchmark --novel</code>: "
+           "start and goal images rendered off the tour, each localised on the map by its nearest frame.</p>\n";
+    std::vector<std::vector<html::Cell>> rows;
+    for (const auto& house : (*run.ablation)["houses"])
+        for (const auto& r : house["rows"])
+            rows.push_back({html::text_cell(html::value_text(field(house, "house"))),
+                            html::text_cell(html::value_text(field(r, "row"))),
+                            html::raw_cell("<code>" + html::escape(html::value_text(field(r, "method"))) + "</code>"),
+                            percent_cell(field(r, "success")), percent_cell(field(r, "spl")),
+                            percent_cell(field(r, "success_shortcut")), percent_cell(field(r, "spl_shortcut")),
+                            percent_cell(field(r, "shortcut_precision")), percent_cell(field(r, "localisation")),
+                            percent_cell(field(r, "novel_success")), percent_cell(field(r, "novel_spl"))});
+    out += html::table({"house", "map", "planner", "success", "SPL", "success (shortcut pairs)", "SPL (shortcut pairs)",
+                        "shortcut precision", "novel views localised", "success from novel views", "SPL from novel views"},
+                       rows, "Ablation (ablation.json)");
+    const std::string fig = b.figure("ablation.png", "Success, SPL and SPL over the shortcut pairs for each map, per house.",
+                                     "", true);
+    if (!fig.empty()) out += "<div class=\"figures\">\n" + fig + "</div>\n";
+    return out + "</section>\n";
+}
+
 std::string benchmark_section(const RunFolder& run, ReportBuilder& b) {
     std::string out = "<section id=\"benchmark\">\n<h2>5. Benchmark</h2>\n";
     if (!run.benchmark) {
@@ -383,26 +460,37 @@ std::string benchmark_section(const RunFolder& run, ReportBuilder& b) {
     out += "<p>Every planner on " + html::escape(html::value_text(field(bench, "pairs"))) +
            " random start/goal pairs (seed " + html::escape(html::value_text(field(bench, "seed"))) + ", " +
            html::escape(html::value_text(field(bench, "points"))) +
-           " points per path). Medians over the pairs; times are noisy on a shared machine.</p>\n";
+           " points per path), scored as navigation research does (Anderson et al. 2018): <b>success</b> = the route "
+           "is followable (every step ≤ 0.5 m and ≤ 30°); <b>SPL</b> = success × ℓ / max(p, ℓ), ℓ the shortest "
+           "followable walk through the pose graph, p the route's walked length. The <b>shortcut pairs</b> (" +
+           html::escape(html::value_text(field(bench, "shortcut_pairs"))) +
+           ") are those whose tour walk is at least 1.3 ℓ, where a map can beat the tour. <b>Shortcut precision</b>: "
+           "the share of the planner's non-tour graph edges that join places within both limits. Medians for the "
+           "rest; times are noisy on a shared machine.</p>\n";
     std::vector<std::vector<html::Cell>> rows;
     for (const auto& planner : bench["planners"]) {
         rows.push_back({html::text_cell(html::value_text(field(planner, "method"))),
-                        html::json_cell(field(planner, "followable_rate")),
+                        percent_cell(field(planner, "followable_rate")), percent_cell(field(planner, "spl")),
+                        percent_cell(field(planner, "success_shortcut")), percent_cell(field(planner, "spl_shortcut")),
+                        percent_cell(graph_field(planner, "shortcut_precision")),
+                        html::json_cell(graph_field(planner, "shortcuts")),
                         html::json_cell(field(planner, "median_distinct_ratio")),
-                        html::json_cell(field(planner, "median_max_step_m")),
                         html::json_cell(field(planner, "median_length_ratio")),
                         html::json_cell(field(planner, "ms_per_plan"))});
     }
-    out += html::table({"method", "followable rate", "median distinct ratio", "median max step (m)",
-                        "median length ratio", "ms per plan"},
+    out += html::table({"method", "success", "SPL", "success (shortcut pairs)", "SPL (shortcut pairs)",
+                        "shortcut precision", "non-tour edges", "median distinct ratio", "median length ratio",
+                        "ms per plan"},
                        rows, "Planners over random pairs (benchmark.json)");
-    const std::string fig = b.figure("benchmark.png", "Followable rate and unique-frame ratio per planner.", "", true);
+    if (field(bench, "novel").is_object()) out += novel_section(bench["novel"]);
+    const std::string fig =
+        b.figure("benchmark.png", "Success, SPL and SPL over the shortcut pairs per planner; planning time.", "", true);
     if (!fig.empty()) out += "<div class=\"figures\">\n" + fig + "</div>\n";
     return out + "</section>\n";
 }
 
 std::string run_card_section(const RunFolder& run, const json& versions) {
-    std::string out = "<section id=\"run-card\">\n<h2>6. Run card</h2>\n";
+    std::string out = "<section id=\"run-card\">\n<h2>Run card</h2>\n";
     std::vector<std::pair<std::string, json>> items;
     flatten(run.config, "", items);
     std::vector<std::vector<html::Cell>> rows;
@@ -453,13 +541,26 @@ std::string summary_markdown(const RunFolder& run) {
         }
     }
     if (run.benchmark) {
-        md += "\n| planner (" + md_cell(field(*run.benchmark, "pairs")) +
-              " pairs) | followable rate | median distinct ratio | median max step (m) | median length ratio | ms/plan |\n";
-        md += "|---|---:|---:|---:|---:|---:|\n";
+        md += "\n| planner (" + md_cell(field(*run.benchmark, "pairs")) + " pairs; " +
+              md_cell(field(*run.benchmark, "shortcut_pairs")) +
+              " shortcut pairs) | success | SPL | success, shortcut pairs | SPL, shortcut pairs | shortcut precision | "
+              "median distinct ratio | median length ratio | ms/plan |\n";
+        md += "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
         for (const auto& p : (*run.benchmark)["planners"])
-            md += "| " + md_cell(field(p, "method")) + " | " + md_cell(field(p, "followable_rate")) + " | " +
-                  md_cell(field(p, "median_distinct_ratio")) + " | " + md_cell(field(p, "median_max_step_m")) + " | " +
-                  md_cell(field(p, "median_length_ratio")) + " | " + md_cell(field(p, "ms_per_plan")) + " |\n";
+            md += "| " + md_cell(field(p, "method")) + " | " + percent_text(field(p, "followable_rate")) + " | " +
+                  percent_text(field(p, "spl")) + " | " + percent_text(field(p, "success_shortcut")) + " | " +
+                  percent_text(field(p, "spl_shortcut")) + " | " + percent_text(graph_field(p, "shortcut_precision")) +
+                  " | " + md_cell(field(p, "median_distinct_ratio")) + " | " + md_cell(field(p, "median_length_ratio")) +
+                  " | " + md_cell(field(p, "ms_per_plan")) + " |\n";
+        const json& novel = field(*run.benchmark, "novel");
+        if (novel.is_object()) {
+            md += "\nNovel views: " + md_cell(field(novel, "views")) + ", " + md_cell(field(novel, "localisable")) +
+                  " localisable, localisation " + percent_text(field(novel, "localisation_rate")) + ".\n\n";
+            md += "| planner, from novel views | success | SPL |\n|---|---:|---:|\n";
+            for (const auto& p : field(novel, "planners"))
+                md += "| " + md_cell(field(p, "method")) + " | " + percent_text(field(p, "success")) + " | " +
+                      percent_text(field(p, "spl")) + " |\n";
+        }
     }
     md += "\nFull report: `report/index.html`.\n";
     return md;
@@ -507,6 +608,7 @@ ReportResult write_report(const fs::path& run_dir, const ReportOptions& options)
     body += map_section(run, b);
     body += navigation_section(run, b);
     body += benchmark_section(run, b);
+    body += ablation_section(run, b);
     // Figures in RUN/figures that no section claimed are still shown.
     std::string extra;
     for (const auto& file : run.figures)
@@ -539,15 +641,21 @@ ReportResult write_report(const fs::path& run_dir, const ReportOptions& options)
     }
     head += headline_item("plans", std::to_string(run.plans.size()));
     if (run.benchmark) {
-        double best = -1;
-        for (const auto& p : (*run.benchmark)["planners"])
-            if (field(p, "followable_rate").is_number()) best = std::max(best, p["followable_rate"].get<double>());
-        if (best >= 0) head += headline_item("best followable rate", html::number(best));
+        if (const json* best = best_map_planner(*run.benchmark)) {
+            head += headline_item("best map planner", html::value_text(field(*best, "method")));
+            head += headline_item("its success", percent_text(field(*best, "followable_rate")));
+            head += headline_item("its SPL", percent_text(field(*best, "spl")));
+        }
+        if (const json* tour = planner_named(*run.benchmark, "tour")) {
+            head += headline_item("tour's success", percent_text(field(*tour, "followable_rate")));
+            head += headline_item("tour's SPL", percent_text(field(*tour, "spl")));
+        }
     }
     head += "</div>\n";
     head += "<nav class=\"toc\"><a href=\"#data\">1. Data set</a><a href=\"#training\">2. Training</a><a href=\"#map\">3. The "
-            "map</a><a href=\"#navigation\">4. Navigation</a><a href=\"#benchmark\">5. Benchmark</a><a href=\"#run-card\">6. "
-            "Run card</a></nav>\n</header>\n";
+            "map</a><a href=\"#navigation\">4. Navigation</a><a href=\"#benchmark\">5. Benchmark</a>" +
+            std::string(run.ablation ? "<a href=\"#ablation\">6. Ablation</a>" : "") +
+            "<a href=\"#run-card\">Run card</a></nav>\n</header>\n";
     const std::string footer = "Written by <code>latentmap report</code> " + std::string(lm::program_version()) + " (" + lm::source_revision() +
                                ") from <code>" + html::escape(run.dir.string()) + "</code>.";
     const std::string page = html::page_begin("latentmap report: " + run.name) + head + body + html::page_end(footer);

@@ -1,5 +1,7 @@
 #include "report/run_folder.h"
 
+#include "report/ablation.h"
+
 #include <algorithm>
 #include <sstream>
 
@@ -196,6 +198,7 @@ RunFolder read_run_folder(const fs::path& dir) {
             return a.method < b.method;
         });
     }
+    if (fs::exists(dir / "ablation.json")) run.ablation = read_ablation(dir / "ablation.json");
     if (fs::exists(dir / "benchmark.json")) {
         const fs::path file = dir / "benchmark.json";
         run.benchmark = read_json(file);

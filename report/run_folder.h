@@ -40,6 +40,7 @@ struct RunFolder {
     bool has_model = false;
     std::vector<PlanFile> plans;  // ordered: thesis cases first, then natural order
     std::optional<nlohmann::json> benchmark;
+    std::optional<nlohmann::json> ablation;  // RUN/ablation.json (report/ablation.h)
     // The data set named by config.json "data".
     std::filesystem::path data_dir;
     bool data_found = false;

@@ -158,15 +158,19 @@ inline fs::path make_fixture_run(const fs::path& root, const FixtureOptions& o =
     write_json_atomic(run / "plans" / "1-12-graph.json", fixture_plan(1, 12, "graph", "case1", o.poses, 0.8, false));
     write_json_atomic(run / "plans" / "2-9-straight.json", fixture_plan(2, 9, "straight", nullptr, o.poses, 0.4, false));
     json planners = json::array();
-    planners.push_back({{"method", "gd-energy"}, {"followable_rate", o.followable_rate}, {"median_distinct_ratio", 0.8125},
+    planners.push_back({{"method", "gd-energy"}, {"followable_rate", o.followable_rate}, {"spl", 0.75},
+                        {"spl_shortcut", 0.5}, {"median_distinct_ratio", 0.8125},
                         {"median_max_step_m", 0.4375}, {"median_length_ratio", 1.1875}, {"ms_per_plan", 35.5},
                         {"followable", {true, false}}, {"distinct_ratio", {0.8, 0.825}}, {"max_step_m", {0.4, 0.475}},
                         {"length_ratio", {1.1, 1.275}}});
-    planners.push_back({{"method", "graph"}, {"followable_rate", 0.65}, {"median_distinct_ratio", 0.9375},
+    planners.push_back({{"method", "graph"}, {"followable_rate", 0.65}, {"spl", 0.55}, {"spl_shortcut", 0.25},
+                        {"success_shortcut", 0.5}, {"graph", {{"edges", 40}, {"shortcuts", 8}, {"shortcut_precision", 0.9}}},
+                        {"median_distinct_ratio", 0.9375},
                         {"median_max_step_m", 0.3125}, {"median_length_ratio", 1.0625}, {"ms_per_plan", 4.25},
                         {"followable", {true, true}}, {"distinct_ratio", {0.9, 0.975}}, {"max_step_m", {0.3, 0.325}},
                         {"length_ratio", {1.0, 1.125}}});
-    write_json_atomic(run / "benchmark.json", {{"pairs", 2}, {"seed", 5}, {"points", 5}, {"planners", planners}});
+    write_json_atomic(run / "benchmark.json",
+                      {{"pairs", 2}, {"seed", 5}, {"points", 5}, {"shortcut_pairs", 1}, {"planners", planners}});
     int index = 0;
     for (const auto& name : fixture_figures(o))
         write_png(run / "figures" / name, fixture_image(40 + 4 * (index++ % 5), 30, o.figure_shade));

@@ -91,3 +91,61 @@ TEST_CASE("plan and benchmark run end to end on a tiny trained run", "[nav][cli]
     auto bad_methods = test::run_cli("benchmark --run " + run + " --methods straight,nope");
     CHECK(bad_methods.exit_code == 2);
 }
+
+TEST_CASE("benchmark --novel, a temporal run and the ablation over them", "[nav][cli]") {
+    test::TempDir dir("navcli-novel");
+    const std::string data = (dir / "data").string(), run = (dir / "run").string(), temporal = (dir / "temporal").string();
+    REQUIRE(test::run_cli("house --out " + data + " --frames 60 --size 20 --seed 2 --novel 8").exit_code == 0);
+    const std::string tiny = " --size 20 --filters 4 --hidden 16 --latent 2 --epochs 2 --threads 1 --seed 1";
+    REQUIRE(test::run_cli("train --data " + data + " --out " + run + tiny).exit_code == 0);
+    auto trained = test::run_cli("train --data " + data + " --out " + temporal + tiny + " --temporal 5");
+    INFO(trained.output);
+    REQUIRE(trained.exit_code == 0);
+    CHECK(trained.output.find("temporal") != std::string::npos);
+    CHECK(read_json(dir / "temporal/config.json")["temporal"]["weight"] == 5.0);
+
+    const std::string methods = " --pairs 6 --seed 2 --points 10 --methods graph-tour,graph-verified,tour --novel 8";
+    for (const std::string& r : {run, temporal}) {
+        auto bench = test::run_cli("benchmark --run " + r + methods);
+        INFO(bench.output);
+        REQUIRE(bench.exit_code == 0);
+        CHECK(bench.output.find("novel views: 8") != std::string::npos);
+    }
+    const nlohmann::json b = read_json(dir / "run/benchmark.json");
+    REQUIRE(b["novel"].is_object());
+    CHECK(b["novel"]["views"] == 8);
+    CHECK(b["novel"]["localisable"].get<int>() <= 8);
+    CHECK(b["novel"]["planners"].size() == 3);
+    // 60 frames of the house tour are too far apart for a followable walk: SPL may be null.
+    for (const auto& p : b["planners"]) CHECK(p.contains("spl"));
+
+    const std::string table = (dir / "run/ablation.json").string();
+    auto ablation = test::run_cli("ablation --out " + table + " tiny=" + run + "," + temporal);
+    INFO(ablation.output);
+    REQUIRE(ablation.exit_code == 0);
+    const nlohmann::json a = read_json(table);
+    REQUIRE(a["houses"].size() == 1);
+    REQUIRE(a["houses"][0]["rows"].size() == 4);
+    CHECK(a["houses"][0]["rows"][1]["method"] == "graph-verified");
+    CHECK(a["houses"][0]["rows"][3]["run"] == temporal);
+    CHECK(a["houses"][0]["rows"][0]["success"] == b["planners"][0]["followable_rate"]);
+
+    // Bad input: one line naming the input, exit 2, nothing written.
+    auto check_refused = [](const std::string& arguments, const std::string& expected) {
+        INFO(arguments);
+        auto result = test::run_cli(arguments);
+        INFO(result.output);
+        CHECK(result.exit_code == 2);
+        CHECK(result.output.find(expected) != std::string::npos);
+    };
+    check_refused("benchmark --run " + run + " --pairs 2 --novel 9", "fewer than --novel 9");
+    check_refused("benchmark --run " + run + " --pairs 2 --novel 2 --localise ssim", "--localise");
+    check_refused("train --data " + data + " --out " + (dir / "r2").string() + tiny + " --temporal -1", "--temporal");
+    check_refused("train --data " + data + " --out " + (dir / "r2").string() + tiny + " --temporal 1 --temporal-far 2",
+                  "--temporal-far");
+    check_refused("ablation --out " + (dir / "x.json").string() + " tiny=" + run, "HOUSE=THESIS_RUN,TEMPORAL_RUN");
+    check_refused("ablation --out " + (dir / "x.json").string() + " tiny=" + run + "," + data, "benchmark.json");
+    CHECK_FALSE(std::filesystem::exists(dir / "x.json"));
+    std::filesystem::remove_all(dir / "data/novel");
+    check_refused("benchmark --run " + run + " --pairs 2 --novel 4", "no novel views");
+}

@@ -68,14 +68,22 @@ TEST_CASE("report tables hold the numbers of benchmark.json, the plans and histo
     const auto run = test::make_fixture_run(dir.path());
     const std::string page = read_file(write_report(run).index);
     const auto bench = read_json(run / "benchmark.json");
+    auto percent_td = [](const char* text) { return std::string("<td class=\"num\">") + text + "</td>"; };
     for (const auto& planner : bench["planners"]) {
         INFO(planner["method"]);
-        for (const char* key : {"followable_rate", "median_distinct_ratio", "median_max_step_m", "median_length_ratio",
-                                "ms_per_plan"}) {
+        for (const char* key : {"median_distinct_ratio", "median_length_ratio", "ms_per_plan"}) {
             INFO(key);
             CHECK(contains(page, num_td(planner[key].get<double>())));
         }
     }
+    // Success, SPL and their shortcut-pair versions as percentages; the graph's precision.
+    CHECK(contains(page, "<td>gd-energy</td>" + percent_td("90 %") + percent_td("75 %") + percent_td("—") +
+                             percent_td("50 %") + percent_td("—")));
+    CHECK(contains(page, "<td>graph</td>" + percent_td("65 %") + percent_td("55 %") + percent_td("50 %") +
+                             percent_td("25 %") + percent_td("90 %") + num_td(8)));
+    // The headline: the best map planner (highest SPL) beside the tour; no tour here.
+    CHECK(contains(page, "<span class=\"label\">best map planner</span><span class=\"value\">gd-energy</span>"));
+    CHECK(contains(page, "<span class=\"label\">its SPL</span><span class=\"value\">75 %</span>"));
     for (const char* file : {"1-12-gd-length.json", "1-12-graph.json", "2-9-straight.json"}) {
         const auto plan = read_json(run / "plans" / file);
         const auto& m = plan["metrics"];
@@ -83,7 +91,8 @@ TEST_CASE("report tables hold the numbers of benchmark.json, the plans and histo
         CHECK(contains(page, "<td>" + plan["method"].get<std::string>() + "</td>" + num_td(m["distinct_frames"]) +
                                  num_td(m["distinct_ideal"]) + num_td(m["distinct_ratio"])));
         CHECK(contains(page, num_td(m["max_step_m"]) + num_td(m["max_heading_deg"]) + "<td class=\"no\">no</td>" +
-                                 num_td(m["length_m"]) + num_td(m["length_ratio"]) + num_td(plan["seconds"])));
+                                 "<td class=\"num\">—</td>" + num_td(m["length_m"]) + num_td(m["length_ratio"]) +
+                                 num_td(plan["seconds"])));
     }
     CHECK(contains(page, num_td(125)));   // final loss (200 - 75)
     CHECK(contains(page, num_td(112.5))); // final reconstruction
@@ -103,7 +112,8 @@ TEST_CASE("report writes summary.md and a manifest of every file with its SHA-25
     const ReportResult result = write_report(run);
     const std::string summary = read_file(result.summary);
     CHECK(contains(summary, "| case1 | gd-length | 3/5 | 0.6 | no | 2.5 | 1.25 |"));
-    CHECK(contains(summary, "| gd-energy | 0.9 | 0.8125 | 0.4375 | 1.188 | 35.5 |"));
+    CHECK(contains(summary, "| gd-energy | 90 % | 75 % | — | 50 % | — | 0.8125 | 1.188 | 35.5 |"));
+    CHECK(contains(summary, "| graph | 65 % | 55 % | 50 % | 25 % | 90 % | 0.9375 | 1.062 | 4.25 |"));
     const auto manifest = read_json(result.manifest);
     CHECK(manifest["revision"] == lm::source_revision());
     CHECK(manifest["parameters"]["lr"] == 0.001);

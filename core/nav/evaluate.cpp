@@ -35,6 +35,10 @@ std::vector<int> pose_graph_path(const std::vector<Pose>& poses, int from, int t
     return path.nodes;
 }
 
+bool within_limits(const Pose& a, const Pose& b, const PoseGraphOptions& options) {
+    return pose_distance_m(a, b) <= options.max_step_m && pose_heading_change_deg(a, b) <= options.max_heading_deg;
+}
+
 std::optional<double> shortest_walk_m(const std::vector<Pose>& poses, int from, int to,
                                       const PoseGraphOptions& options) {
     const int n = static_cast<int>(poses.size());

@@ -26,6 +26,9 @@ struct PoseGraphOptions {
 // inclusive. throws InputError naming both frames when the goal is unreachable.
 std::vector<int> pose_graph_path(const std::vector<Pose>& poses, int from, int to, const PoseGraphOptions& options = {});
 
+// Whether two poses are within both limits of a followable step.
+bool within_limits(const Pose& a, const Pose& b, const PoseGraphOptions& options = {});
+
 // ℓ of SPL: the length in metres of the shortest followable walk from..to through the pose
 // graph (metres alone; among equal lengths, fewer hops). Nothing when no walk joins them.
 std::optional<double> shortest_walk_m(const std::vector<Pose>& poses, int from, int to,

@@ -345,6 +345,81 @@ nlohmann::json NavSession::benchmark_planner(const std::string& method, const st
     return entry;
 }
 
+nlohmann::json NavSession::novel_planner(const std::string& method, const std::vector<Pose>& views,
+                                         const std::vector<int>& nodes, const std::vector<std::pair<int, int>>& pairs,
+                                         const PlanSettings& settings) {
+    PlannerOptions options = settings.planner;
+    options.graph = graph_options_for(method, options.graph);
+    std::shared_ptr<const LatentGraph> graph_ptr;
+    if (is_graph_planner(method)) graph_ptr = graph(options.graph);
+    const auto planner = make_planner(method, options, graph_ptr);
+    // The pose graph with two extra poses, the pair's views, at rows n and n + 1.
+    const int n = count();
+    std::vector<Pose> extended = data_.poses;
+    extended.resize(n + 2);
+    std::vector<double> success, spl_values;
+    for (const auto& [va, vb] : pairs) {
+        extended[n] = views[va];
+        extended[n + 1] = views[vb];
+        const int a = nodes[va], b = nodes[vb];
+        std::vector<int> route = {n, a};
+        if (a != b) {
+            try {
+                const PlanResult result = planner->plan(*data_.decoder, {data_.latents.row(a), data_.latents.row(b), a, b});
+                std::vector<int> middle = result.graph_route.empty()
+                                              ? matcher_.route(*data_.decoder, result.path, settings.similarity)
+                                              : result.graph_route;
+                pin_ends(middle, a, b);
+                route.insert(route.end(), middle.begin() + 1, middle.end());
+            } catch (const InputError&) {
+                route.clear();  // disconnected graph: not followable
+            }
+        }
+        bool ok = false;
+        double walked = 0;
+        if (!route.empty()) {
+            route.push_back(n + 1);
+            const RouteMetrics m = route_metrics(route, {n, n + 1}, extended);
+            ok = *m.followable;
+            walked = *m.length_m;
+        }
+        success.push_back(ok ? 1.0 : 0.0);
+        if (const auto shortest = shortest_walk_m(extended, n, n + 1)) spl_values.push_back(spl(ok, *shortest, walked));
+    }
+    return {{"method", method}, {"success", mean_of(success)}, {"spl", mean_of(spl_values)}};
+}
+
+nlohmann::json NavSession::novel_benchmark(const MatrixRf& images, const MatrixRf& latents,
+                                           const std::vector<Pose>& views, Similarity localise, int pairs,
+                                           std::uint64_t seed, const std::vector<std::string>& methods,
+                                           const PlanSettings& settings) {
+    LM_CHECK(!data_.poses.empty() && images.rows() == latents.rows() && size_t(images.rows()) == views.size(),
+             "novel_benchmark: one image, latent and pose per view");
+    if (views.size() < 2) throw_input_error("--novel", "needs at least two novel views");
+    if (pairs < 1) throw_input_error("--pairs", "expected at least 1");
+    for (const auto& m : methods) check_planner_name(m);
+    const std::vector<int> nodes =
+        localise == Similarity::latent ? matcher_.nearest_latent(latents) : matcher_.nearest_euclidean(images);
+    int localisable = 0, localised = 0;
+    for (size_t v = 0; v < views.size(); ++v) {
+        bool any = false;
+        for (const Pose& p : data_.poses) any = any || within_limits(views[v], p);
+        localisable += any;
+        localised += any && within_limits(views[v], data_.poses[nodes[v]]);
+    }
+    const std::vector<std::pair<int, int>> list = random_pairs(int(views.size()), pairs, seed);
+    nlohmann::json planners = nlohmann::json::array();
+    for (const auto& method : methods) planners.push_back(novel_planner(method, views, nodes, list, settings));
+    return {{"views", views.size()},
+            {"localise", similarity_name(localise)},
+            {"localisable", localisable},
+            {"localised", localised},
+            {"localisation_rate", localisable ? nlohmann::json(double(localised) / localisable) : nlohmann::json(nullptr)},
+            {"pairs", pairs},
+            {"seed", seed},
+            {"planners", planners}};
+}
+
 nlohmann::json NavSession::benchmark(int pairs, std::uint64_t seed, const std::vector<std::string>& methods,
                                      const PlanSettings& settings,
                                      const std::function<void(const std::string&)>& progress) {

@@ -93,11 +93,24 @@ public:
     nlohmann::json benchmark(int pairs, std::uint64_t seed, const std::vector<std::string>& methods,
                              const PlanSettings& settings, const std::function<void(const std::string&)>& progress = {});
 
+    // Starts and goals the tour has not seen (`house --novel` views): each view is localised
+    // on the map (the nearest training frame by `localise`: encoder means or pixels), then
+    // `pairs` random pairs of views are planned between their nodes with every method. The
+    // walk is view → route → view; ℓ runs through the pose graph with both views added.
+    // Reports localisation success (the node within both limits of its view) over the views
+    // that have such a tour frame at all, and success and SPL per planner.
+    // requires: poses; images, latents and poses of the same views.
+    nlohmann::json novel_benchmark(const MatrixRf& images, const MatrixRf& latents, const std::vector<Pose>& poses,
+                                   Similarity localise, int pairs, std::uint64_t seed,
+                                   const std::vector<std::string>& methods, const PlanSettings& settings);
+
     // Ground truth for pairs of rows: ideal route, ℓ, the tour's walk, the shortcut subset.
     std::vector<BenchmarkPair> benchmark_pairs(const std::vector<std::pair<int, int>>& rows,
                                                const PlanSettings& settings) const;
 
 private:
+    nlohmann::json novel_planner(const std::string& method, const std::vector<Pose>& views, const std::vector<int>& nodes,
+                                 const std::vector<std::pair<int, int>>& pairs, const PlanSettings& settings);
     nlohmann::json benchmark_planner(const std::string& method, const std::vector<BenchmarkPair>& pairs,
                                      const PlanSettings& settings,
                                      const std::function<void(const std::string&)>& progress);

@@ -125,12 +125,22 @@ struct ConvergenceSeries {
 };
 FigureSpec convergence_figure(const std::vector<ConvergenceSeries>& series, const std::string& title);
 
-// benchmark.png — per planner: followable rate and median distinct ratio; ms per plan.
+// benchmark.png — per planner: success (followable rate), SPL and SPL over the shortcut
+// pairs, as fractions; ms per plan.
 struct BenchmarkRow {
     std::string method;
     double followable_rate = 0, median_distinct_ratio = 0, ms_per_plan = 0;
     bool has_followable = true;  // false when the run had no poses
+    std::optional<double> spl, spl_shortcut;
 };
 FigureSpec benchmark_figure(const std::vector<BenchmarkRow>& rows);
+
+// ablation.png — one panel per house; its rows (thesis VAE, + verified shortcuts, ...) as
+// BenchmarkRows whose method is the row's label.
+struct AblationPanel {
+    std::string house;
+    std::vector<BenchmarkRow> rows;
+};
+FigureSpec ablation_figure(const std::vector<AblationPanel>& panels);
 
 }  // namespace lm

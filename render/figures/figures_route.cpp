@@ -207,69 +207,91 @@ FigureSpec convergence_figure(const std::vector<ConvergenceSeries>& series, cons
     return f;
 }
 
-FigureSpec benchmark_figure(const std::vector<BenchmarkRow>& rows) {
-    FigureSpec f;
-    f.width = 1100;
-    f.height = 460;
-    f.title = "Planners over random start/goal pairs";
-    PanelSpec rates, speed;
-    rates.title = "route quality";
-    speed.title = "planning time";
-    BarSpec followable, distinct, ms;
-    followable.legend = "followable rate";
-    followable.color = palette::k_blue;
-    distinct.legend = "median distinct-frame ratio";
-    distinct.color = palette::k_orange;
-    ms.color = palette::k_green;
-    bool any_followable = false, any_cut = false;
-    constexpr double k_ratio_top = 1.15;
+namespace {
+
+// One bar per planner at offset `at` (of width 0.22) in a group of three.
+void add_bar(BarSpec& bar, double x, double at, double value) {
+    bar.left.push_back(x + at - 0.11);
+    bar.right.push_back(x + at + 0.11);
+    bar.height.push_back(value);
+    bar.value_labels.push_back(fixed(value, 2));
+}
+
+}  // namespace
+
+// Success, SPL and SPL over the shortcut pairs, three bars per row, on a 0..1 axis.
+PanelSpec quality_panel(const std::vector<BenchmarkRow>& rows, const std::string& title) {
+    PanelSpec rates;
+    rates.title = title;
+    BarSpec success, spl, spl_shortcut;
+    success.legend = "success (followable)";
+    success.color = palette::k_blue;
+    spl.legend = "SPL";
+    spl.color = palette::k_orange;
+    spl_shortcut.legend = "SPL, shortcut pairs";
+    spl_shortcut.color = palette::k_purple;
     for (std::size_t i = 0; i < rows.size(); ++i) {
         const auto& r = rows[i];
         const double x = double(i);
-        if (r.has_followable) {
-            any_followable = true;
-            followable.left.push_back(x - 0.38);
-            followable.right.push_back(x - 0.02);
-            followable.height.push_back(r.followable_rate);
-            followable.value_labels.push_back(fixed(r.followable_rate, 2));
-        }
-        distinct.left.push_back(r.has_followable ? x + 0.02 : x - 0.2);
-        distinct.right.push_back(r.has_followable ? x + 0.38 : x + 0.2);
-        // A route that keeps every frame of its path can have many more distinct frames than
-        // the 50-frame ideal: cut such bars at the axis top and say so in the label.
-        const bool cut = r.median_distinct_ratio > k_ratio_top;
-        any_cut = any_cut || cut;
-        distinct.height.push_back(cut ? k_ratio_top : r.median_distinct_ratio);
-        distinct.value_labels.push_back(fixed(r.median_distinct_ratio, 2) + (cut ? " \u2191" : ""));
-        ms.left.push_back(x - 0.3);
-        ms.right.push_back(x + 0.3);
-        ms.height.push_back(r.ms_per_plan);
-        ms.value_labels.push_back(fixed(r.ms_per_plan, r.ms_per_plan < 10 ? 1 : 0));
-        for (PanelSpec* p : {&rates, &speed}) {
-            p->x.custom_ticks.push_back(x);
-            p->x.custom_labels.push_back(r.method);
-        }
+        if (r.has_followable) add_bar(success, x, -0.25, r.followable_rate);
+        if (r.spl) add_bar(spl, x, 0, *r.spl);
+        if (r.spl_shortcut) add_bar(spl_shortcut, x, 0.25, *r.spl_shortcut);
+        rates.x.custom_ticks.push_back(x);
+        rates.x.custom_labels.push_back(r.method);
     }
-    if (any_followable) rates.bars.push_back(followable);
-    rates.bars.push_back(distinct);
-    speed.bars.push_back(ms);
+    for (BarSpec* bar : {&success, &spl, &spl_shortcut})
+        if (!bar->height.empty()) rates.bars.push_back(*bar);
     rates.y.min = 0;
-    rates.y.max = 1.25;
+    rates.y.max = 1.15;
     rates.y.custom_ticks = {0, 0.2, 0.4, 0.6, 0.8, 1.0};
     rates.y.custom_labels = {"0", "0.2", "0.4", "0.6", "0.8", "1"};
-    rates.y.label = "fraction / ratio";
-    if (any_cut) f.note = "\u2191: bar cut at 1.15; the label gives its value (routes that keep every frame of a graph path have more distinct frames than the 50-frame ideal route).";
+    rates.y.label = "fraction of pairs";
+    rates.y.grid = true;
     rates.legend = LegendPlace::below;
+    rates.x.min = -0.6;
+    rates.x.max = rows.empty() ? 0.6 : rows.size() - 0.4;
+    rates.x.nice_limits = false;
+    return rates;
+}
+
+FigureSpec benchmark_figure(const std::vector<BenchmarkRow>& rows) {
+    FigureSpec f;
+    f.width = 1200;
+    f.height = 460;
+    f.title = "Planners over random start/goal pairs";
+    PanelSpec rates = quality_panel(rows, "success and SPL"), speed;
+    speed.title = "planning time";
+    BarSpec ms;
+    ms.color = palette::k_green;
+    bool any_followable = false;
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+        const auto& r = rows[i];
+        any_followable = any_followable || r.has_followable;
+        ms.left.push_back(double(i) - 0.3);
+        ms.right.push_back(double(i) + 0.3);
+        ms.height.push_back(r.ms_per_plan);
+        ms.value_labels.push_back(fixed(r.ms_per_plan, r.ms_per_plan < 1 ? 2 : r.ms_per_plan < 10 ? 1 : 0));
+        speed.x.custom_ticks.push_back(double(i));
+        speed.x.custom_labels.push_back(r.method);
+    }
+    speed.bars.push_back(ms);
     speed.y.label = "ms per plan";
     speed.y.include_zero = true;
-    for (PanelSpec* p : {&rates, &speed}) {
-        p->y.grid = true;
-        p->x.min = -0.6;
-        p->x.max = rows.empty() ? 0.6 : rows.size() - 0.4;
-        p->x.nice_limits = false;
-    }
-    if (!any_followable) f.note = "No poses in this run: followability is not measured." + (f.note.empty() ? std::string() : " " + f.note);
+    speed.y.grid = true;
+    speed.x.min = -0.6;
+    speed.x.max = rows.empty() ? 0.6 : rows.size() - 0.4;
+    speed.x.nice_limits = false;
+    if (!any_followable) f.note = "No poses in this run: success and SPL are not measured.";
     f.panels = {rates, speed};
+    return f;
+}
+
+FigureSpec ablation_figure(const std::vector<AblationPanel>& panels) {
+    FigureSpec f;
+    f.width = 600 * int(std::max<std::size_t>(1, panels.size()));
+    f.height = 460;
+    f.title = "Ablation: what each part adds to the map";
+    for (const auto& panel : panels) f.panels.push_back(quality_panel(panel.rows, panel.house));
     return f;
 }
 

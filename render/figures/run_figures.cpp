@@ -223,6 +223,7 @@ std::vector<FigureOutcome> render_run_figures(const RunFigureInputs& in, const s
         return latent_map_figure(m);
     });
     emit("benchmark.png", in.benchmark.empty() ? "no benchmark (benchmark.json)" : "", [&] { return benchmark_figure(in.benchmark); });
+    emit("ablation.png", in.ablation.empty() ? "no ablation (ablation.json)" : "", [&] { return ablation_figure(in.ablation); });
     draw_jobs(jobs);
     for (const auto& job : jobs) {
         out[job.outcome].written = true;

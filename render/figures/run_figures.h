@@ -40,6 +40,7 @@ struct RunFigureInputs {
     std::optional<FloorPlan> floorplan;
     std::vector<PlanFigureData> plans;
     std::vector<BenchmarkRow> benchmark;
+    std::vector<AblationPanel> ablation;  // RUN/ablation.json, or empty
     int grid_n = 15;
     std::uint64_t seed = 1;
 };

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 #include <random>
 
 #include "core/common/error.h"
@@ -213,8 +214,32 @@ std::unique_ptr<SyntheticRun> make_synthetic_run(int frame_count, int latent, in
             }
         in.plans.push_back(std::move(p));
     }
-    in.benchmark = {{"straight", 0.1, 0.12, 0.4}, {"gd-length", 0.45, 0.5, 35}, {"gd-energy", 0.7, 0.78, 41},
-                    {"graph", 0.92, 0.9, 6.5}, {"graph-tour", 0.97, 0.94, 7.2}};
+    const std::tuple<const char*, double, double, double, double> rows[] = {
+        {"straight", 0.1, 0.12, 0.4, 0.08}, {"gd-length", 0.45, 0.5, 35, 0.4}, {"gd-energy", 0.7, 0.78, 41, 0.6},
+        {"graph", 0.92, 0.9, 6.5, 0.85},    {"graph-tour", 0.97, 0.94, 7.2, 0.9}};
+    for (const auto& [method, followable, distinct, ms, spl] : rows) {
+        BenchmarkRow r;
+        r.method = method;
+        r.followable_rate = followable;
+        r.median_distinct_ratio = distinct;
+        r.ms_per_plan = ms;
+        r.spl = spl;
+        r.spl_shortcut = 0.8 * spl;
+        in.benchmark.push_back(r);
+    }
+    for (const char* house : {"default", "second"}) {
+        AblationPanel panel{house, {}};
+        for (const auto& [label, success, spl] : {std::tuple{"thesis VAE", 0.02, 0.02}, {"+ verified shortcuts", 1.0, 0.9},
+                                                  {"+ temporal term", 0.03, 0.02}, {"both", 1.0, 0.91}}) {
+            BenchmarkRow r;
+            r.method = label;
+            r.followable_rate = success;
+            r.spl = spl;
+            r.spl_shortcut = 0.9 * spl;
+            panel.rows.push_back(r);
+        }
+        in.ablation.push_back(panel);
+    }
     return run;
 }
 

@@ -25,6 +25,7 @@ std::unique_ptr<CLI::App> make_app() {
     add_figures_command(*app);
     add_report_command(*app);
     add_compare_command(*app);
+    add_ablation_command(*app);
     add_demo_command(*app);
     add_bench_command(*app);
     return app;

@@ -14,15 +14,31 @@ namespace {
 
 struct BenchmarkFlags {
     std::string run, methods, similarity = "euclidean";
-    int pairs = 200, points = 50, sweeps = 50, k = 10, samples = 1, window = ShortcutOptions{}.window;
+    int pairs = 200, points = 50, sweeps = 50, k = 10, samples = 1, window = ShortcutOptions{}.window, novel = 0;
+    std::string localise = "latent";
     unsigned long long seed = 1;
 };
+
+void print_novel(const nlohmann::json& novel) {
+    std::printf("novel views: %d, %d with a tour frame within 0.5 m and 30 deg; localised (%s): %d (%s)\n",
+                novel["views"].get<int>(), novel["localisable"].get<int>(), novel["localise"].get<std::string>().c_str(),
+                novel["localised"].get<int>(), number_or_dash(novel["localisation_rate"], "%.1f%%", 100.0).c_str());
+    std::printf("%-15s %8s %6s   (%d random pairs of views; view -> route -> view)\n", "planner", "success", "SPL",
+                novel["pairs"].get<int>());
+    for (const auto& p : novel["planners"])
+        std::printf("%-15s %8s %6s\n", p["method"].get<std::string>().c_str(),
+                    number_or_dash(p["success"], "%.1f%%", 100.0).c_str(), number_or_dash(p["spl"], "%.3f").c_str());
+}
 
 void run_benchmark(const BenchmarkFlags& flags) {
     std::vector<std::string> methods = flags.methods.empty() ? planner_names() : parse_name_list(flags.methods);
     if (methods.empty()) throw_input_error("--methods", "expected planner names separated by commas");
     for (const auto& m : methods) check_planner_name(m);
     const Similarity similarity = parse_similarity(flags.similarity);
+    if (flags.localise != "latent" && flags.localise != "euclidean")
+        throw_input_error("--localise", "expected latent or euclidean, got '" + flags.localise + "'");
+    const Similarity localise = parse_similarity(flags.localise);
+    if (flags.novel < 0 || flags.novel == 1) throw_input_error("--novel", "expected 0 or at least 2 views");
     if (flags.pairs < 1) throw_input_error("--pairs", "expected at least 1");
     if (flags.points < 2) throw_input_error("--points", "expected at least 2");
     if (flags.window < 0 || flags.window > 1000) throw_input_error("--window", "expected tour steps in 0..1000");
@@ -35,8 +51,14 @@ void run_benchmark(const BenchmarkFlags& flags) {
     settings.planner.graph.samples = flags.samples;
     settings.planner.graph.shortcuts.window = flags.window;
     settings.similarity = similarity;
-    const nlohmann::json result = session.benchmark(flags.pairs, flags.seed, methods, settings,
-                                                    [](const std::string& line) { std::cerr << line << std::endl; });
+    nlohmann::json result = session.benchmark(flags.pairs, flags.seed, methods, settings,
+                                              [](const std::string& line) { std::cerr << line << std::endl; });
+    if (flags.novel > 0) {
+        if (!session.data().poses.size()) throw_input_error("--novel", "the run's data set has no poses to score on");
+        const NovelViews views = load_novel_views(*run, flags.novel);
+        result["novel"] = session.novel_benchmark(views.images, views.latents, views.poses, localise, flags.pairs,
+                                                  flags.seed, methods, settings);
+    }
     const auto file = std::filesystem::path(flags.run) / "benchmark.json";
     write_json_atomic(file, result);
     std::printf("benchmark: %d random pairs, seed %llu, %d points, %s matching (ideal from poses: %d pairs)\n",
@@ -62,6 +84,7 @@ void run_benchmark(const BenchmarkFlags& flags) {
                 "mean over pairs;\n SPL shortcut: the %s pairs whose tour walk is >= 1.3 x the shortest; precision: "
                 "non-tour graph edges joining places within both limits; medians of the rest)\n",
                 number_or_dash(result["shortcut_pairs"], "%.0f").c_str());
+    if (result.contains("novel")) print_novel(result["novel"]);
     std::printf("-> %s\n", file.string().c_str());
 }
 
@@ -79,6 +102,11 @@ void add_benchmark_command(CLI::App& app) {
     command->add_option("--sweeps", flags->sweeps, "Descent sweeps")->capture_default_str();
     command->add_option("--k", flags->k, "Graph neighbours per frame")->capture_default_str();
     command->add_option("--samples", flags->samples, "Interior samples per graph edge")->capture_default_str();
+    command->add_option("--novel", flags->novel,
+                        "Also plan between N novel views (DATA/novel/, from `latentmap house --novel N`)")
+        ->capture_default_str();
+    command->add_option("--localise", flags->localise, "How novel views find their node: latent | euclidean")
+        ->capture_default_str();
     command->add_option("--window", flags->window, "graph-verified: a shortcut must match over frames i-W..i+W")
         ->capture_default_str();
     command->callback([flags] { run_benchmark(*flags); });

@@ -18,6 +18,7 @@ void add_benchmark_command(CLI::App& app);  // core/nav: random pairs, every pla
 void add_figures_command(CLI::App& app);    // render/figures: every figure of a run
 void add_report_command(CLI::App& app);     // report: HTML of a run
 void add_compare_command(CLI::App& app);    // report: runs side by side
+void add_ablation_command(CLI::App& app);   // report: the navigation ablation over runs
 void add_demo_command(CLI::App& app);       // report: the whole study on the built-in house
 void add_bench_command(CLI::App& app);      // benchmarks: train | plan | render
 

@@ -14,10 +14,30 @@ namespace lm::cli {
 struct NavRun {
     Vae vae;
     std::unique_ptr<NavSession> session;
+    std::filesystem::path data;  // the data set folder
     explicit NavRun(Vae v) : vae(std::move(v)) {}
 };
 
 NavSession& session_of(NavRun& run) { return *run.session; }
+
+NovelViews load_novel_views(NavRun& run, int count) {
+    const auto folder = run.data / "novel";
+    const std::string render = " (render them with `latentmap house --out " + run.data.string() + " --novel " +
+                               std::to_string(count) + "`)";
+    if (!std::filesystem::is_directory(folder / "frames"))
+        throw_input_error(folder.string(), "no novel views in the data set" + render);
+    const Dataset novel = load_dataset(folder, run.vae.config().width);
+    if (!novel.has_poses()) throw_input_error((folder / "poses.csv").string(), "novel views need their poses");
+    if (novel.count() < count)
+        throw_input_error(folder.string(), "holds " + std::to_string(novel.count()) + " novel views, fewer than --novel " +
+                                               std::to_string(count) + render);
+    NovelViews out;
+    out.images = novel.frames.topRows(count);
+    out.poses.assign(novel.poses.begin(), novel.poses.begin() + count);
+    MatrixRf logvar;
+    run.vae.encode(out.images, out.latents, logvar);
+    return out;
+}
 
 std::shared_ptr<NavRun> load_nav_run(const std::filesystem::path& run) {
     if (!std::filesystem::is_directory(run)) throw_input_error(run.string(), "expected a run folder");
@@ -30,6 +50,7 @@ std::shared_ptr<NavRun> load_nav_run(const std::filesystem::path& run) {
     if (!config.contains("data") || !config["data"].is_string())
         throw_input_error(config_file.string(), "field \"data\": expected the data set folder");
     auto loaded = std::make_shared<NavRun>(load_vae(model_file));
+    loaded->data = config["data"].get<std::string>();
     const Vae& vae = loaded->vae;
     const Dataset dataset = load_dataset(config["data"].get<std::string>(), vae.config().width);
     if (dataset.frames.cols() != vae.output_dim())

@@ -16,6 +16,15 @@ struct NavRun;  // owns the model and data set behind the session
 std::shared_ptr<NavRun> load_nav_run(const std::filesystem::path& run);
 NavSession& session_of(NavRun& run);
 
+// The first `count` views of the run's DATA/novel/ (rendered by `latentmap house --novel N`),
+// with their poses and the run's encoder means of them. throws InputError naming the folder
+// when it is missing, has fewer views or no poses.
+struct NovelViews {
+    MatrixRf images, latents;
+    std::vector<Pose> poses;
+};
+NovelViews load_novel_views(NavRun& run, int count);
+
 // "1,2,5" -> rows {0,1,4}; throws InputError naming `option` on a bad or out-of-range number.
 std::vector<int> parse_frame_list(const std::string& option, const std::string& text, int count);
 std::vector<std::string> parse_name_list(const std::string& text);
