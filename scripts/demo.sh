@@ -3,5 +3,5 @@
 # house. Prints the path of the report last. Extra arguments go to `latentmap demo`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/build.sh
+LATENTMAP_TARGET=latentmap bash scripts/build.sh
 exec ./build/latentmap demo --out out/demo "$@"

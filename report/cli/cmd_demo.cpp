@@ -28,11 +28,13 @@ struct DemoOptions {
     int pairs = 0;
 };
 
-const std::vector<std::string> k_methods = {"straight", "gd-length", "gd-energy", "graph", "graph-tour", "tour"};
-// The descent planners take seconds to minutes per plan at the thesis network's size, so the
-// benchmark's hundreds of pairs use the planners that answer in milliseconds; the three
-// cases are planned with all six.
-const std::string k_benchmark_methods = "straight,graph,graph-tour,tour";
+const std::vector<std::string> k_methods = {"straight",   "gd-length",      "gd-energy", "graph",
+                                            "graph-tour", "graph-verified", "tour"};
+// The descent planners take seconds per plan at the thesis network's size, so the benchmark's
+// hundreds of pairs use the planners that answer in milliseconds; the three cases are planned
+// with all of them. The ablation's other runs need only its planners and the tour.
+const std::string k_benchmark_methods = "straight,graph,graph-tour,graph-verified,tour";
+const std::string k_ablation_methods = "graph-tour,graph-verified,tour";
 const std::vector<std::string> k_cases = {"case1", "case2", "case3"};
 
 std::string join(const std::vector<std::string>& words) {
@@ -90,40 +92,83 @@ private:
     int index_ = 0;
 };
 
+// One house of the study: its data set (with novel views), a run trained as the thesis did and
+// one with the time-contrastive term, both benchmarked. Returns the benchmarks' keys.
+struct HouseStages {
+    fs::path data, thesis_run, temporal_run;
+    std::string thesis_train_key, benchmarks_key;
+};
+
+struct DemoSizes {
+    int frames, epochs, pairs, novel;
+    std::string seed;
+};
+
+HouseStages run_house(StageRunner& stages, const std::string& label, const fs::path& folder, const fs::path& plan,
+                      const DemoSizes& sizes, const std::string& thesis_methods) {
+    HouseStages h{folder / "house", folder / "run", folder / "run-temporal", "", ""};
+    std::vector<std::string> house = {"house", "--out", h.data.string(), "--frames", std::to_string(sizes.frames),
+                                      "--seed", sizes.seed, "--novel", std::to_string(sizes.novel)};
+    if (plan.filename() != "default.json") house.insert(house.end(), {"--plan", plan.string()});
+    const std::string house_key =
+        stages.run(label + "house", house, h.data / "dataset.json", fs::exists(plan) ? sha256_file(plan) : "");
+    const std::vector<std::string> train = {"train", "--data", h.data.string(), "--epochs", std::to_string(sizes.epochs),
+                                            "--seed", sizes.seed};
+    auto with = [](std::vector<std::string> a, const std::vector<std::string>& b) {
+        a.insert(a.end(), b.begin(), b.end());
+        return a;
+    };
+    char weight[32];
+    std::snprintf(weight, sizeof weight, "%g", k_demo_temporal_weight);
+    h.thesis_train_key = stages.run(label + "train", with(train, {"--out", h.thesis_run.string()}),
+                                    h.thesis_run / "model.lmv", house_key);
+    const std::string temporal_key =
+        stages.run(label + "train-temporal", with(train, {"--out", h.temporal_run.string(), "--temporal", weight}),
+                   h.temporal_run / "model.lmv", house_key);
+    auto benchmark = [&](const fs::path& run, const std::string& methods) {
+        return std::vector<std::string>{"benchmark", "--run",   run.string(), "--pairs", std::to_string(sizes.pairs),
+                                        "--seed",    sizes.seed, "--methods", methods,   "--novel",
+                                        std::to_string(sizes.novel)};
+    };
+    h.benchmarks_key = stages.run(label + "benchmark", benchmark(h.thesis_run, thesis_methods),
+                                  h.thesis_run / "benchmark.json", h.thesis_train_key);
+    h.benchmarks_key += stages.run(label + "benchmark-temporal", benchmark(h.temporal_run, k_ablation_methods),
+                                   h.temporal_run / "benchmark.json", temporal_key);
+    return h;
+}
+
 void run_demo(const DemoOptions& options) {
     const fs::path out = fs::absolute(options.out);
-    const fs::path data = out / "house";
-    const fs::path run = out / "run";
-    const int frames = options.frames > 0 ? options.frames : (options.quick ? 240 : 1000);
-    const int epochs = options.epochs > 0 ? options.epochs : (options.quick ? 4 : 40);
-    const int pairs = options.pairs > 0 ? options.pairs : (options.quick ? 12 : 200);
-    const std::string seed = std::to_string(options.seed);
+    const DemoSizes sizes{options.frames > 0 ? options.frames : (options.quick ? 240 : 1000),
+                          options.epochs > 0 ? options.epochs : (options.quick ? 4 : 40),
+                          options.pairs > 0 ? options.pairs : (options.quick ? 12 : 200), options.quick ? 20 : 200,
+                          std::to_string(options.seed)};
     fs::create_directories(out);
 
     StageRunner stages(out);
-    const fs::path house_plan = fs::path(LATENTMAP_ASSET_DIR) / "houses/default.json";
-    const std::string house_key = stages.run(
-        "house", {"house", "--out", data.string(), "--frames", std::to_string(frames), "--seed", seed},
-        data / "dataset.json", fs::exists(house_plan) ? sha256_file(house_plan) : "");
-    const std::string train_key = stages.run(
-        "train", {"train", "--data", data.string(), "--out", run.string(), "--epochs", std::to_string(epochs), "--seed", seed},
-        run / "model.lmv", house_key);
-    std::string plans_key = train_key;
+    const fs::path houses = fs::path(LATENTMAP_ASSET_DIR) / "houses";
+    // The built-in house is the study; the second house, which no parameter is tuned on,
+    // checks that what the ablation shows carries over.
+    const HouseStages main = run_house(stages, "", out, houses / "default.json", sizes, k_benchmark_methods);
+    const HouseStages second = run_house(stages, "second-", out / "second", houses / "second.json", sizes, k_ablation_methods);
+    const fs::path run = main.thesis_run;
+    std::string plans_key = main.thesis_train_key;
     for (const auto& name : k_cases)
-        for (const auto& method : k_methods)
-        {
+        for (const auto& method : k_methods) {
             std::vector<std::string> arguments = {"plan", "--run", run.string(), "--case", name, "--method", method};
             // The descent planners cost a batch-1 decode and VJP per point per sweep; --quick
             // keeps them to a few sweeps so the whole study stays under a minute.
             if (options.quick && method.rfind("gd-", 0) == 0) arguments.insert(arguments.end(), {"--sweeps", "5"});
-            plans_key += stages.run("plan-" + name + "-" + method, arguments, run / "plans", train_key, true);
+            plans_key += stages.run("plan-" + name + "-" + method, arguments, run / "plans", main.thesis_train_key, true);
         }
-    const std::string benchmark_key = stages.run(
-        "benchmark",
-        {"benchmark", "--run", run.string(), "--pairs", std::to_string(pairs), "--seed", seed, "--methods", k_benchmark_methods},
-        run / "benchmark.json", train_key);
-    const std::string figures_key =
-        stages.run("figures", {"figures", "--run", run.string()}, run / "figures", plans_key + benchmark_key);
+    const std::string ablation_key = stages.run(
+        "ablation",
+        {"ablation", "--out", (run / "ablation.json").string(),
+         "default=" + main.thesis_run.string() + "," + main.temporal_run.string(),
+         "second=" + second.thesis_run.string() + "," + second.temporal_run.string()},
+        run / "ablation.json", main.benchmarks_key + second.benchmarks_key);
+    const std::string figures_key = stages.run("figures", {"figures", "--run", run.string()}, run / "figures",
+                                               plans_key + main.benchmarks_key + ablation_key);
     stages.run("report", {"report", "--run", run.string()}, run / "report/index.html", figures_key);
     std::printf("%s\n", (run / "report/index.html").c_str());
 }
@@ -134,7 +179,7 @@ void add_demo_command(CLI::App& app) {
     auto options = std::make_shared<DemoOptions>();
     auto* command = app.add_subcommand("demo", "Run the whole study on the built-in house and print the report's path");
     command->add_option("--out", options->out, "Output folder (reused between runs)")->capture_default_str();
-    command->add_flag("--quick", options->quick, "Small and fast: 240 frames, 4 epochs, 12 benchmark pairs");
+    command->add_flag("--quick", options->quick, "Small and fast: 240 frames, 4 epochs, 12 benchmark pairs, 20 novel views");
     command->add_option("--seed", options->seed, "Seed for the house, training and benchmark")->capture_default_str();
     command->add_option("--frames", options->frames, "Tour frames (default 1000, or 240 with --quick)")->check(CLI::Range(60, 20000));
     command->add_option("--epochs", options->epochs, "Training epochs (default 40, or 4 with --quick)")->check(CLI::Range(1, 100000));
