@@ -32,7 +32,9 @@ struct AblationSource {
 AblationSource parse_ablation_source(const std::string& option, const std::string& text);
 
 // Reads both runs' benchmark.json for every source. throws InputError naming the file that is
-// missing or lacks a row's planner (run `latentmap benchmark` with it first).
+// missing or lacks a row's planner (run `latentmap benchmark` with it first), or when the two
+// runs are not comparable: the first trained with --temporal or the second without, different
+// data sets, or benchmarks of different pairs.
 nlohmann::json build_ablation(const std::vector<AblationSource>& sources);
 
 // RUN/ablation.json as read back: checks the shape; throws InputError naming the file.

@@ -145,6 +145,9 @@ TEST_CASE("benchmark --novel, a temporal run and the ablation over them", "[nav]
                   "--temporal-far");
     check_refused("ablation --out " + (dir / "x.json").string() + " tiny=" + run, "HOUSE=THESIS_RUN,TEMPORAL_RUN");
     check_refused("ablation --out " + (dir / "x.json").string() + " tiny=" + run + "," + data, "benchmark.json");
+    check_refused("ablation --out " + (dir / "x.json").string() + " tiny=" + run + "," + run, "without --temporal");
+    check_refused("ablation --out " + (dir / "x.json").string() + " tiny=" + temporal + "," + temporal,
+                  "trained with --temporal");
     CHECK_FALSE(std::filesystem::exists(dir / "x.json"));
     std::filesystem::remove_all(dir / "data/novel");
     check_refused("benchmark --run " + run + " --pairs 2 --novel 4", "no novel views");

@@ -40,8 +40,9 @@ double temporal_term(const float* mu, const int* frames, int n, int k,
 
 // Batches of an epoch when the term is on: anchors are the first half of `order` (a shuffled
 // permutation), each followed by a partner 1..window tour steps before or after it (reflected
-// at the tour's ends), so every batch holds near pairs and the epoch still sees order.size()
-// frames. requires: options.enabled(), count >= 2.
+// at the tour's ends), so every batch of an even size holds near pairs and the epoch still
+// sees order.size() frames (with an odd batch, some pairs straddle two batches).
+// requires: options.enabled(), count >= 2.
 std::vector<int> temporal_epoch_order(const std::vector<int>& order, int count,
                                       const TemporalOptions& options, nn::Rng& rng);
 

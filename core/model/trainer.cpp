@@ -242,6 +242,11 @@ TrainResult train_run(const Dataset& data, const fs::path& run, const TrainOptio
             options.lr = o.at("lr").get<float>();
             options.decay = o.at("decay").get<float>();
             options.temporal = temporal_from_json(o.value("temporal", nlohmann::json()));
+            try {
+                validate(options.temporal);
+            } catch (const InputError& e) {
+                throw_input_error(checkpoint.string(), std::string("bad temporal options: ") + e.what());
+            }
             options.seed = o.at("seed").get<std::uint64_t>();
             start_epoch = t.at("epoch").get<int>();
             nn::Rng::State s;
@@ -287,6 +292,8 @@ TrainResult train_run(const Dataset& data, const fs::path& run, const TrainOptio
 
     const int count = data.count();
     const int d = int(data.frames.cols());
+    if (options.temporal.enabled() && count < 2)
+        throw_input_error("--temporal", "needs at least two frames, the data set has " + std::to_string(count));
     std::vector<int> order(static_cast<std::size_t>(count)), temporal_order;
     std::vector<float> batch(static_cast<std::size_t>(options.batch) * d);
     const bool bar = options.progress && ::isatty(2);

@@ -41,20 +41,16 @@ bool within_limits(const Pose& a, const Pose& b, const PoseGraphOptions& options
 
 std::optional<double> shortest_walk_m(const std::vector<Pose>& poses, int from, int to,
                                       const PoseGraphOptions& options) {
-    const int n = static_cast<int>(poses.size());
-    LM_CHECK(from >= 0 && to >= 0 && from < n && to < n, "shortest_walk_m: frame out of range");
-    const ShortestPath path = dijkstra(n, from, to, [&](int u, auto&& visit) {
-        for (int v = 0; v < n; ++v) {
-            if (v == u) continue;
-            const double m = pose_distance_m(poses[u], poses[v]);
-            if (m > options.max_step_m || pose_heading_change_deg(poses[u], poses[v]) > options.max_heading_deg)
-                continue;
-            visit(v, m + 1e-9);  // 1e-9: fewer hops on ties
-        }
-    });
-    if (path.nodes.empty()) return std::nullopt;
+    PoseGraphOptions metres_only = options;
+    metres_only.metres_per_degree = 0;
+    std::vector<int> path;
+    try {
+        path = pose_graph_path(poses, from, to, metres_only);
+    } catch (const InputError&) {
+        return std::nullopt;  // no followable walk joins them
+    }
     double metres = 0;
-    for (size_t i = 0; i + 1 < path.nodes.size(); ++i) metres += pose_distance_m(poses[path.nodes[i]], poses[path.nodes[i + 1]]);
+    for (size_t i = 0; i + 1 < path.size(); ++i) metres += pose_distance_m(poses[path[i]], poses[path[i + 1]]);
     return metres;
 }
 
@@ -78,8 +74,7 @@ std::optional<double> shortcut_precision(const std::vector<std::pair<int, int>>&
     for (const auto& [a, b] : edges) {
         if (std::abs(a - b) <= 1) continue;
         ++shortcuts;
-        good += pose_distance_m(poses.at(a), poses.at(b)) <= options.max_step_m &&
-                pose_heading_change_deg(poses.at(a), poses.at(b)) <= options.max_heading_deg;
+        good += within_limits(poses.at(a), poses.at(b), options);
     }
     if (shortcuts == 0) return std::nullopt;
     return static_cast<double>(good) / shortcuts;

@@ -57,8 +57,9 @@ struct RouteMetrics {
     int distinct_frames = 0, distinct_ideal = 0;
     // distinct_ratio: distinct frames of the route at the ideal's density over the ideal's. A
     // route of more frames than the ideal has distinct frames is first resampled to that many
-    // points by arc length, so the ratio is at most 1 and a 300-frame tour segment compares
-    // like with like (1: as many distinct places as the ideal route).
+    // points by arc length, so the ratio is at most 1 (but for an ideal of one frame, from ==
+    // to) and a 300-frame tour segment compares like with like (1: as many distinct places as
+    // the ideal route).
     int distinct_sampled = 0;
     double distinct_ratio = 0;
     std::vector<std::string> rooms;  // in order of first visit; empty without poses/rooms

@@ -304,7 +304,8 @@ std::string graph_cache_name(const GraphOptions& options) {
 }
 
 std::string graph_cache_key(const GraphOptions& options, const std::string& model_and_data_hash) {
-    std::string key = model_and_data_hash + "|k=" + std::to_string(options.k) +
+    // A verified graph has no k-NN edges: k is left out, so --k does not rebuild it.
+    std::string key = model_and_data_hash + "|k=" + std::to_string(options.verified ? -1 : options.k) +
                       "|samples=" + std::to_string(options.samples) + "|jvp=" + std::to_string(options.jvp) +
                       "|tour=" + std::to_string(options.tour_edges);
     if (options.verified) {

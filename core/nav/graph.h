@@ -1,5 +1,5 @@
 // A weighted undirected graph over latent points (the encoded training frames), for the
-// `graph` and `graph-tour` planners. Edge weight = decoded length of the straight latent
+// graph planners (graph, graph-tour, graph-verified, tour). Edge weight = decoded length of the straight latent
 // segment, sampled at `samples` interior points (samples = 0: the chord ‖g(a)−g(b)‖), or the
 // JVP approximation ‖J(z_mid)(z_b−z_a)‖. Build cost: n decodes + (#edges · samples) decodes.
 // shortest_path throws InputError when start and goal lie in different components.

@@ -111,8 +111,11 @@ std::shared_ptr<const LatentGraph> NavSession::graph(const GraphOptions& request
         if (progress) progress("graph: loaded " + file.string());
     } else {
         if (progress)
-            progress("graph: building " + name + " over " + std::to_string(count()) + " frames (k=" +
-                     std::to_string(options.k) + ")");
+            progress("graph: building " + name + " over " + std::to_string(count()) + " frames (" +
+                     (options.verified ? "shortcuts verified over a window of " +
+                                             std::to_string(2 * options.shortcuts.window + 1) + " frames"
+                                       : "k=" + std::to_string(options.k)) +
+                     ")");
         const auto start = Clock::now();
         loaded = build_latent_graph(*data_.decoder, data_.latents, options,
                                     options.verified ? &appearance(options.shortcuts.patch) : nullptr);
@@ -222,6 +225,7 @@ nlohmann::json optional_json(const std::optional<double>& value) {
 }  // namespace
 
 std::vector<std::pair<int, int>> random_pairs(int count, int pairs, std::uint64_t seed) {
+    LM_CHECK(count >= 2 && pairs >= 0, "random_pairs: needs two frames to pick from");
     std::mt19937_64 random(seed);
     std::uniform_int_distribution<int> pick(0, count - 1);
     std::vector<std::pair<int, int>> list;
@@ -347,6 +351,7 @@ nlohmann::json NavSession::benchmark_planner(const std::string& method, const st
 
 nlohmann::json NavSession::novel_planner(const std::string& method, const std::vector<Pose>& views,
                                          const std::vector<int>& nodes, const std::vector<std::pair<int, int>>& pairs,
+                                         const std::vector<std::optional<double>>& shortest,
                                          const PlanSettings& settings) {
     PlannerOptions options = settings.planner;
     options.graph = graph_options_for(method, options.graph);
@@ -358,7 +363,8 @@ nlohmann::json NavSession::novel_planner(const std::string& method, const std::v
     std::vector<Pose> extended = data_.poses;
     extended.resize(n + 2);
     std::vector<double> success, spl_values;
-    for (const auto& [va, vb] : pairs) {
+    for (size_t p = 0; p < pairs.size(); ++p) {
+        const auto [va, vb] = pairs[p];
         extended[n] = views[va];
         extended[n + 1] = views[vb];
         const int a = nodes[va], b = nodes[vb];
@@ -384,7 +390,7 @@ nlohmann::json NavSession::novel_planner(const std::string& method, const std::v
             walked = *m.length_m;
         }
         success.push_back(ok ? 1.0 : 0.0);
-        if (const auto shortest = shortest_walk_m(extended, n, n + 1)) spl_values.push_back(spl(ok, *shortest, walked));
+        if (shortest[p]) spl_values.push_back(spl(ok, *shortest[p], walked));
     }
     return {{"method", method}, {"success", mean_of(success)}, {"spl", mean_of(spl_values)}};
 }
@@ -408,8 +414,17 @@ nlohmann::json NavSession::novel_benchmark(const MatrixRf& images, const MatrixR
         localised += any && within_limits(views[v], data_.poses[nodes[v]]);
     }
     const std::vector<std::pair<int, int>> list = random_pairs(int(views.size()), pairs, seed);
+    // ℓ of each pair: through the pose graph with both views added at rows n and n + 1.
+    std::vector<std::optional<double>> shortest;
+    std::vector<Pose> extended = data_.poses;
+    extended.resize(count() + 2);
+    for (const auto& [va, vb] : list) {
+        extended[count()] = views[va];
+        extended[count() + 1] = views[vb];
+        shortest.push_back(shortest_walk_m(extended, count(), count() + 1));
+    }
     nlohmann::json planners = nlohmann::json::array();
-    for (const auto& method : methods) planners.push_back(novel_planner(method, views, nodes, list, settings));
+    for (const auto& method : methods) planners.push_back(novel_planner(method, views, nodes, list, shortest, settings));
     return {{"views", views.size()},
             {"localise", similarity_name(localise)},
             {"localisable", localisable},

@@ -110,7 +110,8 @@ public:
 
 private:
     nlohmann::json novel_planner(const std::string& method, const std::vector<Pose>& views, const std::vector<int>& nodes,
-                                 const std::vector<std::pair<int, int>>& pairs, const PlanSettings& settings);
+                                 const std::vector<std::pair<int, int>>& pairs,
+                                 const std::vector<std::optional<double>>& shortest, const PlanSettings& settings);
     nlohmann::json benchmark_planner(const std::string& method, const std::vector<BenchmarkPair>& pairs,
                                      const PlanSettings& settings,
                                      const std::function<void(const std::string&)>& progress);

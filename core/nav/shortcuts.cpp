@@ -82,7 +82,7 @@ bool holds_over_window(const std::vector<std::vector<int>>& nearest, int i, int 
         ++valid;
         agreeing += matches(nearest, a, b, o.slack) && matches(nearest, b, a, o.slack);
     }
-    // At a tour's end the window is cut; at least half of it plus one must remain.
+    // At a tour's end the window is cut; at least w + 1 of its 2w + 1 offsets must remain.
     return valid >= o.window + 1 && agreeing >= o.agreement * valid;
 }
 

@@ -7,7 +7,7 @@
 // frame counts only when nearer than the tour's own frames just past `min_gap`). The
 // frames are compared as patch-normalised grey images, in which a plain wall matches nothing
 // in particular. With a model trained with --temporal, the learned proximity must also say
-// "near": ‖μi − μj‖ below half the term's margin.
+// "near": ‖μi − μj‖ at most half the term's margin.
 // Frame indices are 0-based rows in tour order.
 #pragma once
 

@@ -219,6 +219,8 @@ void add_bar(BarSpec& bar, double x, double at, double value) {
 
 }  // namespace
 
+namespace {
+
 // Success, SPL and SPL over the shortcut pairs, three bars per row, on a 0..1 axis.
 PanelSpec quality_panel(const std::vector<BenchmarkRow>& rows, const std::string& title) {
     PanelSpec rates;
@@ -253,6 +255,8 @@ PanelSpec quality_panel(const std::vector<BenchmarkRow>& rows, const std::string
     rates.x.nice_limits = false;
     return rates;
 }
+
+}  // namespace
 
 FigureSpec benchmark_figure(const std::vector<BenchmarkRow>& rows) {
     FigureSpec f;

@@ -64,7 +64,8 @@ nlohmann::json bench_temporal_epochs(Vae& vae, nn::Optimizer& optimizer, const M
     return {{"weight", temporal.weight},
             {"thesis_epoch_s", thesis},
             {"temporal_epoch_s", with_term},
-            {"ratio", with_term / thesis}};
+            {"ratio", with_term / thesis},
+            {"rounds", k_rounds}};
 }
 
 }  // namespace
@@ -143,7 +144,8 @@ nlohmann::json bench_train(bool json) {
         std::printf("  per step (profiled, %d steps): %.1f ms\n", k_profile_steps, profiled / k_profile_steps * 1e3);
         std::printf("  with --temporal %g: %.2f s/epoch against %.2f s (thesis), ratio %.2f (fastest of %d each, alternating)\n",
                     temporal["weight"].get<double>(), temporal["temporal_epoch_s"].get<double>(),
-                    temporal["thesis_epoch_s"].get<double>(), temporal["ratio"].get<double>(), 2);
+                    temporal["thesis_epoch_s"].get<double>(), temporal["ratio"].get<double>(),
+                    temporal["rounds"].get<int>());
         std::printf("  %-8s %-22s %-38s %10s %10s %8s\n", "part", "name", "layer", "fwd ms", "bwd ms", "GFLOP/s");
         for (const auto& l : layers)
             std::printf("  %-8s %-22s %-38s %10.2f %10.2f %8.1f\n", l["part"].get<std::string>().c_str(),

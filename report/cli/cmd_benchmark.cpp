@@ -1,7 +1,9 @@
-// `latentmap benchmark --run RUN [--pairs 200] [--seed S] [--methods LIST]`: every planner
-// on the same random start/goal pairs; RUN/benchmark.json and a table on stdout.
+// `latentmap benchmark --run RUN [--pairs 200] [--seed S] [--methods LIST] [--novel N]
+// [--localise latent|euclidean] [--window W]`: every planner on the same random start/goal
+// pairs, and with --novel on pairs of novel views; RUN/benchmark.json and a table on stdout.
 #include <cstdio>
 #include <iostream>
+#include <optional>
 
 #include "core/common/error.h"
 #include "core/common/files.h"
@@ -51,14 +53,17 @@ void run_benchmark(const BenchmarkFlags& flags) {
     settings.planner.graph.samples = flags.samples;
     settings.planner.graph.shortcuts.window = flags.window;
     settings.similarity = similarity;
+    // Novel views are checked before the benchmark's work, so bad ones fail at once.
+    std::optional<NovelViews> views;
+    if (flags.novel > 0) {
+        if (session.data().poses.empty()) throw_input_error("--novel", "the run's data set has no poses to score on");
+        views = load_novel_views(*run, flags.novel);
+    }
     nlohmann::json result = session.benchmark(flags.pairs, flags.seed, methods, settings,
                                               [](const std::string& line) { std::cerr << line << std::endl; });
-    if (flags.novel > 0) {
-        if (!session.data().poses.size()) throw_input_error("--novel", "the run's data set has no poses to score on");
-        const NovelViews views = load_novel_views(*run, flags.novel);
-        result["novel"] = session.novel_benchmark(views.images, views.latents, views.poses, localise, flags.pairs,
+    if (views)
+        result["novel"] = session.novel_benchmark(views->images, views->latents, views->poses, localise, flags.pairs,
                                                   flags.seed, methods, settings);
-    }
     const auto file = std::filesystem::path(flags.run) / "benchmark.json";
     write_json_atomic(file, result);
     std::printf("benchmark: %d random pairs, seed %llu, %d points, %s matching (ideal from poses: %d pairs)\n",

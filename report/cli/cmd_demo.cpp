@@ -1,4 +1,4 @@
-// `latentmap demo`: the whole study on the built-in house, as a chain of the CLI's own
+// `latentmap demo`: the whole study on the built-in house and the second house, as a chain of the CLI's own
 // commands run in-process. Each stage has a key (a SHA-256 over the source revision, the
 // stage's command line and the keys of the stages it reads); a stage whose key matches the
 // one recorded after its last success, and whose output exists, is reused, so a second
@@ -93,7 +93,7 @@ private:
 };
 
 // One house of the study: its data set (with novel views), a run trained as the thesis did and
-// one with the time-contrastive term, both benchmarked. Returns the benchmarks' keys.
+// one with the time-contrastive term, both benchmarked; the folders and the stages' keys.
 struct HouseStages {
     fs::path data, thesis_run, temporal_run;
     std::string thesis_train_key, benchmarks_key;

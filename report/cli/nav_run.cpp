@@ -75,8 +75,12 @@ std::shared_ptr<NavRun> load_nav_run(const std::filesystem::path& run) {
     data.poses = dataset.poses;
     data.cache_folder = run;
     // A model trained with the time-contrastive term: its margin says what the latent calls near.
-    if (config.contains("temporal") && config["temporal"].is_object())
-        data.temporal_margin = config["temporal"].value("margin", 0.0);
+    if (config.contains("temporal") && config["temporal"].is_object()) {
+        const nlohmann::json& temporal = config["temporal"];
+        if (!temporal.contains("margin") || !temporal["margin"].is_number())
+            throw_input_error(config_file.string(), "field \"temporal.margin\": expected a number");
+        data.temporal_margin = temporal["margin"].get<double>();
+    }
     loaded->session = std::make_unique<NavSession>(std::move(data));
     return loaded;
 }
@@ -111,7 +115,7 @@ std::vector<std::string> parse_name_list(const std::string& text) {
 }
 
 std::string number_or_dash(const nlohmann::json& value, const char* format, double scale) {
-    if (value.is_null()) return "-";
+    if (!value.is_number()) return "-";
     char buffer[64];
     std::snprintf(buffer, sizeof(buffer), format, scale * value.get<double>());
     return buffer;
