@@ -13,6 +13,7 @@
 #include "core/model/temporal.h"
 #include "core/model/trainer.h"
 #include "core/model/vae_impl.h"
+#include "tests/parameter_gradients.h"
 #include "tests/support.h"
 
 using namespace lm;
@@ -128,35 +129,12 @@ TEST_CASE("ELBO with the temporal term: parameter gradients match finite differe
     const BatchLoss l = elbo_gradients(vae, x.data(), 4, r, batch);
     CHECK(l.temporal > 0);
     CHECK(l.loss == Approx(l.reconstruction + l.kl + l.temporal));
-    auto named = vae.impl().named_parameters();
-    std::vector<std::vector<float>> grads;
-    for (auto& [name, p] : named) grads.emplace_back(p->grad.data.begin(), p->grad.data.end());
-    // The term reaches the encoder and the mean head only: check those parameters.
+    const auto named = vae.impl().named_parameters();
+    // The term reaches the encoder and the mean head only: check those parameters. The hinge
+    // makes the loss curve strongly in the encoder's weights: a small step.
     std::size_t encoder_end = 0;
-    while (encoder_end < named.size() && named[encoder_end].first.rfind("z_log_var", 0) != 0)
-        ++encoder_end;
-    nn::Rng pick(3);
-    int checked = 0, agreed = 0;
-    for (std::size_t t = 0; t < encoder_end; ++t) {
-        nn::Param* p = named[t].second;
-        for (int trial = 0; trial < 3; ++trial) {
-            const std::size_t i = pick.below(p->value.size());
-            const float saved = p->value.data[i];
-            // The hinge makes the loss curve strongly in the encoder's weights: a small step.
-            const float h = 1e-4f * std::max(1.f, std::fabs(saved));
-            p->value.data[i] = saved + h;
-            const double up = loss_at();
-            p->value.data[i] = saved - h;
-            const double down = loss_at();
-            p->value.data[i] = saved;
-            const double fd = (up - down) / (2.0 * h), g = grads[t][i];
-            ++checked;
-            if (std::fabs(fd - g) <= 0.03 * std::max(std::fabs(fd), std::fabs(g)) + 2e-2)
-                ++agreed;
-            else
-                WARN(named[t].first << "[" << i << "]: fd " << fd << " vs backward " << g);
-        }
-    }
+    while (encoder_end < named.size() && named[encoder_end].first.rfind("z_log_var", 0) != 0) ++encoder_end;
+    const auto [checked, agreed] = test::check_parameter_gradients(named, 0, encoder_end, loss_at, 1e-4f);
     REQUIRE(checked >= 12);
     CHECK(agreed >= checked - 2);
 }

@@ -17,6 +17,7 @@
 #include "core/model/checkpoint.h"
 #include "core/model/trainer.h"
 #include "core/model/vae_impl.h"
+#include "tests/parameter_gradients.h"
 #include "tests/support.h"
 
 using namespace lm;
@@ -87,28 +88,8 @@ TEST_CASE("ELBO gradients match finite differences of the loss", "[model]") {
     const BatchLoss l = elbo_gradients(vae, x.data(), 3, r);
     CHECK(l.loss == Approx(l.reconstruction + l.kl));
     CHECK(l.kl > 0);
-    auto named = vae.impl().named_parameters();
-    std::vector<std::pair<std::string, std::vector<float>>> grads;
-    for (auto& [name, p] : named) grads.emplace_back(name, std::vector<float>(p->grad.data.begin(), p->grad.data.end()));
-    nn::Rng pick(3);
-    int checked = 0, agreed = 0;
-    for (std::size_t t = 0; t < named.size(); ++t) {
-        nn::Param* p = named[t].second;
-        for (int trial = 0; trial < 3; ++trial) {
-            const std::size_t i = pick.below(p->value.size());
-            const float saved = p->value.data[i];
-            const float h = 2e-3f * std::max(1.f, std::fabs(saved));
-            p->value.data[i] = saved + h;
-            const double up = loss_at();
-            p->value.data[i] = saved - h;
-            const double down = loss_at();
-            p->value.data[i] = saved;
-            const double fd = (up - down) / (2.0 * h), g = grads[t].second[i];
-            ++checked;
-            if (std::fabs(fd - g) <= 0.03 * std::max(std::fabs(fd), std::fabs(g)) + 2e-2) ++agreed;
-            else WARN(named[t].first << "[" << i << "]: fd " << fd << " vs backward " << g);
-        }
-    }
+    const auto named = vae.impl().named_parameters();
+    const auto [checked, agreed] = test::check_parameter_gradients(named, 0, named.size(), loss_at, 2e-3f);
     // Float32 differences across ReLU kinks may miss one or two of ~60; the rest must agree.
     CHECK(agreed >= checked - 2);
 }
