@@ -329,8 +329,9 @@ TEST_CASE("descent planners on the VAE take the same steps with and without kept
               counted.cached_calls * per_cached_pass + (counted.decode_calls - counted.cached_calls) * per_pass);
         // The same steps up to rounding: the kept run decodes through the affine pieces, which
         // round differently from the recomputing run's dense layers. gd-length's line search
-        // compares lengths, so one comparison that falls within rounding (as with the ASan
-        // build's flags, 17 Dec) sends the two runs down different steps: for it, only the end.
+        // compares lengths, so one comparison that falls within rounding (as under other build
+        // flags, e.g. the sanitizer build) sends the two runs down different steps: for it,
+        // only the end.
         REQUIRE(kept.length_history.size() == plain.length_history.size());
         if (std::string(method) == "gd-energy") {
             CHECK((kept.path - plain.path).cwiseAbs().maxCoeff() <= 1e-4f);

@@ -165,7 +165,7 @@ std::string sha256_hex(std::string_view bytes) {
     return digest.hex();
 }
 
-// Streams the file in 1 MB pieces: reading a 118 MB checkpoint whole to hash it cost more
+// Streams the file in 1 MB pieces: reading a checkpoint whole to hash it costs more
 // (allocation and page faults) than the hash.
 std::string sha256_file(const fs::path& path) {
     std::ifstream in = open_for_reading(path);

@@ -33,8 +33,8 @@ AffinePieces::AffinePieces(int capacity) : capacity_(capacity) {
 
 void AffinePieces::clear() { entries_.clear(); }
 
-// One block for every entry, in 2 MB pages where the kernel offers them (THP "madvise"): 74 MB
-// in 4 KB pages took ~18 000 page faults per plan, each zeroing its page.
+// One block for every entry, in 2 MB pages where the kernel offers them (THP "madvise"): in
+// 4 KB pages the table costs a page fault, and a zeroed page, every 4 KB of a plan.
 void AffinePieces::allocate(std::size_t entry_floats) {
     constexpr std::size_t huge_page = std::size_t{2} << 20;
     entry_floats_ = entry_floats;

@@ -2,8 +2,7 @@
 // piecewise affine in z: for one pattern of active hidden units it is y = A z + c. AffinePieces
 // keeps A and c for the patterns a caller meets, so a row costs (latent + 1) multiply-adds per
 // output instead of `hidden` (5 against 256 in the thesis VAE). A gd-length plan meets few
-// patterns (51–191 in 6 000–8 300 decoded rows of six bench plans; 534 in the demo model's
-// case1), so the table pays for itself there. Points spread over the latent space would each
+// patterns over thousands of decoded rows, so the table pays for itself there. Points spread over the latent space would each
 // need a new entry, so only callers that decode nearby points use it (Vae::decode_cached).
 //
 // A new entry is derived from the nearest one (adding the rank-1 terms of the units that
@@ -58,8 +57,8 @@ private:
     };
     // A new pattern starts from the nearest entry when at most k_max_flips units differ, as
     // long as the entry's chain of updates stays within k_max_drift (rounding accumulates);
-    // else it is summed from the weights (0.9 ms in the thesis VAE; an update costs 5 x 28 800
-    // multiply-adds per differing unit, the sum that many per active unit).
+    // else it is summed from the weights (an update costs (latent + 1) × outputs multiply-adds
+    // per differing unit, the sum that many per active unit).
     static constexpr int k_max_flips = 32, k_max_drift = 512;
     static int distance(const std::vector<std::uint64_t>& a, const std::vector<std::uint64_t>& b);
     void derive(const AffineHead& head, Entry& out, const Entry& parent);

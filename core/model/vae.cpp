@@ -156,9 +156,9 @@ void Vae::Impl::forward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::si
     if (acts.size() < end + 1) acts.resize(end + 1);
     for (std::size_t i = begin; i < end; ++i) {
         const double t0 = g_profile ? now_seconds() : 0;
-        // At inference a transposed convolution and its ReLU run as one pass over the output
-        // (the decoder's three: about 0.1 s of a 50 × 50 gd-length plan). Training keeps them
-        // apart, so that its numbers stay those of the layers as written.
+        // At inference a transposed convolution and its ReLU run as one pass over the output,
+        // saving a pass over the decoder's largest activations. Training keeps them apart, so
+        // that its numbers stay those of the layers as written.
         auto* transposed = dynamic_cast<nn::ConvTranspose2D*>(layers[i].get());
         const bool fused = !pass.train && transposed && i + 1 < end && layers[i + 1]->kind() == "relu";
         if (fused)
@@ -393,8 +393,8 @@ struct VaeForwardCache : LatentDecoder::ForwardCache {
     std::vector<std::size_t> mask_source;  // per decoder layer: the activation its mask is read from
     std::size_t mask_bytes = 0;            // per slot
     std::vector<bool> blocked;             // per activation: channel-blocked (fixed per model)
-    // slots x mask_bytes: 1 where the ReLU output is > 0. Left unset until kept (10 MB for 50
-    // slots of the thesis VAE: zero-filling them cost 2 500 page faults per plan).
+    // slots x mask_bytes: 1 where the ReLU output is > 0. Left unset until kept: zero-filling
+    // every slot up front faults in pages a plan may never use.
     std::vector<std::uint8_t, nn::AlignedAllocator<std::uint8_t>> masks;
     MatrixRf images, points;               // slots x output_dim, slots x latent
     std::vector<char> full;                // per slot
@@ -408,8 +408,7 @@ constexpr std::size_t k_no_mask = static_cast<std::size_t>(-1);
 // acts[2] is the hidden ReLU's output. The ReLU and Reshape after them run in the same pass
 // over the outputs: decode_cached writes acts[k_fused_layers] and leaves acts[4..5] stale (the
 // plain decode writes all three), so that ReLU's mask is read from acts[k_fused_layers]; their
-// backward passes go the same way (vjp_kept). Three passes over 28 800 values a row fewer, some
-// 75 ms of a gd-length plan (`LayerProfile`: ReLU and Reshape 41 ms forward, 33 ms backward).
+// backward passes go the same way (vjp_kept): three passes over the head's output a row fewer.
 constexpr std::size_t k_head_layers = 4;
 constexpr std::size_t k_fused_layers = 6;
 constexpr int k_pieces = 128;  // patterns kept per cache (576 KB each in the thesis VAE)
@@ -519,8 +518,8 @@ bool Vae::keep_decoded(ForwardCache& base, int row, int slot) const {
     cache->blocked.resize(impl_->decoder.size() + 1);
     for (std::size_t i = 0; i < cache->blocked.size(); ++i) cache->blocked[i] = acts[i].channel_blocks;
     std::uint8_t* mask = cache->masks.data() + static_cast<std::size_t>(slot) * cache->mask_bytes;
-    // Two halves of every ReLU's output, one per core: 205 000 values a row in the thesis VAE
-    // (41 µs on one core, 2 400 kept rows per gd-length plan).
+    // Two halves of every ReLU's output, one per core: a kept row's masks are written for every
+    // VJP a gd-length plan makes.
     const int layers = static_cast<int>(impl_->decoder.size());
 #pragma omp parallel for collapse(2) schedule(static, 1)
     for (int i = 0; i < layers; ++i)
@@ -599,7 +598,7 @@ MatrixRf Vae::vjp_kept(const ForwardCache* base, const std::vector<int>& slots, 
             // Down to the Reshape's output, then through the head's ReLU and affine pieces when
             // the table has every row's pattern (rows decoded by decode_cached), else through
             // its layers. The gradient stays in its reserved buffer: a copy into a buffer of
-            // its own grew a batch size at a time (about 2 200 page faults in a first plan).
+            // its own grew a batch size at a time, faulting its pages in again each time.
             Tensor& head_grad = impl_->inference_grads[k_fused_layers];
             Impl::backward(layers, k_fused_layers, layers.size(), acts, impl_->inference_grads, impl_->inference_grad,
                            &head_grad, false, kept_relu);

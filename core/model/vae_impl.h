@@ -25,7 +25,7 @@ struct Vae::Impl {
     std::vector<std::string> decoder_names;
     mutable std::mutex mutex;
     // Inference buffers (guarded by `mutex`), kept across calls: allocating and zero-filling
-    // ~25 MB of activations per decode cost more than the arithmetic (page faults, memset).
+    // a decode's activations every call costs more than the arithmetic (page faults, memset).
     std::vector<nn::Tensor> inference_acts, inference_grads;
     nn::Tensor inference_grad, inference_tangent, inference_next;
     // Which rows inference_acts hold after a decode (Vae::keep_decoded): rows [begin, begin+n)
@@ -44,8 +44,8 @@ struct Vae::Impl {
     void keep_decoder_weights();
     void drop_inference_weights();
     // Capacity for `rows` rows in every decoder inference buffer a VJP uses, once: growing
-    // them with the batch sizes of a plan cost about 7 000 page faults (19 100 → 11 600–13 100)
-    // and 0.2–0.3 s in its first plan. Only what is written gets memory (nothing is filled).
+    // them with the batch sizes of a plan faults in the same pages again at every new size.
+    // Only what is written gets memory (nothing is filled).
     void reserve_vjp_buffers(int rows);
     bool vjp_buffers_reserved = false;
 

@@ -52,8 +52,8 @@ std::vector<int> nearest_rows(const MatrixRf& a, const MatrixRf& b, const Eigen:
     std::vector<int> out(n, 0);
     if (n == 0 || m == 0) return out;
     // scores^T = b a^T (m x n) in one oneDNN GEMM, which threads itself. This orientation
-    // streams the large b once in its own row layout and packs only the small a: 50 x 1000
-    // frames of 60x60x3 take 5 ms, against 9 ms for Eigen's a b^T on two threads.
+    // streams the large b once in its own row layout and packs only the small a, which beats
+    // Eigen's a b^T on two threads (`latentmap bench plan`, matching).
     MatrixRf scores(m, n);
     nn::multiply_transposed(b.data(), a.data(), scores.data(), m, n, d);
     // |a - b|^2 without |a|^2, which is the same for every candidate b; strict < keeps the

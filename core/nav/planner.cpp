@@ -39,15 +39,14 @@ private:
 // each point's forward pass, which its next VJP reuses when the decoder offers that
 // (LatentDecoder::ForwardCache).
 // Decodes go through that cache too (decode_cached): neighbouring trials share most of a
-// decoder's state (the Vae's dense head, 534 patterns in 6 000 rows of the demo's case1).
+// decoder's state (the Vae's dense head meets few of its affine pieces in a plan).
 //
 // The sweeps run as a wavefront (Lamport's hyperplane method): the update of point j in sweep s
 // reads point j−1 of sweep s and point j+1 of sweep s−1, so every update with the same j + 2s
 // can run in one batched call, and each still sees exactly the values the in-order sweep gives
-// it. 50 points × 50 sweeps take 146 batched steps instead of 2 400 single-point ones.
-// Starting each update as soon as the two it reads have ended (not front by front) made the
-// same updates in 489 decode calls instead of 585 but 457 VJP calls instead of 146, and was no
-// faster (`latentmap bench plan`, 17 Dec, four runs each, alternating).
+// it: N points × S sweeps take about N + 2S batched steps instead of N·S single-point ones.
+// Starting each update as soon as the two it reads have ended (not front by front) needs fewer
+// decode calls but three times the VJP calls, and was no faster in `latentmap bench plan`.
 // options.sequential runs the same updates one point per call (the reference for tests).
 class LengthPlanner : public Planner {
 public:
@@ -145,10 +144,8 @@ private:
     // With a curvature the first trial goes to k_overshoot × its minimum, |g| / c, but at most
     // k_model_cap × trial and at most the spacing. The two segments' length is a sum of two
     // norms, which curve less the farther they reach, so the minimum lies past the quadratic's;
-    // twice the quadratic's is where it stops shortening. With it (and the fused head)
-    // `latentmap bench plan` decodes 2 959 rows instead of 3 956, and 30 demo pairs 2 869 trial
-    // rows a plan instead of 3 956, ending shorter over the same 50 sweeps (mean 33.629 against
-    // 33.641; 17 shorter, 12 longer, one equal).
+    // twice the quadratic's is where it stops shortening. It decodes fewer trial rows than the
+    // fallback alone and ends no longer over the same sweeps (`latentmap bench plan`).
     struct StepMemory {
         double trial = 0.5;
         double curvature = 0;
@@ -189,14 +186,12 @@ private:
                 t[r] = std::min({k_overshoot * gnorm[r] / (kept.curvature * spacing[r]), k_model_cap * kept.trial, 1.0});
         }
         // One trial per pending point and round, all in one call, halving t after each miss.
-        // Decoding t and t/2 together (the first that shrinks kept) made the same choices with
-        // 18% more rows (15 Dec: 6 568 against 5 570 in `latentmap bench plan`), where a round
-        // of few rows now costs about as much a row as a full one (0.36 against 0.28–0.32 ms).
+        // Decoding t and t/2 together (the first that shrinks kept) makes the same choices with
+        // more rows, and a round of few rows costs about as much a row as a full one.
         // A trial that rounds back to the point itself cannot shorten anything, nor can the
         // smaller ones after it: such a point misses its remaining rounds without a decode.
         // Points whose every trial missed carry t/64 on (and keep their curvature, so the next
-        // first trial is at most 4 × t/64), and reach this within a few sweeps; in
-        // `latentmap bench plan` their decodes were 12% of the rows (692 of 5 570, under 2 × growth).
+        // first trial is at most 4 × t/64), and reach this within a few sweeps.
         for (int round = 0; round < k_trials && !pending.empty(); ++round) {
             MatrixRf candidate(pending.size(), z.cols());
             size_t moving = 0;
@@ -288,7 +283,7 @@ public:
         result.energy_history.push_back(energy);
         // Slot i keeps the forward pass of point i's latest decode, for the next sweep's VJP.
         // Decodes here do not go through decode_cached: every sweep moves every point, so most
-        // would meet new affine pieces (6 random bench pairs: 5.8 s that way against 3.4 s).
+        // would meet new affine pieces, and building each one costs more than the decode.
         const std::unique_ptr<LatentDecoder::ForwardCache> cache = forward_cache_for(decoder, n);
         std::vector<int> slots;
         for (int i = 1; i + 1 < n; ++i) {

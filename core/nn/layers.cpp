@@ -89,8 +89,8 @@ float* arena(int position, std::size_t bytes) {
 
 // Weights in a kernel's layout, with the plain values they were reordered from: while the
 // caller's buffer holds the same bytes, the reordered copy serves again. Inference runs the
-// same weights call after call (a gd-length plan reordered them about 2 300 times, some 30 ms);
-// training changes them every step, and then pays a comparison and a copy per call. Shared
+// same weights call after call (a gd-length plan would reorder them at every call); training
+// changes them every step, and then pays a comparison and a copy per call. Shared
 // state of the layer's engine, like its kernels: one caller at a time (the Vae's lock).
 struct KeptWeights {
     memory::desc want;
@@ -187,8 +187,7 @@ const tag k_layout = std::getenv("LM_PLAIN") ? tag::nchw : tag::any;
 // Runs f(begin, end) over [0, n) in one block per OpenMP thread (one block when small). Block
 // edges are multiples of 64 floats, so Eigen takes the same packet and scalar paths as on the
 // whole array and the values do not depend on the thread count. Element-wise layers on one
-// thread left the other idle: ReLU's backward on the decoder's 32x61x61 output took 0.075 ms
-// per image at batch 24.
+// thread left the other idle on the decoder's largest outputs.
 template <class F>
 void for_blocks(std::size_t n, F f) {
     constexpr std::size_t k_align = 64, k_serial = 1 << 16;
@@ -220,8 +219,8 @@ namespace {
 
 // Bias gradient: each channel of dy summed over images, then pixels, in that order in either
 // layout (so blocked and NCHW give the same bits). Blocked, the 16 channels of a block are
-// summed side by side: one vector of sums, not 16 chains of dependent additions (3 of the 6 ms
-// of the decoder's strided transposed layer in a training step).
+// summed side by side: one vector of sums, not 16 chains of dependent additions (the chains
+// were half of the decoder's strided transposed layer in a training step).
 void sum_channels(const Tensor& dy, float* db) {
     const int channels = dy.shape.c, plane = dy.shape.h * dy.shape.w;
     if (dy.channel_blocks) {
@@ -292,8 +291,8 @@ struct Conv2D::Engine {
         LM_CHECK((!blocks.src || src.c % 16 == 0) && (!blocks.dst || dst.c % 16 == 0),
                  "channel blocks need a multiple of 16 channels");
         // Winograd F(4x4, 3x3) for 3x3 stride-1 kernels: 2.25x fewer multiplies, rounding well
-        // within the layer tests' 1e-5. The thesis VAE trains at 297 instead of 267 images/s and
-        // decodes at batch 24 in 0.32 instead of 0.34-0.36 ms per image. oneDNN has it only for
+        // within the layer tests' 1e-5; faster in training and decoding (`latentmap bench
+        // train`, `bench plan`). oneDNN has it only for
         // some CPUs and shapes (16 channels and up); elsewhere the direct kernels run.
         if (kernel == 3 && stride == 1) {
             try {
@@ -403,8 +402,7 @@ struct Conv2D::Engine {
 // from the input to one 16-channel block of tap planes, Z[p][(ky k + kx) filters + o] = Σ_c
 // W[o][c][ky][kx] X[p][c], then y[o][y][x] = b[o] + Σ_taps Z[(y + ky − pt, x + kx − pl)][tap, o].
 // oneDNN's direct kernels pad the outputs to 16 channels: for the decoder's 32→3 k2 layer they
-// did 16 channels of work for 3. `latentmap bench train`: that layer's forward + backward took
-// 1.4 + 13.2 ms of a 64 ms step, and takes 0.6 + 1.2 ms this way.
+// did 16 channels of work for 3, this way only the 3 (`latentmap bench train` lists the layer).
 struct Conv2D::Taps {
     static constexpr int k_planes = 16;
     Shape input, output;

@@ -154,8 +154,8 @@ public:
     void initialise(Rng& rng) override;
 
     // An inference copy of the weights, transposed ({inputs, units}): oneDNN's forward GEMM
-    // reads that layout 2–3x faster than the stored {units, inputs} from batch 4 up (the
-    // decoder's 256→28800 layer: 3.7 → 1.2 ms at batch 24). forward and tangent use it while it
+    // reads that layout faster than the stored {units, inputs} from batch 4 up (the decoder's
+    // 256→28800 layer most of all). forward and tangent use it while it
     // is kept; backward does not. requires: the weights do not change while it is kept (Vae
     // keeps it for its inference calls and drops it in Vae::impl(), the way to its weights).
     void keep_inference_weights();
@@ -227,8 +227,8 @@ private:
 // output reaches another of them through ReLU and sigmoid layers only. (Not through dropout:
 // its training masks follow buffer order, so a blocked layout would drop other values.)
 // Values are unchanged, bit for bit: the same oneDNN kernels run on the same numbers, minus
-// the layout conversions around each convolution (the thesis decoder at batch 24: 0.40-0.43
-// → 0.37 ms per image). Every other layer output, and so the list's input and output, stay NCHW.
+// the layout conversions around each convolution. Every other layer output, and so the list's
+// input and output, stay NCHW.
 void keep_channel_blocks(const std::vector<std::unique_ptr<Layer>>& layers);
 
 // Number of threads used by the layers (OpenMP for oneDNN and Eigen).

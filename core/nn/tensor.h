@@ -17,7 +17,7 @@ namespace lm::nn {
 
 // Storage for FloatBuffer: 64-byte aligned; buffers of 2 MB and more are 2 MB aligned and
 // asked to live on transparent huge pages (madvise), for fewer page faults on the large
-// activations and weights (two 50 x 50 gd-length plans in one process: 84 000 → 27 000).
+// activations and weights.
 void* allocate_buffer(std::size_t bytes);
 void free_buffer(void* p, std::size_t bytes) noexcept;
 
