@@ -123,6 +123,13 @@ BatchLoss train_step(Vae& vae, nn::Optimizer& optimizer, const float* x, int n, 
     return loss;
 }
 
+std::vector<int> epoch_order(int count, const TemporalOptions& temporal, nn::Rng& rng) {
+    std::vector<int> order(static_cast<std::size_t>(count));
+    std::iota(order.begin(), order.end(), 0);
+    for (int i = count - 1; i > 0; --i) std::swap(order[std::size_t(i)], order[rng.below(std::uint64_t(i) + 1)]);
+    return temporal.enabled() ? temporal_epoch_order(order, count, temporal, rng) : order;
+}
+
 void validate(const TrainOptions& o) {
     validate_vae_config(o.model, "--model");
     if (o.epochs < 1 || o.epochs > 1000000) throw_input_error("--epochs", "expected an integer in 1..1000000, got " + std::to_string(o.epochs));
@@ -294,17 +301,13 @@ TrainResult train_run(const Dataset& data, const fs::path& run, const TrainOptio
     const int d = int(data.frames.cols());
     if (options.temporal.enabled() && count < 2)
         throw_input_error("--temporal", "needs at least two frames, the data set has " + std::to_string(count));
-    std::vector<int> order(static_cast<std::size_t>(count)), temporal_order;
     std::vector<float> batch(static_cast<std::size_t>(options.batch) * d);
     const bool bar = options.progress && ::isatty(2);
     const auto run_start = std::chrono::steady_clock::now();
     int last_checkpoint = start_epoch;
     for (int epoch = start_epoch + 1; epoch <= options.epochs; ++epoch) {
         const auto t0 = std::chrono::steady_clock::now();
-        std::iota(order.begin(), order.end(), 0);
-        for (int i = count - 1; i > 0; --i) std::swap(order[std::size_t(i)], order[rng.below(std::uint64_t(i) + 1)]);
-        if (options.temporal.enabled()) temporal_order = temporal_epoch_order(order, count, options.temporal, rng);
-        const std::vector<int>& batches = options.temporal.enabled() ? temporal_order : order;
+        const std::vector<int> batches = epoch_order(count, options.temporal, rng);
         BatchLoss sum;
         const int steps = (count + options.batch - 1) / options.batch;
         for (int s = 0; s < steps; ++s) {

@@ -42,6 +42,11 @@ BatchLoss elbo_gradients(Vae& vae, const float* x, int n, nn::Rng& rng, const Te
 BatchLoss train_step(Vae& vae, nn::Optimizer& optimizer, const float* x, int n, nn::Rng& rng,
                      const TemporalBatch& temporal = {});
 
+// The data set rows of one epoch in batch order, as train_run draws them from rng: a shuffled
+// permutation, or with the time-contrastive term on, its anchors and partners
+// (temporal_epoch_order). requires: count >= 1 (>= 2 with the term on).
+std::vector<int> epoch_order(int count, const TemporalOptions& temporal, nn::Rng& rng);
+
 struct TrainOptions {
     VaeConfig model;
     int epochs = 100;

@@ -151,24 +151,38 @@ std::vector<int> NavSession::ideal_route(int from, int to, const PlanSettings& s
     return resample_frames(rows, lengths, points);
 }
 
-nlohmann::json NavSession::plan(int from, int to, const std::string& method, const PlanSettings& settings) {
-    LM_CHECK(from >= 0 && to >= 0 && from < count() && to < count(), "plan: rows out of range");
+NavSession::MethodPlanner NavSession::planner_for(const std::string& method, const PlanSettings& settings,
+                                                  const std::function<void(const std::string&)>& progress) {
+    check_planner_name(method);  // before any graph is built
     PlannerOptions options = settings.planner;
     options.graph = graph_options_for(method, options.graph);
-    std::shared_ptr<const LatentGraph> graph_ptr;
-    check_planner_name(method);  // before any graph is built
-    if (is_graph_planner(method)) graph_ptr = graph(options.graph);
-    const auto planner = make_planner(method, options, graph_ptr);
+    MethodPlanner out;
+    if (is_graph_planner(method)) out.graph = graph(options.graph, progress);
+    out.planner = make_planner(method, options, out.graph);
+    return out;
+}
+
+PlanResult NavSession::plan_rows(const Planner& planner, int from, int to) const {
+    return planner.plan(*data_.decoder, {data_.latents.row(from), data_.latents.row(to), from, to});
+}
+
+std::vector<int> NavSession::decoded_route(const PlanResult& result, int from, int to, Similarity similarity) const {
+    std::vector<int> decoded = matcher_.route(*data_.decoder, result.path, similarity);
+    pin_ends(decoded, from, to);
+    return decoded;
+}
+
+std::vector<int> NavSession::route_of(const PlanResult& result, int from, int to, Similarity similarity) const {
+    return result.graph_route.empty() ? decoded_route(result, from, to, similarity) : result.graph_route;
+}
+
+nlohmann::json NavSession::plan(int from, int to, const std::string& method, const PlanSettings& settings) {
+    LM_CHECK(from >= 0 && to >= 0 && from < count() && to < count(), "plan: rows out of range");
+    const MethodPlanner chosen = planner_for(method, settings);
 
     const auto start = Clock::now();
-    PlanQuery query;
-    query.from = data_.latents.row(from);
-    query.to = data_.latents.row(to);
-    query.from_node = from;
-    query.to_node = to;
-    const PlanResult result = planner->plan(*data_.decoder, query);
-    std::vector<int> decoded = matcher_.route(*data_.decoder, result.path, settings.similarity);
-    pin_ends(decoded, from, to);
+    const PlanResult result = plan_rows(*chosen.planner, from, to);
+    const std::vector<int> decoded = decoded_route(result, from, to, settings.similarity);
     const double seconds = seconds_since(start);
     const std::vector<int>& route = result.graph_route.empty() ? decoded : result.graph_route;
 
@@ -182,7 +196,7 @@ nlohmann::json NavSession::plan(int from, int to, const std::string& method, con
     j["to"] = to + 1;
     j["case"] = settings.case_name ? nlohmann::json(*settings.case_name) : nlohmann::json(nullptr);
     j["method"] = method;
-    j["points"] = options.points;
+    j["points"] = settings.planner.points;
     j["similarity"] = similarity_name(settings.similarity);
     j["path"] = matrix_rows(result.path);
     j["route"] = rows_to_frames(route);
@@ -195,7 +209,7 @@ nlohmann::json NavSession::plan(int from, int to, const std::string& method, con
     if (!data_.poses.empty()) shortest = shortest_walk_m(data_.poses, from, to);
     j["metrics"] = to_json(route_metrics(route, ideal, data_.poses, {}, shortest));
     j["metrics"]["tour_m"] = data_.poses.empty() ? nlohmann::json(nullptr) : nlohmann::json(tour_walk_m(data_.poses, from, to));
-    j["graph"] = graph_ptr ? graph_summary(*graph_ptr) : nlohmann::json(nullptr);
+    j["graph"] = chosen.graph ? graph_summary(*chosen.graph) : nlohmann::json(nullptr);
     j["distdiff"] = distance_differences(data_.frames, data_.latents, ideal, settings.seed);
     j["neighbours"] = neighbour_distances(data_.frames, route, result.path, ideal, ideal_path);
     j["history"] = {{"length", result.length_history}, {"energy", result.energy_history}};
@@ -274,11 +288,7 @@ std::vector<BenchmarkPair> NavSession::benchmark_pairs(const std::vector<std::pa
 nlohmann::json NavSession::benchmark_planner(const std::string& method, const std::vector<BenchmarkPair>& pairs,
                                              const PlanSettings& settings,
                                              const std::function<void(const std::string&)>& progress) {
-    PlannerOptions options = settings.planner;
-    options.graph = graph_options_for(method, options.graph);
-    std::shared_ptr<const LatentGraph> graph_ptr;
-    if (is_graph_planner(method)) graph_ptr = graph(options.graph, progress);
-    const auto planner = make_planner(method, options, graph_ptr);
+    const MethodPlanner chosen = planner_for(method, settings, progress);
     nlohmann::json followable = nlohmann::json::array(), distinct = nlohmann::json::array(),
                    max_step = nlohmann::json::array(), length_ratio = nlohmann::json::array(),
                    spl_json = nlohmann::json::array();
@@ -288,18 +298,10 @@ nlohmann::json NavSession::benchmark_planner(const std::string& method, const st
     double total_seconds = 0;
     for (size_t p = 0; p < pairs.size(); ++p) {
         const BenchmarkPair& pair = pairs[p];
-        PlanQuery query;
-        query.from = data_.latents.row(pair.from);
-        query.to = data_.latents.row(pair.to);
-        query.from_node = pair.from;
-        query.to_node = pair.to;
         std::vector<int> route;
         const auto start = Clock::now();
         try {
-            const PlanResult result = planner->plan(*data_.decoder, query);
-            route = result.graph_route.empty() ? matcher_.route(*data_.decoder, result.path, settings.similarity)
-                                               : result.graph_route;
-            pin_ends(route, pair.from, pair.to);
+            route = route_of(plan_rows(*chosen.planner, pair.from, pair.to), pair.from, pair.to, settings.similarity);
         } catch (const InputError&) {
             ++failures;  // disconnected graph: counted as not followable
         }
@@ -340,7 +342,7 @@ nlohmann::json NavSession::benchmark_planner(const std::string& method, const st
     entry["median_length_ratio"] = median_of(ratio_values);
     entry["ms_per_plan"] = 1000.0 * total_seconds / static_cast<double>(pairs.size());
     entry["failures"] = failures;
-    entry["graph"] = graph_ptr ? graph_summary(*graph_ptr) : nlohmann::json(nullptr);
+    entry["graph"] = chosen.graph ? graph_summary(*chosen.graph) : nlohmann::json(nullptr);
     entry["followable"] = followable;
     entry["spl_values"] = spl_json;
     entry["distinct_ratio"] = distinct;
@@ -353,11 +355,7 @@ nlohmann::json NavSession::novel_planner(const std::string& method, const std::v
                                          const std::vector<int>& nodes, const std::vector<std::pair<int, int>>& pairs,
                                          const std::vector<std::optional<double>>& shortest,
                                          const PlanSettings& settings) {
-    PlannerOptions options = settings.planner;
-    options.graph = graph_options_for(method, options.graph);
-    std::shared_ptr<const LatentGraph> graph_ptr;
-    if (is_graph_planner(method)) graph_ptr = graph(options.graph);
-    const auto planner = make_planner(method, options, graph_ptr);
+    const MethodPlanner chosen = planner_for(method, settings);
     // The pose graph with two extra poses, the pair's views, at rows n and n + 1.
     const int n = count();
     std::vector<Pose> extended = data_.poses;
@@ -371,11 +369,7 @@ nlohmann::json NavSession::novel_planner(const std::string& method, const std::v
         std::vector<int> route = {n, a};
         if (a != b) {
             try {
-                const PlanResult result = planner->plan(*data_.decoder, {data_.latents.row(a), data_.latents.row(b), a, b});
-                std::vector<int> middle = result.graph_route.empty()
-                                              ? matcher_.route(*data_.decoder, result.path, settings.similarity)
-                                              : result.graph_route;
-                pin_ends(middle, a, b);
+                const std::vector<int> middle = route_of(plan_rows(*chosen.planner, a, b), a, b, settings.similarity);
                 route.insert(route.end(), middle.begin() + 1, middle.end());
             } catch (const InputError&) {
                 route.clear();  // disconnected graph: not followable

@@ -109,6 +109,18 @@ public:
                                                const PlanSettings& settings) const;
 
 private:
+    // A method's planner and, for graph planners, its graph (built or loaded).
+    struct MethodPlanner {
+        std::unique_ptr<Planner> planner;
+        std::shared_ptr<const LatentGraph> graph;
+    };
+    MethodPlanner planner_for(const std::string& method, const PlanSettings& settings,
+                              const std::function<void(const std::string&)>& progress = {});
+    PlanResult plan_rows(const Planner& planner, int from, int to) const;
+    // The frames nearest the decoded path, its ends pinned to from and to.
+    std::vector<int> decoded_route(const PlanResult& result, int from, int to, Similarity similarity) const;
+    // The route a robot is given: a graph planner's own frames, else decoded_route.
+    std::vector<int> route_of(const PlanResult& result, int from, int to, Similarity similarity) const;
     nlohmann::json novel_planner(const std::string& method, const std::vector<Pose>& views, const std::vector<int>& nodes,
                                  const std::vector<std::pair<int, int>>& pairs,
                                  const std::vector<std::optional<double>>& shortest, const PlanSettings& settings);

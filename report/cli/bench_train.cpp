@@ -34,10 +34,7 @@ double forward_flops(const nn::Layer& layer) {
 double timed_epoch(Vae& vae, nn::Optimizer& optimizer, const MatrixRf& frames, nn::Rng& rng,
                    const TemporalOptions& temporal, int batch) {
     const int count = int(frames.rows()), d = int(frames.cols());
-    std::vector<int> order(count);
-    for (int i = 0; i < count; ++i) order[i] = i;
-    for (int i = count - 1; i > 0; --i) std::swap(order[i], order[rng.below(std::uint64_t(i) + 1)]);
-    if (temporal.enabled()) order = temporal_epoch_order(order, count, temporal, rng);
+    const std::vector<int> order = epoch_order(count, temporal, rng);
     std::vector<float> x(std::size_t(batch) * d);
     const auto t0 = std::chrono::steady_clock::now();
     for (int begin = 0; begin < count; begin += batch) {
