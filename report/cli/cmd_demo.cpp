@@ -107,9 +107,9 @@ struct DemoSizes {
 HouseStages run_house(StageRunner& stages, const std::string& label, const fs::path& folder, const fs::path& plan,
                       const DemoSizes& sizes, const std::string& thesis_methods) {
     HouseStages h{folder / "house", folder / "run", folder / "run-temporal", "", ""};
-    std::vector<std::string> house = {"house", "--out", h.data.string(), "--frames", std::to_string(sizes.frames),
-                                      "--seed", sizes.seed, "--novel", std::to_string(sizes.novel)};
-    if (plan.filename() != "default.json") house.insert(house.end(), {"--plan", plan.string()});
+    const std::vector<std::string> house = {"house",   "--out", h.data.string(), "--frames", std::to_string(sizes.frames),
+                                            "--seed",  sizes.seed, "--novel", std::to_string(sizes.novel),
+                                            "--plan",  plan.string()};
     const std::string house_key =
         stages.run(label + "house", house, h.data / "dataset.json", fs::exists(plan) ? sha256_file(plan) : "");
     const std::vector<std::string> train = {"train", "--data", h.data.string(), "--epochs", std::to_string(sizes.epochs),
