@@ -137,6 +137,8 @@ TEST_CASE("shortest walk, the tour's walk, SPL and shortcut precision by hand", 
     CHECK(shortcuts == 2);  // (0,1) and (2,3) are tour edges
     CHECK(*precision == Approx(0.5));
     CHECK_FALSE(shortcut_precision({{0, 1}, {1, 2}}, poses, shortcuts).has_value());
+    CHECK_FALSE(shortcut_precision({{0, 3}, {0, 2}}, {}, shortcuts).has_value());  // no poses: counted only
+    CHECK(shortcuts == 2);
     const RouteMetrics m = route_metrics({0, 1, 2}, {0, 1, 2}, poses, {}, 0.8);
     CHECK(*m.spl == Approx(1.0));
     const RouteMetrics detour = route_metrics({0, 3, 1, 2, 1, 2}, {0, 1, 2}, poses, {}, 0.8);

@@ -74,9 +74,9 @@ std::optional<double> shortcut_precision(const std::vector<std::pair<int, int>>&
     for (const auto& [a, b] : edges) {
         if (std::abs(a - b) <= 1) continue;
         ++shortcuts;
-        good += within_limits(poses.at(a), poses.at(b), options);
+        if (!poses.empty()) good += within_limits(poses.at(a), poses.at(b), options);
     }
-    if (shortcuts == 0) return std::nullopt;
+    if (shortcuts == 0 || poses.empty()) return std::nullopt;
     return static_cast<double>(good) / shortcuts;
 }
 

@@ -38,7 +38,7 @@ double tour_walk_m(const std::vector<Pose>& poses, int from, int to);
 // Success weighted by path length (Anderson et al. 2018): S · ℓ / max(p, ℓ).
 double spl(bool success, double shortest_m, double walked_m);
 // The share of a graph's non-tour edges (rows more than one step apart) that join places
-// within both limits; nothing when it has none. Also counts them.
+// within both limits; nothing when it has none or there are no poses. Counts them either way.
 std::optional<double> shortcut_precision(const std::vector<std::pair<int, int>>& edges, const std::vector<Pose>& poses,
                                          int& shortcuts, const PoseGraphOptions& options = {});
 

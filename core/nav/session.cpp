@@ -256,12 +256,7 @@ nlohmann::json NavSession::graph_summary(const LatentGraph& graph) const {
         for (const auto& [b, w] : graph.adjacency[a])
             if (a < b) edges.push_back({a, b});
     int shortcuts = 0;
-    std::optional<double> precision;
-    if (!data_.poses.empty()) {
-        precision = shortcut_precision(edges, data_.poses, shortcuts);
-    } else {
-        for (const auto& [a, b] : edges) shortcuts += std::abs(a - b) > 1;
-    }
+    const std::optional<double> precision = shortcut_precision(edges, data_.poses, shortcuts);
     return {{"edges", edges.size()}, {"shortcuts", shortcuts}, {"shortcut_precision", optional_json(precision)}};
 }
 
