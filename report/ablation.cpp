@@ -51,6 +51,7 @@ json row_json(const AblationRow& row, const fs::path& run, const json& bench) {
     const json& novel = member(bench, "novel");
     if (novel.is_object()) {
         out["localisation"] = member(novel, "localisation_rate");
+        out["localise"] = member(novel, "localise");
         for (const auto& q : member(novel, "planners"))
             if (member(q, "method") == row.method) {
                 out["novel_success"] = member(q, "success");

@@ -407,6 +407,17 @@ const json* planner_named(const json& bench, const std::string& name) {
     return nullptr;
 }
 
+// "; by localiser: latent 2, euclidean 9, appearance 15" (localise.h), or "" for older files.
+std::string localisers_text(const json& novel) {
+    const json& all = field(novel, "localisers");
+    if (!all.is_object()) return "";
+    std::string out = "; by localiser:";
+    for (const auto& [name, l] : all.items())
+        out += " " + html::escape(name) + " " + html::escape(html::value_text(field(l, "localised"))) + ",";
+    out.pop_back();
+    return out;
+}
+
 std::string novel_section(const json& novel) {
     std::string out = "<h3>Starts and goals the tour has not seen</h3>\n<p>" +
                       html::escape(html::value_text(field(novel, "views"))) + " novel views (<code>house --novel</code>, " +
@@ -414,8 +425,11 @@ std::string novel_section(const json& novel) {
                       " have a tour frame within 0.5 m and 30° at all; localised by " +
                       html::escape(html::value_text(field(novel, "localise"))) + " nearest frame: " +
                       html::escape(html::value_text(field(novel, "localised"))) + " of those (" +
-                      html::escape(percent_text(field(novel, "localisation_rate"))) + "). Routes run view → map → view over " +
-                      html::escape(html::value_text(field(novel, "pairs"))) + " random pairs of views.</p>\n";
+                      html::escape(percent_text(field(novel, "localisation_rate"))) + ")" + localisers_text(novel) +
+                      ". Routes run view → map → view over " + html::escape(html::value_text(field(novel, "pairs"))) +
+                      " random pairs of the localisable views; success and SPL count the " +
+                      html::escape(html::value_text(field(novel, "feasible_pairs"))) +
+                      " pairs that have a followable walk between their views at all.</p>\n";
     std::vector<std::vector<html::Cell>> rows;
     for (const auto& p : field(novel, "planners"))
         rows.push_back({html::text_cell(html::value_text(field(p, "method"))), percent_cell(field(p, "success")),
@@ -430,7 +444,9 @@ std::string ablation_section(const RunFolder& run, ReportBuilder& b) {
            "edges (<code>graph-tour</code>); + shortcuts verified over a window of frames before they are trusted "
            "(<code>graph-verified</code>); + the time-contrastive term in training (<code>train --temporal</code>, "
            "plain graph); both. Localisation and the novel-view columns come from <code>benchmark --novel</code>: "
-           "start and goal images rendered off the tour, each localised on the map by its nearest frame.</p>\n";
+           "start and goal images rendered off the tour, each localised on the map by its nearest frame under "
+           "the localiser the benchmark names (the demo's: <code>appearance</code>, small colour thumbnails with "
+           "a small image shift allowed); each run's section compares it with the learned latent and pixels.</p>\n";
     std::vector<std::vector<html::Cell>> rows;
     for (const auto& house : (*run.ablation)["houses"])
         for (const auto& r : house["rows"])

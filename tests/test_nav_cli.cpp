@@ -116,6 +116,8 @@ TEST_CASE("benchmark --novel, a temporal run and the ablation over them", "[nav]
     CHECK(b["novel"]["views"] == 8);
     CHECK(b["novel"]["localisable"].get<int>() <= 8);
     CHECK(b["novel"]["planners"].size() == 3);
+    for (const char* l : {"latent", "euclidean", "appearance"})
+        CHECK(b["novel"]["localisers"][l]["localised"].get<int>() <= b["novel"]["localisable"].get<int>());
     // 60 frames of the house tour are too far apart for a followable walk: SPL may be null.
     for (const auto& p : b["planners"]) CHECK(p.contains("spl"));
 

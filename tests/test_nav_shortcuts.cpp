@@ -8,6 +8,7 @@
 #include <random>
 
 #include "core/nav/evaluate.h"
+#include "core/nav/localise.h"
 #include "core/nav/session.h"
 #include "core/nav/shortcuts.h"
 #include "tests/nav_decoders.h"
@@ -205,4 +206,33 @@ TEST_CASE("graph-verified on a tour that laps its loop: shortcuts right, SPL abo
     CHECK(verified["spl_shortcut"].get<double>() > tour["spl_shortcut"].get<double>() + 0.15);
     CHECK(verified["graph"]["shortcut_precision"] == 1.0);
     CHECK(tour["graph"]["shortcuts"] == 0);
+}
+
+TEST_CASE("shift-tolerant localisation finds a turned view that pixels miss", "[nav][localise]") {
+    const int w = 60, h = 60, c = 3;
+    const ShiftMatchOptions o = shift_match_options(w, h);
+    CHECK(o.block == 4);
+    CHECK(o.shift_x == 5);
+    CHECK(o.shift_y == 2);
+    CHECK(shift_match_options(20, 20).block == 1);
+    // Frame 0: vertical stripes of period 24 px; frame 1: their mean, flat. The view is frame 0
+    // turned by 8 px (a third of a period): nearer the flat frame in pixels, the same place.
+    auto stripes = [&](int offset) {
+        RowVectorRf image(w * h * c);
+        for (int ch = 0; ch < c; ++ch)
+            for (int y = 0; y < h; ++y)
+                for (int x = 0; x < w; ++x)
+                    image[(ch * h + y) * w + x] = 0.5f + 0.3f * float(std::sin(2 * M_PI * (x + offset) / 24.0));
+        return image;
+    };
+    MatrixRf frames(2, w * h * c);
+    frames.row(0) = stripes(0);
+    frames.row(1).setConstant(0.5f);
+    MatrixRf views(1, w * h * c);
+    views.row(0) = stripes(8);
+    CHECK((views.row(0) - frames.row(1)).squaredNorm() < (views.row(0) - frames.row(0)).squaredNorm());
+    CHECK(nearest_shifted(frames, views, w, h, c, o) == std::vector<int>{0});
+    CHECK(nearest_shifted(frames, views, w, h, c, ShiftMatchOptions{4, 0, 0}) == std::vector<int>{1});
+    CHECK(parse_localiser("appearance") == Localiser::appearance);
+    CHECK_THROWS_WITH(parse_localiser("ssim"), Catch::Contains("--localise"));
 }

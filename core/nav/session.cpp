@@ -90,6 +90,18 @@ GraphOptions NavSession::with_learned_proximity(GraphOptions options) const {
     return options;
 }
 
+std::vector<int> NavSession::localise_views(Localiser localiser, const MatrixRf& images,
+                                            const MatrixRf& latents) const {
+    switch (localiser) {
+        case Localiser::latent: return matcher_.nearest_latent(latents);
+        case Localiser::euclidean: return matcher_.nearest_euclidean(images);
+        case Localiser::appearance:
+            return nearest_shifted(data_.frames, images, data_.width, data_.height, data_.channels,
+                                   shift_match_options(data_.width, data_.height));
+    }
+    return {};
+}
+
 const MatrixRf& NavSession::appearance(int patch) {
     if (!appearance_ || appearance_patch_ != patch) {
         appearance_ = appearance_features(data_.frames, data_.width, data_.height, data_.channels, patch);
@@ -232,6 +244,9 @@ nlohmann::json mean_of(const std::vector<double>& values, const std::vector<bool
     return count ? nlohmann::json(sum / count) : nlohmann::json(nullptr);
 }
 
+// count / of as a number; null when `of` is 0.
+nlohmann::json rate_or_null(int count, int of) { return of ? nlohmann::json(double(count) / of) : nlohmann::json(nullptr); }
+
 nlohmann::json optional_json(const std::optional<double>& value) {
     return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
 }
@@ -357,6 +372,7 @@ nlohmann::json NavSession::novel_planner(const std::string& method, const std::v
     extended.resize(n + 2);
     std::vector<double> success, spl_values;
     for (size_t p = 0; p < pairs.size(); ++p) {
+        if (!shortest[p]) continue;  // no followable walk between the views: no episode to score
         const auto [va, vb] = pairs[p];
         extended[n] = views[va];
         extended[n + 1] = views[vb];
@@ -379,13 +395,13 @@ nlohmann::json NavSession::novel_planner(const std::string& method, const std::v
             walked = *m.length_m;
         }
         success.push_back(ok ? 1.0 : 0.0);
-        if (shortest[p]) spl_values.push_back(spl(ok, *shortest[p], walked));
+        spl_values.push_back(spl(ok, *shortest[p], walked));
     }
     return {{"method", method}, {"success", mean_of(success)}, {"spl", mean_of(spl_values)}};
 }
 
 nlohmann::json NavSession::novel_benchmark(const MatrixRf& images, const MatrixRf& latents,
-                                           const std::vector<Pose>& views, Similarity localise, int pairs,
+                                           const std::vector<Pose>& views, Localiser localise, int pairs,
                                            std::uint64_t seed, const std::vector<std::string>& methods,
                                            const PlanSettings& settings) {
     LM_CHECK(!data_.poses.empty() && images.rows() == latents.rows() && size_t(images.rows()) == views.size(),
@@ -393,16 +409,29 @@ nlohmann::json NavSession::novel_benchmark(const MatrixRf& images, const MatrixR
     if (views.size() < 2) throw_input_error("--novel", "needs at least two novel views");
     if (pairs < 1) throw_input_error("--pairs", "expected at least 1");
     for (const auto& m : methods) check_planner_name(m);
-    const std::vector<int> nodes =
-        localise == Similarity::latent ? matcher_.nearest_latent(latents) : matcher_.nearest_euclidean(images);
-    int localisable = 0, localised = 0;
-    for (size_t v = 0; v < views.size(); ++v) {
-        bool any = false;
-        for (const Pose& p : data_.poses) any = any || within_limits(views[v], p);
-        localisable += any;
-        localised += any && within_limits(views[v], data_.poses[nodes[v]]);
+    // Every localiser is scored, so one benchmark compares them; routes start from `localise`'s.
+    std::vector<bool> localisable(views.size(), false);
+    for (size_t v = 0; v < views.size(); ++v)
+        for (const Pose& p : data_.poses) localisable[v] = localisable[v] || within_limits(views[v], p);
+    const int localisable_count = int(std::count(localisable.begin(), localisable.end(), true));
+    std::vector<int> nodes;
+    nlohmann::json localisers = nlohmann::json::object();
+    for (const Localiser l : all_localisers()) {
+        const std::vector<int> found = localise_views(l, images, latents);
+        int localised = 0;
+        for (size_t v = 0; v < views.size(); ++v)
+            localised += localisable[v] && within_limits(views[v], data_.poses[found[v]]);
+        localisers[localiser_name(l)] = {{"localised", localised}, {"rate", rate_or_null(localised, localisable_count)}};
+        if (l == localise) nodes = found;
     }
-    const std::vector<std::pair<int, int>> list = random_pairs(int(views.size()), pairs, seed);
+    // Pairs are drawn among the localisable views: with one end that no tour frame shows, no
+    // map could succeed, and such pairs would only dilute every planner alike.
+    std::vector<int> usable;
+    for (size_t v = 0; v < views.size(); ++v)
+        if (localisable[v]) usable.push_back(int(v));
+    std::vector<std::pair<int, int>> list;
+    if (usable.size() >= 2)
+        for (const auto& [a, b] : random_pairs(int(usable.size()), pairs, seed)) list.push_back({usable[a], usable[b]});
     // ℓ of each pair: through the pose graph with both views added at rows n and n + 1.
     std::vector<std::optional<double>> shortest;
     std::vector<Pose> extended = data_.poses;
@@ -415,11 +444,13 @@ nlohmann::json NavSession::novel_benchmark(const MatrixRf& images, const MatrixR
     nlohmann::json planners = nlohmann::json::array();
     for (const auto& method : methods) planners.push_back(novel_planner(method, views, nodes, list, shortest, settings));
     return {{"views", views.size()},
-            {"localise", similarity_name(localise)},
-            {"localisable", localisable},
-            {"localised", localised},
-            {"localisation_rate", localisable ? nlohmann::json(double(localised) / localisable) : nlohmann::json(nullptr)},
-            {"pairs", pairs},
+            {"localise", localiser_name(localise)},
+            {"localisable", localisable_count},
+            {"localised", localisers[localiser_name(localise)]["localised"]},
+            {"localisation_rate", localisers[localiser_name(localise)]["rate"]},
+            {"localisers", localisers},
+            {"pairs", list.size()},
+            {"feasible_pairs", std::count_if(shortest.begin(), shortest.end(), [](const auto& l) { return l.has_value(); })},
             {"seed", seed},
             {"planners", planners}};
 }

@@ -17,6 +17,7 @@
 
 #include "core/data/poses.h"
 #include "core/nav/evaluate.h"
+#include "core/nav/localise.h"
 #include "core/nav/planner.h"
 #include "core/nav/route.h"
 
@@ -94,14 +95,15 @@ public:
                              const PlanSettings& settings, const std::function<void(const std::string&)>& progress = {});
 
     // Starts and goals the tour has not seen (`house --novel` views): each view is localised
-    // on the map (the nearest training frame by `localise`: encoder means or pixels), then
-    // `pairs` random pairs of views are planned between their nodes with every method. The
+    // on the map (the nearest training frame by `localise`, localise.h), then `pairs` random
+    // pairs of the localisable views are planned between their nodes with every method. The
     // walk is view → route → view; ℓ runs through the pose graph with both views added.
     // Reports localisation success (the node within both limits of its view) over the views
-    // that have such a tour frame at all, and success and SPL per planner.
+    // that have such a tour frame at all, for every localiser ("localisers"), and success and
+    // SPL per planner over the feasible pairs (those with a followable walk between the views).
     // requires: poses; images, latents and poses of the same views.
     nlohmann::json novel_benchmark(const MatrixRf& images, const MatrixRf& latents, const std::vector<Pose>& poses,
-                                   Similarity localise, int pairs, std::uint64_t seed,
+                                   Localiser localise, int pairs, std::uint64_t seed,
                                    const std::vector<std::string>& methods, const PlanSettings& settings);
 
     // Ground truth for pairs of rows: ideal route, ℓ, the tour's walk, the shortcut subset.
@@ -128,6 +130,8 @@ private:
                                      const PlanSettings& settings,
                                      const std::function<void(const std::string&)>& progress);
     GraphOptions with_learned_proximity(GraphOptions options) const;
+    // The training frame (row) each view is localised on.
+    std::vector<int> localise_views(Localiser localiser, const MatrixRf& images, const MatrixRf& latents) const;
     const MatrixRf& appearance(int patch);
 
     NavData data_;

@@ -1,5 +1,5 @@
 // `latentmap benchmark --run RUN [--pairs 200] [--seed S] [--methods LIST] [--novel N]
-// [--localise latent|euclidean] [--window W]`: every planner on the same random start/goal
+// [--localise latent|euclidean|appearance] [--window W]`: every planner on the same random start/goal
 // pairs, and with --novel on pairs of novel views; RUN/benchmark.json and a table on stdout.
 #include <cstdio>
 #include <iostream>
@@ -25,8 +25,12 @@ void print_novel(const nlohmann::json& novel) {
     std::printf("novel views: %d, %d with a tour frame within 0.5 m and 30 deg; localised (%s): %d (%s)\n",
                 novel["views"].get<int>(), novel["localisable"].get<int>(), novel["localise"].get<std::string>().c_str(),
                 novel["localised"].get<int>(), number_or_dash(novel["localisation_rate"], "%.1f%%", 100.0).c_str());
-    std::printf("%-15s %8s %6s   (%d random pairs of views; view -> route -> view)\n", "planner", "success", "SPL",
-                novel["pairs"].get<int>());
+    std::printf("localised by");
+    for (const auto& [name, l] : novel["localisers"].items())
+        std::printf(" %s %d (%s)", name.c_str(), l["localised"].get<int>(), number_or_dash(l["rate"], "%.1f%%", 100.0).c_str());
+    std::printf("\n");
+    std::printf("%-15s %8s %6s   (%d random pairs of localisable views, %d with a followable walk; view -> route -> view)\n",
+                "planner", "success", "SPL", novel["pairs"].get<int>(), novel["feasible_pairs"].get<int>());
     for (const auto& p : novel["planners"])
         std::printf("%-15s %8s %6s\n", p["method"].get<std::string>().c_str(),
                     number_or_dash(p["success"], "%.1f%%", 100.0).c_str(), number_or_dash(p["spl"], "%.3f").c_str());
@@ -37,9 +41,7 @@ void run_benchmark(const BenchmarkFlags& flags) {
     if (methods.empty()) throw_input_error("--methods", "expected planner names separated by commas");
     for (const auto& m : methods) check_planner_name(m);
     const Similarity similarity = parse_similarity(flags.similarity);
-    if (flags.localise != "latent" && flags.localise != "euclidean")
-        throw_input_error("--localise", "expected latent or euclidean, got '" + flags.localise + "'");
-    const Similarity localise = parse_similarity(flags.localise);
+    const Localiser localise = parse_localiser(flags.localise);
     if (flags.novel < 0 || flags.novel == 1) throw_input_error("--novel", "expected 0 or at least 2 views");
     if (flags.pairs < 1) throw_input_error("--pairs", "expected at least 1");
     if (flags.points < 2) throw_input_error("--points", "expected at least 2");
@@ -110,7 +112,8 @@ void add_benchmark_command(CLI::App& app) {
     command->add_option("--novel", flags->novel,
                         "Also plan between N novel views (DATA/novel/, from `latentmap house --novel N`)")
         ->capture_default_str();
-    command->add_option("--localise", flags->localise, "How novel views find their node: latent | euclidean")
+    command->add_option("--localise", flags->localise, "How novel views find their node: latent (encoder means) | euclidean (pixels) | "
+                    "appearance (thumbnails, shift-tolerant); every one is scored")
         ->capture_default_str();
     command->add_option("--window", flags->window, "graph-verified: a shortcut must match over frames i-W..i+W")
         ->capture_default_str();

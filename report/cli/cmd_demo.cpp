@@ -128,7 +128,7 @@ HouseStages run_house(StageRunner& stages, const std::string& label, const fs::p
     auto benchmark = [&](const fs::path& run, const std::string& methods) {
         return std::vector<std::string>{"benchmark", "--run",   run.string(), "--pairs", std::to_string(sizes.pairs),
                                         "--seed",    sizes.seed, "--methods", methods,   "--novel",
-                                        std::to_string(sizes.novel)};
+                                        std::to_string(sizes.novel), "--localise", "appearance"};
     };
     h.benchmarks_key = stages.run(label + "benchmark", benchmark(h.thesis_run, thesis_methods),
                                   h.thesis_run / "benchmark.json", h.thesis_train_key);
