@@ -57,6 +57,21 @@ namespace {
 std::atomic<std::uint64_t> g_next_model_id{1};
 }  // namespace
 
+namespace {
+
+// The recorded head must be the layers the fast path assumes: a programmer's mistake otherwise.
+void check_decoder_head(const std::vector<std::unique_ptr<nn::Layer>>& layers, const DecoderHead& h) {
+    auto is = [&](std::size_t i, const char* kind) { return i < layers.size() && layers[i]->kind() == kind; };
+    LM_CHECK(is(0, "dense") && is(h.hidden_relu, "relu") && h.hidden_relu + 1 < h.affine_end &&
+                 is(h.affine_end - 1, "dense") && h.fused_end == h.affine_end + 2 && is(h.affine_end, "relu") &&
+                 is(h.affine_end + 1, "reshape") && h.fused_end < layers.size(),
+             "decoder head: the recorded layers are not Dense, ReLU, ..., Dense, ReLU, Reshape");
+    for (std::size_t i = h.hidden_relu + 1; i + 1 < h.affine_end; ++i)
+        LM_CHECK(is(i, "dropout"), "decoder head: only Dropout may sit between the head's ReLU and Dense");
+}
+
+}  // namespace
+
 Vae::Impl::Impl(const VaeConfig& c) : config(c), id(g_next_model_id++) {
     validate_vae_config(c, "model");
     int counts[16] = {};
@@ -97,10 +112,13 @@ Vae::Impl::Impl(const VaeConfig& c) : config(c), id(g_next_model_id++) {
     s = latent_shape();
     s = add(decoder, decoder_names, std::make_unique<nn::Dense>(s, c.hidden));
     s = add(decoder, decoder_names, std::make_unique<nn::ReLU>(s));
+    head.hidden_relu = decoder.size() - 1;
     s = add(decoder, decoder_names, std::make_unique<nn::Dropout>(s, c.dropout));
     s = add(decoder, decoder_names, std::make_unique<nn::Dense>(s, conv_shape.size()));
+    head.affine_end = decoder.size();
     s = add(decoder, decoder_names, std::make_unique<nn::ReLU>(s));
     s = add(decoder, decoder_names, std::make_unique<nn::Reshape>(s, conv_shape, false));
+    head.fused_end = decoder.size();
     s = add(decoder, decoder_names, std::make_unique<nn::ConvTranspose2D>(s, f, 3, 1, Padding::same));
     s = add(decoder, decoder_names, std::make_unique<nn::ReLU>(s));
     s = add(decoder, decoder_names, std::make_unique<nn::ConvTranspose2D>(s, f, 3, 1, Padding::same));
@@ -110,6 +128,7 @@ Vae::Impl::Impl(const VaeConfig& c) : config(c), id(g_next_model_id++) {
     s = add(decoder, decoder_names, std::make_unique<nn::Conv2D>(s, c.channels, 2, 1, Padding::valid));
     s = add(decoder, decoder_names, std::make_unique<nn::Sigmoid>(s));
     LM_CHECK(s == input_shape(), "decoder output shape differs from the input shape");
+    check_decoder_head(decoder, head);
     nn::keep_channel_blocks(encoder);
     nn::keep_channel_blocks(decoder);
 }
@@ -404,28 +423,22 @@ struct VaeForwardCache : LatentDecoder::ForwardCache {
 
 constexpr std::size_t k_no_mask = static_cast<std::size_t>(-1);
 
-// The decoder's first layers, Dense → ReLU → Dropout → Dense, are what AffinePieces replaces:
-// acts[2] is the hidden ReLU's output. The ReLU and Reshape after them run in the same pass
-// over the outputs: decode_cached writes acts[k_fused_layers] and leaves acts[4..5] stale (the
-// plain decode writes all three), so that ReLU's mask is read from acts[k_fused_layers]; their
-// backward passes go the same way (vjp_kept): three passes over the head's output a row fewer.
-constexpr std::size_t k_head_layers = 4;
-constexpr std::size_t k_fused_layers = 6;
+// The decoder's head (DecoderHead) is what AffinePieces replaces: acts[hidden_relu + 1] is
+// the hidden ReLU's output. The ReLU and Reshape after the affine part run in the same pass
+// over the outputs: decode_cached writes acts[fused_end] and leaves the acts between stale (the
+// plain decode writes them all), so that ReLU's mask is read from acts[fused_end]; their
+// backward passes go the same way (vjp_kept): passes over the head's output a row fewer.
 constexpr int k_pieces = 128;  // patterns kept per cache (576 KB each in the thesis VAE)
 
-bool has_affine_head(const std::vector<std::unique_ptr<nn::Layer>>& layers) {
-    return layers.size() > k_fused_layers && layers[0]->kind() == "dense" && layers[1]->kind() == "relu" &&
-           layers[2]->kind() == "dropout" && layers[3]->kind() == "dense" && layers[4]->kind() == "relu" &&
-           layers[5]->kind() == "reshape";
-}
-
-// requires: has_affine_head, and the decoder's inference weights kept.
-AffineHead affine_head(const std::vector<std::unique_ptr<nn::Layer>>& layers) {
-    const auto first = layers[0]->parameters(), second = layers[3]->parameters();
-    const float* w2t = dynamic_cast<const nn::Dense&>(*layers[3]).inference_weights();
+// requires: a head, and the decoder's inference weights kept.
+AffineHead affine_head(const Vae::Impl& impl) {
+    const auto& layers = impl.decoder;
+    nn::Layer& last = *layers[impl.head.affine_end - 1];
+    const auto first = layers[0]->parameters(), second = last.parameters();
+    const float* w2t = dynamic_cast<const nn::Dense&>(last).inference_weights();
     LM_CHECK(w2t, "affine_head: the inference weights are not kept");
     return {first[0]->value.ptr(),        first[1]->value.ptr(), w2t, second[1]->value.ptr(),
-            layers[0]->input_shape().size(), layers[0]->output_shape().size(), layers[3]->output_shape().size()};
+            layers[0]->input_shape().size(), layers[0]->output_shape().size(), last.output_shape().size()};
 }
 
 // Empties every slot and the table when the weights changed since the cache was last filled.
@@ -449,19 +462,21 @@ MatrixRf decode_chunks(Vae::Impl& impl, const MatrixRf& z, AffinePieces* pieces)
     for (Eigen::Index begin = 0; begin < z.rows(); begin += k_chunk) {
         const int n = int(std::min<Eigen::Index>(k_chunk, z.rows() - begin));
         load_rows(acts[0], z, begin, n, impl.latent_shape());
+        const DecoderHead& head = impl.head;
         if (pieces) {
-            Vae::Impl::forward(layers, 0, k_head_layers - 1, acts, Pass{});  // the hidden units' pattern
+            // The layers up to the affine part's last Dense: the hidden units' pattern.
+            Vae::Impl::forward(layers, 0, head.affine_end - 1, acts, Pass{});
             const double t0 = g_profile ? now_seconds() : 0;
-            const float* hidden = acts[2].ptr();
-            active.resize(acts[2].size());
-            for (std::size_t e = 0; e < active.size(); ++e) active[e] = hidden[e] > 0.f;
-            Tensor& y = acts[k_fused_layers];
-            y.resize(n, layers[k_fused_layers - 1]->output_shape());
+            const Tensor& hidden = acts[head.hidden_relu + 1];
+            active.resize(hidden.size());
+            for (std::size_t e = 0; e < active.size(); ++e) active[e] = hidden.ptr()[e] > 0.f;
+            Tensor& y = acts[head.fused_end];
+            y.resize(n, layers[head.fused_end - 1]->output_shape());
             y.channel_blocks = false;
-            pieces->forward(affine_head(layers), n, acts[0].ptr(), active.data(), y.ptr(), true);
-            profile_forward(layers[k_head_layers - 1].get(), t0);
+            pieces->forward(affine_head(impl), n, acts[0].ptr(), active.data(), y.ptr(), true);
+            profile_forward(layers[head.affine_end - 1].get(), t0);
         }
-        Vae::Impl::forward(layers, pieces ? k_fused_layers : 0, layers.size(), acts, Pass{});
+        Vae::Impl::forward(layers, pieces ? head.fused_end : 0, layers.size(), acts, Pass{});
         out.middleRows(begin, n) = acts.back().matrix();
         impl.decoded_begin = begin;
         impl.decoded_rows = n;
@@ -477,13 +492,13 @@ std::unique_ptr<LatentDecoder::ForwardCache> Vae::make_forward_cache(int slots) 
     LM_CHECK(slots >= 0, "make_forward_cache: negative slots");
     auto cache = std::make_unique<VaeForwardCache>();
     cache->owner = impl_->id;
-    const bool head = has_affine_head(impl_->decoder);
+    const DecoderHead& head = impl_->head;
     for (std::size_t i = 0; i < impl_->decoder.size(); ++i) {
         const auto& layer = impl_->decoder[i];
         const bool relu = layer->kind() == "relu";
         cache->mask_offset.push_back(relu ? cache->mask_bytes : k_no_mask);
         // The head's ReLU output is also the Reshape's (a copy), which every decode writes.
-        cache->mask_source.push_back(head && i == k_head_layers ? k_fused_layers : i + 1);
+        cache->mask_source.push_back(head && i == head.affine_end ? head.fused_end : i + 1);
         if (relu) cache->mask_bytes += static_cast<std::size_t>(layer->output_shape().size());
     }
     cache->masks.resize(static_cast<std::size_t>(slots) * cache->mask_bytes);
@@ -599,18 +614,19 @@ MatrixRf Vae::vjp_kept(const ForwardCache* base, const std::vector<int>& slots, 
             // the table has every row's pattern (rows decoded by decode_cached), else through
             // its layers. The gradient stays in its reserved buffer: a copy into a buffer of
             // its own grew a batch size at a time, faulting its pages in again each time.
-            Tensor& head_grad = impl_->inference_grads[k_fused_layers];
-            Impl::backward(layers, k_fused_layers, layers.size(), acts, impl_->inference_grads, impl_->inference_grad,
+            const DecoderHead& head = impl_->head;
+            Tensor& head_grad = impl_->inference_grads[head.fused_end];
+            Impl::backward(layers, head.fused_end, layers.size(), acts, impl_->inference_grads, impl_->inference_grad,
                            &head_grad, false, kept_relu);
             std::vector<const std::uint8_t*> active(n), output(n);
             for (int r = 0; r < n; ++r) {
                 const std::uint8_t* kept = cache->masks.data() + static_cast<std::size_t>(slot[r]) * cache->mask_bytes;
-                active[r] = kept + cache->mask_offset[1];
-                output[r] = kept + cache->mask_offset[k_head_layers];
+                active[r] = kept + cache->mask_offset[head.hidden_relu];
+                output[r] = kept + cache->mask_offset[head.affine_end];
             }
             dz.resize(n, impl_->latent_shape());
-            if (!cache->pieces->backward(affine_head(layers), n, active.data(), head_grad.ptr(), dz.ptr(), output.data()))
-                Impl::backward(layers, 0, k_fused_layers, acts, impl_->inference_grads, head_grad, &dz, false,
+            if (!cache->pieces->backward(affine_head(*impl_), n, active.data(), head_grad.ptr(), dz.ptr(), output.data()))
+                Impl::backward(layers, 0, head.fused_end, acts, impl_->inference_grads, head_grad, &dz, false,
                                kept_relu);
         } else {
             Impl::backward(layers, layers.size(), acts, impl_->inference_grads, impl_->inference_grad, &dz, false,

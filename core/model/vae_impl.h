@@ -16,6 +16,17 @@
 
 namespace lm {
 
+// Where the decoder's dense head sits, recorded as the decoder is built: Dense → ReLU →
+// Dropout → Dense (layers [0, affine_end), which the decode fast path evaluates as affine
+// pieces, AffinePieces) then ReLU → Reshape (layers [affine_end, fused_end), which it runs
+// in one pass over the head's outputs). fused_end == 0: no such head, no fast path.
+struct DecoderHead {
+    std::size_t hidden_relu = 0;  // the hidden ReLU: its output is the pieces' unit pattern
+    std::size_t affine_end = 0;
+    std::size_t fused_end = 0;
+    explicit operator bool() const { return fused_end > 0; }
+};
+
 struct Vae::Impl {
     VaeConfig config;
     std::vector<std::unique_ptr<nn::Layer>> encoder;
@@ -23,6 +34,7 @@ struct Vae::Impl {
     std::unique_ptr<nn::Dense> mu_head, logvar_head;
     std::vector<std::unique_ptr<nn::Layer>> decoder;  // last layer is the Sigmoid
     std::vector<std::string> decoder_names;
+    DecoderHead head;  // checked against the layers' kinds when recorded
     mutable std::mutex mutex;
     // Inference buffers (guarded by `mutex`), kept across calls: allocating and zero-filling
     // a decode's activations every call costs more than the arithmetic (page faults, memset).
