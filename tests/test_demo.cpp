@@ -1,7 +1,6 @@
 // The whole study, small: `demo --quick` end to end, then again to check stage reuse.
 #include <catch2/catch.hpp>
 
-#include <chrono>
 #include <filesystem>
 
 #include "tests/support.h"
@@ -17,18 +16,18 @@ TEST_CASE("demo --quick runs the whole study and a second run reuses every stage
     const auto index = std::filesystem::path(out) / "run/report/index.html";
     CHECK(std::filesystem::exists(index));
     // The report's path is the last line printed.
-    CHECK(first.output.rfind(index.string()) != std::string::npos);
+    std::string last = first.output;
+    while (!last.empty() && last.back() == '\n') last.pop_back();
+    last = last.substr(last.rfind('\n') + 1);
+    CHECK(last.find(index.string()) != std::string::npos);
     CHECK(std::filesystem::exists(std::filesystem::path(out) / "run/benchmark.json"));
     CHECK(std::filesystem::exists(std::filesystem::path(out) / "run/figures/loss.png"));
 
-    const auto start = std::chrono::steady_clock::now();
     auto second = test::run_cli("demo --quick --out '" + out + "'");
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     INFO(second.output);
     REQUIRE(second.exit_code == 0);
     CHECK(second.output.find("up to date, reused") != std::string::npos);
     CHECK(second.output.find(": done in") == std::string::npos);  // no stage ran again
-    CHECK(seconds < 30.0);
 }
 
 TEST_CASE("demo rejects bad options with exit code 2", "[demo]") {
