@@ -275,8 +275,9 @@ struct HouseRenderer::Impl {
         return s;
     }
 
-    // One wall of room `r`, seen from inside: along `axis_u` from s0 to s1 at distance
-    // `inset` inside the edge line; openings cut out with reveals down to the centre line.
+    // One wall of room `r`, seen from inside: on the edge line x = `line` (or y = `line` when
+    // `horizontal`), from s0 to s1 along it, its face half a wall thickness towards the room
+    // (`inward`: +1 or -1); `holes` (doors, windows) cut out with reveals down to the line.
     void wall(MeshBuilder& mesh, int r, bool horizontal, double line, double inward, double s0, double s1,
               const std::vector<Hole>& holes) {
         const HouseRoom& room = plan.rooms[r];
