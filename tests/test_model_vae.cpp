@@ -85,6 +85,25 @@ TEST_CASE("28x28x1 latent-2 VAE builds and runs", "[model]") {
     CHECK(vae.describe()[vae.describe().size() - 2].output_shape == std::vector<int>{32, 29, 29});
 }
 
+TEST_CASE("encoder features: pooled last convolution, unit rows, the same whatever the batch", "[model]") {
+    VaeConfig c;
+    c.width = c.height = 28;
+    c.channels = 1;
+    c.latent = 2;
+    c.filters = 16;
+    Vae vae(c, 3);
+    const MatrixRf x = vae.decode(random_matrix(70, 2, 5));  // more rows than one 64-row chunk
+    const MatrixRf f = vae.features(x);
+    REQUIRE(f.rows() == 70);
+    REQUIRE(f.cols() == 16 * 25);
+    for (int r = 0; r < 70; ++r) CHECK(f.row(r).norm() == Approx(1.0).epsilon(1e-5));
+    // Row 66 alone (a chunk of its own) gives the numbers it gave in the batch.
+    const MatrixRf one = vae.features(x.middleRows(66, 1));
+    CHECK((one.row(0) - f.row(66)).cwiseAbs().maxCoeff() < 1e-5f);
+    CHECK(f.minCoeff() >= 0.f);  // means of ReLU outputs
+    CHECK((f.row(0) - f.row(1)).norm() > 1e-4f);  // different images, different features
+}
+
 TEST_CASE("decoder VJP and JVP: u^T(Jv) = (J^T u)^T v and both match finite differences", "[model]") {
     const int filters = GENERATE(4, 16);
     Vae vae(small_config(filters), 7);

@@ -360,6 +360,32 @@ TEST_CASE("graph edge weights are decoded segment lengths; the cache round-trips
     }
 }
 
+namespace {
+// Features = the first two pixels, doubled: matching in them ignores every other pixel.
+struct FirstPixels : ImageFeatures {
+    MatrixRf features(const MatrixRf& images) const override { return 2.0f * images.leftCols(2); }
+};
+}  // namespace
+
+TEST_CASE("feature similarity matches in the features' space", "[nav]") {
+    const int w = 2, h = 2, c = 1;
+    MatrixRf frames(3, 4);
+    frames << 0, 0, 9, 9,  //
+        1, 1, 0, 0,        //
+        5, 5, 1, 1;
+    FrameMatcher matcher(frames, w, h, c);
+    CHECK_FALSE(matcher.has_features());
+    MatrixRf query(1, 4);
+    query << 0.9f, 1.2f, 9, 9;  // pixels: frame 0; first two pixels: frame 1
+    CHECK(matcher.nearest_euclidean(query) == std::vector<int>{0});
+    CHECK_THROWS_WITH(matcher.nearest_feature(query), Catch::Contains("--similarity"));
+    const FirstPixels features;
+    matcher.use_features(&features, features.features(frames));
+    CHECK(matcher.nearest_feature(query) == std::vector<int>{1});
+    CHECK(parse_similarity("feature") == Similarity::feature);
+    CHECK(similarity_name(Similarity::feature) == "feature");
+}
+
 TEST_CASE("route matching equals brute force", "[nav]") {
     std::mt19937 random(11);
     std::uniform_real_distribution<float> uniform(0, 1);

@@ -339,6 +339,52 @@ void Vae::encode(const MatrixRf& x, MatrixRf& mu, MatrixRf& logvar) const {
 }
 
 namespace {
+
+constexpr int k_feature_grid = 5;  // Vae::features: cells per side
+
+// Average of each channel of `t` (either layout) over a grid × grid partition of its plane,
+// written as row `row` of `out` and scaled to unit length.
+void pool_features(const Tensor& t, int sample, int grid, float* out) {
+    const Shape s = t.shape;
+    const std::size_t plane = std::size_t(s.h) * s.w;
+    std::fill(out, out + std::size_t(s.c) * grid * grid, 0.f);
+    for (int c = 0; c < s.c; ++c)
+        for (int y = 0; y < s.h; ++y)
+            for (int x = 0; x < s.w; ++x) {
+                const std::size_t at =
+                    t.channel_blocks
+                        ? ((std::size_t(sample) * (s.c / 16) + c / 16) * plane + std::size_t(y) * s.w + x) * 16 + c % 16
+                        : (std::size_t(sample) * s.c + c) * plane + std::size_t(y) * s.w + x;
+                out[(c * grid + y * grid / s.h) * grid + x * grid / s.w] += t.ptr()[at];
+            }
+    double norm = 0;
+    for (int i = 0; i < s.c * grid * grid; ++i) norm += double(out[i]) * out[i];
+    if (norm > 0)
+        for (int i = 0; i < s.c * grid * grid; ++i) out[i] = float(out[i] / std::sqrt(norm));
+}
+
+}  // namespace
+
+MatrixRf Vae::features(const MatrixRf& x) const {
+    LM_CHECK(x.cols() == output_dim(), "features: x.cols() != C*H*W");
+    std::lock_guard lock(impl_->mutex);
+    auto& encoder = impl_->encoder;
+    std::size_t end = 0;  // the convolutions: every layer before the flatten into the dense part
+    while (end < encoder.size() && encoder[end]->kind() != "flatten") ++end;
+    LM_CHECK(end > 0 && end < encoder.size(), "features: the encoder has no convolutions before a flatten");
+    const Shape out_shape = encoder[end - 1]->output_shape();
+    MatrixRf out(x.rows(), Eigen::Index(out_shape.c) * k_feature_grid * k_feature_grid);
+    std::vector<Tensor> acts(1);
+    for (Eigen::Index begin = 0; begin < x.rows(); begin += k_chunk) {
+        const int n = int(std::min<Eigen::Index>(k_chunk, x.rows() - begin));
+        load_rows(acts[0], x, begin, n, impl_->input_shape());
+        Impl::forward(encoder, 0, end, acts, Pass{});
+        for (int r = 0; r < n; ++r) pool_features(acts[end], r, k_feature_grid, out.row(begin + r).data());
+    }
+    return out;
+}
+
+namespace {
 MatrixRf decode_chunks(Vae::Impl& impl, const MatrixRf& z, AffinePieces* pieces);  // below
 }  // namespace
 

@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/nav/image_features.h"
 #include "core/nav/latent_decoder.h"
 
 namespace lm {
@@ -35,7 +36,7 @@ struct LayerSummary {
     std::int64_t parameters = 0;
 };
 
-class Vae : public LatentDecoder {
+class Vae : public LatentDecoder, public ImageFeatures {
 public:
     Vae(const VaeConfig& config, std::uint64_t seed);  // Glorot-uniform weights, zero biases
     // Every weight zero: for readers that then fill each parameter (checkpoints), without
@@ -53,6 +54,9 @@ public:
 
     // x: batch x (C*H*W). Writes mu and logvar: batch x latent.
     void encode(const MatrixRf& x, MatrixRf& mu, MatrixRf& logvar) const;
+    // The encoder's last convolution (after its ReLU), averaged over a 5 x 5 grid of cells
+    // and scaled to unit length: batch x (filters * 25). Dropout off, as at inference.
+    MatrixRf features(const MatrixRf& x) const override;
     MatrixRf decode(const MatrixRf& z) const override;                     // batch x (C*H*W)
     MatrixRf vjp(const MatrixRf& z, const MatrixRf& u) const override;     // rows J(z_i)^T u_i
     MatrixRf jvp(const MatrixRf& z, const MatrixRf& v) const override;     // rows J(z_i) v_i

@@ -14,7 +14,8 @@ Similarity parse_similarity(const std::string& name) {
     if (name == "euclidean") return Similarity::euclidean;
     if (name == "ssim") return Similarity::ssim;
     if (name == "latent") return Similarity::latent;
-    throw_input_error("--similarity", "unknown similarity '" + name + "', expected euclidean, ssim or latent");
+    if (name == "feature") return Similarity::feature;
+    throw_input_error("--similarity", "unknown similarity '" + name + "', expected euclidean, ssim, latent or feature");
 }
 
 std::string similarity_name(Similarity similarity) {
@@ -22,6 +23,7 @@ std::string similarity_name(Similarity similarity) {
         case Similarity::euclidean: return "euclidean";
         case Similarity::ssim: return "ssim";
         case Similarity::latent: return "latent";
+        case Similarity::feature: return "feature";
     }
     return "euclidean";
 }
@@ -109,6 +111,21 @@ std::vector<int> FrameMatcher::nearest_latent(const MatrixRf& z) const {
     return nearest_rows(z, latents_, latent_norms_);
 }
 
+void FrameMatcher::use_features(const ImageFeatures* features, MatrixRf frame_features) {
+    LM_CHECK(features && frame_features.rows() == frames_.rows(), "use_features: one feature row per frame");
+    features_ = features;
+    frame_features_ = std::move(frame_features);
+    feature_norms_ = frame_features_.rowwise().squaredNorm();
+}
+
+std::vector<int> FrameMatcher::nearest_feature(const MatrixRf& images) const {
+    if (!features_) throw_input_error("--similarity", "feature similarity needs a model with image features");
+    LM_CHECK(images.cols() == frames_.cols(), "nearest_feature: image size");
+    const MatrixRf f = features_->features(images);
+    LM_CHECK(f.cols() == frame_features_.cols(), "nearest_feature: feature size");
+    return nearest_rows(f, frame_features_, feature_norms_);
+}
+
 double FrameMatcher::ssim(const float* a, const float* b) const {
     return ssim_of(stats_of(a, width_, height_, channels_), stats_of(b, width_, height_, channels_));
 }
@@ -136,6 +153,7 @@ std::vector<int> FrameMatcher::route(const LatentDecoder& decoder, const MatrixR
     switch (similarity) {
         case Similarity::latent: return nearest_latent(path);
         case Similarity::ssim: return nearest_ssim(decoder.decode(path));
+        case Similarity::feature: return nearest_feature(decoder.decode(path));
         case Similarity::euclidean: break;
     }
     return nearest_euclidean(decoder.decode(path));

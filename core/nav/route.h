@@ -10,11 +10,12 @@
 #include <string>
 #include <vector>
 
+#include "core/nav/image_features.h"
 #include "core/nav/latent_decoder.h"
 
 namespace lm {
 
-enum class Similarity { euclidean, ssim, latent };
+enum class Similarity { euclidean, ssim, latent, feature };
 Similarity parse_similarity(const std::string& name);  // throws InputError("--similarity: ...")
 std::string similarity_name(Similarity similarity);
 
@@ -32,6 +33,13 @@ public:
     std::vector<int> nearest_euclidean(const MatrixRf& images) const;
     std::vector<int> nearest_ssim(const MatrixRf& images) const;
     std::vector<int> nearest_latent(const MatrixRf& z) const;
+    // Nearest in the feature space set by use_features. requires: use_features was called.
+    std::vector<int> nearest_feature(const MatrixRf& images) const;
+
+    // Feature similarity: `features` (must outlive the matcher) and the frames' features in it
+    // (one row per frame, e.g. loaded from the run's cache).
+    void use_features(const ImageFeatures* features, MatrixRf frame_features);
+    bool has_features() const { return features_ != nullptr; }
 
     // Decodes the path when the similarity needs images, then matches.
     std::vector<int> route(const LatentDecoder& decoder, const MatrixRf& path, Similarity similarity) const;
@@ -44,6 +52,9 @@ private:
     Eigen::VectorXf norms_;
     MatrixRf latents_;
     Eigen::VectorXf latent_norms_;
+    const ImageFeatures* features_ = nullptr;
+    MatrixRf frame_features_;
+    Eigen::VectorXf feature_norms_;
     int width_, height_, channels_;
     struct SsimCache;
     mutable std::unique_ptr<SsimCache> ssim_cache_;  // per-frame blurred statistics, built on first use

@@ -81,6 +81,7 @@ NavSession::NavSession(NavData data)
     LM_CHECK(data_.latents.rows() == data_.frames.rows(), "NavSession: one latent per frame");
     LM_CHECK(data_.poses.empty() || data_.poses.size() == static_cast<size_t>(data_.frames.rows()),
              "NavSession: one pose per frame");
+    if (data_.features) matcher_.use_features(data_.features, data_.frame_features);
 }
 
 NavSession::~NavSession() = default;

@@ -35,6 +35,8 @@ struct NavData {
     std::string key;                          // identifies model + data for the graph cache
     std::filesystem::path cache_folder;       // empty: graphs are not cached on disk
     double temporal_margin = 0;               // the model's --temporal-margin; 0: trained without the term
+    const ImageFeatures* features = nullptr;  // for --similarity feature (must outlive the session), or null
+    MatrixRf frame_features;                  // the frames in that space, one row per frame
 };
 
 struct PlanSettings {

@@ -105,7 +105,7 @@ void add_benchmark_command(CLI::App& app) {
     command->add_option("--seed", flags->seed, "Seed of the pairs")->capture_default_str();
     command->add_option("--methods", flags->methods, "Planners, comma separated (default: all)");
     command->add_option("--points", flags->points, "Points on each path")->capture_default_str();
-    command->add_option("--similarity", flags->similarity, "euclidean | ssim | latent")->capture_default_str();
+    command->add_option("--similarity", flags->similarity, "euclidean | ssim | latent | feature (the encoder's pooled convolution features)")->capture_default_str();
     command->add_option("--sweeps", flags->sweeps, "Descent sweeps")->capture_default_str();
     command->add_option("--k", flags->k, "Graph neighbours per frame")->capture_default_str();
     command->add_option("--samples", flags->samples, "Interior samples per graph edge")->capture_default_str();

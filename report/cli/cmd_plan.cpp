@@ -139,7 +139,7 @@ void add_plan_command(CLI::App& app) {
         ->capture_default_str();
     command->add_option("--points", flags->points, "Points on the path")->capture_default_str();
     command->add_option("--ideal", flags->ideal, "Ideal route as frame numbers, e.g. 1,2,5 (default: pose graph)");
-    command->add_option("--similarity", flags->similarity, "euclidean | ssim | latent")->capture_default_str();
+    command->add_option("--similarity", flags->similarity, "euclidean | ssim | latent | feature (the encoder's pooled convolution features)")->capture_default_str();
     command->add_option("--sweeps", flags->sweeps, "Descent sweeps")->capture_default_str();
     command->add_option("--step", flags->step, "First trial step, fraction of the latent spacing")->capture_default_str();
     command->add_option("--tolerance", flags->tolerance, "Stop when a sweep gains less than this fraction")
