@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
+#include <regex>
+#include <set>
 #include <sstream>
 
 #include <opencv2/imgcodecs.hpp>
@@ -110,41 +113,135 @@ ImportedFrames import_video(const fs::path& file, double from_s, double to_s, in
     return out;
 }
 
-ImportedFrames import_images(const fs::path& folder, int count, int size) {
-    const std::string where = folder.string();
+namespace {
+
+bool is_image_name(const std::string& name) {
+    return ends_with(name, ".png") || ends_with(name, ".jpg") || ends_with(name, ".jpeg");
+}
+
+// Words of a file name (split at . _ - and spaces, lower case), e.g. "frame", "000500", "depth".
+std::vector<std::string> name_words(const std::string& name) {
+    std::vector<std::string> words(1);
+    for (const char c : name) {
+        if (c == '.' || c == '_' || c == '-' || c == ' ') {
+            if (!words.back().empty()) words.emplace_back();
+        } else {
+            words.back() += char(std::tolower(static_cast<unsigned char>(c)));
+        }
+    }
+    if (words.back().empty()) words.pop_back();
+    return words;
+}
+
+// Images that are not camera colour: RGB-D depth, masks, labels, normals, infrared.
+bool is_non_colour_name(const std::string& name) {
+    static const std::set<std::string> words = {"depth",  "disparity", "mask", "masks",
+                                                "label",  "labels",    "seg",  "segmentation",
+                                                "normal", "normals",   "ir",   "infrared"};
+    const auto parts = name_words(name);
+    return std::any_of(parts.begin(), parts.end(),
+                       [](const std::string& w) { return words.count(w) > 0; });
+}
+
+// The frame number in a name: the digits ending its first dot-separated part
+// ("frame-000500.color.jpg" -> 500, "000012.png" -> 12), or -1.
+long name_number(const std::string& name) {
+    const std::string first = name.substr(0, name.find('.'));
+    std::size_t digits = first.size();
+    while (digits > 0 && std::isdigit(static_cast<unsigned char>(first[digits - 1]))) --digits;
+    const std::string number = first.substr(digits);
+    if (number.empty() || number.size() > 9) return -1;
+    return std::stol(number);
+}
+
+// The frame files of a folder (natural order) and how many images were left out.
+std::vector<std::string> frame_files(const fs::path& folder, int& skipped) {
+    static const std::regex seven_scenes_colour(R"(frame-\d+\.color\.(png|jpg|jpeg))",
+                                                std::regex::icase);
+    static const std::regex seven_scenes_pose(R"(frame-\d+\.pose\.txt)");
     std::error_code ec;
-    if (!fs::is_directory(folder, ec)) throw_input_error(where, "expected a folder of PNG/JPEG images");
-    std::vector<std::string> names;
+    std::vector<std::string> images;
     bool seven_scenes = false;
     for (const auto& entry : fs::directory_iterator(folder, ec)) {
         if (!entry.is_regular_file()) continue;
         const std::string name = entry.path().filename().string();
-        if (ends_with(name, ".png") || ends_with(name, ".jpg") || ends_with(name, ".jpeg")) names.push_back(name);
-        if (ends_with(name, ".color.png")) seven_scenes = true;
+        if (is_image_name(name)) images.push_back(name);
+        if (std::regex_match(name, seven_scenes_pose)) seven_scenes = true;
     }
-    if (seven_scenes)
-        names.erase(std::remove_if(names.begin(), names.end(), [](const std::string& n) { return !ends_with(n, ".color.png"); }),
-                    names.end());
-    if (names.empty()) throw_input_error(where, "expected PNG or JPEG images, found none");
+    std::vector<std::string> names;
+    for (const std::string& name : images)
+        if (seven_scenes ? std::regex_match(name, seven_scenes_colour) : !is_non_colour_name(name))
+            names.push_back(name);
+    skipped = int(images.size() - names.size());
     std::sort(names.begin(), names.end(), natural_less);
+    return names;
+}
+
+cv::Mat decode_image(const fs::path& file) {
+    const std::string bytes = read_file(file);
+    check_jpeg_complete(bytes, file);
+    cv::Mat decoded;
+    try {
+        const cv::Mat raw(1, int(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data()));
+        lm::SilencedStderr quiet;
+        decoded = cv::imdecode(raw, cv::IMREAD_UNCHANGED);
+    } catch (const cv::Exception&) {
+        decoded.release();
+    }
+    return decoded;
+}
+
+std::string image_kind(const cv::Mat& image) {
+    const std::string bits = image.depth() == CV_16U  ? "16-bit "
+                             : image.depth() == CV_8U ? "8-bit "
+                                                      : "other-depth ";
+    const int c = image.channels();
+    return bits + (c == 1   ? "grey"
+                   : c == 3 ? "colour"
+                   : c == 4 ? "colour with alpha"
+                            : std::to_string(c) + "-channel");
+}
+
+// "640x480 (998 images, e.g. frame-000000.color.jpg), 320x240 (2, e.g. …)" when more than one.
+std::string mix_of(const std::map<std::string, std::pair<int, std::string>>& seen) {
+    std::string out;
+    for (const auto& [what, count_example] : seen) {
+        if (!out.empty()) out += ", ";
+        out += what + " (" + std::to_string(count_example.first) + ", e.g. " +
+               count_example.second + ")";
+    }
+    return out;
+}
+
+}  // namespace
+
+ImportedFrames import_images(const fs::path& folder, int count, int size) {
+    const std::string where = folder.string();
+    std::error_code ec;
+    if (!fs::is_directory(folder, ec))
+        throw_input_error(where, "expected a folder of PNG/JPEG images");
+    ImportedFrames out;
+    const std::vector<std::string> names = frame_files(folder, out.skipped);
+    if (names.empty())
+        throw_input_error(where, out.skipped > 0
+                                     ? "expected colour PNG or JPEG images, found only " +
+                                           std::to_string(out.skipped) + " depth/mask/other images"
+                                     : "expected PNG or JPEG images, found none");
     const int n = int(names.size());
     if (count > n) throw_input_error("--count", "expected at most " + std::to_string(n) + " (the images in " + where + ")");
     if (count <= 0) count = n;
-    ImportedFrames out;
+    std::map<std::string, std::pair<int, std::string>> sizes, kinds;
     for (int k = 0; k < count; ++k) {
         const int i = int((long long)(k) * n / count);
         const fs::path file = folder / names[i];
-        const std::string bytes = read_file(file);
-        check_jpeg_complete(bytes, file);
-        cv::Mat decoded;
-        try {
-            const cv::Mat raw(1, int(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data()));
-            lm::SilencedStderr quiet;
-            decoded = cv::imdecode(raw, cv::IMREAD_UNCHANGED);
-        } catch (const cv::Exception&) {
-            decoded.release();
-        }
+        const cv::Mat decoded = decode_image(file);
         out.images.push_back(to_image8(decoded, size, file.string()));
+        auto note = [&](std::map<std::string, std::pair<int, std::string>>& seen,
+                        const std::string& what) {
+            ++seen.try_emplace(what, 0, names[i]).first->second.first;
+        };
+        note(sizes, std::to_string(decoded.cols) + "x" + std::to_string(decoded.rows));
+        note(kinds, image_kind(decoded));
         // TUM names images by their timestamp ("1305031102.175304.png"); 7-Scenes by number.
         std::string stem = names[i].substr(0, names[i].find_last_of('.'));
         char* end = nullptr;
@@ -152,41 +249,64 @@ ImportedFrames import_images(const fs::path& folder, int count, int size) {
         out.times.push_back(!stem.empty() && end == stem.c_str() + stem.size() ? t : std::nan(""));
         out.source_index.push_back(i + 1);
         out.names.push_back(names[i]);
+        out.name_numbers.push_back(name_number(names[i]));
     }
+    if (sizes.size() > 1)
+        out.warnings.push_back(where + ": the frames mix image sizes: " + mix_of(sizes));
+    if (kinds.size() > 1)
+        out.warnings.push_back(where + ": the frames mix image kinds: " + mix_of(kinds));
     return out;
 }
 
-std::vector<Pose> match_poses(const fs::path& file, const ImportedFrames& frames, bool from_video) {
-    std::error_code ec;
-    std::vector<Pose> out;
-    auto by_frame = [&](const std::vector<Pose>& poses, const std::string& what) {
-        std::map<int, const Pose*> index;
-        for (const Pose& p : poses) index[p.frame] = &p;
-        int matched = 0;
-        for (size_t k = 0; k < frames.images.size(); ++k)
-            if (index.count(frames.source_index[k])) ++matched;
-        if (matched == 0) throw_input_error(file.string(), "no " + what + " pose matches any frame (frames 1.." +
-                                                               std::to_string(frames.source_index.back()) + ")");
-        for (size_t k = 0; k < frames.images.size(); ++k) {
-            auto it = index.find(frames.source_index[k]);
-            if (it == index.end())
-                throw_input_error(file.string(), "no pose for frame " + std::to_string(frames.source_index[k]) + " (" +
-                                                     frames.names[k] + ")");
-            Pose p = *it->second;
-            p.frame = int(k) + 1;
-            out.push_back(p);
+namespace {
+
+// Frame k's key into poses numbered by frame: the number in its name (7-Scenes, where
+// frame-000000 is pose frame 1) or its 1-based position in the folder (CSV).
+int frame_key(const ImportedFrames& frames, std::size_t k, bool by_name, const fs::path& file) {
+    if (!by_name) return frames.source_index[k];
+    const long number = k < frames.name_numbers.size() ? frames.name_numbers[k] : -1;
+    if (number < 0)
+        throw_input_error(file.string(),
+                          "frame " + frames.names[k] +
+                              " has no frame number in its name to match a frame-NNNNNN.pose.txt");
+    return int(number) + 1;
+}
+
+void match_by_frame(const fs::path& file, const ImportedFrames& frames,
+                    const std::vector<Pose>& poses, const std::vector<Vec3d>& ups, bool by_name,
+                    MatchedPoses& out) {
+    std::map<int, std::size_t> index;
+    for (std::size_t i = 0; i < poses.size(); ++i) index[poses[i].frame] = i;
+    const std::string what = by_name ? "7-Scenes" : "CSV";
+    int matched = 0;
+    for (size_t k = 0; k < frames.images.size(); ++k)
+        if (index.count(frame_key(frames, k, by_name, file))) ++matched;
+    if (matched == 0)
+        throw_input_error(file.string(),
+                          "no " + what + " pose matches any frame (frames " +
+                              (by_name ? frames.names.front() + ".." + frames.names.back()
+                                       : "1.." + std::to_string(frames.source_index.back())) +
+                              ")");
+    for (size_t k = 0; k < frames.images.size(); ++k) {
+        const int key = frame_key(frames, k, by_name, file);
+        auto it = index.find(key);
+        if (it == index.end()) {
+            char expected[40];
+            std::snprintf(expected, sizeof expected, "frame-%06d.pose.txt", key - 1);
+            throw_input_error(file.string(),
+                              "no pose for frame " + std::to_string(k + 1) + " (" +
+                                  frames.names[k] +
+                                  (by_name ? "; expected " + std::string(expected) : "") + ")");
         }
-    };
-    if (fs::is_directory(file, ec)) {
-        by_frame(read_7scenes_poses(file), "7-Scenes");
-        return out;
+        Pose p = poses[it->second];
+        p.frame = int(k) + 1;
+        out.poses.push_back(p);
+        if (!ups.empty()) out.camera_up.push_back(ups[it->second]);
     }
-    const std::string text = read_file(file);
-    if (text.rfind("frame,", 0) == 0) {
-        by_frame(read_poses_csv(file), "CSV");
-        return out;
-    }
-    std::vector<TimedPose> poses = read_tum_poses(file);
+}
+
+void match_by_time(const fs::path& file, const ImportedFrames& frames, std::vector<TimedPose> poses,
+                   bool from_video, MatchedPoses& out) {
     std::sort(poses.begin(), poses.end(), [](const TimedPose& a, const TimedPose& b) { return a.time < b.time; });
     const double offset = from_video ? poses.front().time : 0.0;
     int matched = 0;
@@ -214,9 +334,36 @@ std::vector<Pose> match_poses(const fs::path& file, const ImportedFrames& frames
                                                  std::to_string(k + 1) + " (" + frames.names[k] + ")");
         Pose p = nearest[k]->pose;
         p.frame = int(k) + 1;
-        out.push_back(p);
+        out.poses.push_back(p);
+        out.camera_up.push_back(nearest[k]->camera_up);
     }
+}
+
+}  // namespace
+
+MatchedPoses import_poses(const fs::path& file, const ImportedFrames& frames, bool from_video) {
+    std::error_code ec;
+    MatchedPoses out;
+    if (fs::is_directory(file, ec)) {
+        out.format = "7scenes";
+        std::vector<Vec3d> ups;
+        const std::vector<Pose> poses = read_7scenes_poses(file, &ups);
+        match_by_frame(file, frames, poses, ups, !from_video, out);
+        return out;
+    }
+    const std::string text = read_file(file);
+    if (text.rfind("frame,", 0) == 0) {
+        out.format = "csv";
+        match_by_frame(file, frames, read_poses_csv(file), {}, false, out);
+        return out;
+    }
+    out.format = "tum";
+    match_by_time(file, frames, read_tum_poses(file), from_video, out);
     return out;
+}
+
+std::vector<Pose> match_poses(const fs::path& file, const ImportedFrames& frames, bool from_video) {
+    return import_poses(file, frames, from_video).poses;
 }
 
 }  // namespace lm

@@ -171,6 +171,8 @@ std::vector<TimedPose> read_tum_poses(const fs::path& file) {
         // Third column of R(q): the camera's optical axis (+z) in world coordinates.
         const double dx = 2 * (x * z + w * y), dy = 2 * (y * z - w * x), dz = 1 - 2 * (x * x + y * y);
         TimedPose tp;
+        // Second column of R(q), negated: the camera's up.
+        tp.camera_up = {-2 * (x * y - w * z), -(1 - 2 * (x * x + z * z)), -2 * (y * z + w * x)};
         tp.time = v[0];
         tp.pose.x = v[1];
         tp.pose.y = v[2];
@@ -182,7 +184,14 @@ std::vector<TimedPose> read_tum_poses(const fs::path& file) {
     return poses;
 }
 
-std::vector<Pose> read_7scenes_poses(const fs::path& folder) {
+Vec3d from_7scenes_axes(const Vec3d& file) {
+    return {file[0], file[2], -file[1]};
+}
+Vec3d to_7scenes_axes(const Vec3d& ours) {
+    return {ours[0], -ours[2], ours[1]};
+}
+
+std::vector<Pose> read_7scenes_poses(const fs::path& folder, std::vector<Vec3d>* camera_up) {
     std::error_code ec;
     if (!fs::is_directory(folder, ec)) throw_input_error(folder.string(), "expected a folder of frame-NNNNNN.pose.txt files");
     static const std::regex pattern(R"(frame-(\d+)\.pose\.txt)");
@@ -227,6 +236,7 @@ std::vector<Pose> read_7scenes_poses(const fs::path& folder) {
         const double dx = m[0][2], dy = m[2][2], dz = -m[1][2];
         yaw_pitch_from_view(dx, dy, dz, p.yaw_deg, p.pitch_deg);
         poses.push_back(p);
+        if (camera_up) camera_up->push_back(from_7scenes_axes({-m[0][1], -m[1][1], -m[2][1]}));
     }
     return poses;
 }

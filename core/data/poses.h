@@ -14,6 +14,7 @@
 //             (x, y, z)_ours = (x, z, -y)_file. frame-000000 is frame 1.
 #pragma once
 
+#include <array>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -30,12 +31,22 @@ struct Pose {
 std::vector<Pose> read_poses_csv(const std::filesystem::path& file);
 void write_poses_csv(const std::filesystem::path& file, const std::vector<Pose>& poses);
 
+// A direction in our axes (x, y, z); camera up = minus the camera's own +y axis (optical
+// convention: image rows grow along +y), the direction the top of the image points to.
+using Vec3d = std::array<double, 3>;
+
 struct TimedPose {
     double time = 0;
     Pose pose;  // frame unset
+    Vec3d camera_up{0, 0, 1};
 };
 std::vector<TimedPose> read_tum_poses(const std::filesystem::path& file);
-std::vector<Pose> read_7scenes_poses(const std::filesystem::path& folder);
+// camera_up, when given, gets one camera up per returned pose (in our axes).
+std::vector<Pose> read_7scenes_poses(const std::filesystem::path& folder,
+                                     std::vector<Vec3d>* camera_up = nullptr);
+// The 7-Scenes axis turn above, both ways: (x, y, z)_file -> (x, z, -y)_ours and back.
+Vec3d from_7scenes_axes(const Vec3d& file);
+Vec3d to_7scenes_axes(const Vec3d& ours);
 
 // Yaw and pitch (degrees, conventions above) of a viewing direction (dx, dy, dz).
 void yaw_pitch_from_view(double dx, double dy, double dz, double& yaw_deg, double& pitch_deg);
