@@ -173,10 +173,16 @@ std::string data_section(const RunFolder& run, ReportBuilder& b) {
             out += "</div>\n<p class=\"note\">Evenly spaced over the tour, plus the start and goal frames of the plans.</p>\n";
         }
     }
-    std::string figs = b.figure("floorplan.png", "The floor plan with room names (from floorplan.json).", "Fig 6.1",
-                                run.has_floorplan);
+    std::string figs = b.figure(
+        "floorplan.png",
+        run.has_floorplan ? "The floor plan with room names (from floorplan.json)."
+                          : "No floorplan.json: the camera tour seen from above (poses.csv), "
+                            "coloured by frame number, stands in for the floor plan.",
+        run.has_floorplan ? "Fig 6.1" : "", run.has_floorplan || run.has_poses);
     if (!figs.empty()) out += "<div class=\"figures\">\n" + figs + "</div>\n";
-    if (!run.has_floorplan && run.data_found) out += b.note_html("The data set has no floorplan.json: no floor plan figure.");
+    if (!run.has_floorplan && !run.has_poses && run.data_found)
+        out +=
+            b.note_html("The data set has no floorplan.json and no poses: no floor plan figure.");
     out += "</section>\n";
     return out;
 }
@@ -289,7 +295,10 @@ std::string navigation_section(const RunFolder& run, ReportBuilder& b) {
     if (run.data_found && !frames_ok)
         out += b.note_html("The data set's frames are not PNG files at the model's size: no real-frame route strips.");
     if (!run.has_poses) out += b.note_html("The data set has no poses: no overlay figures and no step, heading or length metrics.");
-    else if (!run.has_floorplan) out += b.note_html("The data set has no floor plan: no overlay figures.");
+    else if (!run.has_floorplan)
+        out += b.note_html(
+            "The data set has no floor plan: overlays draw the routes on the camera tour seen from "
+            "above.");
     for (const auto& key : run.plan_keys()) {
         const auto plans = run.plans_for(key);
         const PlanFile& first = *plans.front();
@@ -347,10 +356,12 @@ std::string navigation_section(const RunFolder& run, ReportBuilder& b) {
         figs += b.figure("route-" + key + "-reconstructed.png",
                          "The ideal route's frames fed through encoder and decoder.", case_thesis(key, 2),
                          ideal_path && run.has_model, "span");
-        figs += b.figure("overlay-" + key + ".png",
-                         "Floor plan with each planner's route as numbered frames in order; steps over 0.5 m in red, "
-                         "the ideal route dashed, start and goal marked.",
-                         "", run.has_poses && run.has_floorplan);
+        figs += b.figure(
+            "overlay-" + key + ".png",
+            std::string(run.has_floorplan ? "Floor plan" : "The camera tour seen from above") +
+                " with each planner's route as numbered frames in order; steps over 0.5 m in red, "
+                "the ideal route dashed, start and goal marked.",
+            "", run.has_poses);
         figs += b.figure("distdiff-" + key + ".png",
                          "Distance differences along the ideal route: neighbour distance minus the distance to a random "
                          "training frame, in image space (left) and latent space (right); zero marked. Negative means "

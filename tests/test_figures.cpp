@@ -1,6 +1,8 @@
 // Figure builders: every catalogue figure from a small synthetic run, determinism, goldens.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <set>
 
@@ -192,4 +194,94 @@ TEST_CASE("golden images for three figure types", "[figures][golden]") {
 TEST_CASE("bench render figures", "[.bench-figures]") {
     const nlohmann::json r = lm::cli::bench_render_figures(false);
     CHECK(r["grid_15x15"]["seconds"].get<double>() > 0);
+}
+
+TEST_CASE("loss axis leaves out a first-epoch outlier and says so", "[figures]") {
+    // The demo's shape: epoch 1 far above, then a slow fall.
+    std::vector<double> loss = {42431}, kl = {35171};
+    for (int e = 2; e <= 41; ++e) {
+        loss.push_back(6406 - (6406 - 5981) * (e - 2) / 39.0);
+        kl.push_back(30 + e);
+    }
+    const LossRange spiked = loss_y_range({loss});
+    REQUIRE(spiked.first_left_out);
+    CHECK(spiked.lo == Approx(5981));
+    CHECK(spiked.hi == Approx(6406));
+    // A first epoch that only continues the fall stays on the axis.
+    std::vector<double> smooth = loss;
+    smooth[0] = 6600;
+    CHECK_FALSE(loss_y_range({smooth}).first_left_out);
+    CHECK_FALSE(loss_y_range({{42431, 6000}}).first_left_out);  // too few epochs to tell
+
+    std::vector<EpochRow> history;
+    for (std::size_t i = 0; i < loss.size(); ++i)
+        history.push_back({int(i) + 1, loss[i], loss[i] - kl[i], kl[i], 1.0, {}});
+    FigureSpec f = loss_figure(history, false);
+    layout_figure(f);
+    for (const PanelSpec& p : f.panels) {
+        REQUIRE(p.y.max);
+        CHECK(p.y.hi < 7000);  // both panels: the spike is off the axis
+        CHECK(p.labels.size() == 1);
+    }
+    CHECK(f.panels[0].y.hi > 6406);
+    CHECK(f.note.find("Epoch 1 is left out") != std::string::npos);
+    CHECK(f.note.find("42431") != std::string::npos);
+    CHECK(loss_figure(history, true).note.empty());  // a log axis shows everything
+}
+
+TEST_CASE("latent map: one colour per planner, one dash per pair, every pair drawn", "[figures]") {
+    LatentMapInput in;
+    in.mu = MatrixRf::Random(30, 2);
+    for (const char* pair : {"case1", "case2"})
+        for (const char* method : {"straight", "gd-length"})
+            in.paths.push_back({method, pair, MatrixRf::Random(5, 2)});
+    const FigureSpec f = latent_map_figure(in);
+    const PanelSpec& p = f.panels.at(0);
+    std::vector<const LineSpec*> paths;
+    for (const LineSpec& l : p.lines)
+        if (l.marker_radius == 0 && l.width >= 1.5)
+            paths.push_back(&l);  // not the tour, not room dots
+    REQUIRE(paths.size() == 4);
+    auto same_colour = [](const LineSpec* a, const LineSpec* b) {
+        return to_hex(a->color) == to_hex(b->color);
+    };
+    CHECK_FALSE(same_colour(paths[0], paths[1]));  // straight vs gd-length, case1
+    CHECK(same_colour(paths[0], paths[2]));        // straight in both pairs
+    CHECK(paths[0]->dash != paths[2]->dash);       // ... told apart by the dash
+    CHECK(paths[1]->dash == paths[0]->dash);
+    int planners = 0, pairs = 0;
+    for (const LegendEntry& e : p.legend_extra) {
+        planners += e.label == "straight" || e.label == "gd-length";
+        pairs += e.label == "case1" || e.label == "case2";
+    }
+    CHECK(planners == 2);
+    CHECK(pairs == 2);
+}
+
+TEST_CASE("without a floor plan the tour seen from above is the map", "[figures]") {
+    std::vector<Vec2> tour;
+    for (int i = 0; i < 50; ++i) tour.push_back({3 * std::cos(i * 0.12), 2 * std::sin(i * 0.12)});
+    const FigureSpec f = trajectory_figure(tour);
+    const PanelSpec& p = f.panels.at(0);
+    std::vector<std::string> dots;
+    for (const ShapeSpec& s : p.shapes_below)
+        if (s.kind == ShapeKind::circle) dots.push_back(to_hex(s.fill));
+    REQUIRE(dots.size() == tour.size());
+    CHECK(dots.front() != dots.back());  // coloured by frame number
+    CHECK(std::any_of(p.labels.begin(), p.labels.end(),
+                      [](const LabelSpec& l) { return l.text == "1 m"; }));
+    CHECK(p.equal_aspect);
+
+    MapBase base;
+    base.tour = tour;
+    const FigureSpec overlay =
+        overlay_figure(base, {{"graph", {tour[0], tour[10], tour[40]}}}, {}, "routes");
+    REQUIRE(overlay.panels.size() == 1);
+    int tour_dots = 0, route_steps = 0;
+    for (const ShapeSpec& s : overlay.panels[0].shapes_below)
+        tour_dots += s.kind == ShapeKind::circle;
+    for (const ShapeSpec& s : overlay.panels[0].shapes)
+        route_steps += s.kind == ShapeKind::polyline && s.points.size() == 2;
+    CHECK(tour_dots == 50);
+    CHECK(route_steps >= 2);  // two route steps on top (plus the scale bar's strokes)
 }

@@ -91,7 +91,7 @@ TEST_CASE("figures --run skips what the data does not allow and rejects damaged 
     auto result = test::run_cli("figures --run " + (dir / "run").string());
     INFO(result.output);
     REQUIRE(result.exit_code == 0);
-    CHECK(result.output.find("skipped overlay-1-20.png: no floor plan") != std::string::npos);
+    CHECK(result.output.find("skipped overlay-1-20.png: no poses") != std::string::npos);
     CHECK_FALSE(fs::exists(dir / "run" / "figures" / "overlay-1-20.png"));
 
     write_file_atomic(dir / "run" / "plans" / "1-20-gd-energy.json", R"({"method": "gd-energy", "path": [[0, 0]], "route": ["x"]})");

@@ -37,7 +37,16 @@ struct EpochRow {
     double loss = 0, reconstruction = 0, kl = 0, seconds = 0;
     std::optional<double> temporal;  // time-contrastive part, drawn beside the KL when present
 };
+// A linear axis drawn over the rows from the second on when the first epoch's values lie so
+// far above them that the rest would fill less than a third of the axis (the first epoch's
+// loss is often many times the rest); the figure then says which values it left out.
 FigureSpec loss_figure(const std::vector<EpochRow>& history, bool log_y);
+struct LossRange {
+    bool first_left_out = false;  // when true, lo..hi is the range of the rows after the first
+    double lo = 0, hi = 0;
+};
+// `series`: one panel's curves, values in epoch order. requires: equal lengths.
+LossRange loss_y_range(const std::vector<std::vector<double>>& series);
 
 // grid-d<a><b>.png — thesis Fig 4.2, C.1, C.2, B.2.
 enum class GridMapping { inverse_cdf, raw };
@@ -77,6 +86,9 @@ FigureSpec architecture_figure(const std::vector<LayerSummary>& layers, const st
 
 // floorplan.png — thesis Fig 6.1.
 FigureSpec floorplan_figure(const FloorPlan& plan);
+// floorplan.png of a data set with poses but no floor plan: the tour's ground positions seen
+// from above, coloured by frame number, with a scale bar. requires: tour not empty.
+FigureSpec trajectory_figure(const std::vector<Vec2>& tour);
 
 // route-….png — thesis Fig 6.2–6.4: blocks of tiles (10 per row), each tile captioned.
 struct TileBlock {
@@ -107,12 +119,26 @@ struct PlannedRoute {
 };
 FigureSpec overlay_figure(const FloorPlan& plan, const std::vector<PlannedRoute>& routes, const std::vector<Vec2>& ideal,
                           const std::string& title, double jump_m = 0.5);
+// The map under the routes: the floor plan, or without one the tour seen from above (its
+// ground positions in frame order, as trajectory_figure draws them, paler).
+struct MapBase {
+    std::optional<FloorPlan> plan;
+    std::vector<Vec2> tour;  // used when plan is empty; requires: not empty then
+};
+FigureSpec overlay_figure(const MapBase& base, const std::vector<PlannedRoute>& routes,
+                          const std::vector<Vec2>& ideal, const std::string& title,
+                          double jump_m = 0.5);
 
 // latent-map.png — encoded frames in two dims (or the first two principal components).
+// A planned latent path on the map: one colour per planner, one dash per start/goal pair.
+struct LatentMapPath {
+    std::string method, pair;  // e.g. "gd-length", "case1"
+    MatrixRf path;             // N x latent
+};
 struct LatentMapInput {
     MatrixRf mu;                       // frames x latent
     std::vector<std::string> rooms;    // one per frame, or empty (then coloured by tour position)
-    std::vector<std::pair<std::string, MatrixRf>> paths;  // planned latent paths (method, N x latent)
+    std::vector<LatentMapPath> paths;  // every plan's path
     int dim_a = 0, dim_b = 1;
     bool pca = false;                  // project on the first two principal components instead
 };

@@ -53,6 +53,20 @@ Bounds plan_bounds(const FloorPlan& plan) {
     return b;
 }
 
+// A sequential colour (dark blue → teal → yellow) for colouring by tour position.
+Rgba sequential(double t) {
+    const Rgba stops[] = {
+        {48, 18, 99, 255}, {33, 102, 172, 255}, {0, 158, 115, 255}, {240, 200, 40, 255}};
+    t = std::clamp(t, 0.0, 1.0) * 3;
+    const int i = std::min(2, int(t));
+    const double u = t - i;
+    auto mix = [u](std::uint8_t a, std::uint8_t b) {
+        return std::uint8_t(std::lround(a + (b - a) * u));
+    };
+    return {mix(stops[i].r, stops[i + 1].r), mix(stops[i].g, stops[i + 1].g),
+            mix(stops[i].b, stops[i + 1].b), 255};
+}
+
 double nice_length(double target) {
     const double magnitude = std::pow(10.0, std::floor(std::log10(target)));
     double best = magnitude;
@@ -61,9 +75,8 @@ double nice_length(double target) {
     return best;
 }
 
-// Rooms filled and named, walls, doors, and a scale bar under the plan.
-void add_floorplan(PanelSpec& p, const FloorPlan& plan, bool names, bool corner_names, double fill_lightness) {
-    const Bounds b = plan_bounds(plan);
+// A map panel: equal aspect, no axes, the bounds padded, room below for the scale bar.
+void set_map_axes(PanelSpec& p, const Bounds& b) {
     const double w = b.x1 - b.x0, h = b.y1 - b.y0;
     p.equal_aspect = true;
     p.x.visible = p.y.visible = false;
@@ -75,6 +88,42 @@ void add_floorplan(PanelSpec& p, const FloorPlan& plan, bool names, bool corner_
     p.x.max = b.x1 + pad;
     p.y.min = b.y0 - pad - 0.09 * std::max(w, h);  // room for the scale bar
     p.y.max = b.y1 + pad;
+}
+
+// Scale bar: a 1-2-5 length near a fifth of the map's width, under it.
+void add_scale_bar(PanelSpec& p, const Bounds& b) {
+    const double w = b.x1 - b.x0, h = b.y1 - b.y0;
+    const double pad = 0.04 * std::max(w, h);
+    const double length = nice_length(std::max(w, 1e-6) / 5);
+    const double y = b.y0 - pad - 0.05 * std::max(w, h);
+    ShapeSpec bar;
+    bar.kind = ShapeKind::polyline;
+    bar.points = {{b.x0, y}, {b.x0 + length, y}};
+    bar.stroke = palette::k_ink;
+    bar.stroke_width = 3;
+    p.shapes.push_back(bar);
+    for (double x : {b.x0, b.x0 + length}) {
+        ShapeSpec tick;
+        tick.kind = ShapeKind::polyline;
+        tick.points = {{x, y - 0.015 * std::max(w, h)}, {x, y + 0.015 * std::max(w, h)}};
+        tick.stroke = palette::k_ink;
+        tick.stroke_width = 1.5;
+        p.shapes.push_back(tick);
+    }
+    LabelSpec scale;
+    scale.text = fixed(length, length < 1 ? 1 : 0) + " m";
+    scale.at = {b.x0 + length, y};
+    scale.offset_px = {8, 0};
+    scale.halign = HAlign::left;
+    scale.size = 11;
+    p.labels.push_back(scale);
+}
+
+// Rooms filled and named, walls, doors, and a scale bar under the plan.
+void add_floorplan(PanelSpec& p, const FloorPlan& plan, bool names, bool corner_names,
+                   double fill_lightness) {
+    const Bounds b = plan_bounds(plan);
+    set_map_axes(p, b);
     for (std::size_t i = 0; i < plan.rooms.size(); ++i) {
         const Room& room = plan.rooms[i];
         ShapeSpec s;
@@ -126,33 +175,74 @@ void add_floorplan(PanelSpec& p, const FloorPlan& plan, bool names, bool corner_
             }
             p.labels.push_back(l);
         }
-    // Scale bar: a 1-2-5 length near a fifth of the plan's width.
-    const double length = nice_length(std::max(w, 1e-6) / 5);
-    const double y = b.y0 - pad - 0.05 * std::max(w, h);
-    ShapeSpec bar;
-    bar.kind = ShapeKind::polyline;
-    bar.points = {{b.x0, y}, {b.x0 + length, y}};
-    bar.stroke = palette::k_ink;
-    bar.stroke_width = 3;
-    p.shapes.push_back(bar);
-    for (double x : {b.x0, b.x0 + length}) {
-        ShapeSpec tick;
-        tick.kind = ShapeKind::polyline;
-        tick.points = {{x, y - 0.015 * std::max(w, h)}, {x, y + 0.015 * std::max(w, h)}};
-        tick.stroke = palette::k_ink;
-        tick.stroke_width = 1.5;
-        p.shapes.push_back(tick);
+    add_scale_bar(p, b);
+}
+
+Bounds tour_bounds(const std::vector<Vec2>& tour) {
+    Bounds b;
+    for (const Vec2& v : tour) b.add(v.x, v.y);
+    if (b.empty()) return {0, 0, 1, 1};
+    // A tour along a line still gets a map a metre wide.
+    const double grow_x = std::max(0.0, 1 - (b.x1 - b.x0)) / 2,
+                 grow_y = std::max(0.0, 1 - (b.y1 - b.y0)) / 2;
+    return {b.x0 - grow_x, b.y0 - grow_y, b.x1 + grow_x, b.y1 + grow_y};
+}
+
+Bounds map_bounds(const MapBase& base) {
+    return base.plan ? plan_bounds(*base.plan) : tour_bounds(base.tour);
+}
+
+// The camera tour seen from above: a thin line in tour order under dots coloured by frame
+// number (dark blue at frame 1 to yellow at the last), lightened towards white by `lightness`.
+void add_tour(PanelSpec& p, const std::vector<Vec2>& tour, double lightness) {
+    set_map_axes(p, tour_bounds(tour));
+    ShapeSpec line;
+    line.kind = ShapeKind::polyline;
+    line.points = tour;
+    line.stroke = lighten(palette::k_muted, 0.5 + lightness / 2);
+    line.stroke_width = 1;
+    p.shapes_below.push_back(line);
+    for (std::size_t i = 0; i < tour.size(); ++i) {
+        ShapeSpec dot;
+        dot.kind = ShapeKind::circle;
+        dot.points = {tour[i]};
+        dot.radius_px = 2.2;
+        dot.fill =
+            lighten(sequential(tour.size() > 1 ? double(i) / (tour.size() - 1) : 0.0), lightness);
+        p.shapes_below.push_back(dot);
     }
-    LabelSpec scale;
-    scale.text = fixed(length, length < 1 ? 1 : 0) + " m";
-    scale.at = {b.x0 + length, y};
-    scale.offset_px = {8, 0};
-    scale.halign = HAlign::left;
-    scale.size = 11;
-    p.labels.push_back(scale);
+    if (lightness == 0) {  // the overlays' legends have no room; their note says it instead
+        p.legend_extra.push_back({"frame 1", sequential(0), LegendKind::marker});
+        p.legend_extra.push_back(
+            {"frame " + std::to_string(tour.size()), sequential(1), LegendKind::marker});
+    }
+    add_scale_bar(p, tour_bounds(tour));
+}
+
+void add_map(PanelSpec& p, const MapBase& base) {
+    if (base.plan)
+        add_floorplan(p, *base.plan, true, true, 0.85);
+    else
+        add_tour(p, base.tour, 0.45);
 }
 
 }  // namespace
+
+FigureSpec trajectory_figure(const std::vector<Vec2>& tour) {
+    LM_CHECK(!tour.empty(), "trajectory_figure needs the tour's positions");
+    FigureSpec f;
+    const Bounds b = tour_bounds(tour);
+    const double aspect = (b.y1 - b.y0) / std::max(b.x1 - b.x0, 1e-6);
+    f.width = 900;
+    f.height = int(std::clamp(760 * aspect + 120, 400.0, 1100.0));
+    f.title = "Camera tour seen from above (no floor plan)";
+    PanelSpec p;
+    add_tour(p, tour, 0.0);
+    p.legend = LegendPlace::below;
+    f.panels = {p};
+    f.note = "Dots: the camera's ground position at each frame, coloured by frame number.";
+    return f;
+}
 
 FigureSpec floorplan_figure(const FloorPlan& plan) {
     FigureSpec f;
@@ -171,12 +261,19 @@ FigureSpec floorplan_figure(const FloorPlan& plan) {
 
 FigureSpec overlay_figure(const FloorPlan& plan, const std::vector<PlannedRoute>& routes, const std::vector<Vec2>& ideal,
                           const std::string& title, double jump_m) {
+    MapBase base;
+    base.plan = plan;
+    return overlay_figure(base, routes, ideal, title, jump_m);
+}
+
+FigureSpec overlay_figure(const MapBase& base, const std::vector<PlannedRoute>& routes,
+                          const std::vector<Vec2>& ideal, const std::string& title, double jump_m) {
     FigureSpec f;
     f.title = title;
     const int n = std::max<int>(1, int(routes.size()));
     f.columns = std::min(n, 3);
     const int rows = (n + f.columns - 1) / f.columns;
-    const Bounds b = plan_bounds(plan);
+    const Bounds b = map_bounds(base);
     const double aspect = (b.y1 - b.y0) / std::max(b.x1 - b.x0, 1e-6);
     const double cell_w = f.columns == 1 ? 820 : 520;
     f.width = int(cell_w * f.columns + 40);
@@ -184,7 +281,7 @@ FigureSpec overlay_figure(const FloorPlan& plan, const std::vector<PlannedRoute>
     for (const PlannedRoute& route : routes) {
         PanelSpec p;
         p.title = route.method;
-        add_floorplan(p, plan, true, true, 0.85);
+        add_map(p, base);
         if (ideal.size() >= 2) {
             LineSpec l;
             l.points = ideal;
@@ -274,19 +371,60 @@ FigureSpec overlay_figure(const FloorPlan& plan, const std::vector<PlannedRoute>
         f.panels.push_back(std::move(p));
     }
     f.note = "Numbers: position of the point in the route (1 = start); a number is shown once per run of repeated frames.";
+    if (!base.plan) f.note += " Pale dots: the tour, dark blue at frame 1 to yellow at the last.";
     return f;
 }
 
 namespace {
-// A sequential colour (dark blue → teal → yellow) for colouring by tour position.
-Rgba sequential(double t) {
-    const Rgba stops[] = {{48, 18, 99, 255}, {33, 102, 172, 255}, {0, 158, 115, 255}, {240, 200, 40, 255}};
-    t = std::clamp(t, 0.0, 1.0) * 3;
-    const int i = std::min(2, int(t));
-    const double u = t - i;
-    auto mix = [u](std::uint8_t a, std::uint8_t b) { return std::uint8_t(std::lround(a + (b - a) * u)); };
-    return {mix(stops[i].r, stops[i + 1].r), mix(stops[i].g, stops[i + 1].g), mix(stops[i].b, stops[i + 1].b), 255};
+
+// Planned paths over the latent map: the colour names the planner (legend), the dash the pair
+// (legend when there is more than one pair); start and goal dots in the path's colour.
+template <typename Project>
+void add_latent_paths(PanelSpec& p, const std::vector<LatentMapPath>& paths,
+                      const Project& project) {
+    const std::vector<std::vector<double>> dashes = {{}, {8, 4}, {2, 3}, {10, 3, 2, 3}, {4, 4}};
+    std::vector<std::string> methods, pairs;
+    auto index_of = [](std::vector<std::string>& names, const std::string& name) {
+        const auto it = std::find(names.begin(), names.end(), name);
+        if (it != names.end()) return std::size_t(it - names.begin());
+        names.push_back(name);
+        return names.size() - 1;
+    };
+    std::vector<bool> named;
+    for (const LatentMapPath& path : paths) {
+        const std::size_t m = index_of(methods, path.method), q = index_of(pairs, path.pair);
+        LineSpec s;
+        s.points = project(path.path);
+        s.color = palette::category(m);
+        // Later planners draw thinner, so a path equal to an earlier one shows as a core in it.
+        s.width = std::max(1.6, 4.2 - 0.8 * double(m));
+        s.dash = dashes[q % dashes.size()];
+        named.resize(methods.size(), false);
+        if (!named[m]) {
+            p.legend_extra.push_back({path.method, s.color, LegendKind::line});
+            named[m] = true;
+        }
+        p.lines.push_back(s);
+        if (s.points.empty()) continue;
+        for (const Vec2& end : {s.points.front(), s.points.back()}) {
+            ShapeSpec dot;
+            dot.kind = ShapeKind::circle;
+            dot.points = {end};
+            dot.radius_px = 5;
+            dot.fill = s.color;
+            dot.stroke = palette::k_white;
+            dot.stroke_width = 1;
+            p.shapes.push_back(dot);
+        }
+    }
+    if (pairs.size() > 1)
+        for (std::size_t q = 0; q < pairs.size(); ++q)
+            p.legend_extra.push_back({pairs[q], palette::k_ink, LegendKind::dashed,
+                                      dashes[q % dashes.size()].empty()
+                                          ? std::vector<double>{40, 1}
+                                          : dashes[q % dashes.size()]});
 }
+
 }  // namespace
 
 FigureSpec latent_map_figure(const LatentMapInput& in) {
@@ -349,7 +487,9 @@ FigureSpec latent_map_figure(const LatentMapInput& in) {
             LineSpec s;
             s.width = 0;
             s.marker_radius = 3;
-            s.color = palette::category(index);
+            // Pale under planned paths, which use the same colours at full strength.
+            s.color = in.paths.empty() ? palette::category(index)
+                                       : lighten(palette::category(index), 0.55);
             s.legend = name.empty() ? "(no room)" : name;
             for (std::size_t i = 0; i < points.size(); ++i)
                 if (in.rooms[i] == name) s.points.push_back(points[i]);
@@ -367,30 +507,14 @@ FigureSpec latent_map_figure(const LatentMapInput& in) {
         p.legend_extra.push_back({"frame 1", sequential(0), LegendKind::marker});
         p.legend_extra.push_back({"frame " + std::to_string(points.size()), sequential(1), LegendKind::marker});
     }
-    const std::vector<std::vector<double>> dashes = {{}, {8, 4}, {2, 3}, {10, 3, 2, 3}, {4, 4}};
-    for (std::size_t i = 0; i < in.paths.size(); ++i) {
-        LineSpec s;
-        s.points = project(in.paths[i].second);
-        s.color = palette::k_ink;
-        s.width = 2;
-        s.dash = dashes[i % dashes.size()];
-        s.legend = in.paths[i].first;
-        p.lines.push_back(s);
-        if (!s.points.empty()) {
-            ShapeSpec a, b;
-            a.kind = b.kind = ShapeKind::circle;
-            a.points = {s.points.front()};
-            b.points = {s.points.back()};
-            a.radius_px = b.radius_px = 5;
-            a.fill = b.fill = palette::k_ink;
-            a.stroke = b.stroke = palette::k_white;
-            a.stroke_width = b.stroke_width = 1;
-            p.shapes.push_back(a);
-            p.shapes.push_back(b);
-        }
-    }
+    add_latent_paths(p, in.paths, project);
     p.legend = LegendPlace::outside_right;
-    f.note = "Grey line: tour order." + std::string(in.paths.empty() ? "" : " Black lines: planned latent paths (dots at start and goal).");
+    f.note =
+        "Grey line: tour order." +
+        std::string(in.paths.empty()
+                        ? ""
+                        : " Coloured lines: planned latent paths, one colour per planner and one "
+                          "dash per start/goal pair (dots at start and goal).");
     f.panels = {p};
     return f;
 }

@@ -96,6 +96,48 @@ PanelSpec tile_grid_panel(const std::vector<Image8>& tiles, int columns, const T
 
 // ---- loss ----------------------------------------------------------------------------------
 
+LossRange loss_y_range(const std::vector<std::vector<double>>& series) {
+    LossRange r;
+    double first = -1e300, lo = 1e300, hi = -1e300;
+    for (const auto& values : series) {
+        if (values.size() < 3) return r;  // too few epochs to call one an outlier
+        first = std::max(first, values.front());
+        for (std::size_t i = 1; i < values.size(); ++i)
+            lo = std::min(lo, values[i]), hi = std::max(hi, values[i]);
+    }
+    if (series.empty()) return r;
+    // Axis from min(lo, first-epoch minimum) to first: the rest spans (hi - lo) of it.
+    double first_low = lo;
+    for (const auto& values : series) first_low = std::min(first_low, values.front());
+    const double spread = std::max(hi - lo, 1e-9 * std::max(1.0, std::fabs(hi)));
+    if (first - first_low > 3 * spread && first > hi) {
+        r.first_left_out = true;
+        r.lo = lo;
+        r.hi = hi;
+    }
+    return r;
+}
+
+namespace {
+// Fixes a panel's y axis to the rows after the first, with a little room around them.
+void leave_out_first(PanelSpec& p, const LossRange& r) {
+    const double pad = 0.06 * std::max(r.hi - r.lo, 1e-9);
+    p.y.min = r.lo - pad;
+    p.y.max = r.hi + pad;
+    p.y.nice_limits = false;
+    LabelSpec l;
+    l.text = "epoch 1 above the axis";
+    l.at = {p.lines.front().points.front().x, *p.y.max};
+    l.offset_px = {4, 4};
+    l.halign = HAlign::left;
+    l.valign = VAlign::top;
+    l.size = 10;
+    l.color = palette::k_muted;
+    l.background = with_alpha(palette::k_white, 0.8);
+    p.labels.push_back(l);
+}
+}  // namespace
+
 FigureSpec loss_figure(const std::vector<EpochRow>& history, bool log_y) {
     FigureSpec f;
     f.width = 1100;
@@ -134,6 +176,24 @@ FigureSpec loss_figure(const std::vector<EpochRow>& history, bool log_y) {
     if (!temporal.points.empty()) {
         right.title = "KL divergence and temporal term";
         right.lines.push_back(temporal);
+    }
+    std::vector<std::string> left_out;
+    for (PanelSpec* p : {&left, &right}) {
+        std::vector<std::vector<double>> values;
+        for (const LineSpec& l : p->lines) {
+            values.emplace_back();
+            for (const Vec2& v : l.points) values.back().push_back(v.y);
+        }
+        const LossRange range = log_y ? LossRange{} : loss_y_range(values);
+        if (!range.first_left_out) continue;
+        leave_out_first(*p, range);
+        for (const LineSpec& l : p->lines)
+            left_out.push_back(l.legend + " " + fixed(l.points.front().y, 0));
+    }
+    if (!left_out.empty()) {
+        f.note = "Epoch 1 is left out of the y axes (";
+        for (std::size_t i = 0; i < left_out.size(); ++i) f.note += (i ? ", " : "") + left_out[i];
+        f.note += " nats) so that the later epochs can be read.";
     }
     f.panels = {left, right};
     return f;

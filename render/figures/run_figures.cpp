@@ -145,7 +145,13 @@ std::vector<FigureOutcome> render_run_figures(const RunFigureInputs& in, const s
              return reconstructions_figure(real, in.decoder->decode(mu), numbers, in.shape);
          });
     emit("architecture.png", in.layers.empty() ? "no model description" : "", [&] { return architecture_figure(in.layers, in.input_shape); });
-    emit("floorplan.png", in.floorplan ? "" : "no floor plan (floorplan.json)", [&] { return floorplan_figure(*in.floorplan); });
+    // Without a floor plan, the tour's ground positions are the map (floorplan.png and overlays).
+    MapBase map;
+    map.plan = in.floorplan;
+    for (const auto& pose : in.poses) map.tour.push_back({pose.x, pose.y});
+    const bool has_map = map.plan || !map.tour.empty();
+    emit("floorplan.png", has_map ? "" : "no floor plan (floorplan.json) and no poses",
+         [&] { return map.plan ? floorplan_figure(*map.plan) : trajectory_figure(map.tour); });
 
     // Plans, grouped by case.
     std::vector<std::string> cases;
@@ -188,8 +194,7 @@ std::vector<FigureOutcome> render_run_figures(const RunFigureInputs& in, const s
         emit("neighbours-latent-" + name + ".png", first.route_latent.empty() ? "no neighbour distances in the plan" : "", [&] {
             return neighbours_latent_figure(first.route_latent, first.ideal_latent, "Neighbour distances in latent space, " + name + " (" + first.method + ")");
         });
-        const bool poses_ok = !in.poses.empty() && in.floorplan;
-        emit("overlay-" + name + ".png", !in.floorplan ? "no floor plan" : in.poses.empty() ? "no poses" : "", [&] {
+        emit("overlay-" + name + ".png", in.poses.empty() ? "no poses" : "", [&] {
             std::map<int, Vec2> where;
             for (const auto& pose : in.poses) where[pose.frame] = {pose.x, pose.y};
             auto positions = [&](const std::vector<int>& route) {
@@ -199,10 +204,13 @@ std::vector<FigureOutcome> render_run_figures(const RunFigureInputs& in, const s
                 return v;
             };
             std::vector<PlannedRoute> routes;
-            for (const PlanFigureData* p : plans) routes.push_back({p->method, positions(p->route)});
-            return overlay_figure(*in.floorplan, routes, positions(first.ideal_route), "Routes for " + name + " on the floor plan");
+            for (const PlanFigureData* p : plans)
+                routes.push_back({p->method, positions(p->route)});
+            const std::string on =
+                map.plan ? " on the floor plan" : " on the camera tour seen from above";
+            return overlay_figure(map, routes, positions(first.ideal_route),
+                                  "Routes for " + name + on);
         });
-        (void)poses_ok;
         std::vector<ConvergenceSeries> series;
         for (const PlanFigureData* p : plans)
             if (!p->history_length.empty() || !p->history_energy.empty()) series.push_back({p->method, p->history_length, p->history_energy});
@@ -215,11 +223,14 @@ std::vector<FigureOutcome> render_run_figures(const RunFigureInputs& in, const s
         LatentMapInput m;
         m.mu = in.latent_mu;
         m.pca = in.latent_mu.cols() > 2;
-        if (in.poses.size() == std::size_t(in.latent_mu.rows()))
+        const bool any_room = std::any_of(in.poses.begin(), in.poses.end(),
+                                          [](const Pose& p) { return !p.room.empty(); });
+        if (any_room && in.poses.size() == std::size_t(in.latent_mu.rows()))
             for (const auto& pose : in.poses) m.rooms.push_back(pose.room);
-        if (!cases.empty())
-            for (const PlanFigureData* p : by_case[cases.front()])
-                if (p->path.cols() == in.latent_mu.cols()) m.paths.push_back({p->method + " (" + cases.front() + ")", p->path});
+        for (const std::string& name : cases)
+            for (const PlanFigureData* p : by_case[name])
+                if (p->path.cols() == in.latent_mu.cols())
+                    m.paths.push_back({p->method, name, p->path});
         return latent_map_figure(m);
     });
     emit("benchmark.png", in.benchmark.empty() ? "no benchmark (benchmark.json)" : "", [&] { return benchmark_figure(in.benchmark); });
