@@ -14,47 +14,6 @@ namespace lm {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-MatrixRf read_latent_means(const fs::path& file) {
-    std::istringstream in(read_file(file));
-    std::string line;
-    int number = 0;
-    int k = 0;
-    std::vector<std::vector<float>> rows;
-    while (std::getline(in, line)) {
-        ++number;
-        if (!line.empty() && line.back() == '\r') line.pop_back();
-        if (line.empty()) continue;
-        std::vector<std::string> cells;
-        std::stringstream ss(line);
-        std::string cell;
-        while (std::getline(ss, cell, ',')) cells.push_back(cell);
-        const std::string where = file.string() + ":" + std::to_string(number);
-        if (number == 1) {
-            if (cells.size() < 3 || cells[0] != "frame" || (cells.size() - 1) % 2 != 0 || cells[1] != "mu_1")
-                throw_input_error(where, "expected the header 'frame,mu_1..mu_k,logvar_1..logvar_k'");
-            k = int(cells.size() - 1) / 2;
-            continue;
-        }
-        if (int(cells.size()) != 2 * k + 1) throw_input_error(where, "expected " + std::to_string(2 * k + 1) + " comma-separated values");
-        std::vector<float> mu(k);
-        for (int j = 0; j < k; ++j) {
-            try {
-                std::size_t used = 0;
-                mu[j] = std::stof(cells[1 + j], &used);
-                if (used != cells[1 + j].size()) throw std::invalid_argument("trailing");
-            } catch (const std::exception&) {
-                throw_input_error(where, "expected a number, found '" + cells[1 + j] + "'");
-            }
-        }
-        rows.push_back(std::move(mu));
-    }
-    if (k == 0) throw_input_error(file.string(), "expected a header line and one row per frame");
-    MatrixRf out(rows.size(), k);
-    for (std::size_t i = 0; i < rows.size(); ++i)
-        for (int j = 0; j < k; ++j) out(i, j) = rows[i][j];
-    return out;
-}
-
 namespace {
 
 // ablation.json's houses as figure panels: each row's label, success and SPLs.
@@ -188,7 +147,7 @@ std::unique_ptr<FiguresRun> load_figures_run(const fs::path& dir) {
         const VaeConfig c = vae_config_from_json(run.config["model"], (dir / "config.json").string() + ": model");
         in.shape = {c.width, c.height, c.channels};
     }
-    if (fs::exists(dir / "latent.csv")) in.latent_mu = read_latent_means(dir / "latent.csv");
+    in.latent_mu = run.latent_mu;
 
     if (run.data_found) {
         // Frames at the model's size, read as PNG (what `house` and `frames` write).

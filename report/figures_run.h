@@ -12,6 +12,7 @@
 
 #include "core/model/vae.h"
 #include "render/figures/run_figures.h"
+#include "report/run_folder.h"  // read_latent_means
 
 namespace lm {
 
@@ -23,9 +24,6 @@ struct FiguresRun {
 };
 
 std::unique_ptr<FiguresRun> load_figures_run(const std::filesystem::path& run);
-
-// RUN/latent.csv → means (frames x k). throws InputError naming the file and line.
-MatrixRf read_latent_means(const std::filesystem::path& file);
 
 // One plan file's JSON → figure data. throws InputError "<file>: field '<f>': expected …".
 PlanFigureData plan_figure_data(const nlohmann::json& plan, const std::string& key, const std::string& file);

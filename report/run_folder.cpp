@@ -3,6 +3,7 @@
 #include "report/ablation.h"
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 
 #include "core/common/error.h"
@@ -35,15 +36,20 @@ std::vector<std::string> lines_of(const std::string& text) {
     return out;
 }
 
-double parse_double(const std::string& text, const std::string& where) {
+// A finite number in a CSV cell; "nan" and "inf" are refused like any other non-number.
+double parse_double(const std::string& text, const std::string& where, const std::string& field) {
+    double value = 0;
     try {
         size_t used = 0;
-        const double value = std::stod(text, &used);
+        value = std::stod(text, &used);
         if (used != text.size()) throw std::invalid_argument(text);
-        return value;
     } catch (const std::exception&) {
-        throw_input_error(where, "expected a number, found '" + text + "'");
+        value = std::nan("");
     }
+    if (!std::isfinite(value))
+        throw_input_error(where,
+                          "field '" + field + "': expected a finite number, found '" + text + "'");
+    return value;
 }
 
 std::vector<HistoryRow> read_history(const fs::path& file, bool& cumulative) {
@@ -59,12 +65,12 @@ std::vector<HistoryRow> read_history(const fs::path& file, bool& cumulative) {
         const auto cells = split(lines[i], ',');
         if (cells.size() != columns) throw_input_error(where, "expected " + std::to_string(columns) + " comma-separated values");
         HistoryRow row;
-        row.epoch = static_cast<int>(parse_double(cells[0], where));
-        row.loss = parse_double(cells[1], where);
-        row.reconstruction = parse_double(cells[2], where);
-        row.kl = parse_double(cells[3], where);
-        row.seconds = parse_double(cells[4], where);
-        if (temporal) row.temporal = parse_double(cells[5], where);
+        row.epoch = static_cast<int>(parse_double(cells[0], where, "epoch"));
+        row.loss = parse_double(cells[1], where, "loss");
+        row.reconstruction = parse_double(cells[2], where, "reconstruction");
+        row.kl = parse_double(cells[3], where, "kl");
+        row.seconds = parse_double(cells[4], where, "seconds");
+        if (temporal) row.temporal = parse_double(cells[5], where, "temporal");
         rows.push_back(row);
     }
     // The schema does not say whether "seconds" is per epoch or a clock; a column that rises
@@ -73,6 +79,157 @@ std::vector<HistoryRow> read_history(const fs::path& file, bool& cumulative) {
     for (size_t i = 1; i < rows.size() && cumulative; ++i) cumulative = rows[i].seconds > rows[i - 1].seconds;
     if (cumulative) cumulative = rows.back().seconds > 1.9 * rows.front().seconds;
     return rows;
+}
+
+enum class Kind { number, integer, boolean, string, numbers, strings };
+
+bool has_kind(const nlohmann::json& v, Kind kind) {
+    auto all = [&](auto test) { return v.is_array() && std::all_of(v.begin(), v.end(), test); };
+    switch (kind) {
+        case Kind::number:
+            return v.is_number();
+        case Kind::integer:
+            return v.is_number_integer();
+        case Kind::boolean:
+            return v.is_boolean();
+        case Kind::string:
+            return v.is_string();
+        case Kind::numbers:
+            return all([](const nlohmann::json& x) { return x.is_number() || x.is_null(); });
+        case Kind::strings:
+            return all([](const nlohmann::json& x) { return x.is_string(); });
+    }
+    return false;
+}
+
+const char* kind_text(Kind kind) {
+    switch (kind) {
+        case Kind::number:
+            return "a number";
+        case Kind::integer:
+            return "an integer";
+        case Kind::boolean:
+            return "true or false";
+        case Kind::string:
+            return "a string";
+        case Kind::numbers:
+            return "an array of numbers";
+        case Kind::strings:
+            return "an array of strings";
+    }
+    return "";
+}
+
+// Each listed member of `object`, when present and not null, has its kind; else InputError
+// "<file>: field '<prefix><key>': expected <kind>, found <json>".
+void check_fields(const nlohmann::json& object,
+                  const std::vector<std::pair<const char*, Kind>>& fields, const fs::path& file,
+                  const std::string& prefix) {
+    if (!object.is_object())
+        throw_input_error(file.string() + ": field '" + prefix + "'", "expected an object");
+    for (const auto& [key, kind] : fields) {
+        const auto it = object.find(key);
+        if (it == object.end() || it->is_null() || has_kind(*it, kind)) continue;
+        std::string found = it->dump();
+        if (found.size() > 40) found = found.substr(0, 37) + "...";
+        throw_input_error(file.string(), "field '" + prefix + key + "': expected " +
+                                             kind_text(kind) + ", found " + found);
+    }
+}
+
+void check_plan_types(const nlohmann::json& plan, const fs::path& file) {
+    check_fields(plan,
+                 {{"seconds", Kind::number},
+                  {"sweeps", Kind::integer},
+                  {"case", Kind::string},
+                  {"similarity", Kind::string},
+                  {"ideal_source", Kind::string}},
+                 file, "");
+    if (!plan.contains("metrics")) return;
+    check_fields(plan["metrics"],
+                 {{"distinct_frames", Kind::integer},
+                  {"distinct_ideal", Kind::integer},
+                  {"distinct_sampled", Kind::integer},
+                  {"distinct_ratio", Kind::number},
+                  {"distinct_rooms", Kind::integer},
+                  {"rooms", Kind::strings},
+                  {"step_m", Kind::numbers},
+                  {"heading_deg", Kind::numbers},
+                  {"max_step_m", Kind::number},
+                  {"max_heading_deg", Kind::number},
+                  {"followable", Kind::boolean},
+                  {"shortest_m", Kind::number},
+                  {"spl", Kind::number},
+                  {"length_m", Kind::number},
+                  {"ideal_length_m", Kind::number},
+                  {"length_ratio", Kind::number},
+                  {"tour_m", Kind::number}},
+                 file, "metrics.");
+}
+
+void check_benchmark_types(const nlohmann::json& bench, const fs::path& file) {
+    check_fields(bench,
+                 {{"pairs", Kind::integer},
+                  {"seed", Kind::integer},
+                  {"points", Kind::integer},
+                  {"similarity", Kind::string},
+                  {"shortcut_pairs", Kind::integer},
+                  {"shortcut_pair_ratio", Kind::number}},
+                 file, "");
+    const std::vector<std::pair<const char*, Kind>> planner = {
+        {"method", Kind::string},
+        {"followable_rate", Kind::number},
+        {"spl", Kind::number},
+        {"success_shortcut", Kind::number},
+        {"spl_shortcut", Kind::number},
+        {"median_distinct_ratio", Kind::number},
+        {"median_max_step_m", Kind::number},
+        {"median_length_ratio", Kind::number},
+        {"ms_per_plan", Kind::number},
+        {"failures", Kind::integer},
+        {"success", Kind::number}};
+    for (std::size_t i = 0; i < bench["planners"].size(); ++i)
+        check_fields(bench["planners"][i], planner, file, "planners[" + std::to_string(i) + "].");
+    if (!bench.contains("novel") || bench["novel"].is_null()) return;
+    const auto& novel = bench["novel"];
+    check_fields(novel,
+                 {{"views", Kind::integer},
+                  {"localisable", Kind::integer},
+                  {"localised", Kind::integer},
+                  {"localisation_rate", Kind::number},
+                  {"pairs", Kind::integer},
+                  {"seed", Kind::integer},
+                  {"localise", Kind::string}},
+                 file, "novel.");
+    if (novel.contains("planners") && novel["planners"].is_array())
+        for (std::size_t i = 0; i < novel["planners"].size(); ++i)
+            check_fields(novel["planners"][i], planner, file,
+                         "novel.planners[" + std::to_string(i) + "].");
+}
+
+void check_config_types(const nlohmann::json& config, const fs::path& file) {
+    check_fields(config,
+                 {{"data", Kind::string},
+                  {"data_hash", Kind::string},
+                  {"frames", Kind::integer},
+                  {"seed", Kind::integer},
+                  {"epochs", Kind::integer},
+                  {"batch", Kind::integer},
+                  {"optimizer", Kind::string},
+                  {"lr", Kind::number},
+                  {"decay", Kind::number},
+                  {"threads", Kind::integer}},
+                 file, "");
+    if (config.contains("model"))
+        check_fields(config["model"],
+                     {{"latent", Kind::integer},
+                      {"width", Kind::integer},
+                      {"height", Kind::integer},
+                      {"channels", Kind::integer},
+                      {"filters", Kind::integer},
+                      {"hidden", Kind::integer},
+                      {"dropout", Kind::number}},
+                     file, "model.");
 }
 
 bool key_less(const std::string& a, const std::string& b) {
@@ -93,6 +250,7 @@ PlanFile read_plan(const fs::path& file) {
     if (!j.contains("from") || !j["from"].is_number_integer()) throw_input_error(where + ": from", "expected a frame number");
     if (!j.contains("to") || !j["to"].is_number_integer()) throw_input_error(where + ": to", "expected a frame number");
     if (j.contains("metrics") && !j["metrics"].is_object()) throw_input_error(where + ": metrics", "expected an object");
+    check_plan_types(j, file);
     plan.method = j["method"].get<std::string>();
     plan.from = j["from"].get<int>();
     plan.to = j["to"].get<int>();
@@ -104,6 +262,31 @@ PlanFile read_plan(const fs::path& file) {
 }
 
 }  // namespace
+
+MatrixRf read_latent_means(const fs::path& file) {
+    const auto lines = lines_of(read_file(file));
+    if (lines.empty())
+        throw_input_error(file.string(), "expected a header line and one row per frame");
+    const auto header = split(lines[0], ',');
+    if (header.size() < 3 || header[0] != "frame" || (header.size() - 1) % 2 != 0 ||
+        header[1] != "mu_1")
+        throw_input_error(file.string() + ":1",
+                          "expected the header 'frame,mu_1..mu_k,logvar_1..logvar_k'");
+    const std::size_t k = (header.size() - 1) / 2;
+    MatrixRf out(lines.size() - 1, Eigen::Index(k));
+    for (std::size_t i = 1; i < lines.size(); ++i) {
+        const std::string where = file.string() + ":" + std::to_string(i + 1);
+        const auto cells = split(lines[i], ',');
+        if (cells.size() != 2 * k + 1)
+            throw_input_error(where,
+                              "expected " + std::to_string(2 * k + 1) + " comma-separated values");
+        for (std::size_t j = 1; j < cells.size(); ++j) {
+            const double v = parse_double(cells[j], where, header[j]);
+            if (j <= k) out(Eigen::Index(i - 1), Eigen::Index(j - 1)) = float(v);
+        }
+    }
+    return out;
+}
 
 int case_index(const std::string& key) {
     if (key == "case1") return 1;
@@ -154,9 +337,13 @@ double RunFolder::training_seconds() const {
     return total;
 }
 
-RunFolder read_run_folder(const fs::path& dir) {
+RunFolder read_run_folder(const fs::path& dir, bool config_required) {
     std::error_code ec;
     if (!fs::is_directory(dir, ec)) throw_input_error(dir.string(), "expected a run folder");
+    if (config_required && !fs::exists(dir / "config.json", ec))
+        throw_input_error(
+            dir.string(),
+            "not a run folder (no config.json; expected a folder written by latentmap train)");
     RunFolder run;
     run.dir = dir;
     run.name = fs::weakly_canonical(dir, ec).filename().string();
@@ -166,6 +353,7 @@ RunFolder read_run_folder(const fs::path& dir) {
         run.config = read_json(dir / "config.json");
         if (!run.config.is_object()) throw_input_error((dir / "config.json").string(), "expected a JSON object");
         check_run_format(run.config, dir / "config.json");
+        check_config_types(run.config, dir / "config.json");
         run.has_config = true;
     } else {
         run.config = nlohmann::json::object();
@@ -175,15 +363,10 @@ RunFolder read_run_folder(const fs::path& dir) {
         run.has_history = true;
     }
     if (fs::exists(dir / "latent.csv")) {
-        const fs::path file = dir / "latent.csv";
-        const auto lines = lines_of(read_file(file));
-        if (lines.empty()) throw_input_error(file.string(), "expected a header line 'frame,mu_1..,logvar_1..'");
-        const auto header = split(lines[0], ',');
-        if (header.size() < 3 || header[0] != "frame" || (header.size() - 1) % 2 != 0 || header[1] != "mu_1")
-            throw_input_error(file.string() + ":1", "expected the header 'frame,mu_1..mu_k,logvar_1..logvar_k'");
+        run.latent_mu = read_latent_means(dir / "latent.csv");
         run.has_latent = true;
-        run.latent_dims = static_cast<int>((header.size() - 1) / 2);
-        run.latent_rows = static_cast<int>(lines.size()) - 1;
+        run.latent_dims = static_cast<int>(run.latent_mu.cols());
+        run.latent_rows = static_cast<int>(run.latent_mu.rows());
     }
     run.has_model = fs::exists(dir / "model.lmv");
 
@@ -204,6 +387,7 @@ RunFolder read_run_folder(const fs::path& dir) {
         run.benchmark = read_json(file);
         if (!run.benchmark->is_object() || !run.benchmark->contains("planners") || !(*run.benchmark)["planners"].is_array())
             throw_input_error(file.string() + ": planners", "expected an array of planner results");
+        check_benchmark_types(*run.benchmark, file);
     }
 
     if (run.config.contains("data") && run.config["data"].is_string()) {
@@ -212,7 +396,13 @@ RunFolder read_run_folder(const fs::path& dir) {
         run.data_found = fs::is_directory(run.data_dir, ec);
     }
     if (run.data_found) {
-        if (fs::exists(run.data_dir / "dataset.json")) run.provenance = read_json(run.data_dir / "dataset.json");
+        if (fs::exists(run.data_dir / "dataset.json")) {
+            run.provenance = read_json(run.data_dir / "dataset.json");
+            check_fields(
+                run.provenance,
+                {{"size", Kind::integer}, {"count", Kind::integer}, {"revision", Kind::string}},
+                run.data_dir / "dataset.json", "");
+        }
         run.has_floorplan = fs::exists(run.data_dir / "floorplan.json");
         run.has_poses = fs::exists(run.data_dir / "poses.csv");
         if (fs::is_directory(run.data_dir / "frames")) {

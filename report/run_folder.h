@@ -1,7 +1,8 @@
 // A run folder read for reporting (docs/design.md "Run folder"; schemas in the CLI docs):
 // config.json, history.csv, latent.csv, model.lmv, plans/*.json, benchmark.json, figures/*.png
-// and the data set folder that config.json names. Every file is optional; a file that exists
-// but is malformed throws InputError naming it. Nothing here renders or writes.
+// and the data set folder that config.json names. config.json marks a run folder; every other
+// file is optional; a file that exists but is malformed throws InputError naming it. This is
+// the one reader of these files. Nothing here renders or writes.
 #pragma once
 
 #include <filesystem>
@@ -10,6 +11,8 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+
+#include "core/nav/latent_decoder.h"  // MatrixRf
 
 namespace lm {
 
@@ -37,6 +40,7 @@ struct RunFolder {
     bool history_cumulative = false;  // seconds column grows like a clock rather than per epoch
     bool has_latent = false;
     int latent_dims = 0, latent_rows = 0;
+    MatrixRf latent_mu;  // latent.csv means, frames x latent_dims
     bool has_model = false;
     std::vector<PlanFile> plans;  // ordered: thesis cases first, then natural order
     std::optional<nlohmann::json> benchmark;
@@ -59,8 +63,14 @@ struct RunFolder {
     double training_seconds() const;
 };
 
-// throws InputError: RUN is not a folder, or one of its files is malformed (naming it).
-RunFolder read_run_folder(const std::filesystem::path& dir);
+// throws InputError: RUN is not a folder, has no config.json (when config_required), or one
+// of its files is malformed: a bad line, a non-finite number in a CSV, a JSON field of the
+// wrong type (naming the file, the field and the line where there is one).
+RunFolder read_run_folder(const std::filesystem::path& dir, bool config_required = true);
+
+// RUN/latent.csv -> the means (frames x k); every value must be a finite number.
+// throws InputError naming the file, the line and the column.
+MatrixRf read_latent_means(const std::filesystem::path& file);
 
 // Thesis wording and figure numbers of the three cases ("" / 0 for other keys).
 std::string case_title(const std::string& key);

@@ -87,6 +87,13 @@ Dataset load_dataset(const fs::path& folder, int size) {
     if (!fs::is_directory(frames_folder, ec))
         throw_input_error(frames_folder.string(), "no frames folder (expected DATA/frames/000001.png …)");
     const auto files = list_image_files(frames_folder);
+    const double bytes = double(files.size()) * 3 * size * size * sizeof(float);
+    if (bytes > k_max_dataset_bytes)
+        throw_input_error(folder.string(),
+                          std::to_string(files.size()) + " frames at " + std::to_string(size) +
+                              "x" + std::to_string(size) + " need " +
+                              std::to_string(int(std::ceil(bytes / (1 << 30)))) +
+                              " GiB in memory, more than the 8 GiB bound (use a smaller --size)");
 
     Dataset data;
     data.folder = fs::absolute(folder);

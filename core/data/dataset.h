@@ -49,7 +49,9 @@ void check_jpeg_complete(std::string_view bytes, const std::filesystem::path& fi
 Image load_image(const std::filesystem::path& file, int width, int height);
 
 // Loads DATA at size x size x 3. throws InputError naming the file on: missing or empty
-// frames folder, an unreadable or non-image file, frames of mixed sizes, bad poses/floor plan.
+// frames folder, an unreadable or non-image file, frames of mixed sizes, bad poses/floor plan,
+// frames that would take more than k_max_dataset_bytes as floats.
+constexpr double k_max_dataset_bytes = 8.0 * (1 << 30);
 Dataset load_dataset(const std::filesystem::path& folder, int size);
 
 }  // namespace lm

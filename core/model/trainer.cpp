@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +13,7 @@
 #include <optional>
 #include <ostream>
 #include <sstream>
+#include <tuple>
 
 #include "core/common/error.h"
 #include "core/common/files.h"
@@ -133,7 +135,9 @@ std::vector<int> epoch_order(int count, const TemporalOptions& temporal, nn::Rng
 void validate(const TrainOptions& o) {
     validate_vae_config(o.model, "--model");
     if (o.epochs < 1 || o.epochs > 1000000) throw_input_error("--epochs", "expected an integer in 1..1000000, got " + std::to_string(o.epochs));
-    if (o.batch < 1 || o.batch > 100000) throw_input_error("--batch", "expected an integer >= 1, got " + std::to_string(o.batch));
+    if (o.batch < 1 || o.batch > 1024)
+        throw_input_error("--batch",
+                          "expected an integer in 1..1024, got " + std::to_string(o.batch));
     if (!(std::isfinite(o.lr) && o.lr > 0 && o.lr < 10)) throw_input_error("--lr", "expected a finite number in (0, 10)");
     if (!(std::isfinite(o.decay) && o.decay >= 0)) throw_input_error("--decay", "expected a finite number >= 0");
     if (o.optimizer != "rmsprop" && o.optimizer != "adam")
@@ -214,6 +218,40 @@ std::string clock_text(double seconds) {
     return text;
 }
 
+// train --resume: an option given on the command line that differs from the run's value is
+// refused (it would otherwise be ignored), naming both values.
+void check_resume_conflicts(const TrainOptions& requested, const TrainOptions& run,
+                            const fs::path& checkpoint) {
+    auto text = [](double v) {
+        std::ostringstream out;
+        out << v;
+        return out.str();
+    };
+    const std::vector<std::tuple<const char*, std::string, std::string>> fixed = {
+        {"--latent", text(requested.model.latent), text(run.model.latent)},
+        {"--filters", text(requested.model.filters), text(run.model.filters)},
+        {"--hidden", text(requested.model.hidden), text(run.model.hidden)},
+        {"--dropout", text(requested.model.dropout), text(run.model.dropout)},
+        {"--batch", text(requested.batch), text(run.batch)},
+        {"--optimizer", requested.optimizer, run.optimizer},
+        {"--lr", text(requested.lr), text(run.lr)},
+        {"--decay", text(requested.decay), text(run.decay)},
+        {"--seed", std::to_string(requested.seed), std::to_string(run.seed)},
+        {"--temporal", text(requested.temporal.weight), text(run.temporal.weight)},
+        {"--temporal-window", text(requested.temporal.window), text(run.temporal.window)},
+        {"--temporal-far", text(requested.temporal.far), text(run.temporal.far)},
+        {"--temporal-margin", text(requested.temporal.margin), text(run.temporal.margin)}};
+    for (const auto& [name, wanted, saved] : fixed) {
+        const bool given = std::find(requested.given.begin(), requested.given.end(), name) !=
+                           requested.given.end();
+        if (given && wanted != saved)
+            throw_input_error(name, "the run in " + checkpoint.parent_path().string() +
+                                        " was trained with " + name + " " + saved +
+                                        ", cannot resume with " + wanted +
+                                        " (drop the option, or train a new run)");
+    }
+}
+
 }  // namespace
 
 TrainResult train_run(const Dataset& data, const fs::path& run, const TrainOptions& requested, std::ostream& log) {
@@ -273,6 +311,7 @@ TrainResult train_run(const Dataset& data, const fs::path& run, const TrainOptio
                                                         " holds a " + std::to_string(options.model.width) + "x" +
                                                         std::to_string(options.model.height) +
                                                         " model (resume with its --size)");
+        check_resume_conflicts(requested, options, checkpoint);
         vae.emplace(std::move(saved.vae));
         optimizer = std::move(saved.optimizer);
         log << "resuming " << run.string() << " from epoch " << start_epoch << "\n";

@@ -59,6 +59,9 @@ struct TrainOptions {
     int threads = 2;
     int checkpoint_every = 10;
     bool resume = false;
+    // Options the user gave explicitly ("--latent", "--lr", ...). On resume, each of these that
+    // the run fixes (model, optimiser, batch, seed, temporal term) must equal the run's value.
+    std::vector<std::string> given;
     int stop_after = 0;     // for tests: return after this epoch as if killed (0 = never)
     bool progress = true;   // progress bar when stderr is a terminal
 };

@@ -51,6 +51,13 @@ void validate_vae_config(const VaeConfig& c, const std::string& where) {
     if (c.hidden < 1 || c.hidden > 65536) bad("hidden", "expected 1..65536");
     if (c.latent < 1 || c.latent > 1024) bad("latent", "expected 1..1024");
     if (!(c.dropout >= 0.f && c.dropout < 1.f)) bad("dropout", "expected a number in [0,1)");
+    // The dense layers hold filters x (width/2) x (height/2) x hidden weights each.
+    const double dense = double(c.filters) * (c.width / 2) * (c.height / 2) * c.hidden;
+    if (dense > k_max_dense_weights)
+        bad("size", "filters x (width/2) x (height/2) x hidden = " +
+                        std::to_string((long long)dense) + " dense weights, expected at most " +
+                        std::to_string((long long)k_max_dense_weights) +
+                        " (use a smaller --size, --filters or --hidden)");
 }
 
 namespace {

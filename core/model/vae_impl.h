@@ -97,6 +97,8 @@ struct LayerProfile {
 };
 void set_layer_profile(LayerProfile* profile);  // null turns profiling off
 
+// Also bounds the model's size: each dense layer at most k_max_dense_weights weights.
+constexpr double k_max_dense_weights = 1e8;
 void validate_vae_config(const VaeConfig& config, const std::string& where);
 
 }  // namespace lm

@@ -47,8 +47,12 @@ void add_train_command(CLI::App& app) {
     command->add_option("--temporal-margin", o.temporal.margin, "Far frames are pushed this far apart in latent space")
         ->capture_default_str();
     command->add_option("--stop-after", o.stop_after, "Stop after this epoch as if interrupted (for tests)")->group("");
-    command->callback([flags] {
+    command->callback([flags, command] {
         auto options = flags->options;
+        for (const char* name : {"--latent", "--filters", "--hidden", "--dropout", "--batch",
+                                 "--optimizer", "--lr", "--decay", "--seed", "--temporal",
+                                 "--temporal-window", "--temporal-far", "--temporal-margin"})
+            if (command->count(name) > 0) options.given.push_back(name);
         if (flags->size < 4 || flags->size > 4096 || flags->size % 2)
             throw_input_error("--size", "expected an even number in 4..4096, got " + std::to_string(flags->size));
         options.model.width = options.model.height = flags->size;

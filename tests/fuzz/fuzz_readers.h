@@ -55,7 +55,7 @@ inline void feed(const std::string& target, const std::uint8_t* data, std::size_
             std::filesystem::remove_all(run);
             std::filesystem::create_directories(run / "plans");
             write_scratch(run / names[data[0] % 5], data + 1, size - 1);
-            read_run_folder(run);
+            read_run_folder(run, false);
         } else if (target == "cache") {
             // The first byte picks the cache reader; both must answer bad bytes with nothing. The
             // CRC-32 is appended here, so the fuzzer explores the parser behind the checksum.
