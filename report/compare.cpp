@@ -11,6 +11,7 @@
 #include "core/common/error.h"
 #include "core/common/files.h"
 #include "render/gl/png.h"
+#include "report/gate.h"
 #include "report/html.h"
 #include "report/run_folder.h"
 
@@ -108,6 +109,155 @@ std::string md_escape(const std::string& text) {
     return out;
 }
 
+// Gate metrics of every run as rows: names in first-seen order, one value per run.
+struct GateRow {
+    std::string name;
+    bool rate = false;
+    std::vector<std::optional<double>> values;
+};
+
+std::vector<GateRow> gate_rows(const std::vector<std::vector<GateMetric>>& per_run) {
+    std::vector<GateRow> rows;
+    for (size_t i = 0; i < per_run.size(); ++i)
+        for (const auto& m : per_run[i]) {
+            auto it = std::find_if(rows.begin(), rows.end(),
+                                   [&](const GateRow& r) { return r.name == m.name; });
+            if (it == rows.end()) {
+                rows.push_back(
+                    {m.name, m.rate, std::vector<std::optional<double>>(per_run.size())});
+                it = rows.end() - 1;
+            }
+            it->values[i] = m.value;
+        }
+    return rows;
+}
+
+// "0.45 (Δ -45pt (-50%))" for rates, "135 (Δ +10 (+8%))" otherwise; "—" when absent.
+std::string gate_value_text(const GateRow& row, size_t i) {
+    if (!row.values[i]) return "—";
+    std::string text = html::number(*row.values[i]);
+    if (i == 0 || !row.values[0]) return text;
+    const double a = *row.values[0], b = *row.values[i];
+    if (a == b) return text;
+    std::string delta =
+        row.rate ? "Δ " + std::string(b > a ? "+" : "") + html::number(100 * (b - a)) + "pt"
+                 : "Δ " + signed_number(b - a);
+    if (a != 0) delta += " (" + signed_number(100.0 * (b - a) / std::fabs(a)) + "%)";
+    return text + " (" + delta + ")";
+}
+
+// The regressed and missing metric names of every outcome.
+std::map<std::string, GateStatus> gate_marks(const std::vector<GateOutcome>& gate) {
+    std::map<std::string, GateStatus> marks;
+    for (const auto& outcome : gate)
+        for (const auto& f : outcome.findings)
+            if (f.status != GateStatus::pass && !marks.count(f.metric)) marks[f.metric] = f.status;
+    return marks;
+}
+
+const char* status_word(GateStatus s) {
+    return s == GateStatus::regression ? "regression"
+           : s == GateStatus::missing  ? "missing"
+                                       : "pass";
+}
+
+std::string gate_verdict(const GateOutcome& outcome) {
+    const auto count = [&](GateStatus s) {
+        return std::count_if(outcome.findings.begin(), outcome.findings.end(),
+                             [&](const GateFinding& f) { return f.status == s; });
+    };
+    const auto regressions = count(GateStatus::regression), missing = count(GateStatus::missing);
+    if (regressions + missing == 0)
+        return "passed: " + std::to_string(outcome.findings.size()) +
+               " gated metrics, none regressed";
+    return "FAILED: " + std::to_string(regressions) + " regressed, " + std::to_string(missing) +
+           " missing";
+}
+
+std::string gate_markdown(const std::vector<GateOutcome>& gate, const std::string& baseline) {
+    std::string md;
+    for (const auto& outcome : gate) {
+        md += "**Gate `" + md_escape(outcome.run) + "` vs `" + md_escape(baseline) +
+              "`: " + gate_verdict(outcome) + "**\n\n";
+        md += "| status | metric | rule | change |\n|---|---|---|---|\n";
+        for (const auto& f : outcome.findings)
+            md += "| " +
+                  std::string(f.status == GateStatus::pass      ? "pass"
+                              : f.status == GateStatus::missing ? "**missing**"
+                                                                : "**regression**") +
+                  " | `" + md_escape(f.metric) + "` | `" + md_escape(f.rule) + "` | " +
+                  md_escape(f.detail) + " |\n";
+        md += "\n";
+    }
+    return md;
+}
+
+std::string gate_html(const std::vector<GateOutcome>& gate, const std::string& baseline) {
+    std::string out = "<section id=\"gate\">\n<h2>Gate</h2>\n";
+    for (const auto& outcome : gate) {
+        const bool failed = !gate_passes(outcome.findings);
+        out += "<div class=\"gate" + std::string(failed ? " failed" : "") +
+               "\">\n<p class=\"verdict\">" + html::escape(outcome.run) + " against " +
+               html::escape(baseline) + ": " + html::escape(gate_verdict(outcome)) + "</p>\n";
+        out +=
+            "<div "
+            "class=\"table-wrap\"><table>\n<thead><tr><th>status</th><th>metric</th><th>rule</"
+            "th><th>change</th></tr></thead>\n<tbody>\n";
+        for (const auto& f : outcome.findings)
+            out += "<tr class=\"" + std::string(status_word(f.status)) + "\"><td>" +
+                   status_word(f.status) + "</td><td><code>" + html::escape(f.metric) +
+                   "</code></td><td><code>" + html::escape(f.rule) + "</code></td><td>" +
+                   html::escape(f.detail) + "</td></tr>\n";
+        out += "</tbody>\n</table></div>\n</div>\n";
+    }
+    return out + "</section>\n";
+}
+
+// The gate-metric table of summary.md: the names `--fail-on` takes.
+std::string gate_metrics_markdown(const std::vector<std::string>& names,
+                                  const std::vector<GateRow>& rows,
+                                  const std::map<std::string, GateStatus>& marks) {
+    std::string md = "| metric |";
+    for (const auto& name : names) md += " " + md_escape(name) + " |";
+    md += "\n|---|";
+    for (size_t i = 0; i < names.size(); ++i) md += "---:|";
+    md += "\n";
+    for (const auto& row : rows) {
+        const auto mark = marks.find(row.name);
+        md += "| `";
+        md += md_escape(row.name) + "`";
+        if (mark != marks.end()) md += std::string(" **") + status_word(mark->second) + "**";
+        md += " |";
+        for (size_t i = 0; i < names.size(); ++i) {
+            md += " ";
+            md += md_escape(gate_value_text(row, i)) + " |";
+        }
+        md += "\n";
+    }
+    return md;
+}
+
+std::string gate_metrics_html(const std::vector<std::string>& names,
+                              const std::vector<GateRow>& rows,
+                              const std::map<std::string, GateStatus>& marks) {
+    std::string out =
+        "<div class=\"table-wrap\"><table>\n<caption>Gate metrics (the names "
+        "<code>--fail-on</code> takes)</caption>\n<thead><tr><th>metric</th>";
+    for (const auto& name : names) out += "<th>" + html::escape(name) + "</th>";
+    out += "</tr></thead>\n<tbody>\n";
+    for (const auto& row : rows) {
+        const auto mark = marks.find(row.name);
+        out += mark == marks.end()
+                   ? "<tr>"
+                   : "<tr class=\"" + std::string(status_word(mark->second)) + "\">";
+        out += "<td class=\"key metric\">" + html::escape(row.name) + "</td>";
+        for (size_t i = 0; i < names.size(); ++i)
+            out += "<td class=\"num\">" + html::escape(gate_value_text(row, i)) + "</td>";
+        out += "</tr>\n";
+    }
+    return out + "</tbody>\n</table></div>\n";
+}
+
 }  // namespace
 
 ImageDifference image_difference(const Image8& a_in, const Image8& b_in, int gain) {
@@ -140,6 +290,16 @@ CompareResult write_comparison(const std::vector<fs::path>& run_dirs, const fs::
     }
     CompareResult result;
     const size_t n = runs.size();
+    std::vector<std::vector<GateMetric>> gate_values;
+    for (const auto& run : runs) gate_values.push_back(gate_metrics(run));
+    if (!options.fail_on.empty())
+        for (size_t i = 1; i < n; ++i) {
+            result.gate.push_back({names[i], evaluate_gate(gate_values[0], gate_values[i],
+                                                           options.fail_on, names[0], names[i])});
+            result.gate_failed = result.gate_failed || !gate_passes(result.gate.back().findings);
+        }
+    const std::vector<GateRow> gate_table = gate_rows(gate_values);
+    const auto marks = gate_marks(result.gate);
 
     // Warnings: runs that are not comparable like for like.
     std::vector<json> latents, hashes;
@@ -305,6 +465,7 @@ CompareResult write_comparison(const std::vector<fs::path>& run_dirs, const fs::
     // The page.
     std::string body = "<header>\n<h1>latentmap comparison</h1>\n<p class=\"subtitle\">" + std::to_string(n) +
                        " runs; deltas are against the first run, <b>" + html::escape(names[0]) + "</b>.</p>\n</header>\n";
+    if (!result.gate.empty()) body += gate_html(result.gate, names[0]);
     for (const auto& warning : result.warnings)
         body += "<div class=\"warning\"><strong>Warning</strong>" + html::escape(warning) + "</div>\n";
     std::vector<std::vector<html::Cell>> run_rows;
@@ -327,6 +488,7 @@ CompareResult write_comparison(const std::vector<fs::path>& run_dirs, const fs::
                             false);
     }
     body += "</section>\n<section id=\"metrics\">\n<h2>Metrics</h2>\n";
+    body += gate_metrics_html(names, gate_table, marks);
     body += metric_table(names, training, "Training (last row of history.csv)");
     if (!plan_rows.empty()) body += metric_table(names, plan_rows, "Plans (RUN/plans/*.json metrics)");
     if (!bench_rows.empty()) body += metric_table(names, bench_rows, "Benchmark (benchmark.json)");
@@ -346,6 +508,8 @@ CompareResult write_comparison(const std::vector<fs::path>& run_dirs, const fs::
 
     // summary.md: what differs and the headline deltas.
     std::string md = "### latentmap comparison (" + std::to_string(n) + " runs, reference `" + names[0] + "`)\n\n";
+    md += gate_markdown(result.gate,
+                        names[0]);  // regressions first: what a reviewer reads before anything else
     for (const auto& warning : result.warnings) md += "> **Warning:** " + warning + "\n\n";
     if (!result.differing_parameters.empty()) {
         md += "| parameter |";
@@ -362,27 +526,11 @@ CompareResult write_comparison(const std::vector<fs::path>& run_dirs, const fs::
     } else {
         md += "Every parameter is the same.\n\n";
     }
-    std::vector<MetricRow> headline = training;
-    for (const auto& row : bench_rows)
-        if (row.name.find("followable_rate") != std::string::npos || row.name.find("median_distinct_ratio") != std::string::npos)
-            headline.push_back(row);
-    md += "| metric |";
-    for (const auto& name : names) md += " " + md_escape(name) + " |";
-    md += "\n|---|";
-    for (size_t i = 0; i < n; ++i) md += "---:|";
-    md += "\n";
-    for (const auto& row : headline) {
-        md += "| " + row.name + " |";
-        for (size_t i = 0; i < n; ++i) {
-            md += " " + html::value_text(row.values[i]);
-            if (i > 0) {
-                const std::string delta = delta_text(row.values[0], row.values[i]);
-                if (!delta.empty() && delta != "no change") md += " (" + delta + ")";
-            }
-            md += " |";
-        }
-        md += "\n";
-    }
+    md += gate_metrics_markdown(names, gate_table, marks);
+    md +=
+        "\nMetric names are those `--fail-on` takes (`latentmap compare --help`); rates are "
+        "fractions, their "
+        "changes in percentage points (pt).\n";
     md += "\nFull comparison: `index.html`.\n";
     result.summary = out / "summary.md";
     write_file_atomic(result.summary, md);

@@ -3,6 +3,8 @@
 // against the first run, figures present in several runs side by side with a per-pixel
 // absolute-difference PNG (DIR/diff/, amplified by k_diff_gain) for same-sized pairs, and
 // the figures present in only some runs. Different latent sizes or data sets give a warning.
+// With gate rules (report/gate.h), every run after the first is judged against the first: the
+// regressions and missing metrics head DIR/summary.md and a marked gate section heads index.html.
 // requires: at least two run folders. throws InputError naming a malformed run file.
 #pragma once
 
@@ -11,6 +13,7 @@
 #include <vector>
 
 #include "core/common/image.h"
+#include "report/gate.h"
 
 namespace lm {
 
@@ -18,6 +21,13 @@ inline constexpr int k_diff_gain = 8;  // difference images show |a−b| × 8, c
 
 struct CompareOptions {
     bool all_parameters = false;
+    std::vector<GateRule> fail_on;  // empty: no gate
+};
+
+// The gate's verdict on one run against the baseline (the first run).
+struct GateOutcome {
+    std::string run;                    // its name in the comparison
+    std::vector<GateFinding> findings;  // regressions, then missing, then passes
 };
 
 struct CompareResult {
@@ -26,6 +36,8 @@ struct CompareResult {
     std::vector<std::string> differing_parameters;  // dotted config keys
     std::vector<std::string> warnings;
     std::vector<std::filesystem::path> difference_images;
+    std::vector<GateOutcome> gate;  // one per run after the first, when options.fail_on is set
+    bool gate_failed = false;       // some finding is a regression or missing
 };
 
 CompareResult write_comparison(const std::vector<std::filesystem::path>& runs, const std::filesystem::path& out,

@@ -28,6 +28,7 @@ struct FixtureOptions {
     double loss_offset = 0;      // added to every loss value
     double followable_rate = 0.9;  // of gd-energy in benchmark.json
     int figure_shade = 0;        // added to the fill of every figure (0: identical figures across runs)
+    int epochs = 3;              // rows of history.csv; the loss falls by 25 per epoch
 };
 
 // A gradient image with a shade, so figures differ visibly between fixtures when asked to.
@@ -127,9 +128,14 @@ inline fs::path make_fixture_run(const fs::path& root, const FixtureOptions& o =
     json config = {{"data", fs::absolute(data).string()},
                    {"data_hash", "ab12cd34ef56" + std::to_string(o.latent)},
                    {"model",
-                    {{"width", 8}, {"height", 8}, {"channels", 3}, {"filters", 4}, {"hidden", 16}, {"latent", o.latent},
+                    {{"width", 8},
+                     {"height", 8},
+                     {"channels", 3},
+                     {"filters", 4},
+                     {"hidden", 16},
+                     {"latent", o.latent},
                      {"dropout", 0.5}}},
-                   {"epochs", 3},
+                   {"epochs", o.epochs},
                    {"batch", 20},
                    {"optimizer", "rmsprop"},
                    {"lr", o.lr},
@@ -138,7 +144,7 @@ inline fs::path make_fixture_run(const fs::path& root, const FixtureOptions& o =
                    {"checkpoint_every", 1}};
     write_json_atomic(run / "config.json", config);
     std::string history = "epoch,loss,reconstruction,kl,seconds\n";
-    for (int e = 1; e <= 3; ++e) {
+    for (int e = 1; e <= o.epochs; ++e) {
         const double loss = 200.0 - 25.0 * e + o.loss_offset;
         history += std::to_string(e) + "," + std::to_string(loss) + "," + std::to_string(loss - 12.5) + ",12.5,0.75\n";
     }
