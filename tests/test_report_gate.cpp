@@ -1,7 +1,8 @@
 // `latentmap compare --fail-on`: the regression gate. Two fixture runs that differ only in
 // epochs (more epochs, lower loss) pass the gate one way and fail it the other with exit 3;
 // a gated metric absent from a run fails as missing; a malformed SPEC exits 2 and writes
-// nothing.
+// nothing. Also the CI conventions: GITHUB_STEP_SUMMARY gets summary.md appended, and piped
+// output holds no terminal escape codes.
 #include <catch2/catch.hpp>
 
 #include "core/common/error.h"
@@ -127,4 +128,26 @@ TEST_CASE("gate rules: units and directions", "[report][gate]") {
     CHECK(findings[3].status == GateStatus::pass);
     CHECK_FALSE(gate_passes(findings));
     CHECK_THROWS_AS(parse_fail_on("loss:+1pt"), InputError);
+}
+
+TEST_CASE("CI: GITHUB_STEP_SUMMARY gets summary.md appended; piped output has no escape codes",
+          "[report][gate]") {
+    TwoRuns runs;
+    const fs::path step = runs.dir / "step-summary.md";
+    write_file_atomic(step, "earlier step\n");
+    const std::string prefix =
+        "GITHUB_STEP_SUMMARY='" + step.string() + "'; export GITHUB_STEP_SUMMARY;";
+    const auto cli = runs.compare(runs.long_run, runs.short_run, "loss:+1%", prefix);
+    INFO(cli.output);
+    CHECK(cli.exit_code == 3);  // a failed gate still publishes its summary
+    const std::string text = read_file(step);
+    CHECK(text.rfind("earlier step\n", 0) == 0);
+    CHECK(contains(text, read_file(runs.dir / "cmp" / "summary.md")));
+    CHECK_FALSE(contains(cli.output, "\x1b"));
+    CHECK_FALSE(contains(cli.output, "\r"));
+    const auto report = test::run_cli("report --run '" + runs.short_run.string() + "'", prefix);
+    INFO(report.output);
+    REQUIRE(report.exit_code == 0);
+    CHECK(contains(read_file(step), read_file(runs.short_run / "summary.md")));
+    CHECK_FALSE(contains(report.output, "\x1b"));
 }

@@ -7,6 +7,7 @@
 
 #include "report/cli/app.h"
 #include "report/cli/commands.h"
+#include "report/cli/step_summary.h"
 #include "report/compare.h"
 
 namespace lm::cli {
@@ -55,7 +56,8 @@ void add_compare_command(CLI::App& app) {
                                        "with differing parameters, metric deltas against the "
                                        "first run, figures side by side and difference images "
                                        "(DIR/diff/, amplified x8). Exit 0, or 3 when "
-                                       "--fail-on finds a regression.");
+                                       "--fail-on finds a regression. With GITHUB_STEP_SUMMARY "
+                                       "set, summary.md is appended to that file.");
     command
         ->add_option("runs", options->runs, "Run folders (the first is the reference / baseline)")
         ->required()
@@ -72,6 +74,7 @@ void add_compare_command(CLI::App& app) {
         for (const auto& warning : result.warnings) std::printf("warning: %s\n", warning.c_str());
         std::printf("differing parameters: %zu; difference images: %zu\n",
                     result.differing_parameters.size(), result.difference_images.size());
+        append_step_summary(result.summary);
         print_gate(result);
         std::printf("summary: %s\n%s\n", result.summary.c_str(), result.index.c_str());
         if (result.gate_failed) {

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "report/cli/commands.h"
+#include "report/cli/step_summary.h"
 #include "report/report.h"
 
 namespace lm::cli {
@@ -14,10 +15,12 @@ void add_report_command(CLI::App& app) {
         bool single_file = false;
     };
     auto options = std::make_shared<Options>();
-    auto* command = app.add_subcommand(
-        "report",
-        "Write RUN/report/index.html (images copied to RUN/report/img/), RUN/summary.md and RUN/manifest.json. "
-        "Fails (exit 2) when a figure the report needs is missing from RUN/figures.");
+    auto* command = app.add_subcommand("report",
+                                       "Write RUN/report/index.html (images copied to "
+                                       "RUN/report/img/), RUN/summary.md and RUN/manifest.json. "
+                                       "Fails (exit 2) when a figure the report needs is missing "
+                                       "from RUN/figures. With GITHUB_STEP_SUMMARY set, "
+                                       "RUN/summary.md is appended to that file.");
     command->add_option("--run", options->run, "Run folder")->required();
     command->add_flag("--single-file", options->single_file,
                       "Also write RUN/report/report-single.html with every image embedded as a data URI");
@@ -29,6 +32,7 @@ void add_report_command(CLI::App& app) {
         std::printf("report: %zu figures\n", result.figures.size());
         std::printf("summary: %s\nmanifest: %s\n", result.summary.c_str(), result.manifest.c_str());
         if (!result.single_file.empty()) std::printf("single file: %s\n", result.single_file.c_str());
+        append_step_summary(result.summary);
         std::printf("%s\n", result.index.c_str());
     });
 }
