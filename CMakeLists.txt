@@ -30,6 +30,7 @@ find_package(OpenSSL REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Catch2 2 REQUIRED)
+find_package(EXPAT REQUIRED)  # tests only: SVG figures must parse as XML
 find_package(OpenMP REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
@@ -94,7 +95,7 @@ target_link_libraries(latentmap PRIVATE report)
 enable_testing()
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
 add_executable(latentmap_tests ${TEST_SOURCES})
-target_link_libraries(latentmap_tests PRIVATE report Catch2::Catch2 DNNL::dnnl ${OpenCV_LIBS} PNG::PNG)
+target_link_libraries(latentmap_tests PRIVATE report Catch2::Catch2 DNNL::dnnl ${OpenCV_LIBS} PNG::PNG EXPAT::EXPAT)
 target_include_directories(latentmap_tests PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(latentmap_tests PRIVATE
   LATENTMAP_BINARY="$<TARGET_FILE:latentmap>"

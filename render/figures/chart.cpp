@@ -6,7 +6,9 @@
 #include <limits>
 
 #include "core/common/error.h"
+#include "render/gl/canvas.h"
 #include "render/gl/font.h"
+#include "render/gl/svg_canvas.h"
 
 namespace lm {
 
@@ -567,7 +569,7 @@ void fit_figure(FigureSpec& spec) {
 
 namespace {
 
-void draw_shape(Canvas& canvas, const PanelSpec& p, const ShapeSpec& s) {
+void draw_shape(DrawTarget& canvas, const PanelSpec& p, const ShapeSpec& s) {
     std::vector<Vec2> px;
     for (Vec2 v : s.points) px.push_back(to_pixels(p, v));
     const StrokeStyle stroke{s.stroke, s.stroke_width, s.dash};
@@ -600,7 +602,7 @@ void draw_shape(Canvas& canvas, const PanelSpec& p, const ShapeSpec& s) {
     }
 }
 
-void draw_legend(Canvas& canvas, const FigureSpec& fig, const PanelSpec& p) {
+void draw_legend(DrawTarget& canvas, const FigureSpec& fig, const PanelSpec& p) {
     const auto entries = legend_entries(p);
     if (entries.empty() || p.legend_box.w <= 0) return;
     const RectF& b = p.legend_box;
@@ -624,7 +626,7 @@ void draw_legend(Canvas& canvas, const FigureSpec& fig, const PanelSpec& p) {
     }
 }
 
-void draw_panel(Canvas& canvas, const FigureSpec& fig, const PanelSpec& p) {
+void draw_panel(DrawTarget& canvas, const FigureSpec& fig, const PanelSpec& p) {
     const RectF& plot = p.plot;
     if (p.plot_background.a) canvas.fill_rect(plot, p.plot_background);
     const StrokeStyle grid{palette::k_grid, 1};
@@ -744,15 +746,27 @@ void draw_panel(Canvas& canvas, const FigureSpec& fig, const PanelSpec& p) {
 
 }  // namespace
 
-Image8 render_figure(FigureSpec spec) {
-    layout_figure(spec);
-    Canvas canvas(spec.width, spec.height);
+void draw_figure(DrawTarget& canvas, const FigureSpec& spec) {
     if (!spec.title.empty())
         canvas.text(spec.title, {spec.width / 2.0, spec.margin}, {spec.title_size, palette::k_ink, HAlign::center, VAlign::top});
     for (const auto& p : spec.panels) draw_panel(canvas, spec, p);
     if (!spec.note.empty())
         canvas.text(spec.note, {spec.margin, spec.height - spec.margin}, {spec.tick_size, palette::k_muted, HAlign::left, VAlign::bottom});
+}
+
+Image8 render_figure(FigureSpec spec) {
+    layout_figure(spec);
+    Canvas canvas(spec.width, spec.height);
+    draw_figure(canvas, spec);
     return canvas.finish();
+}
+
+std::string render_figure_svg(FigureSpec spec, const std::string& title,
+                              const std::map<std::string, std::string>& metadata) {
+    layout_figure(spec);
+    SvgCanvas canvas(spec.width, spec.height);
+    draw_figure(canvas, spec);
+    return canvas.finish(title, metadata);
 }
 
 }  // namespace lm

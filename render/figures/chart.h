@@ -1,16 +1,19 @@
 // The chart kit, data first: a FigureSpec (panels with axes, polylines, bars, tiles, shapes,
 // labels, legends) is plain data; layout_figure() turns it into pixel boxes and ticks using
-// only font metrics (tests check it without GL); render_figure() draws it through a Canvas.
+// only font metrics (tests check it without GL); draw_figure() draws it through the DrawTarget
+// primitives, onto the GL Canvas (render_figure, a PNG's pixels) or the SvgCanvas
+// (render_figure_svg, a vector document): one drawing path, two backends.
 // Tick choice (1-2-5 steps, log decades), tick-label fitting and histogram binning live here.
 #pragma once
 
+#include <map>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "core/common/image.h"
-#include "render/gl/canvas.h"
+#include "render/gl/draw_target.h"
 #include "render/gl/geometry.h"
 
 namespace lm {
@@ -173,8 +176,14 @@ struct FigureSpec {
 void layout_figure(FigureSpec& spec);
 // Lays out, then sets width/height to what the content needs (panels with fixed plot sizes).
 void fit_figure(FigureSpec& spec);
+// Draws a laid-out spec onto a target. requires: layout_figure(spec) was called.
+void draw_figure(DrawTarget& target, const FigureSpec& spec);
 // Draws a spec (laying it out first). ensures: spec.width x spec.height RGB image.
 Image8 render_figure(FigureSpec spec);
+// The same drawing as an SVG document of spec.width x spec.height (laid out first): text as
+// <text>, lines and polygons as paths, tiles as embedded PNGs; title and metadata in its header.
+std::string render_figure_svg(FigureSpec spec, const std::string& title,
+                              const std::map<std::string, std::string>& metadata);
 
 // Data → pixel mapping of a laid-out panel.
 Vec2 to_pixels(const PanelSpec& panel, Vec2 data);

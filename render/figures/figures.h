@@ -30,6 +30,10 @@ Image8 tile_from_row(const float* chw, const TileShape& shape);
 
 // Renders and writes atomically; `text` gets "figure" = spec id when absent.
 void save_figure(const std::filesystem::path& path, const FigureSpec& spec, const PngText& text);
+// The same figure as an SVG document (render_figure_svg), written atomically; `text` becomes
+// its <desc> lines and "figure" its <title>.
+void save_figure_svg(const std::filesystem::path& path, const FigureSpec& spec,
+                     const PngText& text);
 
 // loss.png — thesis Fig 4.1 / B.1. Left: loss and reconstruction; right: KL.
 struct EpochRow {

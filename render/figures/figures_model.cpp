@@ -5,6 +5,7 @@
 #include <random>
 
 #include "core/common/error.h"
+#include "core/common/files.h"
 #include "render/figures/figures.h"
 #include "render/figures/figures_common.h"
 #include "render/figures/kmeans.h"
@@ -29,6 +30,13 @@ void save_figure(const std::filesystem::path& path, const FigureSpec& spec, cons
     options.text = text;
     if (!options.text.count("figure")) options.text["figure"] = path.stem().string();
     write_png(path, render_figure(spec), options);
+}
+
+void save_figure_svg(const std::filesystem::path& path, const FigureSpec& spec,
+                     const PngText& text) {
+    PngText metadata = text;
+    if (!metadata.count("figure")) metadata["figure"] = path.stem().string();
+    write_file_atomic(path, render_figure_svg(spec, metadata.at("figure"), metadata));
 }
 
 std::string thousands(std::int64_t v) {

@@ -180,6 +180,10 @@ TextPlacement place_text(std::string_view utf8, Vec2 at, const TextStyle& style)
 
 }  // namespace
 
+Vec2 text_baseline_origin(std::string_view utf8, Vec2 at, const TextStyle& style) {
+    return place_text(utf8, at, style).origin;
+}
+
 RectF text_box(std::string_view utf8, Vec2 at, const TextStyle& style) {
     const TextPlacement p = place_text(utf8, at, style);
     const Vec2 a = to_canvas(p, style.rotate90, 0, -p.ascent), b = to_canvas(p, style.rotate90, p.width, p.descent);
@@ -412,8 +416,6 @@ void Canvas::image(const RectF& dest, const Image8& image, Filter filter) {
     impl_->draw_textured(v, texture, false);
     glDeleteTextures(1, &texture);
 }
-
-void Canvas::image(const RectF& dest, const Image& image, Filter filter) { this->image(dest, to_8bit(image), filter); }
 
 RectF Canvas::text(std::string_view utf8, Vec2 at, const TextStyle& style) {
     Font& font = Font::shared();
