@@ -9,6 +9,7 @@
 #include <set>
 #include <thread>
 
+#include "core/common/error.h"
 #include "core/nav/planner.h"
 #include "render/figures/figures_common.h"
 
@@ -42,15 +43,31 @@ bool route_in_range(const std::vector<int>& route, Eigen::Index frames) {
 
 namespace {
 
-// A figure whose data is built and which waits to be drawn and written.
+// A built figure waiting to be drawn and written in the asked formats.
 struct DrawJob {
-    std::size_t outcome = 0;
-    std::filesystem::path file;
-    FigureSpec spec;
-    PngText text;
-    double build_seconds = 0, draw_seconds = 0;
+    const BuiltFigure* figure = nullptr;
+    std::filesystem::path folder;
+    FigureFormats formats;
+    double draw_seconds = 0;
     std::exception_ptr error;
 };
+
+// Writes one figure in each asked format from the same spec; the file of a format not asked
+// for is removed, so RUN/figures never pairs a figure with a stale drawing of an older run.
+void draw_and_write(const DrawJob& job) {
+    const std::filesystem::path png = job.folder / job.figure->name;
+    std::filesystem::path svg = png;
+    svg.replace_extension(".svg");
+    std::error_code ec;
+    if (job.formats.png)
+        save_figure(png, job.figure->spec, job.figure->text);
+    else
+        std::filesystem::remove(png, ec);
+    if (job.formats.svg)
+        save_figure_svg(svg, job.figure->spec, job.figure->text);
+    else
+        std::filesystem::remove(svg, ec);
+}
 
 // Draws and writes the jobs on up to two threads (each with its own GL context and glyph
 // cache); every figure's bytes are the same on any thread. The first failure in catalogue
@@ -62,7 +79,7 @@ void draw_jobs(std::vector<DrawJob>& jobs) {
         for (std::size_t j = next++; j < jobs.size(); j = next++) {
             const auto start = std::chrono::steady_clock::now();
             try {
-                save_figure(jobs[j].file, jobs[j].spec, jobs[j].text);
+                draw_and_write(jobs[j]);
             } catch (...) {
                 jobs[j].error = std::current_exception();
             }
@@ -79,10 +96,9 @@ void draw_jobs(std::vector<DrawJob>& jobs) {
 
 }  // namespace
 
-std::vector<FigureOutcome> render_run_figures(const RunFigureInputs& in, const std::filesystem::path& folder, const PngText& text) {
-    std::vector<FigureOutcome> out;
-    std::vector<DrawJob> jobs;
-    std::filesystem::create_directories(folder);
+RunFigureSet build_run_figures(const RunFigureInputs& in, const PngText& text) {
+    RunFigureSet set;
+    std::vector<FigureOutcome>& out = set.outcomes;
     // Builds the figure's data now (decoding runs here, one call at a time); drawing waits.
     auto emit = [&](const std::string& name, const std::string& missing, const std::function<FigureSpec()>& build,
                     const std::string& parameters = "") {
@@ -94,16 +110,17 @@ std::vector<FigureOutcome> render_run_figures(const RunFigureInputs& in, const s
             return;
         }
         const auto start = std::chrono::steady_clock::now();
-        DrawJob job;
-        job.outcome = out.size();
-        job.file = folder / name;
-        job.text = text;
-        job.text["figure"] = name.substr(0, name.size() - 4);
-        if (!in.run_name.empty()) job.text["run"] = in.run_name;
-        if (!parameters.empty()) job.text["parameters"] = parameters;
-        job.spec = build();
-        job.build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        jobs.push_back(std::move(job));
+        BuiltFigure figure;
+        figure.outcome = out.size();
+        figure.name = name;
+        figure.text = text;
+        figure.text["figure"] = name.substr(0, name.size() - 4);
+        if (!in.run_name.empty()) figure.text["run"] = in.run_name;
+        if (!parameters.empty()) figure.text["parameters"] = parameters;
+        figure.spec = build();
+        figure.build_seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        set.figures.push_back(std::move(figure));
         out.push_back(o);
     };
     const bool decoder = in.decoder && decoder_matches(*in.decoder, in.shape);
@@ -224,12 +241,30 @@ std::vector<FigureOutcome> render_run_figures(const RunFigureInputs& in, const s
     });
     emit("benchmark.png", in.benchmark.empty() ? "no benchmark (benchmark.json)" : "", [&] { return benchmark_figure(in.benchmark); });
     emit("ablation.png", in.ablation.empty() ? "no ablation (ablation.json)" : "", [&] { return ablation_figure(in.ablation); });
-    draw_jobs(jobs);
-    for (const auto& job : jobs) {
-        out[job.outcome].written = true;
-        out[job.outcome].seconds = job.build_seconds + job.draw_seconds;
+    return set;
+}
+
+std::vector<FigureOutcome> render_run_figures(const RunFigureInputs& in,
+                                              const std::filesystem::path& folder,
+                                              const PngText& text, const FigureFormats& formats) {
+    LM_CHECK(formats.png || formats.svg, "at least one figure format");
+    std::filesystem::create_directories(folder);
+    RunFigureSet set = build_run_figures(in, text);
+    std::vector<DrawJob> jobs;
+    for (const auto& figure : set.figures) {
+        DrawJob job;
+        job.figure = &figure;
+        job.folder = folder;
+        job.formats = formats;
+        jobs.push_back(std::move(job));
     }
-    return out;
+    draw_jobs(jobs);
+    for (std::size_t j = 0; j < jobs.size(); ++j) {
+        FigureOutcome& o = set.outcomes[set.figures[j].outcome];
+        o.written = true;
+        o.seconds = set.figures[j].build_seconds + jobs[j].draw_seconds;
+    }
+    return set.outcomes;
 }
 
 }  // namespace lm

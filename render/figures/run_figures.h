@@ -52,12 +52,37 @@ struct FigureOutcome {
     double seconds = 0;     // building its data + drawing and writing it (drawing may overlap others)
 };
 
-// Renders every figure the inputs allow into `folder` (created when missing). `text` is added
-// to each PNG's tEXt chunks besides "figure". Figure data is built on the calling thread;
-// drawing and writing run on up to two threads, with the same bytes as on one.
+// One catalogue figure's data, built and not yet drawn.
+struct BuiltFigure {
+    std::string name;  // "loss.png"; its SVG is the same stem with ".svg"
+    FigureSpec spec;
+    PngText text;             // "figure", "run", "parameters" and the caller's keys
+    std::size_t outcome = 0;  // index into RunFigureSet::outcomes
+    double build_seconds = 0;
+};
+struct RunFigureSet {
+    std::vector<FigureOutcome> outcomes;  // one per catalogue entry tried, written = false
+    std::vector<BuiltFigure> figures;     // those whose inputs exist, catalogue order
+};
+// Builds the data of every figure the inputs allow (decoding included), drawing nothing.
+RunFigureSet build_run_figures(const RunFigureInputs& inputs, const PngText& text);
+
+// Which files a figure is written as: PNG (tEXt chunks) and/or SVG (the same drawing as a
+// vector document, metadata in its <desc>).
+struct FigureFormats {
+    bool png = true, svg = false;
+};
+
+// Renders every figure the inputs allow into `folder` (created when missing), in each format
+// asked, both from the one spec built per figure; a figure's file in a format not asked for
+// is removed (it would be stale). `text` is added to each file's metadata besides "figure".
+// Figure data is built on the calling thread; drawing and writing run on up to two threads,
+// with the same bytes as on one. requires: formats.png or formats.svg.
 // ensures: one outcome per catalogue entry tried. throws: the first write failure.
-std::vector<FigureOutcome> render_run_figures(const RunFigureInputs& inputs, const std::filesystem::path& folder,
-                                              const PngText& text);
+std::vector<FigureOutcome> render_run_figures(const RunFigureInputs& inputs,
+                                              const std::filesystem::path& folder,
+                                              const PngText& text,
+                                              const FigureFormats& formats = {});
 
 // The decoder's tile shape check: output_dim == C*H*W.
 bool decoder_matches(const LatentDecoder& decoder, const TileShape& shape);

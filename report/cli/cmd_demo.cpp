@@ -167,8 +167,9 @@ void run_demo(const DemoOptions& options) {
          "default=" + main.thesis_run.string() + "," + main.temporal_run.string(),
          "second=" + second.thesis_run.string() + "," + second.temporal_run.string()},
         run / "ablation.json", main.benchmarks_key + second.benchmarks_key);
-    const std::string figures_key = stages.run("figures", {"figures", "--run", run.string()}, run / "figures",
-                                               plans_key + main.benchmarks_key + ablation_key);
+    const std::string figures_key =
+        stages.run("figures", {"figures", "--run", run.string(), "--format", "both"},
+                   run / "figures", plans_key + main.benchmarks_key + ablation_key);
     stages.run("report", {"report", "--run", run.string()}, run / "report/index.html", figures_key);
     std::printf("%s\n", (run / "report/index.html").c_str());
 }
