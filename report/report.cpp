@@ -81,6 +81,12 @@ public:
         if (std::find(used_.begin(), used_.end(), file) == used_.end()) used_.push_back(file);
         std::string caption = "<b>" + html::escape(file) + "</b> — " + what;
         caption += thesis.empty() ? " <i>No thesis counterpart.</i>" : " <i>Thesis: " + html::escape(thesis) + ".</i>";
+        // The vector drawing of the same figure (figures --format svg|both), linked beside it.
+        const std::string svg = fs::path(file).replace_extension(".svg").string();
+        if (fs::is_regular_file(run_.figure_path(svg))) {
+            if (std::find(svgs_.begin(), svgs_.end(), svg) == svgs_.end()) svgs_.push_back(svg);
+            caption += " <a class=\"svg-link\" href=\"img/" + html::escape(svg) + "\">SVG</a>";
+        }
         return html::figure("img/" + file, file, caption, html::png_size(run_.figure_path(file)), css);
     }
 
@@ -92,12 +98,13 @@ public:
 
     const std::vector<std::string>& missing() const { return missing_; }
     const std::vector<std::string>& used() const { return used_; }
+    const std::vector<std::string>& svgs() const { return svgs_; }  // SVG files beside used figures
     const std::vector<std::string>& notes() const { return notes_; }
     std::vector<std::pair<fs::path, std::string>>& frame_copies() { return frame_copies_; }
 
 private:
     const RunFolder& run_;
-    std::vector<std::string> missing_, used_, notes_;
+    std::vector<std::string> missing_, used_, svgs_, notes_;
     std::vector<std::pair<fs::path, std::string>> frame_copies_;  // source, name under img/frames/
 };
 
@@ -665,6 +672,7 @@ ReportResult write_report(const fs::path& run_dir, const ReportOptions& options)
     std::error_code ec;
     fs::remove_all(report_dir / "img", ec);
     for (const auto& file : b.used()) write_file_atomic(report_dir / "img" / file, read_file(run.figure_path(file)));
+    for (const auto& file : b.svgs()) write_file_atomic(report_dir / "img" / file, read_file(run.figure_path(file)));
     for (const auto& [source, name] : b.frame_copies()) write_file_atomic(report_dir / "img" / name, read_file(source));
 
     ReportResult result;
