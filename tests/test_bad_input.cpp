@@ -123,7 +123,10 @@ TEST_CASE("bad input that needs a trained run: model size, newer run format, --p
         {"plan --run " + run + " --from 0 --to 2", "--from: frame 0 is out of range"},
         {"plan --run " + run + " --from 1", "expected --from and --to"},
         {"plan --run " + run + " --from 1 --to 2 --points 1000000000",
-         "--points: expected at most 10000"},
+         "--points: expected 2..10000 points, got 1000000000"},
+        {"benchmark --run " + run + " --pairs 1000000000", "--pairs: expected 1..100000 pairs"},
+        {"benchmark --run " + run + " --novel 1000000000", "--novel: expected 0 or 2..100000 views"},
+        {"benchmark --run " + run + " --points 1000000000", "--points: expected 2..10000 points"},
         {"plan --run " + run + " --from 1 --to 2 --k 0", "--k: expected an integer in 1..1000"},
         // --resume cannot change what the run fixed: refused naming both values.
         {"train --data " + d + "/good --out " + run +

@@ -42,10 +42,11 @@ void run_benchmark(const BenchmarkFlags& flags) {
     for (const auto& m : methods) check_planner_name(m);
     const Similarity similarity = parse_similarity(flags.similarity);
     const Localiser localise = parse_localiser(flags.localise);
-    if (flags.novel < 0 || flags.novel == 1) throw_input_error("--novel", "expected 0 or at least 2 views");
-    if (flags.pairs < 1) throw_input_error("--pairs", "expected at least 1");
-    if (flags.points < 2) throw_input_error("--points", "expected at least 2");
-    if (flags.window < 0 || flags.window > 1000) throw_input_error("--window", "expected tour steps in 0..1000");
+    if (flags.novel < 0 || flags.novel == 1 || flags.novel > 100000)
+        throw_input_error("--novel", "expected 0 or 2..100000 views, got " + std::to_string(flags.novel));
+    if (flags.pairs < 1 || flags.pairs > 100000)
+        throw_input_error("--pairs", "expected 1..100000 pairs, got " + std::to_string(flags.pairs));
+    check_planner_bounds(flags.points, flags.sweeps, flags.k, flags.samples, flags.window);
     auto run = load_nav_run(flags.run);
     NavSession& session = session_of(*run);
     PlanSettings settings;

@@ -62,16 +62,7 @@ void run_plan(const PlanFlags& flags) {
         throw_input_error("plan", "expected --from and --to, or --case case1|case2|case3");
     long long from = flags.from, to = flags.to;
     if (!flags.case_name.empty()) thesis_case(flags.case_name);  // unknown name fails before loading
-    if (flags.points < 2) throw_input_error("--points", "expected at least 2");
-    if (flags.points > 10000)
-        throw_input_error("--points",
-                          "expected at most 10000, got " + std::to_string(flags.points));
-    if (flags.sweeps < 0 || flags.sweeps > 100000)
-        throw_input_error("--sweeps", "expected an integer in 0..100000");
-    if (flags.k < 1 || flags.k > 1000) throw_input_error("--k", "expected an integer in 1..1000");
-    if (flags.samples < 0 || flags.samples > 1000)
-        throw_input_error("--samples", "expected an integer in 0..1000");
-    if (flags.window < 0 || flags.window > 1000) throw_input_error("--window", "expected tour steps in 0..1000");
+    check_planner_bounds(flags.points, flags.sweeps, flags.k, flags.samples, flags.window);
 
     auto run = load_nav_run(flags.run);
     NavSession& session = session_of(*run);

@@ -95,6 +95,15 @@ std::shared_ptr<NavRun> load_nav_run(const std::filesystem::path& run) {
     return loaded;
 }
 
+void check_planner_bounds(int points, int sweeps, int k, int samples, int window) {
+    if (points < 2 || points > 10000)
+        throw_input_error("--points", "expected 2..10000 points, got " + std::to_string(points));
+    if (sweeps < 0 || sweeps > 100000) throw_input_error("--sweeps", "expected an integer in 0..100000");
+    if (k < 1 || k > 1000) throw_input_error("--k", "expected an integer in 1..1000");
+    if (samples < 0 || samples > 1000) throw_input_error("--samples", "expected an integer in 0..1000");
+    if (window < 0 || window > 1000) throw_input_error("--window", "expected tour steps in 0..1000");
+}
+
 std::vector<int> parse_frame_list(const std::string& option, const std::string& text, int count) {
     std::vector<int> rows;
     std::stringstream stream(text);

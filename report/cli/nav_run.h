@@ -25,6 +25,11 @@ struct NovelViews {
 };
 NovelViews load_novel_views(NavRun& run, int count);
 
+// The planner options of plan and benchmark within their documented bounds (docs/bad-input.md):
+// --points 2..10000, --sweeps 0..100000, --k 1..1000, --samples 0..1000, --window 0..1000.
+// throws InputError naming the option.
+void check_planner_bounds(int points, int sweeps, int k, int samples, int window);
+
 // "1,2,5" -> rows {0,1,4}; throws InputError naming `option` on a bad or out-of-range number.
 std::vector<int> parse_frame_list(const std::string& option, const std::string& text, int count);
 std::vector<std::string> parse_name_list(const std::string& text);
