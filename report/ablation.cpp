@@ -64,19 +64,24 @@ json row_json(const AblationRow& row, const fs::path& run, const json& bench) {
 // The two runs of a house must differ in the temporal term alone: the same data set, one run
 // with the term and one without, benchmarked on the same pairs.
 void check_comparable(const AblationSource& source, const json& thesis, const json& temporal) {
-    const fs::path thesis_config = source.thesis_run / "config.json", temporal_config = source.temporal_run / "config.json";
+    const fs::path thesis_config = source.thesis_run / "config.json",
+                   temporal_config = source.temporal_run / "config.json";
     const json a = read_json(thesis_config), b = read_json(temporal_config);
     if (member(a, "temporal").is_object())
-        throw_input_error(thesis_config.string(), "this run was trained with --temporal; the first run must not be");
+        throw_input_error(thesis_config.string(),
+                          "this run was trained with --temporal; the first run must not be");
     if (!member(b, "temporal").is_object())
-        throw_input_error(temporal_config.string(), "this run was trained without --temporal; the second run must be");
+        throw_input_error(temporal_config.string(),
+                          "this run was trained without --temporal; the second run must be");
     if (member(a, "data_hash") != member(b, "data_hash"))
-        throw_input_error(temporal_config.string(), "field \"data_hash\": the two runs were trained on different data sets");
+        throw_input_error(temporal_config.string(),
+                          "field \"data_hash\": the two runs were trained on different data sets");
     for (const char* key : {"pairs", "seed"})
         if (member(thesis, key) != member(temporal, key))
             throw_input_error((source.temporal_run / "benchmark.json").string(),
                               std::string("field \"") + key + "\": differs from " +
-                                  (source.thesis_run / "benchmark.json").string() + " (benchmark both on the same pairs)");
+                                  (source.thesis_run / "benchmark.json").string() +
+                                  " (benchmark both on the same pairs)");
 }
 
 }  // namespace
@@ -101,7 +106,8 @@ AblationSource parse_ablation_source(const std::string& option, const std::strin
 json build_ablation(const std::vector<AblationSource>& sources) {
     json houses = json::array();
     for (const auto& source : sources) {
-        const json thesis = benchmark_of(source.thesis_run), temporal = benchmark_of(source.temporal_run);
+        const json thesis = benchmark_of(source.thesis_run),
+                   temporal = benchmark_of(source.temporal_run);
         check_comparable(source, thesis, temporal);
         json rows = json::array();
         for (const auto& row : ablation_rows())
@@ -119,18 +125,22 @@ json build_ablation(const std::vector<AblationSource>& sources) {
 
 json read_ablation(const fs::path& file) {
     json j = read_json(file);
-    if (!member(j, "houses").is_array()) throw_input_error(file.string(), "field \"houses\": expected an array");
+    if (!member(j, "houses").is_array())
+        throw_input_error(file.string(), "field \"houses\": expected an array");
     for (const auto& house : j["houses"]) {
         if (!member(house, "house").is_string() || !member(house, "rows").is_array())
-            throw_input_error(file.string(), "field \"houses[]\": expected a house name and its rows");
+            throw_input_error(file.string(),
+                              "field \"houses[]\": expected a house name and its rows");
         for (const auto& row : house["rows"]) {
             if (!member(row, "row").is_string())
-                throw_input_error(file.string(), "field \"houses[].rows[].row\": expected the row's name");
-            for (const char* key : {"success", "spl", "success_shortcut", "spl_shortcut", "shortcut_precision",
-                                    "localisation", "novel_success", "novel_spl"})
+                throw_input_error(file.string(),
+                                  "field \"houses[].rows[].row\": expected the row's name");
+            for (const char* key :
+                 {"success", "spl", "success_shortcut", "spl_shortcut", "shortcut_precision",
+                  "localisation", "novel_success", "novel_spl"})
                 if (!member(row, key).is_null() && !member(row, key).is_number())
-                    throw_input_error(file.string(),
-                                      std::string("field \"houses[].rows[].") + key + "\": expected a number or null");
+                    throw_input_error(file.string(), std::string("field \"houses[].rows[].") + key +
+                                                         "\": expected a number or null");
         }
     }
     return j;

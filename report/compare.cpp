@@ -1,5 +1,5 @@
-#include "core/common/version.h"
 #include "report/compare.h"
+#include "core/common/version.h"
 
 #include <algorithm>
 #include <cmath>
@@ -24,9 +24,12 @@ namespace {
 
 const json& k_null = json_null();
 
-const json& field(const json& object, const std::string& key) { return json_field(object, key); }
+const json& field(const json& object, const std::string& key) {
+    return json_field(object, key);
+}
 
-void flatten(const json& value, const std::string& prefix, std::vector<std::pair<std::string, json>>& out) {
+void flatten(const json& value, const std::string& prefix,
+             std::vector<std::pair<std::string, json>>& out) {
     if (value.is_object() && !value.empty()) {
         for (auto it = value.begin(); it != value.end(); ++it)
             flatten(it.value(), prefix.empty() ? it.key() : prefix + "." + it.key(), out);
@@ -35,14 +38,19 @@ void flatten(const json& value, const std::string& prefix, std::vector<std::pair
     }
 }
 
-std::string signed_number(double value) { return (value > 0 ? "+" : "") + html::number(value); }
+std::string signed_number(double value) {
+    return (value > 0 ? "+" : "") + html::number(value);
+}
 
 // Absolute and relative change of `value` against `base`, as text ("" when not comparable).
 std::string delta_text(const json& base, const json& value) {
     auto as_number = [](const json& v, double& out) {
-        if (v.is_number()) out = v.get<double>();
-        else if (v.is_boolean()) out = v.get<bool>() ? 1 : 0;
-        else return false;
+        if (v.is_number())
+            out = v.get<double>();
+        else if (v.is_boolean())
+            out = v.get<bool>() ? 1 : 0;
+        else
+            return false;
         return true;
     };
     double a = 0, b = 0;
@@ -59,8 +67,8 @@ struct MetricRow {
     std::vector<json> values;  // one per run, null when absent
 };
 
-std::string metric_table(const std::vector<std::string>& run_names, const std::vector<MetricRow>& rows,
-                         const std::string& caption) {
+std::string metric_table(const std::vector<std::string>& run_names,
+                         const std::vector<MetricRow>& rows, const std::string& caption) {
     std::vector<std::string> header = {"metric"};
     for (size_t i = 0; i < run_names.size(); ++i)
         header.push_back(run_names[i] + (i == 0 ? " (reference)" : ""));
@@ -71,7 +79,8 @@ std::string metric_table(const std::vector<std::string>& run_names, const std::v
             std::string content = html::escape(html::value_text(row.values[i]));
             if (i > 0) {
                 const std::string delta = delta_text(row.values[0], row.values[i]);
-                if (!delta.empty()) content += "<span class=\"delta\">" + html::escape(delta) + "</span>";
+                if (!delta.empty())
+                    content += "<span class=\"delta\">" + html::escape(delta) + "</span>";
             }
             const json& v = row.values[i];
             line.push_back(html::raw_cell(content, v.is_number() || v.is_null() || v.is_boolean()));
@@ -96,15 +105,18 @@ Image8 as_rgb(const Image8& image) {
     Image8 out(image.width, image.height, 3);
     for (int y = 0; y < image.height; ++y)
         for (int x = 0; x < image.width; ++x)
-            for (int c = 0; c < 3; ++c) out.at(x, y, c) = image.at(x, y, image.channels == 1 ? 0 : c);
+            for (int c = 0; c < 3; ++c)
+                out.at(x, y, c) = image.at(x, y, image.channels == 1 ? 0 : c);
     return out;
 }
 
 std::string md_escape(const std::string& text) {
     std::string out;
     for (char c : text) {
-        if (c == '|') out += "\\|";
-        else out += c;
+        if (c == '|')
+            out += "\\|";
+        else
+            out += c;
     }
     return out;
 }
@@ -261,7 +273,8 @@ std::string gate_metrics_html(const std::vector<std::string>& names,
 }  // namespace
 
 ImageDifference image_difference(const Image8& a_in, const Image8& b_in, int gain) {
-    LM_CHECK(a_in.width == b_in.width && a_in.height == b_in.height, "image_difference needs same-sized images");
+    LM_CHECK(a_in.width == b_in.width && a_in.height == b_in.height,
+             "image_difference needs same-sized images");
     const Image8 a = as_rgb(a_in), b = as_rgb(b_in);
     ImageDifference result;
     result.image = Image8(a.width, a.height, 3);
@@ -284,7 +297,8 @@ CompareResult write_comparison(const std::vector<fs::path>& run_dirs, const fs::
     std::vector<std::string> names;
     for (size_t i = 0; i < runs.size(); ++i) {
         std::string name = runs[i].name;
-        if (std::count_if(runs.begin(), runs.end(), [&](const RunFolder& r) { return r.name == name; }) > 1)
+        if (std::count_if(runs.begin(), runs.end(),
+                          [&](const RunFolder& r) { return r.name == name; }) > 1)
             name += " #" + std::to_string(i + 1);
         names.push_back(name);
     }
@@ -309,16 +323,20 @@ CompareResult write_comparison(const std::vector<fs::path>& run_dirs, const fs::
         hashes.push_back(hash.is_null() ? field(run.config, "data") : hash);
     }
     auto all_same = [](const std::vector<json>& values) {
-        return std::all_of(values.begin(), values.end(), [&](const json& v) { return v == values.front(); });
+        return std::all_of(values.begin(), values.end(),
+                           [&](const json& v) { return v == values.front(); });
     };
     if (!all_same(latents)) {
         std::string text = "The runs have different latent sizes (";
-        for (size_t i = 0; i < n; ++i) text += (i ? ", " : "") + names[i] + ": " + html::value_text(latents[i]);
-        result.warnings.push_back(text + "): latent-space figures and distances are not directly comparable.");
+        for (size_t i = 0; i < n; ++i)
+            text += (i ? ", " : "") + names[i] + ": " + html::value_text(latents[i]);
+        result.warnings.push_back(
+            text + "): latent-space figures and distances are not directly comparable.");
     }
     if (!all_same(hashes))
-        result.warnings.push_back("The runs were trained on different data sets (data hashes differ): frame numbers, "
-                                  "routes and losses refer to different tours.");
+        result.warnings.push_back(
+            "The runs were trained on different data sets (data hashes differ): frame numbers, "
+            "routes and losses refer to different tours.");
 
     // Parameters.
     std::vector<std::string> keys;
@@ -341,7 +359,8 @@ CompareResult write_comparison(const std::vector<fs::path>& run_dirs, const fs::
         for (size_t i = 1; i < n; ++i) differs = differs || param(i, key) != param(0, key);
         if (differs) result.differing_parameters.push_back(key);
         if (!differs && !options.all_parameters) continue;
-        std::vector<html::Cell> row = {html::Cell{key, false, false, differs ? "key differs" : "key"}};
+        std::vector<html::Cell> row = {
+            html::Cell{key, false, false, differs ? "key differs" : "key"}};
         for (size_t i = 0; i < n; ++i) row.push_back(html::json_cell(param(i, key)));
         param_rows.push_back(row);
     }
@@ -349,8 +368,11 @@ CompareResult write_comparison(const std::vector<fs::path>& run_dirs, const fs::
     // Metrics.
     std::vector<MetricRow> training;
     for (const auto& [label, what] : std::vector<std::pair<std::string, std::string>>{
-             {"final loss (−ELBO, nats)", "loss"}, {"final reconstruction", "reconstruction"}, {"final KL", "kl"},
-             {"epochs", "epochs"}, {"training time (s)", "seconds"}}) {
+             {"final loss (−ELBO, nats)", "loss"},
+             {"final reconstruction", "reconstruction"},
+             {"final KL", "kl"},
+             {"epochs", "epochs"},
+             {"training time (s)", "seconds"}}) {
         MetricRow row{label, {}};
         for (const auto& run : runs) row.values.push_back(final_history(run, what));
         training.push_back(row);
@@ -359,18 +381,20 @@ CompareResult write_comparison(const std::vector<fs::path>& run_dirs, const fs::
     for (const auto& run : runs)
         for (const auto& plan : run.plans) {
             const std::string id = plan.key + " " + plan.method;
-            if (std::find(plan_ids.begin(), plan_ids.end(), id) == plan_ids.end()) plan_ids.push_back(id);
+            if (std::find(plan_ids.begin(), plan_ids.end(), id) == plan_ids.end())
+                plan_ids.push_back(id);
         }
     std::vector<MetricRow> plan_rows;
     for (const auto& id : plan_ids) {
-        for (const char* metric : {"distinct_frames", "distinct_ratio", "max_step_m", "max_heading_deg", "followable",
-                                   "length_ratio"}) {
+        for (const char* metric : {"distinct_frames", "distinct_ratio", "max_step_m",
+                                   "max_heading_deg", "followable", "length_ratio"}) {
             MetricRow row{id + ": " + metric, {}};
             bool any = false;
             for (const auto& run : runs) {
                 json value = nullptr;
                 for (const auto& plan : run.plans)
-                    if (plan.key + " " + plan.method == id) value = field(field(plan.json, "metrics"), metric);
+                    if (plan.key + " " + plan.method == id)
+                        value = field(field(plan.json, "metrics"), metric);
                 any = any || !value.is_null();
                 row.values.push_back(value);
             }
@@ -382,18 +406,20 @@ CompareResult write_comparison(const std::vector<fs::path>& run_dirs, const fs::
         if (run.benchmark)
             for (const auto& p : (*run.benchmark)["planners"]) {
                 const std::string method = html::value_text(field(p, "method"));
-                if (std::find(planners.begin(), planners.end(), method) == planners.end()) planners.push_back(method);
+                if (std::find(planners.begin(), planners.end(), method) == planners.end())
+                    planners.push_back(method);
             }
     std::vector<MetricRow> bench_rows;
     for (const auto& method : planners)
-        for (const char* metric : {"followable_rate", "median_distinct_ratio", "median_max_step_m", "median_length_ratio",
-                                   "ms_per_plan"}) {
+        for (const char* metric : {"followable_rate", "median_distinct_ratio", "median_max_step_m",
+                                   "median_length_ratio", "ms_per_plan"}) {
             MetricRow row{method + ": " + metric, {}};
             for (const auto& run : runs) {
                 json value = nullptr;
                 if (run.benchmark)
                     for (const auto& p : (*run.benchmark)["planners"])
-                        if (html::value_text(field(p, "method")) == method) value = field(p, metric);
+                        if (html::value_text(field(p, "method")) == method)
+                            value = field(p, metric);
                 row.values.push_back(value);
             }
             bench_rows.push_back(row);
@@ -403,7 +429,8 @@ CompareResult write_comparison(const std::vector<fs::path>& run_dirs, const fs::
     std::vector<std::string> figure_names;
     for (const auto& run : runs)
         for (const auto& file : run.figures)
-            if (std::find(figure_names.begin(), figure_names.end(), file) == figure_names.end()) figure_names.push_back(file);
+            if (std::find(figure_names.begin(), figure_names.end(), file) == figure_names.end())
+                figure_names.push_back(file);
     std::sort(figure_names.begin(), figure_names.end(), natural_less);
     std::error_code ec;
     fs::remove_all(out / "img", ec);
@@ -415,34 +442,40 @@ CompareResult write_comparison(const std::vector<fs::path>& run_dirs, const fs::
             if (runs[i].has_figure(file)) holders.push_back(i);
         if (holders.size() < n) {
             partial_html += "<li><code>" + html::escape(file) + "</code> — in ";
-            for (size_t h = 0; h < holders.size(); ++h) partial_html += (h ? ", " : "") + html::escape(names[holders[h]]);
+            for (size_t h = 0; h < holders.size(); ++h)
+                partial_html += (h ? ", " : "") + html::escape(names[holders[h]]);
             partial_html += "</li>\n";
         }
         if (holders.size() < 2) continue;
-        figures_html += "<h3><code>" + html::escape(file) + "</code></h3>\n<div class=\"side-by-side\">\n";
+        figures_html +=
+            "<h3><code>" + html::escape(file) + "</code></h3>\n<div class=\"side-by-side\">\n";
         const size_t base = holders.front();
         const PngFile base_png = read_png(runs[base].figure_path(file));
         for (size_t i : holders) {
             const std::string copy = "img/run" + std::to_string(i + 1) + "/" + file;
             write_file_atomic(out / copy, read_file(runs[i].figure_path(file)));
-            figures_html += html::figure(copy, names[i] + ": " + file, "<b>" + html::escape(names[i]) + "</b>",
-                                         html::png_size(out / copy));
+            figures_html +=
+                html::figure(copy, names[i] + ": " + file, "<b>" + html::escape(names[i]) + "</b>",
+                             html::png_size(out / copy));
         }
         for (size_t i : holders) {
             if (i == base) continue;
             const PngFile other = read_png(runs[i].figure_path(file));
-            std::string caption = "<b>|" + html::escape(names[i]) + " − " + html::escape(names[base]) + "|</b> ";
-            if (other.image.width != base_png.image.width || other.image.height != base_png.image.height) {
-                figures_html += "<p class=\"note\">" + html::escape(names[i]) + ": sizes differ (" +
-                                std::to_string(other.image.width) + "×" + std::to_string(other.image.height) + " vs " +
-                                std::to_string(base_png.image.width) + "×" + std::to_string(base_png.image.height) +
-                                "), no difference image.</p>\n";
+            std::string caption =
+                "<b>|" + html::escape(names[i]) + " − " + html::escape(names[base]) + "|</b> ";
+            if (other.image.width != base_png.image.width ||
+                other.image.height != base_png.image.height) {
+                figures_html +=
+                    "<p class=\"note\">" + html::escape(names[i]) + ": sizes differ (" +
+                    std::to_string(other.image.width) + "×" + std::to_string(other.image.height) +
+                    " vs " + std::to_string(base_png.image.width) + "×" +
+                    std::to_string(base_png.image.height) + "), no difference image.</p>\n";
                 continue;
             }
             const ImageDifference diff = image_difference(base_png.image, other.image);
             const std::string stem = fs::path(file).stem().string();
-            const std::string diff_name = "diff/" + stem + ".run" + std::to_string(i + 1) + "-vs-run" +
-                                          std::to_string(base + 1) + ".png";
+            const std::string diff_name = "diff/" + stem + ".run" + std::to_string(i + 1) +
+                                          "-vs-run" + std::to_string(base + 1) + ".png";
             PngOptions png_options;
             png_options.text["figure"] = "difference " + file;
             png_options.text["gain"] = std::to_string(k_diff_gain);
@@ -452,7 +485,9 @@ CompareResult write_comparison(const std::vector<fs::path>& run_dirs, const fs::
                 caption += "identical: every pixel difference is zero.";
             } else {
                 char stats[160];
-                std::snprintf(stats, sizeof stats, "per-pixel absolute difference × %d (clamped at 255); raw max %d/255, mean %.3f.",
+                std::snprintf(stats, sizeof stats,
+                              "per-pixel absolute difference × %d (clamped at 255); raw max "
+                              "%d/255, mean %.3f.",
                               k_diff_gain, diff.max_difference, diff.mean_difference);
                 caption += stats;
             }
@@ -463,51 +498,66 @@ CompareResult write_comparison(const std::vector<fs::path>& run_dirs, const fs::
     }
 
     // The page.
-    std::string body = "<header>\n<h1>latentmap comparison</h1>\n<p class=\"subtitle\">" + std::to_string(n) +
-                       " runs; deltas are against the first run, <b>" + html::escape(names[0]) + "</b>.</p>\n</header>\n";
+    std::string body = "<header>\n<h1>latentmap comparison</h1>\n<p class=\"subtitle\">" +
+                       std::to_string(n) + " runs; deltas are against the first run, <b>" +
+                       html::escape(names[0]) + "</b>.</p>\n</header>\n";
     if (!result.gate.empty()) body += gate_html(result.gate, names[0]);
     for (const auto& warning : result.warnings)
-        body += "<div class=\"warning\"><strong>Warning</strong>" + html::escape(warning) + "</div>\n";
+        body +=
+            "<div class=\"warning\"><strong>Warning</strong>" + html::escape(warning) + "</div>\n";
     std::vector<std::vector<html::Cell>> run_rows;
     for (size_t i = 0; i < n; ++i)
         run_rows.push_back({html::text_cell(names[i]), html::text_cell(runs[i].dir.string()),
-                            html::json_cell(latents[i]), html::num_cell(double(runs[i].figures.size())),
+                            html::json_cell(latents[i]),
+                            html::num_cell(double(runs[i].figures.size())),
                             html::num_cell(double(runs[i].plans.size()))});
     body += "<section id=\"runs\">\n<h2>Runs</h2>\n" +
-            html::table({"run", "folder", "latent size", "figures", "plans"}, run_rows) + "</section>\n";
+            html::table({"run", "folder", "latent size", "figures", "plans"}, run_rows) +
+            "</section>\n";
     body += "<section id=\"parameters\">\n<h2>Parameters</h2>\n";
     if (param_rows.empty())
         body += "<p class=\"note\">" +
-                std::string(options.all_parameters ? "No parameters (no config.json)." : "Every parameter is the same.") +
+                std::string(options.all_parameters ? "No parameters (no config.json)."
+                                                   : "Every parameter is the same.") +
                 "</p>\n";
     else {
         std::vector<std::string> header = {"parameter"};
         header.insert(header.end(), names.begin(), names.end());
         body += html::table(header, param_rows,
-                            options.all_parameters ? "All parameters (differing ones marked)" : "Parameters that differ",
+                            options.all_parameters ? "All parameters (differing ones marked)"
+                                                   : "Parameters that differ",
                             false);
     }
     body += "</section>\n<section id=\"metrics\">\n<h2>Metrics</h2>\n";
     body += gate_metrics_html(names, gate_table, marks);
     body += metric_table(names, training, "Training (last row of history.csv)");
-    if (!plan_rows.empty()) body += metric_table(names, plan_rows, "Plans (RUN/plans/*.json metrics)");
+    if (!plan_rows.empty())
+        body += metric_table(names, plan_rows, "Plans (RUN/plans/*.json metrics)");
     if (!bench_rows.empty()) body += metric_table(names, bench_rows, "Benchmark (benchmark.json)");
     body += "</section>\n<section id=\"figures\">\n<h2>Figures</h2>\n";
-    body += "<p>Each figure present in several runs, side by side, then the per-pixel absolute difference from the first "
-            "run that has it (same-sized figures only), amplified ×" + std::to_string(k_diff_gain) +
-            " and clamped at 255 so small changes show; black means equal.</p>\n";
-    body += figures_html.empty() ? "<p class=\"note\">No figure is present in more than one run.</p>\n" : figures_html;
+    body +=
+        "<p>Each figure present in several runs, side by side, then the per-pixel absolute "
+        "difference from the first "
+        "run that has it (same-sized figures only), amplified ×" +
+        std::to_string(k_diff_gain) +
+        " and clamped at 255 so small changes show; black means equal.</p>\n";
+    body += figures_html.empty()
+                ? "<p class=\"note\">No figure is present in more than one run.</p>\n"
+                : figures_html;
     if (!partial_html.empty())
-        body += "<h3>Figures in only some runs</h3>\n<ul class=\"compact\">\n" + partial_html + "</ul>\n";
+        body += "<h3>Figures in only some runs</h3>\n<ul class=\"compact\">\n" + partial_html +
+                "</ul>\n";
     body += "</section>\n";
-    const std::string page = html::page_begin("latentmap comparison") + body +
-                             html::page_end("Written by <code>latentmap compare</code> " + std::string(lm::program_version()) +
-                                            " (" + lm::source_revision() + ").");
+    const std::string page =
+        html::page_begin("latentmap comparison") + body +
+        html::page_end("Written by <code>latentmap compare</code> " +
+                       std::string(lm::program_version()) + " (" + lm::source_revision() + ").");
     result.index = out / "index.html";
     write_file_atomic(result.index, page);
 
     // summary.md: what differs and the headline deltas.
-    std::string md = "### latentmap comparison (" + std::to_string(n) + " runs, reference `" + names[0] + "`)\n\n";
+    std::string md = "### latentmap comparison (" + std::to_string(n) + " runs, reference `" +
+                     names[0] + "`)\n\n";
     md += gate_markdown(result.gate,
                         names[0]);  // regressions first: what a reviewer reads before anything else
     for (const auto& warning : result.warnings) md += "> **Warning:** " + warning + "\n\n";
@@ -519,7 +569,8 @@ CompareResult write_comparison(const std::vector<fs::path>& run_dirs, const fs::
         md += "\n";
         for (const auto& key : result.differing_parameters) {
             md += "| " + key + " |";
-            for (size_t i = 0; i < n; ++i) md += " " + md_escape(html::value_text(param(i, key))) + " |";
+            for (size_t i = 0; i < n; ++i)
+                md += " " + md_escape(html::value_text(param(i, key))) + " |";
             md += "\n";
         }
         md += "\n";

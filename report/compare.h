@@ -31,8 +31,8 @@ struct GateOutcome {
 };
 
 struct CompareResult {
-    std::filesystem::path index;    // DIR/index.html
-    std::filesystem::path summary;  // DIR/summary.md
+    std::filesystem::path index;                    // DIR/index.html
+    std::filesystem::path summary;                  // DIR/summary.md
     std::vector<std::string> differing_parameters;  // dotted config keys
     std::vector<std::string> warnings;
     std::vector<std::filesystem::path> difference_images;
@@ -40,7 +40,8 @@ struct CompareResult {
     bool gate_failed = false;       // some finding is a regression or missing
 };
 
-CompareResult write_comparison(const std::vector<std::filesystem::path>& runs, const std::filesystem::path& out,
+CompareResult write_comparison(const std::vector<std::filesystem::path>& runs,
+                               const std::filesystem::path& out,
                                const CompareOptions& options = {});
 
 // Per-pixel |a−b| × gain clamped to 255, RGB (alpha dropped, gray expanded).

@@ -37,7 +37,8 @@ std::vector<AblationPanel> ablation_panels(const json& ablation) {
     return panels;
 }
 
-[[noreturn]] void bad_field(const std::string& file, const std::string& field, const std::string& what) {
+[[noreturn]] void bad_field(const std::string& file, const std::string& field,
+                            const std::string& what) {
     throw_input_error(file, "field '" + field + "': expected " + what);
 }
 
@@ -64,7 +65,8 @@ std::vector<double> numbers(const json& plan, const std::string& field, const st
     return out;
 }
 
-std::vector<int> frames_of(const json& plan, const std::string& field, const std::string& file, bool required) {
+std::vector<int> frames_of(const json& plan, const std::string& field, const std::string& file,
+                           bool required) {
     const json* v = find_path(plan, field);
     if (!v || v->is_null()) {
         if (required) bad_field(file, field, "an array of 1-based frame numbers");
@@ -73,13 +75,15 @@ std::vector<int> frames_of(const json& plan, const std::string& field, const std
     if (!v->is_array()) bad_field(file, field, "an array of 1-based frame numbers");
     std::vector<int> out;
     for (const auto& x : *v) {
-        if (!x.is_number_integer() || x.get<long long>() < 1) bad_field(file, field, "an array of 1-based frame numbers");
+        if (!x.is_number_integer() || x.get<long long>() < 1)
+            bad_field(file, field, "an array of 1-based frame numbers");
         out.push_back(x.get<int>());
     }
     return out;
 }
 
-MatrixRf points_of(const json& plan, const std::string& field, const std::string& file, bool required) {
+MatrixRf points_of(const json& plan, const std::string& field, const std::string& file,
+                   bool required) {
     const json* v = find_path(plan, field);
     if (!v || v->is_null()) {
         if (required) bad_field(file, field, "an array of latent points");
@@ -92,7 +96,8 @@ MatrixRf points_of(const json& plan, const std::string& field, const std::string
     MatrixRf out(v->size(), k);
     for (std::size_t i = 0; i < v->size(); ++i) {
         const json& row = (*v)[i];
-        if (!row.is_array() || row.size() != k) bad_field(file, field, "latent points of one length " + std::to_string(k));
+        if (!row.is_array() || row.size() != k)
+            bad_field(file, field, "latent points of one length " + std::to_string(k));
         for (std::size_t j = 0; j < k; ++j) {
             if (!row[j].is_number()) bad_field(file, field, "numbers");
             out(i, j) = row[j].get<float>();
@@ -134,7 +139,8 @@ std::unique_ptr<FiguresRun> load_figures_run(const fs::path& dir) {
     in.run_name = run.name;
     for (const auto& h : run.history)
         in.history.push_back({h.epoch, h.loss, h.reconstruction, h.kl, h.seconds, h.temporal});
-    if (run.config.contains("seed") && run.config["seed"].is_number_unsigned()) in.seed = run.config["seed"].get<std::uint64_t>();
+    if (run.config.contains("seed") && run.config["seed"].is_number_unsigned())
+        in.seed = run.config["seed"].get<std::uint64_t>();
 
     if (run.has_model) {
         out->vae.emplace(load_vae(dir / "model.lmv"));
@@ -144,7 +150,8 @@ std::unique_ptr<FiguresRun> load_figures_run(const fs::path& dir) {
         in.layers = out->vae->describe();
         in.input_shape = {c.channels, c.height, c.width};
     } else if (run.config.contains("model") && run.config["model"].is_object()) {
-        const VaeConfig c = vae_config_from_json(run.config["model"], (dir / "config.json").string() + ": model");
+        const VaeConfig c =
+            vae_config_from_json(run.config["model"], (dir / "config.json").string() + ": model");
         in.shape = {c.width, c.height, c.channels};
     }
     in.latent_mu = run.latent_mu;
@@ -163,8 +170,10 @@ std::unique_ptr<FiguresRun> load_figures_run(const fs::path& dir) {
                 }
                 const Image8 im = read_png(file).image;
                 if (im.width != in.shape.width || im.height != in.shape.height) {
-                    out->notes.push_back(file.string() + ": " + std::to_string(im.width) + "x" + std::to_string(im.height) +
-                                         ", the model expects " + std::to_string(in.shape.width) + "x" + std::to_string(in.shape.height) +
+                    out->notes.push_back(file.string() + ": " + std::to_string(im.width) + "x" +
+                                         std::to_string(im.height) + ", the model expects " +
+                                         std::to_string(in.shape.width) + "x" +
+                                         std::to_string(in.shape.height) +
                                          "; real-frame figures skipped");
                     ok = false;
                     break;
@@ -185,22 +194,28 @@ std::unique_ptr<FiguresRun> load_figures_run(const fs::path& dir) {
         if (run.has_poses) in.poses = read_poses_csv(run.data_dir / "poses.csv");
         if (run.has_floorplan) in.floorplan = read_floorplan(run.data_dir / "floorplan.json");
     } else if (run.has_config) {
-        out->notes.push_back("data set folder named by config.json not found; real-frame figures skipped");
+        out->notes.push_back(
+            "data set folder named by config.json not found; real-frame figures skipped");
     }
 
-    for (const auto& plan : run.plans) in.plans.push_back(plan_figure_data(plan.json, plan.key, plan.file.string()));
+    for (const auto& plan : run.plans)
+        in.plans.push_back(plan_figure_data(plan.json, plan.key, plan.file.string()));
 
     if (run.benchmark) {
         const std::string file = (dir / "benchmark.json").string();
         const json& b = *run.benchmark;
-        if (!b.contains("planners") || !b["planners"].is_array()) throw_input_error(file, "field 'planners': expected an array");
+        if (!b.contains("planners") || !b["planners"].is_array())
+            throw_input_error(file, "field 'planners': expected an array");
         for (const auto& p : b["planners"]) {
             BenchmarkRow r;
-            if (!p.contains("method") || !p["method"].is_string()) throw_input_error(file, "field 'planners[].method': expected a name");
+            if (!p.contains("method") || !p["method"].is_string())
+                throw_input_error(file, "field 'planners[].method': expected a name");
             r.method = p["method"].get<std::string>();
             auto number = [&](const char* field, double& v) {
                 if (!p.contains(field) || p[field].is_null()) return false;
-                if (!p[field].is_number()) throw_input_error(file, std::string("field 'planners[].") + field + "': expected a number");
+                if (!p[field].is_number())
+                    throw_input_error(
+                        file, std::string("field 'planners[].") + field + "': expected a number");
                 v = p[field].get<double>();
                 return true;
             };

@@ -19,13 +19,14 @@ namespace lm {
 struct FiguresRun {
     std::optional<Vae> vae;
     MatrixRf frames;
-    RunFigureInputs inputs;      // points into vae and frames
+    RunFigureInputs inputs;          // points into vae and frames
     std::vector<std::string> notes;  // why some inputs are missing (frames of another size, …)
 };
 
 std::unique_ptr<FiguresRun> load_figures_run(const std::filesystem::path& run);
 
 // One plan file's JSON → figure data. throws InputError "<file>: field '<f>': expected …".
-PlanFigureData plan_figure_data(const nlohmann::json& plan, const std::string& key, const std::string& file);
+PlanFigureData plan_figure_data(const nlohmann::json& plan, const std::string& key,
+                                const std::string& file);
 
 }  // namespace lm

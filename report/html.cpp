@@ -1,19 +1,19 @@
-#include "core/common/version.h"
 #include "report/html.h"
+#include "core/common/version.h"
 
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 
+#include <ft2build.h>
 #include <CLI/Version.hpp>
 #include <Eigen/Core>
-#include <ft2build.h>
 #include FT_FREETYPE_H
 #include <oneapi/dnnl/dnnl.h>
-#include <opencv2/core/version.hpp>
 #include <openssl/opensslv.h>
 #include <png.h>
 #include <zlib.h>
+#include <opencv2/core/version.hpp>
 
 #include "report/report_css.h"
 
@@ -24,12 +24,23 @@ std::string escape(std::string_view text) {
     out.reserve(text.size());
     for (char c : text) {
         switch (c) {
-            case '&': out += "&amp;"; break;
-            case '<': out += "&lt;"; break;
-            case '>': out += "&gt;"; break;
-            case '"': out += "&quot;"; break;
-            case '\'': out += "&#39;"; break;
-            default: out += c;
+            case '&':
+                out += "&amp;";
+                break;
+            case '<':
+                out += "&lt;";
+                break;
+            case '>':
+                out += "&gt;";
+                break;
+            case '"':
+                out += "&quot;";
+                break;
+            case '\'':
+                out += "&#39;";
+                break;
+            default:
+                out += c;
         }
     }
     return out;
@@ -58,12 +69,14 @@ std::string value_text(const nlohmann::json& value) {
 }
 
 std::string base64(std::string_view bytes) {
-    static const char* k_alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    static const char* k_alphabet =
+        "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
     std::string out;
     out.reserve((bytes.size() + 2) / 3 * 4);
     size_t i = 0;
     for (; i + 2 < bytes.size(); i += 3) {
-        const unsigned v = (unsigned char)bytes[i] << 16 | (unsigned char)bytes[i + 1] << 8 | (unsigned char)bytes[i + 2];
+        const unsigned v = (unsigned char)bytes[i] << 16 | (unsigned char)bytes[i + 1] << 8 |
+                           (unsigned char)bytes[i + 2];
         out += k_alphabet[(v >> 18) & 63];
         out += k_alphabet[(v >> 12) & 63];
         out += k_alphabet[(v >> 6) & 63];
@@ -91,14 +104,18 @@ std::optional<PixelSize> png_size(const std::filesystem::path& file) {
     static const unsigned char k_signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
     for (int i = 0; i < 8; ++i)
         if (header[i] != k_signature[i]) return std::nullopt;
-    if (header[12] != 'I' || header[13] != 'H' || header[14] != 'D' || header[15] != 'R') return std::nullopt;
+    if (header[12] != 'I' || header[13] != 'H' || header[14] != 'D' || header[15] != 'R')
+        return std::nullopt;
     auto be32 = [&](int at) {
-        return int(header[at]) << 24 | int(header[at + 1]) << 16 | int(header[at + 2]) << 8 | int(header[at + 3]);
+        return int(header[at]) << 24 | int(header[at + 1]) << 16 | int(header[at + 2]) << 8 |
+               int(header[at + 3]);
     };
     return PixelSize{be32(16), be32(20)};
 }
 
-const char* stylesheet() { return k_report_css; }
+const char* stylesheet() {
+    return k_report_css;
+}
 
 std::string page_begin(const std::string& title) {
     std::string out;
@@ -115,13 +132,22 @@ std::string page_end(const std::string& footer_html) {
     return "<footer>" + footer_html + "</footer>\n</main>\n</body>\n</html>\n";
 }
 
-Cell text_cell(const std::string& text) { return Cell{text, false, false, ""}; }
-Cell num_cell(double value) { return Cell{number(value), true, false, ""}; }
-Cell json_cell(const nlohmann::json& value) { return Cell{value_text(value), value.is_number(), false, ""}; }
-Cell raw_cell(const std::string& html, bool numeric) { return Cell{html, numeric, true, ""}; }
+Cell text_cell(const std::string& text) {
+    return Cell{text, false, false, ""};
+}
+Cell num_cell(double value) {
+    return Cell{number(value), true, false, ""};
+}
+Cell json_cell(const nlohmann::json& value) {
+    return Cell{value_text(value), value.is_number(), false, ""};
+}
+Cell raw_cell(const std::string& html, bool numeric) {
+    return Cell{html, numeric, true, ""};
+}
 
-std::string table(const std::vector<std::string>& header, const std::vector<std::vector<Cell>>& rows,
-                  const std::string& caption, bool align_numbers) {
+std::string table(const std::vector<std::string>& header,
+                  const std::vector<std::vector<Cell>>& rows, const std::string& caption,
+                  bool align_numbers) {
     std::string out = "<div class=\"table-wrap\"><table>\n";
     if (!caption.empty()) out += "<caption>" + escape(caption) + "</caption>\n";
     // A column is numeric (right-aligned header) when every non-empty cell in it is.
@@ -131,7 +157,8 @@ std::string table(const std::vector<std::string>& header, const std::vector<std:
             if (!row[c].numeric && row[c].content != "—") numeric[c] = false;
     out += "<thead><tr>";
     for (size_t c = 0; c < header.size(); ++c)
-        out += std::string(numeric[c] ? "<th class=\"num\">" : "<th>") + escape(header[c]) + "</th>";
+        out +=
+            std::string(numeric[c] ? "<th class=\"num\">" : "<th>") + escape(header[c]) + "</th>";
     out += "</tr></thead>\n<tbody>\n";
     for (const auto& row : rows) {
         out += "<tr>";
@@ -154,7 +181,9 @@ std::string figure(const std::string& src, const std::string& alt, const std::st
                    std::optional<PixelSize> size, const std::string& css_class) {
     std::string out = css_class.empty() ? "<figure>" : "<figure class=\"" + css_class + "\">";
     out += "<img src=\"" + escape(src) + "\" alt=\"" + escape(alt) + "\"";
-    if (size) out += " width=\"" + std::to_string(size->width) + "\" height=\"" + std::to_string(size->height) + "\"";
+    if (size)
+        out += " width=\"" + std::to_string(size->width) + "\" height=\"" +
+               std::to_string(size->height) + "\"";
     out += "><figcaption>" + caption_html + "</figcaption></figure>\n";
     return out;
 }
@@ -163,18 +192,20 @@ nlohmann::json library_versions() {
     nlohmann::json v;
     v["latentmap"] = lm::program_version();
     v["revision"] = lm::source_revision();
-    v["eigen"] = std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) + "." +
-                 std::to_string(EIGEN_MINOR_VERSION);
+    v["eigen"] = std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) +
+                 "." + std::to_string(EIGEN_MINOR_VERSION);
     v["opencv"] = CV_VERSION;
     const dnnl_version_t* dnnl = dnnl_version();
-    v["onednn"] = std::to_string(dnnl->major) + "." + std::to_string(dnnl->minor) + "." + std::to_string(dnnl->patch);
+    v["onednn"] = std::to_string(dnnl->major) + "." + std::to_string(dnnl->minor) + "." +
+                  std::to_string(dnnl->patch);
     v["libpng"] = PNG_LIBPNG_VER_STRING;
     v["freetype"] = std::to_string(FREETYPE_MAJOR) + "." + std::to_string(FREETYPE_MINOR) + "." +
                     std::to_string(FREETYPE_PATCH);
     v["zlib"] = ZLIB_VERSION;
     v["openssl"] = OPENSSL_VERSION_TEXT;
-    v["nlohmann_json"] = std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." + std::to_string(NLOHMANN_JSON_VERSION_MINOR) +
-                         "." + std::to_string(NLOHMANN_JSON_VERSION_PATCH);
+    v["nlohmann_json"] = std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." +
+                         std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "." +
+                         std::to_string(NLOHMANN_JSON_VERSION_PATCH);
     v["cli11"] = CLI11_VERSION;
     v["compiler"] = __VERSION__;
     return v;

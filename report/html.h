@@ -49,8 +49,9 @@ Cell json_cell(const nlohmann::json& value);  // numeric when value is a number
 Cell raw_cell(const std::string& html, bool numeric = false);
 
 // align_numbers = false for key/value tables, whose value column mixes text and numbers.
-std::string table(const std::vector<std::string>& header, const std::vector<std::vector<Cell>>& rows,
-                  const std::string& caption = "", bool align_numbers = true);
+std::string table(const std::vector<std::string>& header,
+                  const std::vector<std::vector<Cell>>& rows, const std::string& caption = "",
+                  bool align_numbers = true);
 
 // <figure><img src=… width height alt><figcaption>…</figcaption></figure>
 std::string figure(const std::string& src, const std::string& alt, const std::string& caption_html,

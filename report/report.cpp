@@ -23,42 +23,54 @@ namespace {
 
 const json& k_null = json_null();
 
-const json& field(const json& object, const std::string& key) { return json_field(object, key); }
+const json& field(const json& object, const std::string& key) {
+    return json_field(object, key);
+}
 
-bool nonempty_array(const json& value) { return value.is_array() && !value.empty(); }
+bool nonempty_array(const json& value) {
+    return value.is_array() && !value.empty();
+}
 
-std::string fig_number(int chapter_6_index) { return "Fig 6." + std::to_string(chapter_6_index); }
+std::string fig_number(int chapter_6_index) {
+    return "Fig 6." + std::to_string(chapter_6_index);
+}
 
 // Thesis figure for a per-case figure: offset 0 route, 1 ideal, 2 reconstructed, 3 distdiff,
 // 4 neighbours-image, 5 neighbours-latent (Figs 6.2–6.7, 6.8–6.13, 6.14–6.19).
 std::string case_thesis(const std::string& key, int offset) {
     const int index = case_index(key);
     if (index > 0) return fig_number(2 + 6 * (index - 1) + offset);
-    return "like " + fig_number(2 + offset) + ", " + fig_number(8 + offset) + ", " + fig_number(14 + offset) +
-           " (another start/goal pair)";
+    return "like " + fig_number(2 + offset) + ", " + fig_number(8 + offset) + ", " +
+           fig_number(14 + offset) + " (another start/goal pair)";
 }
 
-// Real-frame figures need PNG frames at the model's size (what `figures` loads); else it skips them.
+// Real-frame figures need PNG frames at the model's size (what `figures` loads); else it skips
+// them.
 bool frames_usable(const RunFolder& run) {
     if (!run.data_found || run.frame_files.empty()) return false;
     const json& model = field(run.config, "model");
-    const int width = field(model, "width").is_number_integer() ? field(model, "width").get<int>() : 0;
-    const int height = field(model, "height").is_number_integer() ? field(model, "height").get<int>() : 0;
+    const int width =
+        field(model, "width").is_number_integer() ? field(model, "width").get<int>() : 0;
+    const int height =
+        field(model, "height").is_number_integer() ? field(model, "height").get<int>() : 0;
     for (const auto& file : run.frame_files) {
         const auto size = html::png_size(file);
         if (!size) return false;
-        if (width > 0 && height > 0 && (size->width != width || size->height != height)) return false;
+        if (width > 0 && height > 0 && (size->width != width || size->height != height))
+            return false;
     }
     return true;
 }
 
 std::string pair_title(const std::string& key, const PlanFile& plan) {
-    const std::string frames = "frame " + std::to_string(plan.from) + " → " + std::to_string(plan.to);
+    const std::string frames =
+        "frame " + std::to_string(plan.from) + " → " + std::to_string(plan.to);
     const std::string title = case_title(key);
     return title.empty() ? "Route " + frames : title + ": " + frames;
 }
 
-void flatten(const json& value, const std::string& prefix, std::vector<std::pair<std::string, json>>& out) {
+void flatten(const json& value, const std::string& prefix,
+             std::vector<std::pair<std::string, json>>& out) {
     if (value.is_object() && !value.empty()) {
         for (auto it = value.begin(); it != value.end(); ++it)
             flatten(it.value(), prefix.empty() ? it.key() : prefix + "." + it.key(), out);
@@ -68,26 +80,28 @@ void flatten(const json& value, const std::string& prefix, std::vector<std::pair
 }
 
 class ReportBuilder {
-public:
+  public:
     ReportBuilder(const RunFolder& run) : run_(run) {}
 
     // A figure of the catalogue. `required`: its inputs exist, so it must be in RUN/figures.
-    std::string figure(const std::string& file, const std::string& what, const std::string& thesis, bool required,
-                       const std::string& css = "") {
+    std::string figure(const std::string& file, const std::string& what, const std::string& thesis,
+                       bool required, const std::string& css = "") {
         if (!run_.has_figure(file)) {
             if (required) missing_.push_back(file);
             return "";
         }
         if (std::find(used_.begin(), used_.end(), file) == used_.end()) used_.push_back(file);
         std::string caption = "<b>" + html::escape(file) + "</b> — " + what;
-        caption += thesis.empty() ? " <i>No thesis counterpart.</i>" : " <i>Thesis: " + html::escape(thesis) + ".</i>";
+        caption += thesis.empty() ? " <i>No thesis counterpart.</i>"
+                                  : " <i>Thesis: " + html::escape(thesis) + ".</i>";
         // The vector drawing of the same figure (figures --format svg|both), linked beside it.
         const std::string svg = fs::path(file).replace_extension(".svg").string();
         if (fs::is_regular_file(run_.figure_path(svg))) {
             if (std::find(svgs_.begin(), svgs_.end(), svg) == svgs_.end()) svgs_.push_back(svg);
             caption += " <a class=\"svg-link\" href=\"img/" + html::escape(svg) + "\">SVG</a>";
         }
-        return html::figure("img/" + file, file, caption, html::png_size(run_.figure_path(file)), css);
+        return html::figure("img/" + file, file, caption, html::png_size(run_.figure_path(file)),
+                            css);
     }
 
     void note(const std::string& text) { notes_.push_back(text); }
@@ -102,7 +116,7 @@ public:
     const std::vector<std::string>& notes() const { return notes_; }
     std::vector<std::pair<fs::path, std::string>>& frame_copies() { return frame_copies_; }
 
-private:
+  private:
     const RunFolder& run_;
     std::vector<std::string> missing_, used_, svgs_, notes_;
     std::vector<std::pair<fs::path, std::string>> frame_copies_;  // source, name under img/frames/
@@ -114,7 +128,8 @@ std::vector<int> sample_frames(const RunFolder& run) {
     std::set<int> frames;
     if (count == 0) return {};
     const int even = std::min(count, 8);
-    for (int i = 0; i < even; ++i) frames.insert(1 + static_cast<int>((long long)i * (count - 1) / std::max(1, even - 1)));
+    for (int i = 0; i < even; ++i)
+        frames.insert(1 + static_cast<int>((long long)i * (count - 1) / std::max(1, even - 1)));
     for (const auto& plan : run.plans) {
         if (frames.size() >= 16) break;
         if (plan.from >= 1 && plan.from <= count) frames.insert(plan.from);
@@ -124,45 +139,60 @@ std::vector<int> sample_frames(const RunFolder& run) {
 }
 
 std::string headline_item(const std::string& label, const std::string& value) {
-    return "<div><span class=\"label\">" + html::escape(label) + "</span><span class=\"value\">" + html::escape(value) +
-           "</span></div>";
+    return "<div><span class=\"label\">" + html::escape(label) + "</span><span class=\"value\">" +
+           html::escape(value) + "</span></div>";
 }
 
 std::string data_section(const RunFolder& run, ReportBuilder& b) {
     std::string out = "<section id=\"data\">\n<h2>1. The data set</h2>\n";
-    out += "<p>The camera tour the map is learned from (thesis §4.1): frames in tour order, numbered from 1.</p>\n";
+    out +=
+        "<p>The camera tour the map is learned from (thesis §4.1): frames in tour order, numbered "
+        "from 1.</p>\n";
     const json& model = field(run.config, "model");
     std::vector<std::vector<html::Cell>> rows;
-    rows.push_back({html::text_cell("folder"), html::text_cell(run.data_dir.empty() ? "—" : run.data_dir.string())});
-    rows.push_back({html::text_cell("frames"),
-                    run.data_found ? html::num_cell(double(run.frame_files.size())) : html::text_cell("—")});
+    rows.push_back({html::text_cell("folder"),
+                    html::text_cell(run.data_dir.empty() ? "—" : run.data_dir.string())});
+    rows.push_back({html::text_cell("frames"), run.data_found
+                                                   ? html::num_cell(double(run.frame_files.size()))
+                                                   : html::text_cell("—")});
     if (model.is_object())
         rows.push_back({html::text_cell("model input"),
                         html::text_cell(html::value_text(field(model, "width")) + " × " +
                                         html::value_text(field(model, "height")) + " × " +
                                         html::value_text(field(model, "channels")))});
-    rows.push_back({html::text_cell("poses"), html::text_cell(run.has_poses ? "yes (poses.csv)" : "no")});
+    rows.push_back(
+        {html::text_cell("poses"), html::text_cell(run.has_poses ? "yes (poses.csv)" : "no")});
     int rooms = -1;
     if (run.has_floorplan) {
         const json plan = read_json(run.data_dir / "floorplan.json");
-        if (plan.contains("rooms") && plan["rooms"].is_array()) rooms = static_cast<int>(plan["rooms"].size());
+        if (plan.contains("rooms") && plan["rooms"].is_array())
+            rooms = static_cast<int>(plan["rooms"].size());
     }
     rows.push_back({html::text_cell("floor plan"),
-                    html::text_cell(run.has_floorplan ? "yes (" + std::to_string(std::max(rooms, 0)) + " rooms)" : "no")});
-    rows.push_back({html::text_cell("data hash (SHA-256)"), html::raw_cell("<code>" + html::escape(html::value_text(field(run.config, "data_hash"))) + "</code>")});
+                    html::text_cell(run.has_floorplan
+                                        ? "yes (" + std::to_string(std::max(rooms, 0)) + " rooms)"
+                                        : "no")});
+    rows.push_back(
+        {html::text_cell("data hash (SHA-256)"),
+         html::raw_cell("<code>" + html::escape(html::value_text(field(run.config, "data_hash"))) +
+                        "</code>")});
     out += html::table({"", "value"}, rows, "Counts", false);
 
     if (!run.data_found) {
-        out += b.note_html(run.data_dir.empty() ? "config.json names no data set: no sample frames, counts or provenance."
-                                                : "The data set folder " + run.data_dir.string() +
-                                                      " was not found: no sample frames or provenance.");
+        out += b.note_html(
+            run.data_dir.empty()
+                ? "config.json names no data set: no sample frames, counts or provenance."
+                : "The data set folder " + run.data_dir.string() +
+                      " was not found: no sample frames or provenance.");
     } else {
         if (!run.provenance.empty()) {
             std::vector<std::pair<std::string, json>> items;
             flatten(run.provenance, "", items);
             std::vector<std::vector<html::Cell>> prov;
-            for (const auto& [key, value] : items) prov.push_back({html::Cell{key, false, false, "key"}, html::json_cell(value)});
-            out += "<h3>Provenance</h3>\n" + html::table({"dataset.json", "value"}, prov, "", false);
+            for (const auto& [key, value] : items)
+                prov.push_back({html::Cell{key, false, false, "key"}, html::json_cell(value)});
+            out +=
+                "<h3>Provenance</h3>\n" + html::table({"dataset.json", "value"}, prov, "", false);
         } else {
             out += b.note_html("The data set has no dataset.json: provenance unknown.");
         }
@@ -175,9 +205,12 @@ std::string data_section(const RunFolder& run, ReportBuilder& b) {
                 b.frame_copies().emplace_back(source, name);
                 std::optional<html::PixelSize> size;
                 if (source.extension() == ".png") size = html::png_size(source);
-                out += html::figure("img/" + name, "frame " + std::to_string(frame), "frame " + std::to_string(frame), size);
+                out += html::figure("img/" + name, "frame " + std::to_string(frame),
+                                    "frame " + std::to_string(frame), size);
             }
-            out += "</div>\n<p class=\"note\">Evenly spaced over the tour, plus the start and goal frames of the plans.</p>\n";
+            out +=
+                "</div>\n<p class=\"note\">Evenly spaced over the tour, plus the start and goal "
+                "frames of the plans.</p>\n";
         }
     }
     std::string figs = b.figure(
@@ -196,22 +229,28 @@ std::string data_section(const RunFolder& run, ReportBuilder& b) {
 
 std::string training_section(const RunFolder& run, ReportBuilder& b) {
     std::string out = "<section id=\"training\">\n<h2>2. Training</h2>\n";
-    out += "<p>The VAE minimises the negative evidence lower bound (ELBO) per image: binary cross-entropy over every pixel "
-           "and channel plus the KL divergence of the approximate posterior from the prior (thesis §3.3, §4.2).</p>\n";
+    out +=
+        "<p>The VAE minimises the negative evidence lower bound (ELBO) per image: binary "
+        "cross-entropy over every pixel "
+        "and channel plus the KL divergence of the approximate posterior from the prior (thesis "
+        "§3.3, §4.2).</p>\n";
     if (!run.has_history || run.history.empty()) {
-        out += b.note_html("No history.csv (or it has no epochs): no loss curve or training numbers.");
+        out +=
+            b.note_html("No history.csv (or it has no epochs): no loss curve or training numbers.");
         out += "</section>\n";
         return out;
     }
     const HistoryRow& last = run.history.back();
-    const auto best = std::min_element(run.history.begin(), run.history.end(),
-                                       [](const HistoryRow& a, const HistoryRow& c) { return a.loss < c.loss; });
+    const auto best =
+        std::min_element(run.history.begin(), run.history.end(),
+                         [](const HistoryRow& a, const HistoryRow& c) { return a.loss < c.loss; });
     std::vector<std::vector<html::Cell>> rows = {
         {html::text_cell("epochs"), html::num_cell(last.epoch)},
         {html::text_cell("final loss (−ELBO, nats/image)"), html::num_cell(last.loss)},
         {html::text_cell("final reconstruction (BCE)"), html::num_cell(last.reconstruction)},
         {html::text_cell("final KL"), html::num_cell(last.kl)},
-        {html::text_cell("best loss (epoch " + std::to_string(best->epoch) + ")"), html::num_cell(best->loss)},
+        {html::text_cell("best loss (epoch " + std::to_string(best->epoch) + ")"),
+         html::num_cell(best->loss)},
         {html::text_cell("training time (s)"), html::num_cell(run.training_seconds())},
     };
     for (const char* key : {"optimizer", "lr", "batch"}) {
@@ -220,8 +259,9 @@ std::string training_section(const RunFolder& run, ReportBuilder& b) {
     }
     out += html::table({"", "value"}, rows, "Final ELBO parts (last row of history.csv)");
     out += "<p class=\"note\">Training time is " +
-           std::string(run.history_cumulative ? "the last value of the seconds column (it reads as a clock)"
-                                              : "the sum of the per-epoch seconds column") +
+           std::string(run.history_cumulative
+                           ? "the last value of the seconds column (it reads as a clock)"
+                           : "the sum of the per-epoch seconds column") +
            "; times are wall-clock on a shared machine.</p>\n";
     const bool two_d = run.latent_size() == 2;
     out += "<div class=\"figures wide\">\n" +
@@ -233,8 +273,10 @@ std::string training_section(const RunFolder& run, ReportBuilder& b) {
 
 std::string map_section(const RunFolder& run, ReportBuilder& b) {
     std::string out = "<section id=\"map\">\n<h2>3. The map</h2>\n";
-    out += "<p>The learned latent space (thesis §4.3): slices decoded on a grid, samples from the prior, "
-           "reconstructions, the encoded tour, and the network itself.</p>\n";
+    out +=
+        "<p>The learned latent space (thesis §4.3): slices decoded on a grid, samples from the "
+        "prior, "
+        "reconstructions, the encoded tour, and the network itself.</p>\n";
     const int k = run.latent_size();
     std::string figs;
     int grids = 0;
@@ -246,35 +288,48 @@ std::string map_section(const RunFolder& run, ReportBuilder& b) {
         if (dims.size() == 2) {
             const int a = dims[0] - '0', c = dims[1] - '0';
             what += " " + std::to_string(a) + " and " + std::to_string(c);
-            if (k == 2) thesis = "Fig B.2 (2-D latent model)";
-            else if (a == k - 1 && c == k) thesis = "Fig 4.2 (the last two dimensions)";
-            else if (a == 1 && c == 2) thesis = "Fig C.2 (the first two dimensions)";
+            if (k == 2)
+                thesis = "Fig B.2 (2-D latent model)";
+            else if (a == k - 1 && c == k)
+                thesis = "Fig 4.2 (the last two dimensions)";
+            else if (a == 1 && c == 2)
+                thesis = "Fig C.2 (the first two dimensions)";
         } else {
             what += " " + html::escape(dims);
         }
-        what += ", the others fixed; circles mark representative images found automatically (k-means medoids), "
-                "which the thesis circled by hand.";
+        what +=
+            ", the others fixed; circles mark representative images found automatically (k-means "
+            "medoids), "
+            "which the thesis circled by hand.";
         figs += b.figure(file, what, thesis, false);
         ++grids;
     }
     if (grids == 0 && run.has_model) {
-        b.figure("grid-d" + (k >= 2 ? std::to_string(k - 1) + std::to_string(k) : std::string("12")) + ".png", "", "",
-                 true);
+        b.figure("grid-d" +
+                     (k >= 2 ? std::to_string(k - 1) + std::to_string(k) : std::string("12")) +
+                     ".png",
+                 "", "", true);
     }
     figs += b.figure("samples.png", "Images decoded from samples of the prior N(0, I).",
-                     "Fig 4.3 (the thesis shows MNIST samples of related work for comparison)", run.has_model);
-    figs += b.figure("reconstructions.png", "Training frames beside their reconstructions through encoder and decoder.",
+                     "Fig 4.3 (the thesis shows MNIST samples of related work for comparison)",
+                     run.has_model);
+    figs += b.figure("reconstructions.png",
+                     "Training frames beside their reconstructions through encoder and decoder.",
                      "Fig 4.4 (the thesis shows related work's reconstructions)",
                      run.has_model && frames_usable(run) && run.has_latent);
     figs += b.figure("latent-map.png",
-                     "Encoded training frames (two latent dimensions or PCA) coloured by room, the tour order as a "
+                     "Encoded training frames (two latent dimensions or PCA) coloured by room, the "
+                     "tour order as a "
                      "thin line, planned paths on top.",
                      "", run.has_latent);
     figs += b.figure("architecture.png",
-                     "The network drawn from the model object: one box per layer with its output shape and parameter count.",
+                     "The network drawn from the model object: one box per layer with its output "
+                     "shape and parameter count.",
                      "Fig A.1, A.2", run.has_model);
     if (!figs.empty()) out += "<div class=\"figures\">\n" + figs + "</div>\n";
-    if (!run.has_model) out += b.note_html("No model.lmv in the run: no grid slices, samples, reconstructions or architecture.");
+    if (!run.has_model)
+        out += b.note_html(
+            "No model.lmv in the run: no grid slices, samples, reconstructions or architecture.");
     if (!run.has_latent) out += b.note_html("No latent.csv in the run: no latent map.");
     out += "</section>\n";
     return out;
@@ -288,20 +343,32 @@ html::Cell followable_cell(const json& value) {
 
 std::string navigation_section(const RunFolder& run, ReportBuilder& b) {
     std::string out = "<section id=\"navigation\">\n<h2>4. Navigation</h2>\n";
-    out += "<p>Routes planned as paths on the latent map between the encodings of two frames (thesis ch. 5–6). A "
-           "route is the sequence of training frames nearest to the decoded path points (Eq 5.4). The three "
-           "evaluations: distinct frames over the ideal route's, distance differences (neighbour minus random), "
-           "and neighbour-distance distributions of the route against the ideal route; with poses, step length "
-           "and heading change decide whether a robot could follow it (every step ≤ 0.5 m and ≤ 30°).</p>\n";
+    out +=
+        "<p>Routes planned as paths on the latent map between the encodings of two frames (thesis "
+        "ch. 5–6). A "
+        "route is the sequence of training frames nearest to the decoded path points (Eq 5.4). The "
+        "three "
+        "evaluations: distinct frames over the ideal route's, distance differences (neighbour "
+        "minus random), "
+        "and neighbour-distance distributions of the route against the ideal route; with poses, "
+        "step length "
+        "and heading change decide whether a robot could follow it (every step ≤ 0.5 m and ≤ "
+        "30°).</p>\n";
     if (run.plans.empty()) {
-        out += b.note_html("No plans in RUN/plans: nothing planned yet (latentmap plan --run RUN --case case1).");
+        out += b.note_html(
+            "No plans in RUN/plans: nothing planned yet (latentmap plan --run RUN --case case1).");
         out += "</section>\n";
         return out;
     }
     const bool frames_ok = frames_usable(run);
     if (run.data_found && !frames_ok)
-        out += b.note_html("The data set's frames are not PNG files at the model's size: no real-frame route strips.");
-    if (!run.has_poses) out += b.note_html("The data set has no poses: no overlay figures and no step, heading or length metrics.");
+        out += b.note_html(
+            "The data set's frames are not PNG files at the model's size: no real-frame route "
+            "strips.");
+    if (!run.has_poses)
+        out += b.note_html(
+            "The data set has no poses: no overlay figures and no step, heading or length "
+            "metrics.");
     else if (!run.has_floorplan)
         out += b.note_html(
             "The data set has no floor plan: overlays draw the routes on the camera tour seen from "
@@ -309,28 +376,37 @@ std::string navigation_section(const RunFolder& run, ReportBuilder& b) {
     for (const auto& key : run.plan_keys()) {
         const auto plans = run.plans_for(key);
         const PlanFile& first = *plans.front();
-        out += "<section id=\"plan-" + html::escape(key) + "\">\n<h3>" + html::escape(pair_title(key, first)) + "</h3>\n";
+        out += "<section id=\"plan-" + html::escape(key) + "\">\n<h3>" +
+               html::escape(pair_title(key, first)) + "</h3>\n";
         std::vector<std::vector<html::Cell>> rows;
         for (const PlanFile* plan : plans) {
             const json& m = field(plan->json, "metrics");
             const json& rooms = field(m, "rooms");
-            std::string room_text = nonempty_array(rooms) ? html::value_text(field(m, "distinct_rooms")) : "—";
+            std::string room_text =
+                nonempty_array(rooms) ? html::value_text(field(m, "distinct_rooms")) : "—";
             if (nonempty_array(rooms)) {
                 room_text += " (";
-                for (size_t i = 0; i < rooms.size(); ++i) room_text += (i ? ", " : "") + html::value_text(rooms[i]);
+                for (size_t i = 0; i < rooms.size(); ++i)
+                    room_text += (i ? ", " : "") + html::value_text(rooms[i]);
                 room_text += ")";
             }
-            rows.push_back({html::text_cell(plan->method), html::json_cell(field(m, "distinct_frames")),
-                            html::json_cell(field(m, "distinct_ideal")), html::json_cell(field(m, "distinct_ratio")),
-                            html::text_cell(room_text), html::json_cell(field(m, "max_step_m")),
-                            html::json_cell(field(m, "max_heading_deg")), followable_cell(field(m, "followable")),
-                            html::json_cell(field(m, "spl")), html::json_cell(field(m, "length_m")),
-                            html::json_cell(field(m, "length_ratio")), html::json_cell(field(plan->json, "seconds"))});
+            rows.push_back(
+                {html::text_cell(plan->method), html::json_cell(field(m, "distinct_frames")),
+                 html::json_cell(field(m, "distinct_ideal")),
+                 html::json_cell(field(m, "distinct_ratio")), html::text_cell(room_text),
+                 html::json_cell(field(m, "max_step_m")),
+                 html::json_cell(field(m, "max_heading_deg")),
+                 followable_cell(field(m, "followable")), html::json_cell(field(m, "spl")),
+                 html::json_cell(field(m, "length_m")), html::json_cell(field(m, "length_ratio")),
+                 html::json_cell(field(plan->json, "seconds"))});
         }
-        out += html::table({"method", "distinct frames", "distinct ideal", "distinct ratio", "rooms", "max step (m)",
-                            "max heading (°)", "success", "SPL", "length (m)", "length ratio", "seconds"},
-                           rows, "Evaluation of every planner (from RUN/plans/*.json; thesis: 4/50, 3/50, 2/50)");
-        const int points = field(first.json, "points").is_number() ? field(first.json, "points").get<int>() : 0;
+        out += html::table(
+            {"method", "distinct frames", "distinct ideal", "distinct ratio", "rooms",
+             "max step (m)", "max heading (°)", "success", "SPL", "length (m)", "length ratio",
+             "seconds"},
+            rows, "Evaluation of every planner (from RUN/plans/*.json; thesis: 4/50, 3/50, 2/50)");
+        const int points =
+            field(first.json, "points").is_number() ? field(first.json, "points").get<int>() : 0;
         std::string figs;
         for (const PlanFile* plan : plans) {
             figs += b.figure("route-" + key + "-" + plan->method + ".png",
@@ -340,29 +416,34 @@ std::string navigation_section(const RunFolder& run, ReportBuilder& b) {
                                  " similarity); repeated frames are marked.",
                              case_thesis(key, 0), frames_ok, "span");
         }
-        // The per-case figures are drawn from one plan, the thesis's method first (as `figures` does).
-        const PlanFile* lead = *std::min_element(plans.begin(), plans.end(), [](const PlanFile* a, const PlanFile* c) {
-            return figure_preference(a->method) < figure_preference(c->method);
-        });
+        // The per-case figures are drawn from one plan, the thesis's method first (as `figures`
+        // does).
+        const PlanFile* lead =
+            *std::min_element(plans.begin(), plans.end(), [](const PlanFile* a, const PlanFile* c) {
+                return figure_preference(a->method) < figure_preference(c->method);
+            });
         const bool ideal = nonempty_array(field(lead->json, "ideal_route"));
         const bool ideal_path = nonempty_array(field(lead->json, "ideal_path"));
         const json& dd = field(lead->json, "distdiff");
-        const bool distdiff = nonempty_array(field(dd, "image")) || nonempty_array(field(dd, "latent"));
+        const bool distdiff =
+            nonempty_array(field(dd, "image")) || nonempty_array(field(dd, "latent"));
         const json& nb = field(lead->json, "neighbours");
         const bool neighbours_image = nonempty_array(field(nb, "route_image"));
         const bool neighbours_latent = nonempty_array(field(nb, "route_latent"));
         bool history = false;
         for (const PlanFile* plan : plans) {
             const json& h = field(plan->json, "history");
-            history = history || nonempty_array(field(h, "length")) || nonempty_array(field(h, "energy"));
+            history =
+                history || nonempty_array(field(h, "length")) || nonempty_array(field(h, "energy"));
         }
         figs += b.figure("route-" + key + "-ideal.png",
-                         "The ideal route" + std::string(points ? " (" + std::to_string(points) + " frames)" : "") +
+                         "The ideal route" +
+                             std::string(points ? " (" + std::to_string(points) + " frames)" : "") +
                              ": given with --ideal, or the shortest path through the pose graph.",
                          case_thesis(key, 1), ideal && frames_ok, "span");
         figs += b.figure("route-" + key + "-reconstructed.png",
-                         "The ideal route's frames fed through encoder and decoder.", case_thesis(key, 2),
-                         ideal_path && run.has_model, "span");
+                         "The ideal route's frames fed through encoder and decoder.",
+                         case_thesis(key, 2), ideal_path && run.has_model, "span");
         figs += b.figure(
             "overlay-" + key + ".png",
             std::string(run.has_floorplan ? "Floor plan" : "The camera tour seen from above") +
@@ -370,21 +451,28 @@ std::string navigation_section(const RunFolder& run, ReportBuilder& b) {
                 "the ideal route dashed, start and goal marked.",
             "", run.has_poses);
         figs += b.figure("distdiff-" + key + ".png",
-                         "Distance differences along the ideal route: neighbour distance minus the distance to a random "
-                         "training frame, in image space (left) and latent space (right); zero marked. Negative means "
+                         "Distance differences along the ideal route: neighbour distance minus the "
+                         "distance to a random "
+                         "training frame, in image space (left) and latent space (right); zero "
+                         "marked. Negative means "
                          "neighbours are closer than random pairs.",
                          case_thesis(key, 3), distdiff);
         figs += b.figure("neighbours-image-" + key + ".png",
-                         "Distances between neighbouring images: planned route (blue) against the ideal route (red), "
+                         "Distances between neighbouring images: planned route (blue) against the "
+                         "ideal route (red), "
                          "shared bins.",
                          case_thesis(key, 4), neighbours_image);
         figs += b.figure("neighbours-latent-" + key + ".png",
-                         "Distances between neighbouring latent points: planned path (left) and ideal path (right).",
+                         "Distances between neighbouring latent points: planned path (left) and "
+                         "ideal path (right).",
                          case_thesis(key, 5), neighbours_latent);
-        figs += b.figure("convergence-" + key + ".png", "Path length and curve energy per sweep of the descent planners.",
-                         "", history);
+        figs += b.figure("convergence-" + key + ".png",
+                         "Path length and curve energy per sweep of the descent planners.", "",
+                         history);
         if (!figs.empty()) out += "<div class=\"figures\">\n" + figs + "</div>\n";
-        if (!ideal) out += b.note_html(key + ": the plans carry no ideal route: no ideal or reconstructed route strips.");
+        if (!ideal)
+            out += b.note_html(
+                key + ": the plans carry no ideal route: no ideal or reconstructed route strips.");
         out += "</section>\n";
     }
     out += "</section>\n";
@@ -399,7 +487,9 @@ std::string percent_text(const json& value) {
     return text;
 }
 
-html::Cell percent_cell(const json& value) { return html::Cell{percent_text(value), value.is_number(), false, ""}; }
+html::Cell percent_cell(const json& value) {
+    return html::Cell{percent_text(value), value.is_number(), false, ""};
+}
 
 json graph_field(const json& planner, const char* name) {
     const json& graph = field(planner, "graph");
@@ -412,7 +502,8 @@ const json* best_map_planner(const json& bench) {
     auto score = [](const json& p) {
         const json& spl = field(p, "spl");
         const json& success = field(p, "followable_rate");
-        return std::pair{spl.is_number() ? spl.get<double>() : -1.0, success.is_number() ? success.get<double>() : -1.0};
+        return std::pair{spl.is_number() ? spl.get<double>() : -1.0,
+                         success.is_number() ? success.get<double>() : -1.0};
     };
     for (const auto& p : field(bench, "planners"))
         if (field(p, "method") != "tour" && (!best || score(p) > score(*best))) best = &p;
@@ -431,55 +522,73 @@ std::string localisers_text(const json& novel) {
     if (!all.is_object()) return "";
     std::string out = "; by localiser:";
     for (const auto& [name, l] : all.items())
-        out += " " + html::escape(name) + " " + html::escape(html::value_text(field(l, "localised"))) + ",";
+        out += " " + html::escape(name) + " " +
+               html::escape(html::value_text(field(l, "localised"))) + ",";
     out.pop_back();
     return out;
 }
 
 std::string novel_section(const json& novel) {
-    std::string out = "<h3>Starts and goals the tour has not seen</h3>\n<p>" +
-                      html::escape(html::value_text(field(novel, "views"))) + " novel views (<code>house --novel</code>, " +
-                      "drawn off the tour), of which " + html::escape(html::value_text(field(novel, "localisable"))) +
-                      " have a tour frame within 0.5 m and 30° at all; localised by " +
-                      html::escape(html::value_text(field(novel, "localise"))) + " nearest frame: " +
-                      html::escape(html::value_text(field(novel, "localised"))) + " of those (" +
-                      html::escape(percent_text(field(novel, "localisation_rate"))) + ")" + localisers_text(novel) +
-                      ". Routes run view → map → view over " + html::escape(html::value_text(field(novel, "pairs"))) +
-                      " random pairs of the localisable views; success and SPL count the " +
-                      html::escape(html::value_text(field(novel, "feasible_pairs"))) +
-                      " pairs that have a followable walk between their views at all.</p>\n";
+    std::string out =
+        "<h3>Starts and goals the tour has not seen</h3>\n<p>" +
+        html::escape(html::value_text(field(novel, "views"))) +
+        " novel views (<code>house --novel</code>, " + "drawn off the tour), of which " +
+        html::escape(html::value_text(field(novel, "localisable"))) +
+        " have a tour frame within 0.5 m and 30° at all; localised by " +
+        html::escape(html::value_text(field(novel, "localise"))) +
+        " nearest frame: " + html::escape(html::value_text(field(novel, "localised"))) +
+        " of those (" + html::escape(percent_text(field(novel, "localisation_rate"))) + ")" +
+        localisers_text(novel) + ". Routes run view → map → view over " +
+        html::escape(html::value_text(field(novel, "pairs"))) +
+        " random pairs of the localisable views; success and SPL count the " +
+        html::escape(html::value_text(field(novel, "feasible_pairs"))) +
+        " pairs that have a followable walk between their views at all.</p>\n";
     std::vector<std::vector<html::Cell>> rows;
     for (const auto& p : field(novel, "planners"))
-        rows.push_back({html::text_cell(html::value_text(field(p, "method"))), percent_cell(field(p, "success")),
-                        percent_cell(field(p, "spl"))});
-    return out + html::table({"method", "success", "SPL"}, rows, "From novel views (benchmark.json, \"novel\")");
+        rows.push_back({html::text_cell(html::value_text(field(p, "method"))),
+                        percent_cell(field(p, "success")), percent_cell(field(p, "spl"))});
+    return out + html::table({"method", "success", "SPL"}, rows,
+                             "From novel views (benchmark.json, \"novel\")");
 }
 
 std::string ablation_section(const RunFolder& run, ReportBuilder& b) {
     if (!run.ablation) return "";
     std::string out = "<section id=\"ablation\">\n<h2>6. Ablation: what each part adds</h2>\n";
-    out += "<p>The same benchmark on each house for four maps: the thesis VAE's plain k-NN graph with the tour's "
-           "edges (<code>graph-tour</code>); + shortcuts verified over a window of frames before they are trusted "
-           "(<code>graph-verified</code>); + the time-contrastive term in training (<code>train --temporal</code>, "
-           "plain graph); both. Localisation and the novel-view columns come from <code>benchmark --novel</code>: "
-           "start and goal images rendered off the tour, each localised on the map by its nearest frame under "
-           "the localiser the benchmark names (the demo's: <code>appearance</code>, small colour thumbnails with "
-           "a small image shift allowed); each run's section compares it with the learned latent and pixels.</p>\n";
+    out +=
+        "<p>The same benchmark on each house for four maps: the thesis VAE's plain k-NN graph with "
+        "the tour's "
+        "edges (<code>graph-tour</code>); + shortcuts verified over a window of frames before they "
+        "are trusted "
+        "(<code>graph-verified</code>); + the time-contrastive term in training (<code>train "
+        "--temporal</code>, "
+        "plain graph); both. Localisation and the novel-view columns come from <code>benchmark "
+        "--novel</code>: "
+        "start and goal images rendered off the tour, each localised on the map by its nearest "
+        "frame under "
+        "the localiser the benchmark names (the demo's: <code>appearance</code>, small colour "
+        "thumbnails with "
+        "a small image shift allowed); each run's section compares it with the learned latent and "
+        "pixels.</p>\n";
     std::vector<std::vector<html::Cell>> rows;
     for (const auto& house : (*run.ablation)["houses"])
         for (const auto& r : house["rows"])
-            rows.push_back({html::text_cell(html::value_text(field(house, "house"))),
-                            html::text_cell(html::value_text(field(r, "row"))),
-                            html::raw_cell("<code>" + html::escape(html::value_text(field(r, "method"))) + "</code>"),
-                            percent_cell(field(r, "success")), percent_cell(field(r, "spl")),
-                            percent_cell(field(r, "success_shortcut")), percent_cell(field(r, "spl_shortcut")),
-                            percent_cell(field(r, "shortcut_precision")), percent_cell(field(r, "localisation")),
-                            percent_cell(field(r, "novel_success")), percent_cell(field(r, "novel_spl"))});
-    out += html::table({"house", "map", "planner", "success", "SPL", "success (shortcut pairs)", "SPL (shortcut pairs)",
-                        "shortcut precision", "novel views localised", "success from novel views", "SPL from novel views"},
+            rows.push_back(
+                {html::text_cell(html::value_text(field(house, "house"))),
+                 html::text_cell(html::value_text(field(r, "row"))),
+                 html::raw_cell("<code>" + html::escape(html::value_text(field(r, "method"))) +
+                                "</code>"),
+                 percent_cell(field(r, "success")), percent_cell(field(r, "spl")),
+                 percent_cell(field(r, "success_shortcut")), percent_cell(field(r, "spl_shortcut")),
+                 percent_cell(field(r, "shortcut_precision")),
+                 percent_cell(field(r, "localisation")), percent_cell(field(r, "novel_success")),
+                 percent_cell(field(r, "novel_spl"))});
+    out += html::table({"house", "map", "planner", "success", "SPL", "success (shortcut pairs)",
+                        "SPL (shortcut pairs)", "shortcut precision", "novel views localised",
+                        "success from novel views", "SPL from novel views"},
                        rows, "Ablation (ablation.json)");
-    const std::string fig = b.figure("ablation.png", "Success, SPL and SPL over the shortcut pairs for each map, per house.",
-                                     "", true);
+    const std::string fig =
+        b.figure("ablation.png",
+                 "Success, SPL and SPL over the shortcut pairs for each map, per house.", "", true);
     if (!fig.empty()) out += "<div class=\"figures\">\n" + fig + "</div>\n";
     return out + "</section>\n";
 }
@@ -487,38 +596,49 @@ std::string ablation_section(const RunFolder& run, ReportBuilder& b) {
 std::string benchmark_section(const RunFolder& run, ReportBuilder& b) {
     std::string out = "<section id=\"benchmark\">\n<h2>5. Benchmark</h2>\n";
     if (!run.benchmark) {
-        out += b.note_html("No benchmark.json: the planners were not benchmarked (latentmap benchmark --run RUN).");
+        out += b.note_html(
+            "No benchmark.json: the planners were not benchmarked (latentmap benchmark --run "
+            "RUN).");
         return out + "</section>\n";
     }
     const json& bench = *run.benchmark;
     out += "<p>Every planner on " + html::escape(html::value_text(field(bench, "pairs"))) +
-           " random start/goal pairs (seed " + html::escape(html::value_text(field(bench, "seed"))) + ", " +
+           " random start/goal pairs (seed " +
+           html::escape(html::value_text(field(bench, "seed"))) + ", " +
            html::escape(html::value_text(field(bench, "points"))) +
-           " points per path), scored as navigation research does (Anderson et al. 2018): <b>success</b> = the route "
-           "is followable (every step ≤ 0.5 m and ≤ 30°); <b>SPL</b> = success × ℓ / max(p, ℓ), ℓ the shortest "
-           "followable walk through the pose graph, p the route's walked length. The <b>shortcut pairs</b> (" +
+           " points per path), scored as navigation research does (Anderson et al. 2018): "
+           "<b>success</b> = the route "
+           "is followable (every step ≤ 0.5 m and ≤ 30°); <b>SPL</b> = success × ℓ / max(p, ℓ), ℓ "
+           "the shortest "
+           "followable walk through the pose graph, p the route's walked length. The <b>shortcut "
+           "pairs</b> (" +
            html::escape(html::value_text(field(bench, "shortcut_pairs"))) +
-           ") are those whose tour walk is at least 1.3 ℓ, where a map can beat the tour. <b>Shortcut precision</b>: "
-           "the share of the planner's non-tour graph edges that join places within both limits. Medians for the "
+           ") are those whose tour walk is at least 1.3 ℓ, where a map can beat the tour. "
+           "<b>Shortcut precision</b>: "
+           "the share of the planner's non-tour graph edges that join places within both limits. "
+           "Medians for the "
            "rest; times are noisy on a shared machine.</p>\n";
     std::vector<std::vector<html::Cell>> rows;
     for (const auto& planner : bench["planners"]) {
         rows.push_back({html::text_cell(html::value_text(field(planner, "method"))),
-                        percent_cell(field(planner, "followable_rate")), percent_cell(field(planner, "spl")),
-                        percent_cell(field(planner, "success_shortcut")), percent_cell(field(planner, "spl_shortcut")),
+                        percent_cell(field(planner, "followable_rate")),
+                        percent_cell(field(planner, "spl")),
+                        percent_cell(field(planner, "success_shortcut")),
+                        percent_cell(field(planner, "spl_shortcut")),
                         percent_cell(graph_field(planner, "shortcut_precision")),
                         html::json_cell(graph_field(planner, "shortcuts")),
                         html::json_cell(field(planner, "median_distinct_ratio")),
                         html::json_cell(field(planner, "median_length_ratio")),
                         html::json_cell(field(planner, "ms_per_plan"))});
     }
-    out += html::table({"method", "success", "SPL", "success (shortcut pairs)", "SPL (shortcut pairs)",
-                        "shortcut precision", "non-tour edges", "median distinct ratio", "median length ratio",
-                        "ms per plan"},
+    out += html::table({"method", "success", "SPL", "success (shortcut pairs)",
+                        "SPL (shortcut pairs)", "shortcut precision", "non-tour edges",
+                        "median distinct ratio", "median length ratio", "ms per plan"},
                        rows, "Planners over random pairs (benchmark.json)");
     if (field(bench, "novel").is_object()) out += novel_section(bench["novel"]);
-    const std::string fig =
-        b.figure("benchmark.png", "Success, SPL and SPL over the shortcut pairs per planner; planning time.", "", true);
+    const std::string fig = b.figure(
+        "benchmark.png", "Success, SPL and SPL over the shortcut pairs per planner; planning time.",
+        "", true);
     if (!fig.empty()) out += "<div class=\"figures\">\n" + fig + "</div>\n";
     return out + "</section>\n";
 }
@@ -528,29 +648,41 @@ std::string run_card_section(const RunFolder& run, const json& versions) {
     std::vector<std::pair<std::string, json>> items;
     flatten(run.config, "", items);
     std::vector<std::vector<html::Cell>> rows;
-    for (const auto& [key, value] : items) rows.push_back({html::Cell{key, false, false, "key"}, html::json_cell(value)});
-    if (rows.empty()) out += "<p class=\"note\">No config.json in the run: parameters unknown.</p>\n";
-    else out += html::table({"parameter", "value"}, rows, "Parameters (config.json)", false);
+    for (const auto& [key, value] : items)
+        rows.push_back({html::Cell{key, false, false, "key"}, html::json_cell(value)});
+    if (rows.empty())
+        out += "<p class=\"note\">No config.json in the run: parameters unknown.</p>\n";
+    else
+        out += html::table({"parameter", "value"}, rows, "Parameters (config.json)", false);
     std::vector<std::vector<html::Cell>> ids = {
         {html::text_cell("training seed"), html::json_cell(field(run.config, "seed"))},
-        {html::text_cell("benchmark seed"), html::json_cell(run.benchmark ? field(*run.benchmark, "seed") : k_null)},
-        {html::text_cell("data hash"), html::raw_cell("<code>" + html::escape(html::value_text(field(run.config, "data_hash"))) + "</code>")},
-        {html::text_cell("revision"), html::raw_cell("<code>" + html::escape(lm::source_revision()) + "</code>")},
+        {html::text_cell("benchmark seed"),
+         html::json_cell(run.benchmark ? field(*run.benchmark, "seed") : k_null)},
+        {html::text_cell("data hash"),
+         html::raw_cell("<code>" + html::escape(html::value_text(field(run.config, "data_hash"))) +
+                        "</code>")},
+        {html::text_cell("revision"),
+         html::raw_cell("<code>" + html::escape(lm::source_revision()) + "</code>")},
     };
     out += html::table({"", "value"}, ids, "Seeds and identity", false);
     std::vector<std::vector<html::Cell>> libs;
     for (auto it = versions.begin(); it != versions.end(); ++it)
         libs.push_back({html::text_cell(it.key()), html::text_cell(it.value().get<std::string>())});
     out += html::table({"library", "version"}, libs, "Built with");
-    out += "<p class=\"note\">Every file of the run with its size and SHA-256 is listed in <code>manifest.json</code>; "
-           "the headline table for a review is <code>summary.md</code>.</p>\n";
+    out +=
+        "<p class=\"note\">Every file of the run with its size and SHA-256 is listed in "
+        "<code>manifest.json</code>; "
+        "the headline table for a review is <code>summary.md</code>.</p>\n";
     return out + "</section>\n";
 }
 
-std::string md_cell(const json& value) { return html::value_text(value); }
+std::string md_cell(const json& value) {
+    return html::value_text(value);
+}
 
 std::string summary_markdown(const RunFolder& run) {
-    std::string md = "### latentmap run `" + run.name + "` (revision `" + std::string(lm::source_revision()) + "`)\n\n";
+    std::string md = "### latentmap run `" + run.name + "` (revision `" +
+                     std::string(lm::source_revision()) + "`)\n\n";
     md += "| run | `" + run.name + "` |\n|---|---:|\n";
     if (run.data_found) md += "| frames | " + std::to_string(run.frame_files.size()) + " |\n";
     md += "| latent size | " + html::number(run.latent_size()) + " |\n";
@@ -558,42 +690,53 @@ std::string summary_markdown(const RunFolder& run) {
         const auto& last = run.history.back();
         md += "| epochs | " + html::number(last.epoch) + " |\n";
         md += "| final loss (−ELBO, nats) | " + html::number(last.loss) + " |\n";
-        md += "| reconstruction / KL | " + html::number(last.reconstruction) + " / " + html::number(last.kl) + " |\n";
+        md += "| reconstruction / KL | " + html::number(last.reconstruction) + " / " +
+              html::number(last.kl) + " |\n";
         md += "| training time (s) | " + html::number(run.training_seconds()) + " |\n";
     }
     const json& hash = field(run.config, "data_hash");
     if (hash.is_string()) md += "| data hash | `" + hash.get<std::string>().substr(0, 12) + "` |\n";
     if (!run.plans.empty()) {
-        md += "\n| route | method | distinct frames | distinct ratio | followable | max step (m) | length ratio |\n";
+        md +=
+            "\n| route | method | distinct frames | distinct ratio | followable | max step (m) | "
+            "length ratio |\n";
         md += "|---|---|---:|---:|---|---:|---:|\n";
         for (const auto& plan : run.plans) {
             const json& m = field(plan.json, "metrics");
-            md += "| " + plan.key + " | " + plan.method + " | " + md_cell(field(m, "distinct_frames")) + "/" +
-                  md_cell(field(m, "distinct_ideal")) + " | " + md_cell(field(m, "distinct_ratio")) + " | " +
-                  md_cell(field(m, "followable")) + " | " + md_cell(field(m, "max_step_m")) + " | " +
-                  md_cell(field(m, "length_ratio")) + " |\n";
+            md += "| " + plan.key + " | " + plan.method + " | " +
+                  md_cell(field(m, "distinct_frames")) + "/" + md_cell(field(m, "distinct_ideal")) +
+                  " | " + md_cell(field(m, "distinct_ratio")) + " | " +
+                  md_cell(field(m, "followable")) + " | " + md_cell(field(m, "max_step_m")) +
+                  " | " + md_cell(field(m, "length_ratio")) + " |\n";
         }
     }
     if (run.benchmark) {
         md += "\n| planner (" + md_cell(field(*run.benchmark, "pairs")) + " pairs; " +
               md_cell(field(*run.benchmark, "shortcut_pairs")) +
-              " shortcut pairs) | success | SPL | success, shortcut pairs | SPL, shortcut pairs | shortcut precision | "
+              " shortcut pairs) | success | SPL | success, shortcut pairs | SPL, shortcut pairs | "
+              "shortcut precision | "
               "median distinct ratio | median length ratio | ms/plan |\n";
         md += "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
         for (const auto& p : (*run.benchmark)["planners"])
-            md += "| " + md_cell(field(p, "method")) + " | " + percent_text(field(p, "followable_rate")) + " | " +
-                  percent_text(field(p, "spl")) + " | " + percent_text(field(p, "success_shortcut")) + " | " +
-                  percent_text(field(p, "spl_shortcut")) + " | " + percent_text(graph_field(p, "shortcut_precision")) +
-                  " | " + md_cell(field(p, "median_distinct_ratio")) + " | " + md_cell(field(p, "median_length_ratio")) +
-                  " | " + md_cell(field(p, "ms_per_plan")) + " |\n";
+            md += "| " + md_cell(field(p, "method")) + " | " +
+                  percent_text(field(p, "followable_rate")) + " | " +
+                  percent_text(field(p, "spl")) + " | " +
+                  percent_text(field(p, "success_shortcut")) + " | " +
+                  percent_text(field(p, "spl_shortcut")) + " | " +
+                  percent_text(graph_field(p, "shortcut_precision")) + " | " +
+                  md_cell(field(p, "median_distinct_ratio")) + " | " +
+                  md_cell(field(p, "median_length_ratio")) + " | " +
+                  md_cell(field(p, "ms_per_plan")) + " |\n";
         const json& novel = field(*run.benchmark, "novel");
         if (novel.is_object()) {
-            md += "\nNovel views: " + md_cell(field(novel, "views")) + ", " + md_cell(field(novel, "localisable")) +
-                  " localisable, localisation " + percent_text(field(novel, "localisation_rate")) + ".\n\n";
+            md += "\nNovel views: " + md_cell(field(novel, "views")) + ", " +
+                  md_cell(field(novel, "localisable")) + " localisable, localisation " +
+                  percent_text(field(novel, "localisation_rate")) + ".\n\n";
             md += "| planner, from novel views | success | SPL |\n|---|---:|---:|\n";
             for (const auto& p : field(novel, "planners"))
-                md += "| " + md_cell(field(p, "method")) + " | " + percent_text(field(p, "success")) + " | " +
-                      percent_text(field(p, "spl")) + " |\n";
+                md += "| " + md_cell(field(p, "method")) + " | " +
+                      percent_text(field(p, "success")) + " | " + percent_text(field(p, "spl")) +
+                      " |\n";
         }
     }
     md += "\nFull report: `report/index.html`.\n";
@@ -607,10 +750,13 @@ json manifest_json(const RunFolder& run, const json& versions) {
         if (!entry.is_regular_file()) continue;
         const fs::path relative = fs::relative(entry.path(), run.dir);
         const std::string name = entry.path().filename().string();
-        if (relative == "manifest.json" || (!name.empty() && name[0] == '.')) continue;  // itself, temporaries
+        if (relative == "manifest.json" || (!name.empty() && name[0] == '.'))
+            continue;  // itself, temporaries
         paths.push_back(relative);
     }
-    std::sort(paths.begin(), paths.end(), [](const fs::path& a, const fs::path& b) { return natural_less(a.string(), b.string()); });
+    std::sort(paths.begin(), paths.end(), [](const fs::path& a, const fs::path& b) {
+        return natural_less(a.string(), b.string());
+    });
     for (const auto& relative : paths)
         files.push_back({{"path", relative.generic_string()},
                          {"bytes", fs::file_size(run.dir / relative)},
@@ -649,12 +795,14 @@ ReportResult write_report(const fs::path& run_dir, const ReportOptions& options)
         if (std::find(b.used().begin(), b.used().end(), file) == b.used().end())
             extra += b.figure(file, "A figure of the run outside the catalogue.", "", false);
     if (!extra.empty())
-        body += "<section id=\"other\">\n<h2>Other figures</h2>\n<div class=\"figures\">\n" + extra + "</div>\n</section>\n";
+        body += "<section id=\"other\">\n<h2>Other figures</h2>\n<div class=\"figures\">\n" +
+                extra + "</div>\n</section>\n";
     body += run_card_section(run, versions);
 
     if (!b.missing().empty()) {
         std::string others;
-        for (size_t i = 1; i < b.missing().size(); ++i) others += (i > 1 ? ", " : "") + b.missing()[i];
+        for (size_t i = 1; i < b.missing().size(); ++i)
+            others += (i > 1 ? ", " : "") + b.missing()[i];
         throw_input_error(run.figure_path(b.missing().front()).string(),
                           "missing figure that the report references" +
                               (others.empty() ? std::string() : " (also missing: " + others + ")") +
@@ -663,12 +811,17 @@ ReportResult write_report(const fs::path& run_dir, const ReportOptions& options)
 
     // Header: title, headline numbers, contents.
     std::string head = "<header>\n<h1>latentmap report: " + html::escape(run.name) + "</h1>\n";
-    head += "<p class=\"subtitle\">A representation map of a camera tour learned by a variational autoencoder, and "
-            "routes planned on it — after <i>Learning a Representation Map for Robot Navigation using Deep "
-            "Variational Autoencoder</i>. Revision <code>" + std::string(lm::source_revision()) + "</code>.</p>\n";
+    head +=
+        "<p class=\"subtitle\">A representation map of a camera tour learned by a variational "
+        "autoencoder, and "
+        "routes planned on it — after <i>Learning a Representation Map for Robot Navigation using "
+        "Deep "
+        "Variational Autoencoder</i>. Revision <code>" +
+        std::string(lm::source_revision()) + "</code>.</p>\n";
     head += "<div class=\"headline\">";
     if (run.data_found) head += headline_item("frames", std::to_string(run.frame_files.size()));
-    if (run.latent_size() > 0) head += headline_item("latent size", std::to_string(run.latent_size()));
+    if (run.latent_size() > 0)
+        head += headline_item("latent size", std::to_string(run.latent_size()));
     if (!run.history.empty()) {
         head += headline_item("epochs", html::number(run.history.back().epoch));
         head += headline_item("final −ELBO", html::number(run.history.back().loss));
@@ -686,21 +839,28 @@ ReportResult write_report(const fs::path& run_dir, const ReportOptions& options)
         }
     }
     head += "</div>\n";
-    head += "<nav class=\"toc\"><a href=\"#data\">1. Data set</a><a href=\"#training\">2. Training</a><a href=\"#map\">3. The "
-            "map</a><a href=\"#navigation\">4. Navigation</a><a href=\"#benchmark\">5. Benchmark</a>" +
-            std::string(run.ablation ? "<a href=\"#ablation\">6. Ablation</a>" : "") +
-            "<a href=\"#run-card\">Run card</a></nav>\n</header>\n";
-    const std::string footer = "Written by <code>latentmap report</code> " + std::string(lm::program_version()) + " (" + lm::source_revision() +
+    head +=
+        "<nav class=\"toc\"><a href=\"#data\">1. Data set</a><a href=\"#training\">2. "
+        "Training</a><a href=\"#map\">3. The "
+        "map</a><a href=\"#navigation\">4. Navigation</a><a href=\"#benchmark\">5. Benchmark</a>" +
+        std::string(run.ablation ? "<a href=\"#ablation\">6. Ablation</a>" : "") +
+        "<a href=\"#run-card\">Run card</a></nav>\n</header>\n";
+    const std::string footer = "Written by <code>latentmap report</code> " +
+                               std::string(lm::program_version()) + " (" + lm::source_revision() +
                                ") from <code>" + html::escape(run.dir.string()) + "</code>.";
-    const std::string page = html::page_begin("latentmap report: " + run.name) + head + body + html::page_end(footer);
+    const std::string page =
+        html::page_begin("latentmap report: " + run.name) + head + body + html::page_end(footer);
 
     // Copy the images next to the page, so RUN/report/ is one self-contained folder.
     const fs::path report_dir = run.dir / "report";
     std::error_code ec;
     fs::remove_all(report_dir / "img", ec);
-    for (const auto& file : b.used()) write_file_atomic(report_dir / "img" / file, read_file(run.figure_path(file)));
-    for (const auto& file : b.svgs()) write_file_atomic(report_dir / "img" / file, read_file(run.figure_path(file)));
-    for (const auto& [source, name] : b.frame_copies()) write_file_atomic(report_dir / "img" / name, read_file(source));
+    for (const auto& file : b.used())
+        write_file_atomic(report_dir / "img" / file, read_file(run.figure_path(file)));
+    for (const auto& file : b.svgs())
+        write_file_atomic(report_dir / "img" / file, read_file(run.figure_path(file)));
+    for (const auto& [source, name] : b.frame_copies())
+        write_file_atomic(report_dir / "img" / name, read_file(source));
 
     ReportResult result;
     result.index = report_dir / "index.html";
@@ -711,9 +871,12 @@ ReportResult write_report(const fs::path& run_dir, const ReportOptions& options)
             const std::string needle = "src=\"img/" + html::escape(name) + "\"";
             std::string mime = "image/png";
             const std::string ext = source.extension().string();
-            if (ext == ".jpg" || ext == ".jpeg" || ext == ".JPG" || ext == ".JPEG") mime = "image/jpeg";
-            const std::string uri = "src=\"data:" + mime + ";base64," + html::base64(read_file(source)) + "\"";
-            for (size_t at = single.find(needle); at != std::string::npos; at = single.find(needle, at + uri.size()))
+            if (ext == ".jpg" || ext == ".jpeg" || ext == ".JPG" || ext == ".JPEG")
+                mime = "image/jpeg";
+            const std::string uri =
+                "src=\"data:" + mime + ";base64," + html::base64(read_file(source)) + "\"";
+            for (size_t at = single.find(needle); at != std::string::npos;
+                 at = single.find(needle, at + uri.size()))
                 single.replace(at, needle.size(), uri);
         };
         for (const auto& file : b.used()) embed(file, run.figure_path(file));

@@ -54,16 +54,20 @@ double parse_double(const std::string& text, const std::string& where, const std
 
 std::vector<HistoryRow> read_history(const fs::path& file, bool& cumulative) {
     const auto lines = lines_of(read_file(file));
-    const bool temporal = !lines.empty() && lines[0] == "epoch,loss,reconstruction,kl,seconds,temporal";
+    const bool temporal =
+        !lines.empty() && lines[0] == "epoch,loss,reconstruction,kl,seconds,temporal";
     if (lines.empty() || (lines[0] != "epoch,loss,reconstruction,kl,seconds" && !temporal))
-        throw_input_error(file.string() + ":1", "expected the header 'epoch,loss,reconstruction,kl,seconds' "
-                                                "(with ',temporal' for a run trained with --temporal)");
+        throw_input_error(file.string() + ":1",
+                          "expected the header 'epoch,loss,reconstruction,kl,seconds' "
+                          "(with ',temporal' for a run trained with --temporal)");
     const size_t columns = temporal ? 6 : 5;
     std::vector<HistoryRow> rows;
     for (size_t i = 1; i < lines.size(); ++i) {
         const std::string where = file.string() + ":" + std::to_string(i + 1);
         const auto cells = split(lines[i], ',');
-        if (cells.size() != columns) throw_input_error(where, "expected " + std::to_string(columns) + " comma-separated values");
+        if (cells.size() != columns)
+            throw_input_error(where,
+                              "expected " + std::to_string(columns) + " comma-separated values");
         HistoryRow row;
         row.epoch = static_cast<int>(parse_double(cells[0], where, "epoch"));
         row.loss = parse_double(cells[1], where, "loss");
@@ -76,7 +80,8 @@ std::vector<HistoryRow> read_history(const fs::path& file, bool& cumulative) {
     // The schema does not say whether "seconds" is per epoch or a clock; a column that rises
     // at every row and ends well above its start is read as a clock.
     cumulative = rows.size() >= 3;
-    for (size_t i = 1; i < rows.size() && cumulative; ++i) cumulative = rows[i].seconds > rows[i - 1].seconds;
+    for (size_t i = 1; i < rows.size() && cumulative; ++i)
+        cumulative = rows[i].seconds > rows[i - 1].seconds;
     if (cumulative) cumulative = rows.back().seconds > 1.9 * rows.front().seconds;
     return rows;
 }
@@ -246,10 +251,14 @@ PlanFile read_plan(const fs::path& file) {
     const auto& j = plan.json;
     const std::string where = file.string();
     if (!j.is_object()) throw_input_error(where, "expected a JSON object");
-    if (!j.contains("method") || !j["method"].is_string()) throw_input_error(where + ": method", "expected a string");
-    if (!j.contains("from") || !j["from"].is_number_integer()) throw_input_error(where + ": from", "expected a frame number");
-    if (!j.contains("to") || !j["to"].is_number_integer()) throw_input_error(where + ": to", "expected a frame number");
-    if (j.contains("metrics") && !j["metrics"].is_object()) throw_input_error(where + ": metrics", "expected an object");
+    if (!j.contains("method") || !j["method"].is_string())
+        throw_input_error(where + ": method", "expected a string");
+    if (!j.contains("from") || !j["from"].is_number_integer())
+        throw_input_error(where + ": from", "expected a frame number");
+    if (!j.contains("to") || !j["to"].is_number_integer())
+        throw_input_error(where + ": to", "expected a frame number");
+    if (j.contains("metrics") && !j["metrics"].is_object())
+        throw_input_error(where + ": metrics", "expected an object");
     check_plan_types(j, file);
     plan.method = j["method"].get<std::string>();
     plan.from = j["from"].get<int>();
@@ -297,10 +306,14 @@ int case_index(const std::string& key) {
 
 std::string case_title(const std::string& key) {
     switch (case_index(key)) {
-        case 1: return "Case one";
-        case 2: return "Case two";
-        case 3: return "Case three";
-        default: return "";
+        case 1:
+            return "Case one";
+        case 2:
+            return "Case two";
+        case 3:
+            return "Case three";
+        default:
+            return "";
     }
 }
 
@@ -323,8 +336,8 @@ std::vector<const PlanFile*> RunFolder::plans_for(const std::string& key) const 
 }
 
 int RunFolder::latent_size() const {
-    if (config.contains("model") && config["model"].is_object() && config["model"].contains("latent") &&
-        config["model"]["latent"].is_number_integer())
+    if (config.contains("model") && config["model"].is_object() &&
+        config["model"].contains("latent") && config["model"]["latent"].is_number_integer())
         return config["model"]["latent"].get<int>();
     return latent_dims;
 }
@@ -351,7 +364,8 @@ RunFolder read_run_folder(const fs::path& dir, bool config_required) {
 
     if (fs::exists(dir / "config.json")) {
         run.config = read_json(dir / "config.json");
-        if (!run.config.is_object()) throw_input_error((dir / "config.json").string(), "expected a JSON object");
+        if (!run.config.is_object())
+            throw_input_error((dir / "config.json").string(), "expected a JSON object");
         check_run_format(run.config, dir / "config.json");
         check_config_types(run.config, dir / "config.json");
         run.has_config = true;
@@ -373,19 +387,23 @@ RunFolder read_run_folder(const fs::path& dir, bool config_required) {
     if (fs::is_directory(dir / "plans")) {
         std::vector<fs::path> files;
         for (const auto& entry : fs::directory_iterator(dir / "plans"))
-            if (entry.is_regular_file() && entry.path().extension() == ".json") files.push_back(entry.path());
+            if (entry.is_regular_file() && entry.path().extension() == ".json")
+                files.push_back(entry.path());
         for (const auto& file : files) run.plans.push_back(read_plan(file));
-        std::stable_sort(run.plans.begin(), run.plans.end(), [](const PlanFile& a, const PlanFile& b) {
-            if (a.key != b.key) return key_less(a.key, b.key);
-            if (planner_order(a.method) != planner_order(b.method)) return planner_order(a.method) < planner_order(b.method);
-            return a.method < b.method;
-        });
+        std::stable_sort(run.plans.begin(), run.plans.end(),
+                         [](const PlanFile& a, const PlanFile& b) {
+                             if (a.key != b.key) return key_less(a.key, b.key);
+                             if (planner_order(a.method) != planner_order(b.method))
+                                 return planner_order(a.method) < planner_order(b.method);
+                             return a.method < b.method;
+                         });
     }
     if (fs::exists(dir / "ablation.json")) run.ablation = read_ablation(dir / "ablation.json");
     if (fs::exists(dir / "benchmark.json")) {
         const fs::path file = dir / "benchmark.json";
         run.benchmark = read_json(file);
-        if (!run.benchmark->is_object() || !run.benchmark->contains("planners") || !(*run.benchmark)["planners"].is_array())
+        if (!run.benchmark->is_object() || !run.benchmark->contains("planners") ||
+            !(*run.benchmark)["planners"].is_array())
             throw_input_error(file.string() + ": planners", "expected an array of planner results");
         check_benchmark_types(*run.benchmark, file);
     }
@@ -409,12 +427,15 @@ RunFolder read_run_folder(const fs::path& dir, bool config_required) {
             for (const auto& entry : fs::directory_iterator(run.data_dir / "frames")) {
                 if (!entry.is_regular_file()) continue;
                 std::string ext = entry.path().extension().string();
-                std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-                if (ext == ".png" || ext == ".jpg" || ext == ".jpeg") run.frame_files.push_back(entry.path());
+                std::transform(ext.begin(), ext.end(), ext.begin(),
+                               [](unsigned char c) { return std::tolower(c); });
+                if (ext == ".png" || ext == ".jpg" || ext == ".jpeg")
+                    run.frame_files.push_back(entry.path());
             }
-            std::sort(run.frame_files.begin(), run.frame_files.end(), [](const fs::path& a, const fs::path& b) {
-                return natural_less(a.filename().string(), b.filename().string());
-            });
+            std::sort(run.frame_files.begin(), run.frame_files.end(),
+                      [](const fs::path& a, const fs::path& b) {
+                          return natural_less(a.filename().string(), b.filename().string());
+                      });
         }
     }
     if (run.provenance.is_null()) run.provenance = nlohmann::json::object();

@@ -32,7 +32,7 @@ struct PlanFile {
 
 struct RunFolder {
     std::filesystem::path dir;
-    std::string name;  // folder name
+    std::string name;       // folder name
     nlohmann::json config;  // {} when config.json is absent
     bool has_config = false;
     std::vector<HistoryRow> history;
@@ -55,7 +55,9 @@ struct RunFolder {
     std::vector<std::string> figures;
 
     bool has_figure(const std::string& name) const;
-    std::filesystem::path figure_path(const std::string& name) const { return dir / "figures" / name; }
+    std::filesystem::path figure_path(const std::string& name) const {
+        return dir / "figures" / name;
+    }
     // Grouping keys of the plans in order (case1, case2, case3, then others).
     std::vector<std::string> plan_keys() const;
     std::vector<const PlanFile*> plans_for(const std::string& key) const;

@@ -6,7 +6,7 @@
 set -euo pipefail
 packages=(build-essential cmake pkg-config git ccache
           libeigen3-dev libdnnl-dev ocl-icd-opencl-dev libopencv-dev libosmesa6-dev libpng-dev zlib1g-dev
-          catch2 libfreetype-dev fonts-dejavu-core nlohmann-json3-dev libcli11-dev libssl-dev libexpat1-dev)
+          catch2 libfreetype-dev fonts-dejavu-core nlohmann-json3-dev libcli11-dev libssl-dev libexpat1-dev clang-format)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

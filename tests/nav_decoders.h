@@ -13,7 +13,7 @@
 namespace lm::test {
 
 class LinearDecoder : public LatentDecoder {
-public:
+  public:
     LinearDecoder(int latent, int output, unsigned seed) : a_(output, latent), b_(1, output) {
         std::mt19937 random(seed);
         std::normal_distribution<float> normal;
@@ -31,13 +31,13 @@ public:
     MatrixRf jvp(const MatrixRf&, const MatrixRf& v) const override { return v * a_.transpose(); }
     const MatrixRf& matrix() const { return a_; }
 
-private:
+  private:
     MatrixRf a_, b_;
 };
 
 // z = (theta, phi) -> Q p(theta, phi), p on the unit sphere, Q orthonormal columns (D x 3).
 class SphereDecoder : public LatentDecoder {
-public:
+  public:
     explicit SphereDecoder(int output = 6, unsigned seed = 3) : q_(output, 3) {
         std::mt19937 random(seed);
         std::normal_distribution<float> normal;
@@ -59,28 +59,32 @@ public:
     Eigen::Matrix<float, 3, 2> jacobian_sphere(float theta, float phi) const {
         Eigen::Matrix<float, 3, 2> j;
         j << std::cos(theta) * std::cos(phi), -std::sin(theta) * std::sin(phi),
-             std::cos(theta) * std::sin(phi), std::sin(theta) * std::cos(phi),
-             -std::sin(theta), 0.0f;
+            std::cos(theta) * std::sin(phi), std::sin(theta) * std::cos(phi), -std::sin(theta),
+            0.0f;
         return j;
     }
     MatrixRf vjp(const MatrixRf& z, const MatrixRf& u) const override {
         MatrixRf g(z.rows(), 2);
         for (int r = 0; r < z.rows(); ++r) {
             const Eigen::VectorXf ur = u.row(r).transpose();
-            g.row(r) = (jacobian_sphere(z(r, 0), z(r, 1)).transpose() * (q_.transpose() * ur)).transpose();
+            g.row(r) =
+                (jacobian_sphere(z(r, 0), z(r, 1)).transpose() * (q_.transpose() * ur)).transpose();
         }
         return g;
     }
     MatrixRf jvp(const MatrixRf& z, const MatrixRf& v) const override {
         MatrixRf x(z.rows(), output_dim());
         for (int r = 0; r < z.rows(); ++r)
-            x.row(r) = (q_ * (jacobian_sphere(z(r, 0), z(r, 1)) * v.row(r).transpose())).transpose();
+            x.row(r) =
+                (q_ * (jacobian_sphere(z(r, 0), z(r, 1)) * v.row(r).transpose())).transpose();
         return x;
     }
     // Back from an embedded output row to the sphere point in R^3.
-    Eigen::Vector3f unembed(const MatrixRf& x, int row) const { return q_.transpose() * x.row(row).transpose(); }
+    Eigen::Vector3f unembed(const MatrixRf& x, int row) const {
+        return q_.transpose() * x.row(row).transpose();
+    }
 
-private:
+  private:
     Eigen::MatrixXf q_;
 };
 

@@ -23,11 +23,12 @@ struct GradientAgreement {
 };
 
 // step: relative finite-difference step (h = step · max(1, |value|)).
-inline GradientAgreement check_parameter_gradients(const std::vector<std::pair<std::string, nn::Param*>>& named,
-                                                   std::size_t begin, std::size_t end,
-                                                   const std::function<double()>& loss, float step, int trials = 3) {
+inline GradientAgreement check_parameter_gradients(
+    const std::vector<std::pair<std::string, nn::Param*>>& named, std::size_t begin,
+    std::size_t end, const std::function<double()>& loss, float step, int trials = 3) {
     std::vector<std::vector<float>> grads;
-    for (const auto& [name, p] : named) grads.emplace_back(p->grad.data.begin(), p->grad.data.end());
+    for (const auto& [name, p] : named)
+        grads.emplace_back(p->grad.data.begin(), p->grad.data.end());
     nn::Rng pick(3);
     GradientAgreement out;
     for (std::size_t t = begin; t < end; ++t) {
@@ -43,8 +44,10 @@ inline GradientAgreement check_parameter_gradients(const std::vector<std::pair<s
             p->value.data[i] = saved;
             const double fd = (up - down) / (2.0 * h), g = grads[t][i];
             ++out.checked;
-            if (std::fabs(fd - g) <= 0.03 * std::max(std::fabs(fd), std::fabs(g)) + 2e-2) ++out.agreed;
-            else WARN(named[t].first << "[" << i << "]: fd " << fd << " vs backward " << g);
+            if (std::fabs(fd - g) <= 0.03 * std::max(std::fabs(fd), std::fabs(g)) + 2e-2)
+                ++out.agreed;
+            else
+                WARN(named[t].first << "[" << i << "]: fd " << fd << " vs backward " << g);
         }
     }
     return out;

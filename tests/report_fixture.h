@@ -25,10 +25,10 @@ struct FixtureOptions {
     bool floorplan = true;
     int latent = 4;
     double lr = 0.001;
-    double loss_offset = 0;      // added to every loss value
+    double loss_offset = 0;        // added to every loss value
     double followable_rate = 0.9;  // of gd-energy in benchmark.json
-    int figure_shade = 0;        // added to the fill of every figure (0: identical figures across runs)
-    int epochs = 3;              // rows of history.csv; the loss falls by 25 per epoch
+    int figure_shade = 0;  // added to the fill of every figure (0: identical figures across runs)
+    int epochs = 3;        // rows of history.csv; the loss falls by 25 per epoch
 };
 
 // A gradient image with a shade, so figures differ visibly between fixtures when asked to.
@@ -36,15 +36,17 @@ inline Image8 fixture_image(int width, int height, int shade) {
     Image8 image(width, height, 3);
     for (int y = 0; y < height; ++y)
         for (int x = 0; x < width; ++x) {
-            image.at(x, y, 0) = static_cast<std::uint8_t>(std::min(255, x * 250 / std::max(1, width - 1) + shade));
+            image.at(x, y, 0) =
+                static_cast<std::uint8_t>(std::min(255, x * 250 / std::max(1, width - 1) + shade));
             image.at(x, y, 1) = static_cast<std::uint8_t>(y * 255 / std::max(1, height - 1));
             image.at(x, y, 2) = static_cast<std::uint8_t>(128 + shade % 100);
         }
     return image;
 }
 
-inline nlohmann::json fixture_plan(int from, int to, const std::string& method, const nlohmann::json& case_name,
-                                   bool poses, double ratio, bool descent) {
+inline nlohmann::json fixture_plan(int from, int to, const std::string& method,
+                                   const nlohmann::json& case_name, bool poses, double ratio,
+                                   bool descent) {
     using nlohmann::json;
     json plan;
     plan["from"] = from;
@@ -75,8 +77,10 @@ inline nlohmann::json fixture_plan(int from, int to, const std::string& method, 
     m["length_ratio"] = poses ? json(1.25) : json(nullptr);
     plan["metrics"] = m;
     plan["distdiff"] = {{"image", {-1.5, -0.5, 0.25}}, {"latent", {-0.2, -0.1, 0.05}}};
-    plan["neighbours"] = {{"route_image", {1.0, 2.0}}, {"ideal_image", {1.5, 2.5}},
-                          {"route_latent", {0.1, 0.2}}, {"ideal_latent", {0.15, 0.25}}};
+    plan["neighbours"] = {{"route_image", {1.0, 2.0}},
+                          {"ideal_image", {1.5, 2.5}},
+                          {"route_latent", {0.1, 0.2}},
+                          {"ideal_latent", {0.15, 0.25}}};
     plan["history"] = descent ? json{{"length", {5.0, 4.0, 3.5}}, {"energy", {9.0, 7.0, 6.5}}}
                               : json{{"length", json::array()}, {"energy", json::array()}};
     plan["seconds"] = 0.4375;
@@ -85,13 +89,28 @@ inline nlohmann::json fixture_plan(int from, int to, const std::string& method, 
 
 // Figures a fixture run's data allows (what `latentmap figures` would write).
 inline std::vector<std::string> fixture_figures(const FixtureOptions& o) {
-    std::vector<std::string> names = {"loss.png", "grid-d34.png", "grid-d12.png", "samples.png", "reconstructions.png",
-                                      "architecture.png", "latent-map.png", "benchmark.png",
-                                      "route-case1-gd-length.png", "route-case1-graph.png", "route-case1-ideal.png",
-                                      "route-case1-reconstructed.png", "distdiff-case1.png", "neighbours-image-case1.png",
-                                      "neighbours-latent-case1.png", "convergence-case1.png",
-                                      "route-2-9-straight.png", "route-2-9-ideal.png", "route-2-9-reconstructed.png",
-                                      "distdiff-2-9.png", "neighbours-image-2-9.png", "neighbours-latent-2-9.png"};
+    std::vector<std::string> names = {"loss.png",
+                                      "grid-d34.png",
+                                      "grid-d12.png",
+                                      "samples.png",
+                                      "reconstructions.png",
+                                      "architecture.png",
+                                      "latent-map.png",
+                                      "benchmark.png",
+                                      "route-case1-gd-length.png",
+                                      "route-case1-graph.png",
+                                      "route-case1-ideal.png",
+                                      "route-case1-reconstructed.png",
+                                      "distdiff-case1.png",
+                                      "neighbours-image-case1.png",
+                                      "neighbours-latent-case1.png",
+                                      "convergence-case1.png",
+                                      "route-2-9-straight.png",
+                                      "route-2-9-ideal.png",
+                                      "route-2-9-reconstructed.png",
+                                      "distdiff-2-9.png",
+                                      "neighbours-image-2-9.png",
+                                      "neighbours-latent-2-9.png"};
     if (o.floorplan) names.push_back("floorplan.png");
     if (o.floorplan && o.poses) {
         names.push_back("overlay-case1.png");
@@ -111,17 +130,21 @@ inline fs::path make_fixture_run(const fs::path& root, const FixtureOptions& o =
         std::snprintf(name, sizeof name, "%06d.png", i);
         write_png(data / "frames" / name, fixture_image(8, 8, i * 20));
     }
-    write_json_atomic(data / "dataset.json", {{"source", {{"kind", "house"}, {"seed", 7}}}, {"size", 8}, {"count", frames}});
+    write_json_atomic(
+        data / "dataset.json",
+        {{"source", {{"kind", "house"}, {"seed", 7}}}, {"size", 8}, {"count", frames}});
     if (o.floorplan)
         write_json_atomic(data / "floorplan.json",
-                          {{"rooms", {{{"name", "hall"}, {"polygon", {{0, 0}, {4, 0}, {4, 3}, {0, 3}}}},
-                                      {{"name", "kitchen"}, {"polygon", {{4, 0}, {8, 0}, {8, 3}, {4, 3}}}}}},
+                          {{"rooms",
+                            {{{"name", "hall"}, {"polygon", {{0, 0}, {4, 0}, {4, 3}, {0, 3}}}},
+                             {{"name", "kitchen"}, {"polygon", {{4, 0}, {8, 0}, {8, 3}, {4, 3}}}}}},
                            {"doors", json::array()},
                            {"walls", json::array()}});
     if (o.poses) {
         std::string csv = "frame,x,y,z,yaw_deg,pitch_deg,room\n";
         for (int i = 1; i <= frames; ++i)
-            csv += std::to_string(i) + "," + std::to_string(0.5 * i) + ",1.5,1.6,0,0," + (i < 7 ? "hall" : "kitchen") + "\n";
+            csv += std::to_string(i) + "," + std::to_string(0.5 * i) + ",1.5,1.6,0,0," +
+                   (i < 7 ? "hall" : "kitchen") + "\n";
         write_file_atomic(data / "poses.csv", csv);
     }
 
@@ -146,7 +169,8 @@ inline fs::path make_fixture_run(const fs::path& root, const FixtureOptions& o =
     std::string history = "epoch,loss,reconstruction,kl,seconds\n";
     for (int e = 1; e <= o.epochs; ++e) {
         const double loss = 200.0 - 25.0 * e + o.loss_offset;
-        history += std::to_string(e) + "," + std::to_string(loss) + "," + std::to_string(loss - 12.5) + ",12.5,0.75\n";
+        history += std::to_string(e) + "," + std::to_string(loss) + "," +
+                   std::to_string(loss - 12.5) + ",12.5,0.75\n";
     }
     write_file_atomic(run / "history.csv", history);
     std::string latent = "frame";
@@ -160,34 +184,55 @@ inline fs::path make_fixture_run(const fs::path& root, const FixtureOptions& o =
     }
     write_file_atomic(run / "latent.csv", latent);
     write_file_atomic(run / "model.lmv", "LMV fixture: not a real checkpoint");
-    write_json_atomic(run / "plans" / "1-12-gd-length.json", fixture_plan(1, 12, "gd-length", "case1", o.poses, 0.6, true));
-    write_json_atomic(run / "plans" / "1-12-graph.json", fixture_plan(1, 12, "graph", "case1", o.poses, 0.8, false));
-    write_json_atomic(run / "plans" / "2-9-straight.json", fixture_plan(2, 9, "straight", nullptr, o.poses, 0.4, false));
+    write_json_atomic(run / "plans" / "1-12-gd-length.json",
+                      fixture_plan(1, 12, "gd-length", "case1", o.poses, 0.6, true));
+    write_json_atomic(run / "plans" / "1-12-graph.json",
+                      fixture_plan(1, 12, "graph", "case1", o.poses, 0.8, false));
+    write_json_atomic(run / "plans" / "2-9-straight.json",
+                      fixture_plan(2, 9, "straight", nullptr, o.poses, 0.4, false));
     json planners = json::array();
-    planners.push_back({{"method", "gd-energy"}, {"followable_rate", o.followable_rate}, {"spl", 0.75},
-                        {"spl_shortcut", 0.5}, {"median_distinct_ratio", 0.8125},
-                        {"median_max_step_m", 0.4375}, {"median_length_ratio", 1.1875}, {"ms_per_plan", 35.5},
-                        {"followable", {true, false}}, {"distinct_ratio", {0.8, 0.825}}, {"max_step_m", {0.4, 0.475}},
+    planners.push_back({{"method", "gd-energy"},
+                        {"followable_rate", o.followable_rate},
+                        {"spl", 0.75},
+                        {"spl_shortcut", 0.5},
+                        {"median_distinct_ratio", 0.8125},
+                        {"median_max_step_m", 0.4375},
+                        {"median_length_ratio", 1.1875},
+                        {"ms_per_plan", 35.5},
+                        {"followable", {true, false}},
+                        {"distinct_ratio", {0.8, 0.825}},
+                        {"max_step_m", {0.4, 0.475}},
                         {"length_ratio", {1.1, 1.275}}});
-    planners.push_back({{"method", "graph"}, {"followable_rate", 0.65}, {"spl", 0.55}, {"spl_shortcut", 0.25},
-                        {"success_shortcut", 0.5}, {"graph", {{"edges", 40}, {"shortcuts", 8}, {"shortcut_precision", 0.9}}},
+    planners.push_back({{"method", "graph"},
+                        {"followable_rate", 0.65},
+                        {"spl", 0.55},
+                        {"spl_shortcut", 0.25},
+                        {"success_shortcut", 0.5},
+                        {"graph", {{"edges", 40}, {"shortcuts", 8}, {"shortcut_precision", 0.9}}},
                         {"median_distinct_ratio", 0.9375},
-                        {"median_max_step_m", 0.3125}, {"median_length_ratio", 1.0625}, {"ms_per_plan", 4.25},
-                        {"followable", {true, true}}, {"distinct_ratio", {0.9, 0.975}}, {"max_step_m", {0.3, 0.325}},
+                        {"median_max_step_m", 0.3125},
+                        {"median_length_ratio", 1.0625},
+                        {"ms_per_plan", 4.25},
+                        {"followable", {true, true}},
+                        {"distinct_ratio", {0.9, 0.975}},
+                        {"max_step_m", {0.3, 0.325}},
                         {"length_ratio", {1.0, 1.125}}});
-    write_json_atomic(run / "benchmark.json",
-                      {{"pairs", 2}, {"seed", 5}, {"points", 5}, {"shortcut_pairs", 1}, {"planners", planners}});
+    write_json_atomic(
+        run / "benchmark.json",
+        {{"pairs", 2}, {"seed", 5}, {"points", 5}, {"shortcut_pairs", 1}, {"planners", planners}});
     int index = 0;
     for (const auto& name : fixture_figures(o))
-        write_png(run / "figures" / name, fixture_image(40 + 4 * (index++ % 5), 30, o.figure_shade));
+        write_png(run / "figures" / name,
+                  fixture_image(40 + 4 * (index++ % 5), 30, o.figure_shade));
     return run;
 }
 
 // Checks that every element is closed in order (void elements excepted), skipping comments,
 // the doctype and the contents of <style>. Returns "" when balanced, else what went wrong.
 inline std::string html_balance_error(const std::string& page) {
-    static const std::set<std::string> k_void = {"area", "base", "br", "col", "embed", "hr", "img", "input",
-                                                  "link", "meta", "source", "track", "wbr"};
+    static const std::set<std::string> k_void = {"area",   "base",  "br",    "col",  "embed",
+                                                 "hr",     "img",   "input", "link", "meta",
+                                                 "source", "track", "wbr"};
     std::vector<std::string> stack;
     size_t i = 0;
     while ((i = page.find('<', i)) != std::string::npos) {
@@ -205,13 +250,16 @@ inline std::string html_balance_error(const std::string& page) {
         if (closing) tag = tag.substr(1);
         std::string name;
         for (char c : tag) {
-            if (std::isalnum(static_cast<unsigned char>(c))) name += static_cast<char>(std::tolower(c));
-            else break;
+            if (std::isalnum(static_cast<unsigned char>(c)))
+                name += static_cast<char>(std::tolower(c));
+            else
+                break;
         }
         if (name.empty()) return "bad tag <" + tag + ">";
         if (closing) {
             if (stack.empty() || stack.back() != name)
-                return "</" + name + "> closes <" + (stack.empty() ? std::string("nothing") : stack.back()) + ">";
+                return "</" + name + "> closes <" +
+                       (stack.empty() ? std::string("nothing") : stack.back()) + ">";
             stack.pop_back();
         } else if (!k_void.count(name) && tag.back() != '/') {
             stack.push_back(name);

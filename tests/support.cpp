@@ -29,13 +29,15 @@ TempDir::~TempDir() {
 }
 
 CommandResult run_cli(const std::string& arguments, const std::string& shell_prefix) {
-    const std::string command = shell_prefix + " exec " + std::string(LATENTMAP_BINARY) + " " + arguments + " 2>&1";
+    const std::string command =
+        shell_prefix + " exec " + std::string(LATENTMAP_BINARY) + " " + arguments + " 2>&1";
     CommandResult result;
     FILE* pipe = ::popen(command.c_str(), "r");
     if (!pipe) return result;
     std::array<char, 4096> buffer;
     size_t n;
-    while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) result.output.append(buffer.data(), n);
+    while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
+        result.output.append(buffer.data(), n);
     const int status = ::pclose(pipe);
     result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     return result;
@@ -43,7 +45,9 @@ CommandResult run_cli(const std::string& arguments, const std::string& shell_pre
 
 int error_lines(const std::string& output) {
     int count = 0;
-    for (std::size_t at = output.find("latentmap:"); at != std::string::npos; at = output.find("latentmap:", at + 1)) ++count;
+    for (std::size_t at = output.find("latentmap:"); at != std::string::npos;
+         at = output.find("latentmap:", at + 1))
+        ++count;
     return count;
 }
 

@@ -8,7 +8,7 @@ namespace lm::test {
 
 // A new empty folder under the system temp dir, removed when the object dies.
 class TempDir {
-public:
+  public:
     explicit TempDir(const std::string& tag = "t");
     ~TempDir();
     TempDir(const TempDir&) = delete;
@@ -16,7 +16,7 @@ public:
     const std::filesystem::path& path() const { return path_; }
     std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
 
-private:
+  private:
     std::filesystem::path path_;
 };
 

@@ -23,7 +23,8 @@ namespace {
 
 void write_frame(const fs::path& file, int width, int height) {
     Image8 image(width, height, 3);
-    for (size_t i = 0; i < image.data.size(); ++i) image.data[i] = static_cast<std::uint8_t>(i % 251);
+    for (size_t i = 0; i < image.data.size(); ++i)
+        image.data[i] = static_cast<std::uint8_t>(i % 251);
     write_png(file, image);
 }
 
@@ -40,8 +41,10 @@ void check_refused(const Row& row, bool whole_output) {
     INFO(result.output);
     CHECK(result.exit_code == 2);
     CHECK(result.output.find(row.expected) != std::string::npos);
-    if (whole_output) CHECK(std::count(result.output.begin(), result.output.end(), '\n') == 1);
-    else CHECK(test::error_lines(result.output) == 1);
+    if (whole_output)
+        CHECK(std::count(result.output.begin(), result.output.end(), '\n') == 1);
+    else
+        CHECK(test::error_lines(result.output) == 1);
 }
 
 }  // namespace
@@ -58,8 +61,9 @@ TEST_CASE("the bad-input matrix: exit 2 and one line naming the input", "[cli][b
     {
         std::vector<unsigned char> jpeg;
         REQUIRE(cv::imencode(".jpg", cv::Mat(32, 32, CV_8UC3, cv::Scalar(40, 90, 200)), jpeg));
-        write_file_atomic(dir / "truncated-jpeg/frames/000001.jpg",
-                          std::string_view(reinterpret_cast<const char*>(jpeg.data()), jpeg.size() / 2));
+        write_file_atomic(
+            dir / "truncated-jpeg/frames/000001.jpg",
+            std::string_view(reinterpret_cast<const char*>(jpeg.data()), jpeg.size() / 2));
     }
     write_file_atomic(dir / "video.mp4", "not a video");
     write_frame(dir / "good/frames/000001.png", 16, 16);
@@ -99,7 +103,8 @@ TEST_CASE("the bad-input matrix: exit 2 and one line naming the input", "[cli][b
     CHECK(fs::is_empty(dir / "empty"));  // report/figures wrote nothing into the non-run folder
 }
 
-TEST_CASE("bad input that needs a trained run: model size, newer run format, --points", "[cli][bad-input]") {
+TEST_CASE("bad input that needs a trained run: model size, newer run format, --points",
+          "[cli][bad-input]") {
     test::TempDir dir("bad-run");
     const auto d = dir.path().string();
     for (int i = 1; i <= 6; ++i) {
@@ -109,7 +114,8 @@ TEST_CASE("bad input that needs a trained run: model size, newer run format, --p
     }
     const std::string run = d + "/run";
     const std::string tiny = " --size 12 --filters 4 --hidden 16 --latent 2 --batch 3";
-    REQUIRE(test::run_cli("train --data " + d + "/good --out " + run + tiny + " --epochs 1").exit_code == 0);
+    REQUIRE(test::run_cli("train --data " + d + "/good --out " + run + tiny + " --epochs 1")
+                .exit_code == 0);
     const std::string model_before = sha256_file(dir / "run/model.lmv");
 
     std::vector<Row> rows = {
@@ -125,7 +131,8 @@ TEST_CASE("bad input that needs a trained run: model size, newer run format, --p
         {"plan --run " + run + " --from 1 --to 2 --points 1000000000",
          "--points: expected 2..10000 points, got 1000000000"},
         {"benchmark --run " + run + " --pairs 1000000000", "--pairs: expected 1..100000 pairs"},
-        {"benchmark --run " + run + " --novel 1000000000", "--novel: expected 0 or 2..100000 views"},
+        {"benchmark --run " + run + " --novel 1000000000",
+         "--novel: expected 0 or 2..100000 views"},
         {"benchmark --run " + run + " --points 1000000000", "--points: expected 2..10000 points"},
         {"plan --run " + run + " --from 1 --to 2 --k 0", "--k: expected an integer in 1..1000"},
         // --resume cannot change what the run fixed: refused naming both values.
@@ -143,9 +150,12 @@ TEST_CASE("bad input that needs a trained run: model size, newer run format, --p
     CHECK(config["format"] == k_run_format);
     config["format"] = k_run_format + 1;
     write_json_atomic(dir / "run/config.json", config);
-    for (const std::string& arguments : {"plan --run " + run + " --from 1 --to 2", "report --run " + run, "figures --run " + run,
-                                        "train --data " + d + "/good --out " + run + tiny + " --resume --epochs 2"})
-        check_refused({arguments, "config.json: run folder format " + std::to_string(k_run_format + 1) + " is newer"}, false);
+    for (const std::string& arguments :
+         {"plan --run " + run + " --from 1 --to 2", "report --run " + run, "figures --run " + run,
+          "train --data " + d + "/good --out " + run + tiny + " --resume --epochs 2"})
+        check_refused({arguments, "config.json: run folder format " +
+                                      std::to_string(k_run_format + 1) + " is newer"},
+                      false);
     CHECK(sha256_file(dir / "run/model.lmv") == model_before);
     config["format"] = k_run_format;
     write_json_atomic(dir / "run/config.json", config);

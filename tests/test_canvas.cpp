@@ -7,7 +7,9 @@
 using namespace lm;
 
 namespace {
-Rgba pixel(const Image8& im, int x, int y) { return {im.at(x, y, 0), im.at(x, y, 1), im.at(x, y, 2), 255}; }
+Rgba pixel(const Image8& im, int x, int y) {
+    return {im.at(x, y, 0), im.at(x, y, 1), im.at(x, y, 2), 255};
+}
 }  // namespace
 
 TEST_CASE("a canvas fill reads back exact colours", "[canvas]") {
@@ -66,13 +68,15 @@ TEST_CASE("text draws ink inside its measured box, rotated text runs vertically"
     Canvas canvas(200, 120);
     const TextStyle style{20, palette::k_black, HAlign::left, VAlign::top};
     const RectF box = canvas.text("Latent map", {10, 10}, style);
-    const RectF vbox = canvas.text("axis", {150, 100}, {14, palette::k_black, HAlign::left, VAlign::bottom, true});
+    const RectF vbox =
+        canvas.text("axis", {150, 100}, {14, palette::k_black, HAlign::left, VAlign::bottom, true});
     const Image8 im = canvas.finish();
     int inside = 0, outside = 0;
     for (int y = 0; y < 60; ++y)
         for (int x = 0; x < 140; ++x) {
             if (im.at(x, y, 0) > 128) continue;
-            const bool in = x >= box.x - 1 && x <= box.right() + 1 && y >= box.y - 1 && y <= box.bottom() + 1;
+            const bool in =
+                x >= box.x - 1 && x <= box.right() + 1 && y >= box.y - 1 && y <= box.bottom() + 1;
             (in ? inside : outside)++;
         }
     CHECK(inside > 50);
@@ -88,14 +92,15 @@ TEST_CASE("lines, dashes, polygons and arrows draw where asked", "[canvas]") {
     Canvas canvas(100, 60);
     canvas.line({10.5, 10.5}, {90.5, 10.5}, {palette::k_black, 1});
     canvas.line({10, 30}, {90, 30}, {palette::k_black, 3, {10, 10}});
-    canvas.fill_polygon({{10, 40}, {40, 40}, {40, 45}, {15, 45}, {15, 55}, {10, 55}}, palette::k_blue);
+    canvas.fill_polygon({{10, 40}, {40, 40}, {40, 45}, {15, 45}, {15, 55}, {10, 55}},
+                        palette::k_blue);
     canvas.arrow({60, 50}, {90, 50}, {palette::k_red, 2});
     const Image8 im = canvas.finish();
     CHECK(pixel(im, 50, 10) == palette::k_black);  // a 1-px line on a pixel centre is exact
     CHECK(pixel(im, 50, 9) == palette::k_white);
-    CHECK(im.at(15, 30, 0) < 40);    // dash on
-    CHECK(im.at(25, 30, 0) > 220);   // gap
-    CHECK(pixel(im, 12, 50) == palette::k_blue);  // inside the L
-    CHECK(pixel(im, 30, 50) == palette::k_white); // in its notch
-    CHECK(im.at(84, 49, 1) < 150);   // arrow head
+    CHECK(im.at(15, 30, 0) < 40);                  // dash on
+    CHECK(im.at(25, 30, 0) > 220);                 // gap
+    CHECK(pixel(im, 12, 50) == palette::k_blue);   // inside the L
+    CHECK(pixel(im, 30, 50) == palette::k_white);  // in its notch
+    CHECK(im.at(84, 49, 1) < 150);                 // arrow head
 }

@@ -12,7 +12,8 @@ using namespace lm;
 namespace {
 bool is_125(double step) {
     const double m = step / std::pow(10.0, std::floor(std::log10(step) + 1e-12));
-    return std::abs(m - 1) < 1e-6 || std::abs(m - 2) < 1e-6 || std::abs(m - 5) < 1e-6 || std::abs(m - 10) < 1e-6;
+    return std::abs(m - 1) < 1e-6 || std::abs(m - 2) < 1e-6 || std::abs(m - 5) < 1e-6 ||
+           std::abs(m - 10) < 1e-6;
 }
 }  // namespace
 
@@ -34,7 +35,8 @@ TEST_CASE("nice ticks use 1-2-5 steps and cover the range over many ranges", "[c
                     if (i) CHECK(t.values[i] - t.values[i - 1] == Approx(t.step));
                 }
                 // Labels are distinct: the formatting keeps enough digits.
-                for (std::size_t i = 1; i < t.labels.size(); ++i) CHECK(t.labels[i] != t.labels[i - 1]);
+                for (std::size_t i = 1; i < t.labels.size(); ++i)
+                    CHECK(t.labels[i] != t.labels[i - 1]);
             }
 }
 
@@ -63,7 +65,8 @@ TEST_CASE("histogram edges and counts match a hand computation", "[chart]") {
     const std::vector<double> a = {0, 1, 1, 2, 3.9, 4}, b = {-2, 6};
     const auto edges = shared_bin_edges({a, b}, 4);
     CHECK(edges == std::vector<double>{-2, 0, 2, 4, 6});
-    // [-2,0): -2 → 1 ; [0,2): 0,1,1 → 3 ; [2,4): 2,3.9 → 2 ; [4,6]: 4 → 1 (b: 6 in the closed last bin)
+    // [-2,0): -2 → 1 ; [0,2): 0,1,1 → 3 ; [2,4): 2,3.9 → 2 ; [4,6]: 4 → 1 (b: 6 in the closed last
+    // bin)
     CHECK(histogram(a, edges, Normalization::count) == std::vector<double>{0, 3, 2, 1});
     CHECK(histogram(b, edges, Normalization::count) == std::vector<double>{1, 0, 0, 1});
     const auto p = histogram(a, edges, Normalization::probability);
@@ -73,7 +76,8 @@ TEST_CASE("histogram edges and counts match a hand computation", "[chart]") {
     double integral = 0;
     for (std::size_t i = 0; i < d.size(); ++i) integral += d[i] * (edges[i + 1] - edges[i]);
     CHECK(integral == Approx(1));
-    CHECK(histogram({-5, 10}, edges, Normalization::count) == std::vector<double>{0, 0, 0, 0});  // outside
+    CHECK(histogram({-5, 10}, edges, Normalization::count) ==
+          std::vector<double>{0, 0, 0, 0});  // outside
     const auto single = shared_bin_edges({{3, 3}}, 2);
     CHECK(single.front() < 3);
     CHECK(single.back() > 3);
@@ -91,7 +95,8 @@ TEST_CASE("layout: panels, plots and labels do not overlap", "[chart]") {
         p.x.label = "epoch";
         p.y.label = "nats per image";
         LineSpec l;
-        for (int k = 0; k < 50; ++k) l.points.push_back({double(k), 1000.0 + 12345.678 * std::exp(-k / 9.0)});
+        for (int k = 0; k < 50; ++k)
+            l.points.push_back({double(k), 1000.0 + 12345.678 * std::exp(-k / 9.0)});
         l.legend = "loss";
         p.lines.push_back(l);
         f.panels.push_back(p);
@@ -113,7 +118,8 @@ TEST_CASE("layout: panels, plots and labels do not overlap", "[chart]") {
             CHECK(t.bottom() <= f.height);
         }
         for (std::size_t i = 0; i < p->tick_label_boxes.size(); ++i)
-            for (std::size_t j = i + 1; j < p->tick_label_boxes.size(); ++j) CHECK_FALSE(p->tick_label_boxes[i].overlaps(p->tick_label_boxes[j]));
+            for (std::size_t j = i + 1; j < p->tick_label_boxes.size(); ++j)
+                CHECK_FALSE(p->tick_label_boxes[i].overlaps(p->tick_label_boxes[j]));
         CHECK_FALSE(p->ylabel_box.overlaps(p->plot));
         for (const RectF& t : p->tick_label_boxes) {
             CHECK_FALSE(p->ylabel_box.overlaps(t));
@@ -147,7 +153,8 @@ TEST_CASE("tick labels are thinned until they fit", "[chart]") {
     CHECK(q.x.ticks.values.size() < 30);
     CHECK(q.x.ticks.values.size() >= 2);
     const std::size_t nx = q.x.ticks.values.size();
-    for (std::size_t i = 1; i < nx; ++i) CHECK_FALSE(q.tick_label_boxes[i - 1].overlaps(q.tick_label_boxes[i]));
+    for (std::size_t i = 1; i < nx; ++i)
+        CHECK_FALSE(q.tick_label_boxes[i - 1].overlaps(q.tick_label_boxes[i]));
     // A long range on a small axis still gives few, readable linear ticks.
     FigureSpec g = f;
     g.panels[0].x = AxisSpec{};
@@ -159,7 +166,8 @@ TEST_CASE("tick labels are thinned until they fit", "[chart]") {
 
 TEST_CASE("text is measured with the font's metrics", "[chart]") {
     const Font& font = Font::shared();
-    const TextExtent a = font.measure("latent", 13), b = font.measure("latent map", 13), c = font.measure("latent", 26);
+    const TextExtent a = font.measure("latent", 13), b = font.measure("latent map", 13),
+                     c = font.measure("latent", 26);
     CHECK(a.width > 20);
     CHECK(b.width > a.width);
     CHECK(c.width == Approx(2 * a.width).epsilon(0.1));
@@ -169,8 +177,10 @@ TEST_CASE("text is measured with the font's metrics", "[chart]") {
     const RectF r = text_box("abc", {100, 50}, {13, palette::k_ink, HAlign::right, VAlign::top});
     CHECK(r.right() == Approx(100).margin(1));
     CHECK(r.y == Approx(50).margin(1));
-    const RectF v = text_box("abc", {100, 50}, {13, palette::k_ink, HAlign::center, VAlign::middle, true});
-    CHECK(v.h == Approx(a.width * 3 / 6.0 * 0 + font.measure("abc", 13).width).margin(1));  // rotated: length runs vertically
+    const RectF v =
+        text_box("abc", {100, 50}, {13, palette::k_ink, HAlign::center, VAlign::middle, true});
+    CHECK(v.h == Approx(a.width * 3 / 6.0 * 0 + font.measure("abc", 13).width)
+                     .margin(1));  // rotated: length runs vertically
     CHECK(v.y + v.h / 2 == Approx(50).margin(1));
 }
 

@@ -13,9 +13,11 @@
 using namespace lm;
 
 TEST_CASE("natural order puts 2 before 10", "[common]") {
-    std::vector<std::string> names = {"10.png", "2.png", "1.png", "frame-02.png", "frame-1.png", "a.png"};
+    std::vector<std::string> names = {"10.png",       "2.png",       "1.png",
+                                      "frame-02.png", "frame-1.png", "a.png"};
     std::sort(names.begin(), names.end(), natural_less);
-    CHECK(names == std::vector<std::string>{"1.png", "2.png", "10.png", "a.png", "frame-1.png", "frame-02.png"});
+    CHECK(names == std::vector<std::string>{"1.png", "2.png", "10.png", "a.png", "frame-1.png",
+                                            "frame-02.png"});
     CHECK(natural_less("000002.png", "000010.png"));
     CHECK_FALSE(natural_less("x10", "x9"));
 }
@@ -33,15 +35,18 @@ TEST_CASE("atomic write replaces the file and leaves no temporary behind", "[com
 
 TEST_CASE("reading a missing or malformed file names it", "[common]") {
     test::TempDir dir("files");
-    CHECK_THROWS_WITH(read_file(dir / "nope.json"), Catch::Contains("nope.json") && Catch::Contains("no such file"));
+    CHECK_THROWS_WITH(read_file(dir / "nope.json"),
+                      Catch::Contains("nope.json") && Catch::Contains("no such file"));
     write_file_atomic(dir / "bad.json", "{\"a\": ");
     CHECK_THROWS_AS(read_json(dir / "bad.json"), InputError);
-    CHECK_THROWS_WITH(read_json(dir / "bad.json"), Catch::Contains("bad.json") && Catch::Contains("malformed JSON"));
+    CHECK_THROWS_WITH(read_json(dir / "bad.json"),
+                      Catch::Contains("bad.json") && Catch::Contains("malformed JSON"));
     write_json_atomic(dir / "good.json", nlohmann::json{{"a", 1}});
     CHECK(read_json(dir / "good.json")["a"] == 1);
     // Found by fuzz_floorplan: a number beyond double's range is out_of_range, not a parse error.
     write_file_atomic(dir / "huge.json", "422222222011e12200019.4");
-    CHECK_THROWS_WITH(read_json(dir / "huge.json"), Catch::Contains("huge.json") && Catch::Contains("malformed JSON"));
+    CHECK_THROWS_WITH(read_json(dir / "huge.json"),
+                      Catch::Contains("huge.json") && Catch::Contains("malformed JSON"));
 }
 
 TEST_CASE("SHA-256 and CRC-32 have their known answers", "[common]") {

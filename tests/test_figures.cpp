@@ -54,11 +54,26 @@ TEST_CASE("every catalogue figure of a synthetic run is a valid, non-uniform PNG
         CHECK(png.text.at("run") == "synthetic");
         CHECK(png.text.at("revision") == "test");
     }
-    for (const char* name : {"loss.png", "grid-d12.png", "grid-d13.png", "grid-d23.png", "samples.png", "reconstructions.png",
-                             "architecture.png", "floorplan.png", "route-case1-straight.png", "route-case1-gd-energy.png",
-                             "route-case1-graph.png", "route-case1-ideal.png", "route-case1-reconstructed.png", "distdiff-case1.png",
-                             "neighbours-image-case1.png", "neighbours-latent-case1.png", "overlay-case1.png", "latent-map.png",
-                             "convergence-case1.png", "benchmark.png"})
+    for (const char* name : {"loss.png",
+                             "grid-d12.png",
+                             "grid-d13.png",
+                             "grid-d23.png",
+                             "samples.png",
+                             "reconstructions.png",
+                             "architecture.png",
+                             "floorplan.png",
+                             "route-case1-straight.png",
+                             "route-case1-gd-energy.png",
+                             "route-case1-graph.png",
+                             "route-case1-ideal.png",
+                             "route-case1-reconstructed.png",
+                             "distdiff-case1.png",
+                             "neighbours-image-case1.png",
+                             "neighbours-latent-case1.png",
+                             "overlay-case1.png",
+                             "latent-map.png",
+                             "convergence-case1.png",
+                             "benchmark.png"})
         CHECK(written.count(name));
 }
 
@@ -110,9 +125,9 @@ TEST_CASE("grid values follow the normal quantiles and the circles sit on medoid
     o.dim_b = 2;
     const MatrixRf z = grid_latents(3, o);
     CHECK(z.rows() == 16);
-    CHECK(z(0, 0) == 0.f);                          // other dims fixed at 0
-    CHECK(z(0, 1) == Approx(grid_values(o)[0]));     // column 0: smallest dim_a value
-    CHECK(z(0, 2) == Approx(grid_values(o)[3]));     // top row: largest dim_b value
+    CHECK(z(0, 0) == 0.f);                        // other dims fixed at 0
+    CHECK(z(0, 1) == Approx(grid_values(o)[0]));  // column 0: smallest dim_a value
+    CHECK(z(0, 2) == Approx(grid_values(o)[3]));  // top row: largest dim_b value
     auto run = make_synthetic_run(60, 3, 10, k_small, 5);
     o.representatives = 3;
     const GridFigure g = grid_figure(*run->decoder, k_small, o);
@@ -125,7 +140,8 @@ TEST_CASE("grid values follow the normal quantiles and the circles sit on medoid
 TEST_CASE("k-means separates obvious clusters and medoids are members", "[figures]") {
     std::vector<std::vector<float>> points;
     for (int c = 0; c < 3; ++c)
-        for (int i = 0; i < 10; ++i) points.push_back({float(c * 10 + (i % 3) * 0.1), float(c * -5 + (i % 2) * 0.1)});
+        for (int i = 0; i < 10; ++i)
+            points.push_back({float(c * 10 + (i % 3) * 0.1), float(c * -5 + (i % 2) * 0.1)});
     const KMeansResult r = kmeans(points, 3, 42);
     for (int c = 0; c < 3; ++c)
         for (int i = 1; i < 10; ++i) CHECK(r.labels[c * 10 + i] == r.labels[c * 10]);
@@ -168,9 +184,11 @@ TEST_CASE("golden images for three figure types", "[figures][golden]") {
     const std::vector<std::pair<std::string, FigureSpec>> figures = {
         {"loss", loss_figure(run->inputs.history, false)},
         {"grid", grid_figure(*run->decoder, k_small, o).spec},
-        {"neighbours-image", neighbours_image_figure(run->inputs.plans[1].route_image, run->inputs.plans[1].ideal_image, "golden")},
+        {"neighbours-image", neighbours_image_figure(run->inputs.plans[1].route_image,
+                                                     run->inputs.plans[1].ideal_image, "golden")},
     };
-    const std::filesystem::path folder = std::filesystem::path(LATENTMAP_SOURCE_DIR) / "tests" / "golden";
+    const std::filesystem::path folder =
+        std::filesystem::path(LATENTMAP_SOURCE_DIR) / "tests" / "golden";
     const bool update = std::getenv("LATENTMAP_UPDATE_GOLDEN") != nullptr;
     for (const auto& [name, spec] : figures) {
         const Image8 image = render_figure(spec);
@@ -179,7 +197,8 @@ TEST_CASE("golden images for three figure types", "[figures][golden]") {
             write_png(path, image);
             continue;
         }
-        INFO(name << " (regenerate: LATENTMAP_UPDATE_GOLDEN=1 ./build/latentmap_tests \"[golden]\")");
+        INFO(name
+             << " (regenerate: LATENTMAP_UPDATE_GOLDEN=1 ./build/latentmap_tests \"[golden]\")");
         REQUIRE(std::filesystem::exists(path));
         const PngFile golden = read_png(path);
         REQUIRE(golden.image.width == image.width);

@@ -24,8 +24,10 @@ TEST_CASE("every fuzz corpus input is read or refused with an InputError", "[fuz
         for (const auto& file : fs::directory_iterator(target.path())) {
             INFO(file.path().string());
             std::ifstream in(file.path(), std::ios::binary);
-            const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-            CHECK_NOTHROW(lm::fuzz::feed(target.path().filename().string(), reinterpret_cast<const std::uint8_t*>(bytes.data()),
+            const std::string bytes((std::istreambuf_iterator<char>(in)),
+                                    std::istreambuf_iterator<char>());
+            CHECK_NOTHROW(lm::fuzz::feed(target.path().filename().string(),
+                                         reinterpret_cast<const std::uint8_t*>(bytes.data()),
                                          bytes.size()));
             ++inputs;
         }

@@ -80,7 +80,8 @@ TEST_CASE("default house: seven rooms joined by doors, a floor plan with walls",
     const HousePlan& plan = default_plan();
     std::set<std::string> names;
     for (const auto& r : plan.rooms) names.insert(r.name);
-    for (const char* n : {"entrance", "hall", "dining room", "kitchen", "living room", "bedroom", "bathroom"})
+    for (const char* n :
+         {"entrance", "hall", "dining room", "kitchen", "living room", "bedroom", "bathroom"})
         CHECK(names.count(n));
     const FloorPlan floor = plan.floorplan();
     CHECK(floor.rooms.size() == plan.rooms.size());
@@ -127,7 +128,8 @@ TEST_CASE("tour: free, smooth, every room, revisits, the right rooms at given fr
         rooms.insert(poses[i].room);
         if (!plan.is_free({poses[i].x, poses[i].y}, 0.12)) {
             ++blocked;
-            UNSCOPED_INFO("frame " << poses[i].frame << " at " << poses[i].x << ", " << poses[i].y << " is blocked");
+            UNSCOPED_INFO("frame " << poses[i].frame << " at " << poses[i].x << ", " << poses[i].y
+                                   << " is blocked");
         }
         if (i > 0) {
             worst_step = std::max(worst_step, pose_distance_m(poses[i - 1], poses[i]));
@@ -164,8 +166,8 @@ TEST_CASE("tour: same seed same poses, another seed another hand-held motion", "
         other = std::max(other, std::fabs(a[i].x - c[i].x) + pose_heading_change_deg(a[i], c[i]));
     }
     CHECK(same == 0);
-    CHECK(other > 0.5);   // degrees + metres: visibly different shake
-    CHECK(other < 10);    // but the same walk
+    CHECK(other > 0.5);  // degrees + metres: visibly different shake
+    CHECK(other < 10);   // but the same walk
 }
 
 TEST_CASE("novel poses are free and off the tour", "[house]") {
@@ -214,14 +216,17 @@ TEST_CASE("rendered tour: no blank frames, continuous, rooms distinct except the
             auto key = std::minmax(room[i], room[j]);
             auto& s = pair_sum[{key.first, key.second}];
             s.first += d, s.second += 1;
-            if (room[i] == room[j]) within += d, ++n_within;
-            else between += d, ++n_between;
+            if (room[i] == room[j])
+                within += d, ++n_within;
+            else
+                between += d, ++n_between;
         }
     CHECK(between / n_between > within / n_within);
     std::pair<std::string, std::string> closest;
     double best = 1e18;
     for (const auto& [key, s] : pair_sum)
-        if (key.first != key.second && s.first / s.second < best) best = s.first / s.second, closest = key;
+        if (key.first != key.second && s.first / s.second < best)
+            best = s.first / s.second, closest = key;
     CHECK(closest == c.alike);
     // Same pose, fresh renderer: identical bytes.
     HouseRenderer again(plan, 32);
@@ -238,7 +243,8 @@ TEST_CASE("latentmap house writes a data set, byte-identical for the same seed",
         char name[32];
         std::snprintf(name, sizeof name, "frames/%06d.png", k);
         REQUIRE(fs::exists(dir / ("a/" + std::string(name))));
-        CHECK(read_file(dir / ("a/" + std::string(name))) == read_file(dir / ("b/" + std::string(name))));
+        CHECK(read_file(dir / ("a/" + std::string(name))) ==
+              read_file(dir / ("b/" + std::string(name))));
     }
     CHECK(read_file(dir / "a/poses.csv") == read_file(dir / "b/poses.csv"));
     CHECK(read_file(dir / "a/poses.csv") != read_file(dir / "c/poses.csv"));
@@ -257,11 +263,13 @@ TEST_CASE("latentmap house: bad options exit 2 with one line", "[house]") {
     auto r = test::run_cli("house --out " + (dir / "x").string() + " --frames 1");
     CHECK(r.exit_code == 2);
     CHECK_THAT(r.output, Catch::Matchers::Contains("--frames"));
-    r = test::run_cli("house --out " + (dir / "x").string() + " --plan " + (dir / "missing.json").string());
+    r = test::run_cli("house --out " + (dir / "x").string() + " --plan " +
+                      (dir / "missing.json").string());
     CHECK(r.exit_code == 2);
     CHECK_THAT(r.output, Catch::Matchers::Contains("missing.json"));
     write_file_atomic(dir / "bad.json", R"({"materials":{},"rooms":[]})");
-    r = test::run_cli("house --out " + (dir / "x").string() + " --plan " + (dir / "bad.json").string());
+    r = test::run_cli("house --out " + (dir / "x").string() + " --plan " +
+                      (dir / "bad.json").string());
     CHECK(r.exit_code == 2);
     CHECK_THAT(r.output, Catch::Matchers::Contains("rooms"));
 }

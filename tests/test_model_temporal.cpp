@@ -133,8 +133,10 @@ TEST_CASE("ELBO with the temporal term: parameter gradients match finite differe
     // The term reaches the encoder and the mean head only: check those parameters. The hinge
     // makes the loss curve strongly in the encoder's weights: a small step.
     std::size_t encoder_end = 0;
-    while (encoder_end < named.size() && named[encoder_end].first.rfind("z_log_var", 0) != 0) ++encoder_end;
-    const auto [checked, agreed] = test::check_parameter_gradients(named, 0, encoder_end, loss_at, 1e-4f);
+    while (encoder_end < named.size() && named[encoder_end].first.rfind("z_log_var", 0) != 0)
+        ++encoder_end;
+    const auto [checked, agreed] =
+        test::check_parameter_gradients(named, 0, encoder_end, loss_at, 1e-4f);
     REQUIRE(checked >= 12);
     CHECK(agreed >= checked - 2);
 }

@@ -6,8 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <functional>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 #include "core/common/error.h"
@@ -41,7 +41,8 @@ Dataset synthetic_dataset(int count, int size, std::uint64_t seed) {
     d.width = d.height = size;
     d.channels = 3;
     d.frames = synthetic_frames(count, size, seed);
-    d.hash = "synthetic-" + std::to_string(count) + "-" + std::to_string(size) + "-" + std::to_string(seed);
+    d.hash = "synthetic-" + std::to_string(count) + "-" + std::to_string(size) + "-" +
+             std::to_string(seed);
     return d;
 }
 
@@ -61,7 +62,8 @@ TrainOptions tiny_options(int epochs) {
 std::string losses(const std::vector<EpochRecord>& h) {
     std::ostringstream out;
     out.precision(17);
-    for (const auto& r : h) out << r.epoch << ":" << r.loss << "," << r.reconstruction << "," << r.kl << ";";
+    for (const auto& r : h)
+        out << r.epoch << ":" << r.loss << "," << r.reconstruction << "," << r.kl << ";";
     return out.str();
 }
 
@@ -89,16 +91,19 @@ TEST_CASE("ELBO gradients match finite differences of the loss", "[model]") {
     CHECK(l.loss == Approx(l.reconstruction + l.kl));
     CHECK(l.kl > 0);
     const auto named = vae.impl().named_parameters();
-    const auto [checked, agreed] = test::check_parameter_gradients(named, 0, named.size(), loss_at, 2e-3f);
+    const auto [checked, agreed] =
+        test::check_parameter_gradients(named, 0, named.size(), loss_at, 2e-3f);
     // Float32 differences across ReLU kinks may miss one or two of ~60; the rest must agree.
     CHECK(agreed >= checked - 2);
 }
 
-TEST_CASE("training a tiny model lowers the loss by a third; same seed gives the same history", "[train]") {
+TEST_CASE("training a tiny model lowers the loss by a third; same seed gives the same history",
+          "[train]") {
     test::TempDir a("train-a"), b("train-b");
     const Dataset data = synthetic_dataset(40, 12, 4);
     TrainOptions o = tiny_options(12);
-    o.lr = 0.01f;  // the tiny model tolerates a larger step and reaches its plateau within 12 epochs
+    o.lr =
+        0.01f;  // the tiny model tolerates a larger step and reaches its plateau within 12 epochs
     std::ostringstream log;
     const auto first = train_run(data, a.path(), o, log);
     REQUIRE(first.completed);
@@ -109,7 +114,8 @@ TEST_CASE("training a tiny model lowers the loss by a third; same seed gives the
     // is no baseline: the model learns most within it.
     auto score = [&](Vae& vae) {
         nn::Rng r(99);
-        return elbo_gradients(vae, data.frames.data(), int(data.frames.rows()), r).loss / double(data.frames.rows());
+        return elbo_gradients(vae, data.frames.data(), int(data.frames.rows()), r).loss /
+               double(data.frames.rows());
     };
     Vae untrained(o.model, o.seed);
     Checkpoint trained = read_checkpoint(a / "model.lmv");
@@ -120,7 +126,8 @@ TEST_CASE("training a tiny model lowers the loss by a third; same seed gives the
     CHECK(std::filesystem::exists(a / "model.lmv"));
     CHECK(std::filesystem::exists(a / "latent.csv"));
     const auto config = read_json(a / "config.json");
-    for (const char* key : {"data", "data_hash", "model", "epochs", "batch", "optimizer", "lr", "seed", "threads", "checkpoint_every"})
+    for (const char* key : {"data", "data_hash", "model", "epochs", "batch", "optimizer", "lr",
+                            "seed", "threads", "checkpoint_every"})
         CHECK(config.contains(key));
     const std::string history = read_file(a / "history.csv");
     CHECK(history.rfind("epoch,loss,reconstruction,kl,seconds\n", 0) == 0);
@@ -132,10 +139,12 @@ TEST_CASE("training a tiny model lowers the loss by a third; same seed gives the
     test::TempDir c("train-c");
     const auto r2 = train_run(data, c.path(), o, log);
     CHECK(losses(r1.history) == losses(r2.history));
-    CHECK(losses(r1.history) == losses(std::vector<EpochRecord>(first.history.begin(), first.history.begin() + 3)));
+    CHECK(losses(r1.history) ==
+          losses(std::vector<EpochRecord>(first.history.begin(), first.history.begin() + 3)));
 }
 
-TEST_CASE("interrupted training resumed from its checkpoint equals the uninterrupted run", "[train]") {
+TEST_CASE("interrupted training resumed from its checkpoint equals the uninterrupted run",
+          "[train]") {
     test::TempDir whole("whole"), parts("parts");
     const Dataset data = synthetic_dataset(24, 12, 9);
     TrainOptions o = tiny_options(5);
@@ -199,7 +208,8 @@ TEST_CASE("data set loading: natural order, area resize, and errors naming the f
     CHECK(d.frames.maxCoeff() <= 1.f);
     // Area interpolation of the 16x16 frame to 8x8 averages 2x2 blocks.
     const Image full = load_image(dir / "frames/000001.png", 0, 0);
-    const double block = (full.at(0, 0, 0) + full.at(1, 0, 0) + full.at(0, 1, 0) + full.at(1, 1, 0)) / 4.0;
+    const double block =
+        (full.at(0, 0, 0) + full.at(1, 0, 0) + full.at(0, 1, 0) + full.at(1, 1, 0)) / 4.0;
     CHECK(d.frames(0, 0) == Approx(block).margin(1.0 / 255));
 
     auto expect = [](const std::function<void()>& f, const std::string& name) {
@@ -225,21 +235,24 @@ TEST_CASE("data set loading: natural order, area resize, and errors naming the f
 TEST_CASE("CLI train, encode and decode on a small data set", "[train]") {
     test::TempDir dir("cli");
     write_synthetic_dataset(dir / "data", 16, 12, 2);
-    const std::string common = " --data " + (dir / "data").string() + " --size 12 --filters 4 --hidden 16 --latent 2 --batch 8";
-    auto r = test::run_cli("train" + common + " --out " + (dir / "run").string() + " --epochs 2 --threads 1");
+    const std::string common = " --data " + (dir / "data").string() +
+                               " --size 12 --filters 4 --hidden 16 --latent 2 --batch 8";
+    auto r = test::run_cli("train" + common + " --out " + (dir / "run").string() +
+                           " --epochs 2 --threads 1");
     INFO(r.output);
     REQUIRE(r.exit_code == 0);
     CHECK_THAT(r.output, Catch::Contains("epoch 2/2"));
     CHECK_THAT(r.output, Catch::Contains("run folder"));
     CHECK(std::filesystem::exists(dir / "run/history.csv"));
-    r = test::run_cli("encode --run " + (dir / "run").string() + " --data " + (dir / "data").string() + " --out " +
-                      (dir / "codes.csv").string());
+    r = test::run_cli("encode --run " + (dir / "run").string() + " --data " +
+                      (dir / "data").string() + " --out " + (dir / "codes.csv").string());
     REQUIRE(r.exit_code == 0);
     CHECK(read_file(dir / "codes.csv") == read_file(dir / "run/latent.csv"));
-    r = test::run_cli("encode --run " + (dir / "run").string() + " --images " + (dir / "data/frames").string() +
-                      " --out " + (dir / "codes2.csv").string());
+    r = test::run_cli("encode --run " + (dir / "run").string() + " --images " +
+                      (dir / "data/frames").string() + " --out " + (dir / "codes2.csv").string());
     REQUIRE(r.exit_code == 0);
-    r = test::run_cli("decode --run " + (dir / "run").string() + " --z 0,0 --z \"0.5,-1\" --out " + (dir / "png").string());
+    r = test::run_cli("decode --run " + (dir / "run").string() + " --z 0,0 --z \"0.5,-1\" --out " +
+                      (dir / "png").string());
     REQUIRE(r.exit_code == 0);
     CHECK(std::filesystem::exists(dir / "png/decoded_002.png"));
 
@@ -255,9 +268,13 @@ TEST_CASE("CLI train, encode and decode on a small data set", "[train]") {
         {"train" + common + out + " --optimizer sgd", "--optimizer"},
         {"train --data " + (dir / "missing").string() + out, "missing"},
         {"train" + common + " --out " + (dir / "fresh").string() + " --resume", "model.lmv"},
-        {"decode --run " + (dir / "run").string() + " --z 1,2,3 --out " + (dir / "png").string(), "1,2,3"},
-        {"decode --run " + (dir / "run").string() + " --z 1,x --out " + (dir / "png").string(), "1,x"},
-        {"encode --run " + (dir / "nowhere").string() + " --data " + (dir / "data").string() + " --out x.csv", "nowhere"},
+        {"decode --run " + (dir / "run").string() + " --z 1,2,3 --out " + (dir / "png").string(),
+         "1,2,3"},
+        {"decode --run " + (dir / "run").string() + " --z 1,x --out " + (dir / "png").string(),
+         "1,x"},
+        {"encode --run " + (dir / "nowhere").string() + " --data " + (dir / "data").string() +
+             " --out x.csv",
+         "nowhere"},
     };
     for (const auto& c : cases) {
         const auto bad = test::run_cli(c.args);
@@ -267,7 +284,8 @@ TEST_CASE("CLI train, encode and decode on a small data set", "[train]") {
         CHECK(std::count(bad.output.begin(), bad.output.end(), '\n') <= 2);
     }
     write_file_atomic(dir / "broken/model.lmv", read_file(dir / "run/model.lmv").substr(0, 100));
-    const auto broken = test::run_cli("decode --run " + (dir / "broken").string() + " --z 0,0 --out " + (dir / "png").string());
+    const auto broken = test::run_cli("decode --run " + (dir / "broken").string() +
+                                      " --z 0,0 --out " + (dir / "png").string());
     CHECK(broken.exit_code == 2);
     CHECK_THAT(broken.output, Catch::Contains("truncated"));
 }

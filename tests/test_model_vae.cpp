@@ -49,9 +49,9 @@ TEST_CASE("thesis VAE: every layer shape 60→30→…→61→60 and the paramet
         names.push_back(r.name);
     }
     const std::vector<std::vector<int>> expected = {
-        {3, 60, 60},   {3, 60, 60},   {32, 30, 30},  {32, 30, 30}, {32, 30, 30}, {28800}, {256}, {256}, {4}, {4},
-        {4},           {256},         {256},         {28800},      {32, 30, 30}, {32, 30, 30},
-        {32, 30, 30},  {32, 61, 61},  {3, 60, 60}};
+        {3, 60, 60},  {3, 60, 60},  {32, 30, 30}, {32, 30, 30}, {32, 30, 30}, {28800}, {256},
+        {256},        {4},          {4},          {4},          {256},        {256},   {28800},
+        {32, 30, 30}, {32, 30, 30}, {32, 30, 30}, {32, 61, 61}, {3, 60, 60}};
     CHECK(shapes == expected);
     CHECK(names.front() == "input");
     CHECK(rows[2].description == "Conv2D 3→32 k2 s2 same, ReLU");
@@ -85,7 +85,8 @@ TEST_CASE("28x28x1 latent-2 VAE builds and runs", "[model]") {
     CHECK(vae.describe()[vae.describe().size() - 2].output_shape == std::vector<int>{32, 29, 29});
 }
 
-TEST_CASE("encoder features: pooled last convolution, unit rows, the same whatever the batch", "[model]") {
+TEST_CASE("encoder features: pooled last convolution, unit rows, the same whatever the batch",
+          "[model]") {
     VaeConfig c;
     c.width = c.height = 28;
     c.channels = 1;
@@ -100,11 +101,12 @@ TEST_CASE("encoder features: pooled last convolution, unit rows, the same whatev
     // Row 66 alone (a chunk of its own) gives the numbers it gave in the batch.
     const MatrixRf one = vae.features(x.middleRows(66, 1));
     CHECK((one.row(0) - f.row(66)).cwiseAbs().maxCoeff() < 1e-5f);
-    CHECK(f.minCoeff() >= 0.f);  // means of ReLU outputs
+    CHECK(f.minCoeff() >= 0.f);                   // means of ReLU outputs
     CHECK((f.row(0) - f.row(1)).norm() > 1e-4f);  // different images, different features
 }
 
-TEST_CASE("decoder VJP and JVP: u^T(Jv) = (J^T u)^T v and both match finite differences", "[model]") {
+TEST_CASE("decoder VJP and JVP: u^T(Jv) = (J^T u)^T v and both match finite differences",
+          "[model]") {
     const int filters = GENERATE(4, 16);
     Vae vae(small_config(filters), 7);
     const MatrixRf z = random_matrix(5, 3, 11);
@@ -151,7 +153,8 @@ long forward_calls(const LayerProfile& profile) {
 
 }  // namespace
 
-TEST_CASE("vjp_kept equals vjp, and skips the forward pass only where every row is kept", "[model]") {
+TEST_CASE("vjp_kept equals vjp, and skips the forward pass only where every row is kept",
+          "[model]") {
     const int filters = GENERATE(4, 16);
     Vae vae(small_config(filters), 7);
     const MatrixRf z = random_matrix(10, 3, 31);
@@ -165,7 +168,8 @@ TEST_CASE("vjp_kept equals vjp, and skips the forward pass only where every row 
     CHECK(vae.keep_decoded(*cache, 3, 7));  // z row 9
     const std::vector<int> slots = {7, 0, 6, 3, 5};
     MatrixRf points(5, 3);
-    for (const auto& [r, from] : {std::pair{0, 9}, {1, 0}, {2, 7}, {3, 3}, {4, 5}}) points.row(r) = z.row(from);
+    for (const auto& [r, from] : {std::pair{0, 9}, {1, 0}, {2, 7}, {3, 3}, {4, 5}})
+        points.row(r) = z.row(from);
     const MatrixRf u = random_matrix(5, vae.output_dim(), 32);
     const MatrixRf expected = vae.vjp(points, u);
 
@@ -196,7 +200,8 @@ TEST_CASE("vjp_kept equals vjp, and skips the forward pass only where every row 
     // chunk, and after an empty decode.
     vae.vjp(points, u);
     CHECK_FALSE(vae.keep_decoded(*cache, 0, 0));
-    CHECK(vae.vjp_kept(cache.get(), {0}, z.topRows(1), u.topRows(1)) == vae.vjp(z.topRows(1), u.topRows(1)));
+    CHECK(vae.vjp_kept(cache.get(), {0}, z.topRows(1), u.topRows(1)) ==
+          vae.vjp(z.topRows(1), u.topRows(1)));
     vae.decode(z.topRows(2));
     vae.jvp(z.topRows(2), z.topRows(2));
     CHECK_FALSE(vae.keep_decoded(*cache, 0, 0));
@@ -220,14 +225,15 @@ TEST_CASE("vjp_kept equals vjp, and skips the forward pass only where every row 
     for (auto& [name, p] : vae.impl().named_parameters())
         if (name.find("weight") != std::string::npos) p->value.array() *= 1.25f;
     const std::vector<int> first = {0, 1, 2};
-    CHECK(vae.vjp_kept(cache.get(), first, z.topRows(3), u.topRows(3)) == vae.vjp(z.topRows(3), u.topRows(3)));
+    CHECK(vae.vjp_kept(cache.get(), first, z.topRows(3), u.topRows(3)) ==
+          vae.vjp(z.topRows(3), u.topRows(3)));
 }
 
 namespace {
 
 // The VAE without forward-pass reuse: LatentDecoder's defaults recompute every VJP.
 class Recomputing : public LatentDecoder {
-public:
+  public:
     explicit Recomputing(const LatentDecoder& d) : d_(d) {}
     int latent_dim() const override { return d_.latent_dim(); }
     int output_dim() const override { return d_.output_dim(); }
@@ -239,14 +245,14 @@ public:
     MatrixRf jvp(const MatrixRf& z, const MatrixRf& v) const override { return d_.jvp(z, v); }
     mutable long vjp_calls = 0;
 
-private:
+  private:
     const LatentDecoder& d_;
 };
 
 // The Vae itself, forward caches and all, counting decode calls (each within one chunk of
 // max_kept_rows, so one forward call per decoder layer).
 class CountingDecodes : public LatentDecoder {
-public:
+  public:
     explicit CountingDecodes(const Vae& d) : d_(d) {}
     int latent_dim() const override { return d_.latent_dim(); }
     int output_dim() const override { return d_.output_dim(); }
@@ -262,15 +268,19 @@ public:
     MatrixRf vjp(const MatrixRf& z, const MatrixRf& u) const override { return d_.vjp(z, u); }
     MatrixRf jvp(const MatrixRf& z, const MatrixRf& v) const override { return d_.jvp(z, v); }
     int max_kept_rows() const override { return d_.max_kept_rows(); }
-    std::unique_ptr<ForwardCache> make_forward_cache(int slots) const override { return d_.make_forward_cache(slots); }
-    bool keep_decoded(ForwardCache& cache, int row, int slot) const override { return d_.keep_decoded(cache, row, slot); }
+    std::unique_ptr<ForwardCache> make_forward_cache(int slots) const override {
+        return d_.make_forward_cache(slots);
+    }
+    bool keep_decoded(ForwardCache& cache, int row, int slot) const override {
+        return d_.keep_decoded(cache, row, slot);
+    }
     MatrixRf vjp_kept(const ForwardCache* cache, const std::vector<int>& slots, const MatrixRf& z,
                       const MatrixRf& u) const override {
         return d_.vjp_kept(cache, slots, z, u);
     }
     mutable long decode_calls = 0, cached_calls = 0;  // all decodes; those with a cache
 
-private:
+  private:
     void count(const MatrixRf& z) const {
         REQUIRE(z.rows() <= d_.max_kept_rows());
         ++decode_calls;
@@ -306,7 +316,8 @@ TEST_CASE("vjp_kept over more than one 64-row chunk", "[model]") {
     CHECK((kept - expected).norm() <= 1e-5f * expected.norm());
 }
 
-TEST_CASE("descent planners on the VAE take the same steps with and without kept forward passes", "[model]") {
+TEST_CASE("descent planners on the VAE take the same steps with and without kept forward passes",
+          "[model]") {
     const Vae vae(small_config(16), 9);
     const Recomputing recomputing(vae);
     const MatrixRf ends = random_matrix(2, 3, 41, 2.0);
@@ -328,7 +339,8 @@ TEST_CASE("descent planners on the VAE take the same steps with and without kept
     CHECK(per_cached_pass < per_pass);
     set_layer_profile(nullptr);
     // The wavefront and one point per call (gd-length), and gd-energy, each with and without reuse.
-    for (const auto& [method, sequential] : {std::pair{"gd-length", false}, {"gd-length", true}, {"gd-energy", false}}) {
+    for (const auto& [method, sequential] :
+         {std::pair{"gd-length", false}, {"gd-length", true}, {"gd-energy", false}}) {
         options.sequential = sequential;
         recomputing.vjp_calls = 0;
         const CountingDecodes counted(vae);
@@ -338,14 +350,15 @@ TEST_CASE("descent planners on the VAE take the same steps with and without kept
         const long kept_forwards = forward_calls(profile);
         const PlanResult plain = make_planner(method, options)->plan(recomputing, query);
         set_layer_profile(nullptr);
-        INFO(method << (sequential ? ", one point per call" : "") << ": forward passes " << kept_forwards << " for "
-                    << counted.decode_calls << " decodes");
-        const std::vector<double>& objective = std::string(method) == "gd-energy" ? kept.energy_history : kept.length_history;
+        INFO(method << (sequential ? ", one point per call" : "") << ": forward passes "
+                    << kept_forwards << " for " << counted.decode_calls << " decodes");
+        const std::vector<double>& objective =
+            std::string(method) == "gd-energy" ? kept.energy_history : kept.length_history;
         CHECK(objective.back() < objective.front());
         // Every VJP reused its forward pass: only the decodes ran forward.
         CHECK(recomputing.vjp_calls > 0);
-        CHECK(kept_forwards ==
-              counted.cached_calls * per_cached_pass + (counted.decode_calls - counted.cached_calls) * per_pass);
+        CHECK(kept_forwards == counted.cached_calls * per_cached_pass +
+                                   (counted.decode_calls - counted.cached_calls) * per_pass);
         // The same steps up to rounding: the kept run decodes through the affine pieces, which
         // round differently from the recomputing run's dense layers. gd-length's line search
         // compares lengths, so one comparison that falls within rounding (as under other build
@@ -379,7 +392,9 @@ struct PlainHead {
         w2t = draw(std::size_t(hidden) * units, 0.2);
         b2 = draw(units, 0.1);
     }
-    AffineHead head() const { return {w1.data(), b1.data(), w2t.data(), b2.data(), latent, hidden, units}; }
+    AffineHead head() const {
+        return {w1.data(), b1.data(), w2t.data(), b2.data(), latent, hidden, units};
+    }
     std::vector<std::uint8_t> active(const MatrixRf& z) const {
         std::vector<std::uint8_t> a(std::size_t(z.rows()) * hidden);
         for (Eigen::Index r = 0; r < z.rows(); ++r)
@@ -396,7 +411,8 @@ struct PlainHead {
         for (Eigen::Index r = 0; r < z.rows(); ++r)
             for (int j = 0; j < units; ++j) {
                 double sum = b2[j];
-                for (int k = 0; k < hidden; ++k) sum += double(w2t[std::size_t(k) * units + j]) * std::max(0.0, pre(z, r, k));
+                for (int k = 0; k < hidden; ++k)
+                    sum += double(w2t[std::size_t(k) * units + j]) * std::max(0.0, pre(z, r, k));
                 y(r, j) = sum;
             }
         return y;
@@ -408,7 +424,8 @@ struct PlainHead {
             for (int k = 0; k < hidden; ++k) {
                 if (!(pre(z, r, k) > 0)) continue;
                 double g = 0;
-                for (int j = 0; j < units; ++j) g += double(w2t[std::size_t(k) * units + j]) * dy(r, j);
+                for (int j = 0; j < units; ++j)
+                    g += double(w2t[std::size_t(k) * units + j]) * dy(r, j);
                 for (int d = 0; d < latent; ++d) dz(r, d) += g * w1[std::size_t(k) * latent + d];
             }
         return dz;
@@ -421,7 +438,8 @@ double relative_error(const MatrixRf& got, const Eigen::MatrixXd& want) {
 
 }  // namespace
 
-TEST_CASE("affine pieces: the dense head's output and gradient, whatever the table held before", "[model]") {
+TEST_CASE("affine pieces: the dense head's output and gradient, whatever the table held before",
+          "[model]") {
     const PlainHead plain(51);
     const AffineHead head = plain.head();
     AffinePieces pieces(4);
@@ -430,11 +448,13 @@ TEST_CASE("affine pieces: the dense head's output and gradient, whatever the tab
     const MatrixRf ends = random_matrix(2, plain.latent, 52, 2.0);
     const MatrixRf far = random_matrix(6, plain.latent, 53, 2.0);
     MatrixRf line(300, plain.latent);
-    for (int i = 0; i < 300; ++i) line.row(i) = ends.row(0) + (ends.row(1) - ends.row(0)) * (i / 299.0f);
+    for (int i = 0; i < 300; ++i)
+        line.row(i) = ends.row(0) + (ends.row(1) - ends.row(0)) * (i / 299.0f);
     int patterns = 1;
     const std::vector<std::uint8_t> line_active = plain.active(line);
     for (int i = 1; i < 300; ++i)
-        patterns += !std::equal(line_active.begin() + (i - 1) * plain.hidden, line_active.begin() + i * plain.hidden,
+        patterns += !std::equal(line_active.begin() + (i - 1) * plain.hidden,
+                                line_active.begin() + i * plain.hidden,
                                 line_active.begin() + i * plain.hidden);
     INFO("patterns along the line: " << patterns);
     CHECK(patterns > 8);
@@ -461,7 +481,8 @@ TEST_CASE("affine pieces: the dense head's output and gradient, whatever the tab
     run(z);
     const MatrixRf dy = random_matrix(3, plain.units, 54);
     const std::vector<std::uint8_t> active = plain.active(z);
-    const std::uint8_t* rows[3] = {active.data(), active.data() + plain.hidden, active.data() + 2 * plain.hidden};
+    const std::uint8_t* rows[3] = {active.data(), active.data() + plain.hidden,
+                                   active.data() + 2 * plain.hidden};
     MatrixRf dz(3, plain.latent);
     REQUIRE(pieces.backward(head, 3, rows, dy.data(), dz.data()));
     CHECK(relative_error(dz, plain.backward(z, dy)) < 1e-5);
@@ -477,10 +498,12 @@ TEST_CASE("affine pieces: the dense head's output and gradient, whatever the tab
     MatrixRf masked_dy = dy;
     for (int r = 0; r < 3; ++r)
         for (int j = 0; j < plain.units; ++j) {
-            positive[std::size_t(r) * plain.units + j] = rectified(r, j) > 0;  // as the Vae keeps it
+            positive[std::size_t(r) * plain.units + j] =
+                rectified(r, j) > 0;  // as the Vae keeps it
             if (!(rectified(r, j) > 0)) masked_dy(r, j) = 0.f;
         }
-    const std::uint8_t* outputs[3] = {positive.data(), positive.data() + plain.units, positive.data() + 2 * plain.units};
+    const std::uint8_t* outputs[3] = {positive.data(), positive.data() + plain.units,
+                                      positive.data() + 2 * plain.units};
     REQUIRE(pieces.backward(head, 3, rows, dy.data(), dz.data(), outputs));
     CHECK(relative_error(dz, plain.backward(z, masked_dy)) < 1e-5);
     CHECK(relative_error(dz, plain.backward(z, dy)) > 1e-3);  // the mask mattered
@@ -493,21 +516,26 @@ TEST_CASE("affine pieces: the dense head's output and gradient, whatever the tab
     CHECK(pieces.size() == 0);
 }
 
-TEST_CASE("decode fuses each transposed convolution with its ReLU and gets the layers' values, bit for bit", "[model]") {
+TEST_CASE(
+    "decode fuses each transposed convolution with its ReLU and gets the layers' values, bit for "
+    "bit",
+    "[model]") {
     for (const int filters : {4, 16}) {  // NCHW, and channel-blocked between the convolutions
         Vae vae(small_config(filters), 29);
         const MatrixRf z = random_matrix(5, 3, 71);
         const MatrixRf decoded = vae.decode(z);
         auto& layers = vae.impl().decoder;
         for (auto& layer : layers)  // as decode has them: the dense layers' inference copies
-            if (auto* dense = dynamic_cast<nn::Dense*>(layer.get())) dense->keep_inference_weights();
+            if (auto* dense = dynamic_cast<nn::Dense*>(layer.get()))
+                dense->keep_inference_weights();
         std::vector<nn::Tensor> acts(layers.size() + 1);
         acts[0].resize(5, layers[0]->input_shape());
         std::copy(z.data(), z.data() + z.size(), acts[0].ptr());
         int transposed = 0;
         for (std::size_t i = 0; i < layers.size(); ++i) {
             layers[i]->forward(acts[i], acts[i + 1], nn::Pass{});
-            transposed += layers[i]->kind() == "conv2d_transpose" && layers[i + 1]->kind() == "relu";
+            transposed +=
+                layers[i]->kind() == "conv2d_transpose" && layers[i + 1]->kind() == "relu";
         }
         INFO(filters << " filters");
         CHECK(transposed == 3);
@@ -609,7 +637,8 @@ TEST_CASE("damaged checkpoints are rejected naming the file and the problem", "[
     const auto good = dir / "model.lmv";
     save_checkpoint(good, vae, nullptr, nlohmann::json{{"epoch", 1}});
     const std::string bytes = read_file(good);
-    auto expect = [&](const std::string& name, const std::string& content, const std::string& problem) {
+    auto expect = [&](const std::string& name, const std::string& content,
+                      const std::string& problem) {
         const auto file = dir / name;
         write_file_atomic(file, content);
         try {

@@ -28,7 +28,8 @@ double max_off_line(const MatrixRf& path) {
     return worst;
 }
 
-PlanQuery query_of(const RowVectorRf& from, const RowVectorRf& to, int from_node = -1, int to_node = -1) {
+PlanQuery query_of(const RowVectorRf& from, const RowVectorRf& to, int from_node = -1,
+                   int to_node = -1) {
     PlanQuery q;
     q.from = from;
     q.to = to;
@@ -51,14 +52,16 @@ TEST_CASE("with a linear decoder every planner's path is the straight line", "[n
     const RowVectorRf from = row({-1.0f, 0.5f, 2.0f}), to = row({2.0f, -1.0f, 0.0f});
     // Training latents: 12 points on the segment plus 30 scattered off it.
     MatrixRf latents(42, 3);
-    for (int i = 0; i < 12; ++i) latents.row(i) = from + (to - from) * (static_cast<float>(i) / 11.0f);
+    for (int i = 0; i < 12; ++i)
+        latents.row(i) = from + (to - from) * (static_cast<float>(i) / 11.0f);
     std::mt19937 random(5);
     std::normal_distribution<float> normal;
     for (int i = 12; i < 42; ++i)
         for (int c = 0; c < 3; ++c) latents(i, c) = 2.0f * normal(random);
     GraphOptions graph_options;
     graph_options.k = 6;
-    auto graph = std::make_shared<const LatentGraph>(build_latent_graph(decoder, latents, graph_options));
+    auto graph =
+        std::make_shared<const LatentGraph>(build_latent_graph(decoder, latents, graph_options));
     PlannerOptions options;
     options.points = 20;
     for (const auto& name : planner_names()) {
@@ -80,20 +83,24 @@ TEST_CASE("gd-energy on an embedded sphere converges to the great circle", "[nav
     test::SphereDecoder decoder;
     const float deg = static_cast<float>(M_PI / 180.0);
     const RowVectorRf from = row({60 * deg, -60 * deg}), to = row({60 * deg, 60 * deg});
-    const Eigen::Vector3f normal =
-        test::SphereDecoder::point(from(0), from(1)).cross(test::SphereDecoder::point(to(0), to(1))).normalized();
+    const Eigen::Vector3f normal = test::SphereDecoder::point(from(0), from(1))
+                                       .cross(test::SphereDecoder::point(to(0), to(1)))
+                                       .normalized();
     auto worst_angle = [&](const MatrixRf& path) {
         const MatrixRf x = decoder.decode(path);
         double worst = 0;
         for (int i = 0; i < x.rows(); ++i)
-            worst = std::max(worst, std::asin(std::abs(static_cast<double>(normal.dot(decoder.unembed(x, i))))) * 180 / M_PI);
+            worst = std::max(
+                worst, std::asin(std::abs(static_cast<double>(normal.dot(decoder.unembed(x, i))))) *
+                           180 / M_PI);
         return worst;
     };
     PlannerOptions options;
     options.points = 20;
     options.sweeps = 300;
     options.tolerance = 0;
-    const PlanResult straight = make_planner("straight", options)->plan(decoder, query_of(from, to));
+    const PlanResult straight =
+        make_planner("straight", options)->plan(decoder, query_of(from, to));
     CHECK(worst_angle(straight.path) > 10.0);
     const PlanResult energy = make_planner("gd-energy", options)->plan(decoder, query_of(from, to));
     INFO("sweeps " << energy.sweeps << " final energy " << energy.energy_history.back());
@@ -101,7 +108,8 @@ TEST_CASE("gd-energy on an embedded sphere converges to the great circle", "[nav
     // Evenly spaced: every decoded step is within 2% of the mean step.
     const MatrixRf x = decoder.decode(energy.path);
     const double mean = polyline_length(x) / 19.0;
-    for (int i = 0; i + 1 < 20; ++i) CHECK(std::abs((x.row(i + 1) - x.row(i)).norm() - mean) < 0.02 * mean);
+    for (int i = 0; i + 1 < 20; ++i)
+        CHECK(std::abs((x.row(i + 1) - x.row(i)).norm() - mean) < 0.02 * mean);
     for (size_t i = 1; i < energy.energy_history.size(); ++i)
         CHECK(energy.energy_history[i] <= energy.energy_history[i - 1]);
 }
@@ -113,21 +121,23 @@ TEST_CASE("gd-length's wavefront makes exactly the in-order sweep's updates", "[
     const float deg = static_cast<float>(M_PI / 180.0);
     const PlanQuery query = query_of(row({20 * deg, 0}), row({150 * deg, 100 * deg}));
     for (const int points : {3, 4, 13})
-    for (const double tolerance : {0.0, 2e-3}) {
-        PlannerOptions options;
-        options.points = points;
-        options.sweeps = 30;
-        options.tolerance = tolerance;
-        const PlanResult wavefront = make_planner("gd-length", options)->plan(decoder, query);
-        options.sequential = true;
-        const PlanResult in_order = make_planner("gd-length", options)->plan(decoder, query);
-        INFO(points << " points, tolerance " << tolerance << ", sweeps " << in_order.sweeps);
-        CHECK(wavefront.sweeps == in_order.sweeps);
-        CHECK(wavefront.length_history == in_order.length_history);
-        CHECK(wavefront.path == in_order.path);
-        if (tolerance == 0) CHECK(in_order.sweeps == 30);
-        else if (points == 13) CHECK(in_order.sweeps < 30);  // the stop (and the wavefront's rollback) ran
-    }
+        for (const double tolerance : {0.0, 2e-3}) {
+            PlannerOptions options;
+            options.points = points;
+            options.sweeps = 30;
+            options.tolerance = tolerance;
+            const PlanResult wavefront = make_planner("gd-length", options)->plan(decoder, query);
+            options.sequential = true;
+            const PlanResult in_order = make_planner("gd-length", options)->plan(decoder, query);
+            INFO(points << " points, tolerance " << tolerance << ", sweeps " << in_order.sweeps);
+            CHECK(wavefront.sweeps == in_order.sweeps);
+            CHECK(wavefront.length_history == in_order.length_history);
+            CHECK(wavefront.path == in_order.path);
+            if (tolerance == 0)
+                CHECK(in_order.sweeps == 30);
+            else if (points == 13)
+                CHECK(in_order.sweeps < 30);  // the stop (and the wavefront's rollback) ran
+        }
 }
 
 namespace {
@@ -136,7 +146,8 @@ namespace {
 // planner's step rule): trial step t of the local spacing along the normalised gradient,
 // halved up to 6 times until the point's two segments shrink; the next trial is 1.5t, at most
 // 1, or, once a kept step gave a convex fit, the curvature rule written out below.
-MatrixRf plain_gd_length(const LatentDecoder& decoder, const PlanQuery& query, int points, int sweeps, double step) {
+MatrixRf plain_gd_length(const LatentDecoder& decoder, const PlanQuery& query, int points,
+                         int sweeps, double step) {
     MatrixRf z = straight_path(query.from, query.to, points);
     MatrixRf x = decoder.decode(z);
     // Per point: the first trial without a curvature, and the curvature of the quadratic
@@ -144,7 +155,8 @@ MatrixRf plain_gd_length(const LatentDecoder& decoder, const PlanQuery& query, i
     std::vector<double> trial(points, step), curvature(points, 0.0);
     for (int s = 0; s < sweeps; ++s)
         for (int i = 1; i + 1 < points; ++i) {
-            const float na = (x.row(i) - x.row(i - 1)).norm(), nb = (x.row(i + 1) - x.row(i)).norm();
+            const float na = (x.row(i) - x.row(i - 1)).norm(),
+                        nb = (x.row(i + 1) - x.row(i)).norm();
             MatrixRf u = MatrixRf::Zero(1, x.cols());
             if (na > 0) u.row(0) += (x.row(i) - x.row(i - 1)) / na;
             if (nb > 0) u.row(0) += (x.row(i) - x.row(i + 1)) / nb;
@@ -161,7 +173,8 @@ MatrixRf plain_gd_length(const LatentDecoder& decoder, const PlanQuery& query, i
             for (int attempt = 0; attempt < 6 && !accepted; ++attempt) {
                 const MatrixRf candidate = zi - static_cast<float>(t * scale) * grad;
                 const MatrixRf image = decoder.decode(candidate);
-                const float ca = (image.row(0) - x.row(i - 1)).norm(), cb = (x.row(i + 1) - image.row(0)).norm();
+                const float ca = (image.row(0) - x.row(i - 1)).norm(),
+                            cb = (x.row(i + 1) - image.row(0)).norm();
                 const double f = static_cast<double>(ca) + static_cast<double>(cb);
                 if (f < f0) {
                     z.row(i) = candidate.row(0);
@@ -208,26 +221,32 @@ TEST_CASE("gd-length never increases the decoded length", "[nav]") {
     options.sweeps = 40;
     options.tolerance = 0;
     for (const bool sequential : {false, true})
-    for (const auto& [a, b] : {std::pair{row({60 * deg, -60 * deg}), row({60 * deg, 60 * deg})},
-                               std::pair{row({20 * deg, 0}), row({150 * deg, 100 * deg})}}) {
-        options.sequential = sequential;
-        const PlanResult result = make_planner("gd-length", options)->plan(decoder, query_of(a, b));
-        REQUIRE(result.length_history.size() >= 2);
-        for (size_t i = 1; i < result.length_history.size(); ++i)
-            CHECK(result.length_history[i] <= result.length_history[i - 1]);
-        CHECK(result.length_history.back() < result.length_history.front());
-        CHECK(result.length_history.back() == Approx(decoded_length(decoder, result.path)).epsilon(1e-5));
-        CHECK(result.path.row(0) == a);
-        CHECK(result.path.row(29) == b);
-    }
+        for (const auto& [a, b] : {std::pair{row({60 * deg, -60 * deg}), row({60 * deg, 60 * deg})},
+                                   std::pair{row({20 * deg, 0}), row({150 * deg, 100 * deg})}}) {
+            options.sequential = sequential;
+            const PlanResult result =
+                make_planner("gd-length", options)->plan(decoder, query_of(a, b));
+            REQUIRE(result.length_history.size() >= 2);
+            for (size_t i = 1; i < result.length_history.size(); ++i)
+                CHECK(result.length_history[i] <= result.length_history[i - 1]);
+            CHECK(result.length_history.back() < result.length_history.front());
+            CHECK(result.length_history.back() ==
+                  Approx(decoded_length(decoder, result.path)).epsilon(1e-5));
+            CHECK(result.path.row(0) == a);
+            CHECK(result.path.row(29) == b);
+        }
     // The great-circle arc is the lower bound (chords of an arc are shorter than the arc).
-    const Eigen::Vector3f p = test::SphereDecoder::point(60 * deg, -60 * deg), q = test::SphereDecoder::point(60 * deg, 60 * deg);
+    const Eigen::Vector3f p = test::SphereDecoder::point(60 * deg, -60 * deg),
+                          q = test::SphereDecoder::point(60 * deg, 60 * deg);
     const double arc = std::acos(static_cast<double>(p.dot(q)));
     // Gauss–Seidel on the length needs O(N²) sweeps: few points, many sweeps.
     options.points = 8;
     options.sweeps = 400;
-    const PlanResult result = make_planner("gd-length", options)->plan(decoder, query_of(row({60 * deg, -60 * deg}), row({60 * deg, 60 * deg})));
-    INFO("sweeps " << result.sweeps << " first " << result.length_history.front() << " last " << result.length_history.back() << " arc " << arc);
+    const PlanResult result =
+        make_planner("gd-length", options)
+            ->plan(decoder, query_of(row({60 * deg, -60 * deg}), row({60 * deg, 60 * deg})));
+    INFO("sweeps " << result.sweeps << " first " << result.length_history.front() << " last "
+                   << result.length_history.back() << " arc " << arc);
     CHECK(result.length_history.back() <= arc * 1.001);
     CHECK(result.length_history.front() > arc * 1.02);
 }
@@ -236,8 +255,14 @@ TEST_CASE("graph search finds the true shortest path on a hand-built graph", "[n
     // 0-1-2-5 costs 3; 0-3-4-5 costs 2.5; 0-5 directly costs 4; node 6 is alone.
     MatrixRf nodes = MatrixRf::Zero(7, 2);
     for (int i = 0; i < 7; ++i) nodes(i, 0) = static_cast<float>(i);
-    const LatentGraph graph = graph_from_edges(nodes, {{0, 1, 1}, {1, 2, 1}, {2, 5, 1}, {0, 3, 0.5f}, {3, 4, 1},
-                                                       {4, 5, 1}, {0, 5, 4}, {1, 4, 2}});
+    const LatentGraph graph = graph_from_edges(nodes, {{0, 1, 1},
+                                                       {1, 2, 1},
+                                                       {2, 5, 1},
+                                                       {0, 3, 0.5f},
+                                                       {3, 4, 1},
+                                                       {4, 5, 1},
+                                                       {0, 5, 4},
+                                                       {1, 4, 2}});
     const GraphPath path = shortest_path(graph, 0, 5);
     CHECK(path.nodes == std::vector<int>{0, 3, 4, 5});
     CHECK(path.length == Approx(2.5));
@@ -286,9 +311,11 @@ TEST_CASE("the tour planner follows the recorded tour and its route keeps every 
     CHECK(tour_options.tour_edges);
     CHECK(graph_options_for("graph", base).k == 2);
     CHECK_FALSE(graph_options_for("graph", base).tour_edges);
-    const auto tour_graph = std::make_shared<const LatentGraph>(build_latent_graph(decoder, latents, tour_options));
+    const auto tour_graph =
+        std::make_shared<const LatentGraph>(build_latent_graph(decoder, latents, tour_options));
     CHECK(tour_graph->edge_count() == n - 1);
-    const auto knn_graph = std::make_shared<const LatentGraph>(build_latent_graph(decoder, latents, base));
+    const auto knn_graph =
+        std::make_shared<const LatentGraph>(build_latent_graph(decoder, latents, base));
 
     PlannerOptions options;
     options.points = 10;  // fewer than the 28 frames between frame 1 and frame 28
@@ -301,7 +328,7 @@ TEST_CASE("the tour planner follows the recorded tour and its route keeps every 
     CHECK(tour.path.rows() == 10);
     const PlanResult knn = make_planner("graph", options, knn_graph)->plan(decoder, q);
     CHECK(knn.graph_nodes == std::vector<int>{1, 0, 29, 28});  // across the seam
-    CHECK(knn.graph_route.size() == 10);                     // short paths are resampled up to N
+    CHECK(knn.graph_route.size() == 10);                       // short paths are resampled up to N
     CHECK(planner_order("tour") == 6);
     CHECK(figure_preference("gd-length") < figure_preference("tour"));
     CHECK(figure_preference("tour") < figure_preference("straight"));
@@ -322,7 +349,8 @@ TEST_CASE("graph edge weights are decoded segment lengths; the cache round-trips
         for (int a = 0; a < 30; ++a) {
             CHECK(graph.adjacency[a].size() >= 4);
             for (const auto& [b, w] : graph.adjacency[a]) {
-                const float expected = ((latents.row(b) - latents.row(a)) * decoder.matrix().transpose()).norm();
+                const float expected =
+                    ((latents.row(b) - latents.row(a)) * decoder.matrix().transpose()).norm();
                 CHECK(w == Approx(expected).epsilon(1e-4));
             }
         }
@@ -405,8 +433,12 @@ TEST_CASE("route matching equals brute force", "[nav]") {
         int best_e = 0, best_l = 0, best_s = 0;
         double score_s = -1e9;
         for (int f = 0; f < n; ++f) {
-            if ((queries.row(q) - frames.row(f)).squaredNorm() < (queries.row(q) - frames.row(best_e)).squaredNorm()) best_e = f;
-            if ((zq.row(q) - latents.row(f)).squaredNorm() < (zq.row(q) - latents.row(best_l)).squaredNorm()) best_l = f;
+            if ((queries.row(q) - frames.row(f)).squaredNorm() <
+                (queries.row(q) - frames.row(best_e)).squaredNorm())
+                best_e = f;
+            if ((zq.row(q) - latents.row(f)).squaredNorm() <
+                (zq.row(q) - latents.row(best_l)).squaredNorm())
+                best_l = f;
             const double s = matcher.ssim(queries.row(q).data(), frames.row(f).data());
             if (s > score_s) score_s = s, best_s = f;
         }
@@ -437,7 +469,8 @@ TEST_CASE("route matching equals brute force", "[nav]") {
     CHECK(nearest[7] == 999);
 }
 
-TEST_CASE("resampling keeps every node of a short path and spaces a long one by arc length", "[nav]") {
+TEST_CASE("resampling keeps every node of a short path and spaces a long one by arc length",
+          "[nav]") {
     MatrixRf nodes(6, 1);
     for (int i = 0; i < 6; ++i) nodes(i, 0) = static_cast<float>(i * i);
     std::vector<int> rows;
@@ -449,7 +482,8 @@ TEST_CASE("resampling keeps every node of a short path and spaces a long one by 
     CHECK(path(0, 0) == 0.0f);
     CHECK(path(9, 0) == 25.0f);
     for (int i = 1; i < 10; ++i) CHECK(path(i, 0) >= path(i - 1, 0));
-    const MatrixRf long_path = resample_node_path(nodes, {0, 1, 2, 3, 4, 5}, {1, 3, 5, 7, 9}, 3, rows);
+    const MatrixRf long_path =
+        resample_node_path(nodes, {0, 1, 2, 3, 4, 5}, {1, 3, 5, 7, 9}, 3, rows);
     CHECK(rows == std::vector<int>{0, 3, 5});  // arc 0, 12.5 (nearest node 3 at 9..16), 25
     CHECK(long_path(1, 0) == Approx(12.5f));
 }
@@ -487,8 +521,11 @@ TEST_CASE("the pose-graph ideal route is followable by construction", "[nav]") {
 }
 
 TEST_CASE("route metrics on hand-made routes", "[nav]") {
-    std::vector<Pose> poses = {{1, 0.0, 0, 0, 0, 0, "a"}, {2, 0.3, 0, 0, 10, 0, "a"}, {3, 0.6, 0, 0, 50, 0, "b"},
-                               {4, 1.5, 0, 0, 350, 0, "c"}, {5, 0.45, 0, 0, 0, 0, "a"}};
+    std::vector<Pose> poses = {{1, 0.0, 0, 0, 0, 0, "a"},
+                               {2, 0.3, 0, 0, 10, 0, "a"},
+                               {3, 0.6, 0, 0, 50, 0, "b"},
+                               {4, 1.5, 0, 0, 350, 0, "c"},
+                               {5, 0.45, 0, 0, 0, 0, "a"}};
     const std::vector<int> ideal = {0, 1, 4, 2, 2, 3};
     const RouteMetrics jump = route_metrics({0, 0, 2, 3, 3, 3}, ideal, poses);
     CHECK(jump.distinct_frames == 3);

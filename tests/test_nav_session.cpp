@@ -25,7 +25,8 @@ NavData corridor(const LatentDecoder& decoder, int n) {
         data.latents.row(i) << 3.0f * t, std::sin(3.0f * t), 0.2f * t * t;
     }
     data.frames = decoder.decode(data.latents);
-    for (int i = 0; i < n; ++i) data.poses.push_back({i + 1, 0.1 * i, 0, 0, 0, 0, i < n / 2 ? "hall" : "kitchen"});
+    for (int i = 0; i < n; ++i)
+        data.poses.push_back({i + 1, 0.1 * i, 0, 0, 0, 0, i < n / 2 ? "hall" : "kitchen"});
     data.key = "test-corridor";
     return data;
 }
@@ -44,13 +45,15 @@ TEST_CASE("a plan has every key of the plans schema", "[nav]") {
     for (const auto& method : planner_names()) {
         INFO(method);
         const nlohmann::json plan = session.plan(4, 40, method, settings);
-        for (const char* key : {"from", "to", "case", "method", "points", "similarity", "path", "route", "graph_route",
-                                "decoded_route", "ideal_route", "ideal_path", "metrics", "distdiff", "neighbours",
-                                "history", "seconds"})
+        for (const char* key :
+             {"from", "to", "case", "method", "points", "similarity", "path", "route",
+              "graph_route", "decoded_route", "ideal_route", "ideal_path", "metrics", "distdiff",
+              "neighbours", "history", "seconds"})
             CHECK(plan.contains(key));
-        for (const char* key : {"distinct_frames", "distinct_ideal", "distinct_ratio", "distinct_rooms", "rooms",
-                                "step_m", "heading_deg", "max_step_m", "max_heading_deg", "followable", "length_m",
-                                "ideal_length_m", "length_ratio"})
+        for (const char* key :
+             {"distinct_frames", "distinct_ideal", "distinct_ratio", "distinct_rooms", "rooms",
+              "step_m", "heading_deg", "max_step_m", "max_heading_deg", "followable", "length_m",
+              "ideal_length_m", "length_ratio"})
             CHECK(plan["metrics"].contains(key));
         CHECK(plan["from"] == 5);
         CHECK(plan["to"] == 41);
@@ -78,9 +81,9 @@ TEST_CASE("a plan has every key of the plans schema", "[nav]") {
     CHECK(frame_row("--to", 60, 60) == 59);
     CHECK(thesis_case("case3") == std::pair{300, 750});
     CHECK(thesis_case("case3", 1000) == std::pair{300, 750});
-    CHECK(thesis_case("case1", 240) == std::pair{1, 73});     // 1 + round(299*239/999 = 71.5)
-    CHECK(thesis_case("case2", 240) == std::pair{73, 156});   // 649*239/999 = 155.3
-    CHECK(thesis_case("case3", 240).second == 180);           // 749*239/999 = 179.2
+    CHECK(thesis_case("case1", 240) == std::pair{1, 73});    // 1 + round(299*239/999 = 71.5)
+    CHECK(thesis_case("case2", 240) == std::pair{73, 156});  // 649*239/999 = 155.3
+    CHECK(thesis_case("case3", 240).second == 180);          // 749*239/999 = 179.2
     CHECK_THROWS_AS(thesis_case("case4"), InputError);
     settings.ideal = {4, 10, 20, 30, 40};
     CHECK(session.plan(4, 40, "straight", settings)["ideal_source"] == "list");
@@ -99,9 +102,10 @@ TEST_CASE("the benchmark scores every planner over random pairs", "[nav]") {
     CHECK(bench["points"] == 30);
     REQUIRE(bench["planners"].size() == planner_names().size());
     for (const auto& p : bench["planners"]) {
-        for (const char* key : {"method", "followable_rate", "spl", "success_shortcut", "spl_shortcut",
-                                "median_distinct_ratio", "median_max_step_m", "median_length_ratio", "ms_per_plan",
-                                "graph", "followable", "spl_values", "distinct_ratio", "max_step_m", "length_ratio"})
+        for (const char* key :
+             {"method", "followable_rate", "spl", "success_shortcut", "spl_shortcut",
+              "median_distinct_ratio", "median_max_step_m", "median_length_ratio", "ms_per_plan",
+              "graph", "followable", "spl_values", "distinct_ratio", "max_step_m", "length_ratio"})
             CHECK(p.contains(key));
         CHECK(p["followable"].size() == 12);
     }

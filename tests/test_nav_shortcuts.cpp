@@ -138,7 +138,8 @@ TEST_CASE("shortest walk, the tour's walk, SPL and shortcut precision by hand", 
     CHECK(shortcuts == 2);  // (0,1) and (2,3) are tour edges
     CHECK(*precision == Approx(0.5));
     CHECK_FALSE(shortcut_precision({{0, 1}, {1, 2}}, poses, shortcuts).has_value());
-    CHECK_FALSE(shortcut_precision({{0, 3}, {0, 2}}, {}, shortcuts).has_value());  // no poses: counted only
+    CHECK_FALSE(
+        shortcut_precision({{0, 3}, {0, 2}}, {}, shortcuts).has_value());  // no poses: counted only
     CHECK(shortcuts == 2);
     const RouteMetrics m = route_metrics({0, 1, 2}, {0, 1, 2}, poses, {}, 0.8);
     CHECK(*m.spl == Approx(1.0));
@@ -222,7 +223,8 @@ TEST_CASE("shift-tolerant localisation finds a turned view that pixels miss", "[
         for (int ch = 0; ch < c; ++ch)
             for (int y = 0; y < h; ++y)
                 for (int x = 0; x < w; ++x)
-                    image[(ch * h + y) * w + x] = 0.5f + 0.3f * float(std::sin(2 * M_PI * (x + offset) / 24.0));
+                    image[(ch * h + y) * w + x] =
+                        0.5f + 0.3f * float(std::sin(2 * M_PI * (x + offset) / 24.0));
         return image;
     };
     MatrixRf frames(2, w * h * c);
@@ -230,9 +232,11 @@ TEST_CASE("shift-tolerant localisation finds a turned view that pixels miss", "[
     frames.row(1).setConstant(0.5f);
     MatrixRf views(1, w * h * c);
     views.row(0) = stripes(8);
-    CHECK((views.row(0) - frames.row(1)).squaredNorm() < (views.row(0) - frames.row(0)).squaredNorm());
+    CHECK((views.row(0) - frames.row(1)).squaredNorm() <
+          (views.row(0) - frames.row(0)).squaredNorm());
     CHECK(nearest_shifted(frames, views, w, h, c, o) == std::vector<int>{0});
-    CHECK(nearest_shifted(frames, views, w, h, c, ShiftMatchOptions{4, 0, 0}) == std::vector<int>{1});
+    CHECK(nearest_shifted(frames, views, w, h, c, ShiftMatchOptions{4, 0, 0}) ==
+          std::vector<int>{1});
     CHECK(parse_localiser("appearance") == Localiser::appearance);
     CHECK_THROWS_WITH(parse_localiser("ssim"), Catch::Contains("--localise"));
 }

@@ -28,20 +28,24 @@ double dot(const Tensor& a, const Tensor& b) {
     return s;
 }
 
-std::vector<float> as_vector(const Tensor& t) { return std::vector<float>(t.data.begin(), t.data.end()); }
+std::vector<float> as_vector(const Tensor& t) {
+    return std::vector<float>(t.data.begin(), t.data.end());
+}
 
 double max_rel_diff(const std::vector<float>& a, const std::vector<float>& b) {
     REQUIRE(a.size() == b.size());
     double worst = 0, scale = 1e-3;
     for (float v : b) scale = std::max(scale, double(std::fabs(v)));
-    for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, std::fabs(double(a[i]) - b[i]) / scale);
+    for (std::size_t i = 0; i < a.size(); ++i)
+        worst = std::max(worst, std::fabs(double(a[i]) - b[i]) / scale);
     return worst;
 }
 
 // Finite-difference checks of one layer at a random point: backward (input and parameter
 // gradients) against central differences of L = r·y, and tangent against the directional
 // difference; also the adjoint identity r·(J v) = (Jᵀ r)·v.
-void check_gradients(Layer& layer, int n, std::uint64_t seed, bool train = false, double h = 1e-2, double tol = 2e-2) {
+void check_gradients(Layer& layer, int n, std::uint64_t seed, bool train = false, double h = 1e-2,
+                     double tol = 2e-2) {
     Rng rng(seed);
     for (Param* p : layer.parameters()) fill_normal(p->value, rng, 0.5);
     Tensor x(n, layer.input_shape());
@@ -97,7 +101,8 @@ void check_gradients(Layer& layer, int n, std::uint64_t seed, bool train = false
     }
     const Tensor yu = forward(up), yd = forward(down);
     std::vector<float> fd(t.size());
-    for (std::size_t i = 0; i < fd.size(); ++i) fd[i] = float((double(yu.data[i]) - yd.data[i]) / (2 * h));
+    for (std::size_t i = 0; i < fd.size(); ++i)
+        fd[i] = float((double(yu.data[i]) - yd.data[i]) / (2 * h));
     CHECK(max_rel_diff(as_vector(t), fd) < tol);
 }
 
@@ -107,25 +112,28 @@ struct ConvCase {
 };
 
 const ConvCase k_conv_cases[] = {
-    {7, 3, 4, 2, 1, Padding::same},  {7, 3, 4, 3, 1, Padding::same},  {8, 2, 3, 2, 2, Padding::same},
-    {7, 2, 3, 3, 2, Padding::same},  {7, 2, 3, 4, 2, Padding::same},  {7, 3, 2, 3, 2, Padding::valid},
+    {7, 3, 4, 2, 1, Padding::same},  {7, 3, 4, 3, 1, Padding::same},
+    {8, 2, 3, 2, 2, Padding::same},  {7, 2, 3, 3, 2, Padding::same},
+    {7, 2, 3, 4, 2, Padding::same},  {7, 3, 2, 3, 2, Padding::valid},
     {6, 3, 2, 2, 1, Padding::valid}, {9, 2, 5, 3, 1, Padding::valid},
 };
 
 }  // namespace
 
 TEST_CASE("float buffers: 64-byte aligned, 2 MB aligned from 2 MB, also after growing", "[nn]") {
-    for (const std::size_t floats : {std::size_t(1), std::size_t(1000), std::size_t(524287), std::size_t(524288),
-                                     std::size_t(3) << 20}) {
+    for (const std::size_t floats : {std::size_t(1), std::size_t(1000), std::size_t(524287),
+                                     std::size_t(524288), std::size_t(3) << 20}) {
         nn::FloatBuffer buffer(floats);
         const auto address = reinterpret_cast<std::uintptr_t>(buffer.data());
         INFO(floats << " floats");
         CHECK(address % 64 == 0);
-        if (floats * sizeof(float) >= (std::size_t(2) << 20)) CHECK(address % (std::size_t(2) << 20) == 0);
+        if (floats * sizeof(float) >= (std::size_t(2) << 20))
+            CHECK(address % (std::size_t(2) << 20) == 0);
         buffer.resize(floats * 2);  // moves to a bigger buffer, perhaps across the 2 MB line
         const auto moved = reinterpret_cast<std::uintptr_t>(buffer.data());
         CHECK(moved % 64 == 0);
-        if (buffer.capacity() * sizeof(float) >= (std::size_t(2) << 20)) CHECK(moved % (std::size_t(2) << 20) == 0);
+        if (buffer.capacity() * sizeof(float) >= (std::size_t(2) << 20))
+            CHECK(moved % (std::size_t(2) << 20) == 0);
     }
 }
 
@@ -149,7 +157,8 @@ TEST_CASE("Conv2D output shapes: TF 'same' pads right/bottom for even kernels", 
     CHECK(e.parameter_count() == 32 * 32 * 9 + 32);
 }
 
-TEST_CASE("Conv2D on oneDNN matches the direct loop and its gradients match finite differences", "[nn]") {
+TEST_CASE("Conv2D on oneDNN matches the direct loop and its gradients match finite differences",
+          "[nn]") {
     int index = 0;
     for (const auto& cc : k_conv_cases) {
         Conv2D layer(Shape{cc.in_c, cc.size, cc.size}, cc.out_c, cc.k, cc.stride, cc.padding);
@@ -162,22 +171,27 @@ TEST_CASE("Conv2D on oneDNN matches the direct loop and its gradients match fini
         Tensor y;
         layer.forward(x, y, Pass{});
         const auto& o = layer.output_shape();
-        const test::ConvGeometry g{3, cc.in_c, cc.size, cc.size, o.c, o.h, o.w, cc.k, cc.stride, layer.pad_top(), layer.pad_left()};
+        const test::ConvGeometry g{3,    cc.in_c,   cc.size,         cc.size,         o.c, o.h, o.w,
+                                   cc.k, cc.stride, layer.pad_top(), layer.pad_left()};
         INFO(layer.describe() << " on " << cc.size);
-        CHECK(max_rel_diff(as_vector(y), test::conv2d_ref(g, as_vector(x), as_vector(params[0]->value),
-                                                          as_vector(params[1]->value))) < 1e-5);
+        CHECK(max_rel_diff(as_vector(y),
+                           test::conv2d_ref(g, as_vector(x), as_vector(params[0]->value),
+                                            as_vector(params[1]->value))) < 1e-5);
         check_gradients(layer, 2, 200 + index);
     }
 }
 
-TEST_CASE("ConvTranspose2D matches the direct loop and its gradients match finite differences", "[nn]") {
+TEST_CASE("ConvTranspose2D matches the direct loop and its gradients match finite differences",
+          "[nn]") {
     const ConvCase cases[] = {
-        {5, 3, 4, 3, 1, Padding::same}, {5, 2, 3, 3, 2, Padding::valid}, {4, 2, 3, 2, 2, Padding::same},
-        {4, 3, 2, 4, 2, Padding::same}, {5, 2, 2, 2, 1, Padding::valid}, {5, 2, 3, 2, 1, Padding::same},
+        {5, 3, 4, 3, 1, Padding::same},  {5, 2, 3, 3, 2, Padding::valid},
+        {4, 2, 3, 2, 2, Padding::same},  {4, 3, 2, 4, 2, Padding::same},
+        {5, 2, 2, 2, 1, Padding::valid}, {5, 2, 3, 2, 1, Padding::same},
     };
     int index = 0;
     for (const auto& cc : cases) {
-        ConvTranspose2D layer(Shape{cc.in_c, cc.size, cc.size}, cc.out_c, cc.k, cc.stride, cc.padding);
+        ConvTranspose2D layer(Shape{cc.in_c, cc.size, cc.size}, cc.out_c, cc.k, cc.stride,
+                              cc.padding);
         Rng rng(300 + index++);
         auto params = layer.parameters();
         fill_normal(params[0]->value, rng);
@@ -187,10 +201,12 @@ TEST_CASE("ConvTranspose2D matches the direct loop and its gradients match finit
         Tensor y;
         layer.forward(x, y, Pass{});
         const auto& o = layer.output_shape();
-        const test::ConvGeometry g{3, cc.in_c, cc.size, cc.size, o.c, o.h, o.w, cc.k, cc.stride, layer.pad_top(), layer.pad_left()};
+        const test::ConvGeometry g{3,    cc.in_c,   cc.size,         cc.size,         o.c, o.h, o.w,
+                                   cc.k, cc.stride, layer.pad_top(), layer.pad_left()};
         INFO(layer.describe() << " on " << cc.size);
-        CHECK(max_rel_diff(as_vector(y), test::conv_transpose_ref(g, as_vector(x), as_vector(params[0]->value),
-                                                                  as_vector(params[1]->value))) < 1e-5);
+        CHECK(max_rel_diff(as_vector(y),
+                           test::conv_transpose_ref(g, as_vector(x), as_vector(params[0]->value),
+                                                    as_vector(params[1]->value))) < 1e-5);
         check_gradients(layer, 2, 400 + index);
     }
 }
@@ -215,7 +231,9 @@ TEST_CASE("ConvTranspose2D::forward_relu equals forward then ReLU, bit for bit",
     }
 }
 
-TEST_CASE("Winograd 3x3 convolutions (16 channels and up) match the direct loop and finite differences", "[nn]") {
+TEST_CASE(
+    "Winograd 3x3 convolutions (16 channels and up) match the direct loop and finite differences",
+    "[nn]") {
     // oneDNN runs Winograd only from 16 channels; smaller layers above take the direct kernels.
     Rng rng(31);
     Conv2D conv(Shape{16, 10, 10}, 16, 3, 1, Padding::same);
@@ -243,7 +261,8 @@ TEST_CASE("Winograd 3x3 convolutions (16 channels and up) match the direct loop 
     }
 }
 
-TEST_CASE("keep_channel_blocks keeps convolution outputs blocked and changes no value, bit for bit", "[nn]") {
+TEST_CASE("keep_channel_blocks keeps convolution outputs blocked and changes no value, bit for bit",
+          "[nn]") {
     using List = std::vector<std::unique_ptr<Layer>>;
     auto add = [](List& list, auto layer) {
         list.push_back(std::move(layer));
@@ -266,7 +285,8 @@ TEST_CASE("keep_channel_blocks keeps convolution outputs blocked and changes no 
     // → ReLU → a padded 3x3 conv to one channel (taps) → sigmoid.
     auto make_b = [&] {
         List list;
-        Shape s = add(list, std::make_unique<Reshape>(Shape{3 * 7 * 6, 1, 1}, Shape{3, 7, 6}, false));
+        Shape s =
+            add(list, std::make_unique<Reshape>(Shape{3 * 7 * 6, 1, 1}, Shape{3, 7, 6}, false));
         s = add(list, std::make_unique<ConvTranspose2D>(s, 16, 3, 1, Padding::same));
         s = add(list, std::make_unique<ReLU>(s));
         s = add(list, std::make_unique<Conv2D>(s, 16, 3, 1, Padding::same));
@@ -289,7 +309,8 @@ TEST_CASE("keep_channel_blocks keeps convolution outputs blocked and changes no 
         std::vector<Tensor> acts(list.size() + 1);
         acts[0] = Tensor(2, list[0]->input_shape());
         fill_normal(acts[0], rng);
-        for (std::size_t i = 0; i < list.size(); ++i) list[i]->forward(acts[i], acts[i + 1], Pass{});
+        for (std::size_t i = 0; i < list.size(); ++i)
+            list[i]->forward(acts[i], acts[i + 1], Pass{});
         Outputs out;
         for (const Tensor& t : acts) out.blocked.push_back(t.channel_blocks);
         out.y = as_vector(acts.back());
@@ -340,8 +361,9 @@ TEST_CASE("Dense matches the direct loop and its gradients match finite differen
     fill_normal(x, rng);
     Tensor y;
     layer.forward(x, y, Pass{});
-    CHECK(max_rel_diff(as_vector(y), test::dense_ref(4, 12, 5, as_vector(x), as_vector(params[0]->value),
-                                                     as_vector(params[1]->value))) < 1e-5);
+    CHECK(max_rel_diff(as_vector(y),
+                       test::dense_ref(4, 12, 5, as_vector(x), as_vector(params[0]->value),
+                                       as_vector(params[1]->value))) < 1e-5);
     check_gradients(layer, 3, 8);
     CHECK(layer.parameter_count() == 65);
 

@@ -24,7 +24,8 @@ namespace {
 std::map<std::string, std::string> snapshot(const fs::path& folder) {
     std::map<std::string, std::string> out;
     for (const auto& e : fs::recursive_directory_iterator(folder))
-        if (e.is_regular_file()) out[fs::relative(e.path(), folder).string()] = sha256_file(e.path());
+        if (e.is_regular_file())
+            out[fs::relative(e.path(), folder).string()] = sha256_file(e.path());
     return out;
 }
 
@@ -35,14 +36,15 @@ bool no_temporaries(const fs::path& folder) {
 }
 
 std::string train_arguments(const fs::path& data, const fs::path& run, int epochs) {
-    return "train --data " + data.string() + " --out " + run.string() + " --size 12 --filters 4 --hidden 16 --latent 2 --batch 8 --epochs " +
+    return "train --data " + data.string() + " --out " + run.string() +
+           " --size 12 --filters 4 --hidden 16 --latent 2 --batch 8 --epochs " +
            std::to_string(epochs) + " --checkpoint-every 1";
 }
 
 // A tmpfs of `size` mounted at `where` for the test's lifetime, when this process may mount
 // (root in a container with CAP_SYS_ADMIN); otherwise ok() is false and the caller skips.
 class TmpfsMount {
-public:
+  public:
     TmpfsMount(const fs::path& where, const std::string& size) : where_(where) {
         fs::create_directories(where);
         ok_ = ::mount("tmpfs", where.c_str(), "tmpfs", 0, ("size=" + size).c_str()) == 0;
@@ -53,16 +55,19 @@ public:
     TmpfsMount(const TmpfsMount&) = delete;
     TmpfsMount& operator=(const TmpfsMount&) = delete;
     bool ok() const { return ok_; }
-    bool remount_read_only() { return ::mount("tmpfs", where_.c_str(), "tmpfs", MS_REMOUNT | MS_RDONLY, nullptr) == 0; }
+    bool remount_read_only() {
+        return ::mount("tmpfs", where_.c_str(), "tmpfs", MS_REMOUNT | MS_RDONLY, nullptr) == 0;
+    }
 
-private:
+  private:
     fs::path where_;
     bool ok_ = false;
 };
 
 }  // namespace
 
-TEST_CASE("a full disk (file-size limit) fails with one line and keeps earlier results", "[cli][outputs]") {
+TEST_CASE("a full disk (file-size limit) fails with one line and keeps earlier results",
+          "[cli][outputs]") {
     test::TempDir dir("full");
     write_synthetic_dataset(dir / "data", 16, 12, 3);
     const fs::path run = dir / "run";
@@ -104,12 +109,15 @@ TEST_CASE("a full disk (file-size limit) fails with one line and keeps earlier r
     CHECK(test::run_cli("figures --run " + run.string()).exit_code == 0);
 }
 
-TEST_CASE("a read-only or full run folder fails with one line and keeps earlier results", "[cli][outputs]") {
+TEST_CASE("a read-only or full run folder fails with one line and keeps earlier results",
+          "[cli][outputs]") {
     test::TempDir dir("readonly");
     write_synthetic_dataset(dir / "data", 16, 12, 3);
     TmpfsMount mount(dir / "mnt", "8m");
     if (!mount.ok()) {
-        WARN("cannot mount a tmpfs here (needs root with CAP_SYS_ADMIN): read-only and ENOSPC cases not run");
+        WARN(
+            "cannot mount a tmpfs here (needs root with CAP_SYS_ADMIN): read-only and ENOSPC cases "
+            "not run");
         return;
     }
     const fs::path run = dir / "mnt/run";
@@ -143,8 +151,9 @@ TEST_CASE("a read-only or full run folder fails with one line and keeps earlier 
 
     // Read-only: every writing command names the file it could not write.
     REQUIRE(mount.remount_read_only());
-    for (const std::string& arguments : {train_arguments(dir / "data", run, 3) + " --resume", "figures --run " + run.string(),
-                                        "report --run " + run.string()}) {
+    for (const std::string& arguments :
+         {train_arguments(dir / "data", run, 3) + " --resume", "figures --run " + run.string(),
+          "report --run " + run.string()}) {
         INFO(arguments);
         const auto result = test::run_cli(arguments);
         INFO(result.output);

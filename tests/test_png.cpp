@@ -14,7 +14,8 @@ TEST_CASE("PNG round trip keeps pixels and text chunks", "[png]") {
     test::TempDir dir("png");
     for (int channels : {1, 3, 4}) {
         Image8 image(7, 5, channels);
-        for (size_t i = 0; i < image.data.size(); ++i) image.data[i] = static_cast<std::uint8_t>(i * 37 % 256);
+        for (size_t i = 0; i < image.data.size(); ++i)
+            image.data[i] = static_cast<std::uint8_t>(i * 37 % 256);
         PngOptions options;
         options.text = {{"run", "demo"}, {"figure", "loss"}, {"revision", "abc123"}};
         write_png(dir / "a.png", image, options);

@@ -13,7 +13,8 @@ using Catch::Matchers::Contains;
 
 TEST_CASE("poses.csv round trip keeps every field", "[poses]") {
     test::TempDir dir("poses");
-    std::vector<Pose> poses = {{1, 0.5, 1.25, 1.6, 90, -5, "hall"}, {2, -1, 2, 1.6, -179.5, 10, "dining, room"}};
+    std::vector<Pose> poses = {{1, 0.5, 1.25, 1.6, 90, -5, "hall"},
+                               {2, -1, 2, 1.6, -179.5, 10, "dining, room"}};
     write_poses_csv(dir / "poses.csv", poses);
     auto back = read_poses_csv(dir / "poses.csv");
     REQUIRE(back.size() == 2);
@@ -25,7 +26,9 @@ TEST_CASE("poses.csv round trip keeps every field", "[poses]") {
 
 TEST_CASE("poses.csv rejects bad lines with their line number", "[poses]") {
     test::TempDir dir("poses");
-    write_file_atomic(dir / "a.csv", "frame,x,y,z,yaw_deg,pitch_deg,room\n1,0,0,0,0,0,hall\n2,0,zero,0,0,0,hall\n");
+    write_file_atomic(
+        dir / "a.csv",
+        "frame,x,y,z,yaw_deg,pitch_deg,room\n1,0,0,0,0,0,hall\n2,0,zero,0,0,0,hall\n");
     CHECK_THROWS_WITH(read_poses_csv(dir / "a.csv"), Contains("a.csv:3") && Contains("y"));
     write_file_atomic(dir / "b.csv", "frame,x,y\n");
     CHECK_THROWS_WITH(read_poses_csv(dir / "b.csv"), Contains("b.csv:1") && Contains("header"));
@@ -90,7 +93,8 @@ TEST_CASE("pose distance and heading change wrap around", "[poses]") {
 TEST_CASE("floor plan JSON round trip and room lookup", "[poses]") {
     test::TempDir dir("plan");
     FloorPlan plan;
-    plan.rooms = {{"hall", {{0, 0}, {2, 0}, {2, 3}, {0, 3}}}, {"kitchen", {{2, 0}, {5, 0}, {5, 3}, {2, 3}}}};
+    plan.rooms = {{"hall", {{0, 0}, {2, 0}, {2, 3}, {0, 3}}},
+                  {"kitchen", {{2, 0}, {5, 0}, {5, 3}, {2, 3}}}};
     plan.doors = {{{2, 1}, {2, 1.9}, "hall", "kitchen"}};
     plan.walls = {{{0, 0}, {5, 0}}};
     write_floorplan(dir / "floorplan.json", plan);
@@ -100,6 +104,7 @@ TEST_CASE("floor plan JSON round trip and room lookup", "[poses]") {
     CHECK(back.room_at({1, 1}) == "hall");
     CHECK(back.room_at({4, 2.5}) == "kitchen");
     CHECK(back.room_at({6, 1}) == "");
-    write_file_atomic(dir / "bad.json", R"({"rooms":[{"name":"a","polygon":[[0,0],[1,"x"],[1,1]]}]})");
+    write_file_atomic(dir / "bad.json",
+                      R"({"rooms":[{"name":"a","polygon":[[0,0],[1,"x"],[1,1]]}]})");
     CHECK_THROWS_WITH(read_floorplan(dir / "bad.json"), Contains("rooms[0].polygon[1]"));
 }

@@ -1,8 +1,8 @@
 // The HTML report of a run: every figure its data allows, images that exist, balanced HTML,
 // tables holding the numbers of benchmark.json and the plans, the manifest, single-file mode,
 // and exit 2 naming a missing figure.
-#include "core/common/version.h"
 #include <catch2/catch.hpp>
+#include "core/common/version.h"
 
 #include <nlohmann/json.hpp>
 
@@ -18,10 +18,14 @@ using lm::test::FixtureOptions;
 
 namespace {
 
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+bool contains(const std::string& text, const std::string& part) {
+    return text.find(part) != std::string::npos;
+}
 
 // The numeric table cell the report writes for a value.
-std::string num_td(double value) { return "<td class=\"num\">" + html::number(value) + "</td>"; }
+std::string num_td(double value) {
+    return "<td class=\"num\">" + html::number(value) + "</td>";
+}
 
 }  // namespace
 
@@ -63,12 +67,15 @@ TEST_CASE("report of a fixture run shows every figure its data allows", "[report
     CHECK(contains(page, "<style>"));
 }
 
-TEST_CASE("report tables hold the numbers of benchmark.json, the plans and history.csv", "[report]") {
+TEST_CASE("report tables hold the numbers of benchmark.json, the plans and history.csv",
+          "[report]") {
     test::TempDir dir("report");
     const auto run = test::make_fixture_run(dir.path());
     const std::string page = read_file(write_report(run).index);
     const auto bench = read_json(run / "benchmark.json");
-    auto percent_td = [](const char* text) { return std::string("<td class=\"num\">") + text + "</td>"; };
+    auto percent_td = [](const char* text) {
+        return std::string("<td class=\"num\">") + text + "</td>";
+    };
     for (const auto& planner : bench["planners"]) {
         INFO(planner["method"]);
         for (const char* key : {"median_distinct_ratio", "median_length_ratio", "ms_per_plan"}) {
@@ -77,31 +84,37 @@ TEST_CASE("report tables hold the numbers of benchmark.json, the plans and histo
         }
     }
     // Success, SPL and their shortcut-pair versions as percentages; the graph's precision.
-    CHECK(contains(page, "<td>gd-energy</td>" + percent_td("90 %") + percent_td("75 %") + percent_td("—") +
-                             percent_td("50 %") + percent_td("—")));
-    CHECK(contains(page, "<td>graph</td>" + percent_td("65 %") + percent_td("55 %") + percent_td("50 %") +
-                             percent_td("25 %") + percent_td("90 %") + num_td(8)));
+    CHECK(contains(page, "<td>gd-energy</td>" + percent_td("90 %") + percent_td("75 %") +
+                             percent_td("—") + percent_td("50 %") + percent_td("—")));
+    CHECK(contains(page, "<td>graph</td>" + percent_td("65 %") + percent_td("55 %") +
+                             percent_td("50 %") + percent_td("25 %") + percent_td("90 %") +
+                             num_td(8)));
     // The headline: the best map planner (highest SPL) beside the tour; no tour here.
-    CHECK(contains(page, "<span class=\"label\">best map planner</span><span class=\"value\">gd-energy</span>"));
+    CHECK(contains(
+        page,
+        "<span class=\"label\">best map planner</span><span class=\"value\">gd-energy</span>"));
     CHECK(contains(page, "<span class=\"label\">its SPL</span><span class=\"value\">75 %</span>"));
     for (const char* file : {"1-12-gd-length.json", "1-12-graph.json", "2-9-straight.json"}) {
         const auto plan = read_json(run / "plans" / file);
         const auto& m = plan["metrics"];
         INFO(file);
-        CHECK(contains(page, "<td>" + plan["method"].get<std::string>() + "</td>" + num_td(m["distinct_frames"]) +
-                                 num_td(m["distinct_ideal"]) + num_td(m["distinct_ratio"])));
-        CHECK(contains(page, num_td(m["max_step_m"]) + num_td(m["max_heading_deg"]) + "<td class=\"no\">no</td>" +
-                                 "<td class=\"num\">—</td>" + num_td(m["length_m"]) + num_td(m["length_ratio"]) +
+        CHECK(contains(page, "<td>" + plan["method"].get<std::string>() + "</td>" +
+                                 num_td(m["distinct_frames"]) + num_td(m["distinct_ideal"]) +
+                                 num_td(m["distinct_ratio"])));
+        CHECK(contains(page, num_td(m["max_step_m"]) + num_td(m["max_heading_deg"]) +
+                                 "<td class=\"no\">no</td>" + "<td class=\"num\">—</td>" +
+                                 num_td(m["length_m"]) + num_td(m["length_ratio"]) +
                                  num_td(plan["seconds"])));
     }
-    CHECK(contains(page, num_td(125)));   // final loss (200 - 75)
-    CHECK(contains(page, num_td(112.5))); // final reconstruction
-    CHECK(contains(page, num_td(2.25)));  // 3 epochs x 0.75 s
+    CHECK(contains(page, num_td(125)));    // final loss (200 - 75)
+    CHECK(contains(page, num_td(112.5)));  // final reconstruction
+    CHECK(contains(page, num_td(2.25)));   // 3 epochs x 0.75 s
     // Run card: parameters, seeds, hash, revision, library versions.
     CHECK(contains(page, "<td class=\"key\">model.latent</td>"));
     CHECK(contains(page, "ab12cd34ef564"));
     CHECK(contains(page, lm::source_revision()));
-    for (const char* library : {"eigen", "opencv", "onednn", "libpng", "freetype"}) CHECK(contains(page, std::string("<td>") + library + "</td>"));
+    for (const char* library : {"eigen", "opencv", "onednn", "libpng", "freetype"})
+        CHECK(contains(page, std::string("<td>") + library + "</td>"));
     // Provenance from dataset.json.
     CHECK(contains(page, "<td class=\"key\">source.kind</td><td>house</td>"));
 }
@@ -113,7 +126,8 @@ TEST_CASE("report writes summary.md and a manifest of every file with its SHA-25
     const std::string summary = read_file(result.summary);
     CHECK(contains(summary, "| case1 | gd-length | 3/5 | 0.6 | no | 2.5 | 1.25 |"));
     CHECK(contains(summary, "| gd-energy | 90 % | 75 % | — | 50 % | — | 0.8125 | 1.188 | 35.5 |"));
-    CHECK(contains(summary, "| graph | 65 % | 55 % | 50 % | 25 % | 90 % | 0.9375 | 1.062 | 4.25 |"));
+    CHECK(
+        contains(summary, "| graph | 65 % | 55 % | 50 % | 25 % | 90 % | 0.9375 | 1.062 | 4.25 |"));
     const auto manifest = read_json(result.manifest);
     CHECK(manifest["revision"] == lm::source_revision());
     CHECK(manifest["parameters"]["lr"] == 0.001);
@@ -196,7 +210,8 @@ TEST_CASE("report --single-file embeds every image as a data URI", "[report]") {
     CHECK(sources.size() == test::img_sources(index).size());
     for (const auto& src : sources) CHECK(src.rfind("data:image/png;base64,", 0) == 0);
     // The loss figure's bytes round-trip through the data URI.
-    const std::string loss_uri = "data:image/png;base64," + html::base64(read_file(run / "figures" / "loss.png"));
+    const std::string loss_uri =
+        "data:image/png;base64," + html::base64(read_file(run / "figures" / "loss.png"));
     CHECK(contains(single, "src=\"" + loss_uri + "\""));
 }
 
@@ -216,11 +231,13 @@ TEST_CASE("base64 and number formatting give known answers", "[report]") {
     CHECK(test::html_balance_error("<div><img src=\"a\"><br></div>") == "");
 }
 
-TEST_CASE("report does not demand real-frame figures when the frames do not fit the model", "[report]") {
+TEST_CASE("report does not demand real-frame figures when the frames do not fit the model",
+          "[report]") {
     test::TempDir dir("report");
     const auto run = test::make_fixture_run(dir.path());
     auto config = read_json(run / "config.json");
-    config["model"]["width"] = 16;  // the fixture's frames are 8x8: `figures` would skip real-frame strips
+    config["model"]["width"] =
+        16;  // the fixture's frames are 8x8: `figures` would skip real-frame strips
     write_json_atomic(run / "config.json", config);
     fs::remove(run / "figures" / "route-case1-graph.png");
     fs::remove(run / "figures" / "route-case1-ideal.png");

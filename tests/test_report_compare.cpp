@@ -16,7 +16,9 @@ using lm::test::FixtureOptions;
 
 namespace {
 
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+bool contains(const std::string& text, const std::string& part) {
+    return text.find(part) != std::string::npos;
+}
 
 }  // namespace
 
@@ -24,21 +26,23 @@ TEST_CASE("compare of two runs that differ in one parameter shows it and the del
     test::TempDir dir("compare");
     FixtureOptions a, b;
     b.lr = 0.0005;
-    b.loss_offset = 10;         // final loss 125 -> 135: +10 (+8%)
-    b.followable_rate = 0.45;   // 0.9 -> 0.45: -0.45 (-50%)
+    b.loss_offset = 10;        // final loss 125 -> 135: +10 (+8%)
+    b.followable_rate = 0.45;  // 0.9 -> 0.45: -0.45 (-50%)
     const auto run_a = test::make_fixture_run(dir.path() / "a", a);
     const auto run_b = test::make_fixture_run(dir.path() / "b", b);
     fs::rename(run_b, dir.path() / "b" / "run-b");
     const fs::path out = dir.path() / "cmp";
-    const auto cli = test::run_cli("compare '" + run_a.string() + "' '" + (dir.path() / "b" / "run-b").string() +
-                                   "' --out '" + out.string() + "'");
+    const auto cli =
+        test::run_cli("compare '" + run_a.string() + "' '" + (dir.path() / "b" / "run-b").string() +
+                      "' --out '" + out.string() + "'");
     INFO(cli.output);
     REQUIRE(cli.exit_code == 0);
     const std::string page = read_file(out / "index.html");
     CHECK(test::html_balance_error(page).empty());
     // Only lr differs (the data paths differ too, since each fixture has its own data folder).
     CHECK(contains(page, "<td class=\"key differs\">lr</td><td>0.001</td><td>0.0005</td>"));
-    CHECK_FALSE(contains(page, "<td class=\"key\">epochs</td>"));  // same in both: not listed without --all
+    CHECK_FALSE(
+        contains(page, "<td class=\"key\">epochs</td>"));  // same in both: not listed without --all
     CHECK_FALSE(contains(page, "key differs\">model.latent<"));
     CHECK(contains(page, "Δ +10 (+8%)"));
     CHECK(contains(page, "Δ -0.45 (-50%)"));
@@ -53,10 +57,12 @@ TEST_CASE("compare of two runs that differ in one parameter shows it and the del
     CHECK(contains(summary, "| lr | 0.001 | 0.0005 |"));
     CHECK(contains(summary, "135 (Δ +10 (+8%))"));
     // --all lists parameters that agree too.
-    const auto all = test::run_cli("compare '" + run_a.string() + "' '" + (dir.path() / "b" / "run-b").string() +
-                                   "' --out '" + out.string() + "' --all");
+    const auto all =
+        test::run_cli("compare '" + run_a.string() + "' '" + (dir.path() / "b" / "run-b").string() +
+                      "' --out '" + out.string() + "' --all");
     REQUIRE(all.exit_code == 0);
-    CHECK(contains(read_file(out / "index.html"), "<td class=\"key\">epochs</td><td>3</td><td>3</td>"));
+    CHECK(contains(read_file(out / "index.html"),
+                   "<td class=\"key\">epochs</td><td>3</td><td>3</td>"));
 }
 
 TEST_CASE("compare: identical figures give an all-zero difference image", "[report]") {
@@ -67,12 +73,14 @@ TEST_CASE("compare: identical figures give an all-zero difference image", "[repo
     REQUIRE(result.difference_images.size() == test::fixture_figures(FixtureOptions{}).size());
     for (const auto& file : result.difference_images) {
         const PngFile png = read_png(file);
-        CHECK(std::all_of(png.image.data.begin(), png.image.data.end(), [](std::uint8_t v) { return v == 0; }));
+        CHECK(std::all_of(png.image.data.begin(), png.image.data.end(),
+                          [](std::uint8_t v) { return v == 0; }));
     }
     CHECK(contains(read_file(result.index), "identical: every pixel difference is zero."));
 }
 
-TEST_CASE("compare: differing figures, figures in only some runs, latent sizes warned", "[report]") {
+TEST_CASE("compare: differing figures, figures in only some runs, latent sizes warned",
+          "[report]") {
     test::TempDir dir("compare");
     FixtureOptions b;
     b.latent = 2;
@@ -121,10 +129,12 @@ TEST_CASE("image_difference is the amplified absolute difference", "[report]") {
 TEST_CASE("compare needs two runs and names a bad one", "[report]") {
     test::TempDir dir("compare");
     const auto run_a = test::make_fixture_run(dir.path() / "a");
-    const auto one = test::run_cli("compare '" + run_a.string() + "' --out '" + (dir.path() / "cmp").string() + "'");
-    CHECK(one.exit_code == 2);
-    const auto bad = test::run_cli("compare '" + run_a.string() + "' '" + (dir.path() / "missing").string() + "' --out '" +
+    const auto one = test::run_cli("compare '" + run_a.string() + "' --out '" +
                                    (dir.path() / "cmp").string() + "'");
+    CHECK(one.exit_code == 2);
+    const auto bad =
+        test::run_cli("compare '" + run_a.string() + "' '" + (dir.path() / "missing").string() +
+                      "' --out '" + (dir.path() / "cmp").string() + "'");
     CHECK(bad.exit_code == 2);
     CHECK(contains(bad.output, "missing"));
 }

@@ -10,7 +10,7 @@
 namespace lm {
 
 class InputError : public std::runtime_error {
-public:
+  public:
     explicit InputError(const std::string& message) : std::runtime_error(message) {}
 };
 
@@ -22,7 +22,7 @@ public:
 
 }  // namespace lm
 
-#define LM_CHECK(condition, message)                                              \
-    do {                                                                          \
+#define LM_CHECK(condition, message)                                                     \
+    do {                                                                                 \
         if (!(condition)) ::lm::check_failed(#condition, __FILE__, __LINE__, (message)); \
     } while (false)

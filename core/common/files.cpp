@@ -10,9 +10,9 @@
 #include <sstream>
 #include <vector>
 
-#include <nlohmann/json.hpp>
 #include <openssl/evp.h>
 #include <zlib.h>
+#include <nlohmann/json.hpp>
 
 #include "core/common/error.h"
 
@@ -22,7 +22,7 @@ namespace {
 
 // Owns a POSIX file descriptor.
 class FileDescriptor {
-public:
+  public:
     explicit FileDescriptor(int fd) : fd_(fd) {}
     ~FileDescriptor() {
         if (fd_ >= 0) ::close(fd_);
@@ -36,7 +36,7 @@ public:
         return fd;
     }
 
-private:
+  private:
     int fd_;
 };
 
@@ -46,15 +46,18 @@ void write_file_atomic(const fs::path& path, std::string_view bytes) {
     std::error_code ec;
     if (path.has_parent_path()) {
         fs::create_directories(path.parent_path(), ec);
-        if (ec) throw_input_error(path.parent_path().string(), "cannot create folder: " + ec.message());
+        if (ec)
+            throw_input_error(path.parent_path().string(), "cannot create folder: " + ec.message());
     }
-    std::string name = ".";  // built by appends: GCC 12 flags the operator+ chain (-Wrestrict, a false positive)
+    std::string name =
+        ".";  // built by appends: GCC 12 flags the operator+ chain (-Wrestrict, a false positive)
     name += path.filename().string();
     name += ".tmp.";
     name += std::to_string(::getpid());
     const fs::path temporary = path.parent_path() / name;
     FileDescriptor fd(::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644));
-    if (fd.get() < 0) throw_input_error(path.string(), std::string("cannot write: ") + std::strerror(errno));
+    if (fd.get() < 0)
+        throw_input_error(path.string(), std::string("cannot write: ") + std::strerror(errno));
     size_t written = 0;
     while (written < bytes.size()) {
         ssize_t n = ::write(fd.get(), bytes.data() + written, bytes.size() - written);
@@ -74,7 +77,8 @@ void write_file_atomic(const fs::path& path, std::string_view bytes) {
     if (::rename(temporary.c_str(), path.c_str()) != 0) {
         int saved = errno;
         ::unlink(temporary.c_str());
-        throw_input_error(path.string(), std::string("cannot rename into place: ") + std::strerror(saved));
+        throw_input_error(path.string(),
+                          std::string("cannot rename into place: ") + std::strerror(saved));
     }
 }
 
@@ -84,7 +88,8 @@ namespace {
 std::ifstream open_for_reading(const fs::path& path) {
     std::error_code ec;
     if (!fs::exists(path, ec)) throw_input_error(path.string(), "no such file");
-    if (fs::is_directory(path, ec)) throw_input_error(path.string(), "expected a file, found a folder");
+    if (fs::is_directory(path, ec))
+        throw_input_error(path.string(), "expected a file, found a folder");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw_input_error(path.string(), "cannot read");
     return in;
@@ -131,25 +136,31 @@ void check_run_format(const nlohmann::json& config, const fs::path& file) {
         throw_input_error(file.string(), "field \"format\": expected a positive integer");
     if (f.get<long long>() > k_run_format)
         throw_input_error(file.string(), "run folder format " + std::to_string(f.get<long long>()) +
-                                             " is newer than this latentmap reads (" + std::to_string(k_run_format) +
+                                             " is newer than this latentmap reads (" +
+                                             std::to_string(k_run_format) +
                                              "); use a newer latentmap");
 }
 
 Sha256::Sha256() : context_(EVP_MD_CTX_new()) {
-    LM_CHECK(context_ != nullptr && EVP_DigestInit_ex(static_cast<EVP_MD_CTX*>(context_), EVP_sha256(), nullptr) == 1,
+    LM_CHECK(context_ != nullptr &&
+                 EVP_DigestInit_ex(static_cast<EVP_MD_CTX*>(context_), EVP_sha256(), nullptr) == 1,
              "SHA-256 init");
 }
 
-Sha256::~Sha256() { EVP_MD_CTX_free(static_cast<EVP_MD_CTX*>(context_)); }
+Sha256::~Sha256() {
+    EVP_MD_CTX_free(static_cast<EVP_MD_CTX*>(context_));
+}
 
 void Sha256::update(std::string_view bytes) {
-    LM_CHECK(EVP_DigestUpdate(static_cast<EVP_MD_CTX*>(context_), bytes.data(), bytes.size()) == 1, "SHA-256 update");
+    LM_CHECK(EVP_DigestUpdate(static_cast<EVP_MD_CTX*>(context_), bytes.data(), bytes.size()) == 1,
+             "SHA-256 update");
 }
 
 std::string Sha256::hex() {
     unsigned char digest[EVP_MAX_MD_SIZE];
     unsigned int length = 0;
-    LM_CHECK(EVP_DigestFinal_ex(static_cast<EVP_MD_CTX*>(context_), digest, &length) == 1, "SHA-256 final");
+    LM_CHECK(EVP_DigestFinal_ex(static_cast<EVP_MD_CTX*>(context_), digest, &length) == 1,
+             "SHA-256 final");
     static const char* digits = "0123456789abcdef";
     std::string out;
     for (unsigned int i = 0; i < length; ++i) {
@@ -180,13 +191,15 @@ std::string sha256_file(const fs::path& path) {
 }
 
 unsigned long crc32_of(std::string_view bytes) {
-    return ::crc32(0L, reinterpret_cast<const Bytef*>(bytes.data()), static_cast<uInt>(bytes.size()));
+    return ::crc32(0L, reinterpret_cast<const Bytef*>(bytes.data()),
+                   static_cast<uInt>(bytes.size()));
 }
 
 bool natural_less(const std::string& a, const std::string& b) {
     size_t i = 0, j = 0;
     while (i < a.size() && j < b.size()) {
-        if (std::isdigit(static_cast<unsigned char>(a[i])) && std::isdigit(static_cast<unsigned char>(b[j]))) {
+        if (std::isdigit(static_cast<unsigned char>(a[i])) &&
+            std::isdigit(static_cast<unsigned char>(b[j]))) {
             size_t i_end = i, j_end = j;
             while (i_end < a.size() && std::isdigit(static_cast<unsigned char>(a[i_end]))) ++i_end;
             while (j_end < b.size() && std::isdigit(static_cast<unsigned char>(b[j_end]))) ++j_end;

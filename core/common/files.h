@@ -35,7 +35,7 @@ void check_run_format(const nlohmann::json& config, const fs::path& file);
 // Incremental SHA-256 (OpenSSL's EVP behind a small type): update() any number of times,
 // then hex() once.
 class Sha256 {
-public:
+  public:
     Sha256();
     ~Sha256();
     Sha256(const Sha256&) = delete;
@@ -43,7 +43,7 @@ public:
     void update(std::string_view bytes);
     std::string hex();  // lower-case hex digest; ends the hash
 
-private:
+  private:
     void* context_;  // EVP_MD_CTX
 };
 

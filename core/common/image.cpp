@@ -14,7 +14,8 @@ Image to_float(const Image8& image) {
 Image8 to_8bit(const Image& image) {
     Image8 out(image.width, image.height, image.channels);
     for (size_t i = 0; i < image.data.size(); ++i)
-        out.data[i] = static_cast<std::uint8_t>(std::lround(std::clamp(image.data[i], 0.f, 1.f) * 255.f));
+        out.data[i] =
+            static_cast<std::uint8_t>(std::lround(std::clamp(image.data[i], 0.f, 1.f) * 255.f));
     return out;
 }
 
@@ -33,7 +34,8 @@ Image from_chw(const float* chw, int width, int height, int channels) {
     const size_t plane = size_t(width) * height;
     for (int y = 0; y < height; ++y)
         for (int x = 0; x < width; ++x)
-            for (int c = 0; c < channels; ++c) out.at(x, y, c) = chw[c * plane + size_t(y) * width + x];
+            for (int c = 0; c < channels; ++c)
+                out.at(x, y, c) = chw[c * plane + size_t(y) * width + x];
     return out;
 }
 

@@ -17,9 +17,12 @@ struct Image {
     std::vector<float> data;  // size width*height*channels
 
     Image() = default;
-    Image(int w, int h, int c, float fill = 0.f) : width(w), height(h), channels(c), data(std::size_t(w) * h * c, fill) {}
+    Image(int w, int h, int c, float fill = 0.f)
+        : width(w), height(h), channels(c), data(std::size_t(w) * h * c, fill) {}
     float& at(int x, int y, int c) { return data[(std::size_t(y) * width + x) * channels + c]; }
-    float at(int x, int y, int c) const { return data[(std::size_t(y) * width + x) * channels + c]; }
+    float at(int x, int y, int c) const {
+        return data[(std::size_t(y) * width + x) * channels + c];
+    }
     bool empty() const { return data.empty(); }
 };
 
@@ -30,9 +33,14 @@ struct Image8 {
     std::vector<std::uint8_t> data;
 
     Image8() = default;
-    Image8(int w, int h, int c, std::uint8_t fill = 0) : width(w), height(h), channels(c), data(std::size_t(w) * h * c, fill) {}
-    std::uint8_t& at(int x, int y, int c) { return data[(std::size_t(y) * width + x) * channels + c]; }
-    std::uint8_t at(int x, int y, int c) const { return data[(std::size_t(y) * width + x) * channels + c]; }
+    Image8(int w, int h, int c, std::uint8_t fill = 0)
+        : width(w), height(h), channels(c), data(std::size_t(w) * h * c, fill) {}
+    std::uint8_t& at(int x, int y, int c) {
+        return data[(std::size_t(y) * width + x) * channels + c];
+    }
+    std::uint8_t at(int x, int y, int c) const {
+        return data[(std::size_t(y) * width + x) * channels + c];
+    }
 };
 
 Image to_float(const Image8& image);

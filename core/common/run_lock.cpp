@@ -15,7 +15,9 @@ namespace lm {
 
 namespace {
 
-bool process_alive(pid_t pid) { return pid > 0 && (::kill(pid, 0) == 0 || errno == EPERM); }
+bool process_alive(pid_t pid) {
+    return pid > 0 && (::kill(pid, 0) == 0 || errno == EPERM);
+}
 
 }  // namespace
 
@@ -33,7 +35,9 @@ RunLock::RunLock(const std::filesystem::path& folder) : file_(folder / ".lock") 
             if (!ok) throw_input_error(file_.string(), "cannot write the lock file");
             return;
         }
-        if (errno != EEXIST) throw_input_error(file_.string(), std::string("cannot create the lock file: ") + std::strerror(errno));
+        if (errno != EEXIST)
+            throw_input_error(file_.string(),
+                              std::string("cannot create the lock file: ") + std::strerror(errno));
         pid_t owner = 0;
         try {
             owner = static_cast<pid_t>(std::stol(read_file(file_)));
@@ -42,7 +46,8 @@ RunLock::RunLock(const std::filesystem::path& folder) : file_(folder / ".lock") 
         }
         if (process_alive(owner) && owner != ::getpid())
             throw_input_error(folder.string(), "in use by process " + std::to_string(owner) +
-                                                   " (lock file " + file_.filename().string() + "); wait for it or stop it");
+                                                   " (lock file " + file_.filename().string() +
+                                                   "); wait for it or stop it");
         std::filesystem::remove(file_, ec);  // stale: its owner is gone
     }
     throw_input_error(file_.string(), "cannot claim the run folder");

@@ -9,14 +9,14 @@
 namespace lm {
 
 class RunLock {
-public:
+  public:
     // Creates `folder` when missing. throws InputError when another live process holds it.
     explicit RunLock(const std::filesystem::path& folder);
     ~RunLock();
     RunLock(const RunLock&) = delete;
     RunLock& operator=(const RunLock&) = delete;
 
-private:
+  private:
     std::filesystem::path file_;
 };
 

@@ -7,13 +7,13 @@
 namespace lm {
 
 class SilencedStderr {
-public:
+  public:
     SilencedStderr();
     ~SilencedStderr();
     SilencedStderr(const SilencedStderr&) = delete;
     SilencedStderr& operator=(const SilencedStderr&) = delete;
 
-private:
+  private:
     int saved_;
 };
 

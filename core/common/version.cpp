@@ -4,7 +4,11 @@
 
 namespace lm {
 
-const char* program_version() { return LATENTMAP_VERSION; }
-const char* source_revision() { return LATENTMAP_SOURCE_REVISION; }
+const char* program_version() {
+    return LATENTMAP_VERSION;
+}
+const char* source_revision() {
+    return LATENTMAP_SOURCE_REVISION;
+}
 
 }  // namespace lm

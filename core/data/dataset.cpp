@@ -20,7 +20,8 @@ namespace {
 
 bool is_image_name(const fs::path& p) {
     std::string ext = p.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return char(std::tolower(c)); });
     return ext == ".png" || ext == ".jpg" || ext == ".jpeg";
 }
 
@@ -55,9 +56,11 @@ Image to_image(const cv::Mat& bgr, int width, int height) {
 }  // namespace
 
 void check_jpeg_complete(std::string_view bytes, const fs::path& file) {
-    if (bytes.size() < 2 || std::uint8_t(bytes[0]) != 0xFF || std::uint8_t(bytes[1]) != 0xD8) return;
+    if (bytes.size() < 2 || std::uint8_t(bytes[0]) != 0xFF || std::uint8_t(bytes[1]) != 0xD8)
+        return;
     std::size_t end = bytes.size();
-    while (end > 2 && (bytes[end - 1] == '\0' || bytes[end - 1] == '\n')) --end;  // padding some writers add
+    while (end > 2 && (bytes[end - 1] == '\0' || bytes[end - 1] == '\n'))
+        --end;  // padding some writers add
     if (end < 4 || std::uint8_t(bytes[end - 2]) != 0xFF || std::uint8_t(bytes[end - 1]) != 0xD9)
         throw_input_error(file.string(), "truncated or damaged JPEG (no end-of-image marker)");
 }
@@ -70,8 +73,9 @@ std::vector<fs::path> list_image_files(const fs::path& folder) {
         if (entry.is_regular_file() && is_image_name(entry.path())) files.push_back(entry.path());
     if (ec) throw_input_error(folder.string(), "cannot list the folder: " + ec.message());
     if (files.empty()) throw_input_error(folder.string(), "no PNG or JPEG images in the folder");
-    std::sort(files.begin(), files.end(),
-              [](const fs::path& a, const fs::path& b) { return natural_less(a.filename().string(), b.filename().string()); });
+    std::sort(files.begin(), files.end(), [](const fs::path& a, const fs::path& b) {
+        return natural_less(a.filename().string(), b.filename().string());
+    });
     return files;
 }
 
@@ -81,11 +85,13 @@ Image load_image(const fs::path& file, int width, int height) {
 
 Dataset load_dataset(const fs::path& folder, int size) {
     std::error_code ec;
-    if (!fs::is_directory(folder, ec)) throw_input_error(folder.string(), "no such data set folder");
+    if (!fs::is_directory(folder, ec))
+        throw_input_error(folder.string(), "no such data set folder");
     if (size < 2) throw_input_error(folder.string(), "frame size must be at least 2");
     const fs::path frames_folder = folder / "frames";
     if (!fs::is_directory(frames_folder, ec))
-        throw_input_error(frames_folder.string(), "no frames folder (expected DATA/frames/000001.png …)");
+        throw_input_error(frames_folder.string(),
+                          "no frames folder (expected DATA/frames/000001.png …)");
     const auto files = list_image_files(frames_folder);
     const double bytes = double(files.size()) * 3 * size * size * sizeof(float);
     if (bytes > k_max_dataset_bytes)
@@ -110,10 +116,11 @@ Dataset load_dataset(const fs::path& folder, int size) {
             first_w = bgr.cols;
             first_h = bgr.rows;
         } else if (bgr.cols != first_w || bgr.rows != first_h) {
-            throw_input_error(files[i].string(), "frame is " + std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows) +
-                                                     " but " + files[0].filename().string() + " is " +
-                                                     std::to_string(first_w) + "x" + std::to_string(first_h) +
-                                                     " (all frames must have one size)");
+            throw_input_error(
+                files[i].string(),
+                "frame is " + std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows) + " but " +
+                    files[0].filename().string() + " is " + std::to_string(first_w) + "x" +
+                    std::to_string(first_h) + " (all frames must have one size)");
         }
         const std::vector<float> chw = to_chw(to_image(bgr, size, size));
         std::copy(chw.begin(), chw.end(), data.frames.row(Eigen::Index(i)).data());
@@ -126,7 +133,8 @@ Dataset load_dataset(const fs::path& folder, int size) {
         data.poses = read_poses_csv(poses);
         if (data.poses.size() != files.size())
             throw_input_error(poses.string(), std::to_string(data.poses.size()) + " poses for " +
-                                                  std::to_string(files.size()) + " frames (expected one per frame)");
+                                                  std::to_string(files.size()) +
+                                                  " frames (expected one per frame)");
     }
     const fs::path plan = folder / "floorplan.json";
     if (fs::exists(plan)) data.floorplan = read_floorplan(plan);

@@ -28,12 +28,14 @@ struct Dataset {
     std::vector<std::string> frame_files;  // file name of each row, natural order
     std::vector<Pose> poses;               // empty when the data set has none; else one per frame
     std::optional<FloorPlan> floorplan;
-    nlohmann::json provenance;             // dataset.json, or {} when absent
-    std::string hash;                      // SHA-256 over the frames' bytes and poses
+    nlohmann::json provenance;  // dataset.json, or {} when absent
+    std::string hash;           // SHA-256 over the frames' bytes and poses
 
     int count() const { return static_cast<int>(frames.rows()); }
     bool has_poses() const { return !poses.empty(); }
-    Image frame_image(int row) const { return from_chw(frames.row(row).data(), width, height, channels); }
+    Image frame_image(int row) const {
+        return from_chw(frames.row(row).data(), width, height, channels);
+    }
 };
 
 // Lists the image files (png/jpg/jpeg, any case) of a folder in natural order.

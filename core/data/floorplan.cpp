@@ -17,11 +17,14 @@ Point2 point_from_json(const json& j, const std::string& where) {
     if (!j.is_array() || j.size() != 2 || !j[0].is_number() || !j[1].is_number())
         throw_input_error(where, "expected a point [x, y] in metres");
     Point2 p{j[0].get<double>(), j[1].get<double>()};
-    if (!std::isfinite(p.x) || !std::isfinite(p.y)) throw_input_error(where, "expected finite coordinates");
+    if (!std::isfinite(p.x) || !std::isfinite(p.y))
+        throw_input_error(where, "expected finite coordinates");
     return p;
 }
 
-json point_to_json(Point2 p) { return json::array({p.x, p.y}); }
+json point_to_json(Point2 p) {
+    return json::array({p.x, p.y});
+}
 
 const json& require_array(const json& j, const char* key, const std::string& where) {
     if (!j.is_object() || !j.contains(key) || !j[key].is_array())
@@ -55,7 +58,8 @@ std::string FloorPlan::room_at(Point2 p) const {
 }
 
 FloorPlan floorplan_from_json(const json& j, const std::string& where) {
-    if (!j.is_object()) throw_input_error(where, "expected a JSON object with rooms, doors and walls");
+    if (!j.is_object())
+        throw_input_error(where, "expected a JSON object with rooms, doors and walls");
     FloorPlan plan;
     const json& rooms = require_array(j, "rooms", where);
     for (size_t i = 0; i < rooms.size(); ++i) {
@@ -65,7 +69,8 @@ FloorPlan floorplan_from_json(const json& j, const std::string& where) {
         const json& poly = require_array(rooms[i], "polygon", w);
         if (poly.size() < 3) throw_input_error(w + ".polygon", "expected at least 3 points");
         for (size_t k = 0; k < poly.size(); ++k)
-            room.polygon.push_back(point_from_json(poly[k], w + ".polygon[" + std::to_string(k) + "]"));
+            room.polygon.push_back(
+                point_from_json(poly[k], w + ".polygon[" + std::to_string(k) + "]"));
         plan.rooms.push_back(std::move(room));
     }
     if (j.contains("doors")) {
@@ -104,13 +109,20 @@ json floorplan_to_json(const FloorPlan& plan) {
         rooms.push_back({{"name", r.name}, {"polygon", poly}});
     }
     for (const Door& d : plan.doors)
-        doors.push_back({{"a", point_to_json(d.a)}, {"b", point_to_json(d.b)}, {"rooms", {d.room_a, d.room_b}}});
-    for (const Wall& w : plan.walls) walls.push_back({{"a", point_to_json(w.a)}, {"b", point_to_json(w.b)}});
+        doors.push_back({{"a", point_to_json(d.a)},
+                         {"b", point_to_json(d.b)},
+                         {"rooms", {d.room_a, d.room_b}}});
+    for (const Wall& w : plan.walls)
+        walls.push_back({{"a", point_to_json(w.a)}, {"b", point_to_json(w.b)}});
     return {{"rooms", rooms}, {"doors", doors}, {"walls", walls}};
 }
 
-FloorPlan read_floorplan(const fs::path& file) { return floorplan_from_json(read_json(file), file.string()); }
+FloorPlan read_floorplan(const fs::path& file) {
+    return floorplan_from_json(read_json(file), file.string());
+}
 
-void write_floorplan(const fs::path& file, const FloorPlan& plan) { write_json_atomic(file, floorplan_to_json(plan)); }
+void write_floorplan(const fs::path& file, const FloorPlan& plan) {
+    write_json_atomic(file, floorplan_to_json(plan));
+}
 
 }  // namespace lm

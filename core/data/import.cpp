@@ -8,17 +8,15 @@
 #include <set>
 #include <sstream>
 
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/videoio.hpp>
-
 
 #include "core/common/error.h"
 #include "core/common/files.h"
 #include "core/common/silenced_stderr.h"
 #include "core/data/dataset.h"
-
 
 namespace lm {
 
@@ -36,13 +34,16 @@ Image8 to_image8(const cv::Mat& bgr, int size, const std::string& where) {
     if (rgb.depth() != CV_8U) rgb.convertTo(rgb, CV_8U, rgb.depth() == CV_16U ? 1.0 / 257 : 1.0);
     cv::resize(rgb, resized, cv::Size(size, size), 0, 0, cv::INTER_AREA);
     Image8 out(size, size, 3);
-    for (int y = 0; y < size; ++y) std::copy_n(resized.ptr<std::uint8_t>(y), size * 3, &out.data[size_t(y) * size * 3]);
+    for (int y = 0; y < size; ++y)
+        std::copy_n(resized.ptr<std::uint8_t>(y), size * 3, &out.data[size_t(y) * size * 3]);
     return out;
 }
 
 bool ends_with(const std::string& s, const std::string& tail) {
-    return s.size() >= tail.size() && std::equal(tail.rbegin(), tail.rend(), s.rbegin(), [](char a, char b) {
-               return std::tolower(static_cast<unsigned char>(a)) == std::tolower(static_cast<unsigned char>(b));
+    return s.size() >= tail.size() &&
+           std::equal(tail.rbegin(), tail.rend(), s.rbegin(), [](char a, char b) {
+               return std::tolower(static_cast<unsigned char>(a)) ==
+                      std::tolower(static_cast<unsigned char>(b));
            });
 }
 
@@ -52,14 +53,17 @@ double parse_clock_time(const std::string& text, const std::string& where) {
     std::vector<std::string> parts;
     std::stringstream in(text);
     for (std::string p; std::getline(in, p, ':');) parts.push_back(p);
-    if (parts.empty() || parts.size() > 3) throw_input_error(where, "expected a time like 37, 0:37 or 1:02:03, found \"" + text + "\"");
+    if (parts.empty() || parts.size() > 3)
+        throw_input_error(where,
+                          "expected a time like 37, 0:37 or 1:02:03, found \"" + text + "\"");
     double total = 0;
     for (size_t i = 0; i < parts.size(); ++i) {
         char* end = nullptr;
         const double v = std::strtod(parts[i].c_str(), &end);
-        if (parts[i].empty() || end != parts[i].c_str() + parts[i].size() || !std::isfinite(v) || v < 0 ||
-            (i > 0 && v >= 60))
-            throw_input_error(where, "expected a time like 37, 0:37 or 1:02:03, found \"" + text + "\"");
+        if (parts[i].empty() || end != parts[i].c_str() + parts[i].size() || !std::isfinite(v) ||
+            v < 0 || (i > 0 && v >= 60))
+            throw_input_error(where,
+                              "expected a time like 37, 0:37 or 1:02:03, found \"" + text + "\"");
         total = total * 60 + v;
     }
     return total;
@@ -79,11 +83,13 @@ ImportedFrames import_video(const fs::path& file, double from_s, double to_s, in
     if (!capture.isOpened()) throw_input_error(where, "cannot open as a video");
     const double fps = capture.get(cv::CAP_PROP_FPS);
     const double frames = capture.get(cv::CAP_PROP_FRAME_COUNT);
-    if (!(fps > 0) || !(frames > 0)) throw_input_error(where, "cannot read the video's frame rate and length");
+    if (!(fps > 0) || !(frames > 0))
+        throw_input_error(where, "cannot read the video's frame rate and length");
     const double duration = frames / fps;
     if (to_s < 0) to_s = duration;
     if (to_s > duration + 0.5 / fps)
-        throw_input_error(where, "video is " + std::to_string(duration) + " s long, shorter than --to " + std::to_string(to_s) + " s");
+        throw_input_error(where, "video is " + std::to_string(duration) +
+                                     " s long, shorter than --to " + std::to_string(to_s) + " s");
     if (!(from_s < to_s)) throw_input_error("--from", "expected --from before --to");
     // Wanted frame indices, in order; decode sequentially (seeking is unreliable in many codecs).
     std::vector<long> wanted;
@@ -96,8 +102,10 @@ ImportedFrames import_video(const fs::path& file, double from_s, double to_s, in
     long index = -1;
     for (size_t k = 0; k < wanted.size(); ++k) {
         while (index < wanted[k]) {
-            if (!capture.grab()) throw_input_error(where, "video ended at frame " + std::to_string(index + 1) + " of " +
-                                                               std::to_string(long(frames)) + " (truncated or unreadable)");
+            if (!capture.grab())
+                throw_input_error(where, "video ended at frame " + std::to_string(index + 1) +
+                                             " of " + std::to_string(long(frames)) +
+                                             " (truncated or unreadable)");
             ++index;
         }
         if (k == 0 || wanted[k] != wanted[k - 1]) {
@@ -228,11 +236,13 @@ ImportedFrames import_images(const fs::path& folder, int count, int size) {
                                            std::to_string(out.skipped) + " depth/mask/other images"
                                      : "expected PNG or JPEG images, found none");
     const int n = int(names.size());
-    if (count > n) throw_input_error("--count", "expected at most " + std::to_string(n) + " (the images in " + where + ")");
+    if (count > n)
+        throw_input_error(
+            "--count", "expected at most " + std::to_string(n) + " (the images in " + where + ")");
     if (count <= 0) count = n;
     std::map<std::string, std::pair<int, std::string>> sizes, kinds;
     for (int k = 0; k < count; ++k) {
-        const int i = int((long long)(k) * n / count);
+        const int i = int((long long)(k)*n / count);
         const fs::path file = folder / names[i];
         const cv::Mat decoded = decode_image(file);
         out.images.push_back(to_image8(decoded, size, file.string()));
@@ -307,7 +317,8 @@ void match_by_frame(const fs::path& file, const ImportedFrames& frames,
 
 void match_by_time(const fs::path& file, const ImportedFrames& frames, std::vector<TimedPose> poses,
                    bool from_video, MatchedPoses& out) {
-    std::sort(poses.begin(), poses.end(), [](const TimedPose& a, const TimedPose& b) { return a.time < b.time; });
+    std::sort(poses.begin(), poses.end(),
+              [](const TimedPose& a, const TimedPose& b) { return a.time < b.time; });
     const double offset = from_video ? poses.front().time : 0.0;
     int matched = 0;
     std::vector<const TimedPose*> nearest(frames.images.size(), nullptr);
@@ -318,7 +329,8 @@ void match_by_time(const fs::path& file, const ImportedFrames& frames, std::vect
                                    [](const TimedPose& p, double v) { return p.time < v; });
         const TimedPose* best = nullptr;
         if (it != poses.end()) best = &*it;
-        if (it != poses.begin() && (!best || std::fabs(std::prev(it)->time - t - offset) < std::fabs(best->time - t - offset)))
+        if (it != poses.begin() && (!best || std::fabs(std::prev(it)->time - t - offset) <
+                                                 std::fabs(best->time - t - offset)))
             best = &*std::prev(it);
         if (best && std::fabs(best->time - t - offset) <= k_pose_time_tolerance_s) {
             nearest[k] = best;
@@ -326,12 +338,16 @@ void match_by_time(const fs::path& file, const ImportedFrames& frames, std::vect
         }
     }
     if (matched == 0)
-        throw_input_error(file.string(), from_video ? "no TUM pose matches any frame's time"
-                                                    : "no TUM pose matches any frame (image names must be timestamps)");
+        throw_input_error(file.string(),
+                          from_video
+                              ? "no TUM pose matches any frame's time"
+                              : "no TUM pose matches any frame (image names must be timestamps)");
     for (size_t k = 0; k < frames.images.size(); ++k) {
         if (!nearest[k])
-            throw_input_error(file.string(), "no pose within " + std::to_string(k_pose_time_tolerance_s) + " s of frame " +
-                                                 std::to_string(k + 1) + " (" + frames.names[k] + ")");
+            throw_input_error(file.string(), "no pose within " +
+                                                 std::to_string(k_pose_time_tolerance_s) +
+                                                 " s of frame " + std::to_string(k + 1) + " (" +
+                                                 frames.names[k] + ")");
         Pose p = nearest[k]->pose;
         p.frame = int(k) + 1;
         out.poses.push_back(p);

@@ -15,14 +15,15 @@
 namespace lm {
 
 struct ImportedFrames {
-    std::vector<Image8> images;     // RGB, size x size
-    std::vector<double> times;      // video: seconds from the video's start; images: the
-                                    // file stem as a number (TUM names) or NaN
-    std::vector<int> source_index;  // 1-based index in the video's sampled frames / the folder's order
-    std::vector<std::string> names; // source file name (images) or "t=<seconds>" (video)
+    std::vector<Image8> images;  // RGB, size x size
+    std::vector<double> times;   // video: seconds from the video's start; images: the
+                                 // file stem as a number (TUM names) or NaN
+    std::vector<int>
+        source_index;  // 1-based index in the video's sampled frames / the folder's order
+    std::vector<std::string> names;  // source file name (images) or "t=<seconds>" (video)
     std::vector<long> name_numbers;  // images: the frame number in the name
                                      // (frame-000500.color.jpg, 000500.png -> 500) or -1; video: -1
-    int skipped = 0;                    // images: depth, mask and other non-colour images left out
+    int skipped = 0;                 // images: depth, mask and other non-colour images left out
     std::vector<std::string> warnings;  // e.g. the folder mixes image sizes or kinds
 };
 
@@ -30,8 +31,10 @@ struct ImportedFrames {
 double parse_clock_time(const std::string& text, const std::string& where);
 
 // count frames at times from + k (to - from) / count, k = 0..count-1; to < 0 means the end.
-// throws InputError: unreadable video, unknown frame rate, to beyond the video's length, from >= to.
-ImportedFrames import_video(const std::filesystem::path& file, double from_s, double to_s, int count, int size);
+// throws InputError: unreadable video, unknown frame rate, to beyond the video's length, from >=
+// to.
+ImportedFrames import_video(const std::filesystem::path& file, double from_s, double to_s,
+                            int count, int size);
 
 // Every colour image of the folder in natural order; count > 0 keeps count images at equal
 // steps. A folder holding frame-*.pose.txt files is a 7-Scenes sequence: its frames are the
@@ -57,6 +60,7 @@ struct MatchedPoses {
 MatchedPoses import_poses(const std::filesystem::path& file, const ImportedFrames& frames,
                           bool from_video);
 // import_poses(...).poses.
-std::vector<Pose> match_poses(const std::filesystem::path& file, const ImportedFrames& frames, bool from_video);
+std::vector<Pose> match_poses(const std::filesystem::path& file, const ImportedFrames& frames,
+                              bool from_video);
 
 }  // namespace lm

@@ -17,7 +17,9 @@ namespace {
 constexpr double k_pi = 3.14159265358979323846;
 const char* const k_csv_header = "frame,x,y,z,yaw_deg,pitch_deg,room";
 
-std::string where_line(const fs::path& file, int line) { return file.string() + ":" + std::to_string(line); }
+std::string where_line(const fs::path& file, int line) {
+    return file.string() + ":" + std::to_string(line);
+}
 
 std::vector<std::string> split_lines(const std::string& text) {
     std::vector<std::string> lines;
@@ -111,7 +113,8 @@ void yaw_pitch_from_view(double dx, double dy, double dz, double& yaw_deg, doubl
 std::vector<Pose> read_poses_csv(const fs::path& file) {
     const std::vector<std::string> lines = split_lines(read_file(file));
     if (lines.empty() || trim(lines[0]) != k_csv_header)
-        throw_input_error(where_line(file, 1), std::string("expected the header \"") + k_csv_header + "\"");
+        throw_input_error(where_line(file, 1),
+                          std::string("expected the header \"") + k_csv_header + "\"");
     std::vector<Pose> poses;
     for (size_t i = 1; i < lines.size(); ++i) {
         const int number = static_cast<int>(i) + 1;
@@ -119,19 +122,23 @@ std::vector<Pose> read_poses_csv(const fs::path& file) {
         bool ok = true;
         std::vector<std::string> f = split_csv(lines[i], ok);
         if (!ok || f.size() != 7)
-            throw_input_error(where_line(file, number), "expected 7 comma-separated fields: " + std::string(k_csv_header));
+            throw_input_error(where_line(file, number),
+                              "expected 7 comma-separated fields: " + std::string(k_csv_header));
         Pose p;
         if (!parse_int(f[0], p.frame) || p.frame < 1)
-            throw_input_error(where_line(file, number), "frame: expected a positive integer, found \"" + f[0] + "\"");
+            throw_input_error(where_line(file, number),
+                              "frame: expected a positive integer, found \"" + f[0] + "\"");
         double* values[] = {&p.x, &p.y, &p.z, &p.yaw_deg, &p.pitch_deg};
         const char* names[] = {"x", "y", "z", "yaw_deg", "pitch_deg"};
         for (int k = 0; k < 5; ++k)
             if (!parse_double(f[1 + k], *values[k]))
                 throw_input_error(where_line(file, number),
-                                  std::string(names[k]) + ": expected a finite number, found \"" + f[1 + k] + "\"");
+                                  std::string(names[k]) + ": expected a finite number, found \"" +
+                                      f[1 + k] + "\"");
         p.room = trim(f[6]);
         if (!poses.empty() && p.frame <= poses.back().frame)
-            throw_input_error(where_line(file, number), "frame: expected frames in increasing order");
+            throw_input_error(where_line(file, number),
+                              "frame: expected frames in increasing order");
         poses.push_back(p);
     }
     return poses;
@@ -141,8 +148,8 @@ void write_poses_csv(const fs::path& file, const std::vector<Pose>& poses) {
     std::string out = std::string(k_csv_header) + "\n";
     for (const Pose& p : poses) {
         out += std::to_string(p.frame) + "," + format_double(p.x) + "," + format_double(p.y) + "," +
-               format_double(p.z) + "," + format_double(p.yaw_deg) + "," + format_double(p.pitch_deg) + "," +
-               csv_field(p.room) + "\n";
+               format_double(p.z) + "," + format_double(p.yaw_deg) + "," +
+               format_double(p.pitch_deg) + "," + csv_field(p.room) + "\n";
     }
     write_file_atomic(file, out);
 }
@@ -158,18 +165,23 @@ std::vector<TimedPose> read_tum_poses(const fs::path& file) {
         std::vector<std::string> tokens;
         for (std::string t; in >> t;) tokens.push_back(t);
         if (tokens.size() != 8)
-            throw_input_error(where_line(file, number), "expected 8 numbers \"timestamp tx ty tz qx qy qz qw\", found " +
-                                                            std::to_string(tokens.size()) + " fields");
+            throw_input_error(where_line(file, number),
+                              "expected 8 numbers \"timestamp tx ty tz qx qy qz qw\", found " +
+                                  std::to_string(tokens.size()) + " fields");
         double v[8];
         for (int k = 0; k < 8; ++k)
             if (!parse_double(tokens[k], v[k]))
-                throw_input_error(where_line(file, number), "expected a number, found \"" + tokens[k] + "\"");
+                throw_input_error(where_line(file, number),
+                                  "expected a number, found \"" + tokens[k] + "\"");
         const double qx = v[4], qy = v[5], qz = v[6], qw = v[7];
         const double norm = std::sqrt(qx * qx + qy * qy + qz * qz + qw * qw);
-        if (norm < 1e-6) throw_input_error(where_line(file, number), "expected a unit quaternion, found a zero one");
+        if (norm < 1e-6)
+            throw_input_error(where_line(file, number),
+                              "expected a unit quaternion, found a zero one");
         const double x = qx / norm, y = qy / norm, z = qz / norm, w = qw / norm;
         // Third column of R(q): the camera's optical axis (+z) in world coordinates.
-        const double dx = 2 * (x * z + w * y), dy = 2 * (y * z - w * x), dz = 1 - 2 * (x * x + y * y);
+        const double dx = 2 * (x * z + w * y), dy = 2 * (y * z - w * x),
+                     dz = 1 - 2 * (x * x + y * y);
         TimedPose tp;
         // Second column of R(q), negated: the camera's up.
         tp.camera_up = {-2 * (x * y - w * z), -(1 - 2 * (x * x + z * z)), -2 * (y * z + w * x)};
@@ -180,7 +192,9 @@ std::vector<TimedPose> read_tum_poses(const fs::path& file) {
         yaw_pitch_from_view(dx, dy, dz, tp.pose.yaw_deg, tp.pose.pitch_deg);
         poses.push_back(tp);
     }
-    if (poses.empty()) throw_input_error(file.string(), "expected at least one pose line \"timestamp tx ty tz qx qy qz qw\"");
+    if (poses.empty())
+        throw_input_error(file.string(),
+                          "expected at least one pose line \"timestamp tx ty tz qx qy qz qw\"");
     return poses;
 }
 
@@ -193,17 +207,20 @@ Vec3d to_7scenes_axes(const Vec3d& ours) {
 
 std::vector<Pose> read_7scenes_poses(const fs::path& folder, std::vector<Vec3d>* camera_up) {
     std::error_code ec;
-    if (!fs::is_directory(folder, ec)) throw_input_error(folder.string(), "expected a folder of frame-NNNNNN.pose.txt files");
+    if (!fs::is_directory(folder, ec))
+        throw_input_error(folder.string(), "expected a folder of frame-NNNNNN.pose.txt files");
     static const std::regex pattern(R"(frame-(\d+)\.pose\.txt)");
     std::map<long, fs::path> files;
     for (const auto& entry : fs::directory_iterator(folder, ec)) {
         std::smatch m;
         const std::string name = entry.path().filename().string();
         if (!std::regex_match(name, m, pattern)) continue;
-        if (m[1].length() > 9) throw_input_error(entry.path().string(), "expected a frame number of at most 9 digits");
+        if (m[1].length() > 9)
+            throw_input_error(entry.path().string(), "expected a frame number of at most 9 digits");
         files[std::stol(m[1].str())] = entry.path();
     }
-    if (files.empty()) throw_input_error(folder.string(), "expected frame-NNNNNN.pose.txt files, found none");
+    if (files.empty())
+        throw_input_error(folder.string(), "expected frame-NNNNNN.pose.txt files, found none");
     std::vector<Pose> poses;
     for (const auto& [index, file] : files) {
         const std::vector<std::string> lines = split_lines(read_file(file));
@@ -213,19 +230,26 @@ std::vector<Pose> read_7scenes_poses(const fs::path& folder, std::vector<Vec3d>*
             const int number = static_cast<int>(i) + 1;
             std::string line = trim(lines[i]);
             if (line.empty()) continue;
-            if (row >= 4) throw_input_error(where_line(file, number), "expected exactly 4 rows of a 4x4 matrix");
+            if (row >= 4)
+                throw_input_error(where_line(file, number),
+                                  "expected exactly 4 rows of a 4x4 matrix");
             std::istringstream in(line);
             std::vector<std::string> tokens;
             for (std::string t; in >> t;) tokens.push_back(t);
             if (tokens.size() != 4)
-                throw_input_error(where_line(file, number), "expected 4 numbers in a matrix row, found " +
-                                                                std::to_string(tokens.size()));
+                throw_input_error(
+                    where_line(file, number),
+                    "expected 4 numbers in a matrix row, found " + std::to_string(tokens.size()));
             for (int k = 0; k < 4; ++k)
                 if (!parse_double(tokens[k], m[row][k]))
-                    throw_input_error(where_line(file, number), "expected a number, found \"" + tokens[k] + "\"");
+                    throw_input_error(where_line(file, number),
+                                      "expected a number, found \"" + tokens[k] + "\"");
             ++row;
         }
-        if (row != 4) throw_input_error(file.string(), "expected 4 rows of a 4x4 camera-to-world matrix, found " + std::to_string(row));
+        if (row != 4)
+            throw_input_error(
+                file.string(),
+                "expected 4 rows of a 4x4 camera-to-world matrix, found " + std::to_string(row));
         // 7-Scenes world frame: y down, z forward (KinectFusion). Ours: z up, ground x-y.
         // (x, y, z)_ours = (x, z, -y)_7scenes, a proper rotation.
         Pose p;
@@ -241,7 +265,9 @@ std::vector<Pose> read_7scenes_poses(const fs::path& folder, std::vector<Vec3d>*
     return poses;
 }
 
-double pose_distance_m(const Pose& a, const Pose& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+double pose_distance_m(const Pose& a, const Pose& b) {
+    return std::hypot(a.x - b.x, a.y - b.y);
+}
 
 double pose_heading_change_deg(const Pose& a, const Pose& b) {
     double d = std::fmod(std::fabs(a.yaw_deg - b.yaw_deg), 360.0);

@@ -15,6 +15,7 @@ namespace lm {
 MatrixRf synthetic_frames(int count, int size, std::uint64_t seed);
 
 // Writes DATA/frames/000001.png … and DATA/dataset.json (atomically, via OpenCV encoding).
-void write_synthetic_dataset(const std::filesystem::path& folder, int count, int size, std::uint64_t seed);
+void write_synthetic_dataset(const std::filesystem::path& folder, int count, int size,
+                             std::uint64_t seed);
 
 }  // namespace lm

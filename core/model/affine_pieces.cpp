@@ -31,7 +31,9 @@ AffinePieces::AffinePieces(int capacity) : capacity_(capacity) {
     LM_CHECK(capacity > 0, "AffinePieces: capacity must be positive");
 }
 
-void AffinePieces::clear() { entries_.clear(); }
+void AffinePieces::clear() {
+    entries_.clear();
+}
 
 // One block for every entry, in 2 MB pages where the kernel offers them (THP "madvise"): in
 // 4 KB pages the table costs a page fault, and a zeroed page, every 4 KB of a plan.
@@ -45,7 +47,8 @@ void AffinePieces::allocate(std::size_t entry_floats) {
     madvise(arena_.get(), bytes, MADV_HUGEPAGE);  // a hint: without it, 4 KB pages work the same
 }
 
-std::vector<std::uint64_t> AffinePieces::key_of(const AffineHead& head, const std::uint8_t* active) const {
+std::vector<std::uint64_t> AffinePieces::key_of(const AffineHead& head,
+                                                const std::uint8_t* active) const {
     std::vector<std::uint64_t> key((head.hidden + 63) / 64, 0);
     for (int k = 0; k < head.hidden; ++k)
         if (active[k]) key[k / 64] |= std::uint64_t{1} << (k % 64);
@@ -79,7 +82,8 @@ void AffinePieces::fill(const AffineHead& head, Entry& entry) {
     });
 }
 
-int AffinePieces::distance(const std::vector<std::uint64_t>& a, const std::vector<std::uint64_t>& b) {
+int AffinePieces::distance(const std::vector<std::uint64_t>& a,
+                           const std::vector<std::uint64_t>& b) {
     int bits = 0;
     for (std::size_t w = 0; w < a.size(); ++w) bits += std::popcount(a[w] ^ b[w]);
     return bits;
@@ -92,7 +96,8 @@ void AffinePieces::derive(const AffineHead& head, Entry& out, const Entry& paren
     std::vector<int> flips;
     std::vector<float> sign;
     for (int k = 0; k < head.hidden; ++k) {
-        const bool now = out.key[k / 64] >> (k % 64) & 1, before = parent.key[k / 64] >> (k % 64) & 1;
+        const bool now = out.key[k / 64] >> (k % 64) & 1,
+                   before = parent.key[k / 64] >> (k % 64) & 1;
         if (now == before) continue;
         flips.push_back(k);
         sign.push_back(now ? 1.f : -1.f);
@@ -100,7 +105,8 @@ void AffinePieces::derive(const AffineHead& head, Entry& out, const Entry& paren
     for_output_blocks(units, 1024, [&](int begin, int end) {
         for (int d = 0; d < rows; ++d) {
             const std::size_t offset = static_cast<std::size_t>(d) * units;
-            std::copy(parent.affine + offset + begin, parent.affine + offset + end, out.affine + offset + begin);
+            std::copy(parent.affine + offset + begin, parent.affine + offset + end,
+                      out.affine + offset + begin);
         }
         for (std::size_t f = 0; f < flips.size(); ++f) {
             const int k = flips[f];
@@ -127,7 +133,8 @@ int AffinePieces::add(const AffineHead& head, std::vector<std::uint64_t> key, st
         entries_[e].affine = arena_.get() + static_cast<std::size_t>(e) * entry_floats_;
     } else {
         for (std::size_t i = 0; i < entries_.size(); ++i)
-            if (entries_[i].used < call && (e < 0 || entries_[i].used < entries_[e].used)) e = int(i);
+            if (entries_[i].used < call && (e < 0 || entries_[i].used < entries_[e].used))
+                e = int(i);
         LM_CHECK(e >= 0, "AffinePieces::forward: no entry to evict");
     }
     entries_[e].key = std::move(key);
@@ -147,13 +154,14 @@ int AffinePieces::add(const AffineHead& head, std::vector<std::uint64_t> key, st
     return e;
 }
 
-void AffinePieces::forward(const AffineHead& head, int n, const float* z, const std::uint8_t* active, float* y,
-                           bool rectified) {
+void AffinePieces::forward(const AffineHead& head, int n, const float* z,
+                           const std::uint8_t* active, float* y, bool rectified) {
     LM_CHECK(n <= capacity_, "AffinePieces::forward: more rows than the table holds");
     const std::uint64_t call = ++calls_;
     std::vector<int> entry_of(n);
     for (int r = 0; r < n; ++r) {
-        std::vector<std::uint64_t> key = key_of(head, active + static_cast<std::size_t>(r) * head.hidden);
+        std::vector<std::uint64_t> key =
+            key_of(head, active + static_cast<std::size_t>(r) * head.hidden);
         int e = find(key);
         if (e < 0) e = add(head, std::move(key), call);
         entries_[e].used = call;
@@ -179,8 +187,8 @@ void AffinePieces::forward(const AffineHead& head, int n, const float* z, const 
     });
 }
 
-bool AffinePieces::backward(const AffineHead& head, int n, const std::uint8_t* const* active_rows, const float* dy,
-                            float* dz, const std::uint8_t* const* output_rows) {
+bool AffinePieces::backward(const AffineHead& head, int n, const std::uint8_t* const* active_rows,
+                            const float* dy, float* dz, const std::uint8_t* const* output_rows) {
     std::vector<int> entry_of(n);
     for (int r = 0; r < n; ++r) {
         entry_of[r] = find(key_of(head, active_rows[r]));

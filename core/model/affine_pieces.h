@@ -2,8 +2,9 @@
 // piecewise affine in z: for one pattern of active hidden units it is y = A z + c. AffinePieces
 // keeps A and c for the patterns a caller meets, so a row costs (latent + 1) multiply-adds per
 // output instead of `hidden` (5 against 256 in the thesis VAE). A gd-length plan meets few
-// patterns over thousands of decoded rows, so the table pays for itself there. Points spread over the latent space would each
-// need a new entry, so only callers that decode nearby points use it (Vae::decode_cached).
+// patterns over thousands of decoded rows, so the table pays for itself there. Points spread over
+// the latent space would each need a new entry, so only callers that decode nearby points use it
+// (Vae::decode_cached).
 //
 // A new entry is derived from the nearest one (adding the rank-1 terms of the units that
 // differ) or summed from the weights. Either way y is the head's output up to rounding (the
@@ -28,7 +29,7 @@ struct AffineHead {
 };
 
 class AffinePieces {
-public:
+  public:
     // requires: capacity >= the rows of any one call (entries of a call are never evicted by it).
     explicit AffinePieces(int capacity);
 
@@ -36,19 +37,19 @@ public:
     // hidden unit k of row r is > 0; rectified, max(0, head(z.row(r))) (the ReLU after the
     // head, in the same pass). Adds the missing patterns, evicting the least recently used.
     // z: n x latent, y: n x units, row-major.
-    void forward(const AffineHead& head, int n, const float* z, const std::uint8_t* active, float* y,
-                 bool rectified = false);
+    void forward(const AffineHead& head, int n, const float* z, const std::uint8_t* active,
+                 float* y, bool rectified = false);
     // dz.row(r) = A_r^T dy.row(r), for row r's pattern given by active_rows[r] (hidden bytes);
     // with output_rows, dy.row(r) is taken as 0 where output_rows[r] (units bytes) is 0 (the
     // backward pass of that ReLU).
     // ensures: false, and nothing written, when some row's pattern is not in the table.
-    bool backward(const AffineHead& head, int n, const std::uint8_t* const* active_rows, const float* dy,
-                  float* dz, const std::uint8_t* const* output_rows = nullptr);
+    bool backward(const AffineHead& head, int n, const std::uint8_t* const* active_rows,
+                  const float* dy, float* dz, const std::uint8_t* const* output_rows = nullptr);
 
     void clear();
     int size() const { return static_cast<int>(entries_.size()); }
 
-private:
+  private:
     struct Entry {
         std::vector<std::uint64_t> key;  // one bit per hidden unit
         float* affine = nullptr;         // (latent + 1) x units in the arena: rows of A^T, then c

@@ -20,8 +20,8 @@ void put(std::string& out, T value) {
     out.append(bytes, sizeof(T));
 }
 
-void put_tensor(std::string& out, const std::string& name, const std::vector<int>& dims, const float* values,
-                std::size_t count) {
+void put_tensor(std::string& out, const std::string& name, const std::vector<int>& dims,
+                const float* values, std::size_t count) {
     put<std::uint32_t>(out, std::uint32_t(name.size()));
     out += name;
     put<std::uint32_t>(out, std::uint32_t(dims.size()));
@@ -50,7 +50,8 @@ struct Reader {
     }
     void need(std::size_t n) const {
         if (n > bytes.size() || pos > bytes.size() - n)
-            throw_input_error(file, "truncated checkpoint (" + std::to_string(bytes.size()) + " bytes)");
+            throw_input_error(file,
+                              "truncated checkpoint (" + std::to_string(bytes.size()) + " bytes)");
     }
 };
 
@@ -89,7 +90,8 @@ void save_checkpoint(const std::filesystem::path& file, Vae& vae, const nn::Opti
     const std::string header_text = header.dump();
 
     std::string body;
-    const bool has_slots = optimizer && !optimizer->slots.empty() && optimizer->slots[0].size() == named.size();
+    const bool has_slots =
+        optimizer && !optimizer->slots.empty() && optimizer->slots[0].size() == named.size();
     std::uint32_t count = std::uint32_t(named.size());
     if (has_slots) count += std::uint32_t(optimizer->slots.size() * named.size());
     put<std::uint32_t>(body, count);
@@ -97,8 +99,9 @@ void save_checkpoint(const std::filesystem::path& file, Vae& vae, const nn::Opti
     if (has_slots)
         for (std::size_t s = 0; s < optimizer->slots.size(); ++s)
             for (std::size_t i = 0; i < named.size(); ++i)
-                put_tensor(body, "optimizer/" + optimizer->slot_names[s] + "/" + named[i].first, named[i].second->dims,
-                           optimizer->slots[s][i].data(), optimizer->slots[s][i].size());
+                put_tensor(body, "optimizer/" + optimizer->slot_names[s] + "/" + named[i].first,
+                           named[i].second->dims, optimizer->slots[s][i].data(),
+                           optimizer->slots[s][i].size());
 
     std::string out(k_magic, sizeof(k_magic));
     put<std::uint32_t>(out, k_checkpoint_version);
@@ -117,23 +120,26 @@ Checkpoint read_checkpoint(const std::filesystem::path& file, bool optimizer_slo
     if (!std::filesystem::exists(file)) throw_input_error(where, "no such checkpoint file");
     const std::string bytes = read_file(file);
     Reader r{bytes, 0, where};
-    if (bytes.size() < sizeof(k_magic) || std::memcmp(bytes.data(), k_magic, sizeof(k_magic)) != 0) {
+    if (bytes.size() < sizeof(k_magic) ||
+        std::memcmp(bytes.data(), k_magic, sizeof(k_magic)) != 0) {
         if (bytes.size() < sizeof(k_magic) && std::memcmp(bytes.data(), k_magic, bytes.size()) == 0)
-            throw_input_error(where, "truncated checkpoint (" + std::to_string(bytes.size()) + " bytes)");
+            throw_input_error(where,
+                              "truncated checkpoint (" + std::to_string(bytes.size()) + " bytes)");
         throw_input_error(where, "not a latentmap model checkpoint (bad magic)");
     }
     r.pos = sizeof(k_magic);
     const auto version = r.get<std::uint32_t>();
     if (version > k_checkpoint_version)
         throw_input_error(where, "checkpoint format version " + std::to_string(version) +
-                                     " is newer than this program reads (" + std::to_string(k_checkpoint_version) +
-                                     "); update latentmap");
+                                     " is newer than this program reads (" +
+                                     std::to_string(k_checkpoint_version) + "); update latentmap");
     if (version == 0) throw_input_error(where, "corrupted checkpoint (format version 0)");
     const auto total = r.get<std::uint64_t>();
     if (bytes.size() < total)
         throw_input_error(where, "truncated checkpoint (" + std::to_string(bytes.size()) + " of " +
                                      std::to_string(total) + " bytes)");
-    if (bytes.size() > total) throw_input_error(where, "corrupted checkpoint (trailing bytes after the checksum)");
+    if (bytes.size() > total)
+        throw_input_error(where, "corrupted checkpoint (trailing bytes after the checksum)");
     std::uint32_t stored_crc;
     std::memcpy(&stored_crc, bytes.data() + bytes.size() - 4, 4);
     if (std::uint32_t(crc32_of(std::string_view(bytes.data(), bytes.size() - 4))) != stored_crc)
@@ -157,7 +163,8 @@ Checkpoint read_checkpoint(const std::filesystem::path& file, bool optimizer_slo
         std::string name = r.get_bytes(name_size);
         StoredTensor st;
         const auto rank = r.get<std::uint32_t>();
-        if (rank > 8) throw_input_error(where, "tensor \"" + name + "\" has rank " + std::to_string(rank));
+        if (rank > 8)
+            throw_input_error(where, "tensor \"" + name + "\" has rank " + std::to_string(rank));
         std::uint64_t size = 1;
         for (std::uint32_t d = 0; d < rank; ++d) {
             st.dims.push_back(r.get<std::int64_t>());
@@ -172,14 +179,18 @@ Checkpoint read_checkpoint(const std::filesystem::path& file, bool optimizer_slo
         tensors[name] = std::move(st);
     }
 
-    Checkpoint out{Vae::with_zero_weights(config), nullptr, header.value("training", nlohmann::json())};
+    Checkpoint out{Vae::with_zero_weights(config), nullptr,
+                   header.value("training", nlohmann::json())};
     auto named = out.vae.impl().named_parameters();
-    auto take = [&](const std::string& name, const std::vector<int>& dims, float* dest, std::size_t size) {
+    auto take = [&](const std::string& name, const std::vector<int>& dims, float* dest,
+                    std::size_t size) {
         auto it = tensors.find(name);
-        if (it == tensors.end()) throw_input_error(where, "checkpoint has no tensor \"" + name + "\"");
+        if (it == tensors.end())
+            throw_input_error(where, "checkpoint has no tensor \"" + name + "\"");
         const std::vector<std::int64_t> want(dims.begin(), dims.end());
         if (it->second.dims != want || it->second.size != size)
-            throw_input_error(where, "tensor \"" + name + "\" has the wrong shape for this architecture");
+            throw_input_error(where,
+                              "tensor \"" + name + "\" has the wrong shape for this architecture");
         std::memcpy(dest, bytes.data() + it->second.offset, size * sizeof(float));
     };
     for (auto& [name, p] : named) take(name, p->dims, p->value.ptr(), p->value.size());
@@ -187,7 +198,8 @@ Checkpoint read_checkpoint(const std::filesystem::path& file, bool optimizer_slo
     const auto& o = header.value("optimizer", nlohmann::json());
     if (o.is_object()) {
         try {
-            out.optimizer = nn::make_optimizer(o.at("name").get<std::string>(), o.at("learning_rate").get<float>(),
+            out.optimizer = nn::make_optimizer(o.at("name").get<std::string>(),
+                                               o.at("learning_rate").get<float>(),
                                                o.at("decay").get<float>(), where + ": optimizer");
             out.optimizer->iterations = o.at("iterations").get<std::int64_t>();
             if (auto* rms = dynamic_cast<nn::RmsProp*>(out.optimizer.get())) {
@@ -201,7 +213,8 @@ Checkpoint read_checkpoint(const std::filesystem::path& file, bool optimizer_slo
         } catch (const nlohmann::json::exception& e) {
             throw_input_error(where, std::string("bad optimizer state: ") + e.what());
         }
-        const std::string first_slot = "optimizer/" + out.optimizer->slot_names[0] + "/" + named[0].first;
+        const std::string first_slot =
+            "optimizer/" + out.optimizer->slot_names[0] + "/" + named[0].first;
         const bool has_slots = optimizer_slots && tensors.count(first_slot) > 0;
         if (has_slots) {
             out.optimizer->slots.assign(out.optimizer->slot_names.size(), {});
@@ -210,8 +223,8 @@ Checkpoint read_checkpoint(const std::filesystem::path& file, bool optimizer_slo
                 for (std::size_t i = 0; i < named.size(); ++i) {
                     auto& dest = out.optimizer->slots[s][i];
                     dest.resize(named[i].second->value.size());
-                    take("optimizer/" + out.optimizer->slot_names[s] + "/" + named[i].first, named[i].second->dims,
-                         dest.data(), dest.size());
+                    take("optimizer/" + out.optimizer->slot_names[s] + "/" + named[i].first,
+                         named[i].second->dims, dest.data(), dest.size());
                 }
             }
         }
@@ -219,6 +232,8 @@ Checkpoint read_checkpoint(const std::filesystem::path& file, bool optimizer_slo
     return out;
 }
 
-Vae load_vae(const std::filesystem::path& checkpoint) { return std::move(read_checkpoint(checkpoint, false).vae); }
+Vae load_vae(const std::filesystem::path& checkpoint) {
+    return std::move(read_checkpoint(checkpoint, false).vae);
+}
 
 }  // namespace lm

@@ -26,7 +26,9 @@ namespace {
 volatile std::sig_atomic_t g_stop_requested = 0;
 }  // namespace
 
-void request_training_stop() { g_stop_requested = 1; }
+void request_training_stop() {
+    g_stop_requested = 1;
+}
 
 namespace fs = std::filesystem;
 using nn::Pass;
@@ -52,7 +54,8 @@ StepBuffers& buffers_for(Vae& vae) {
 
 }  // namespace
 
-BatchLoss elbo_gradients(Vae& vae, const float* x, int n, nn::Rng& rng, const TemporalBatch& temporal) {
+BatchLoss elbo_gradients(Vae& vae, const float* x, int n, nn::Rng& rng,
+                         const TemporalBatch& temporal) {
     auto& m = vae.impl();
     auto& b = buffers_for(vae);
     const int k = m.config.latent;
@@ -92,7 +95,8 @@ BatchLoss elbo_gradients(Vae& vae, const float* x, int n, nn::Rng& rng, const Te
         }
         double kl = 0;
         for (int j = 0; j < k; ++j) {
-            const double mv = b.mu.data[std::size_t(i) * k + j], lvv = b.logvar.data[std::size_t(i) * k + j];
+            const double mv = b.mu.data[std::size_t(i) * k + j],
+                         lvv = b.logvar.data[std::size_t(i) * k + j];
             kl += -0.5 * (1 + lvv - mv * mv - std::exp(lvv));
         }
         out.reconstruction += rec;
@@ -105,10 +109,13 @@ BatchLoss elbo_gradients(Vae& vae, const float* x, int n, nn::Rng& rng, const Te
     b.dlogvar.resize(n, m.latent_shape());
     const auto sigma = (0.5f * lv).exp();
     b.dmu.array() = b.dz.array() + mu * inv_n;
-    b.dlogvar.array() = b.dz.array() * b.eps.array() * 0.5f * sigma + 0.5f * (lv.exp() - 1.f) * inv_n;
+    b.dlogvar.array() =
+        b.dz.array() * b.eps.array() * 0.5f * sigma + 0.5f * (lv.exp() - 1.f) * inv_n;
     if (temporal.options && temporal.options->enabled()) {
-        LM_CHECK(temporal.frames != nullptr, "elbo_gradients: the temporal term needs the batch's frames");
-        out.temporal = temporal_term(b.mu.ptr(), temporal.frames, n, k, *temporal.options, b.dmu.ptr());
+        LM_CHECK(temporal.frames != nullptr,
+                 "elbo_gradients: the temporal term needs the batch's frames");
+        out.temporal =
+            temporal_term(b.mu.ptr(), temporal.frames, n, k, *temporal.options, b.dmu.ptr());
         out.loss += out.temporal;
     }
     m.mu_head->backward(b.enc.back(), b.mu, b.dmu, &b.dh, true);
@@ -128,29 +135,41 @@ BatchLoss train_step(Vae& vae, nn::Optimizer& optimizer, const float* x, int n, 
 std::vector<int> epoch_order(int count, const TemporalOptions& temporal, nn::Rng& rng) {
     std::vector<int> order(static_cast<std::size_t>(count));
     std::iota(order.begin(), order.end(), 0);
-    for (int i = count - 1; i > 0; --i) std::swap(order[std::size_t(i)], order[rng.below(std::uint64_t(i) + 1)]);
+    for (int i = count - 1; i > 0; --i)
+        std::swap(order[std::size_t(i)], order[rng.below(std::uint64_t(i) + 1)]);
     return temporal.enabled() ? temporal_epoch_order(order, count, temporal, rng) : order;
 }
 
 void validate(const TrainOptions& o) {
     validate_vae_config(o.model, "--model");
-    if (o.epochs < 1 || o.epochs > 1000000) throw_input_error("--epochs", "expected an integer in 1..1000000, got " + std::to_string(o.epochs));
+    if (o.epochs < 1 || o.epochs > 1000000)
+        throw_input_error("--epochs",
+                          "expected an integer in 1..1000000, got " + std::to_string(o.epochs));
     if (o.batch < 1 || o.batch > 1024)
         throw_input_error("--batch",
                           "expected an integer in 1..1024, got " + std::to_string(o.batch));
-    if (!(std::isfinite(o.lr) && o.lr > 0 && o.lr < 10)) throw_input_error("--lr", "expected a finite number in (0, 10)");
-    if (!(std::isfinite(o.decay) && o.decay >= 0)) throw_input_error("--decay", "expected a finite number >= 0");
+    if (!(std::isfinite(o.lr) && o.lr > 0 && o.lr < 10))
+        throw_input_error("--lr", "expected a finite number in (0, 10)");
+    if (!(std::isfinite(o.decay) && o.decay >= 0))
+        throw_input_error("--decay", "expected a finite number >= 0");
     if (o.optimizer != "rmsprop" && o.optimizer != "adam")
         throw_input_error("--optimizer", "expected rmsprop or adam, got \"" + o.optimizer + "\"");
-    if (o.threads < 1 || o.threads > 256) throw_input_error("--threads", "expected an integer in 1..256");
+    if (o.threads < 1 || o.threads > 256)
+        throw_input_error("--threads", "expected an integer in 1..256");
     if (o.checkpoint_every < 1) throw_input_error("--checkpoint-every", "expected an integer >= 1");
     validate(o.temporal);
 }
 
 nlohmann::json to_json(const TrainOptions& o) {
-    nlohmann::json j = {{"model", to_json(o.model)}, {"epochs", o.epochs},   {"batch", o.batch},
-                        {"optimizer", o.optimizer},  {"lr", o.lr},           {"decay", o.decay},
-                        {"seed", o.seed},            {"threads", o.threads}, {"checkpoint_every", o.checkpoint_every}};
+    nlohmann::json j = {{"model", to_json(o.model)},
+                        {"epochs", o.epochs},
+                        {"batch", o.batch},
+                        {"optimizer", o.optimizer},
+                        {"lr", o.lr},
+                        {"decay", o.decay},
+                        {"seed", o.seed},
+                        {"threads", o.threads},
+                        {"checkpoint_every", o.checkpoint_every}};
     if (o.temporal.enabled()) j["temporal"] = to_json(o.temporal);  // absent: the thesis's loss
     return j;
 }
@@ -186,8 +205,9 @@ nlohmann::json history_json(const std::vector<EpochRecord>& h, bool temporal) {
 std::vector<EpochRecord> history_from_json(const nlohmann::json& j) {
     std::vector<EpochRecord> out;
     for (const auto& r : j)
-        out.push_back({r.at(0).get<int>(), r.at(1).get<double>(), r.at(2).get<double>(), r.at(3).get<double>(),
-                       r.at(4).get<double>(), r.size() > 5 ? r.at(5).get<double>() : 0.0});
+        out.push_back({r.at(0).get<int>(), r.at(1).get<double>(), r.at(2).get<double>(),
+                       r.at(3).get<double>(), r.at(4).get<double>(),
+                       r.size() > 5 ? r.at(5).get<double>() : 0.0});
     return out;
 }
 
@@ -199,9 +219,11 @@ nlohmann::json rng_json(const nn::Rng& rng) {
 // The thesis's columns; a run with the time-contrastive term appends its part as "temporal".
 void write_history(const fs::path& file, const std::vector<EpochRecord>& h, bool temporal) {
     std::ostringstream out;
-    out << "epoch,loss,reconstruction,kl,seconds" << (temporal ? ",temporal" : "") << "\n" << std::setprecision(10);
+    out << "epoch,loss,reconstruction,kl,seconds" << (temporal ? ",temporal" : "") << "\n"
+        << std::setprecision(10);
     for (const auto& r : h) {
-        out << r.epoch << "," << r.loss << "," << r.reconstruction << "," << r.kl << "," << r.seconds;
+        out << r.epoch << "," << r.loss << "," << r.reconstruction << "," << r.kl << ","
+            << r.seconds;
         if (temporal) out << "," << r.temporal;
         out << "\n";
     }
@@ -254,15 +276,18 @@ void check_resume_conflicts(const TrainOptions& requested, const TrainOptions& r
 
 }  // namespace
 
-TrainResult train_run(const Dataset& data, const fs::path& run, const TrainOptions& requested, std::ostream& log) {
+TrainResult train_run(const Dataset& data, const fs::path& run, const TrainOptions& requested,
+                      std::ostream& log) {
     validate(requested);
     TrainOptions options = requested;
     const fs::path checkpoint = run / "model.lmv";
     const fs::path config_file = run / "config.json";
-    if (data.width != options.model.width || data.height != options.model.height || data.channels != options.model.channels)
+    if (data.width != options.model.width || data.height != options.model.height ||
+        data.channels != options.model.channels)
         if (!options.resume)
-            throw_input_error(data.folder.string(), "frames are " + std::to_string(data.width) + "x" +
-                                                        std::to_string(data.height) + " but the model expects " +
+            throw_input_error(data.folder.string(), "frames are " + std::to_string(data.width) +
+                                                        "x" + std::to_string(data.height) +
+                                                        " but the model expects " +
                                                         std::to_string(options.model.width) + "x" +
                                                         std::to_string(options.model.height));
     nn::set_threads(options.threads);
@@ -273,11 +298,13 @@ TrainResult train_run(const Dataset& data, const fs::path& run, const TrainOptio
     TrainResult result;
     int start_epoch = 0;
     if (options.resume) {
-        if (!fs::exists(checkpoint)) throw_input_error(checkpoint.string(), "no checkpoint to resume from");
+        if (!fs::exists(checkpoint))
+            throw_input_error(checkpoint.string(), "no checkpoint to resume from");
         if (fs::exists(config_file)) check_run_format(read_json(config_file), config_file);
         Checkpoint saved = read_checkpoint(checkpoint);
         if (!saved.optimizer || !saved.training.is_object())
-            throw_input_error(checkpoint.string(), "checkpoint holds no training state (cannot resume)");
+            throw_input_error(checkpoint.string(),
+                              "checkpoint holds no training state (cannot resume)");
         try {
             const auto& t = saved.training;
             const auto& o = t.at("options");
@@ -290,7 +317,8 @@ TrainResult train_run(const Dataset& data, const fs::path& run, const TrainOptio
             try {
                 validate(options.temporal);
             } catch (const InputError& e) {
-                throw_input_error(checkpoint.string(), std::string("bad temporal options: ") + e.what());
+                throw_input_error(checkpoint.string(),
+                                  std::string("bad temporal options: ") + e.what());
             }
             options.seed = o.at("seed").get<std::uint64_t>();
             start_epoch = t.at("epoch").get<int>();
@@ -301,16 +329,18 @@ TrainResult train_run(const Dataset& data, const fs::path& run, const TrainOptio
             rng.set_state(s);
             result.history = history_from_json(t.at("history"));
             if (t.at("data_hash").get<std::string>() != data.hash)
-                throw_input_error(data.folder.string(), "data set differs from the one this run was trained on (hash)");
+                throw_input_error(data.folder.string(),
+                                  "data set differs from the one this run was trained on (hash)");
         } catch (const nlohmann::json::exception& e) {
             throw_input_error(checkpoint.string(), std::string("bad training state: ") + e.what());
         }
         if (data.width != options.model.width || data.height != options.model.height)
-            throw_input_error(data.folder.string(), "frames are loaded at " + std::to_string(data.width) + "x" +
-                                                        std::to_string(data.height) + " but " + checkpoint.string() +
-                                                        " holds a " + std::to_string(options.model.width) + "x" +
-                                                        std::to_string(options.model.height) +
-                                                        " model (resume with its --size)");
+            throw_input_error(data.folder.string(),
+                              "frames are loaded at " + std::to_string(data.width) + "x" +
+                                  std::to_string(data.height) + " but " + checkpoint.string() +
+                                  " holds a " + std::to_string(options.model.width) + "x" +
+                                  std::to_string(options.model.height) +
+                                  " model (resume with its --size)");
         check_resume_conflicts(requested, options, checkpoint);
         vae.emplace(std::move(saved.vae));
         optimizer = std::move(saved.optimizer);
@@ -339,7 +369,8 @@ TrainResult train_run(const Dataset& data, const fs::path& run, const TrainOptio
     const int count = data.count();
     const int d = int(data.frames.cols());
     if (options.temporal.enabled() && count < 2)
-        throw_input_error("--temporal", "needs at least two frames, the data set has " + std::to_string(count));
+        throw_input_error("--temporal",
+                          "needs at least two frames, the data set has " + std::to_string(count));
     std::vector<float> batch(static_cast<std::size_t>(options.batch) * d);
     const bool bar = options.progress && ::isatty(2);
     const auto run_start = std::chrono::steady_clock::now();
@@ -353,38 +384,44 @@ TrainResult train_run(const Dataset& data, const fs::path& run, const TrainOptio
             const int begin = s * options.batch, n = std::min(options.batch, count - begin);
             for (int i = 0; i < n; ++i)
                 std::copy(data.frames.row(batches[std::size_t(begin + i)]).data(),
-                          data.frames.row(batches[std::size_t(begin + i)]).data() + d, batch.data() + std::size_t(i) * d);
+                          data.frames.row(batches[std::size_t(begin + i)]).data() + d,
+                          batch.data() + std::size_t(i) * d);
             const TemporalBatch temporal{&options.temporal, batches.data() + begin};
             const BatchLoss l = train_step(*vae, *optimizer, batch.data(), n, rng, temporal);
             if (!std::isfinite(l.loss)) {
                 if (bar) std::fprintf(stderr, "\n");
-                throw_input_error(run.string(), "training stopped: the loss became " +
-                                                    std::string(std::isnan(l.loss) ? "NaN" : "infinite") + " at epoch " +
-                                                    std::to_string(epoch) + " step " + std::to_string(s + 1) +
-                                                    " (try a lower --lr); last good checkpoint kept: " +
-                                                    (fs::exists(checkpoint) ? checkpoint.string() + " (epoch " +
-                                                                                  std::to_string(last_checkpoint) + ")"
-                                                                            : std::string("none yet")));
+                throw_input_error(
+                    run.string(),
+                    "training stopped: the loss became " +
+                        std::string(std::isnan(l.loss) ? "NaN" : "infinite") + " at epoch " +
+                        std::to_string(epoch) + " step " + std::to_string(s + 1) +
+                        " (try a lower --lr); last good checkpoint kept: " +
+                        (fs::exists(checkpoint) ? checkpoint.string() + " (epoch " +
+                                                      std::to_string(last_checkpoint) + ")"
+                                                : std::string("none yet")));
             }
             sum.loss += l.loss;
             sum.reconstruction += l.reconstruction;
             sum.kl += l.kl;
             sum.temporal += l.temporal;
             if (bar) {
-                const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start).count();
+                const double elapsed =
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start)
+                        .count();
                 const double done = double(epoch - 1 - start_epoch) + double(s + 1) / steps;
                 const double eta = elapsed / done * (double(options.epochs - start_epoch) - done);
                 const int width = 30, filled = int(width * (s + 1) / steps);
-                std::fprintf(stderr, "\repoch %d/%d [%s%s] loss %.2f  ETA %s   ", epoch, options.epochs,
-                             std::string(std::size_t(filled), '#').c_str(),
-                             std::string(std::size_t(width - filled), '.').c_str(), sum.loss / (begin + n),
-                             clock_text(eta).c_str());
+                std::fprintf(stderr, "\repoch %d/%d [%s%s] loss %.2f  ETA %s   ", epoch,
+                             options.epochs, std::string(std::size_t(filled), '#').c_str(),
+                             std::string(std::size_t(width - filled), '.').c_str(),
+                             sum.loss / (begin + n), clock_text(eta).c_str());
                 std::fflush(stderr);
             }
         }
-        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        result.history.push_back(
-            {epoch, sum.loss / count, sum.reconstruction / count, sum.kl / count, seconds, sum.temporal / count});
+        const double seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        result.history.push_back({epoch, sum.loss / count, sum.reconstruction / count,
+                                  sum.kl / count, seconds, sum.temporal / count});
         write_history(run / "history.csv", result.history, options.temporal.enabled());
         const bool stop_now = g_stop_requested != 0;
         if (stop_now || epoch % options.checkpoint_every == 0 || epoch == options.epochs) {
@@ -395,15 +432,17 @@ TrainResult train_run(const Dataset& data, const fs::path& run, const TrainOptio
             char line[200];
             const EpochRecord& r = result.history.back();
             char temporal_part[48] = "";
-            if (options.temporal.enabled()) std::snprintf(temporal_part, sizeof(temporal_part), ", temporal %.3f", r.temporal);
-            std::snprintf(line, sizeof(line), "epoch %d/%d loss %.3f (reconstruction %.3f, kl %.3f%s) %.2f s", epoch,
+            if (options.temporal.enabled())
+                std::snprintf(temporal_part, sizeof(temporal_part), ", temporal %.3f", r.temporal);
+            std::snprintf(line, sizeof(line),
+                          "epoch %d/%d loss %.3f (reconstruction %.3f, kl %.3f%s) %.2f s", epoch,
                           options.epochs, r.loss, r.reconstruction, r.kl, temporal_part, seconds);
             log << line << std::endl;
         }
         if (stop_now) {
             if (bar) std::fprintf(stderr, "\n");
-            log << "interrupted: checkpoint of epoch " << epoch << " written to " << checkpoint.string()
-                << "; continue with --resume" << std::endl;
+            log << "interrupted: checkpoint of epoch " << epoch << " written to "
+                << checkpoint.string() << "; continue with --resume" << std::endl;
             result.interrupted = true;
             return result;
         }

@@ -36,7 +36,8 @@ struct TemporalBatch {
 // Negative ELBO of n images (rows of x, CHW flattened) with dropout masks and ε drawn from
 // rng, plus the time-contrastive term when `temporal` is on, and its gradients (of the batch
 // mean) left in every parameter's grad.
-BatchLoss elbo_gradients(Vae& vae, const float* x, int n, nn::Rng& rng, const TemporalBatch& temporal = {});
+BatchLoss elbo_gradients(Vae& vae, const float* x, int n, nn::Rng& rng,
+                         const TemporalBatch& temporal = {});
 
 // elbo_gradients followed by one optimiser step.
 BatchLoss train_step(Vae& vae, nn::Optimizer& optimizer, const float* x, int n, nn::Rng& rng,
@@ -53,7 +54,7 @@ struct TrainOptions {
     int batch = 20;
     std::string optimizer = "rmsprop";
     float lr = 0.001f;
-    float decay = 0.f;  // Keras-style learning-rate decay per step
+    float decay = 0.f;         // Keras-style learning-rate decay per step
     TemporalOptions temporal;  // train --temporal W (off: the thesis)
     std::uint64_t seed = 1;
     int threads = 2;
@@ -62,8 +63,8 @@ struct TrainOptions {
     // Options the user gave explicitly ("--latent", "--lr", ...). On resume, each of these that
     // the run fixes (model, optimiser, batch, seed, temporal term) must equal the run's value.
     std::vector<std::string> given;
-    int stop_after = 0;     // for tests: return after this epoch as if killed (0 = never)
-    bool progress = true;   // progress bar when stderr is a terminal
+    int stop_after = 0;    // for tests: return after this epoch as if killed (0 = never)
+    bool progress = true;  // progress bar when stderr is a terminal
 };
 // requires sane values; throws InputError naming the option otherwise.
 void validate(const TrainOptions& options);
@@ -85,8 +86,8 @@ struct TrainResult {
 // checkpoint of that epoch (so --resume continues exactly). Async-signal-safe: SIGINT calls it.
 void request_training_stop();
 
-TrainResult train_run(const Dataset& data, const std::filesystem::path& run, const TrainOptions& options,
-                      std::ostream& log);
+TrainResult train_run(const Dataset& data, const std::filesystem::path& run,
+                      const TrainOptions& options, std::ostream& log);
 
 // RUN/latent.csv: frame,mu_1..mu_k,logvar_1..logvar_k (frames numbered from 1).
 void write_latent_csv(const std::filesystem::path& file, const Vae& vae, const MatrixRf& frames);

@@ -17,8 +17,9 @@ using nn::Shape;
 using nn::Tensor;
 
 nlohmann::json to_json(const VaeConfig& c) {
-    return {{"width", c.width},   {"height", c.height}, {"channels", c.channels}, {"filters", c.filters},
-            {"hidden", c.hidden}, {"latent", c.latent}, {"dropout", c.dropout}};
+    return {{"width", c.width},     {"height", c.height}, {"channels", c.channels},
+            {"filters", c.filters}, {"hidden", c.hidden}, {"latent", c.latent},
+            {"dropout", c.dropout}};
 }
 
 VaeConfig vae_config_from_json(const nlohmann::json& j, const std::string& where) {
@@ -26,7 +27,8 @@ VaeConfig vae_config_from_json(const nlohmann::json& j, const std::string& where
     VaeConfig c;
     auto get_int = [&](const char* key, int& out) {
         if (!j.contains(key)) throw_input_error(where + ": " + key, "missing");
-        if (!j[key].is_number_integer()) throw_input_error(where + ": " + key, "expected an integer");
+        if (!j[key].is_number_integer())
+            throw_input_error(where + ": " + key, "expected an integer");
         out = j[key].get<int>();
     };
     get_int("width", c.width);
@@ -43,9 +45,13 @@ VaeConfig vae_config_from_json(const nlohmann::json& j, const std::string& where
 }
 
 void validate_vae_config(const VaeConfig& c, const std::string& where) {
-    auto bad = [&](const std::string& field, const std::string& what) { throw_input_error(where + ": " + field, what); };
-    if (c.width < 4 || c.width > 4096 || c.width % 2) bad("width", "expected an even number in 4..4096");
-    if (c.height < 4 || c.height > 4096 || c.height % 2) bad("height", "expected an even number in 4..4096");
+    auto bad = [&](const std::string& field, const std::string& what) {
+        throw_input_error(where + ": " + field, what);
+    };
+    if (c.width < 4 || c.width > 4096 || c.width % 2)
+        bad("width", "expected an even number in 4..4096");
+    if (c.height < 4 || c.height > 4096 || c.height % 2)
+        bad("height", "expected an even number in 4..4096");
     if (c.channels < 1 || c.channels > 4) bad("channels", "expected 1..4");
     if (c.filters < 1 || c.filters > 1024) bad("filters", "expected 1..1024");
     if (c.hidden < 1 || c.hidden > 65536) bad("hidden", "expected 1..65536");
@@ -67,14 +73,19 @@ std::atomic<std::uint64_t> g_next_model_id{1};
 namespace {
 
 // The recorded head must be the layers the fast path assumes: a programmer's mistake otherwise.
-void check_decoder_head(const std::vector<std::unique_ptr<nn::Layer>>& layers, const DecoderHead& h) {
-    auto is = [&](std::size_t i, const char* kind) { return i < layers.size() && layers[i]->kind() == kind; };
+void check_decoder_head(const std::vector<std::unique_ptr<nn::Layer>>& layers,
+                        const DecoderHead& h) {
+    auto is = [&](std::size_t i, const char* kind) {
+        return i < layers.size() && layers[i]->kind() == kind;
+    };
     LM_CHECK(is(0, "dense") && is(h.hidden_relu, "relu") && h.hidden_relu + 1 < h.affine_end &&
-                 is(h.affine_end - 1, "dense") && h.fused_end == h.affine_end + 2 && is(h.affine_end, "relu") &&
-                 is(h.affine_end + 1, "reshape") && h.fused_end < layers.size(),
+                 is(h.affine_end - 1, "dense") && h.fused_end == h.affine_end + 2 &&
+                 is(h.affine_end, "relu") && is(h.affine_end + 1, "reshape") &&
+                 h.fused_end < layers.size(),
              "decoder head: the recorded layers are not Dense, ReLU, ..., Dense, ReLU, Reshape");
     for (std::size_t i = h.hidden_relu + 1; i + 1 < h.affine_end; ++i)
-        LM_CHECK(is(i, "dropout"), "decoder head: only Dropout may sit between the head's ReLU and Dense");
+        LM_CHECK(is(i, "dropout"),
+                 "decoder head: only Dropout may sit between the head's ReLU and Dense");
 }
 
 }  // namespace
@@ -83,7 +94,8 @@ Vae::Impl::Impl(const VaeConfig& c) : config(c), id(g_next_model_id++) {
     validate_vae_config(c, "model");
     int counts[16] = {};
     auto name_of = [&](const nn::Layer& layer) {
-        static const char* kinds[] = {"conv2d", "conv2d_transpose", "dense", "relu", "sigmoid", "dropout", "flatten", "reshape"};
+        static const char* kinds[] = {"conv2d",  "conv2d_transpose", "dense",   "relu",
+                                      "sigmoid", "dropout",          "flatten", "reshape"};
         const std::string kind = layer.kind();
         int index = 0;
         for (int i = 0; i < 8; ++i)
@@ -99,7 +111,8 @@ Vae::Impl::Impl(const VaeConfig& c) : config(c), id(g_next_model_id++) {
     using nn::Padding;
     const int f = c.filters;
     Shape s = input_shape();
-    s = add(encoder, encoder_names, std::make_unique<nn::Conv2D>(s, c.channels, 2, 1, Padding::same));
+    s = add(encoder, encoder_names,
+            std::make_unique<nn::Conv2D>(s, c.channels, 2, 1, Padding::same));
     s = add(encoder, encoder_names, std::make_unique<nn::ReLU>(s));
     s = add(encoder, encoder_names, std::make_unique<nn::Conv2D>(s, f, 2, 2, Padding::same));
     s = add(encoder, encoder_names, std::make_unique<nn::ReLU>(s));
@@ -126,13 +139,17 @@ Vae::Impl::Impl(const VaeConfig& c) : config(c), id(g_next_model_id++) {
     s = add(decoder, decoder_names, std::make_unique<nn::ReLU>(s));
     s = add(decoder, decoder_names, std::make_unique<nn::Reshape>(s, conv_shape, false));
     head.fused_end = decoder.size();
-    s = add(decoder, decoder_names, std::make_unique<nn::ConvTranspose2D>(s, f, 3, 1, Padding::same));
+    s = add(decoder, decoder_names,
+            std::make_unique<nn::ConvTranspose2D>(s, f, 3, 1, Padding::same));
     s = add(decoder, decoder_names, std::make_unique<nn::ReLU>(s));
-    s = add(decoder, decoder_names, std::make_unique<nn::ConvTranspose2D>(s, f, 3, 1, Padding::same));
+    s = add(decoder, decoder_names,
+            std::make_unique<nn::ConvTranspose2D>(s, f, 3, 1, Padding::same));
     s = add(decoder, decoder_names, std::make_unique<nn::ReLU>(s));
-    s = add(decoder, decoder_names, std::make_unique<nn::ConvTranspose2D>(s, f, 3, 2, Padding::valid));
+    s = add(decoder, decoder_names,
+            std::make_unique<nn::ConvTranspose2D>(s, f, 3, 2, Padding::valid));
     s = add(decoder, decoder_names, std::make_unique<nn::ReLU>(s));
-    s = add(decoder, decoder_names, std::make_unique<nn::Conv2D>(s, c.channels, 2, 1, Padding::valid));
+    s = add(decoder, decoder_names,
+            std::make_unique<nn::Conv2D>(s, c.channels, 2, 1, Padding::valid));
     s = add(decoder, decoder_names, std::make_unique<nn::Sigmoid>(s));
     LM_CHECK(s == input_shape(), "decoder output shape differs from the input shape");
     check_decoder_head(decoder, head);
@@ -161,11 +178,14 @@ std::vector<nn::Param*> Vae::Impl::parameters() {
 namespace {
 LayerProfile* g_profile = nullptr;
 double now_seconds() {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+        .count();
 }
 }  // namespace
 
-void set_layer_profile(LayerProfile* profile) { g_profile = profile; }
+void set_layer_profile(LayerProfile* profile) {
+    g_profile = profile;
+}
 
 namespace {
 // One forward call of `layer` that began at t0 (now_seconds()), when profiling.
@@ -177,8 +197,8 @@ void profile_forward(const nn::Layer* layer, double t0) {
 }
 }  // namespace
 
-void Vae::Impl::forward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::size_t begin, std::size_t end,
-                        std::vector<Tensor>& acts, const Pass& pass) {
+void Vae::Impl::forward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::size_t begin,
+                        std::size_t end, std::vector<Tensor>& acts, const Pass& pass) {
     if (acts.size() < end + 1) acts.resize(end + 1);
     for (std::size_t i = begin; i < end; ++i) {
         const double t0 = g_profile ? now_seconds() : 0;
@@ -186,7 +206,8 @@ void Vae::Impl::forward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::si
         // saving a pass over the decoder's largest activations. Training keeps them apart, so
         // that its numbers stay those of the layers as written.
         auto* transposed = dynamic_cast<nn::ConvTranspose2D*>(layers[i].get());
-        const bool fused = !pass.train && transposed && i + 1 < end && layers[i + 1]->kind() == "relu";
+        const bool fused =
+            !pass.train && transposed && i + 1 < end && layers[i + 1]->kind() == "relu";
         if (fused)
             transposed->forward_relu(acts[i], acts[i + 1], acts[i + 2]);
         else
@@ -197,16 +218,18 @@ void Vae::Impl::forward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::si
     }
 }
 
-void Vae::Impl::backward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::size_t begin, std::size_t end,
-                         std::vector<Tensor>& acts, std::vector<Tensor>& bufs, const Tensor& dy, Tensor* dx,
-                         bool param_grads, const BackwardReplacement& replace) {
+void Vae::Impl::backward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::size_t begin,
+                         std::size_t end, std::vector<Tensor>& acts, std::vector<Tensor>& bufs,
+                         const Tensor& dy, Tensor* dx, bool param_grads,
+                         const BackwardReplacement& replace) {
     if (bufs.size() < end + 1) bufs.resize(end + 1);
     const Tensor* grad = &dy;
     for (std::size_t i = end; i-- > begin;) {
         const bool need_dx = i > begin || dx;
         const double t0 = g_profile ? now_seconds() : 0;
         if (!(replace && need_dx && !param_grads && replace(i, *grad, bufs[i])))
-            layers[i]->backward(acts[i], acts[i + 1], *grad, need_dx ? &bufs[i] : nullptr, param_grads);
+            layers[i]->backward(acts[i], acts[i + 1], *grad, need_dx ? &bufs[i] : nullptr,
+                                param_grads);
         if (g_profile) g_profile->layers[layers[i].get()].backward += now_seconds() - t0;
         if (need_dx) grad = &bufs[i];
     }
@@ -224,7 +247,8 @@ void Vae::Impl::reserve_vjp_buffers(int rows) {
     }
 }
 
-void Vae::Impl::encode_pass(std::vector<Tensor>& acts, Tensor& mu, Tensor& logvar, const Pass& pass) {
+void Vae::Impl::encode_pass(std::vector<Tensor>& acts, Tensor& mu, Tensor& logvar,
+                            const Pass& pass) {
     forward(encoder, encoder.size(), acts, pass);
     mu_head->forward(acts.back(), mu, pass);
     logvar_head->forward(acts.back(), logvar, pass);
@@ -253,15 +277,23 @@ Vae::Vae(const VaeConfig& config, std::uint64_t seed) : impl_(std::make_unique<I
 
 Vae::Vae(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 
-Vae Vae::with_zero_weights(const VaeConfig& config) { return Vae(std::make_unique<Impl>(config)); }
+Vae Vae::with_zero_weights(const VaeConfig& config) {
+    return Vae(std::make_unique<Impl>(config));
+}
 
 Vae::~Vae() = default;
 Vae::Vae(Vae&&) noexcept = default;
 Vae& Vae::operator=(Vae&&) noexcept = default;
 
-const VaeConfig& Vae::config() const { return impl_->config; }
-int Vae::latent_dim() const { return impl_->config.latent; }
-int Vae::output_dim() const { return impl_->input_shape().size(); }
+const VaeConfig& Vae::config() const {
+    return impl_->config;
+}
+int Vae::latent_dim() const {
+    return impl_->config.latent;
+}
+int Vae::output_dim() const {
+    return impl_->input_shape().size();
+}
 Vae::Impl& Vae::impl() {
     std::lock_guard lock(impl_->mutex);
     impl_->drop_inference_weights();
@@ -284,7 +316,9 @@ void Vae::Impl::keep_encoder_weights() {
     logvar_head->keep_inference_weights();
 }
 
-void Vae::Impl::keep_decoder_weights() { each_dense(decoder, &nn::Dense::keep_inference_weights); }
+void Vae::Impl::keep_decoder_weights() {
+    each_dense(decoder, &nn::Dense::keep_inference_weights);
+}
 
 void Vae::Impl::drop_inference_weights() {
     each_dense(encoder, &nn::Dense::drop_inference_weights);
@@ -306,22 +340,26 @@ std::vector<LayerSummary> Vae::describe() const {
         for (std::size_t i = 0; i < layers.size(); ++i) {
             nn::Layer& layer = *layers[i];
             const std::string kind = layer.kind();
-            if ((kind == "relu" || kind == "sigmoid") && !rows.empty() && rows.back().part == part &&
-                rows.back().name.rfind("input", 0) != 0) {
-                rows.back().description += ", " + layer.describe();  // activation of the layer above
+            if ((kind == "relu" || kind == "sigmoid") && !rows.empty() &&
+                rows.back().part == part && rows.back().name.rfind("input", 0) != 0) {
+                rows.back().description +=
+                    ", " + layer.describe();  // activation of the layer above
                 continue;
             }
-            rows.push_back({part, names[i], layer.describe(), layer.output_shape().dims(), layer.parameter_count()});
+            rows.push_back({part, names[i], layer.describe(), layer.output_shape().dims(),
+                            layer.parameter_count()});
         }
     };
     const Shape in = impl_->input_shape();
     rows.push_back({"encoder", "input", "Input " + in.str(), in.dims(), 0});
     list("encoder", impl_->encoder, impl_->encoder_names);
-    rows.push_back({"encoder", "z_mean", impl_->mu_head->describe() + " (μ)", impl_->mu_head->output_shape().dims(),
-                    impl_->mu_head->parameter_count()});
+    rows.push_back({"encoder", "z_mean", impl_->mu_head->describe() + " (μ)",
+                    impl_->mu_head->output_shape().dims(), impl_->mu_head->parameter_count()});
     rows.push_back({"encoder", "z_log_var", impl_->logvar_head->describe() + " (log σ²)",
-                    impl_->logvar_head->output_shape().dims(), impl_->logvar_head->parameter_count()});
-    rows.push_back({"decoder", "z", "Latent input " + std::to_string(impl_->config.latent) + " (z = μ + σ⊙ε)",
+                    impl_->logvar_head->output_shape().dims(),
+                    impl_->logvar_head->parameter_count()});
+    rows.push_back({"decoder", "z",
+                    "Latent input " + std::to_string(impl_->config.latent) + " (z = μ + σ⊙ε)",
                     impl_->latent_shape().dims(), 0});
     list("decoder", impl_->decoder, impl_->decoder_names);
     return rows;
@@ -360,7 +398,10 @@ void pool_features(const Tensor& t, int sample, int grid, float* out) {
             for (int x = 0; x < s.w; ++x) {
                 const std::size_t at =
                     t.channel_blocks
-                        ? ((std::size_t(sample) * (s.c / 16) + c / 16) * plane + std::size_t(y) * s.w + x) * 16 + c % 16
+                        ? ((std::size_t(sample) * (s.c / 16) + c / 16) * plane +
+                           std::size_t(y) * s.w + x) *
+                                  16 +
+                              c % 16
                         : (std::size_t(sample) * s.c + c) * plane + std::size_t(y) * s.w + x;
                 out[(c * grid + y * grid / s.h) * grid + x * grid / s.w] += t.ptr()[at];
             }
@@ -378,7 +419,8 @@ MatrixRf Vae::features(const MatrixRf& x) const {
     auto& encoder = impl_->encoder;
     std::size_t end = 0;  // the convolutions: every layer before the flatten into the dense part
     while (end < encoder.size() && encoder[end]->kind() != "flatten") ++end;
-    LM_CHECK(end > 0 && end < encoder.size(), "features: the encoder has no convolutions before a flatten");
+    LM_CHECK(end > 0 && end < encoder.size(),
+             "features: the encoder has no convolutions before a flatten");
     const Shape out_shape = encoder[end - 1]->output_shape();
     MatrixRf out(x.rows(), Eigen::Index(out_shape.c) * k_feature_grid * k_feature_grid);
     std::vector<Tensor> acts(1);
@@ -386,7 +428,8 @@ MatrixRf Vae::features(const MatrixRf& x) const {
         const int n = int(std::min<Eigen::Index>(k_chunk, x.rows() - begin));
         load_rows(acts[0], x, begin, n, impl_->input_shape());
         Impl::forward(encoder, 0, end, acts, Pass{});
-        for (int r = 0; r < n; ++r) pool_features(acts[end], r, k_feature_grid, out.row(begin + r).data());
+        for (int r = 0; r < n; ++r)
+            pool_features(acts[end], r, k_feature_grid, out.row(begin + r).data());
     }
     return out;
 }
@@ -403,7 +446,8 @@ MatrixRf Vae::decode(const MatrixRf& z) const {
 }
 
 MatrixRf Vae::vjp(const MatrixRf& z, const MatrixRf& u) const {
-    LM_CHECK(z.cols() == latent_dim() && u.rows() == z.rows() && u.cols() == output_dim(), "vjp: shapes");
+    LM_CHECK(z.cols() == latent_dim() && u.rows() == z.rows() && u.cols() == output_dim(),
+             "vjp: shapes");
     std::lock_guard lock(impl_->mutex);
     impl_->keep_decoder_weights();
     MatrixRf out(z.rows(), latent_dim());
@@ -418,14 +462,16 @@ MatrixRf Vae::vjp(const MatrixRf& z, const MatrixRf& u) const {
         load_rows(acts[0], z, begin, n, impl_->latent_shape());
         Impl::forward(impl_->decoder, impl_->decoder.size(), acts, Pass{});
         load_rows(du, u, begin, n, impl_->input_shape());
-        Impl::backward(impl_->decoder, impl_->decoder.size(), acts, impl_->inference_grads, du, &dz, false);
+        Impl::backward(impl_->decoder, impl_->decoder.size(), acts, impl_->inference_grads, du, &dz,
+                       false);
         out.middleRows(begin, n) = dz.matrix();
     }
     return out;
 }
 
 MatrixRf Vae::jvp(const MatrixRf& z, const MatrixRf& v) const {
-    LM_CHECK(z.cols() == latent_dim() && v.rows() == z.rows() && v.cols() == latent_dim(), "jvp: shapes");
+    LM_CHECK(z.cols() == latent_dim() && v.rows() == z.rows() && v.cols() == latent_dim(),
+             "jvp: shapes");
     std::lock_guard lock(impl_->mutex);
     impl_->keep_decoder_weights();
     MatrixRf out(z.rows(), output_dim());
@@ -461,10 +507,12 @@ namespace {
 struct VaeForwardCache : LatentDecoder::ForwardCache {
     std::uint64_t owner = 0;            // Vae::Impl::id of the model that made it
     std::uint64_t weights_version = 0;  // of every filled slot: one model, one set of weights
-    std::vector<std::size_t> mask_offset;  // per decoder layer: its ReLU mask's offset in a slot, or npos
-    std::vector<std::size_t> mask_source;  // per decoder layer: the activation its mask is read from
-    std::size_t mask_bytes = 0;            // per slot
-    std::vector<bool> blocked;             // per activation: channel-blocked (fixed per model)
+    std::vector<std::size_t>
+        mask_offset;  // per decoder layer: its ReLU mask's offset in a slot, or npos
+    std::vector<std::size_t>
+        mask_source;             // per decoder layer: the activation its mask is read from
+    std::size_t mask_bytes = 0;  // per slot
+    std::vector<bool> blocked;   // per activation: channel-blocked (fixed per model)
     // slots x mask_bytes: 1 where the ReLU output is > 0. Left unset until kept: zero-filling
     // every slot up front faults in pages a plan may never use.
     std::vector<std::uint8_t, nn::AlignedAllocator<std::uint8_t>> masks;
@@ -490,8 +538,13 @@ AffineHead affine_head(const Vae::Impl& impl) {
     const auto first = layers[0]->parameters(), second = last.parameters();
     const float* w2t = dynamic_cast<const nn::Dense&>(last).inference_weights();
     LM_CHECK(w2t, "affine_head: the inference weights are not kept");
-    return {first[0]->value.ptr(),        first[1]->value.ptr(), w2t, second[1]->value.ptr(),
-            layers[0]->input_shape().size(), layers[0]->output_shape().size(), last.output_shape().size()};
+    return {first[0]->value.ptr(),
+            first[1]->value.ptr(),
+            w2t,
+            second[1]->value.ptr(),
+            layers[0]->input_shape().size(),
+            layers[0]->output_shape().size(),
+            last.output_shape().size()};
 }
 
 // Empties every slot and the table when the weights changed since the cache was last filled.
@@ -539,7 +592,9 @@ MatrixRf decode_chunks(Vae::Impl& impl, const MatrixRf& z, AffinePieces* pieces)
 
 }  // namespace
 
-int Vae::max_kept_rows() const { return k_chunk; }
+int Vae::max_kept_rows() const {
+    return k_chunk;
+}
 
 std::unique_ptr<LatentDecoder::ForwardCache> Vae::make_forward_cache(int slots) const {
     LM_CHECK(slots >= 0, "make_forward_cache: negative slots");
@@ -564,7 +619,8 @@ std::unique_ptr<LatentDecoder::ForwardCache> Vae::make_forward_cache(int slots) 
 
 MatrixRf Vae::decode_cached(ForwardCache* base, const MatrixRf& z) const {
     auto* cache = dynamic_cast<VaeForwardCache*>(base);
-    LM_CHECK(!base || (cache && cache->owner == impl_->id), "decode_cached: cache of another decoder");
+    LM_CHECK(!base || (cache && cache->owner == impl_->id),
+             "decode_cached: cache of another decoder");
     if (!cache || !cache->pieces) return decode(z);
     LM_CHECK(z.cols() == latent_dim(), "decode_cached: z.cols() != latent");
     std::lock_guard lock(impl_->mutex);
@@ -584,7 +640,8 @@ bool Vae::keep_decoded(ForwardCache& base, int row, int slot) const {
     refresh(*cache, impl_->weights_version);  // slots kept under older weights are stale
     const std::vector<Tensor>& acts = impl_->inference_acts;
     cache->blocked.resize(impl_->decoder.size() + 1);
-    for (std::size_t i = 0; i < cache->blocked.size(); ++i) cache->blocked[i] = acts[i].channel_blocks;
+    for (std::size_t i = 0; i < cache->blocked.size(); ++i)
+        cache->blocked[i] = acts[i].channel_blocks;
     std::uint8_t* mask = cache->masks.data() + static_cast<std::size_t>(slot) * cache->mask_bytes;
     // Two halves of every ReLU's output, one per core: a kept row's masks are written for every
     // VJP a gd-length plan makes.
@@ -613,7 +670,8 @@ MatrixRf Vae::vjp_kept(const ForwardCache* base, const std::vector<int>& slots, 
              "vjp_kept: shapes");
     const auto* cache = dynamic_cast<const VaeForwardCache*>(base);
     LM_CHECK(!base || (cache && cache->owner == impl_->id), "vjp_kept: cache of another decoder");
-    for (const int slot : slots) LM_CHECK(slot >= -1 && (!cache || slot < cache->slots()), "vjp_kept: slot out of range");
+    for (const int slot : slots)
+        LM_CHECK(slot >= -1 && (!cache || slot < cache->slots()), "vjp_kept: slot out of range");
     std::unique_lock lock(impl_->mutex);
     bool kept = cache && cache->weights_version == impl_->weights_version;
     for (Eigen::Index r = 0; kept && r < z.rows(); ++r)
@@ -643,7 +701,8 @@ MatrixRf Vae::vjp_kept(const ForwardCache* base, const std::vector<int>& slots, 
         // Each ReLU passes the gradient where its kept mask is set.
         auto kept_relu = [&](std::size_t i, const Tensor& dy, Tensor& dx) {
             if (cache->mask_offset[i] == k_no_mask) return false;
-            LM_CHECK(dy.channel_blocks == acts[i + 1].channel_blocks, "vjp_kept: ReLU gradient layout");
+            LM_CHECK(dy.channel_blocks == acts[i + 1].channel_blocks,
+                     "vjp_kept: ReLU gradient layout");
             dx.resize(n, layers[i]->input_shape());
             dx.channel_blocks = dy.channel_blocks;
             const std::size_t size = static_cast<std::size_t>(layers[i]->output_shape().size());
@@ -669,21 +728,23 @@ MatrixRf Vae::vjp_kept(const ForwardCache* base, const std::vector<int>& slots, 
             // its own grew a batch size at a time, faulting its pages in again each time.
             const DecoderHead& head = impl_->head;
             Tensor& head_grad = impl_->inference_grads[head.fused_end];
-            Impl::backward(layers, head.fused_end, layers.size(), acts, impl_->inference_grads, impl_->inference_grad,
-                           &head_grad, false, kept_relu);
+            Impl::backward(layers, head.fused_end, layers.size(), acts, impl_->inference_grads,
+                           impl_->inference_grad, &head_grad, false, kept_relu);
             std::vector<const std::uint8_t*> active(n), output(n);
             for (int r = 0; r < n; ++r) {
-                const std::uint8_t* kept = cache->masks.data() + static_cast<std::size_t>(slot[r]) * cache->mask_bytes;
+                const std::uint8_t* kept =
+                    cache->masks.data() + static_cast<std::size_t>(slot[r]) * cache->mask_bytes;
                 active[r] = kept + cache->mask_offset[head.hidden_relu];
                 output[r] = kept + cache->mask_offset[head.affine_end];
             }
             dz.resize(n, impl_->latent_shape());
-            if (!cache->pieces->backward(affine_head(*impl_), n, active.data(), head_grad.ptr(), dz.ptr(), output.data()))
-                Impl::backward(layers, 0, head.fused_end, acts, impl_->inference_grads, head_grad, &dz, false,
-                               kept_relu);
+            if (!cache->pieces->backward(affine_head(*impl_), n, active.data(), head_grad.ptr(),
+                                         dz.ptr(), output.data()))
+                Impl::backward(layers, 0, head.fused_end, acts, impl_->inference_grads, head_grad,
+                               &dz, false, kept_relu);
         } else {
-            Impl::backward(layers, layers.size(), acts, impl_->inference_grads, impl_->inference_grad, &dz, false,
-                           kept_relu);
+            Impl::backward(layers, layers.size(), acts, impl_->inference_grads,
+                           impl_->inference_grad, &dz, false, kept_relu);
         }
         out.middleRows(begin, n) = dz.matrix();
     }

@@ -19,25 +19,27 @@ namespace lm {
 
 struct VaeConfig {
     int width = 60, height = 60, channels = 3;
-    int filters = 32;   // convolution channels
-    int hidden = 256;   // dense width
-    int latent = 4;     // latent dimension
+    int filters = 32;  // convolution channels
+    int hidden = 256;  // dense width
+    int latent = 4;    // latent dimension
     float dropout = 0.5f;
 };
 nlohmann::json to_json(const VaeConfig& config);
-VaeConfig vae_config_from_json(const nlohmann::json& j, const std::string& where);  // InputError naming field
+VaeConfig vae_config_from_json(const nlohmann::json& j,
+                               const std::string& where);  // InputError naming field
 
 // One row of the architecture figure, read off the model object.
 struct LayerSummary {
-    std::string part;                 // "encoder" or "decoder"
-    std::string name;                 // e.g. "conv2d_2"
-    std::string description;          // the layer's one-line description, e.g. "Conv2D 3→32 k2 s2 same, ReLU"
-    std::vector<int> output_shape;    // per image, e.g. {32, 30, 30} or {256}
+    std::string part;  // "encoder" or "decoder"
+    std::string name;  // e.g. "conv2d_2"
+    std::string
+        description;  // the layer's one-line description, e.g. "Conv2D 3→32 k2 s2 same, ReLU"
+    std::vector<int> output_shape;  // per image, e.g. {32, 30, 30} or {256}
     std::int64_t parameters = 0;
 };
 
 class Vae : public LatentDecoder, public ImageFeatures {
-public:
+  public:
     Vae(const VaeConfig& config, std::uint64_t seed);  // Glorot-uniform weights, zero biases
     // Every weight zero: for readers that then fill each parameter (checkpoints), without
     // drawing 14.8 M random numbers first.
@@ -57,9 +59,9 @@ public:
     // The encoder's last convolution (after its ReLU), averaged over a 5 x 5 grid of cells
     // and scaled to unit length: batch x (filters * 25). Dropout off, as at inference.
     MatrixRf features(const MatrixRf& x) const override;
-    MatrixRf decode(const MatrixRf& z) const override;                     // batch x (C*H*W)
-    MatrixRf vjp(const MatrixRf& z, const MatrixRf& u) const override;     // rows J(z_i)^T u_i
-    MatrixRf jvp(const MatrixRf& z, const MatrixRf& v) const override;     // rows J(z_i) v_i
+    MatrixRf decode(const MatrixRf& z) const override;                  // batch x (C*H*W)
+    MatrixRf vjp(const MatrixRf& z, const MatrixRf& u) const override;  // rows J(z_i)^T u_i
+    MatrixRf jvp(const MatrixRf& z, const MatrixRf& v) const override;  // rows J(z_i) v_i
     // Forward-pass reuse (LatentDecoder): a slot keeps the point, the ReLU masks and the image,
     // about 0.25 MB in the thesis VAE. The rows of a decode's last 64-row chunk can be kept.
     int max_kept_rows() const override;  // 64
@@ -76,7 +78,7 @@ public:
     // weights, so take it anew for every change of weights that follows an inference call.
     Impl& impl();
 
-private:
+  private:
     explicit Vae(std::unique_ptr<Impl> impl);
     std::unique_ptr<Impl> impl_;
 };

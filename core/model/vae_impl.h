@@ -76,8 +76,8 @@ struct Vae::Impl {
         forward(layers, 0, end, acts, pass);
     }
     // Layers [begin, end) only: acts[begin] must hold their input.
-    static void forward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::size_t begin, std::size_t end,
-                        std::vector<nn::Tensor>& acts, const nn::Pass& pass);
+    static void forward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::size_t begin,
+                        std::size_t end, std::vector<nn::Tensor>& acts, const nn::Pass& pass);
     // Backward through layers[0..end) from dy (gradient w.r.t. acts[end]); writes dx when
     // non-null (gradient w.r.t. acts[0]). grads: caller-owned, one buffer per layer boundary,
     // kept across calls like acts (reallocating them cost page faults every step).
@@ -85,18 +85,21 @@ struct Vae::Impl {
     // returns true when it wrote dx itself (Vae::vjp_kept: ReLUs from kept masks).
     using BackwardReplacement = std::function<bool(std::size_t, const nn::Tensor&, nn::Tensor&)>;
     static void backward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::size_t end,
-                         std::vector<nn::Tensor>& acts, std::vector<nn::Tensor>& grads, const nn::Tensor& dy,
-                         nn::Tensor* dx, bool param_grads, const BackwardReplacement& replace = {}) {
+                         std::vector<nn::Tensor>& acts, std::vector<nn::Tensor>& grads,
+                         const nn::Tensor& dy, nn::Tensor* dx, bool param_grads,
+                         const BackwardReplacement& replace = {}) {
         backward(layers, 0, end, acts, grads, dy, dx, param_grads, replace);
     }
     // Layers [begin, end) only: dx is then the gradient w.r.t. acts[begin]; dx may be
     // &grads[begin], which then holds it without a copy.
-    static void backward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::size_t begin, std::size_t end,
-                         std::vector<nn::Tensor>& acts, std::vector<nn::Tensor>& grads, const nn::Tensor& dy,
-                         nn::Tensor* dx, bool param_grads, const BackwardReplacement& replace = {});
+    static void backward(std::vector<std::unique_ptr<nn::Layer>>& layers, std::size_t begin,
+                         std::size_t end, std::vector<nn::Tensor>& acts,
+                         std::vector<nn::Tensor>& grads, const nn::Tensor& dy, nn::Tensor* dx,
+                         bool param_grads, const BackwardReplacement& replace = {});
 
     // Encoder pass: acts (trunk) plus mu and logvar.
-    void encode_pass(std::vector<nn::Tensor>& acts, nn::Tensor& mu, nn::Tensor& logvar, const nn::Pass& pass);
+    void encode_pass(std::vector<nn::Tensor>& acts, nn::Tensor& mu, nn::Tensor& logvar,
+                     const nn::Pass& pass);
 };
 
 // Per-layer wall time of forward and backward passes, filled while set (benchmarks only).

@@ -23,13 +23,15 @@ MatrixRf straight_path(const RowVectorRf& from, const RowVectorRf& to, int point
 
 double polyline_length(const MatrixRf& rows) {
     double total = 0;
-    for (Eigen::Index i = 0; i + 1 < rows.rows(); ++i) total += (rows.row(i + 1) - rows.row(i)).norm();
+    for (Eigen::Index i = 0; i + 1 < rows.rows(); ++i)
+        total += (rows.row(i + 1) - rows.row(i)).norm();
     return total;
 }
 
 double polyline_energy(const MatrixRf& rows) {
     double total = 0;
-    for (Eigen::Index i = 0; i + 1 < rows.rows(); ++i) total += (rows.row(i + 1) - rows.row(i)).squaredNorm();
+    for (Eigen::Index i = 0; i + 1 < rows.rows(); ++i)
+        total += (rows.row(i + 1) - rows.row(i)).squaredNorm();
     return total;
 }
 
@@ -38,7 +40,8 @@ double decoded_length(const LatentDecoder& decoder, const MatrixRf& path) {
 }
 
 MatrixRf squared_distances(const MatrixRf& a, const MatrixRf& b, const Eigen::VectorXf& b_norms) {
-    LM_CHECK(a.cols() == b.cols() && b_norms.size() == b.rows(), "squared_distances: shape mismatch");
+    LM_CHECK(a.cols() == b.cols() && b_norms.size() == b.rows(),
+             "squared_distances: shape mismatch");
     MatrixRf d = -2.0f * (a * b.transpose());
     const Eigen::VectorXf a_norms = a.rowwise().squaredNorm();
     d.colwise() += a_norms;
@@ -46,7 +49,8 @@ MatrixRf squared_distances(const MatrixRf& a, const MatrixRf& b, const Eigen::Ve
     return d.cwiseMax(0.0f);
 }
 
-std::vector<int> nearest_rows(const MatrixRf& a, const MatrixRf& b, const Eigen::VectorXf& b_norms) {
+std::vector<int> nearest_rows(const MatrixRf& a, const MatrixRf& b,
+                              const Eigen::VectorXf& b_norms) {
     LM_CHECK(a.cols() == b.cols() && b_norms.size() == b.rows(), "nearest_rows: shape mismatch");
     const Eigen::Index n = a.rows(), m = b.rows(), d = a.cols();
     std::vector<int> out(n, 0);

@@ -11,7 +11,8 @@ namespace lm {
 
 using RowVectorRf = Eigen::Matrix<float, 1, Eigen::Dynamic>;
 
-// requires: points >= 2, from/to of equal size. ensures: points x dim, rows evenly spaced on the line.
+// requires: points >= 2, from/to of equal size. ensures: points x dim, rows evenly spaced on the
+// line.
 MatrixRf straight_path(const RowVectorRf& from, const RowVectorRf& to, int points);
 
 // Sum of ‖row(n+1) − row(n)‖ (or squared) of an already decoded (or any) sequence of rows.
@@ -22,7 +23,8 @@ double polyline_energy(const MatrixRf& rows);
 double decoded_length(const LatentDecoder& decoder, const MatrixRf& path);
 
 // Squared Euclidean distances between every row of a and every row of b, as one matrix
-// product (‖a‖² − 2a·b + ‖b‖², clamped at 0). b_norms may be precomputed (b.rowwise().squaredNorm()).
+// product (‖a‖² − 2a·b + ‖b‖², clamped at 0). b_norms may be precomputed
+// (b.rowwise().squaredNorm()).
 MatrixRf squared_distances(const MatrixRf& a, const MatrixRf& b, const Eigen::VectorXf& b_norms);
 
 // For every row of a, the row of b nearest in squared Euclidean distance (lowest row on ties):

@@ -15,7 +15,8 @@
 
 namespace lm {
 
-std::vector<int> pose_graph_path(const std::vector<Pose>& poses, int from, int to, const PoseGraphOptions& options) {
+std::vector<int> pose_graph_path(const std::vector<Pose>& poses, int from, int to,
+                                 const PoseGraphOptions& options) {
     const int n = static_cast<int>(poses.size());
     LM_CHECK(from >= 0 && to >= 0 && from < n && to < n, "pose_graph_path: frame out of range");
     // Edges found on the fly: O(n²) pair tests per query, cheap for thousands of frames.
@@ -31,12 +32,14 @@ std::vector<int> pose_graph_path(const std::vector<Pose>& poses, int from, int t
     });
     if (path.nodes.empty())
         throw_input_error("frames " + std::to_string(from + 1) + " and " + std::to_string(to + 1),
-                          "no followable path joins them in the pose graph (steps of at most 0.5 m and 30 degrees)");
+                          "no followable path joins them in the pose graph (steps of at most 0.5 m "
+                          "and 30 degrees)");
     return path.nodes;
 }
 
 bool within_limits(const Pose& a, const Pose& b, const PoseGraphOptions& options) {
-    return pose_distance_m(a, b) <= options.max_step_m && pose_heading_change_deg(a, b) <= options.max_heading_deg;
+    return pose_distance_m(a, b) <= options.max_step_m &&
+           pose_heading_change_deg(a, b) <= options.max_heading_deg;
 }
 
 std::optional<double> shortest_walk_m(const std::vector<Pose>& poses, int from, int to,
@@ -50,14 +53,17 @@ std::optional<double> shortest_walk_m(const std::vector<Pose>& poses, int from, 
         return std::nullopt;  // no followable walk joins them
     }
     double metres = 0;
-    for (size_t i = 0; i + 1 < path.size(); ++i) metres += pose_distance_m(poses[path[i]], poses[path[i + 1]]);
+    for (size_t i = 0; i + 1 < path.size(); ++i)
+        metres += pose_distance_m(poses[path[i]], poses[path[i + 1]]);
     return metres;
 }
 
 double tour_walk_m(const std::vector<Pose>& poses, int from, int to) {
-    LM_CHECK(from >= 0 && to >= 0 && from < int(poses.size()) && to < int(poses.size()), "tour_walk_m: frame out of range");
+    LM_CHECK(from >= 0 && to >= 0 && from < int(poses.size()) && to < int(poses.size()),
+             "tour_walk_m: frame out of range");
     double metres = 0;
-    for (int r = std::min(from, to); r < std::max(from, to); ++r) metres += pose_distance_m(poses[r], poses[r + 1]);
+    for (int r = std::min(from, to); r < std::max(from, to); ++r)
+        metres += pose_distance_m(poses[r], poses[r + 1]);
     return metres;
 }
 
@@ -67,8 +73,9 @@ double spl(bool success, double shortest_m, double walked_m) {
     return longest > 0 ? shortest_m / longest : 1.0;
 }
 
-std::optional<double> shortcut_precision(const std::vector<std::pair<int, int>>& edges, const std::vector<Pose>& poses,
-                                         int& shortcuts, const PoseGraphOptions& options) {
+std::optional<double> shortcut_precision(const std::vector<std::pair<int, int>>& edges,
+                                         const std::vector<Pose>& poses, int& shortcuts,
+                                         const PoseGraphOptions& options) {
     shortcuts = 0;
     int good = 0;
     for (const auto& [a, b] : edges) {
@@ -80,7 +87,8 @@ std::optional<double> shortcut_precision(const std::vector<std::pair<int, int>>&
     return static_cast<double>(good) / shortcuts;
 }
 
-std::vector<int> resample_frames(const std::vector<int>& frames, const std::vector<double>& segment_lengths, int points) {
+std::vector<int> resample_frames(const std::vector<int>& frames,
+                                 const std::vector<double>& segment_lengths, int points) {
     LM_CHECK(!frames.empty(), "resample_frames: empty route");
     const int top = *std::max_element(frames.begin(), frames.end()) + 1;
     std::vector<int> rows;
@@ -88,11 +96,12 @@ std::vector<int> resample_frames(const std::vector<int>& frames, const std::vect
     return rows;
 }
 
-std::vector<int> ideal_route_from_poses(const std::vector<Pose>& poses, int from, int to, int points,
-                                        const PoseGraphOptions& options) {
+std::vector<int> ideal_route_from_poses(const std::vector<Pose>& poses, int from, int to,
+                                        int points, const PoseGraphOptions& options) {
     const std::vector<int> path = pose_graph_path(poses, from, to, options);
     std::vector<double> lengths;
-    for (size_t i = 0; i + 1 < path.size(); ++i) lengths.push_back(pose_distance_m(poses[path[i]], poses[path[i + 1]]));
+    for (size_t i = 0; i + 1 < path.size(); ++i)
+        lengths.push_back(pose_distance_m(poses[path[i]], poses[path[i + 1]]));
     return resample_frames(path, lengths, points);
 }
 
@@ -115,29 +124,38 @@ namespace {
 
 // The route at the ideal's density: a route of more frames than the ideal route has distinct
 // frames is resampled to that many points by arc length (metres with poses, frames without).
-std::vector<int> route_at_ideal_sampling(const std::vector<int>& route, size_t points, const std::vector<Pose>& poses) {
+std::vector<int> route_at_ideal_sampling(const std::vector<int>& route, size_t points,
+                                         const std::vector<Pose>& poses) {
     if (route.size() <= points || points < 2) return route;
     std::vector<double> lengths;
     for (size_t i = 0; i + 1 < route.size(); ++i)
-        lengths.push_back(poses.empty() ? 1.0 : pose_distance_m(poses.at(route[i]), poses.at(route[i + 1])) + 1e-9);
+        lengths.push_back(poses.empty()
+                              ? 1.0
+                              : pose_distance_m(poses.at(route[i]), poses.at(route[i + 1])) + 1e-9);
     return resample_frames(route, lengths, static_cast<int>(points));
 }
 
-int distinct_count(const std::vector<int>& rows) { return static_cast<int>(std::set<int>(rows.begin(), rows.end()).size()); }
+int distinct_count(const std::vector<int>& rows) {
+    return static_cast<int>(std::set<int>(rows.begin(), rows.end()).size());
+}
 
 }  // namespace
 
-RouteMetrics route_metrics(const std::vector<int>& route, const std::vector<int>& ideal, const std::vector<Pose>& poses,
-                           const PoseGraphOptions& options, std::optional<double> shortest_m) {
+RouteMetrics route_metrics(const std::vector<int>& route, const std::vector<int>& ideal,
+                           const std::vector<Pose>& poses, const PoseGraphOptions& options,
+                           std::optional<double> shortest_m) {
     RouteMetrics m;
     m.distinct_frames = distinct_count(route);
     m.distinct_ideal = distinct_count(ideal);
-    m.distinct_sampled = distinct_count(route_at_ideal_sampling(route, size_t(m.distinct_ideal), poses));
-    m.distinct_ratio = m.distinct_ideal > 0 ? static_cast<double>(m.distinct_sampled) / m.distinct_ideal : 0.0;
+    m.distinct_sampled =
+        distinct_count(route_at_ideal_sampling(route, size_t(m.distinct_ideal), poses));
+    m.distinct_ratio =
+        m.distinct_ideal > 0 ? static_cast<double>(m.distinct_sampled) / m.distinct_ideal : 0.0;
     if (poses.empty()) return m;
     for (int r : route) {
         const std::string& room = poses.at(r).room;
-        if (!room.empty() && std::find(m.rooms.begin(), m.rooms.end(), room) == m.rooms.end()) m.rooms.push_back(room);
+        if (!room.empty() && std::find(m.rooms.begin(), m.rooms.end(), room) == m.rooms.end())
+            m.rooms.push_back(room);
     }
     double length = 0, ideal_length = 0, max_step = 0, max_heading = 0;
     for (size_t i = 0; i + 1 < route.size(); ++i) {
@@ -149,14 +167,17 @@ RouteMetrics route_metrics(const std::vector<int>& route, const std::vector<int>
         max_step = std::max(max_step, s);
         max_heading = std::max(max_heading, h);
     }
-    for (size_t i = 0; i + 1 < ideal.size(); ++i) ideal_length += pose_distance_m(poses.at(ideal[i]), poses.at(ideal[i + 1]));
+    for (size_t i = 0; i + 1 < ideal.size(); ++i)
+        ideal_length += pose_distance_m(poses.at(ideal[i]), poses.at(ideal[i + 1]));
     m.max_step_m = max_step;
     m.max_heading_deg = max_heading;
     m.followable = max_step <= options.max_step_m && max_heading <= options.max_heading_deg;
     m.length_m = length;
     m.ideal_length_m = ideal_length;
-    if (ideal_length > 0) m.length_ratio = length / ideal_length;
-    else if (length == 0) m.length_ratio = 1.0;
+    if (ideal_length > 0)
+        m.length_ratio = length / ideal_length;
+    else if (length == 0)
+        m.length_ratio = 1.0;
     if (shortest_m) {
         m.shortest_m = *shortest_m;
         m.spl = spl(*m.followable, *shortest_m, length);
@@ -165,7 +186,9 @@ RouteMetrics route_metrics(const std::vector<int>& route, const std::vector<int>
 }
 
 nlohmann::json to_json(const RouteMetrics& m) {
-    auto opt = [](const auto& value) { return value ? nlohmann::json(*value) : nlohmann::json(nullptr); };
+    auto opt = [](const auto& value) {
+        return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
+    };
     nlohmann::json j;
     j["distinct_frames"] = m.distinct_frames;
     j["distinct_ideal"] = m.distinct_ideal;
@@ -186,29 +209,34 @@ nlohmann::json to_json(const RouteMetrics& m) {
     return j;
 }
 
-nlohmann::json distance_differences(const MatrixRf& frames, const MatrixRf& latents, const std::vector<int>& ideal,
-                                    std::uint64_t seed) {
+nlohmann::json distance_differences(const MatrixRf& frames, const MatrixRf& latents,
+                                    const std::vector<int>& ideal, std::uint64_t seed) {
     std::mt19937_64 random(seed);
     std::uniform_int_distribution<int> pick(0, static_cast<int>(frames.rows()) - 1);
     std::vector<double> image, latent;
     for (size_t i = 0; i + 1 < ideal.size(); ++i) {
         const int a = ideal[i], b = ideal[i + 1], r = pick(random);
-        image.push_back((frames.row(a) - frames.row(b)).norm() - (frames.row(a) - frames.row(r)).norm());
-        latent.push_back((latents.row(a) - latents.row(b)).norm() - (latents.row(a) - latents.row(r)).norm());
+        image.push_back((frames.row(a) - frames.row(b)).norm() -
+                        (frames.row(a) - frames.row(r)).norm());
+        latent.push_back((latents.row(a) - latents.row(b)).norm() -
+                         (latents.row(a) - latents.row(r)).norm());
     }
     return {{"image", image}, {"latent", latent}};
 }
 
-nlohmann::json neighbour_distances(const MatrixRf& frames, const std::vector<int>& route, const MatrixRf& path,
-                                   const std::vector<int>& ideal, const MatrixRf& ideal_path) {
+nlohmann::json neighbour_distances(const MatrixRf& frames, const std::vector<int>& route,
+                                   const MatrixRf& path, const std::vector<int>& ideal,
+                                   const MatrixRf& ideal_path) {
     auto frame_steps = [&](const std::vector<int>& rows) {
         std::vector<double> out;
-        for (size_t i = 0; i + 1 < rows.size(); ++i) out.push_back((frames.row(rows[i + 1]) - frames.row(rows[i])).norm());
+        for (size_t i = 0; i + 1 < rows.size(); ++i)
+            out.push_back((frames.row(rows[i + 1]) - frames.row(rows[i])).norm());
         return out;
     };
     auto latent_steps = [](const MatrixRf& z) {
         std::vector<double> out;
-        for (Eigen::Index i = 0; i + 1 < z.rows(); ++i) out.push_back((z.row(i + 1) - z.row(i)).norm());
+        for (Eigen::Index i = 0; i + 1 < z.rows(); ++i)
+            out.push_back((z.row(i + 1) - z.row(i)).norm());
         return out;
     };
     return {{"route_image", frame_steps(route)},

@@ -57,12 +57,13 @@ void finish_cache(const std::filesystem::path& file, std::string& out) {
 
 // The payload's offset in `in`, or nothing when the file is missing, damaged, or made for
 // another key (the caller then rebuilds).
-std::optional<size_t> open_cache(const std::filesystem::path& file, const char (&magic)[8], const std::string& key,
-                                 std::string& in) {
+std::optional<size_t> open_cache(const std::filesystem::path& file, const char (&magic)[8],
+                                 const std::string& key, std::string& in) {
     std::error_code ec;
     if (!std::filesystem::exists(file, ec)) return std::nullopt;
     in = read_file(file);
-    if (in.size() < sizeof(magic) + 4 || std::memcmp(in.data(), magic, sizeof(magic)) != 0) return std::nullopt;
+    if (in.size() < sizeof(magic) + 4 || std::memcmp(in.data(), magic, sizeof(magic)) != 0)
+        return std::nullopt;
     std::uint32_t stored_crc = 0;
     std::memcpy(&stored_crc, in.data() + in.size() - 4, 4);
     if (crc32_of(std::string_view(in.data(), in.size() - 4)) != stored_crc) return std::nullopt;
@@ -83,7 +84,9 @@ void put_matrix(std::string& out, const MatrixRf& m) {
 
 bool take_matrix(const std::string& in, size_t& at, MatrixRf& m) {
     std::int32_t rows = 0, cols = 0;
-    if (!take(in, at, rows) || !take(in, at, cols) || rows < 0 || cols < 0 || (cols == 0 && rows > 0)) return false;
+    if (!take(in, at, rows) || !take(in, at, cols) || rows < 0 || cols < 0 ||
+        (cols == 0 && rows > 0))
+        return false;
     const size_t left = (in.size() - at) / sizeof(float);  // bounds rows x cols without overflow
     if (cols > 0 && static_cast<size_t>(rows) > left / static_cast<size_t>(cols)) return false;
     const size_t bytes = static_cast<size_t>(rows) * static_cast<size_t>(cols) * sizeof(float);
@@ -106,7 +109,8 @@ LatentGraph graph_from_edges(MatrixRf nodes, const std::vector<Edge>& edges) {
     graph.adjacency.resize(nodes.rows());
     graph.nodes = std::move(nodes);
     for (const Edge& e : edges) {
-        LM_CHECK(e.a >= 0 && e.b >= 0 && e.a < graph.node_count() && e.b < graph.node_count(), "edge out of range");
+        LM_CHECK(e.a >= 0 && e.b >= 0 && e.a < graph.node_count() && e.b < graph.node_count(),
+                 "edge out of range");
         if (e.a == e.b) continue;
         graph.adjacency[e.a].push_back({e.b, e.weight});
         graph.adjacency[e.b].push_back({e.a, e.weight});
@@ -133,7 +137,8 @@ std::set<std::pair<int, int>> nearest_neighbour_pairs(const MatrixRf& latents, i
                 return d(r, a) < d(r, b) || (d(r, a) == d(r, b) && a < b);
             };
             std::partial_sort(order.begin(), order.begin() + k, order.end(), closer);
-            for (int j = 0; j < k; ++j) pairs.insert({std::min(self, order[j]), std::max(self, order[j])});
+            for (int j = 0; j < k; ++j)
+                pairs.insert({std::min(self, order[j]), std::max(self, order[j])});
         }
     }
     return pairs;
@@ -141,15 +146,18 @@ std::set<std::pair<int, int>> nearest_neighbour_pairs(const MatrixRf& latents, i
 
 }  // namespace
 
-LatentGraph build_latent_graph(const LatentDecoder& decoder, const MatrixRf& latents, const GraphOptions& options,
-                               const MatrixRf* features) {
+LatentGraph build_latent_graph(const LatentDecoder& decoder, const MatrixRf& latents,
+                               const GraphOptions& options, const MatrixRf* features) {
     const int n = static_cast<int>(latents.rows());
-    LM_CHECK(n >= 2 && (options.k >= 1 || (options.k == 0 && options.tour_edges)) && options.samples >= 0,
+    LM_CHECK(n >= 2 && (options.k >= 1 || (options.k == 0 && options.tour_edges)) &&
+                 options.samples >= 0,
              "build_latent_graph: bad arguments");
-    LM_CHECK(!options.verified || (features && features->rows() == n), "build_latent_graph: features per frame");
+    LM_CHECK(!options.verified || (features && features->rows() == n),
+             "build_latent_graph: features per frame");
     std::set<std::pair<int, int>> pairs;
     if (options.verified) {
-        for (const auto& pair : verified_shortcuts(*features, latents, options.shortcuts)) pairs.insert(pair);
+        for (const auto& pair : verified_shortcuts(*features, latents, options.shortcuts))
+            pairs.insert(pair);
     } else {
         pairs = nearest_neighbour_pairs(latents, std::min(options.k, n - 1));
     }
@@ -169,7 +177,8 @@ LatentGraph build_latent_graph(const LatentDecoder& decoder, const MatrixRf& lat
             }
             const MatrixRf tangent = decoder.jvp(mid, delta);
             for (size_t r = 0; r < rows; ++r)
-                edges[start + r] = {list[start + r].first, list[start + r].second, tangent.row(r).norm()};
+                edges[start + r] = {list[start + r].first, list[start + r].second,
+                                    tangent.row(r).norm()};
         }
     } else {
         const MatrixRf images = decode_chunked(decoder, latents);
@@ -196,7 +205,8 @@ LatentGraph build_latent_graph(const LatentDecoder& decoder, const MatrixRf& lat
                     length = (images.row(b) - images.row(a)).norm();
                 } else {
                     length += (inner.row(r * s) - images.row(a)).norm();
-                    for (int j = 0; j + 1 < s; ++j) length += (inner.row(r * s + j + 1) - inner.row(r * s + j)).norm();
+                    for (int j = 0; j + 1 < s; ++j)
+                        length += (inner.row(r * s + j + 1) - inner.row(r * s + j)).norm();
                     length += (images.row(b) - inner.row(r * s + s - 1)).norm();
                 }
                 edges[start + r] = {a, b, static_cast<float>(length)};
@@ -240,7 +250,8 @@ std::vector<int> connected_components(const LatentGraph& graph) {
     return component;
 }
 
-void save_graph(const std::filesystem::path& file, const LatentGraph& graph, const std::string& key) {
+void save_graph(const std::filesystem::path& file, const LatentGraph& graph,
+                const std::string& key) {
     std::string out = begin_cache(k_graph_magic, key);
     put_matrix(out, graph.nodes);
     for (const auto& list : graph.adjacency) {
@@ -265,12 +276,14 @@ std::optional<LatentGraph> load_graph(const std::filesystem::path& file, const s
     for (auto& list : graph.adjacency) {
         std::int32_t degree = 0;
         constexpr size_t edge_bytes = sizeof(std::int32_t) + sizeof(float);
-        if (!take(in, at, degree) || degree < 0 || static_cast<size_t>(degree) > (in.size() - at) / edge_bytes)
+        if (!take(in, at, degree) || degree < 0 ||
+            static_cast<size_t>(degree) > (in.size() - at) / edge_bytes)
             return std::nullopt;
         list.resize(degree);
         for (auto& [v, w] : list) {
             std::int32_t index = 0;
-            if (!take(in, at, index) || !take(in, at, w) || index < 0 || index >= rows) return std::nullopt;
+            if (!take(in, at, index) || !take(in, at, w) || index < 0 || index >= rows)
+                return std::nullopt;
             v = index;
         }
     }
@@ -278,7 +291,8 @@ std::optional<LatentGraph> load_graph(const std::filesystem::path& file, const s
     return graph;
 }
 
-void save_latents(const std::filesystem::path& file, const MatrixRf& latents, const std::string& key) {
+void save_latents(const std::filesystem::path& file, const MatrixRf& latents,
+                  const std::string& key) {
     std::string out = begin_cache(k_latents_magic, key);
     put_matrix(out, latents);
     finish_cache(file, out);
@@ -295,19 +309,23 @@ std::optional<MatrixRf> load_latents(const std::filesystem::path& file, const st
 }
 
 std::string graph_cache_name(const GraphOptions& options) {
-    std::string name = options.verified ? "graph-verified-w" + std::to_string(options.shortcuts.window)
-                                        : "graph-k" + std::to_string(options.k);
-    if (options.jvp) name += "-jvp";
-    else if (options.samples != 1) name += "-s" + std::to_string(options.samples);
+    std::string name = options.verified
+                           ? "graph-verified-w" + std::to_string(options.shortcuts.window)
+                           : "graph-k" + std::to_string(options.k);
+    if (options.jvp)
+        name += "-jvp";
+    else if (options.samples != 1)
+        name += "-s" + std::to_string(options.samples);
     if (options.tour_edges) name += "-tour";
     return name + ".bin";
 }
 
 std::string graph_cache_key(const GraphOptions& options, const std::string& model_and_data_hash) {
     // A verified graph has no k-NN edges: k is left out, so --k does not rebuild it.
-    std::string key = model_and_data_hash + "|k=" + std::to_string(options.verified ? -1 : options.k) +
-                      "|samples=" + std::to_string(options.samples) + "|jvp=" + std::to_string(options.jvp) +
-                      "|tour=" + std::to_string(options.tour_edges);
+    std::string key =
+        model_and_data_hash + "|k=" + std::to_string(options.verified ? -1 : options.k) +
+        "|samples=" + std::to_string(options.samples) + "|jvp=" + std::to_string(options.jvp) +
+        "|tour=" + std::to_string(options.tour_edges);
     if (options.verified) {
         const ShortcutOptions& s = options.shortcuts;
         key += "|verified w=" + std::to_string(s.window) + " m=" + std::to_string(s.neighbours) +

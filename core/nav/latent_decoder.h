@@ -17,7 +17,7 @@ namespace lm {
 using MatrixRf = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 class LatentDecoder {
-public:
+  public:
     virtual ~LatentDecoder() = default;
     virtual int latent_dim() const = 0;
     virtual int output_dim() const = 0;
@@ -38,7 +38,7 @@ public:
     // caller-owned cache of numbered slots. The defaults keep nothing and recompute; either
     // way the results are vjp's (up to the rounding of batched kernels).
     class ForwardCache {
-    public:
+      public:
         virtual ~ForwardCache() = default;
     };
     // Every row of a decode() call of at most this many rows can be kept; 0 when the decoder
@@ -68,8 +68,8 @@ public:
     // = vjp(z, u). requires: cache is null or from this decoder; slots.size() == z.rows(), each
     // a slot of the cache or -1. When every row's slot holds exactly z.row(i), with the weights
     // it was kept under, the forward pass is skipped.
-    virtual MatrixRf vjp_kept(const ForwardCache* cache, const std::vector<int>& slots, const MatrixRf& z,
-                              const MatrixRf& u) const {
+    virtual MatrixRf vjp_kept(const ForwardCache* cache, const std::vector<int>& slots,
+                              const MatrixRf& z, const MatrixRf& u) const {
         (void)cache, (void)slots;
         return vjp(z, u);
     }

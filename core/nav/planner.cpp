@@ -12,12 +12,13 @@ namespace {
 
 // A cache of one slot per point when the decoder can keep every row of a decode of `points`
 // rows (the most the descent planners decode at once); else null, and every VJP recomputes.
-std::unique_ptr<LatentDecoder::ForwardCache> forward_cache_for(const LatentDecoder& decoder, int points) {
+std::unique_ptr<LatentDecoder::ForwardCache> forward_cache_for(const LatentDecoder& decoder,
+                                                               int points) {
     return points <= decoder.max_kept_rows() ? decoder.make_forward_cache(points) : nullptr;
 }
 
 class StraightPlanner : public Planner {
-public:
+  public:
     explicit StraightPlanner(PlannerOptions options) : options_(options) {}
     std::string name() const override { return "straight"; }
     PlanResult plan(const LatentDecoder&, const PlanQuery& query) const override {
@@ -26,7 +27,7 @@ public:
         return result;
     }
 
-private:
+  private:
     PlannerOptions options_;
 };
 
@@ -49,7 +50,7 @@ private:
 // decode calls but three times the VJP calls, and was no faster in `latentmap bench plan`.
 // options.sequential runs the same updates one point per call (the reference for tests).
 class LengthPlanner : public Planner {
-public:
+  public:
     explicit LengthPlanner(PlannerOptions options) : options_(options) {}
     std::string name() const override { return "gd-length"; }
     PlanResult plan(const LatentDecoder& decoder, const PlanQuery& query) const override {
@@ -73,11 +74,13 @@ public:
         return result;
     }
 
-private:
-    bool should_stop(double before, double after) const { return before - after <= options_.tolerance * before; }
+  private:
+    bool should_stop(double before, double after) const {
+        return before - after <= options_.tolerance * before;
+    }
 
-    void sequential_sweeps(const LatentDecoder& decoder, LatentDecoder::ForwardCache* cache, MatrixRf& z, MatrixRf& x,
-                           PlanResult& result) const {
+    void sequential_sweeps(const LatentDecoder& decoder, LatentDecoder::ForwardCache* cache,
+                           MatrixRf& z, MatrixRf& x, PlanResult& result) const {
         const int n = static_cast<int>(z.rows());
         std::vector<StepMemory> memory(n, StepMemory{options_.step});
         for (int sweep = 0; sweep < options_.sweeps; ++sweep) {
@@ -89,8 +92,8 @@ private:
         }
     }
 
-    void wavefront_sweeps(const LatentDecoder& decoder, LatentDecoder::ForwardCache* cache, MatrixRf& z, MatrixRf& x,
-                          PlanResult& result) const {
+    void wavefront_sweeps(const LatentDecoder& decoder, LatentDecoder::ForwardCache* cache,
+                          MatrixRf& z, MatrixRf& x, PlanResult& result) const {
         const int n = static_cast<int>(z.rows());
         std::vector<StepMemory> memory(n, StepMemory{options_.step});
         // Per sweep in flight: every point's value after it, and the decoded segment lengths,
@@ -117,7 +120,8 @@ private:
                 segment[slot][j - 1] = (x.row(j) - x.row(j - 1)).norm();
                 if (j != n - 2) continue;
                 segment[slot][j] = (x.row(j + 1) - x.row(j)).norm();
-                double length = 0;  // summed in polyline_length's order, so both give the same number
+                double length =
+                    0;  // summed in polyline_length's order, so both give the same number
                 for (const double piece : segment[slot]) length += piece;
                 const double before = result.length_history.back();
                 result.length_history.push_back(length);
@@ -155,7 +159,8 @@ private:
     static constexpr double k_model_cap = 4.0;
 
     static void update_points(const LatentDecoder& decoder, LatentDecoder::ForwardCache* cache,
-                              const std::vector<int>& index, MatrixRf& z, MatrixRf& x, std::vector<StepMemory>& memory) {
+                              const std::vector<int>& index, MatrixRf& z, MatrixRf& x,
+                              std::vector<StepMemory>& memory) {
         const int m = static_cast<int>(index.size());
         if (m == 0) return;
         MatrixRf zi(m, z.cols()), u = MatrixRf::Zero(m, x.cols());
@@ -183,7 +188,8 @@ private:
             const StepMemory& kept = memory[i];
             t[r] = kept.trial;
             if (kept.curvature > 0 && spacing[r] > 0)
-                t[r] = std::min({k_overshoot * gnorm[r] / (kept.curvature * spacing[r]), k_model_cap * kept.trial, 1.0});
+                t[r] = std::min({k_overshoot * gnorm[r] / (kept.curvature * spacing[r]),
+                                 k_model_cap * kept.trial, 1.0});
         }
         // One trial per pending point and round, all in one call, halving t after each miss.
         // Decoding t and t/2 together (the first that shrinks kept) makes the same choices with
@@ -198,7 +204,8 @@ private:
             for (const int r : pending) {
                 // The latent step per unit t is spacing / |grad|, in float as the point is.
                 const float scale = static_cast<float>(spacing[r]) / static_cast<float>(gnorm[r]);
-                candidate.row(Eigen::Index(moving)) = zi.row(r) - static_cast<float>(t[r] * scale) * grad.row(r);
+                candidate.row(Eigen::Index(moving)) =
+                    zi.row(r) - static_cast<float>(t[r] * scale) * grad.row(r);
                 if (candidate.row(Eigen::Index(moving)) == zi.row(r))
                     memory[index[r]].trial = std::ldexp(t[r], round - k_trials);
                 else
@@ -227,7 +234,8 @@ private:
                     if (cache) decoder.keep_decoded(*cache, static_cast<int>(c), i);
                     const double d = t[r] * spacing[r];
                     memory[i].trial = std::min(k_growth * t[r], 1.0);
-                    memory[i].curvature = std::max(0.0, 2 * (f[p] - f0[r] + gnorm[r] * d) / (d * d));
+                    memory[i].curvature =
+                        std::max(0.0, 2 * (f[p] - f0[r] + gnorm[r] * d) / (d * d));
                 } else {
                     t[r] *= 0.5;
                     still.push_back(r);
@@ -271,7 +279,7 @@ MatrixRf solve_second_difference(const MatrixRf& r) {
 // Curve energy Σ‖g(z_{n+1})−g(z_n)‖² over all middle points at once: one batched VJP per
 // sweep, a preconditioned step, backtracked until the energy drops.
 class EnergyPlanner : public Planner {
-public:
+  public:
     explicit EnergyPlanner(PlannerOptions options) : options_(options) {}
     std::string name() const override { return "gd-energy"; }
     PlanResult plan(const LatentDecoder& decoder, const PlanQuery& query) const override {
@@ -296,15 +304,18 @@ public:
         for (int sweep = 0; sweep < options_.sweeps && n > 2 && spacing > 0; ++sweep) {
             const int m = n - 2;
             MatrixRf u(m, x.cols());
-            for (int i = 1; i + 1 < n; ++i) u.row(i - 1) = 2.0f * (2.0f * x.row(i) - x.row(i - 1) - x.row(i + 1));
+            for (int i = 1; i + 1 < n; ++i)
+                u.row(i - 1) = 2.0f * (2.0f * x.row(i) - x.row(i - 1) - x.row(i + 1));
             const MatrixRf middle = z.middleRows(1, m);
-            const MatrixRf direction = solve_second_difference(decoder.vjp_kept(cache.get(), slots, middle, u));
+            const MatrixRf direction =
+                solve_second_difference(decoder.vjp_kept(cache.get(), slots, middle, u));
             const float largest = direction.rowwise().norm().maxCoeff();
             if (!(largest > 0)) break;
             bool accepted = false;
             const double before = energy;
             for (int attempt = 0; attempt < 10 && !accepted; ++attempt) {
-                const MatrixRf candidate = middle - static_cast<float>(t * spacing / largest) * direction;
+                const MatrixRf candidate =
+                    middle - static_cast<float>(t * spacing / largest) * direction;
                 MatrixRf images(n, x.cols());
                 images.row(0) = x.row(0);
                 images.row(n - 1) = x.row(n - 1);
@@ -332,7 +343,7 @@ public:
         return result;
     }
 
-private:
+  private:
     PlannerOptions options_;
 };
 
@@ -351,7 +362,7 @@ int nearest_node(const LatentGraph& graph, const RowVectorRf& z) {
 }
 
 class GraphPlanner : public Planner {
-public:
+  public:
     GraphPlanner(std::string name, PlannerOptions options, std::shared_ptr<const LatentGraph> graph)
         : name_(std::move(name)), options_(options), graph_(std::move(graph)) {
         LM_CHECK(graph_ != nullptr, "graph planners need a graph");
@@ -366,14 +377,16 @@ public:
             lengths.push_back(edge_weight(*graph_, found.nodes[j], found.nodes[j + 1]));
         PlanResult result;
         result.graph_nodes = found.nodes;
-        result.path = resample_node_path(graph_->nodes, found.nodes, lengths, options_.points, result.graph_route);
-        if (static_cast<int>(found.nodes.size()) > options_.points) result.graph_route = found.nodes;
+        result.path = resample_node_path(graph_->nodes, found.nodes, lengths, options_.points,
+                                         result.graph_route);
+        if (static_cast<int>(found.nodes.size()) > options_.points)
+            result.graph_route = found.nodes;
         result.path.row(0) = query.from;
         result.path.row(options_.points - 1) = query.to;
         return result;
     }
 
-private:
+  private:
     std::string name_;
     PlannerOptions options_;
     std::shared_ptr<const LatentGraph> graph_;
@@ -382,8 +395,8 @@ private:
 }  // namespace
 
 const std::vector<std::string>& planner_names() {
-    static const std::vector<std::string> names = {"straight",   "gd-length",      "gd-energy", "graph",
-                                                   "graph-tour", "graph-verified", "tour"};
+    static const std::vector<std::string> names = {
+        "straight", "gd-length", "gd-energy", "graph", "graph-tour", "graph-verified", "tour"};
     return names;
 }
 
@@ -393,15 +406,17 @@ int planner_order(const std::string& name) {
 }
 
 int figure_preference(const std::string& name) {
-    static const std::vector<std::string> order = {"gd-length",  "gd-energy", "tour",    "graph-verified",
-                                                   "graph-tour", "graph",     "straight"};
+    static const std::vector<std::string> order = {
+        "gd-length", "gd-energy", "tour", "graph-verified", "graph-tour", "graph", "straight"};
     return static_cast<int>(std::find(order.begin(), order.end(), name) - order.begin());
 }
 
 bool is_graph_planner(const std::string& name) {
     return name == "graph" || name == "graph-tour" || name == "graph-verified" || name == "tour";
 }
-bool uses_tour_edges(const std::string& name) { return name == "graph-tour" || name == "graph-verified" || name == "tour"; }
+bool uses_tour_edges(const std::string& name) {
+    return name == "graph-tour" || name == "graph-verified" || name == "tour";
+}
 
 GraphOptions graph_options_for(const std::string& name, GraphOptions base) {
     base.tour_edges = uses_tour_edges(name);
@@ -413,7 +428,8 @@ GraphOptions graph_options_for(const std::string& name, GraphOptions base) {
 std::unique_ptr<Planner> make_planner(const std::string& name, const PlannerOptions& options,
                                       std::shared_ptr<const LatentGraph> graph) {
     check_planner_name(name);
-    if (options.points < 2) throw_input_error("--points", "expected at least 2, got " + std::to_string(options.points));
+    if (options.points < 2)
+        throw_input_error("--points", "expected at least 2, got " + std::to_string(options.points));
     if (name == "straight") return std::make_unique<StraightPlanner>(options);
     if (name == "gd-length") return std::make_unique<LengthPlanner>(options);
     if (name == "gd-energy") return std::make_unique<EnergyPlanner>(options);
@@ -429,8 +445,10 @@ void check_planner_name(const std::string& name) {
 }
 
 MatrixRf resample_node_path(const MatrixRf& nodes_latent, const std::vector<int>& nodes,
-                            const std::vector<double>& segment_lengths, int points, std::vector<int>& frame_rows) {
-    LM_CHECK(!nodes.empty() && points >= 2 && segment_lengths.size() + 1 == nodes.size(), "resample: bad path");
+                            const std::vector<double>& segment_lengths, int points,
+                            std::vector<int>& frame_rows) {
+    LM_CHECK(!nodes.empty() && points >= 2 && segment_lengths.size() + 1 == nodes.size(),
+             "resample: bad path");
     const int count = static_cast<int>(nodes.size());
     MatrixRf path(points, nodes_latent.cols());
     frame_rows.assign(points, nodes.front());
@@ -460,11 +478,13 @@ MatrixRf resample_node_path(const MatrixRf& nodes_latent, const std::vector<int>
             remainder.push_back({-(exact - share[j]), j});
         }
         std::sort(remainder.begin(), remainder.end());
-        for (int r = 0; given < extra; ++r, ++given) ++share[remainder[r % remainder.size()].second];
+        for (int r = 0; given < extra; ++r, ++given)
+            ++share[remainder[r % remainder.size()].second];
         int row = 0;
         for (int j = 0; j + 1 < count; ++j) {
             put(row++, j, 0.0);
-            for (int q = 1; q <= share[j]; ++q) put(row++, j, static_cast<double>(q) / (share[j] + 1));
+            for (int q = 1; q <= share[j]; ++q)
+                put(row++, j, static_cast<double>(q) / (share[j] + 1));
         }
         path.row(row) = nodes_latent.row(nodes.back());
         frame_rows[row] = nodes.back();
@@ -474,9 +494,12 @@ MatrixRf resample_node_path(const MatrixRf& nodes_latent, const std::vector<int>
     for (int j = 1; j < count; ++j) cumulative[j] = cumulative[j - 1] + lengths[j - 1];
     for (int i = 0; i < points; ++i) {
         const double s = sum * i / (points - 1);
-        int j = static_cast<int>(std::upper_bound(cumulative.begin(), cumulative.end(), s) - cumulative.begin()) - 1;
+        int j = static_cast<int>(std::upper_bound(cumulative.begin(), cumulative.end(), s) -
+                                 cumulative.begin()) -
+                1;
         j = std::clamp(j, 0, count - 2);
-        const double t = lengths[j] > 0 ? std::clamp((s - cumulative[j]) / lengths[j], 0.0, 1.0) : 0.0;
+        const double t =
+            lengths[j] > 0 ? std::clamp((s - cumulative[j]) / lengths[j], 0.0, 1.0) : 0.0;
         put(i, j, t);
     }
     path.row(points - 1) = nodes_latent.row(nodes.back());

@@ -25,25 +25,27 @@ struct PlannerOptions {
     // gd-length: one point per decoder call instead of the batched wavefront. Same updates in the
     // same order (equal results up to the rounding of batched kernels); the reference for tests.
     bool sequential = false;
-    GraphOptions graph;       // k-NN graph (graph planners; tour_edges is set by graph-tour)
+    GraphOptions graph;  // k-NN graph (graph planners; tour_edges is set by graph-tour)
 };
 
 struct PlanQuery {
-    RowVectorRf from, to;              // latent ends (encoder means)
-    int from_node = -1, to_node = -1;  // graph nodes (training-frame rows) of the ends; graph planners need them
+    RowVectorRf from, to;  // latent ends (encoder means)
+    int from_node = -1,
+        to_node = -1;  // graph nodes (training-frame rows) of the ends; graph planners need them
 };
 
 struct PlanResult {
-    MatrixRf path;                       // points x latent
-    std::vector<int> graph_route;        // graph planners: training-frame rows of the route; else empty
-    std::vector<int> graph_nodes;        // graph planners: the unresampled node path
-    std::vector<double> length_history;  // decoded length after each sweep (first entry: initial curve)
+    MatrixRf path;                 // points x latent
+    std::vector<int> graph_route;  // graph planners: training-frame rows of the route; else empty
+    std::vector<int> graph_nodes;  // graph planners: the unresampled node path
+    std::vector<double>
+        length_history;  // decoded length after each sweep (first entry: initial curve)
     std::vector<double> energy_history;  // decoded energy after each sweep (gd-energy only)
     int sweeps = 0;                      // sweeps actually run
 };
 
 class Planner {
-public:
+  public:
     virtual ~Planner() = default;
     virtual std::string name() const = 0;
     virtual PlanResult plan(const LatentDecoder& decoder, const PlanQuery& query) const = 0;
@@ -75,6 +77,7 @@ std::unique_ptr<Planner> make_planner(const std::string& name, const PlannerOpti
 // on the longest segments; otherwise points sit at even arc positions. Writes the frame row
 // nearest (in arc length) to each point.
 MatrixRf resample_node_path(const MatrixRf& nodes_latent, const std::vector<int>& nodes,
-                            const std::vector<double>& segment_lengths, int points, std::vector<int>& frame_rows);
+                            const std::vector<double>& segment_lengths, int points,
+                            std::vector<int>& frame_rows);
 
 }  // namespace lm

@@ -15,15 +15,20 @@ Similarity parse_similarity(const std::string& name) {
     if (name == "ssim") return Similarity::ssim;
     if (name == "latent") return Similarity::latent;
     if (name == "feature") return Similarity::feature;
-    throw_input_error("--similarity", "unknown similarity '" + name + "', expected euclidean, ssim, latent or feature");
+    throw_input_error("--similarity", "unknown similarity '" + name +
+                                          "', expected euclidean, ssim, latent or feature");
 }
 
 std::string similarity_name(Similarity similarity) {
     switch (similarity) {
-        case Similarity::euclidean: return "euclidean";
-        case Similarity::ssim: return "ssim";
-        case Similarity::latent: return "latent";
-        case Similarity::feature: return "feature";
+        case Similarity::euclidean:
+            return "euclidean";
+        case Similarity::ssim:
+            return "ssim";
+        case Similarity::latent:
+            return "latent";
+        case Similarity::feature:
+            return "feature";
     }
     return "euclidean";
 }
@@ -35,7 +40,8 @@ constexpr double k_c1 = 0.01 * 0.01, k_c2 = 0.03 * 0.03;  // SSIM constants for 
 cv::Mat to_mat(const float* chw, int width, int height, int channels) {
     std::vector<cv::Mat> planes;
     for (int c = 0; c < channels; ++c)
-        planes.emplace_back(height, width, CV_32F, const_cast<float*>(chw) + static_cast<size_t>(c) * width * height);
+        planes.emplace_back(height, width, CV_32F,
+                            const_cast<float*>(chw) + static_cast<size_t>(c) * width * height);
     cv::Mat out;
     cv::merge(planes, out);
     return out;
@@ -88,9 +94,14 @@ struct FrameMatcher::SsimCache {
 };
 
 FrameMatcher::FrameMatcher(MatrixRf frames, int width, int height, int channels, MatrixRf latents)
-    : frames_(std::move(frames)), latents_(std::move(latents)), width_(width), height_(height), channels_(channels),
+    : frames_(std::move(frames)),
+      latents_(std::move(latents)),
+      width_(width),
+      height_(height),
+      channels_(channels),
       ssim_cache_(std::make_unique<SsimCache>()) {
-    LM_CHECK(frames_.cols() == static_cast<Eigen::Index>(width) * height * channels, "FrameMatcher: frame size");
+    LM_CHECK(frames_.cols() == static_cast<Eigen::Index>(width) * height * channels,
+             "FrameMatcher: frame size");
     norms_ = frames_.rowwise().squaredNorm();
     if (latents_.size() > 0) {
         LM_CHECK(latents_.rows() == frames_.rows(), "FrameMatcher: one latent per frame");
@@ -107,19 +118,22 @@ std::vector<int> FrameMatcher::nearest_euclidean(const MatrixRf& images) const {
 }
 
 std::vector<int> FrameMatcher::nearest_latent(const MatrixRf& z) const {
-    LM_CHECK(latents_.size() > 0 && z.cols() == latents_.cols(), "nearest_latent: matcher has no latents");
+    LM_CHECK(latents_.size() > 0 && z.cols() == latents_.cols(),
+             "nearest_latent: matcher has no latents");
     return nearest_rows(z, latents_, latent_norms_);
 }
 
 void FrameMatcher::use_features(const ImageFeatures* features, MatrixRf frame_features) {
-    LM_CHECK(features && frame_features.rows() == frames_.rows(), "use_features: one feature row per frame");
+    LM_CHECK(features && frame_features.rows() == frames_.rows(),
+             "use_features: one feature row per frame");
     features_ = features;
     frame_features_ = std::move(frame_features);
     feature_norms_ = frame_features_.rowwise().squaredNorm();
 }
 
 std::vector<int> FrameMatcher::nearest_feature(const MatrixRf& images) const {
-    if (!features_) throw_input_error("--similarity", "feature similarity needs a model with image features");
+    if (!features_)
+        throw_input_error("--similarity", "feature similarity needs a model with image features");
     LM_CHECK(images.cols() == frames_.cols(), "nearest_feature: image size");
     const MatrixRf f = features_->features(images);
     LM_CHECK(f.cols() == frame_features_.cols(), "nearest_feature: feature size");
@@ -127,7 +141,8 @@ std::vector<int> FrameMatcher::nearest_feature(const MatrixRf& images) const {
 }
 
 double FrameMatcher::ssim(const float* a, const float* b) const {
-    return ssim_of(stats_of(a, width_, height_, channels_), stats_of(b, width_, height_, channels_));
+    return ssim_of(stats_of(a, width_, height_, channels_),
+                   stats_of(b, width_, height_, channels_));
 }
 
 std::vector<int> FrameMatcher::nearest_ssim(const MatrixRf& images) const {
@@ -143,18 +158,24 @@ std::vector<int> FrameMatcher::nearest_ssim(const MatrixRf& images) const {
         const Stats x = stats_of(row.data(), width_, height_, channels_);
         std::vector<double> score(frames_.rows());
 #pragma omp parallel for schedule(static)
-        for (Eigen::Index f = 0; f < frames_.rows(); ++f) score[f] = ssim_of(x, ssim_cache_->frames[f]);
+        for (Eigen::Index f = 0; f < frames_.rows(); ++f)
+            score[f] = ssim_of(x, ssim_cache_->frames[f]);
         out[r] = static_cast<int>(std::max_element(score.begin(), score.end()) - score.begin());
     }
     return out;
 }
 
-std::vector<int> FrameMatcher::route(const LatentDecoder& decoder, const MatrixRf& path, Similarity similarity) const {
+std::vector<int> FrameMatcher::route(const LatentDecoder& decoder, const MatrixRf& path,
+                                     Similarity similarity) const {
     switch (similarity) {
-        case Similarity::latent: return nearest_latent(path);
-        case Similarity::ssim: return nearest_ssim(decoder.decode(path));
-        case Similarity::feature: return nearest_feature(decoder.decode(path));
-        case Similarity::euclidean: break;
+        case Similarity::latent:
+            return nearest_latent(path);
+        case Similarity::ssim:
+            return nearest_ssim(decoder.decode(path));
+        case Similarity::feature:
+            return nearest_feature(decoder.decode(path));
+        case Similarity::euclidean:
+            break;
     }
     return nearest_euclidean(decoder.decode(path));
 }

@@ -20,7 +20,7 @@ Similarity parse_similarity(const std::string& name);  // throws InputError("--s
 std::string similarity_name(Similarity similarity);
 
 class FrameMatcher {
-public:
+  public:
     // frames: one CHW-flattened image per row (width x height x channels); latents: encoder
     // means of the same frames (may be empty unless latent similarity is used).
     FrameMatcher(MatrixRf frames, int width, int height, int channels, MatrixRf latents = {});
@@ -42,12 +42,13 @@ public:
     bool has_features() const { return features_ != nullptr; }
 
     // Decodes the path when the similarity needs images, then matches.
-    std::vector<int> route(const LatentDecoder& decoder, const MatrixRf& path, Similarity similarity) const;
+    std::vector<int> route(const LatentDecoder& decoder, const MatrixRf& path,
+                           Similarity similarity) const;
 
     // Mean SSIM of two CHW-flattened images of this matcher's size.
     double ssim(const float* a, const float* b) const;
 
-private:
+  private:
     MatrixRf frames_;
     Eigen::VectorXf norms_;
     MatrixRf latents_;
@@ -57,7 +58,8 @@ private:
     Eigen::VectorXf feature_norms_;
     int width_, height_, channels_;
     struct SsimCache;
-    mutable std::unique_ptr<SsimCache> ssim_cache_;  // per-frame blurred statistics, built on first use
+    mutable std::unique_ptr<SsimCache>
+        ssim_cache_;  // per-frame blurred statistics, built on first use
 };
 
 }  // namespace lm

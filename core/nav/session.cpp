@@ -70,13 +70,14 @@ std::pair<int, int> thesis_case(const std::string& name, int count) {
 
 int frame_row(const std::string& option, long long frame, int count) {
     if (frame < 1 || frame > count)
-        throw_input_error(option, "frame " + std::to_string(frame) + " is out of range, expected 1.." +
-                                      std::to_string(count));
+        throw_input_error(option, "frame " + std::to_string(frame) +
+                                      " is out of range, expected 1.." + std::to_string(count));
     return static_cast<int>(frame - 1);
 }
 
 NavSession::NavSession(NavData data)
-    : data_(std::move(data)), matcher_(data_.frames, data_.width, data_.height, data_.channels, data_.latents) {
+    : data_(std::move(data)),
+      matcher_(data_.frames, data_.width, data_.height, data_.channels, data_.latents) {
     LM_CHECK(data_.decoder != nullptr, "NavSession needs a decoder");
     LM_CHECK(data_.latents.rows() == data_.frames.rows(), "NavSession: one latent per frame");
     LM_CHECK(data_.poses.empty() || data_.poses.size() == static_cast<size_t>(data_.frames.rows()),
@@ -87,15 +88,18 @@ NavSession::NavSession(NavData data)
 NavSession::~NavSession() = default;
 
 GraphOptions NavSession::with_learned_proximity(GraphOptions options) const {
-    if (options.verified && data_.temporal_margin > 0) options.shortcuts.near_latent = 0.5 * data_.temporal_margin;
+    if (options.verified && data_.temporal_margin > 0)
+        options.shortcuts.near_latent = 0.5 * data_.temporal_margin;
     return options;
 }
 
 std::vector<int> NavSession::localise_views(Localiser localiser, const MatrixRf& images,
                                             const MatrixRf& latents) const {
     switch (localiser) {
-        case Localiser::latent: return matcher_.nearest_latent(latents);
-        case Localiser::euclidean: return matcher_.nearest_euclidean(images);
+        case Localiser::latent:
+            return matcher_.nearest_latent(latents);
+        case Localiser::euclidean:
+            return matcher_.nearest_euclidean(images);
         case Localiser::appearance:
             return nearest_shifted(data_.frames, images, data_.width, data_.height, data_.channels,
                                    shift_match_options(data_.width, data_.height));
@@ -105,19 +109,21 @@ std::vector<int> NavSession::localise_views(Localiser localiser, const MatrixRf&
 
 const MatrixRf& NavSession::appearance(int patch) {
     if (!appearance_ || appearance_patch_ != patch) {
-        appearance_ = appearance_features(data_.frames, data_.width, data_.height, data_.channels, patch);
+        appearance_ =
+            appearance_features(data_.frames, data_.width, data_.height, data_.channels, patch);
         appearance_patch_ = patch;
     }
     return *appearance_;
 }
 
-std::shared_ptr<const LatentGraph> NavSession::graph(const GraphOptions& requested,
-                                                     const std::function<void(const std::string&)>& progress) {
+std::shared_ptr<const LatentGraph> NavSession::graph(
+    const GraphOptions& requested, const std::function<void(const std::string&)>& progress) {
     const GraphOptions options = with_learned_proximity(requested);
     const std::string name = graph_cache_name(options);
     if (auto found = graphs_.find(name); found != graphs_.end()) return found->second;
     const std::string key = graph_cache_key(options, data_.key);
-    const auto file = data_.cache_folder.empty() ? std::filesystem::path() : data_.cache_folder / name;
+    const auto file =
+        data_.cache_folder.empty() ? std::filesystem::path() : data_.cache_folder / name;
     std::optional<LatentGraph> loaded;
     if (!file.empty()) loaded = load_graph(file, key);
     if (loaded && loaded->node_count() == count()) {
@@ -125,13 +131,15 @@ std::shared_ptr<const LatentGraph> NavSession::graph(const GraphOptions& request
     } else {
         if (progress)
             progress("graph: building " + name + " over " + std::to_string(count()) + " frames (" +
-                     (options.verified ? "shortcuts verified over a window of " +
-                                             std::to_string(2 * options.shortcuts.window + 1) + " frames"
-                                       : "k=" + std::to_string(options.k)) +
+                     (options.verified
+                          ? "shortcuts verified over a window of " +
+                                std::to_string(2 * options.shortcuts.window + 1) + " frames"
+                          : "k=" + std::to_string(options.k)) +
                      ")");
         const auto start = Clock::now();
-        loaded = build_latent_graph(*data_.decoder, data_.latents, options,
-                                    options.verified ? &appearance(options.shortcuts.patch) : nullptr);
+        loaded =
+            build_latent_graph(*data_.decoder, data_.latents, options,
+                               options.verified ? &appearance(options.shortcuts.patch) : nullptr);
         if (!file.empty()) save_graph(file, *loaded, key);
         if (progress)
             progress("graph: " + std::to_string(loaded->edge_count()) + " edges in " +
@@ -142,7 +150,8 @@ std::shared_ptr<const LatentGraph> NavSession::graph(const GraphOptions& request
     return shared;
 }
 
-std::vector<int> NavSession::ideal_route(int from, int to, const PlanSettings& settings, std::string& source) const {
+std::vector<int> NavSession::ideal_route(int from, int to, const PlanSettings& settings,
+                                         std::string& source) const {
     const int points = settings.planner.points;
     if (!settings.ideal.empty()) {
         source = "list";
@@ -160,12 +169,15 @@ std::vector<int> NavSession::ideal_route(int from, int to, const PlanSettings& s
     const auto rows = tour_segment(from, to);
     std::vector<double> lengths;
     for (size_t i = 0; i + 1 < rows.size(); ++i)
-        lengths.push_back(data_.poses.empty() ? 1.0 : pose_distance_m(data_.poses[rows[i]], data_.poses[rows[i + 1]]));
+        lengths.push_back(data_.poses.empty()
+                              ? 1.0
+                              : pose_distance_m(data_.poses[rows[i]], data_.poses[rows[i + 1]]));
     return resample_frames(rows, lengths, points);
 }
 
-NavSession::MethodPlanner NavSession::planner_for(const std::string& method, const PlanSettings& settings,
-                                                  const std::function<void(const std::string&)>& progress) {
+NavSession::MethodPlanner NavSession::planner_for(
+    const std::string& method, const PlanSettings& settings,
+    const std::function<void(const std::string&)>& progress) {
     check_planner_name(method);  // before any graph is built
     PlannerOptions options = settings.planner;
     options.graph = graph_options_for(method, options.graph);
@@ -179,17 +191,21 @@ PlanResult NavSession::plan_rows(const Planner& planner, int from, int to) const
     return planner.plan(*data_.decoder, {data_.latents.row(from), data_.latents.row(to), from, to});
 }
 
-std::vector<int> NavSession::decoded_route(const PlanResult& result, int from, int to, Similarity similarity) const {
+std::vector<int> NavSession::decoded_route(const PlanResult& result, int from, int to,
+                                           Similarity similarity) const {
     std::vector<int> decoded = matcher_.route(*data_.decoder, result.path, similarity);
     pin_ends(decoded, from, to);
     return decoded;
 }
 
-std::vector<int> NavSession::route_of(const PlanResult& result, int from, int to, Similarity similarity) const {
-    return result.graph_route.empty() ? decoded_route(result, from, to, similarity) : result.graph_route;
+std::vector<int> NavSession::route_of(const PlanResult& result, int from, int to,
+                                      Similarity similarity) const {
+    return result.graph_route.empty() ? decoded_route(result, from, to, similarity)
+                                      : result.graph_route;
 }
 
-nlohmann::json NavSession::plan(int from, int to, const std::string& method, const PlanSettings& settings) {
+nlohmann::json NavSession::plan(int from, int to, const std::string& method,
+                                const PlanSettings& settings) {
     LM_CHECK(from >= 0 && to >= 0 && from < count() && to < count(), "plan: rows out of range");
     const MethodPlanner chosen = planner_for(method, settings);
 
@@ -213,7 +229,8 @@ nlohmann::json NavSession::plan(int from, int to, const std::string& method, con
     j["similarity"] = similarity_name(settings.similarity);
     j["path"] = matrix_rows(result.path);
     j["route"] = rows_to_frames(route);
-    j["graph_route"] = result.graph_route.empty() ? nlohmann::json(nullptr) : rows_to_frames(result.graph_route);
+    j["graph_route"] =
+        result.graph_route.empty() ? nlohmann::json(nullptr) : rows_to_frames(result.graph_route);
     j["decoded_route"] = rows_to_frames(decoded);
     j["ideal_route"] = rows_to_frames(ideal);
     j["ideal_source"] = source;
@@ -221,7 +238,9 @@ nlohmann::json NavSession::plan(int from, int to, const std::string& method, con
     std::optional<double> shortest;
     if (!data_.poses.empty()) shortest = shortest_walk_m(data_.poses, from, to);
     j["metrics"] = to_json(route_metrics(route, ideal, data_.poses, {}, shortest));
-    j["metrics"]["tour_m"] = data_.poses.empty() ? nlohmann::json(nullptr) : nlohmann::json(tour_walk_m(data_.poses, from, to));
+    j["metrics"]["tour_m"] = data_.poses.empty()
+                                 ? nlohmann::json(nullptr)
+                                 : nlohmann::json(tour_walk_m(data_.poses, from, to));
     j["graph"] = chosen.graph ? graph_summary(*chosen.graph) : nlohmann::json(nullptr);
     j["distdiff"] = distance_differences(data_.frames, data_.latents, ideal, settings.seed);
     j["neighbours"] = neighbour_distances(data_.frames, route, result.path, ideal, ideal_path);
@@ -246,7 +265,9 @@ nlohmann::json mean_of(const std::vector<double>& values, const std::vector<bool
 }
 
 // count / of as a number; null when `of` is 0.
-nlohmann::json rate_or_null(int count, int of) { return of ? nlohmann::json(double(count) / of) : nlohmann::json(nullptr); }
+nlohmann::json rate_or_null(int count, int of) {
+    return of ? nlohmann::json(double(count) / of) : nlohmann::json(nullptr);
+}
 
 nlohmann::json optional_json(const std::optional<double>& value) {
     return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
@@ -273,7 +294,9 @@ nlohmann::json NavSession::graph_summary(const LatentGraph& graph) const {
             if (a < b) edges.push_back({a, b});
     int shortcuts = 0;
     const std::optional<double> precision = shortcut_precision(edges, data_.poses, shortcuts);
-    return {{"edges", edges.size()}, {"shortcuts", shortcuts}, {"shortcut_precision", optional_json(precision)}};
+    return {{"edges", edges.size()},
+            {"shortcuts", shortcuts},
+            {"shortcut_precision", optional_json(precision)}};
 }
 
 std::vector<BenchmarkPair> NavSession::benchmark_pairs(const std::vector<std::pair<int, int>>& rows,
@@ -296,9 +319,9 @@ std::vector<BenchmarkPair> NavSession::benchmark_pairs(const std::vector<std::pa
     return out;
 }
 
-nlohmann::json NavSession::benchmark_planner(const std::string& method, const std::vector<BenchmarkPair>& pairs,
-                                             const PlanSettings& settings,
-                                             const std::function<void(const std::string&)>& progress) {
+nlohmann::json NavSession::benchmark_planner(
+    const std::string& method, const std::vector<BenchmarkPair>& pairs,
+    const PlanSettings& settings, const std::function<void(const std::string&)>& progress) {
     const MethodPlanner chosen = planner_for(method, settings, progress);
     nlohmann::json followable = nlohmann::json::array(), distinct = nlohmann::json::array(),
                    max_step = nlohmann::json::array(), length_ratio = nlohmann::json::array(),
@@ -312,18 +335,22 @@ nlohmann::json NavSession::benchmark_planner(const std::string& method, const st
         std::vector<int> route;
         const auto start = Clock::now();
         try {
-            route = route_of(plan_rows(*chosen.planner, pair.from, pair.to), pair.from, pair.to, settings.similarity);
+            route = route_of(plan_rows(*chosen.planner, pair.from, pair.to), pair.from, pair.to,
+                             settings.similarity);
         } catch (const InputError&) {
             ++failures;  // disconnected graph: counted as not followable
         }
         total_seconds += seconds_since(start);
         const bool judged = !data_.poses.empty();
         RouteMetrics m;
-        if (!route.empty()) m = route_metrics(route, pair.ideal, data_.poses, {}, pair.shortest_m);
-        else if (judged) m.followable = false;
+        if (!route.empty())
+            m = route_metrics(route, pair.ideal, data_.poses, {}, pair.shortest_m);
+        else if (judged)
+            m.followable = false;
         distinct.push_back(m.distinct_ratio);
         distinct_values.push_back(m.distinct_ratio);
-        followable.push_back(m.followable ? nlohmann::json(*m.followable) : nlohmann::json(nullptr));
+        followable.push_back(m.followable ? nlohmann::json(*m.followable)
+                                          : nlohmann::json(nullptr));
         max_step.push_back(optional_json(m.max_step_m));
         length_ratio.push_back(optional_json(m.length_ratio));
         if (m.max_step_m) step_values.push_back(*m.max_step_m);
@@ -340,7 +367,8 @@ nlohmann::json NavSession::benchmark_planner(const std::string& method, const st
             spl_json.push_back(nullptr);
         }
         if (progress && (p + 1) % 25 == 0)
-            progress(method + ": " + std::to_string(p + 1) + "/" + std::to_string(pairs.size()) + " pairs");
+            progress(method + ": " + std::to_string(p + 1) + "/" + std::to_string(pairs.size()) +
+                     " pairs");
     }
     nlohmann::json entry;
     entry["method"] = method;
@@ -363,7 +391,8 @@ nlohmann::json NavSession::benchmark_planner(const std::string& method, const st
 }
 
 nlohmann::json NavSession::novel_planner(const std::string& method, const std::vector<Pose>& views,
-                                         const std::vector<int>& nodes, const std::vector<std::pair<int, int>>& pairs,
+                                         const std::vector<int>& nodes,
+                                         const std::vector<std::pair<int, int>>& pairs,
                                          const std::vector<std::optional<double>>& shortest,
                                          const PlanSettings& settings) {
     const MethodPlanner chosen = planner_for(method, settings);
@@ -381,7 +410,8 @@ nlohmann::json NavSession::novel_planner(const std::string& method, const std::v
         std::vector<int> route = {n, a};
         if (a != b) {
             try {
-                const std::vector<int> middle = route_of(plan_rows(*chosen.planner, a, b), a, b, settings.similarity);
+                const std::vector<int> middle =
+                    route_of(plan_rows(*chosen.planner, a, b), a, b, settings.similarity);
                 route.insert(route.end(), middle.begin() + 1, middle.end());
             } catch (const InputError&) {
                 route.clear();  // disconnected graph: not followable
@@ -402,10 +432,12 @@ nlohmann::json NavSession::novel_planner(const std::string& method, const std::v
 }
 
 nlohmann::json NavSession::novel_benchmark(const MatrixRf& images, const MatrixRf& latents,
-                                           const std::vector<Pose>& views, Localiser localise, int pairs,
-                                           std::uint64_t seed, const std::vector<std::string>& methods,
+                                           const std::vector<Pose>& views, Localiser localise,
+                                           int pairs, std::uint64_t seed,
+                                           const std::vector<std::string>& methods,
                                            const PlanSettings& settings) {
-    LM_CHECK(!data_.poses.empty() && images.rows() == latents.rows() && size_t(images.rows()) == views.size(),
+    LM_CHECK(!data_.poses.empty() && images.rows() == latents.rows() &&
+                 size_t(images.rows()) == views.size(),
              "novel_benchmark: one image, latent and pose per view");
     if (views.size() < 2) throw_input_error("--novel", "needs at least two novel views");
     if (pairs < 1) throw_input_error("--pairs", "expected at least 1");
@@ -413,7 +445,8 @@ nlohmann::json NavSession::novel_benchmark(const MatrixRf& images, const MatrixR
     // Every localiser is scored, so one benchmark compares them; routes start from `localise`'s.
     std::vector<bool> localisable(views.size(), false);
     for (size_t v = 0; v < views.size(); ++v)
-        for (const Pose& p : data_.poses) localisable[v] = localisable[v] || within_limits(views[v], p);
+        for (const Pose& p : data_.poses)
+            localisable[v] = localisable[v] || within_limits(views[v], p);
     const int localisable_count = int(std::count(localisable.begin(), localisable.end(), true));
     std::vector<int> nodes;
     nlohmann::json localisers = nlohmann::json::object();
@@ -422,7 +455,8 @@ nlohmann::json NavSession::novel_benchmark(const MatrixRf& images, const MatrixR
         int localised = 0;
         for (size_t v = 0; v < views.size(); ++v)
             localised += localisable[v] && within_limits(views[v], data_.poses[found[v]]);
-        localisers[localiser_name(l)] = {{"localised", localised}, {"rate", rate_or_null(localised, localisable_count)}};
+        localisers[localiser_name(l)] = {{"localised", localised},
+                                         {"rate", rate_or_null(localised, localisable_count)}};
         if (l == localise) nodes = found;
     }
     // Pairs are drawn among the localisable views: with one end that no tour frame shows, no
@@ -432,7 +466,8 @@ nlohmann::json NavSession::novel_benchmark(const MatrixRf& images, const MatrixR
         if (localisable[v]) usable.push_back(int(v));
     std::vector<std::pair<int, int>> list;
     if (usable.size() >= 2)
-        for (const auto& [a, b] : random_pairs(int(usable.size()), pairs, seed)) list.push_back({usable[a], usable[b]});
+        for (const auto& [a, b] : random_pairs(int(usable.size()), pairs, seed))
+            list.push_back({usable[a], usable[b]});
     // ℓ of each pair: through the pose graph with both views added at rows n and n + 1.
     std::vector<std::optional<double>> shortest;
     std::vector<Pose> extended = data_.poses;
@@ -443,7 +478,8 @@ nlohmann::json NavSession::novel_benchmark(const MatrixRf& images, const MatrixR
         shortest.push_back(shortest_walk_m(extended, count(), count() + 1));
     }
     nlohmann::json planners = nlohmann::json::array();
-    for (const auto& method : methods) planners.push_back(novel_planner(method, views, nodes, list, shortest, settings));
+    for (const auto& method : methods)
+        planners.push_back(novel_planner(method, views, nodes, list, shortest, settings));
     return {{"views", views.size()},
             {"localise", localiser_name(localise)},
             {"localisable", localisable_count},
@@ -451,20 +487,24 @@ nlohmann::json NavSession::novel_benchmark(const MatrixRf& images, const MatrixR
             {"localisation_rate", localisers[localiser_name(localise)]["rate"]},
             {"localisers", localisers},
             {"pairs", list.size()},
-            {"feasible_pairs", std::count_if(shortest.begin(), shortest.end(), [](const auto& l) { return l.has_value(); })},
+            {"feasible_pairs", std::count_if(shortest.begin(), shortest.end(),
+                                             [](const auto& l) { return l.has_value(); })},
             {"seed", seed},
             {"planners", planners}};
 }
 
-nlohmann::json NavSession::benchmark(int pairs, std::uint64_t seed, const std::vector<std::string>& methods,
+nlohmann::json NavSession::benchmark(int pairs, std::uint64_t seed,
+                                     const std::vector<std::string>& methods,
                                      const PlanSettings& settings,
                                      const std::function<void(const std::string&)>& progress) {
     if (count() < 2) throw_input_error("benchmark", "needs at least two frames");
     if (pairs < 1) throw_input_error("--pairs", "expected at least 1");
     for (const auto& m : methods) check_planner_name(m);  // unknown names fail before any work
-    const std::vector<BenchmarkPair> truth = benchmark_pairs(random_pairs(count(), pairs, seed), settings);
+    const std::vector<BenchmarkPair> truth =
+        benchmark_pairs(random_pairs(count(), pairs, seed), settings);
     nlohmann::json planners = nlohmann::json::array();
-    for (const auto& method : methods) planners.push_back(benchmark_planner(method, truth, settings, progress));
+    for (const auto& method : methods)
+        planners.push_back(benchmark_planner(method, truth, settings, progress));
     nlohmann::json pair_json = nlohmann::json::array(), shortest = nlohmann::json::array(),
                    tour = nlohmann::json::array();
     int ideal_from_poses = 0, shortcut_count = 0;
@@ -483,7 +523,8 @@ nlohmann::json NavSession::benchmark(int pairs, std::uint64_t seed, const std::v
             {"ideal_from_poses", ideal_from_poses},
             {"shortest_m", shortest},
             {"tour_m", tour},
-            {"shortcut_pairs", data_.poses.empty() ? nlohmann::json(nullptr) : nlohmann::json(shortcut_count)},
+            {"shortcut_pairs",
+             data_.poses.empty() ? nlohmann::json(nullptr) : nlohmann::json(shortcut_count)},
             {"shortcut_pair_ratio", k_shortcut_pair_ratio},
             {"planners", planners}};
 }

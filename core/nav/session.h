@@ -1,7 +1,8 @@
 // One run's navigation: a decoder, its training frames and their encoder means, optional
 // poses; plans (RUN/plans/*.json schema, see prompts/schemas.md) and the random-pair
 // benchmark (RUN/benchmark.json). Graphs are built on first use and cached under
-// `cache_folder` keyed by `key` (model + data hash). Frame rows are 0-based inside, 1-based in JSON.
+// `cache_folder` keyed by `key` (model + data hash). Frame rows are 0-based inside, 1-based in
+// JSON.
 #pragma once
 
 #include <cstdint>
@@ -28,23 +29,24 @@ inline constexpr double k_shortcut_pair_ratio = 1.3;
 
 struct NavData {
     const LatentDecoder* decoder = nullptr;  // must outlive the session
-    MatrixRf frames;                          // training frames, CHW rows
+    MatrixRf frames;                         // training frames, CHW rows
     int width = 0, height = 0, channels = 0;
-    MatrixRf latents;                         // encoder means, one row per frame
-    std::vector<Pose> poses;                  // empty, or one per frame
-    std::string key;                          // identifies model + data for the graph cache
-    std::filesystem::path cache_folder;       // empty: graphs are not cached on disk
-    double temporal_margin = 0;               // the model's --temporal-margin; 0: trained without the term
-    const ImageFeatures* features = nullptr;  // for --similarity feature (must outlive the session), or null
-    MatrixRf frame_features;                  // the frames in that space, one row per frame
+    MatrixRf latents;                    // encoder means, one row per frame
+    std::vector<Pose> poses;             // empty, or one per frame
+    std::string key;                     // identifies model + data for the graph cache
+    std::filesystem::path cache_folder;  // empty: graphs are not cached on disk
+    double temporal_margin = 0;  // the model's --temporal-margin; 0: trained without the term
+    const ImageFeatures* features =
+        nullptr;              // for --similarity feature (must outlive the session), or null
+    MatrixRf frame_features;  // the frames in that space, one row per frame
 };
 
 struct PlanSettings {
     PlannerOptions planner;
     Similarity similarity = Similarity::euclidean;
-    std::vector<int> ideal;               // rows picked by hand; empty: pose graph, else the tour's own frames
+    std::vector<int> ideal;  // rows picked by hand; empty: pose graph, else the tour's own frames
     std::optional<std::string> case_name;
-    std::uint64_t seed = 1;               // random frames of the distance differences
+    std::uint64_t seed = 1;  // random frames of the distance differences
 };
 
 // What ground truth says about one benchmark pair (0-based rows).
@@ -59,14 +61,14 @@ struct BenchmarkPair {
 // `pairs` random distinct (from, to) rows of `count` frames, from the seed.
 std::vector<std::pair<int, int>> random_pairs(int count, int pairs, std::uint64_t seed);
 
-// Thesis cases as 1-based (from, to) on the thesis's 1000-frame tour; throws InputError("--case: ...")
-// for an unknown name. With count frames (count != 1000) the tour is sampled at the same path
+// Thesis cases as 1-based (from, to) on the thesis's 1000-frame tour; throws InputError("--case:
+// ...") for an unknown name. With count frames (count != 1000) the tour is sampled at the same path
 // positions, so frame f maps to 1 + round((f-1)(count-1)/999).
 std::pair<int, int> thesis_case(const std::string& name);
 std::pair<int, int> thesis_case(const std::string& name, int count);
 
 class NavSession {
-public:
+  public:
     explicit NavSession(NavData data);
     ~NavSession();
 
@@ -76,8 +78,8 @@ public:
 
     // Builds or loads the graph for these options; `progress` (may be empty) hears one line.
     // A verified graph of a temporal model also asks the learned proximity (half its margin).
-    std::shared_ptr<const LatentGraph> graph(const GraphOptions& options,
-                                             const std::function<void(const std::string&)>& progress = {});
+    std::shared_ptr<const LatentGraph> graph(
+        const GraphOptions& options, const std::function<void(const std::string&)>& progress = {});
 
     // A graph's edge count, its non-tour edges and, with poses, the share of those that join
     // places within the followable limits: {"edges", "shortcuts", "shortcut_precision"}.
@@ -88,13 +90,15 @@ public:
     nlohmann::json plan(int from, int to, const std::string& method, const PlanSettings& settings);
 
     // The ideal route (rows) for a pair, and where it came from ("list", "poses", "tour").
-    std::vector<int> ideal_route(int from, int to, const PlanSettings& settings, std::string& source) const;
+    std::vector<int> ideal_route(int from, int to, const PlanSettings& settings,
+                                 std::string& source) const;
 
     // Random distinct pairs (seeded), every method; RUN/benchmark.json. With poses: success
     // (followable), SPL against ℓ, and both again over the shortcut subset (pairs whose tour
     // walk is at least 1.3 ℓ). `progress` hears one line per 25 pairs.
     nlohmann::json benchmark(int pairs, std::uint64_t seed, const std::vector<std::string>& methods,
-                             const PlanSettings& settings, const std::function<void(const std::string&)>& progress = {});
+                             const PlanSettings& settings,
+                             const std::function<void(const std::string&)>& progress = {});
 
     // Starts and goals the tour has not seen (`house --novel` views): each view is localised
     // on the map (the nearest training frame by `localise`, localise.h), then `pairs` random
@@ -104,15 +108,16 @@ public:
     // that have such a tour frame at all, for every localiser ("localisers"), and success and
     // SPL per planner over the feasible pairs (those with a followable walk between the views).
     // requires: poses; images, latents and poses of the same views.
-    nlohmann::json novel_benchmark(const MatrixRf& images, const MatrixRf& latents, const std::vector<Pose>& poses,
-                                   Localiser localise, int pairs, std::uint64_t seed,
-                                   const std::vector<std::string>& methods, const PlanSettings& settings);
+    nlohmann::json novel_benchmark(const MatrixRf& images, const MatrixRf& latents,
+                                   const std::vector<Pose>& poses, Localiser localise, int pairs,
+                                   std::uint64_t seed, const std::vector<std::string>& methods,
+                                   const PlanSettings& settings);
 
     // Ground truth for pairs of rows: ideal route, ℓ, the tour's walk, the shortcut subset.
     std::vector<BenchmarkPair> benchmark_pairs(const std::vector<std::pair<int, int>>& rows,
                                                const PlanSettings& settings) const;
 
-private:
+  private:
     // A method's planner and, for graph planners, its graph (built or loaded).
     struct MethodPlanner {
         std::unique_ptr<Planner> planner;
@@ -122,18 +127,24 @@ private:
                               const std::function<void(const std::string&)>& progress = {});
     PlanResult plan_rows(const Planner& planner, int from, int to) const;
     // The frames nearest the decoded path, its ends pinned to from and to.
-    std::vector<int> decoded_route(const PlanResult& result, int from, int to, Similarity similarity) const;
+    std::vector<int> decoded_route(const PlanResult& result, int from, int to,
+                                   Similarity similarity) const;
     // The route a robot is given: a graph planner's own frames, else decoded_route.
-    std::vector<int> route_of(const PlanResult& result, int from, int to, Similarity similarity) const;
-    nlohmann::json novel_planner(const std::string& method, const std::vector<Pose>& views, const std::vector<int>& nodes,
+    std::vector<int> route_of(const PlanResult& result, int from, int to,
+                              Similarity similarity) const;
+    nlohmann::json novel_planner(const std::string& method, const std::vector<Pose>& views,
+                                 const std::vector<int>& nodes,
                                  const std::vector<std::pair<int, int>>& pairs,
-                                 const std::vector<std::optional<double>>& shortest, const PlanSettings& settings);
-    nlohmann::json benchmark_planner(const std::string& method, const std::vector<BenchmarkPair>& pairs,
+                                 const std::vector<std::optional<double>>& shortest,
+                                 const PlanSettings& settings);
+    nlohmann::json benchmark_planner(const std::string& method,
+                                     const std::vector<BenchmarkPair>& pairs,
                                      const PlanSettings& settings,
                                      const std::function<void(const std::string&)>& progress);
     GraphOptions with_learned_proximity(GraphOptions options) const;
     // The training frame (row) each view is localised on.
-    std::vector<int> localise_views(Localiser localiser, const MatrixRf& images, const MatrixRf& latents) const;
+    std::vector<int> localise_views(Localiser localiser, const MatrixRf& images,
+                                    const MatrixRf& latents) const;
     const MatrixRf& appearance(int patch);
 
     NavData data_;
@@ -142,8 +153,6 @@ private:
     std::optional<MatrixRf> appearance_;  // appearance_features of the frames, on first use
     int appearance_patch_ = 0;
 };
-
-
 
 // Checks a 1-based frame number against the count; throws InputError naming the option.
 int frame_row(const std::string& option, long long frame, int count);

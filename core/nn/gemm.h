@@ -10,6 +10,7 @@ namespace lm::nn {
 // the same inputs at equally aligned addresses (Eigen's matrices: 64 bytes here) and the same
 // thread count give the same c.
 // requires: m, n, k >= 0; the buffers hold their matrices.
-void multiply_transposed(const float* a, const float* b, float* c, std::int64_t m, std::int64_t n, std::int64_t k);
+void multiply_transposed(const float* a, const float* b, float* c, std::int64_t m, std::int64_t n,
+                         std::int64_t k);
 
 }  // namespace lm::nn

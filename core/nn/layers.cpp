@@ -46,7 +46,9 @@ void* allocate_buffer(std::size_t bytes) {
     return p;
 }
 
-void free_buffer(void* p, std::size_t bytes) noexcept { ::operator delete(p, buffer_alignment(bytes)); }
+void free_buffer(void* p, std::size_t bytes) noexcept {
+    ::operator delete(p, buffer_alignment(bytes));
+}
 
 std::vector<int> Shape::dims() const {
     if (h == 1 && w == 1) return {c};
@@ -83,7 +85,8 @@ dnnl::stream& cpu_stream() {
 float* arena(int position, std::size_t bytes) {
     thread_local std::array<FloatBuffer, 4> buffers;
     FloatBuffer& b = buffers[std::size_t(position)];
-    if (b.size() * sizeof(float) < bytes) b = FloatBuffer((bytes + sizeof(float) - 1) / sizeof(float));
+    if (b.size() * sizeof(float) < bytes)
+        b = FloatBuffer((bytes + sizeof(float) - 1) / sizeof(float));
     return b.data();
 }
 
@@ -107,7 +110,8 @@ struct Slot {
     dnnl::reorder to_inner, to_user;
     KeptWeights* kept = nullptr;
 
-    void init(const memory::desc& plain, const memory::desc& want, int arena_position, KeptWeights* weights = nullptr) {
+    void init(const memory::desc& plain, const memory::desc& want, int arena_position,
+              KeptWeights* weights = nullptr) {
         user = memory(plain, cpu_engine(), DNNL_MEMORY_NONE);
         reorder_needed = !(plain == want);
         position = arena_position;
@@ -129,8 +133,10 @@ struct Slot {
     memory& in_kept(const float* p) {
         const std::size_t count = user.get_desc().get_size() / sizeof(float);
         // The bytes decide, not the buffer: equal bytes reorder to equal weights.
-        const bool same = kept->plain.size() == count && std::memcmp(kept->plain.data(), p, count * sizeof(float)) == 0;
-        if (kept->reordered.empty()) kept->reordered.resize(inner.get_desc().get_size() / sizeof(float));
+        const bool same = kept->plain.size() == count &&
+                          std::memcmp(kept->plain.data(), p, count * sizeof(float)) == 0;
+        if (kept->reordered.empty())
+            kept->reordered.resize(inner.get_desc().get_size() / sizeof(float));
         inner.set_data_handle(kept->reordered.data());
         if (same) return inner;
         to_inner.execute(cpu_stream(), user, inner);
@@ -151,10 +157,12 @@ struct Slot {
 // Runs a forward primitive (convolution or inner product) from plain buffers: src x, weights w,
 // bias b, dst y.
 template <class Primitive>
-void run_forward(Primitive& prim, Slot& src, Slot& wei, Slot& bias, Slot& dst, const float* x, const float* w,
-                 const float* b, float* y) {
+void run_forward(Primitive& prim, Slot& src, Slot& wei, Slot& bias, Slot& dst, const float* x,
+                 const float* w, const float* b, float* y) {
     auto& s = cpu_stream();
-    prim.execute(s, {{DNNL_ARG_SRC, src.in(x)}, {DNNL_ARG_WEIGHTS, wei.in(w)}, {DNNL_ARG_BIAS, bias.in(b)},
+    prim.execute(s, {{DNNL_ARG_SRC, src.in(x)},
+                     {DNNL_ARG_WEIGHTS, wei.in(w)},
+                     {DNNL_ARG_BIAS, bias.in(b)},
                      {DNNL_ARG_DST, dst.out(y)}});
     dst.done();
     s.wait();
@@ -208,7 +216,9 @@ ConstArrayMap segment(const Tensor& t, std::size_t begin, std::size_t end) {
     return ConstArrayMap(t.ptr() + begin, Eigen::Index(end - begin));
 }
 
-const char* padding_name(Padding p) { return p == Padding::same ? "same" : "valid"; }
+const char* padding_name(Padding p) {
+    return p == Padding::same ? "same" : "valid";
+}
 
 }  // namespace
 
@@ -283,7 +293,15 @@ struct Conv2D::Engine {
     std::map<std::tuple<int, int, bool, bool>, std::unique_ptr<Prims>> cache;
 
     Engine(Shape s, Shape d, int k, int st, int t, int b, int l, int r)
-        : src(s), dst(d), kernel(k), stride(st), pt(t), pb(b), pl(l), pr(r), zero_bias(std::size_t(d.c), 0.f) {}
+        : src(s),
+          dst(d),
+          kernel(k),
+          stride(st),
+          pt(t),
+          pb(b),
+          pl(l),
+          pr(r),
+          zero_bias(std::size_t(d.c), 0.f) {}
 
     Prims& get(int n, Blocks blocks) {
         auto& slot = cache[{n, omp_get_max_threads(), blocks.src, blocks.dst}];
@@ -313,13 +331,15 @@ struct Conv2D::Engine {
         // The caller's layouts: what Slot reorders from and to when the kernel wants another.
         const memory::desc src_plain(src_dims, dt::f32, blocks.src ? tag::nChw16c : tag::nchw);
         const memory::desc dst_plain(dst_dims, dt::f32, blocks.dst ? tag::nChw16c : tag::nchw);
-        const memory::desc wei_plain(wei_dims, dt::f32, tag::oihw), bias_plain(bias_dims, dt::f32, tag::x);
-        const memory::desc src_any(src_dims, dt::f32, k_layout), dst_any(dst_dims, dt::f32, k_layout);
+        const memory::desc wei_plain(wei_dims, dt::f32, tag::oihw),
+            bias_plain(bias_dims, dt::f32, tag::x);
+        const memory::desc src_any(src_dims, dt::f32, k_layout),
+            dst_any(dst_dims, dt::f32, k_layout);
         const memory::desc wei_any(wei_dims, dt::f32, k_layout == tag::any ? tag::any : tag::oihw);
         auto& eng = cpu_engine();
 
-        dnnl::convolution_forward::desc fd(dnnl::prop_kind::forward_training, algorithm,
-                                           src_any, wei_any, bias_plain, dst_any, strides, pad_l, pad_r);
+        dnnl::convolution_forward::desc fd(dnnl::prop_kind::forward_training, algorithm, src_any,
+                                           wei_any, bias_plain, dst_any, strides, pad_l, pad_r);
         dnnl::convolution_forward::primitive_desc fpd(fd, eng);
         prims->fwd = dnnl::convolution_forward(fpd);
         prims->forward_kernel = fpd.impl_info_str();
@@ -328,8 +348,8 @@ struct Conv2D::Engine {
         prims->f_bias.init(bias_plain, fpd.bias_desc(), 2);
         prims->f_dst.init(dst_plain, fpd.dst_desc(), 3);
 
-        dnnl::convolution_backward_data::desc bd(algorithm, src_any, wei_any, dst_any,
-                                                 strides, pad_l, pad_r);
+        dnnl::convolution_backward_data::desc bd(algorithm, src_any, wei_any, dst_any, strides,
+                                                 pad_l, pad_r);
         dnnl::convolution_backward_data::primitive_desc bpd(bd, eng, fpd);
         prims->bwd_data = dnnl::convolution_backward_data(bpd);
         prims->backward_data_kernel = bpd.impl_info_str();
@@ -338,8 +358,8 @@ struct Conv2D::Engine {
         prims->d_dsrc.init(src_plain, bpd.diff_src_desc(), 2);
 
         prims->make_bwd_weights = [=](Prims& p) {
-            dnnl::convolution_backward_weights::desc wd(algorithm, src_any, wei_any,
-                                                        bias_plain, dst_any, strides, pad_l, pad_r);
+            dnnl::convolution_backward_weights::desc wd(algorithm, src_any, wei_any, bias_plain,
+                                                        dst_any, strides, pad_l, pad_r);
             dnnl::convolution_backward_weights::primitive_desc wpd(wd, cpu_engine(), fpd);
             p.bwd_weights = dnnl::convolution_backward_weights(wpd);
             p.w_src.init(src_plain, wpd.src_desc(), 0);
@@ -380,7 +400,8 @@ struct Conv2D::Engine {
         return *slot;
     }
 
-    void backward_weights(int n, Blocks blocks, const float* x, const float* dy, float* dw, float* db) {
+    void backward_weights(int n, Blocks blocks, const float* x, const float* dy, float* dw,
+                          float* db) {
         Prims& p = get_with_weights(n, blocks);
         auto& s = cpu_stream();
         FloatBuffer scratch;
@@ -407,15 +428,20 @@ struct Conv2D::Taps {
     static constexpr int k_planes = 16;
     Shape input, output;
     int kernel, pad_top, pad_left;
-    Engine engine;          // 1x1, input → k_planes channels, output channel-blocked
-    FloatBuffer weights;    // {k_planes, input.c}, rows past filters x k x k are zero
-    FloatBuffer gradient;   // the same layout, for the weight gradient
+    Engine engine;         // 1x1, input → k_planes channels, output channel-blocked
+    FloatBuffer weights;   // {k_planes, input.c}, rows past filters x k x k are zero
+    FloatBuffer gradient;  // the same layout, for the weight gradient
     Tensor planes, planes_gradient;
 
     Taps(Shape in, Shape out, int k, int pt, int pl)
-        : input(in), output(out), kernel(k), pad_top(pt), pad_left(pl),
+        : input(in),
+          output(out),
+          kernel(k),
+          pad_top(pt),
+          pad_left(pl),
           engine(in, Shape{k_planes, in.h, in.w}, 1, 1, 0, 0, 0, 0),
-          weights(std::size_t(k_planes) * in.c, 0.f), gradient(weights.size()) {}
+          weights(std::size_t(k_planes) * in.c, 0.f),
+          gradient(weights.size()) {}
 
     int plane_of(int o, int ky, int kx) const { return (ky * kernel + kx) * output.c + o; }
 
@@ -433,23 +459,27 @@ struct Conv2D::Taps {
         load_weights(w);
         planes.resize(x.n, Shape{k_planes, input.h, input.w});
         planes.channel_blocks = true;
-        engine.forward(x.n, {x.channel_blocks, true}, x.ptr(), weights.data(), nullptr, planes.ptr());
+        engine.forward(x.n, {x.channel_blocks, true}, x.ptr(), weights.data(), nullptr,
+                       planes.ptr());
         const int n = x.n;
 #pragma omp parallel for collapse(2) schedule(static)
         for (int i = 0; i < n; ++i)
             for (int row = 0; row < output.h; ++row)
                 for (int o = 0; o < output.c; ++o) {
-                    float* out = y.ptr() + ((std::size_t(i) * output.c + o) * output.h + row) * output.w;
+                    float* out =
+                        y.ptr() + ((std::size_t(i) * output.c + o) * output.h + row) * output.w;
                     for (int col = 0; col < output.w; ++col) out[col] = bias ? bias[o] : 0.f;
                     for (int ky = 0; ky < kernel; ++ky) {
                         const int iy = row + ky - pad_top;
                         if (iy < 0 || iy >= input.h) continue;
                         for (int kx = 0; kx < kernel; ++kx) {
-                            const float* z = planes.ptr() + (std::size_t(i) * input.h + iy) * input.w * k_planes +
+                            const float* z = planes.ptr() +
+                                             (std::size_t(i) * input.h + iy) * input.w * k_planes +
                                              plane_of(o, ky, kx);
                             const int first = std::max(0, pad_left - kx);
                             const int last = std::min(output.w, input.w + pad_left - kx);
-                            for (int col = first; col < last; ++col) out[col] += z[(col + kx - pad_left) * k_planes];
+                            for (int col = first; col < last; ++col)
+                                out[col] += z[(col + kx - pad_left) * k_planes];
                         }
                     }
                 }
@@ -463,7 +493,8 @@ struct Conv2D::Taps {
 #pragma omp parallel for collapse(2) schedule(static)
         for (int i = 0; i < n; ++i)
             for (int iy = 0; iy < input.h; ++iy) {
-                float* dz = planes_gradient.ptr() + (std::size_t(i) * input.h + iy) * input.w * k_planes;
+                float* dz =
+                    planes_gradient.ptr() + (std::size_t(i) * input.h + iy) * input.w * k_planes;
                 std::fill(dz, dz + std::size_t(input.w) * k_planes, 0.f);
                 for (int ky = 0; ky < kernel; ++ky) {
                     const int row = iy - ky + pad_top;
@@ -472,9 +503,12 @@ struct Conv2D::Taps {
                         const int first = std::max(0, kx - pad_left);
                         const int last = std::min(input.w, output.w + kx - pad_left);
                         for (int o = 0; o < output.c; ++o) {
-                            const float* g = dy.ptr() + ((std::size_t(i) * output.c + o) * output.h + row) * output.w;
+                            const float* g =
+                                dy.ptr() +
+                                ((std::size_t(i) * output.c + o) * output.h + row) * output.w;
                             float* d = dz + plane_of(o, ky, kx);
-                            for (int ix = first; ix < last; ++ix) d[ix * k_planes] = g[ix - kx + pad_left];
+                            for (int ix = first; ix < last; ++ix)
+                                d[ix * k_planes] = g[ix - kx + pad_left];
                         }
                     }
                 }
@@ -482,12 +516,13 @@ struct Conv2D::Taps {
     }
 
     // dx, dw and db may be null (not wanted); dw and db are the layer's {o, c, ky, kx} and {o}.
-    void backward(const Tensor& x, const Tensor& dy, const float* w, Tensor* dx, float* dw, float* db) {
+    void backward(const Tensor& x, const Tensor& dy, const float* w, Tensor* dx, float* dw,
+                  float* db) {
         LM_CHECK(!dy.channel_blocks, "Conv2D gradient must be NCHW");
         gather(dy);
         if (dw) {
-            engine.backward_weights(x.n, {x.channel_blocks, true}, x.ptr(), planes_gradient.ptr(), gradient.data(),
-                                    nullptr);
+            engine.backward_weights(x.n, {x.channel_blocks, true}, x.ptr(), planes_gradient.ptr(),
+                                    gradient.data(), nullptr);
             for (int o = 0; o < output.c; ++o)
                 for (int c = 0; c < input.c; ++c)
                     for (int ky = 0; ky < kernel; ++ky)
@@ -500,7 +535,8 @@ struct Conv2D::Taps {
             load_weights(w);
             dx->resize(x.n, input);
             dx->channel_blocks = x.channel_blocks;
-            engine.backward_data(x.n, {x.channel_blocks, true}, planes_gradient.ptr(), weights.data(), dx->ptr());
+            engine.backward_data(x.n, {x.channel_blocks, true}, planes_gradient.ptr(),
+                                 weights.data(), dx->ptr());
         }
     }
 };
@@ -513,7 +549,8 @@ Conv2D::Conv2D(Shape input, int filters, int kernel, int stride, Padding padding
         std::tie(pad_t_, pad_b_) = same_padding(input.h, output_.h, kernel, stride);
         std::tie(pad_l_, pad_r_) = same_padding(input.w, output_.w, kernel, stride);
     } else {
-        LM_CHECK(input.h >= kernel && input.w >= kernel, "Conv2D 'valid' input smaller than kernel");
+        LM_CHECK(input.h >= kernel && input.w >= kernel,
+                 "Conv2D 'valid' input smaller than kernel");
         output_ = Shape{filters, (input.h - kernel) / stride + 1, (input.w - kernel) / stride + 1};
         pad_t_ = pad_b_ = pad_l_ = pad_r_ = 0;
     }
@@ -522,7 +559,8 @@ Conv2D::Conv2D(Shape input, int filters, int kernel, int stride, Padding padding
     if (stride == 1 && kernel >= 2 && filters * kernel * kernel <= Taps::k_planes)
         taps_ = std::make_unique<Taps>(input_, output_, kernel, pad_t_, pad_l_);
     else
-        engine_ = std::make_unique<Engine>(input_, output_, kernel, stride, pad_t_, pad_b_, pad_l_, pad_r_);
+        engine_ = std::make_unique<Engine>(input_, output_, kernel, stride, pad_t_, pad_b_, pad_l_,
+                                           pad_r_);
 }
 
 Conv2D::~Conv2D() = default;
@@ -541,7 +579,8 @@ void Conv2D::initialise(Rng& rng) {
 }
 
 void Conv2D::set_blocked_output(bool on) {
-    LM_CHECK(!on || (output_.c % 16 == 0 && !taps_), "Conv2D blocked output needs a multiple of 16 filters");
+    LM_CHECK(!on || (output_.c % 16 == 0 && !taps_),
+             "Conv2D blocked output needs a multiple of 16 filters");
     blocked_output_ = on;
 }
 
@@ -555,18 +594,22 @@ void Conv2D::forward(const Tensor& x, Tensor& y, const Pass&) {
     y.resize(x.n, output_);
     y.channel_blocks = blocked_output_;
     if (taps_) return taps_->forward(x, weight_.value.ptr(), bias_.value.ptr(), y);
-    engine_->forward(x.n, {x.channel_blocks, y.channel_blocks}, x.ptr(), weight_.value.ptr(), bias_.value.ptr(),
-                     y.ptr());
+    engine_->forward(x.n, {x.channel_blocks, y.channel_blocks}, x.ptr(), weight_.value.ptr(),
+                     bias_.value.ptr(), y.ptr());
 }
 
-void Conv2D::backward(const Tensor& x, const Tensor&, const Tensor& dy, Tensor* dx, bool param_grads) {
+void Conv2D::backward(const Tensor& x, const Tensor&, const Tensor& dy, Tensor* dx,
+                      bool param_grads) {
     if (taps_)
-        return taps_->backward(x, dy, weight_.value.ptr(), dx, param_grads ? weight_.gradient().ptr() : nullptr,
+        return taps_->backward(x, dy, weight_.value.ptr(), dx,
+                               param_grads ? weight_.gradient().ptr() : nullptr,
                                param_grads ? bias_.gradient().ptr() : nullptr);
-    LM_CHECK(dy.channel_blocks == blocked_output_, "Conv2D gradient layout differs from its output's");
+    LM_CHECK(dy.channel_blocks == blocked_output_,
+             "Conv2D gradient layout differs from its output's");
     const Blocks blocks{x.channel_blocks, dy.channel_blocks};
     if (param_grads)
-        engine_->backward_weights(x.n, blocks, x.ptr(), dy.ptr(), weight_.gradient().ptr(), bias_.gradient().ptr());
+        engine_->backward_weights(x.n, blocks, x.ptr(), dy.ptr(), weight_.gradient().ptr(),
+                                  bias_.gradient().ptr());
     if (dx) {
         dx->resize(x.n, input_);
         dx->channel_blocks = x.channel_blocks;
@@ -578,7 +621,8 @@ void Conv2D::tangent(const Tensor&, const Tensor&, const Tensor& dx, Tensor& dy)
     dy.resize(dx.n, output_);
     dy.channel_blocks = blocked_output_;
     if (taps_) return taps_->forward(dx, weight_.value.ptr(), nullptr, dy);
-    engine_->forward(dx.n, {dx.channel_blocks, dy.channel_blocks}, dx.ptr(), weight_.value.ptr(), nullptr, dy.ptr());
+    engine_->forward(dx.n, {dx.channel_blocks, dy.channel_blocks}, dx.ptr(), weight_.value.ptr(),
+                     nullptr, dy.ptr());
 }
 
 // ---------------------------------------------------------------------------------------
@@ -597,7 +641,8 @@ ConvTranspose2D::ConvTranspose2D(Shape input, int filters, int kernel, int strid
     weight_ = make_param("weight", {input.c, filters, kernel, kernel});
     bias_ = make_param("bias", {filters});
     // The matching convolution maps this layer's output shape to its input shape.
-    engine_ = std::make_unique<Conv2D::Engine>(output_, input_, kernel, stride, pad_t_, pad_b_, pad_l_, pad_r_);
+    engine_ = std::make_unique<Conv2D::Engine>(output_, input_, kernel, stride, pad_t_, pad_b_,
+                                               pad_l_, pad_r_);
 }
 
 ConvTranspose2D::~ConvTranspose2D() = default;
@@ -616,7 +661,8 @@ void ConvTranspose2D::initialise(Rng& rng) {
 }
 
 void ConvTranspose2D::set_blocked_output(bool on) {
-    LM_CHECK(!on || output_.c % 16 == 0, "ConvTranspose2D blocked output needs a multiple of 16 filters");
+    LM_CHECK(!on || output_.c % 16 == 0,
+             "ConvTranspose2D blocked output needs a multiple of 16 filters");
     blocked_output_ = on;
 }
 
@@ -629,7 +675,8 @@ void ConvTranspose2D::convolve(const Tensor& x, Tensor& y) {
     LM_CHECK(x.shape == input_, "ConvTranspose2D input shape");
     y.resize(x.n, output_);
     y.channel_blocks = blocked_output_;
-    engine_->backward_data(x.n, {y.channel_blocks, x.channel_blocks}, x.ptr(), weight_.value.ptr(), y.ptr());
+    engine_->backward_data(x.n, {y.channel_blocks, x.channel_blocks}, x.ptr(), weight_.value.ptr(),
+                           y.ptr());
 }
 
 void ConvTranspose2D::forward(const Tensor& x, Tensor& y, const Pass&) {
@@ -649,7 +696,8 @@ void ConvTranspose2D::add_bias(Tensor& y, Tensor* activated) const {
     const int plane = output_.h * output_.w, channels = output_.c, n = y.n;
     const bool blocked = y.channel_blocks;
     const int outer = blocked ? channels / 16 : channels;
-#pragma omp parallel for collapse(2) schedule(static) if (std::size_t(n) * channels * plane >= (1 << 16))
+#pragma omp parallel for collapse(2) \
+    schedule(static) if (std::size_t(n) * channels * plane >= (1 << 16))
     for (int i = 0; i < n; ++i)
         for (int c = 0; c < outer; ++c) {
             const std::size_t offset = (std::size_t(i) * outer + c) * plane * (blocked ? 16 : 1);
@@ -672,12 +720,15 @@ void ConvTranspose2D::add_bias(Tensor& y, Tensor* activated) const {
         }
 }
 
-void ConvTranspose2D::backward(const Tensor& x, const Tensor&, const Tensor& dy, Tensor* dx, bool param_grads) {
-    LM_CHECK(dy.channel_blocks == blocked_output_, "ConvTranspose2D gradient layout differs from its output's");
+void ConvTranspose2D::backward(const Tensor& x, const Tensor&, const Tensor& dy, Tensor* dx,
+                               bool param_grads) {
+    LM_CHECK(dy.channel_blocks == blocked_output_,
+             "ConvTranspose2D gradient layout differs from its output's");
     const Blocks blocks{dy.channel_blocks, x.channel_blocks};
     if (param_grads) {
         // d weight: the matching convolution's weight gradient with src = dy, diff_dst = x.
-        engine_->backward_weights(x.n, blocks, dy.ptr(), x.ptr(), weight_.gradient().ptr(), nullptr);
+        engine_->backward_weights(x.n, blocks, dy.ptr(), x.ptr(), weight_.gradient().ptr(),
+                                  nullptr);
         sum_channels(dy, bias_.gradient().ptr());
     }
     if (dx) {
@@ -687,7 +738,9 @@ void ConvTranspose2D::backward(const Tensor& x, const Tensor&, const Tensor& dy,
     }
 }
 
-void ConvTranspose2D::tangent(const Tensor&, const Tensor&, const Tensor& dx, Tensor& dy) { convolve(dx, dy); }
+void ConvTranspose2D::tangent(const Tensor&, const Tensor&, const Tensor& dx, Tensor& dy) {
+    convolve(dx, dy);
+}
 
 // ---------------------------------------------------------------------------------------
 
@@ -711,11 +764,14 @@ struct Dense::Engine {
         auto& slot = cache[n * 4096 + omp_get_max_threads()];
         if (slot) return *slot;
         auto prims = std::make_unique<Prims>();
-        const memory::desc src(memory::dims{n, in}, dt::f32, tag::nc), dst(memory::dims{n, out}, dt::f32, tag::nc);
-        const memory::desc wei(memory::dims{out, in}, dt::f32, tag::oi), bias(memory::dims{out}, dt::f32, tag::x);
+        const memory::desc src(memory::dims{n, in}, dt::f32, tag::nc),
+            dst(memory::dims{n, out}, dt::f32, tag::nc);
+        const memory::desc wei(memory::dims{out, in}, dt::f32, tag::oi),
+            bias(memory::dims{out}, dt::f32, tag::x);
         auto& eng = cpu_engine();
         // Plain layouts throughout: the large weight matrices are never reordered.
-        dnnl::inner_product_forward::desc fd(dnnl::prop_kind::forward_training, src, wei, bias, dst);
+        dnnl::inner_product_forward::desc fd(dnnl::prop_kind::forward_training, src, wei, bias,
+                                             dst);
         dnnl::inner_product_forward::primitive_desc fpd(fd, eng);
         prims->fwd = dnnl::inner_product_forward(fpd);
         prims->f_src.init(src, fpd.src_desc(), 0);
@@ -750,9 +806,12 @@ struct Dense::Engine {
         auto& slot = transposed_cache[n * 4096 + omp_get_max_threads()];
         if (slot) return *slot;
         auto prims = std::make_unique<Transposed>();
-        const memory::desc src(memory::dims{n, in}, dt::f32, tag::nc), dst(memory::dims{n, out}, dt::f32, tag::nc);
-        const memory::desc wei(memory::dims{out, in}, dt::f32, tag::io), bias(memory::dims{out}, dt::f32, tag::x);
-        dnnl::inner_product_forward::desc fd(dnnl::prop_kind::forward_inference, src, wei, bias, dst);
+        const memory::desc src(memory::dims{n, in}, dt::f32, tag::nc),
+            dst(memory::dims{n, out}, dt::f32, tag::nc);
+        const memory::desc wei(memory::dims{out, in}, dt::f32, tag::io),
+            bias(memory::dims{out}, dt::f32, tag::x);
+        dnnl::inner_product_forward::desc fd(dnnl::prop_kind::forward_inference, src, wei, bias,
+                                             dst);
         dnnl::inner_product_forward::primitive_desc fpd(fd, cpu_engine());
         prims->fwd = dnnl::inner_product_forward(fpd);
         prims->src.init(src, fpd.src_desc(), 0);
@@ -764,7 +823,8 @@ struct Dense::Engine {
     }
 
     // y = W x + b from the stored weights w ({out, in}), or from their transposed copy w_io.
-    void forward(int n, const float* x, const float* w, const float* w_io, const float* b, float* y) {
+    void forward(int n, const float* x, const float* w, const float* w_io, const float* b,
+                 float* y) {
         if (w_io) {
             Transposed& p = get_transposed(n);
             run_forward(p.fwd, p.src, p.wei, p.bias, p.dst, x, w_io, b, y);
@@ -784,7 +844,9 @@ Dense::Dense(Shape input, int units) : Layer(input) {
 
 Dense::~Dense() = default;
 
-std::string Dense::describe() const { return "Dense " + std::to_string(input_.size()) + "→" + std::to_string(output_.c); }
+std::string Dense::describe() const {
+    return "Dense " + std::to_string(input_.size()) + "→" + std::to_string(output_.c);
+}
 
 void Dense::initialise(Rng& rng) {
     drop_inference_weights();
@@ -796,20 +858,25 @@ void Dense::keep_inference_weights() {
     if (!transposed_.empty()) return;
     const int in = input_.size(), out = output_.c;
     transposed_.resize(std::size_t(in) * out);
-    MatrixMap(transposed_.data(), in, out) = ConstMatrixMap(weight_.value.ptr(), out, in).transpose();
+    MatrixMap(transposed_.data(), in, out) =
+        ConstMatrixMap(weight_.value.ptr(), out, in).transpose();
 }
 
-void Dense::drop_inference_weights() { FloatBuffer().swap(transposed_); }
+void Dense::drop_inference_weights() {
+    FloatBuffer().swap(transposed_);
+}
 
 void Dense::forward(const Tensor& x, Tensor& y, const Pass&) {
     LM_CHECK(x.shape.size() == input_.size() && !x.channel_blocks, "Dense input size (NCHW)");
     y.resize(x.n, output_);
     y.channel_blocks = false;
-    engine_->forward(x.n, x.ptr(), weight_.value.ptr(), transposed_.empty() ? nullptr : transposed_.data(),
-                     bias_.value.ptr(), y.ptr());
+    engine_->forward(x.n, x.ptr(), weight_.value.ptr(),
+                     transposed_.empty() ? nullptr : transposed_.data(), bias_.value.ptr(),
+                     y.ptr());
 }
 
-void Dense::backward(const Tensor& x, const Tensor&, const Tensor& dy, Tensor* dx, bool param_grads) {
+void Dense::backward(const Tensor& x, const Tensor&, const Tensor& dy, Tensor* dx,
+                     bool param_grads) {
     LM_CHECK(!dy.channel_blocks, "Dense gradient must be NCHW");
     auto& p = engine_->get(x.n);
     auto& s = cpu_stream();
@@ -836,8 +903,9 @@ void Dense::tangent(const Tensor&, const Tensor&, const Tensor& dx, Tensor& dy) 
     LM_CHECK(!dx.channel_blocks, "Dense tangent must be NCHW");
     dy.resize(dx.n, output_);
     dy.channel_blocks = false;
-    engine_->forward(dx.n, dx.ptr(), weight_.value.ptr(), transposed_.empty() ? nullptr : transposed_.data(),
-                     engine_->zero_bias.data(), dy.ptr());
+    engine_->forward(dx.n, dx.ptr(), weight_.value.ptr(),
+                     transposed_.empty() ? nullptr : transposed_.data(), engine_->zero_bias.data(),
+                     dy.ptr());
 }
 
 // ---------------------------------------------------------------------------------------
@@ -845,12 +913,14 @@ void Dense::tangent(const Tensor&, const Tensor&, const Tensor& dx, Tensor& dy) 
 void ReLU::forward(const Tensor& x, Tensor& y, const Pass&) {
     y.resize(x.n, output_);
     y.channel_blocks = x.channel_blocks;
-    for_blocks(y.size(), [&](std::size_t b, std::size_t e) { segment(y, b, e) = segment(x, b, e).max(0.f); });
+    for_blocks(y.size(),
+               [&](std::size_t b, std::size_t e) { segment(y, b, e) = segment(x, b, e).max(0.f); });
 }
 
 void ReLU::backward(const Tensor& x, const Tensor& y, const Tensor& dy, Tensor* dx, bool) {
     if (!dx) return;
-    LM_CHECK(dy.channel_blocks == y.channel_blocks, "ReLU gradient layout differs from its output's");
+    LM_CHECK(dy.channel_blocks == y.channel_blocks,
+             "ReLU gradient layout differs from its output's");
     dx->resize(x.n, input_);
     dx->channel_blocks = dy.channel_blocks;
     for_blocks(dx->size(), [&](std::size_t b, std::size_t e) {
@@ -859,7 +929,8 @@ void ReLU::backward(const Tensor& x, const Tensor& y, const Tensor& dy, Tensor* 
 }
 
 void ReLU::tangent(const Tensor&, const Tensor& y, const Tensor& dx, Tensor& dy) {
-    LM_CHECK(dx.channel_blocks == y.channel_blocks, "ReLU tangent layout differs from its output's");
+    LM_CHECK(dx.channel_blocks == y.channel_blocks,
+             "ReLU tangent layout differs from its output's");
     dy.resize(dx.n, output_);
     dy.channel_blocks = dx.channel_blocks;
     for_blocks(dy.size(), [&](std::size_t b, std::size_t e) {
@@ -877,7 +948,8 @@ void Sigmoid::forward(const Tensor& x, Tensor& y, const Pass&) {
 
 void Sigmoid::backward(const Tensor& x, const Tensor& y, const Tensor& dy, Tensor* dx, bool) {
     if (!dx) return;
-    LM_CHECK(dy.channel_blocks == y.channel_blocks, "Sigmoid gradient layout differs from its output's");
+    LM_CHECK(dy.channel_blocks == y.channel_blocks,
+             "Sigmoid gradient layout differs from its output's");
     dx->resize(x.n, input_);
     dx->channel_blocks = dy.channel_blocks;
     for_blocks(dx->size(), [&](std::size_t b, std::size_t e) {
@@ -886,7 +958,8 @@ void Sigmoid::backward(const Tensor& x, const Tensor& y, const Tensor& dy, Tenso
 }
 
 void Sigmoid::tangent(const Tensor&, const Tensor& y, const Tensor& dx, Tensor& dy) {
-    LM_CHECK(dx.channel_blocks == y.channel_blocks, "Sigmoid tangent layout differs from its output's");
+    LM_CHECK(dx.channel_blocks == y.channel_blocks,
+             "Sigmoid tangent layout differs from its output's");
     dy.resize(dx.n, output_);
     dy.channel_blocks = dx.channel_blocks;
     for_blocks(dy.size(), [&](std::size_t b, std::size_t e) {
@@ -911,7 +984,8 @@ void Dropout::forward(const Tensor& x, Tensor& y, const Pass& pass) {
     LM_CHECK(pass.rng != nullptr, "Dropout in training needs an Rng");
     mask_.resize(x.size());
     const float keep_scale = 1.f / (1.f - rate_);
-    for (std::size_t i = 0; i < mask_.size(); ++i) mask_[i] = pass.rng->uniform() < rate_ ? 0.f : keep_scale;
+    for (std::size_t i = 0; i < mask_.size(); ++i)
+        mask_[i] = pass.rng->uniform() < rate_ ? 0.f : keep_scale;
     y.array() = x.array() * ConstArrayMap(mask_.data(), Eigen::Index(mask_.size()));
 }
 
@@ -969,7 +1043,8 @@ void Reshape::tangent(const Tensor&, const Tensor&, const Tensor& dx, Tensor& dy
 
 void keep_channel_blocks(const std::vector<std::unique_ptr<Layer>>& layers) {
     auto convolution = [](Layer* layer) {
-        return dynamic_cast<Conv2D*>(layer) != nullptr || dynamic_cast<ConvTranspose2D*>(layer) != nullptr;
+        return dynamic_cast<Conv2D*>(layer) != nullptr ||
+               dynamic_cast<ConvTranspose2D*>(layer) != nullptr;
     };
     auto element_wise = [](Layer* layer) {
         const std::string kind = layer->kind();
@@ -982,7 +1057,8 @@ void keep_channel_blocks(const std::vector<std::unique_ptr<Layer>>& layers) {
         const bool keep = layers[i]->output_shape().c % 16 == 0 && next < layers.size() &&
                           convolution(layers[next].get());
         if (auto* conv = dynamic_cast<Conv2D*>(layers[i].get())) conv->set_blocked_output(keep);
-        if (auto* deconv = dynamic_cast<ConvTranspose2D*>(layers[i].get())) deconv->set_blocked_output(keep);
+        if (auto* deconv = dynamic_cast<ConvTranspose2D*>(layers[i].get()))
+            deconv->set_blocked_output(keep);
     }
 }
 
@@ -992,6 +1068,8 @@ void set_threads(int threads) {
     Eigen::setNbThreads(threads);
 }
 
-int threads() { return omp_get_max_threads(); }
+int threads() {
+    return omp_get_max_threads();
+}
 
 }  // namespace lm::nn

@@ -37,7 +37,7 @@ struct Pass {
 };
 
 class Layer {
-public:
+  public:
     explicit Layer(Shape input) : input_(input) {}
     virtual ~Layer() = default;
     Layer(const Layer&) = delete;
@@ -50,7 +50,8 @@ public:
 
     virtual void forward(const Tensor& x, Tensor& y, const Pass& pass) = 0;
     // dx may be null when the input gradient is not needed.
-    virtual void backward(const Tensor& x, const Tensor& y, const Tensor& dy, Tensor* dx, bool param_grads) = 0;
+    virtual void backward(const Tensor& x, const Tensor& y, const Tensor& dy, Tensor* dx,
+                          bool param_grads) = 0;
     virtual void tangent(const Tensor& x, const Tensor& y, const Tensor& dx, Tensor& dy) = 0;
 
     virtual std::vector<Param*> parameters() { return {}; }
@@ -58,20 +59,21 @@ public:
     // Glorot-uniform weights, zero biases (Keras defaults).
     virtual void initialise(Rng&) {}
 
-protected:
+  protected:
     Shape input_, output_;
 };
 
 // 'same': output ceil(in/stride), TF-style padding (the odd pixel goes right/bottom).
 // 'valid': output (in - k)/stride + 1.
 class Conv2D : public Layer {
-public:
+  public:
     Conv2D(Shape input, int filters, int kernel, int stride, Padding padding);
     ~Conv2D() override;
     std::string kind() const override { return "conv2d"; }
     std::string describe() const override;
     void forward(const Tensor& x, Tensor& y, const Pass& pass) override;
-    void backward(const Tensor& x, const Tensor& y, const Tensor& dy, Tensor* dx, bool param_grads) override;
+    void backward(const Tensor& x, const Tensor& y, const Tensor& dy, Tensor* dx,
+                  bool param_grads) override;
     void tangent(const Tensor& x, const Tensor& y, const Tensor& dx, Tensor& dy) override;
     std::vector<Param*> parameters() override { return {&weight_, &bias_}; }
     void initialise(Rng& rng) override;
@@ -89,7 +91,7 @@ public:
 
     struct Engine;
 
-private:
+  private:
     int kernel_, stride_;
     Padding padding_;
     int pad_t_, pad_b_, pad_l_, pad_r_;
@@ -105,13 +107,14 @@ private:
 // Keras Conv2DTranspose: 'valid' output (in-1)*stride + k; 'same' output in*stride.
 // Computed as the backward-data pass of the matching convolution (output → input).
 class ConvTranspose2D : public Layer {
-public:
+  public:
     ConvTranspose2D(Shape input, int filters, int kernel, int stride, Padding padding);
     ~ConvTranspose2D() override;
     std::string kind() const override { return "conv2d_transpose"; }
     std::string describe() const override;
     void forward(const Tensor& x, Tensor& y, const Pass& pass) override;
-    void backward(const Tensor& x, const Tensor& y, const Tensor& dy, Tensor* dx, bool param_grads) override;
+    void backward(const Tensor& x, const Tensor& y, const Tensor& dy, Tensor* dx,
+                  bool param_grads) override;
     void tangent(const Tensor& x, const Tensor& y, const Tensor& dx, Tensor& dy) override;
     std::vector<Param*> parameters() override { return {&weight_, &bias_}; }
     void initialise(Rng& rng) override;
@@ -129,8 +132,8 @@ public:
     // forward followed by ReLU::forward.
     void forward_relu(const Tensor& x, Tensor& y, Tensor& activated);
 
-private:
-    void convolve(const Tensor& x, Tensor& y);           // the transposed convolution, no bias
+  private:
+    void convolve(const Tensor& x, Tensor& y);          // the transposed convolution, no bias
     void add_bias(Tensor& y, Tensor* activated) const;  // activated: max(y + b, 0) there instead
     int kernel_, stride_;
     Padding padding_;
@@ -142,13 +145,14 @@ private:
 
 // y = W x + b on the flattened input; W is {units, inputs}, row-major.
 class Dense : public Layer {
-public:
+  public:
     Dense(Shape input, int units);
     ~Dense() override;
     std::string kind() const override { return "dense"; }
     std::string describe() const override;
     void forward(const Tensor& x, Tensor& y, const Pass& pass) override;
-    void backward(const Tensor& x, const Tensor& y, const Tensor& dy, Tensor* dx, bool param_grads) override;
+    void backward(const Tensor& x, const Tensor& y, const Tensor& dy, Tensor* dx,
+                  bool param_grads) override;
     void tangent(const Tensor& x, const Tensor& y, const Tensor& dx, Tensor& dy) override;
     std::vector<Param*> parameters() override { return {&weight_, &bias_}; }
     void initialise(Rng& rng) override;
@@ -160,49 +164,54 @@ public:
     // keeps it for its inference calls and drops it in Vae::impl(), the way to its weights).
     void keep_inference_weights();
     void drop_inference_weights();
-    const float* inference_weights() const { return transposed_.empty() ? nullptr : transposed_.data(); }
+    const float* inference_weights() const {
+        return transposed_.empty() ? nullptr : transposed_.data();
+    }
 
     struct Engine;
 
-private:
+  private:
     Param weight_, bias_;
     FloatBuffer transposed_;  // {inputs, units} while kept, else empty
     std::unique_ptr<Engine> engine_;
 };
 
 class ReLU : public Layer {
-public:
+  public:
     explicit ReLU(Shape input) : Layer(input) { output_ = input; }
     std::string kind() const override { return "relu"; }
     std::string describe() const override { return "ReLU"; }
     void forward(const Tensor& x, Tensor& y, const Pass& pass) override;
-    void backward(const Tensor& x, const Tensor& y, const Tensor& dy, Tensor* dx, bool param_grads) override;
+    void backward(const Tensor& x, const Tensor& y, const Tensor& dy, Tensor* dx,
+                  bool param_grads) override;
     void tangent(const Tensor& x, const Tensor& y, const Tensor& dx, Tensor& dy) override;
 };
 
 class Sigmoid : public Layer {
-public:
+  public:
     explicit Sigmoid(Shape input) : Layer(input) { output_ = input; }
     std::string kind() const override { return "sigmoid"; }
     std::string describe() const override { return "sigmoid"; }
     void forward(const Tensor& x, Tensor& y, const Pass& pass) override;
-    void backward(const Tensor& x, const Tensor& y, const Tensor& dy, Tensor* dx, bool param_grads) override;
+    void backward(const Tensor& x, const Tensor& y, const Tensor& dy, Tensor* dx,
+                  bool param_grads) override;
     void tangent(const Tensor& x, const Tensor& y, const Tensor& dx, Tensor& dy) override;
 };
 
 // Inverted dropout (Keras): in training each value is zeroed with probability `rate` and
 // the rest scaled by 1/(1-rate); identity in evaluation.
 class Dropout : public Layer {
-public:
+  public:
     Dropout(Shape input, float rate) : Layer(input), rate_(rate) { output_ = input; }
     std::string kind() const override { return "dropout"; }
     std::string describe() const override;
     void forward(const Tensor& x, Tensor& y, const Pass& pass) override;
-    void backward(const Tensor& x, const Tensor& y, const Tensor& dy, Tensor* dx, bool param_grads) override;
+    void backward(const Tensor& x, const Tensor& y, const Tensor& dy, Tensor* dx,
+                  bool param_grads) override;
     void tangent(const Tensor& x, const Tensor& y, const Tensor& dx, Tensor& dy) override;
     float rate() const { return rate_; }
 
-private:
+  private:
     float rate_;
     bool last_train_ = false;
     std::vector<float> mask_;  // 0 or 1/(1-rate) per value of the last training pass
@@ -210,15 +219,16 @@ private:
 
 // Flatten and Reshape: the same values under another per-image shape.
 class Reshape : public Layer {
-public:
+  public:
     Reshape(Shape input, Shape output, bool flatten);
     std::string kind() const override { return flatten_ ? "flatten" : "reshape"; }
     std::string describe() const override;
     void forward(const Tensor& x, Tensor& y, const Pass& pass) override;
-    void backward(const Tensor& x, const Tensor& y, const Tensor& dy, Tensor* dx, bool param_grads) override;
+    void backward(const Tensor& x, const Tensor& y, const Tensor& dy, Tensor* dx,
+                  bool param_grads) override;
     void tangent(const Tensor& x, const Tensor& y, const Tensor& dx, Tensor& dy) override;
 
-private:
+  private:
     bool flatten_;
 };
 

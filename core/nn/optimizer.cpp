@@ -12,18 +12,21 @@ namespace {
 
 // A step reads the gradients the last backward wrote; before any backward there are none.
 const float* gradient_of(const Param& p) {
-    LM_CHECK(p.grad.size() == p.value.size(), "optimizer step before a backward with parameter gradients");
+    LM_CHECK(p.grad.size() == p.value.size(),
+             "optimizer step before a backward with parameter gradients");
     return p.grad.ptr();
 }
 
 }  // namespace
 
 void Optimizer::ensure_slots(const std::vector<Param*>& params) {
-    if (slots.size() == slot_names.size() && !slots.empty() && slots[0].size() == params.size()) return;
+    if (slots.size() == slot_names.size() && !slots.empty() && slots[0].size() == params.size())
+        return;
     slots.assign(slot_names.size(), {});
     for (auto& group : slots) {
         group.resize(params.size());
-        for (std::size_t i = 0; i < params.size(); ++i) group[i].assign(params[i]->value.size(), 0.f);
+        for (std::size_t i = 0; i < params.size(); ++i)
+            group[i].assign(params[i]->value.size(), 0.f);
     }
 }
 
@@ -61,7 +64,8 @@ void Adam::step(const std::vector<Param*>& params) {
     ensure_slots(params);
     const double t = double(iterations + 1);
     const float lr0 = learning_rate / (1.f + decay * float(iterations));
-    const float lr = float(lr0 * std::sqrt(1.0 - std::pow(double(beta2), t)) / (1.0 - std::pow(double(beta1), t)));
+    const float lr = float(lr0 * std::sqrt(1.0 - std::pow(double(beta2), t)) /
+                           (1.0 - std::pow(double(beta1), t)));
     for (std::size_t i = 0; i < params.size(); ++i) {
         float* p = params[i]->value.ptr();
         const float* g = gradient_of(*params[i]);
@@ -79,7 +83,8 @@ void Adam::step(const std::vector<Param*>& params) {
     ++iterations;
 }
 
-std::unique_ptr<Optimizer> make_optimizer(const std::string& name, float lr, float decay, const std::string& where) {
+std::unique_ptr<Optimizer> make_optimizer(const std::string& name, float lr, float decay,
+                                          const std::string& where) {
     if (name == "rmsprop") return std::make_unique<RmsProp>(lr, decay);
     if (name == "adam") return std::make_unique<Adam>(lr, decay);
     throw_input_error(where, "expected \"rmsprop\" or \"adam\", got \"" + name + "\"");

@@ -15,7 +15,7 @@
 namespace lm::nn {
 
 class Optimizer {
-public:
+  public:
     virtual ~Optimizer() = default;
     virtual std::string name() const = 0;
     // requires: the same parameter list on every call.
@@ -25,15 +25,15 @@ public:
     float decay = 0.f;
     std::int64_t iterations = 0;
     // Named slot tensors, one group per parameter (for checkpoints).
-    std::vector<std::string> slot_names;            // e.g. {"a"} or {"m", "v"}
+    std::vector<std::string> slot_names;                 // e.g. {"a"} or {"m", "v"}
     std::vector<std::vector<std::vector<float>>> slots;  // [slot][param] values
 
-protected:
+  protected:
     void ensure_slots(const std::vector<Param*>& params);
 };
 
 class RmsProp : public Optimizer {
-public:
+  public:
     explicit RmsProp(float lr, float decay = 0.f, float rho = 0.9f, float epsilon = 1e-7f);
     std::string name() const override { return "rmsprop"; }
     void step(const std::vector<Param*>& params) override;
@@ -41,14 +41,16 @@ public:
 };
 
 class Adam : public Optimizer {
-public:
-    explicit Adam(float lr, float decay = 0.f, float beta1 = 0.9f, float beta2 = 0.999f, float epsilon = 1e-7f);
+  public:
+    explicit Adam(float lr, float decay = 0.f, float beta1 = 0.9f, float beta2 = 0.999f,
+                  float epsilon = 1e-7f);
     std::string name() const override { return "adam"; }
     void step(const std::vector<Param*>& params) override;
     float beta1, beta2, epsilon;
 };
 
 // "rmsprop" or "adam"; anything else → InputError naming `where`.
-std::unique_ptr<Optimizer> make_optimizer(const std::string& name, float lr, float decay, const std::string& where);
+std::unique_ptr<Optimizer> make_optimizer(const std::string& name, float lr, float decay,
+                                          const std::string& where);
 
 }  // namespace lm::nn

@@ -10,7 +10,7 @@
 namespace lm::nn {
 
 class Rng {
-public:
+  public:
     explicit Rng(std::uint64_t seed = 1) { reseed(seed); }
     void reseed(std::uint64_t seed) {
         for (auto& word : state_) {
@@ -64,7 +64,7 @@ public:
         spare_ = s.spare;
     }
 
-private:
+  private:
     static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
     std::array<std::uint64_t, 4> state_{};
     bool has_spare_ = false;

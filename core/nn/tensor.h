@@ -42,12 +42,15 @@ struct AlignedAllocator {
         ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
     }
     template <class U>
-    bool operator==(const AlignedAllocator<U>&) const { return true; }
+    bool operator==(const AlignedAllocator<U>&) const {
+        return true;
+    }
 };
 using FloatBuffer = std::vector<float, AlignedAllocator<float>>;
 
 using MatrixMap = Eigen::Map<Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>;
-using ConstMatrixMap = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>;
+using ConstMatrixMap =
+    Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>;
 using ArrayMap = Eigen::Map<Eigen::ArrayXf>;
 using ConstArrayMap = Eigen::Map<const Eigen::ArrayXf>;
 
@@ -70,7 +73,8 @@ struct Tensor {
     bool channel_blocks = false;
 
     Tensor() = default;
-    Tensor(int batch, Shape s, float fill = 0.f) : n(batch), shape(s), data(std::size_t(batch) * s.size(), fill) {}
+    Tensor(int batch, Shape s, float fill = 0.f)
+        : n(batch), shape(s), data(std::size_t(batch) * s.size(), fill) {}
 
     // Keeps the buffer when the size does not change (contents then unspecified).
     void resize(int batch, Shape s) {

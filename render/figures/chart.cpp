@@ -87,11 +87,14 @@ std::pair<double, double> nice_range(double lo, double hi, int target) {
 Ticks log_ticks(double lo, double hi, int target) {
     LM_CHECK(lo > 0 && hi > lo, "log_ticks needs 0 < lo < hi");
     Ticks t;
-    const int d0 = int(std::floor(std::log10(lo) + 1e-9)), d1 = int(std::ceil(std::log10(hi) - 1e-9));
+    const int d0 = int(std::floor(std::log10(lo) + 1e-9)),
+              d1 = int(std::ceil(std::log10(hi) - 1e-9));
     const int decades = std::max(1, d1 - d0);
     std::vector<double> mantissas = {1};
-    if (decades <= 1) mantissas = {1, 2, 5};
-    else if (decades <= 2 && target >= 6) mantissas = {1, 3};
+    if (decades <= 1)
+        mantissas = {1, 2, 5};
+    else if (decades <= 2 && target >= 6)
+        mantissas = {1, 3};
     const int stride = std::max(1, int(std::ceil(double(decades) / std::max(target, 2))));
     for (int d = d0; d <= d1; ++d) {
         if ((d - d0) % stride != 0) continue;
@@ -119,9 +122,12 @@ Ticks log_ticks(double lo, double hi, int target) {
 
 std::string normalization_label(Normalization n) {
     switch (n) {
-        case Normalization::count: return "count";
-        case Normalization::probability: return "probability";
-        case Normalization::density: return "density";
+        case Normalization::count:
+            return "count";
+        case Normalization::probability:
+            return "probability";
+        case Normalization::density:
+            return "density";
     }
     return "count";
 }
@@ -149,14 +155,16 @@ std::vector<double> shared_bin_edges(const std::vector<std::vector<double>>& set
     return edges;
 }
 
-std::vector<double> histogram(const std::vector<double>& values, const std::vector<double>& edges, Normalization n) {
+std::vector<double> histogram(const std::vector<double>& values, const std::vector<double>& edges,
+                              Normalization n) {
     LM_CHECK(edges.size() >= 2, "histogram needs two edges");
     const std::size_t bins = edges.size() - 1;
     std::vector<double> h(bins, 0.0);
     double counted = 0;
     for (double v : values) {
         if (!std::isfinite(v) || v < edges.front() || v > edges.back()) continue;
-        std::size_t i = std::size_t(std::upper_bound(edges.begin(), edges.end(), v) - edges.begin());
+        std::size_t i =
+            std::size_t(std::upper_bound(edges.begin(), edges.end(), v) - edges.begin());
         i = i == 0 ? 0 : std::min(i - 1, bins - 1);  // the last bin is closed on the right
         h[i] += 1;
         counted += 1;
@@ -174,7 +182,8 @@ std::vector<double> histogram(const std::vector<double>& values, const std::vect
 namespace {
 
 struct Extent {
-    double lo = std::numeric_limits<double>::infinity(), hi = -std::numeric_limits<double>::infinity();
+    double lo = std::numeric_limits<double>::infinity(),
+           hi = -std::numeric_limits<double>::infinity();
     void add(double v) {
         if (!std::isfinite(v)) return;
         lo = std::min(lo, v);
@@ -217,7 +226,9 @@ void data_extents(const PanelSpec& p, Extent& ex, Extent& ey) {
     for (const auto& m : p.markers) (m.vertical ? ex : ey).add(m.value);
 }
 
-double text_width(const std::string& s, int size) { return Font::shared().measure(s, size).width; }
+double text_width(const std::string& s, int size) {
+    return Font::shared().measure(s, size).width;
+}
 double text_height(int size) {
     const Font& f = Font::shared();
     return f.ascent(size) + f.descent(size);
@@ -237,7 +248,8 @@ void resolve_limits(AxisSpec& a, Extent e, int target, bool pad) {
     } else {
         widen_degenerate(lo, hi);
         if (a.nice_limits && a.custom_ticks.empty()) {
-            auto [nlo, nhi] = nice_range(lo, a.headroom && !a.max ? hi + (hi - lo) * 0.06 : hi, target);
+            auto [nlo, nhi] =
+                nice_range(lo, a.headroom && !a.max ? hi + (hi - lo) * 0.06 : hi, target);
             if (!a.min) lo = nlo;
             if (!a.max) hi = nhi;
         } else if (pad) {
@@ -261,7 +273,8 @@ Ticks make_ticks(const AxisSpec& a, int target) {
         }
         return t;
     }
-    Ticks t = a.scale == AxisScale::log ? log_ticks(a.lo, a.hi, target) : nice_ticks(a.lo, a.hi, target);
+    Ticks t =
+        a.scale == AxisScale::log ? log_ticks(a.lo, a.hi, target) : nice_ticks(a.lo, a.hi, target);
     return t;
 }
 
@@ -319,10 +332,16 @@ Vec2 to_pixels(const PanelSpec& p, Vec2 d) {
 std::vector<LegendEntry> legend_entries(const PanelSpec& p) {
     std::vector<LegendEntry> out;
     for (const auto& b : p.bars)
-        if (!b.legend.empty()) out.push_back({b.legend, b.color, b.style == BarStyle::filled ? LegendKind::box : LegendKind::line});
+        if (!b.legend.empty())
+            out.push_back({b.legend, b.color,
+                           b.style == BarStyle::filled ? LegendKind::box : LegendKind::line});
     for (const auto& l : p.lines)
         if (!l.legend.empty())
-            out.push_back({l.legend, l.color, !l.dash.empty() ? LegendKind::dashed : l.width < 0.5 ? LegendKind::marker : LegendKind::line, l.dash});
+            out.push_back({l.legend, l.color,
+                           !l.dash.empty() ? LegendKind::dashed
+                           : l.width < 0.5 ? LegendKind::marker
+                                           : LegendKind::line,
+                           l.dash});
     for (const auto& m : p.markers)
         if (!m.legend.empty()) out.push_back({m.legend, m.color, LegendKind::dashed, m.dash});
     for (const auto& e : p.legend_extra) out.push_back(e);
@@ -353,15 +372,18 @@ int legend_clutter(const PanelSpec& p, const RectF& box) {
             if (i + 1 < l.points.size()) {
                 const Vec2 a = to_pixels(p, l.points[i]), b = to_pixels(p, l.points[i + 1]);
                 for (int k = 1; k < 4; ++k)
-                    if (box.contains({a.x + (b.x - a.x) * k / 4, a.y + (b.y - a.y) * k / 4})) ++score;
+                    if (box.contains({a.x + (b.x - a.x) * k / 4, a.y + (b.y - a.y) * k / 4}))
+                        ++score;
             }
         }
     }
     for (const auto& b : p.bars)
         for (std::size_t i = 0; i < b.height.size(); ++i) {
             const double base = p.y.scale == AxisScale::log ? p.y.lo : 0.0;
-            const Vec2 a = to_pixels(p, {b.left[i], b.height[i]}), c = to_pixels(p, {b.right[i], base});
-            const RectF r{std::min(a.x, c.x), std::min(a.y, c.y), std::abs(c.x - a.x), std::abs(c.y - a.y)};
+            const Vec2 a = to_pixels(p, {b.left[i], b.height[i]}),
+                       c = to_pixels(p, {b.right[i], base});
+            const RectF r{std::min(a.x, c.x), std::min(a.y, c.y), std::abs(c.x - a.x),
+                          std::abs(c.y - a.y)};
             if (r.overlaps(box)) score += 3;
         }
     for (const auto& s : p.shapes)
@@ -369,7 +391,8 @@ int legend_clutter(const PanelSpec& p, const RectF& box) {
             if (box.contains(to_pixels(p, v))) ++score;
     for (const auto& t : p.tiles) {
         const Vec2 a = to_pixels(p, {t.x0, t.y0}), c = to_pixels(p, {t.x1, t.y1});
-        const RectF r{std::min(a.x, c.x), std::min(a.y, c.y), std::abs(c.x - a.x), std::abs(c.y - a.y)};
+        const RectF r{std::min(a.x, c.x), std::min(a.y, c.y), std::abs(c.x - a.x),
+                      std::abs(c.y - a.y)};
         if (r.overlaps(box)) score += 3;
     }
     return score;
@@ -386,12 +409,14 @@ void layout_panel(const FigureSpec& fig, PanelSpec& p, const RectF& cell, bool c
     const bool legend_below = p.legend == LegendPlace::below && !entries.empty();
     const bool legend_right = p.legend == LegendPlace::outside_right && !entries.empty();
     RectF legend = entries.empty() || p.legend == LegendPlace::none ? RectF{}
-                   : legend_below                                   ? legend_row_size(entries, fig.tick_size)
-                                                                    : legend_size(entries, fig.tick_size);
+                   : legend_below ? legend_row_size(entries, fig.tick_size)
+                                  : legend_size(entries, fig.tick_size);
 
     double top = cell.y + (p.title.empty() ? 4 : std::ceil(label_h + 8));
     double bottom = cell.bottom();
-    if (p.x.visible) bottom -= std::ceil(k_tick_length + k_tick_gap + tick_h + (p.x.label.empty() ? 2 : label_h + 6));
+    if (p.x.visible)
+        bottom -=
+            std::ceil(k_tick_length + k_tick_gap + tick_h + (p.x.label.empty() ? 2 : label_h + 6));
     if (legend_below) bottom -= legend.h + 6;
 
     // Two passes: the y tick labels' width decides the plot width, which decides the x ticks.
@@ -403,21 +428,29 @@ void layout_panel(const FigureSpec& fig, PanelSpec& p, const RectF& cell, bool c
         p.x.ticks = make_ticks(p.x, target_x);
         p.y.ticks = make_ticks(p.y, target_y);
         double ytick_w = 0;
-        for (const auto& s : p.y.ticks.labels) ytick_w = std::max(ytick_w, text_width(s, fig.tick_size));
+        for (const auto& s : p.y.ticks.labels)
+            ytick_w = std::max(ytick_w, text_width(s, fig.tick_size));
         double left = cell.x;
-        if (p.y.visible) left += std::ceil((p.y.label.empty() ? 2 : label_h + 6) + ytick_w + k_tick_length + k_tick_gap);
+        if (p.y.visible)
+            left += std::ceil((p.y.label.empty() ? 2 : label_h + 6) + ytick_w + k_tick_length +
+                              k_tick_gap);
         double last_half = 6;
-        if (p.x.visible && !p.x.ticks.labels.empty()) last_half = std::max(6.0, text_width(p.x.ticks.labels.back(), fig.tick_size) / 2 + 2);
-        const double right = cell.right() - std::ceil(last_half) - (legend_right ? legend.w + 14 : 0);
-        plot = {std::round(left), std::round(top), std::round(std::max(10.0, right - left)), std::round(std::max(10.0, bottom - top))};
+        if (p.x.visible && !p.x.ticks.labels.empty())
+            last_half = std::max(6.0, text_width(p.x.ticks.labels.back(), fig.tick_size) / 2 + 2);
+        const double right =
+            cell.right() - std::ceil(last_half) - (legend_right ? legend.w + 14 : 0);
+        plot = {std::round(left), std::round(top), std::round(std::max(10.0, right - left)),
+                std::round(std::max(10.0, bottom - top))};
         const double xw = plot.w, yh = plot.h;
         double widest = 0;
-        for (const auto& s : p.x.ticks.labels) widest = std::max(widest, text_width(s, fig.tick_size));
+        for (const auto& s : p.x.ticks.labels)
+            widest = std::max(widest, text_width(s, fig.tick_size));
         target_x = std::clamp(int(xw / std::max(widest + 24, 60.0)), 2, 10);
         target_y = std::clamp(int(yh / std::max(tick_h * 3, 40.0)), 2, 10);
     }
     if (p.fixed_plot_w > 0 && p.fixed_plot_h > 0) {
-        if (centre_fixed) plot.x = std::round(plot.x + std::max(0.0, (plot.w - p.fixed_plot_w) / 2));
+        if (centre_fixed)
+            plot.x = std::round(plot.x + std::max(0.0, (plot.w - p.fixed_plot_w) / 2));
         plot.w = p.fixed_plot_w;
         plot.h = p.fixed_plot_h;
     } else if (p.equal_aspect) {
@@ -431,34 +464,49 @@ void layout_panel(const FigureSpec& fig, PanelSpec& p, const RectF& cell, bool c
     // Tick labels thinned until they do not overlap.
     if (p.x.visible) {
         p.x.ticks = thin_ticks(
-            p.x.ticks, 8, [&](std::size_t i) { return text_width(p.x.ticks.labels[i], fig.tick_size); },
-            [&](std::size_t i) { return to_pixels(p, {p.x.ticks.values[i], p.y.lo}).x; });
+            p.x.ticks, 8,
+            [&](std::size_t i) { return text_width(p.x.ticks.labels[i], fig.tick_size); },
+            [&](std::size_t i) {
+                return to_pixels(p, {p.x.ticks.values[i], p.y.lo}).x;
+            });
         for (std::size_t i = 0; i < p.x.ticks.values.size(); ++i) {
             const double x = to_pixels(p, {p.x.ticks.values[i], p.y.lo}).x;
             TextStyle s{fig.tick_size, palette::k_ink, HAlign::center, VAlign::top};
-            p.tick_label_boxes.push_back(text_box(p.x.ticks.labels[i], {x, plot.bottom() + k_tick_length + k_tick_gap}, s));
+            p.tick_label_boxes.push_back(
+                text_box(p.x.ticks.labels[i], {x, plot.bottom() + k_tick_length + k_tick_gap}, s));
         }
     }
     if (p.y.visible) {
         p.y.ticks = thin_ticks(
             p.y.ticks, 4, [&](std::size_t) { return tick_h; },
-            [&](std::size_t i) { return to_pixels(p, {p.x.lo, p.y.ticks.values[i]}).y; });
+            [&](std::size_t i) {
+                return to_pixels(p, {p.x.lo, p.y.ticks.values[i]}).y;
+            });
         for (std::size_t i = 0; i < p.y.ticks.values.size(); ++i) {
             const double y = to_pixels(p, {p.x.lo, p.y.ticks.values[i]}).y;
             TextStyle s{fig.tick_size, palette::k_ink, HAlign::right, VAlign::middle};
-            p.tick_label_boxes.push_back(text_box(p.y.ticks.labels[i], {plot.x - k_tick_length - k_tick_gap, y}, s));
+            p.tick_label_boxes.push_back(
+                text_box(p.y.ticks.labels[i], {plot.x - k_tick_length - k_tick_gap, y}, s));
         }
     }
     double ylabel_right = plot.x - k_tick_length - k_tick_gap;
     for (const auto& b : p.tick_label_boxes)
         if (b.right() <= plot.x) ylabel_right = std::min(ylabel_right, b.x);
-    p.title_box = p.title.empty() ? RectF{} : text_box(p.title, {plot.x + plot.w / 2, cell.y + 2}, {fig.label_size, palette::k_ink, HAlign::center, VAlign::top});
-    p.xlabel_box = p.x.label.empty() || !p.x.visible ? RectF{}
-                   : text_box(p.x.label, {plot.x + plot.w / 2, plot.bottom() + k_tick_length + k_tick_gap + tick_h + 4},
-                              {fig.label_size, palette::k_ink, HAlign::center, VAlign::top});
-    p.ylabel_box = p.y.label.empty() || !p.y.visible ? RectF{}
-                   : text_box(p.y.label, {ylabel_right - 6, plot.y + plot.h / 2},
-                              {fig.label_size, palette::k_ink, HAlign::center, VAlign::bottom, true});
+    p.title_box = p.title.empty()
+                      ? RectF{}
+                      : text_box(p.title, {plot.x + plot.w / 2, cell.y + 2},
+                                 {fig.label_size, palette::k_ink, HAlign::center, VAlign::top});
+    p.xlabel_box = p.x.label.empty() || !p.x.visible
+                       ? RectF{}
+                       : text_box(p.x.label,
+                                  {plot.x + plot.w / 2,
+                                   plot.bottom() + k_tick_length + k_tick_gap + tick_h + 4},
+                                  {fig.label_size, palette::k_ink, HAlign::center, VAlign::top});
+    p.ylabel_box =
+        p.y.label.empty() || !p.y.visible
+            ? RectF{}
+            : text_box(p.y.label, {ylabel_right - 6, plot.y + plot.h / 2},
+                       {fig.label_size, palette::k_ink, HAlign::center, VAlign::bottom, true});
 
     // Legend: below the panel, a fixed corner, or the inside corner with the least data under it.
     p.legend_box = {};
@@ -466,20 +514,28 @@ void layout_panel(const FigureSpec& fig, PanelSpec& p, const RectF& cell, bool c
         if (legend_right) {
             p.legend_box = {std::round(plot.right() + 14), plot.y, legend.w, legend.h};
         } else if (legend_below) {
-            const double y = (p.x.visible ? std::max(p.xlabel_box.bottom(), plot.bottom() + k_tick_length + k_tick_gap + tick_h) : plot.bottom()) + 6;
-            p.legend_box = {std::round(plot.x + (plot.w - legend.w) / 2), std::round(y), legend.w, legend.h};
+            const double y =
+                (p.x.visible ? std::max(p.xlabel_box.bottom(),
+                                        plot.bottom() + k_tick_length + k_tick_gap + tick_h)
+                             : plot.bottom()) +
+                6;
+            p.legend_box = {std::round(plot.x + (plot.w - legend.w) / 2), std::round(y), legend.w,
+                            legend.h};
         } else {
             const double inset = 8;
             auto corner = [&](LegendPlace place) {
-                const bool right = place == LegendPlace::top_right || place == LegendPlace::bottom_right;
+                const bool right =
+                    place == LegendPlace::top_right || place == LegendPlace::bottom_right;
                 const bool topc = place == LegendPlace::top_right || place == LegendPlace::top_left;
                 return RectF{std::round(right ? plot.right() - inset - legend.w : plot.x + inset),
-                             std::round(topc ? plot.y + inset : plot.bottom() - inset - legend.h), legend.w, legend.h};
+                             std::round(topc ? plot.y + inset : plot.bottom() - inset - legend.h),
+                             legend.w, legend.h};
             };
             LegendPlace place = p.legend;
             if (place == LegendPlace::automatic) {
                 int best = std::numeric_limits<int>::max();
-                for (LegendPlace c : {LegendPlace::top_right, LegendPlace::top_left, LegendPlace::bottom_right, LegendPlace::bottom_left}) {
+                for (LegendPlace c : {LegendPlace::top_right, LegendPlace::top_left,
+                                      LegendPlace::bottom_right, LegendPlace::bottom_left}) {
                     const RectF r = corner(c);
                     const int score = legend_clutter(p, {r.x - 6, r.y - 6, r.w + 12, r.h + 12});
                     if (score < best) {
@@ -516,14 +572,17 @@ void layout_figure_impl(FigureSpec& spec, bool centre_fixed) {
         for (int c = 0; c < columns; ++c) {
             const int i = r * columns + c;
             if (i >= n) break;
-            const RectF cell{std::round(spec.margin + c * (cell_w + spec.gap)), std::round(y), std::floor(cell_w), std::floor(h)};
+            const RectF cell{std::round(spec.margin + c * (cell_w + spec.gap)), std::round(y),
+                             std::floor(cell_w), std::floor(h)};
             layout_panel(spec, spec.panels[i], cell, centre_fixed);
         }
         y += h + spec.gap;
     }
 }
 
-void layout_figure(FigureSpec& spec) { layout_figure_impl(spec, true); }
+void layout_figure(FigureSpec& spec) {
+    layout_figure_impl(spec, true);
+}
 
 void fit_figure(FigureSpec& spec) {
     spec.width = std::max(spec.width, 4000);
@@ -546,7 +605,8 @@ void fit_figure(FigureSpec& spec) {
         }
         for (const auto& l : p.labels) {  // captions under tiles hang below the plot
             const Vec2 at = to_pixels(p, l.at);
-            const RectF r = text_box(l.text, {at.x + l.offset_px.x, at.y + l.offset_px.y}, {l.size, l.color, l.halign, l.valign, l.rotate90});
+            const RectF r = text_box(l.text, {at.x + l.offset_px.x, at.y + l.offset_px.y},
+                                     {l.size, l.color, l.halign, l.valign, l.rotate90});
             right = std::max(right, r.right());
             bottom = std::max(bottom, r.bottom());
         }
@@ -557,9 +617,11 @@ void fit_figure(FigureSpec& spec) {
     if (!spec.title.empty()) top += std::ceil(text_height(spec.title_size) + 8);
     double extra_bottom = spec.margin;
     if (!spec.note.empty()) extra_bottom += std::ceil(text_height(spec.tick_size) + 6);
-    double title_w = spec.title.empty() ? 0 : text_width(spec.title, spec.title_size) + 2 * spec.margin;
+    double title_w =
+        spec.title.empty() ? 0 : text_width(spec.title, spec.title_size) + 2 * spec.margin;
     double note_w = spec.note.empty() ? 0 : text_width(spec.note, spec.tick_size) + 2 * spec.margin;
-    spec.width = int(std::ceil(std::max({2 * spec.margin + columns * cell_w + (columns - 1) * spec.gap, title_w, note_w})));
+    spec.width = int(std::ceil(std::max(
+        {2 * spec.margin + columns * cell_w + (columns - 1) * spec.gap, title_w, note_w})));
     spec.height = int(std::ceil(top + rows * cell_h + (rows - 1) * spec.gap + extra_bottom));
     spec.row_weights.clear();
     layout_figure(spec);
@@ -576,7 +638,8 @@ void draw_shape(DrawTarget& canvas, const PanelSpec& p, const ShapeSpec& s) {
     switch (s.kind) {
         case ShapeKind::rect: {
             if (px.size() < 2) return;
-            const RectF r{std::min(px[0].x, px[1].x), std::min(px[0].y, px[1].y), std::abs(px[1].x - px[0].x), std::abs(px[1].y - px[0].y)};
+            const RectF r{std::min(px[0].x, px[1].x), std::min(px[0].y, px[1].y),
+                          std::abs(px[1].x - px[0].x), std::abs(px[1].y - px[0].y)};
             if (s.fill.a) canvas.fill_rect(r, s.fill);
             if (s.stroke.a) canvas.stroke_rect(r, stroke);
             break;
@@ -584,7 +647,9 @@ void draw_shape(DrawTarget& canvas, const PanelSpec& p, const ShapeSpec& s) {
         case ShapeKind::circle: {
             if (px.empty()) return;
             double r = s.radius_px;
-            if (s.radius_data > 0) r = std::abs(to_pixels(p, {s.points[0].x + s.radius_data, s.points[0].y}).x - px[0].x);
+            if (s.radius_data > 0)
+                r = std::abs(to_pixels(p, {s.points[0].x + s.radius_data, s.points[0].y}).x -
+                             px[0].x);
             if (s.fill.a) canvas.fill_circle(px[0], r, s.fill);
             if (s.stroke.a) canvas.stroke_circle(px[0], r, stroke);
             break;
@@ -597,7 +662,8 @@ void draw_shape(DrawTarget& canvas, const PanelSpec& p, const ShapeSpec& s) {
             canvas.polyline(px, stroke);
             break;
         case ShapeKind::arrow:
-            if (px.size() >= 2) canvas.arrow(px[0], px[1], stroke, std::max(7.0, s.stroke_width * 4));
+            if (px.size() >= 2)
+                canvas.arrow(px[0], px[1], stroke, std::max(7.0, s.stroke_width * 4));
             break;
     }
 }
@@ -616,12 +682,22 @@ void draw_legend(DrawTarget& canvas, const FigureSpec& fig, const PanelSpec& p) 
         const double cy = in_row ? b.y + b.h / 2 : b.y + 5 + row * (i + 0.5);
         const double x0 = in_row ? x : b.x + 8, x1 = x0 + 20;
         switch (e.kind) {
-            case LegendKind::box: canvas.fill_rect({x0, std::round(cy - 5), 20, 10}, e.color); break;
-            case LegendKind::line: canvas.line({x0, cy}, {x1, cy}, {e.color, 2.2}); break;
-            case LegendKind::dashed: canvas.line({x0, cy}, {x1, cy}, {e.color, 2.0, e.dash.empty() ? std::vector<double>{5, 3} : e.dash}); break;
-            case LegendKind::marker: canvas.fill_circle({(x0 + x1) / 2, cy}, 4, e.color); break;
+            case LegendKind::box:
+                canvas.fill_rect({x0, std::round(cy - 5), 20, 10}, e.color);
+                break;
+            case LegendKind::line:
+                canvas.line({x0, cy}, {x1, cy}, {e.color, 2.2});
+                break;
+            case LegendKind::dashed:
+                canvas.line({x0, cy}, {x1, cy},
+                            {e.color, 2.0, e.dash.empty() ? std::vector<double>{5, 3} : e.dash});
+                break;
+            case LegendKind::marker:
+                canvas.fill_circle({(x0 + x1) / 2, cy}, 4, e.color);
+                break;
         }
-        canvas.text(e.label, {x1 + 6, cy}, {fig.tick_size, palette::k_ink, HAlign::left, VAlign::middle});
+        canvas.text(e.label, {x1 + 6, cy},
+                    {fig.tick_size, palette::k_ink, HAlign::left, VAlign::middle});
         x = x1 + 6 + text_width(e.label, fig.tick_size) + 14;
     }
 }
@@ -643,11 +719,13 @@ void draw_panel(DrawTarget& canvas, const FigureSpec& fig, const PanelSpec& p) {
     if (p.clip) canvas.push_clip(plot);
     for (const auto& t : p.tiles) {
         const Vec2 a = to_pixels(p, {t.x0, t.y0}), c = to_pixels(p, {t.x1, t.y1});
-        const RectF r{std::round(std::min(a.x, c.x)), std::round(std::min(a.y, c.y)), std::round(std::abs(c.x - a.x)), std::round(std::abs(c.y - a.y))};
+        const RectF r{std::round(std::min(a.x, c.x)), std::round(std::min(a.y, c.y)),
+                      std::round(std::abs(c.x - a.x)), std::round(std::abs(c.y - a.y))};
         canvas.image(r, t.image, t.filter);
         if (t.border.a && t.border_width > 0) {  // outside the tile, so its content stays visible
             const double h = t.border_width / 2;
-            canvas.stroke_rect({r.x - h, r.y - h, r.w + 2 * h, r.h + 2 * h}, {t.border, t.border_width});
+            canvas.stroke_rect({r.x - h, r.y - h, r.w + 2 * h, r.h + 2 * h},
+                               {t.border, t.border_width});
         }
     }
     for (const auto& s : p.shapes_below) draw_shape(canvas, p, s);
@@ -656,16 +734,20 @@ void draw_panel(DrawTarget& canvas, const FigureSpec& fig, const PanelSpec& p) {
         if (b.style == BarStyle::filled) {
             for (std::size_t i = 0; i < b.height.size(); ++i) {
                 if (p.y.scale == AxisScale::log && b.height[i] <= 0) continue;
-                const Vec2 a = to_pixels(p, {b.left[i], b.height[i]}), c = to_pixels(p, {b.right[i], base});
+                const Vec2 a = to_pixels(p, {b.left[i], b.height[i]}),
+                           c = to_pixels(p, {b.right[i], base});
                 // Half a pixel off each side leaves a hairline between adjacent bins.
-                const double x0 = std::min(a.x, c.x) + 0.5, w = std::max(1.0, std::abs(c.x - a.x) - 1);
-                canvas.fill_rect({x0, std::min(a.y, c.y), w, std::abs(c.y - a.y)}, with_alpha(b.color, b.alpha));
+                const double x0 = std::min(a.x, c.x) + 0.5,
+                             w = std::max(1.0, std::abs(c.x - a.x) - 1);
+                canvas.fill_rect({x0, std::min(a.y, c.y), w, std::abs(c.y - a.y)},
+                                 with_alpha(b.color, b.alpha));
             }
         } else {
             // A step outline: up the left edge, along the top, down between bins.
             std::vector<Vec2> pts;
             for (std::size_t i = 0; i < b.height.size(); ++i) {
-                const double h = p.y.scale == AxisScale::log && b.height[i] <= 0 ? base : b.height[i];
+                const double h =
+                    p.y.scale == AxisScale::log && b.height[i] <= 0 ? base : b.height[i];
                 if (i == 0 || b.left[i] != b.right[i - 1]) {
                     if (!pts.empty()) pts.push_back(to_pixels(p, {b.right[i - 1], base}));
                     pts.push_back(to_pixels(p, {b.left[i], base}));
@@ -676,8 +758,11 @@ void draw_panel(DrawTarget& canvas, const FigureSpec& fig, const PanelSpec& p) {
             if (!b.height.empty()) pts.push_back(to_pixels(p, {b.right.back(), base}));
             if (b.alpha < 1) {
                 for (std::size_t i = 0; i < b.height.size(); ++i) {
-                    const Vec2 a = to_pixels(p, {b.left[i], b.height[i]}), c = to_pixels(p, {b.right[i], base});
-                    canvas.fill_rect({std::min(a.x, c.x), std::min(a.y, c.y), std::abs(c.x - a.x), std::abs(c.y - a.y)}, with_alpha(b.color, b.alpha));
+                    const Vec2 a = to_pixels(p, {b.left[i], b.height[i]}),
+                               c = to_pixels(p, {b.right[i], base});
+                    canvas.fill_rect({std::min(a.x, c.x), std::min(a.y, c.y), std::abs(c.x - a.x),
+                                      std::abs(c.y - a.y)},
+                                     with_alpha(b.color, b.alpha));
                 }
             }
             canvas.polyline(pts, {b.color, 2.0});
@@ -686,7 +771,9 @@ void draw_panel(DrawTarget& canvas, const FigureSpec& fig, const PanelSpec& p) {
     for (const auto& l : p.lines) {
         std::vector<Vec2> px;
         for (Vec2 v : l.points) {
-            if ((p.x.scale == AxisScale::log && v.x <= 0) || (p.y.scale == AxisScale::log && v.y <= 0)) continue;
+            if ((p.x.scale == AxisScale::log && v.x <= 0) ||
+                (p.y.scale == AxisScale::log && v.y <= 0))
+                continue;
             px.push_back(to_pixels(p, v));
         }
         if (l.width > 0) canvas.polyline(px, {l.color, l.width, l.dash});
@@ -707,7 +794,8 @@ void draw_panel(DrawTarget& canvas, const FigureSpec& fig, const PanelSpec& p) {
     for (const auto& b : p.bars)
         for (std::size_t i = 0; i < b.value_labels.size() && i < b.height.size(); ++i) {
             const Vec2 top = to_pixels(p, {(b.left[i] + b.right[i]) / 2, b.height[i]});
-            canvas.text(b.value_labels[i], {top.x, top.y - 3}, {fig.tick_size - 1, palette::k_muted, HAlign::center, VAlign::bottom});
+            canvas.text(b.value_labels[i], {top.x, top.y - 3},
+                        {fig.tick_size - 1, palette::k_muted, HAlign::center, VAlign::bottom});
         }
     for (const auto& l : p.labels) {
         const Vec2 at = to_pixels(p, l.at);
@@ -729,18 +817,25 @@ void draw_panel(DrawTarget& canvas, const FigureSpec& fig, const PanelSpec& p) {
         for (std::size_t i = 0; i < p.x.ticks.values.size(); ++i) {
             const double x = std::floor(to_pixels(p, {p.x.ticks.values[i], p.y.lo}).x) + 0.5;
             canvas.line({x, ay}, {x, ay + k_tick_length}, axis);
-            canvas.text(p.x.ticks.labels[i], {x, plot.bottom() + k_tick_length + k_tick_gap}, tick_style);
+            canvas.text(p.x.ticks.labels[i], {x, plot.bottom() + k_tick_length + k_tick_gap},
+                        tick_style);
         }
     if (p.y.visible)
         for (std::size_t i = 0; i < p.y.ticks.values.size(); ++i) {
             const double y = std::floor(to_pixels(p, {p.x.lo, p.y.ticks.values[i]}).y) + 0.5;
             canvas.line({ax - k_tick_length, y}, {ax, y}, axis);
-            canvas.text(p.y.ticks.labels[i], {plot.x - k_tick_length - k_tick_gap, y}, {fig.tick_size, palette::k_ink, HAlign::right, VAlign::middle});
+            canvas.text(p.y.ticks.labels[i], {plot.x - k_tick_length - k_tick_gap, y},
+                        {fig.tick_size, palette::k_ink, HAlign::right, VAlign::middle});
         }
-    if (!p.title.empty()) canvas.text(p.title, {plot.x + plot.w / 2, p.box.y + 2}, {fig.label_size, palette::k_ink, HAlign::center, VAlign::top});
-    if (p.xlabel_box.w > 0) canvas.text(p.x.label, {p.xlabel_box.x + p.xlabel_box.w / 2, p.xlabel_box.y}, {fig.label_size, palette::k_ink, HAlign::center, VAlign::top});
+    if (!p.title.empty())
+        canvas.text(p.title, {plot.x + plot.w / 2, p.box.y + 2},
+                    {fig.label_size, palette::k_ink, HAlign::center, VAlign::top});
+    if (p.xlabel_box.w > 0)
+        canvas.text(p.x.label, {p.xlabel_box.x + p.xlabel_box.w / 2, p.xlabel_box.y},
+                    {fig.label_size, palette::k_ink, HAlign::center, VAlign::top});
     if (p.ylabel_box.w > 0)
-        canvas.text(p.y.label, {p.ylabel_box.right(), p.ylabel_box.y + p.ylabel_box.h / 2}, {fig.label_size, palette::k_ink, HAlign::center, VAlign::bottom, true});
+        canvas.text(p.y.label, {p.ylabel_box.right(), p.ylabel_box.y + p.ylabel_box.h / 2},
+                    {fig.label_size, palette::k_ink, HAlign::center, VAlign::bottom, true});
     draw_legend(canvas, fig, p);
 }
 
@@ -748,10 +843,12 @@ void draw_panel(DrawTarget& canvas, const FigureSpec& fig, const PanelSpec& p) {
 
 void draw_figure(DrawTarget& canvas, const FigureSpec& spec) {
     if (!spec.title.empty())
-        canvas.text(spec.title, {spec.width / 2.0, spec.margin}, {spec.title_size, palette::k_ink, HAlign::center, VAlign::top});
+        canvas.text(spec.title, {spec.width / 2.0, spec.margin},
+                    {spec.title_size, palette::k_ink, HAlign::center, VAlign::top});
     for (const auto& p : spec.panels) draw_panel(canvas, spec, p);
     if (!spec.note.empty())
-        canvas.text(spec.note, {spec.margin, spec.height - spec.margin}, {spec.tick_size, palette::k_muted, HAlign::left, VAlign::bottom});
+        canvas.text(spec.note, {spec.margin, spec.height - spec.margin},
+                    {spec.tick_size, palette::k_muted, HAlign::left, VAlign::bottom});
 }
 
 Image8 render_figure(FigureSpec spec) {

@@ -44,7 +44,8 @@ std::string normalization_label(Normalization n);  // "count", "probability", "d
 std::vector<double> shared_bin_edges(const std::vector<std::vector<double>>& sets, int bins);
 // Heights per bin; values outside [edges.front(), edges.back()] are ignored; the last bin is
 // closed on the right. probability sums to 1; density integrates to 1.
-std::vector<double> histogram(const std::vector<double>& values, const std::vector<double>& edges, Normalization n);
+std::vector<double> histogram(const std::vector<double>& values, const std::vector<double>& edges,
+                              Normalization n);
 
 // ---- figure spec -------------------------------------------------------------------------
 enum class AxisScale { linear, log };
@@ -52,15 +53,15 @@ enum class AxisScale { linear, log };
 struct AxisSpec {
     std::string label;
     AxisScale scale = AxisScale::linear;
-    std::optional<double> min, max;     // fixed limits; else from the data
-    bool nice_limits = true;            // widen automatic limits to ticks
-    bool include_zero = false;          // automatic limits include 0 (bar charts)
-    bool visible = true;                // ticks, labels and the axis line
-    bool grid = false;                  // light grid lines at the ticks
-    bool inverted = false;              // values grow downwards (image rows) / leftwards
-    std::vector<double> custom_ticks;   // fixed tick positions (labels below, thinned to fit)
+    std::optional<double> min, max;    // fixed limits; else from the data
+    bool nice_limits = true;           // widen automatic limits to ticks
+    bool include_zero = false;         // automatic limits include 0 (bar charts)
+    bool visible = true;               // ticks, labels and the axis line
+    bool grid = false;                 // light grid lines at the ticks
+    bool inverted = false;             // values grow downwards (image rows) / leftwards
+    std::vector<double> custom_ticks;  // fixed tick positions (labels below, thinned to fit)
     std::vector<std::string> custom_labels;
-    bool headroom = false;              // set by layout for bar panels: a little space above the data
+    bool headroom = false;  // set by layout for bar panels: a little space above the data
     // Results of layout:
     double lo = 0, hi = 1;
     Ticks ticks;
@@ -105,9 +106,10 @@ struct TileSpec {
 enum class ShapeKind { rect, circle, polygon, polyline, arrow };
 struct ShapeSpec {
     ShapeKind kind = ShapeKind::rect;
-    std::vector<Vec2> points;  // rect: two corners; circle: centre; polygon/polyline/arrow: vertices
-    double radius_px = 0;      // circle radius in pixels (or use radius_data)
-    double radius_data = 0;    // circle radius in x-data units when > 0
+    std::vector<Vec2>
+        points;              // rect: two corners; circle: centre; polygon/polyline/arrow: vertices
+    double radius_px = 0;    // circle radius in pixels (or use radius_data)
+    double radius_data = 0;  // circle radius in x-data units when > 0
     Rgba fill{0, 0, 0, 0};
     Rgba stroke{0, 0, 0, 0};
     double stroke_width = 1;
@@ -116,8 +118,8 @@ struct ShapeSpec {
 
 struct LabelSpec {
     std::string text;
-    Vec2 at;                 // data coordinates
-    Vec2 offset_px;          // added after mapping
+    Vec2 at;         // data coordinates
+    Vec2 offset_px;  // added after mapping
     int size = 11;
     Rgba color = palette::k_ink;
     HAlign halign = HAlign::center;
@@ -132,11 +134,21 @@ struct LegendEntry {
     Rgba color;
     LegendKind kind = LegendKind::line;
     std::vector<double> dash;  // for dashed entries; empty = a default dash
-    LegendEntry(std::string l = {}, Rgba c = {}, LegendKind k = LegendKind::line, std::vector<double> d = {})
+    LegendEntry(std::string l = {}, Rgba c = {}, LegendKind k = LegendKind::line,
+                std::vector<double> d = {})
         : label(std::move(l)), color(c), kind(k), dash(std::move(d)) {}
 };
 // below: one row under the panel; outside_right: a column right of the plot.
-enum class LegendPlace { automatic, top_right, top_left, bottom_right, bottom_left, below, outside_right, none };
+enum class LegendPlace {
+    automatic,
+    top_right,
+    top_left,
+    bottom_right,
+    bottom_left,
+    below,
+    outside_right,
+    none
+};
 
 struct PanelSpec {
     std::string title;
@@ -149,12 +161,13 @@ struct PanelSpec {
     std::vector<BarSpec> bars;
     std::vector<LineSpec> lines;
     std::vector<MarkerSpec> markers;
-    std::vector<ShapeSpec> shapes;        // drawn after data
+    std::vector<ShapeSpec> shapes;  // drawn after data
     std::vector<LabelSpec> labels;
     std::vector<LegendEntry> legend_extra;  // besides those from named series
     LegendPlace legend = LegendPlace::automatic;
     bool clip = true;  // clip data to the plot area
-    double fixed_plot_w = 0, fixed_plot_h = 0;  // > 0: the plot area has exactly this size (tile grids)
+    double fixed_plot_w = 0,
+           fixed_plot_h = 0;  // > 0: the plot area has exactly this size (tile grids)
     // Results of layout (pixels):
     RectF box, plot, legend_box;
     std::vector<RectF> tick_label_boxes;  // x then y

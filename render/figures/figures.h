@@ -73,20 +73,25 @@ struct GridFigure {
     FigureSpec spec;
     std::vector<int> representatives;  // tile indices (row * n + column) that are circled
 };
-GridFigure grid_figure(const LatentDecoder& decoder, const TileShape& shape, const GridOptions& options);
+GridFigure grid_figure(const LatentDecoder& decoder, const TileShape& shape,
+                       const GridOptions& options);
 // Same, from already-decoded rows (n*n rows in grid_latents order).
-GridFigure grid_figure_from_images(const MatrixRf& decoded, const TileShape& shape, const GridOptions& options);
+GridFigure grid_figure_from_images(const MatrixRf& decoded, const TileShape& shape,
+                                   const GridOptions& options);
 
 // samples.png — decoded draws from the prior N(0, I).
 MatrixRf prior_samples(int latent_dim, int count, std::uint64_t seed);
-FigureSpec samples_figure(const MatrixRf& decoded, const TileShape& shape, int columns, int scale = 2);
+FigureSpec samples_figure(const MatrixRf& decoded, const TileShape& shape, int columns,
+                          int scale = 2);
 
 // reconstructions.png — frames (top) above their reconstructions (bottom), frame numbers.
-FigureSpec reconstructions_figure(const MatrixRf& frames, const MatrixRf& reconstructions, const std::vector<int>& frame_numbers,
-                                  const TileShape& shape, int scale = 2);
+FigureSpec reconstructions_figure(const MatrixRf& frames, const MatrixRf& reconstructions,
+                                  const std::vector<int>& frame_numbers, const TileShape& shape,
+                                  int scale = 2);
 
 // architecture.png — thesis Fig A.1/A.2, drawn from Vae::describe().
-FigureSpec architecture_figure(const std::vector<LayerSummary>& layers, const std::vector<int>& input_shape);
+FigureSpec architecture_figure(const std::vector<LayerSummary>& layers,
+                               const std::vector<int>& input_shape);
 
 // floorplan.png — thesis Fig 6.1.
 FigureSpec floorplan_figure(const FloorPlan& plan);
@@ -101,19 +106,25 @@ struct TileBlock {
     std::vector<std::string> captions;
     std::vector<bool> marked;  // drawn with an orange frame (a repeated frame)
 };
-FigureSpec route_strip_figure(const std::string& title, const std::vector<TileBlock>& blocks, int columns = 10, int scale = 2);
+FigureSpec route_strip_figure(const std::string& title, const std::vector<TileBlock>& blocks,
+                              int columns = 10, int scale = 2);
 // Real frames of a route with "#frame" captions; a frame equal to its predecessor is marked.
-TileBlock route_frames_block(const std::string& title, const MatrixRf& frames, const std::vector<int>& route, const TileShape& shape);
+TileBlock route_frames_block(const std::string& title, const MatrixRf& frames,
+                             const std::vector<int>& route, const TileShape& shape);
 // Decoded images of a path with step numbers as captions.
 TileBlock decoded_block(const std::string& title, const MatrixRf& decoded, const TileShape& shape);
 
 // distdiff-<case>.png — thesis Fig 6.5: two histograms with the zero marked.
-FigureSpec distdiff_figure(const std::vector<double>& image, const std::vector<double>& latent, const std::string& title);
+FigureSpec distdiff_figure(const std::vector<double>& image, const std::vector<double>& latent,
+                           const std::string& title);
 // neighbours-image-<case>.png — Fig 6.6: route (blue) vs ideal (red), shared bins, legend.
-FigureSpec neighbours_image_figure(const std::vector<double>& route, const std::vector<double>& ideal, const std::string& title,
+FigureSpec neighbours_image_figure(const std::vector<double>& route,
+                                   const std::vector<double>& ideal, const std::string& title,
                                    Normalization normalization = Normalization::count);
-// neighbours-latent-<case>.png — Fig 6.7: route (left) and ideal (right) panels, shared bins and y range.
-FigureSpec neighbours_latent_figure(const std::vector<double>& route, const std::vector<double>& ideal, const std::string& title,
+// neighbours-latent-<case>.png — Fig 6.7: route (left) and ideal (right) panels, shared bins and y
+// range.
+FigureSpec neighbours_latent_figure(const std::vector<double>& route,
+                                    const std::vector<double>& ideal, const std::string& title,
                                     Normalization normalization = Normalization::count);
 
 // overlay-<case>.png — floor plan with each planner's route (one panel per planner).
@@ -121,8 +132,9 @@ struct PlannedRoute {
     std::string method;
     std::vector<Vec2> positions;  // ground positions of the route's frames, metres, in order
 };
-FigureSpec overlay_figure(const FloorPlan& plan, const std::vector<PlannedRoute>& routes, const std::vector<Vec2>& ideal,
-                          const std::string& title, double jump_m = 0.5);
+FigureSpec overlay_figure(const FloorPlan& plan, const std::vector<PlannedRoute>& routes,
+                          const std::vector<Vec2>& ideal, const std::string& title,
+                          double jump_m = 0.5);
 // The map under the routes: the floor plan, or without one the tour seen from above (its
 // ground positions in frame order, as trajectory_figure draws them, paler).
 struct MapBase {
@@ -144,7 +156,7 @@ struct LatentMapInput {
     std::vector<std::string> rooms;    // one per frame, or empty (then coloured by tour position)
     std::vector<LatentMapPath> paths;  // every plan's path
     int dim_a = 0, dim_b = 1;
-    bool pca = false;                  // project on the first two principal components instead
+    bool pca = false;  // project on the first two principal components instead
 };
 FigureSpec latent_map_figure(const LatentMapInput& input);
 
@@ -153,7 +165,8 @@ struct ConvergenceSeries {
     std::string method;
     std::vector<double> length, energy;
 };
-FigureSpec convergence_figure(const std::vector<ConvergenceSeries>& series, const std::string& title);
+FigureSpec convergence_figure(const std::vector<ConvergenceSeries>& series,
+                              const std::string& title);
 
 // benchmark.png — per planner: success (followable rate), SPL and SPL over the shortcut
 // pairs, as fractions; ms per plan.

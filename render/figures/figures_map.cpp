@@ -253,14 +253,15 @@ FigureSpec floorplan_figure(const FloorPlan& plan) {
     f.title = "Floor plan";
     PanelSpec p;
     add_floorplan(p, plan, true, false, 0.72);
-    if (!plan.doors.empty()) p.legend_extra.push_back({"door", palette::k_orange, LegendKind::line});
+    if (!plan.doors.empty())
+        p.legend_extra.push_back({"door", palette::k_orange, LegendKind::line});
     p.legend = LegendPlace::below;
     f.panels = {p};
     return f;
 }
 
-FigureSpec overlay_figure(const FloorPlan& plan, const std::vector<PlannedRoute>& routes, const std::vector<Vec2>& ideal,
-                          const std::string& title, double jump_m) {
+FigureSpec overlay_figure(const FloorPlan& plan, const std::vector<PlannedRoute>& routes,
+                          const std::vector<Vec2>& ideal, const std::string& title, double jump_m) {
     MapBase base;
     base.plan = plan;
     return overlay_figure(base, routes, ideal, title, jump_m);
@@ -308,7 +309,9 @@ FigureSpec overlay_figure(const MapBase& base, const std::vector<PlannedRoute>& 
         std::vector<std::pair<std::size_t, Vec2>> groups;
         for (std::size_t i = 0; i < route.positions.size(); ++i) {
             const Vec2 v = route.positions[i];
-            if (groups.empty() || std::hypot(groups.back().second.x - v.x, groups.back().second.y - v.y) > 1e-9) groups.push_back({i, v});
+            if (groups.empty() ||
+                std::hypot(groups.back().second.x - v.x, groups.back().second.y - v.y) > 1e-9)
+                groups.push_back({i, v});
         }
         // At most ~25 numbers, none closer than 4% of the plan's width to another (dense
         // routes, e.g. the tour's, bunch where the camera slows down); the first and the last
@@ -316,7 +319,8 @@ FigureSpec overlay_figure(const MapBase& base, const std::vector<PlannedRoute>& 
         const std::size_t stride = std::max<std::size_t>(1, (groups.size() + 24) / 25);
         const double min_gap = 0.04 * (b.x1 - b.x0);
         auto near = [&](std::size_t g, std::size_t h) {
-            return std::hypot(groups[g].second.x - groups[h].second.x, groups[g].second.y - groups[h].second.y) < min_gap;
+            return std::hypot(groups[g].second.x - groups[h].second.x,
+                              groups[g].second.y - groups[h].second.y) < min_gap;
         };
         std::vector<std::size_t> numbered;
         for (std::size_t g = 0; g < groups.size(); ++g) {
@@ -327,7 +331,9 @@ FigureSpec overlay_figure(const MapBase& base, const std::vector<PlannedRoute>& 
                 numbered.push_back(g);  // g > every entry, so never a duplicate
                 continue;
             }
-            if (std::none_of(numbered.begin(), numbered.end(), [&](std::size_t h) { return near(h, g); })) numbered.push_back(g);
+            if (std::none_of(numbered.begin(), numbered.end(),
+                             [&](std::size_t h) { return near(h, g); }))
+                numbered.push_back(g);
         }
         for (std::size_t g = 0; g < groups.size(); ++g) {
             ShapeSpec dot;
@@ -364,13 +370,17 @@ FigureSpec overlay_figure(const MapBase& base, const std::vector<PlannedRoute>& 
             p.shapes.push_back(goal);
         }
         p.legend_extra.push_back({"route step", palette::k_blue, LegendKind::line});
-        if (any_jump) p.legend_extra.push_back({"step > " + fixed(jump_m, 1) + " m", palette::k_red, LegendKind::line});
+        if (any_jump)
+            p.legend_extra.push_back(
+                {"step > " + fixed(jump_m, 1) + " m", palette::k_red, LegendKind::line});
         p.legend_extra.push_back({"start", palette::k_green, LegendKind::marker});
         p.legend_extra.push_back({"goal", palette::k_black, LegendKind::marker});
         p.legend = LegendPlace::below;
         f.panels.push_back(std::move(p));
     }
-    f.note = "Numbers: position of the point in the route (1 = start); a number is shown once per run of repeated frames.";
+    f.note =
+        "Numbers: position of the point in the route (1 = start); a number is shown once per run "
+        "of repeated frames.";
     if (!base.plan) f.note += " Pale dots: the tour, dark blue at frame 1 to yellow at the last.";
     return f;
 }
@@ -439,7 +449,8 @@ FigureSpec latent_map_figure(const LatentMapInput& in) {
         const Eigen::MatrixXd x = in.mu.cast<double>();
         mean = x.colwise().mean();
         const Eigen::MatrixXd centred = x.rowwise() - mean;
-        const Eigen::MatrixXd cov = centred.transpose() * centred / std::max<Eigen::Index>(1, x.rows() - 1);
+        const Eigen::MatrixXd cov =
+            centred.transpose() * centred / std::max<Eigen::Index>(1, x.rows() - 1);
         Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(cov);
         for (int j = 0; j < 2; ++j) {
             Eigen::VectorXd v = solver.eigenvectors().col(k - 1 - j);
@@ -449,8 +460,10 @@ FigureSpec latent_map_figure(const LatentMapInput& in) {
             basis.col(j) = v;
         }
         const double total = solver.eigenvalues().sum();
-        xl = "PC 1 (" + fixed(100 * solver.eigenvalues()(k - 1) / std::max(total, 1e-12), 0) + "% of variance)";
-        yl = "PC 2 (" + fixed(100 * solver.eigenvalues()(k - 2) / std::max(total, 1e-12), 0) + "% of variance)";
+        xl = "PC 1 (" + fixed(100 * solver.eigenvalues()(k - 1) / std::max(total, 1e-12), 0) +
+             "% of variance)";
+        yl = "PC 2 (" + fixed(100 * solver.eigenvalues()(k - 2) / std::max(total, 1e-12), 0) +
+             "% of variance)";
     } else {
         const int a = std::clamp(in.dim_a, 0, k - 1), b = std::clamp(in.dim_b, 0, k - 1);
         basis(a, 0) = 1;
@@ -483,7 +496,8 @@ FigureSpec latent_map_figure(const LatentMapInput& in) {
     if (rooms) {
         for (const auto& r : in.rooms)
             if (!room_index.count(r)) room_index.emplace(r, room_index.size());
-        for (const auto& [name, index] : room_index) {  // one marker series per room, for the legend
+        for (const auto& [name, index] :
+             room_index) {  // one marker series per room, for the legend
             LineSpec s;
             s.width = 0;
             s.marker_radius = 3;
@@ -505,7 +519,8 @@ FigureSpec latent_map_figure(const LatentMapInput& in) {
             p.shapes_below.push_back(dot);
         }
         p.legend_extra.push_back({"frame 1", sequential(0), LegendKind::marker});
-        p.legend_extra.push_back({"frame " + std::to_string(points.size()), sequential(1), LegendKind::marker});
+        p.legend_extra.push_back(
+            {"frame " + std::to_string(points.size()), sequential(1), LegendKind::marker});
     }
     add_latent_paths(p, in.paths, project);
     p.legend = LegendPlace::outside_right;

@@ -19,14 +19,16 @@ Image8 tile_from_row(const float* chw, const TileShape& shape) {
         for (int x = 0; x < shape.width; ++x)
             for (int c = 0; c < out.channels; ++c) {
                 const float v = chw[c * plane + y * shape.width + x];
-                out.at(x, y, c) = static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.f, 1.f) * 255.f));
+                out.at(x, y, c) =
+                    static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.f, 1.f) * 255.f));
             }
     return out;
 }
 
 void save_figure(const std::filesystem::path& path, const FigureSpec& spec, const PngText& text) {
     PngOptions options;
-    options.compression_level = 2;  // large mosaics: with SUB/UP filters ~20% faster than level 4, ~10% more bytes
+    options.compression_level =
+        2;  // large mosaics: with SUB/UP filters ~20% faster than level 4, ~10% more bytes
     options.text = text;
     if (!options.text.count("figure")) options.text["figure"] = path.stem().string();
     write_png(path, render_figure(spec), options);
@@ -232,7 +234,8 @@ std::vector<double> grid_values(const GridOptions& o) {
 }
 
 MatrixRf grid_latents(int latent_dim, const GridOptions& o) {
-    LM_CHECK(o.dim_a >= 0 && o.dim_a < latent_dim && o.dim_b >= 0 && o.dim_b < latent_dim && o.dim_a != o.dim_b,
+    LM_CHECK(o.dim_a >= 0 && o.dim_a < latent_dim && o.dim_b >= 0 && o.dim_b < latent_dim &&
+                 o.dim_a != o.dim_b,
              "grid dims must be two different latent dimensions");
     const std::vector<double> v = grid_values(o);
     MatrixRf z = MatrixRf::Zero(o.n * o.n, latent_dim);
@@ -248,18 +251,22 @@ namespace {
 // Tiles averaged over 4×4 blocks before clustering: 16× less work, and the decoded images
 // are smooth, so the clusters barely change.
 std::vector<float> cluster_features(const float* chw, const TileShape& shape) {
-    const int b = 4, w = std::max(1, shape.width / b), h = std::max(1, shape.height / b), plane = shape.width * shape.height;
+    const int b = 4, w = std::max(1, shape.width / b), h = std::max(1, shape.height / b),
+              plane = shape.width * shape.height;
     std::vector<float> out(std::size_t(w) * h * shape.channels, 0.f);
     for (int c = 0; c < shape.channels; ++c)
         for (int y = 0; y < h * b && y < shape.height; ++y)
             for (int x = 0; x < w * b && x < shape.width; ++x)
-                out[(std::size_t(c) * h + y / b) * w + x / b] += chw[c * plane + y * shape.width + x] / float(b * b);
+                out[(std::size_t(c) * h + y / b) * w + x / b] +=
+                    chw[c * plane + y * shape.width + x] / float(b * b);
     return out;
 }
 }  // namespace
 
-GridFigure grid_figure_from_images(const MatrixRf& decoded, const TileShape& shape, const GridOptions& o) {
-    LM_CHECK(decoded.rows() == o.n * o.n && decoded.cols() == shape.size(), "grid: n*n decoded images of the tile shape");
+GridFigure grid_figure_from_images(const MatrixRf& decoded, const TileShape& shape,
+                                   const GridOptions& o) {
+    LM_CHECK(decoded.rows() == o.n * o.n && decoded.cols() == shape.size(),
+             "grid: n*n decoded images of the tile shape");
     GridFigure out;
     std::vector<Image8> tiles;
     std::vector<std::vector<float>> vectors;
@@ -292,7 +299,8 @@ GridFigure grid_figure_from_images(const MatrixRf& decoded, const TileShape& sha
             const int r = index / o.n, c = index % o.n;
             ShapeSpec circle;
             circle.kind = ShapeKind::circle;
-            circle.points = {{c * (g.tile_w + g.pad) + g.tile_w / 2.0, r * (g.tile_h + g.pad) + g.tile_h / 2.0}};
+            circle.points = {
+                {c * (g.tile_w + g.pad) + g.tile_w / 2.0, r * (g.tile_h + g.pad) + g.tile_h / 2.0}};
             circle.radius_px = g.tile_w * 0.5 - 1;
             circle.stroke = palette::k_red;
             circle.stroke_width = 3;
@@ -300,28 +308,36 @@ GridFigure grid_figure_from_images(const MatrixRf& decoded, const TileShape& sha
         }
     }
     FigureSpec& f = out.spec;
-    f.title = "Decoded latent grid over z" + subscript(o.dim_a + 1) + ", z" + subscript(o.dim_b + 1);
+    f.title =
+        "Decoded latent grid over z" + subscript(o.dim_a + 1) + ", z" + subscript(o.dim_b + 1);
     std::string note_text;
     if (o.mapping == GridMapping::inverse_cdf) {
         char buffer[160];
-        std::snprintf(buffer, sizeof buffer, "values = Φ⁻¹(linspace(%.2f, %.2f, %d)); other dimensions 0.", o.lo, o.hi, o.n);
+        std::snprintf(buffer, sizeof buffer,
+                      "values = Φ⁻¹(linspace(%.2f, %.2f, %d)); other dimensions 0.", o.lo, o.hi,
+                      o.n);
         note_text = buffer;
     } else {
         char buffer[160];
-        std::snprintf(buffer, sizeof buffer, "values = linspace(%.2f, %.2f, %d); other dimensions 0.", o.lo, o.hi, o.n);
+        std::snprintf(buffer, sizeof buffer,
+                      "values = linspace(%.2f, %.2f, %d); other dimensions 0.", o.lo, o.hi, o.n);
         note_text = buffer;
     }
     if (o.representatives > 0)
-        note_text += " Circled: medoids of " + std::to_string(out.representatives.size()) + " k-means clusters of the decoded images.";
+        note_text += " Circled: medoids of " + std::to_string(out.representatives.size()) +
+                     " k-means clusters of the decoded images.";
     f.note = note_text;
     f.panels = {p};
     fit_figure(f);
     return out;
 }
 
-GridFigure grid_figure(const LatentDecoder& decoder, const TileShape& shape, const GridOptions& options) {
-    LM_CHECK(decoder.output_dim() == shape.size(), "grid: decoder output does not match the tile shape");
-    return grid_figure_from_images(decoder.decode(grid_latents(decoder.latent_dim(), options)), shape, options);
+GridFigure grid_figure(const LatentDecoder& decoder, const TileShape& shape,
+                       const GridOptions& options) {
+    LM_CHECK(decoder.output_dim() == shape.size(),
+             "grid: decoder output does not match the tile shape");
+    return grid_figure_from_images(decoder.decode(grid_latents(decoder.latent_dim(), options)),
+                                   shape, options);
 }
 
 // ---- samples and reconstructions -------------------------------------------------------------
@@ -337,7 +353,8 @@ MatrixRf prior_samples(int latent_dim, int count, std::uint64_t seed) {
 
 FigureSpec samples_figure(const MatrixRf& decoded, const TileShape& shape, int columns, int scale) {
     std::vector<Image8> tiles;
-    for (int i = 0; i < decoded.rows(); ++i) tiles.push_back(tile_from_row(decoded.row(i).data(), shape));
+    for (int i = 0; i < decoded.rows(); ++i)
+        tiles.push_back(tile_from_row(decoded.row(i).data(), shape));
     TileGridLayout g;
     g.tile_w = shape.width * scale;
     g.tile_h = shape.height * scale;
@@ -350,8 +367,9 @@ FigureSpec samples_figure(const MatrixRf& decoded, const TileShape& shape, int c
     return f;
 }
 
-FigureSpec reconstructions_figure(const MatrixRf& frames, const MatrixRf& reconstructions, const std::vector<int>& frame_numbers,
-                                  const TileShape& shape, int scale) {
+FigureSpec reconstructions_figure(const MatrixRf& frames, const MatrixRf& reconstructions,
+                                  const std::vector<int>& frame_numbers, const TileShape& shape,
+                                  int scale) {
     LM_CHECK(frames.rows() == reconstructions.rows(), "reconstructions: one per frame");
     TileBlock real, recon;
     real.title = "frames";
@@ -359,12 +377,14 @@ FigureSpec reconstructions_figure(const MatrixRf& frames, const MatrixRf& recons
     for (int i = 0; i < frames.rows(); ++i) {
         real.tiles.push_back(tile_from_row(frames.row(i).data(), shape));
         recon.tiles.push_back(tile_from_row(reconstructions.row(i).data(), shape));
-        const std::string caption = i < int(frame_numbers.size()) ? "#" + std::to_string(frame_numbers[i]) : "";
+        const std::string caption =
+            i < int(frame_numbers.size()) ? "#" + std::to_string(frame_numbers[i]) : "";
         real.captions.push_back(caption);
         recon.captions.push_back(caption);
     }
     const int columns = std::min<int>(10, std::max<int>(1, int(frames.rows())));
-    FigureSpec f = route_strip_figure("Frames and their reconstructions", {real, recon}, columns, scale);
+    FigureSpec f =
+        route_strip_figure("Frames and their reconstructions", {real, recon}, columns, scale);
     return f;
 }
 
@@ -378,7 +398,8 @@ std::string shape_text(const std::vector<int>& shape) {
 }
 }  // namespace
 
-FigureSpec architecture_figure(const std::vector<LayerSummary>& layers, const std::vector<int>& input_shape) {
+FigureSpec architecture_figure(const std::vector<LayerSummary>& layers,
+                               const std::vector<int>& input_shape) {
     constexpr double box_w = 360, box_h = 44, gap = 18, column_gap = 90, header = 34;
     std::vector<const LayerSummary*> encoder, decoder;
     std::int64_t enc_params = 0, dec_params = 0;
@@ -393,7 +414,8 @@ FigureSpec architecture_figure(const std::vector<LayerSummary>& layers, const st
     }
     const std::size_t rows = std::max(encoder.size() + 1, decoder.size() + 1);
     PanelSpec p = pixel_panel(2 * box_w + column_gap, header + rows * (box_h + gap));
-    auto box = [&](double x, double y, Rgba fill, const std::string& line1, const std::string& line2) {
+    auto box = [&](double x, double y, Rgba fill, const std::string& line1,
+                   const std::string& line2) {
         ShapeSpec s;
         s.kind = ShapeKind::rect;
         s.points = {{x, y}, {x + box_w, y + box_h}};
@@ -422,8 +444,10 @@ FigureSpec architecture_figure(const std::vector<LayerSummary>& layers, const st
         s.stroke_width = 1.4;
         p.shapes.push_back(s);
     };
-    auto column = [&](double x0, const std::string& name, const std::vector<const LayerSummary*>& part, Rgba fill,
-                      const std::string& first_line, const std::string& first_detail, std::int64_t total) {
+    auto column = [&](double x0, const std::string& name,
+                      const std::vector<const LayerSummary*>& part, Rgba fill,
+                      const std::string& first_line, const std::string& first_detail,
+                      std::int64_t total) {
         LabelSpec h;
         h.text = name + " — " + thousands(total) + " parameters";
         h.at = {x0 + box_w / 2, header / 2};
@@ -435,27 +459,34 @@ FigureSpec architecture_figure(const std::vector<LayerSummary>& layers, const st
             arrow({x0 + box_w / 2, y + box_h}, {x0 + box_w / 2, y + box_h + gap});
             y += box_h + gap;
             const std::string title = l->description.empty() ? l->name : l->description;
-            box(x0, y, fill, title, "output " + shape_text(l->output_shape) + "   ·   " + thousands(l->parameters) + " parameters");
+            box(x0, y, fill, title,
+                "output " + shape_text(l->output_shape) + "   ·   " + thousands(l->parameters) +
+                    " parameters");
         }
         return y;
     };
     int latent = 0;
-    if (!encoder.empty() && !encoder.back()->output_shape.empty()) latent = encoder.back()->output_shape.back();
-    const double enc_end = column(0, "Encoder", encoder, lighten(palette::k_blue, 0.82), "Input", "image " + shape_text(input_shape), enc_params);
-    column(box_w + column_gap, "Decoder", decoder, lighten(palette::k_green, 0.82), "Latent z = μ + σ ⊙ ε",
-           "sample, " + (latent ? std::to_string(latent) : std::string("k")) + " values", dec_params);
+    if (!encoder.empty() && !encoder.back()->output_shape.empty())
+        latent = encoder.back()->output_shape.back();
+    const double enc_end = column(0, "Encoder", encoder, lighten(palette::k_blue, 0.82), "Input",
+                                  "image " + shape_text(input_shape), enc_params);
+    column(box_w + column_gap, "Decoder", decoder, lighten(palette::k_green, 0.82),
+           "Latent z = μ + σ ⊙ ε",
+           "sample, " + (latent ? std::to_string(latent) : std::string("k")) + " values",
+           dec_params);
     // The sampled code links the encoder's last box to the decoder's first: an elbow connector.
     const double mid = box_w + column_gap / 2;
     ShapeSpec elbow;
     elbow.kind = ShapeKind::polyline;
-    elbow.points = {{box_w, enc_end + box_h / 2}, {mid, enc_end + box_h / 2}, {mid, header + box_h / 2}};
+    elbow.points = {
+        {box_w, enc_end + box_h / 2}, {mid, enc_end + box_h / 2}, {mid, header + box_h / 2}};
     elbow.stroke = {90, 90, 90, 255};
     elbow.stroke_width = 1.4;
     p.shapes.push_back(elbow);
     arrow({mid, header + box_h / 2}, {box_w + column_gap, header + box_h / 2});
     FigureSpec f;
-    f.title = "Network: " + thousands(enc_params + dec_params) + " parameters (encoder " + thousands(enc_params) + ", decoder " +
-              thousands(dec_params) + ")";
+    f.title = "Network: " + thousands(enc_params + dec_params) + " parameters (encoder " +
+              thousands(enc_params) + ", decoder " + thousands(dec_params) + ")";
     f.panels = {p};
     fit_figure(f);
     return f;

@@ -10,7 +10,8 @@ namespace lm {
 
 // ---- strips --------------------------------------------------------------------------------
 
-FigureSpec route_strip_figure(const std::string& title, const std::vector<TileBlock>& blocks, int columns, int scale) {
+FigureSpec route_strip_figure(const std::string& title, const std::vector<TileBlock>& blocks,
+                              int columns, int scale) {
     FigureSpec f;
     f.title = title;
     f.columns = 1;
@@ -46,12 +47,14 @@ FigureSpec route_strip_figure(const std::string& title, const std::vector<TileBl
         }
         f.panels.push_back(std::move(p));
     }
-    if (any_marked) f.note = "Orange frame: the same real frame as the step before (the route does not move).";
+    if (any_marked)
+        f.note = "Orange frame: the same real frame as the step before (the route does not move).";
     fit_figure(f);
     return f;
 }
 
-TileBlock route_frames_block(const std::string& title, const MatrixRf& frames, const std::vector<int>& route, const TileShape& shape) {
+TileBlock route_frames_block(const std::string& title, const MatrixRf& frames,
+                             const std::vector<int>& route, const TileShape& shape) {
     TileBlock b;
     b.title = title;
     for (std::size_t i = 0; i < route.size(); ++i) {
@@ -81,10 +84,13 @@ TileBlock decoded_block(const std::string& title, const MatrixRf& decoded, const
 
 namespace {
 
-int bins_for(std::size_t n) { return std::clamp(int(std::ceil(std::sqrt(double(std::max<std::size_t>(n, 1))) * 1.5)), 6, 30); }
+int bins_for(std::size_t n) {
+    return std::clamp(int(std::ceil(std::sqrt(double(std::max<std::size_t>(n, 1))) * 1.5)), 6, 30);
+}
 
-BarSpec histogram_bars(const std::vector<double>& values, const std::vector<double>& edges, Normalization n, Rgba color,
-                       BarStyle style, double alpha, const std::string& legend) {
+BarSpec histogram_bars(const std::vector<double>& values, const std::vector<double>& edges,
+                       Normalization n, Rgba color, BarStyle style, double alpha,
+                       const std::string& legend) {
     BarSpec b;
     const std::vector<double> h = histogram(values, edges, n);
     for (std::size_t i = 0; i < h.size(); ++i) {
@@ -108,12 +114,14 @@ double max_height(const std::vector<BarSpec>& bars) {
 
 }  // namespace
 
-FigureSpec distdiff_figure(const std::vector<double>& image, const std::vector<double>& latent, const std::string& title) {
+FigureSpec distdiff_figure(const std::vector<double>& image, const std::vector<double>& latent,
+                           const std::string& title) {
     FigureSpec f;
     f.width = 1100;
     f.height = 440;
     f.title = title;
-    const std::pair<const std::vector<double>*, std::string> sets[] = {{&image, "image space"}, {&latent, "latent space"}};
+    const std::pair<const std::vector<double>*, std::string> sets[] = {{&image, "image space"},
+                                                                       {&latent, "latent space"}};
     for (const auto& [values, name] : sets) {
         PanelSpec p;
         p.title = name;
@@ -122,7 +130,8 @@ FigureSpec distdiff_figure(const std::vector<double>& image, const std::vector<d
         p.y.grid = true;
         p.y.include_zero = true;
         const auto edges = shared_bin_edges({*values, {0.0}}, bins_for(values->size()));
-        p.bars.push_back(histogram_bars(*values, edges, Normalization::count, palette::k_blue, BarStyle::filled, 0.85, ""));
+        p.bars.push_back(histogram_bars(*values, edges, Normalization::count, palette::k_blue,
+                                        BarStyle::filled, 0.85, ""));
         MarkerSpec zero;
         zero.value = 0;
         zero.legend = "zero";
@@ -132,7 +141,8 @@ FigureSpec distdiff_figure(const std::vector<double>& image, const std::vector<d
     return f;
 }
 
-FigureSpec neighbours_image_figure(const std::vector<double>& route, const std::vector<double>& ideal, const std::string& title,
+FigureSpec neighbours_image_figure(const std::vector<double>& route,
+                                   const std::vector<double>& ideal, const std::string& title,
                                    Normalization normalization) {
     FigureSpec f;
     f.width = 760;
@@ -143,25 +153,32 @@ FigureSpec neighbours_image_figure(const std::vector<double>& route, const std::
     p.y.label = normalization_label(normalization);
     p.y.grid = true;
     p.y.include_zero = true;
-    const auto edges = shared_bin_edges({route, ideal}, bins_for(std::max(route.size(), ideal.size())));
-    p.bars.push_back(histogram_bars(route, edges, normalization, palette::k_blue, BarStyle::step, 0.3, "route (planned)"));
-    p.bars.push_back(histogram_bars(ideal, edges, normalization, palette::k_red, BarStyle::step, 0.3, "ideal route"));
+    const auto edges =
+        shared_bin_edges({route, ideal}, bins_for(std::max(route.size(), ideal.size())));
+    p.bars.push_back(histogram_bars(route, edges, normalization, palette::k_blue, BarStyle::step,
+                                    0.3, "route (planned)"));
+    p.bars.push_back(histogram_bars(ideal, edges, normalization, palette::k_red, BarStyle::step,
+                                    0.3, "ideal route"));
     f.panels = {p};
     return f;
 }
 
-FigureSpec neighbours_latent_figure(const std::vector<double>& route, const std::vector<double>& ideal, const std::string& title,
+FigureSpec neighbours_latent_figure(const std::vector<double>& route,
+                                    const std::vector<double>& ideal, const std::string& title,
                                     Normalization normalization) {
     FigureSpec f;
     f.width = 1100;
     f.height = 440;
     f.title = title;
-    const auto edges = shared_bin_edges({route, ideal}, bins_for(std::max(route.size(), ideal.size())));
+    const auto edges =
+        shared_bin_edges({route, ideal}, bins_for(std::max(route.size(), ideal.size())));
     PanelSpec left, right;
     left.title = "planned path";
     right.title = "ideal path (encoder means)";
-    left.bars.push_back(histogram_bars(route, edges, normalization, palette::k_blue, BarStyle::filled, 0.85, ""));
-    right.bars.push_back(histogram_bars(ideal, edges, normalization, palette::k_red, BarStyle::filled, 0.85, ""));
+    left.bars.push_back(
+        histogram_bars(route, edges, normalization, palette::k_blue, BarStyle::filled, 0.85, ""));
+    right.bars.push_back(
+        histogram_bars(ideal, edges, normalization, palette::k_red, BarStyle::filled, 0.85, ""));
     const double top = std::max(max_height(left.bars), max_height(right.bars));
     for (PanelSpec* p : {&left, &right}) {
         p->x.label = "distance between neighbouring latent points";
@@ -178,7 +195,8 @@ FigureSpec neighbours_latent_figure(const std::vector<double>& route, const std:
 
 // ---- convergence and benchmark ---------------------------------------------------------------
 
-FigureSpec convergence_figure(const std::vector<ConvergenceSeries>& series, const std::string& title) {
+FigureSpec convergence_figure(const std::vector<ConvergenceSeries>& series,
+                              const std::string& title) {
     FigureSpec f;
     f.width = 1100;
     f.height = 440;
@@ -193,8 +211,10 @@ FigureSpec convergence_figure(const std::vector<ConvergenceSeries>& series, cons
         LineSpec a, b;
         a.legend = b.legend = s.method;
         a.color = b.color = palette::category(i);
-        for (std::size_t k = 0; k < s.length.size(); ++k) a.points.push_back({double(k + 1), s.length[k]});
-        for (std::size_t k = 0; k < s.energy.size(); ++k) b.points.push_back({double(k + 1), s.energy[k]});
+        for (std::size_t k = 0; k < s.length.size(); ++k)
+            a.points.push_back({double(k + 1), s.length[k]});
+        for (std::size_t k = 0; k < s.energy.size(); ++k)
+            b.points.push_back({double(k + 1), s.energy[k]});
         if (s.length.size() < 30) a.marker_radius = b.marker_radius = 2.5;
         if (!a.points.empty()) length.lines.push_back(a);
         if (!b.points.empty()) energy.lines.push_back(b);
@@ -274,7 +294,9 @@ FigureSpec benchmark_figure(const std::vector<BenchmarkRow>& rows) {
         ms.left.push_back(double(i) - 0.3);
         ms.right.push_back(double(i) + 0.3);
         ms.height.push_back(r.ms_per_plan);
-        ms.value_labels.push_back(fixed(r.ms_per_plan, r.ms_per_plan < 1 ? 2 : r.ms_per_plan < 10 ? 1 : 0));
+        ms.value_labels.push_back(fixed(r.ms_per_plan, r.ms_per_plan < 1    ? 2
+                                                       : r.ms_per_plan < 10 ? 1
+                                                                            : 0));
         speed.x.custom_ticks.push_back(double(i));
         speed.x.custom_labels.push_back(r.method);
     }

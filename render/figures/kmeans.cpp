@@ -19,7 +19,8 @@ double squared_distance(const std::vector<float>& a, const std::vector<float>& b
 }
 }  // namespace
 
-KMeansResult kmeans(const std::vector<std::vector<float>>& points, int k, std::uint64_t seed, int iterations) {
+KMeansResult kmeans(const std::vector<std::vector<float>>& points, int k, std::uint64_t seed,
+                    int iterations) {
     LM_CHECK(!points.empty() && k >= 1, "kmeans needs points and k >= 1");
     const std::size_t n = points.size(), dim = points[0].size();
     for (const auto& p : points) LM_CHECK(p.size() == dim, "kmeans points of one length");
@@ -82,7 +83,8 @@ KMeansResult kmeans(const std::vector<std::vector<float>>& points, int k, std::u
     return r;
 }
 
-std::vector<int> cluster_medoids(const std::vector<std::vector<float>>& points, const std::vector<int>& labels, int k) {
+std::vector<int> cluster_medoids(const std::vector<std::vector<float>>& points,
+                                 const std::vector<int>& labels, int k) {
     std::vector<int> out;
     for (int c = 0; c < k; ++c) {
         std::vector<int> members;

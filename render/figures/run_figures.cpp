@@ -15,7 +15,9 @@
 
 namespace lm {
 
-bool decoder_matches(const LatentDecoder& decoder, const TileShape& shape) { return decoder.output_dim() == shape.size(); }
+bool decoder_matches(const LatentDecoder& decoder, const TileShape& shape) {
+    return decoder.output_dim() == shape.size();
+}
 
 namespace {
 
@@ -25,12 +27,14 @@ constexpr std::size_t k_strip_tiles = 50;
 std::vector<int> strip_frames(const std::vector<int>& route) {
     if (route.size() <= k_strip_tiles) return route;
     std::vector<int> out;
-    for (std::size_t i = 0; i < k_strip_tiles; ++i) out.push_back(route[i * (route.size() - 1) / (k_strip_tiles - 1)]);
+    for (std::size_t i = 0; i < k_strip_tiles; ++i)
+        out.push_back(route[i * (route.size() - 1) / (k_strip_tiles - 1)]);
     return out;
 }
 std::string strip_title(const std::string& title, const std::vector<int>& route) {
     if (route.size() <= k_strip_tiles) return title;
-    return title + " (" + std::to_string(k_strip_tiles) + " of " + std::to_string(route.size()) + ", evenly spaced)";
+    return title + " (" + std::to_string(k_strip_tiles) + " of " + std::to_string(route.size()) +
+           ", evenly spaced)";
 }
 
 bool route_in_range(const std::vector<int>& route, Eigen::Index frames) {
@@ -83,11 +87,13 @@ void draw_jobs(std::vector<DrawJob>& jobs) {
             } catch (...) {
                 jobs[j].error = std::current_exception();
             }
-            jobs[j].draw_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            jobs[j].draw_seconds =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         }
     };
     std::vector<std::thread> pool;
-    for (unsigned t = 1; t < std::min<std::size_t>(threads, jobs.size()); ++t) pool.emplace_back(work);
+    for (unsigned t = 1; t < std::min<std::size_t>(threads, jobs.size()); ++t)
+        pool.emplace_back(work);
     work();
     for (auto& t : pool) t.join();
     for (const auto& job : jobs)
@@ -100,8 +106,8 @@ RunFigureSet build_run_figures(const RunFigureInputs& in, const PngText& text) {
     RunFigureSet set;
     std::vector<FigureOutcome>& out = set.outcomes;
     // Builds the figure's data now (decoding runs here, one call at a time); drawing waits.
-    auto emit = [&](const std::string& name, const std::string& missing, const std::function<FigureSpec()>& build,
-                    const std::string& parameters = "") {
+    auto emit = [&](const std::string& name, const std::string& missing,
+                    const std::function<FigureSpec()>& build, const std::string& parameters = "") {
         FigureOutcome o;
         o.name = name;
         if (!missing.empty()) {
@@ -124,10 +130,12 @@ RunFigureSet build_run_figures(const RunFigureInputs& in, const PngText& text) {
         out.push_back(o);
     };
     const bool decoder = in.decoder && decoder_matches(*in.decoder, in.shape);
-    const std::string no_model = in.decoder ? "the model's output does not match the frame size" : "no model (model.lmv)";
+    const std::string no_model =
+        in.decoder ? "the model's output does not match the frame size" : "no model (model.lmv)";
     const bool frames = in.frames && in.frames->rows() > 0 && in.frames->cols() == in.shape.size();
 
-    emit("loss.png", in.history.empty() ? "no training history (history.csv)" : "", [&] { return loss_figure(in.history, false); });
+    emit("loss.png", in.history.empty() ? "no training history (history.csv)" : "",
+         [&] { return loss_figure(in.history, false); });
 
     // Grids over every pair of latent dimensions (thesis Fig 4.2 used dims 3,4; C.1/C.2 dims 1,2).
     const int k = decoder ? in.decoder->latent_dim() : 0;
@@ -139,29 +147,41 @@ RunFigureSet build_run_figures(const RunFigureInputs& in, const PngText& text) {
             o.dim_b = b;
             o.n = in.grid_n;
             o.seed = in.seed;
-            const std::string name = "grid-d" + std::to_string(a + 1) + std::to_string(b + 1) + ".png";
-            emit(name, "", [&] { return grid_figure(*in.decoder, in.shape, o).spec; },
-                 "n=" + std::to_string(o.n) + " mapping=inverse_cdf range=0.05..0.95 others=0 k=" + std::to_string(o.representatives));
+            const std::string name =
+                "grid-d" + std::to_string(a + 1) + std::to_string(b + 1) + ".png";
+            emit(
+                name, "", [&] { return grid_figure(*in.decoder, in.shape, o).spec; },
+                "n=" + std::to_string(o.n) + " mapping=inverse_cdf range=0.05..0.95 others=0 k=" +
+                    std::to_string(o.representatives));
         }
-    emit("samples.png", decoder ? "" : no_model, [&] {
-        return samples_figure(in.decoder->decode(prior_samples(k, 40, in.seed)), in.shape, 10);
-    }, "count=40 seed=" + std::to_string(in.seed));
-    const bool latent = in.latent_mu.rows() > 0 && (!frames || in.latent_mu.rows() == in.frames->rows());
+    emit(
+        "samples.png", decoder ? "" : no_model,
+        [&] {
+            return samples_figure(in.decoder->decode(prior_samples(k, 40, in.seed)), in.shape, 10);
+        },
+        "count=40 seed=" + std::to_string(in.seed));
+    const bool latent =
+        in.latent_mu.rows() > 0 && (!frames || in.latent_mu.rows() == in.frames->rows());
     emit("reconstructions.png",
-         !decoder ? no_model : !frames ? "no data set frames" : !latent || in.latent_mu.cols() != k ? "no encoded frames (latent.csv)" : "",
+         !decoder                              ? no_model
+         : !frames                             ? "no data set frames"
+         : !latent || in.latent_mu.cols() != k ? "no encoded frames (latent.csv)"
+                                               : "",
          [&] {
              const int count = std::min<int>(10, int(in.frames->rows()));
              std::vector<int> numbers;
              MatrixRf real(count, in.frames->cols()), mu(count, k);
              for (int i = 0; i < count; ++i) {
-                 const int row = int(std::lround(double(in.frames->rows() - 1) * i / std::max(1, count - 1)));
+                 const int row =
+                     int(std::lround(double(in.frames->rows() - 1) * i / std::max(1, count - 1)));
                  numbers.push_back(row + 1);
                  real.row(i) = in.frames->row(row);
                  mu.row(i) = in.latent_mu.row(row);
              }
              return reconstructions_figure(real, in.decoder->decode(mu), numbers, in.shape);
          });
-    emit("architecture.png", in.layers.empty() ? "no model description" : "", [&] { return architecture_figure(in.layers, in.input_shape); });
+    emit("architecture.png", in.layers.empty() ? "no model description" : "",
+         [&] { return architecture_figure(in.layers, in.input_shape); });
     // Without a floor plan, the tour's ground positions are the map (floorplan.png and overlays).
     MapBase map;
     map.plan = in.floorplan;
@@ -178,39 +198,67 @@ RunFigureSet build_run_figures(const RunFigureInputs& in, const PngText& text) {
         by_case[p.name].push_back(&p);
     }
     for (auto& [name, plans] : by_case)
-        std::stable_sort(plans.begin(), plans.end(), [](auto* a, auto* b) { return figure_preference(a->method) < figure_preference(b->method); });
+        std::stable_sort(plans.begin(), plans.end(), [](auto* a, auto* b) {
+            return figure_preference(a->method) < figure_preference(b->method);
+        });
     for (const auto& name : cases) {
         const auto& plans = by_case[name];
         for (const PlanFigureData* p : plans) {
             const bool ok = frames && route_in_range(p->route, in.frames->rows());
-            emit("route-" + name + "-" + p->method + ".png", ok ? "" : "no data set frames for the route", [&] {
-                std::vector<TileBlock> blocks;
-                if (decoder && p->path.rows() > 0 && p->path.cols() == k)
-                    blocks.push_back(decoded_block("generated images along the path", in.decoder->decode(p->path), in.shape));
-                const std::string title = is_graph_planner(p->method) ? "route: the graph's own frames" : "nearest real frames";
-                blocks.push_back(route_frames_block(strip_title(title, p->route), *in.frames, strip_frames(p->route), in.shape));
-                return route_strip_figure("Route " + name + ", " + p->method, blocks);
-            });
+            emit("route-" + name + "-" + p->method + ".png",
+                 ok ? "" : "no data set frames for the route", [&] {
+                     std::vector<TileBlock> blocks;
+                     if (decoder && p->path.rows() > 0 && p->path.cols() == k)
+                         blocks.push_back(decoded_block("generated images along the path",
+                                                        in.decoder->decode(p->path), in.shape));
+                     const std::string title = is_graph_planner(p->method)
+                                                   ? "route: the graph's own frames"
+                                                   : "nearest real frames";
+                     blocks.push_back(route_frames_block(strip_title(title, p->route), *in.frames,
+                                                         strip_frames(p->route), in.shape));
+                     return route_strip_figure("Route " + name + ", " + p->method, blocks);
+                 });
         }
         const PlanFigureData& first = *plans.front();
         const bool ideal_ok = frames && route_in_range(first.ideal_route, in.frames->rows());
         emit("route-" + name + "-ideal.png", ideal_ok ? "" : "no ideal route frames", [&] {
-            return route_strip_figure("Ideal route " + name, {route_frames_block("ideal route (real frames)", *in.frames, first.ideal_route, in.shape)});
+            return route_strip_figure("Ideal route " + name,
+                                      {route_frames_block("ideal route (real frames)", *in.frames,
+                                                          first.ideal_route, in.shape)});
         });
         emit("route-" + name + "-reconstructed.png",
-             !decoder ? no_model : first.ideal_path.rows() == 0 || first.ideal_path.cols() != k ? "no ideal path" : "", [&] {
-                 std::vector<TileBlock> blocks{decoded_block("ideal route through encoder and decoder", in.decoder->decode(first.ideal_path), in.shape)};
-                 if (ideal_ok) blocks.push_back(route_frames_block("ideal route (real frames)", *in.frames, first.ideal_route, in.shape));
+             !decoder                                                       ? no_model
+             : first.ideal_path.rows() == 0 || first.ideal_path.cols() != k ? "no ideal path"
+                                                                            : "",
+             [&] {
+                 std::vector<TileBlock> blocks{
+                     decoded_block("ideal route through encoder and decoder",
+                                   in.decoder->decode(first.ideal_path), in.shape)};
+                 if (ideal_ok)
+                     blocks.push_back(route_frames_block("ideal route (real frames)", *in.frames,
+                                                         first.ideal_route, in.shape));
                  return route_strip_figure("Reconstructed ideal route " + name, blocks);
              });
-        emit("distdiff-" + name + ".png", first.distdiff_image.empty() && first.distdiff_latent.empty() ? "no distance differences in the plan" : "",
-             [&] { return distdiff_figure(first.distdiff_image, first.distdiff_latent, "Ideal route " + name + ": neighbour vs random distances"); });
-        emit("neighbours-image-" + name + ".png", first.route_image.empty() ? "no neighbour distances in the plan" : "", [&] {
-            return neighbours_image_figure(first.route_image, first.ideal_image, "Neighbour distances in image space, " + name + " (" + first.method + ")");
-        });
-        emit("neighbours-latent-" + name + ".png", first.route_latent.empty() ? "no neighbour distances in the plan" : "", [&] {
-            return neighbours_latent_figure(first.route_latent, first.ideal_latent, "Neighbour distances in latent space, " + name + " (" + first.method + ")");
-        });
+        emit("distdiff-" + name + ".png",
+             first.distdiff_image.empty() && first.distdiff_latent.empty()
+                 ? "no distance differences in the plan"
+                 : "",
+             [&] {
+                 return distdiff_figure(first.distdiff_image, first.distdiff_latent,
+                                        "Ideal route " + name + ": neighbour vs random distances");
+             });
+        emit("neighbours-image-" + name + ".png",
+             first.route_image.empty() ? "no neighbour distances in the plan" : "", [&] {
+                 return neighbours_image_figure(
+                     first.route_image, first.ideal_image,
+                     "Neighbour distances in image space, " + name + " (" + first.method + ")");
+             });
+        emit("neighbours-latent-" + name + ".png",
+             first.route_latent.empty() ? "no neighbour distances in the plan" : "", [&] {
+                 return neighbours_latent_figure(
+                     first.route_latent, first.ideal_latent,
+                     "Neighbour distances in latent space, " + name + " (" + first.method + ")");
+             });
         emit("overlay-" + name + ".png", in.poses.empty() ? "no poses" : "", [&] {
             std::map<int, Vec2> where;
             for (const auto& pose : in.poses) where[pose.frame] = {pose.x, pose.y};
@@ -230,9 +278,12 @@ RunFigureSet build_run_figures(const RunFigureInputs& in, const PngText& text) {
         });
         std::vector<ConvergenceSeries> series;
         for (const PlanFigureData* p : plans)
-            if (!p->history_length.empty() || !p->history_energy.empty()) series.push_back({p->method, p->history_length, p->history_energy});
+            if (!p->history_length.empty() || !p->history_energy.empty())
+                series.push_back({p->method, p->history_length, p->history_energy});
         emit("convergence-" + name + ".png", series.empty() ? "no descent planner history" : "",
-             [&] { return convergence_figure(series, "Convergence of the descent planners, " + name); });
+             [&] {
+                 return convergence_figure(series, "Convergence of the descent planners, " + name);
+             });
     }
     if (cases.empty()) out.push_back({"route-*.png", false, "no plans (plans/*.json)"});
 
@@ -250,8 +301,10 @@ RunFigureSet build_run_figures(const RunFigureInputs& in, const PngText& text) {
                     m.paths.push_back({p->method, name, p->path});
         return latent_map_figure(m);
     });
-    emit("benchmark.png", in.benchmark.empty() ? "no benchmark (benchmark.json)" : "", [&] { return benchmark_figure(in.benchmark); });
-    emit("ablation.png", in.ablation.empty() ? "no ablation (ablation.json)" : "", [&] { return ablation_figure(in.ablation); });
+    emit("benchmark.png", in.benchmark.empty() ? "no benchmark (benchmark.json)" : "",
+         [&] { return benchmark_figure(in.benchmark); });
+    emit("ablation.png", in.ablation.empty() ? "no ablation (ablation.json)" : "",
+         [&] { return ablation_figure(in.ablation); });
     return set;
 }
 

@@ -17,11 +17,11 @@ namespace lm {
 
 // One plan file's figure data (RUN/plans/<from>-<to>-<method>.json).
 struct PlanFigureData {
-    std::string name;    // case name, or "<from>-<to>"
+    std::string name;  // case name, or "<from>-<to>"
     std::string method;
-    MatrixRf path;        // N x latent
+    MatrixRf path;                        // N x latent
     std::vector<int> route, ideal_route;  // 1-based frame numbers
-    MatrixRf ideal_path;  // encoder means of the ideal route
+    MatrixRf ideal_path;                  // encoder means of the ideal route
     std::vector<double> distdiff_image, distdiff_latent;
     std::vector<double> route_image, ideal_image, route_latent, ideal_latent;
     std::vector<double> history_length, history_energy;
@@ -33,10 +33,10 @@ struct RunFigureInputs {
     const LatentDecoder* decoder = nullptr;  // absent → no decoded figures
     TileShape shape;
     std::vector<LayerSummary> layers;
-    std::vector<int> input_shape;            // C, H, W
-    const MatrixRf* frames = nullptr;        // data set frames, CHW rows (absent → no real-frame strips)
-    MatrixRf latent_mu;                      // latent.csv means, one row per frame (may be empty)
-    std::vector<Pose> poses;                 // one per frame, or empty
+    std::vector<int> input_shape;      // C, H, W
+    const MatrixRf* frames = nullptr;  // data set frames, CHW rows (absent → no real-frame strips)
+    MatrixRf latent_mu;                // latent.csv means, one row per frame (may be empty)
+    std::vector<Pose> poses;           // one per frame, or empty
     std::optional<FloorPlan> floorplan;
     std::vector<PlanFigureData> plans;
     std::vector<BenchmarkRow> benchmark;
@@ -46,10 +46,10 @@ struct RunFigureInputs {
 };
 
 struct FigureOutcome {
-    std::string name;       // file name, e.g. "grid-d12.png"
+    std::string name;  // file name, e.g. "grid-d12.png"
     bool written = false;
-    std::string reason;     // why skipped
-    double seconds = 0;     // building its data + drawing and writing it (drawing may overlap others)
+    std::string reason;  // why skipped
+    double seconds = 0;  // building its data + drawing and writing it (drawing may overlap others)
 };
 
 // One catalogue figure's data, built and not yet drawn.

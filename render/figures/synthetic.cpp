@@ -2,14 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
-#include <tuple>
 #include <random>
+#include <tuple>
 
 #include "core/common/error.h"
 
 namespace lm {
 
-SigmoidDecoder::SigmoidDecoder(int latent_dim, const TileShape& shape, std::uint64_t seed) : latent_(latent_dim), shape_(shape) {
+SigmoidDecoder::SigmoidDecoder(int latent_dim, const TileShape& shape, std::uint64_t seed)
+    : latent_(latent_dim), shape_(shape) {
     std::mt19937_64 rng(seed);
     std::uniform_real_distribution<float> phase(0.f, 6.2831853f), amp(0.6f, 1.6f);
     const int plane = shape.width * shape.height;
@@ -18,17 +19,21 @@ SigmoidDecoder::SigmoidDecoder(int latent_dim, const TileShape& shape, std::uint
     // Each latent direction moves a smooth wave per channel: decoded images change gradually.
     for (int j = 0; j < latent_dim; ++j) {
         for (int c = 0; c < shape.channels; ++c) {
-            const float fx = 1.f + float(rng() % 3), fy = 1.f + float(rng() % 3), p = phase(rng), a = amp(rng);
+            const float fx = 1.f + float(rng() % 3), fy = 1.f + float(rng() % 3), p = phase(rng),
+                        a = amp(rng);
             for (int y = 0; y < shape.height; ++y)
                 for (int x = 0; x < shape.width; ++x) {
                     const float u = float(x) / shape.width, v = float(y) / shape.height;
-                    w_(c * plane + y * shape.width + x, j) = a * std::sin(6.2831853f * (fx * u + fy * v) / 2 + p);
+                    w_(c * plane + y * shape.width + x, j) =
+                        a * std::sin(6.2831853f * (fx * u + fy * v) / 2 + p);
                 }
         }
     }
     for (int c = 0; c < shape.channels; ++c)
         for (int y = 0; y < shape.height; ++y)
-            for (int x = 0; x < shape.width; ++x) b_(c * plane + y * shape.width + x) = 0.6f * (float(y) / shape.height - 0.5f) + 0.2f * (c - 1);
+            for (int x = 0; x < shape.width; ++x)
+                b_(c * plane + y * shape.width + x) =
+                    0.6f * (float(y) / shape.height - 0.5f) + 0.2f * (c - 1);
 }
 
 MatrixRf SigmoidDecoder::decode(const MatrixRf& z) const {
@@ -55,7 +60,10 @@ struct Box {
     const char* name;
     double x0, y0, x1, y1;
 };
-constexpr Box k_rooms[] = {{"hall", 0, 0, 4, 3}, {"kitchen", 4, 0, 8, 3}, {"bedroom", 4, 3, 8, 6}, {"living room", 0, 3, 4, 6}};
+constexpr Box k_rooms[] = {{"hall", 0, 0, 4, 3},
+                           {"kitchen", 4, 0, 8, 3},
+                           {"bedroom", 4, 3, 8, 6},
+                           {"living room", 0, 3, 4, 6}};
 
 std::string room_of(double x, double y) {
     for (const Box& b : k_rooms)
@@ -65,9 +73,13 @@ std::string room_of(double x, double y) {
 
 FloorPlan synthetic_plan() {
     FloorPlan plan;
-    for (const Box& b : k_rooms) plan.rooms.push_back({b.name, {{b.x0, b.y0}, {b.x1, b.y0}, {b.x1, b.y1}, {b.x0, b.y1}}});
-    plan.walls = {{{0, 0}, {8, 0}}, {{8, 0}, {8, 6}}, {{8, 6}, {0, 6}}, {{0, 6}, {0, 0}}, {{4, 0}, {4, 6}}, {{0, 3}, {8, 3}}};
-    plan.doors = {{{4, 1.1}, {4, 1.9}, "hall", "kitchen"}, {{5.6, 3}, {6.4, 3}, "kitchen", "bedroom"}, {{4, 4.1}, {4, 4.9}, "bedroom", "living room"}};
+    for (const Box& b : k_rooms)
+        plan.rooms.push_back({b.name, {{b.x0, b.y0}, {b.x1, b.y0}, {b.x1, b.y1}, {b.x0, b.y1}}});
+    plan.walls = {{{0, 0}, {8, 0}}, {{8, 0}, {8, 6}}, {{8, 6}, {0, 6}},
+                  {{0, 6}, {0, 0}}, {{4, 0}, {4, 6}}, {{0, 3}, {8, 3}}};
+    plan.doors = {{{4, 1.1}, {4, 1.9}, "hall", "kitchen"},
+                  {{5.6, 3}, {6.4, 3}, "kitchen", "bedroom"},
+                  {{4, 4.1}, {4, 4.9}, "bedroom", "living room"}};
     return plan;
 }
 
@@ -86,13 +98,15 @@ std::vector<int> nearest_frames(const MatrixRf& decoded, const MatrixRf& frames)
 
 std::vector<double> neighbour_distances(const MatrixRf& rows) {
     std::vector<double> d;
-    for (Eigen::Index i = 0; i + 1 < rows.rows(); ++i) d.push_back((rows.row(i + 1) - rows.row(i)).norm());
+    for (Eigen::Index i = 0; i + 1 < rows.rows(); ++i)
+        d.push_back((rows.row(i + 1) - rows.row(i)).norm());
     return d;
 }
 
 }  // namespace
 
-std::unique_ptr<SyntheticRun> make_synthetic_run(int frame_count, int latent, int points, const TileShape& shape, std::uint64_t seed) {
+std::unique_ptr<SyntheticRun> make_synthetic_run(int frame_count, int latent, int points,
+                                                 const TileShape& shape, std::uint64_t seed) {
     LM_CHECK(frame_count >= 40 && latent >= 2 && points >= 2, "synthetic run too small");
     auto run = std::make_unique<SyntheticRun>();
     run->decoder = std::make_unique<SigmoidDecoder>(latent, shape, seed);
@@ -123,7 +137,9 @@ std::unique_ptr<SyntheticRun> make_synthetic_run(int frame_count, int latent, in
         in.poses.push_back(pose);
         const double theta = 2 * 3.14159265358979 * i / frame_count;
         for (int j = 0; j < latent; ++j) {
-            const double base = j == 0 ? std::cos(theta) : j == 1 ? std::sin(theta) : 0.4 * std::cos((j + 1) * theta);
+            const double base = j == 0   ? std::cos(theta)
+                                : j == 1 ? std::sin(theta)
+                                         : 0.4 * std::cos((j + 1) * theta);
             z(i, j) = float(1.4 * base);
         }
     }
@@ -151,9 +167,21 @@ std::unique_ptr<SyntheticRun> make_synthetic_run(int frame_count, int latent, in
     const std::int64_t flat = std::int64_t(f) * h2 * w2;
     in.layers = {
         {"encoder", "conv2d_1", "Conv2D 3→3 k2 same, ReLU", {c, h, w}, std::int64_t(c) * c * 4 + c},
-        {"encoder", "conv2d_2", "Conv2D 3→32 k2 s2, ReLU", {f, h2, w2}, std::int64_t(c) * f * 4 + f},
-        {"encoder", "conv2d_3", "Conv2D 32→32 k3 same, ReLU", {f, h2, w2}, std::int64_t(f) * f * 9 + f},
-        {"encoder", "conv2d_4", "Conv2D 32→32 k3 same, ReLU", {f, h2, w2}, std::int64_t(f) * f * 9 + f},
+        {"encoder",
+         "conv2d_2",
+         "Conv2D 3→32 k2 s2, ReLU",
+         {f, h2, w2},
+         std::int64_t(c) * f * 4 + f},
+        {"encoder",
+         "conv2d_3",
+         "Conv2D 32→32 k3 same, ReLU",
+         {f, h2, w2},
+         std::int64_t(f) * f * 9 + f},
+        {"encoder",
+         "conv2d_4",
+         "Conv2D 32→32 k3 same, ReLU",
+         {f, h2, w2},
+         std::int64_t(f) * f * 9 + f},
         {"encoder", "flatten", "Flatten", {int(flat)}, 0},
         {"encoder", "dense_1", "Dense 256, ReLU", {hidden}, flat * hidden + hidden},
         {"encoder", "dropout_1", "Dropout 0.5", {hidden}, 0},
@@ -163,29 +191,53 @@ std::unique_ptr<SyntheticRun> make_synthetic_run(int frame_count, int latent, in
         {"decoder", "dropout_2", "Dropout 0.5", {hidden}, 0},
         {"decoder", "dense_3", "Dense 28 800, ReLU", {int(flat)}, hidden * flat + flat},
         {"decoder", "reshape", "Reshape", {f, h2, w2}, 0},
-        {"decoder", "deconv_1", "ConvTranspose 32 k3 same, ReLU", {f, h2, w2}, std::int64_t(f) * f * 9 + f},
-        {"decoder", "deconv_2", "ConvTranspose 32 k3 same, ReLU", {f, h2, w2}, std::int64_t(f) * f * 9 + f},
-        {"decoder", "deconv_3", "ConvTranspose 32 k3 s2 valid, ReLU", {f, 2 * h2 + 1, 2 * w2 + 1}, std::int64_t(f) * f * 9 + f},
-        {"decoder", "conv2d_5", "Conv2D 32→3 k2 valid, sigmoid", {c, h, w}, std::int64_t(f) * c * 4 + c},
+        {"decoder",
+         "deconv_1",
+         "ConvTranspose 32 k3 same, ReLU",
+         {f, h2, w2},
+         std::int64_t(f) * f * 9 + f},
+        {"decoder",
+         "deconv_2",
+         "ConvTranspose 32 k3 same, ReLU",
+         {f, h2, w2},
+         std::int64_t(f) * f * 9 + f},
+        {"decoder",
+         "deconv_3",
+         "ConvTranspose 32 k3 s2 valid, ReLU",
+         {f, 2 * h2 + 1, 2 * w2 + 1},
+         std::int64_t(f) * f * 9 + f},
+        {"decoder",
+         "conv2d_5",
+         "Conv2D 32→3 k2 valid, sigmoid",
+         {c, h, w},
+         std::int64_t(f) * c * 4 + c},
     };
 
-    // Plans for case1 (1 → middle of the tour): a straight line, a descent along the tour, a graph route.
+    // Plans for case1 (1 → middle of the tour): a straight line, a descent along the tour, a graph
+    // route.
     const int from = 1, to = frame_count / 2;
     PlanFigureData ideal_template;
     ideal_template.name = "case1";
-    for (int i = 0; i < points; ++i) ideal_template.ideal_route.push_back(from + int(std::lround(double(to - from) * i / (points - 1))));
+    for (int i = 0; i < points; ++i)
+        ideal_template.ideal_route.push_back(
+            from + int(std::lround(double(to - from) * i / (points - 1))));
     ideal_template.ideal_path.resize(points, latent);
-    for (int i = 0; i < points; ++i) ideal_template.ideal_path.row(i) = in.latent_mu.row(ideal_template.ideal_route[i] - 1);
+    for (int i = 0; i < points; ++i)
+        ideal_template.ideal_path.row(i) = in.latent_mu.row(ideal_template.ideal_route[i] - 1);
     MatrixRf ideal_frames(points, shape.size());
-    for (int i = 0; i < points; ++i) ideal_frames.row(i) = run->frames.row(ideal_template.ideal_route[i] - 1);
-    const std::vector<double> ideal_image = neighbour_distances(ideal_frames), ideal_latent = neighbour_distances(ideal_template.ideal_path);
+    for (int i = 0; i < points; ++i)
+        ideal_frames.row(i) = run->frames.row(ideal_template.ideal_route[i] - 1);
+    const std::vector<double> ideal_image = neighbour_distances(ideal_frames),
+                              ideal_latent = neighbour_distances(ideal_template.ideal_path);
     std::uniform_int_distribution<int> any_frame(0, frame_count - 1);
     for (int i = 0; i < points; ++i) {
         const int r = any_frame(rng);
-        ideal_template.distdiff_image.push_back((i + 1 < points ? ideal_image[std::min(i, points - 2)] : ideal_image.back()) -
-                                                (ideal_frames.row(i) - run->frames.row(r)).norm());
-        ideal_template.distdiff_latent.push_back((i + 1 < points ? ideal_latent[std::min(i, points - 2)] : ideal_latent.back()) -
-                                                 (ideal_template.ideal_path.row(i) - in.latent_mu.row(r)).norm());
+        ideal_template.distdiff_image.push_back(
+            (i + 1 < points ? ideal_image[std::min(i, points - 2)] : ideal_image.back()) -
+            (ideal_frames.row(i) - run->frames.row(r)).norm());
+        ideal_template.distdiff_latent.push_back(
+            (i + 1 < points ? ideal_latent[std::min(i, points - 2)] : ideal_latent.back()) -
+            (ideal_template.ideal_path.row(i) - in.latent_mu.row(r)).norm());
     }
     for (const char* method : {"straight", "gd-energy", "graph"}) {
         PlanFigureData p = ideal_template;
@@ -197,7 +249,9 @@ std::unique_ptr<SyntheticRun> make_synthetic_run(int frame_count, int latent, in
             if (m == "straight")
                 p.path.row(i) = (1 - t) * z.row(from - 1) + t * z.row(to - 1);
             else
-                p.path.row(i) = p.ideal_path.row(i) + 0.05f * Eigen::RowVectorXf::NullaryExpr(latent, [&] { return noise(rng); });
+                p.path.row(i) =
+                    p.ideal_path.row(i) +
+                    0.05f * Eigen::RowVectorXf::NullaryExpr(latent, [&] { return noise(rng); });
         }
         const MatrixRf decoded = run->decoder->decode(p.path);
         p.route = nearest_frames(decoded, run->frames);
@@ -215,8 +269,11 @@ std::unique_ptr<SyntheticRun> make_synthetic_run(int frame_count, int latent, in
         in.plans.push_back(std::move(p));
     }
     const std::tuple<const char*, double, double, double, double> rows[] = {
-        {"straight", 0.1, 0.12, 0.4, 0.08}, {"gd-length", 0.45, 0.5, 35, 0.4}, {"gd-energy", 0.7, 0.78, 41, 0.6},
-        {"graph", 0.92, 0.9, 6.5, 0.85},    {"graph-tour", 0.97, 0.94, 7.2, 0.9}};
+        {"straight", 0.1, 0.12, 0.4, 0.08},
+        {"gd-length", 0.45, 0.5, 35, 0.4},
+        {"gd-energy", 0.7, 0.78, 41, 0.6},
+        {"graph", 0.92, 0.9, 6.5, 0.85},
+        {"graph-tour", 0.97, 0.94, 7.2, 0.9}};
     for (const auto& [method, followable, distinct, ms, spl] : rows) {
         BenchmarkRow r;
         r.method = method;
@@ -229,8 +286,10 @@ std::unique_ptr<SyntheticRun> make_synthetic_run(int frame_count, int latent, in
     }
     for (const char* house : {"default", "second"}) {
         AblationPanel panel{house, {}};
-        for (const auto& [label, success, spl] : {std::tuple{"thesis VAE", 0.02, 0.02}, {"+ verified shortcuts", 1.0, 0.9},
-                                                  {"+ temporal term", 0.03, 0.02}, {"both", 1.0, 0.91}}) {
+        for (const auto& [label, success, spl] : {std::tuple{"thesis VAE", 0.02, 0.02},
+                                                  {"+ verified shortcuts", 1.0, 0.9},
+                                                  {"+ temporal term", 0.03, 0.02},
+                                                  {"both", 1.0, 0.91}}) {
             BenchmarkRow r;
             r.method = label;
             r.followable_rate = success;

@@ -12,7 +12,7 @@ namespace lm {
 
 // g(z) = sigmoid(W z + b), W and b smooth colour patterns fixed by the seed.
 class SigmoidDecoder : public LatentDecoder {
-public:
+  public:
     SigmoidDecoder(int latent_dim, const TileShape& shape, std::uint64_t seed);
     int latent_dim() const override { return latent_; }
     int output_dim() const override { return shape_.size(); }
@@ -20,7 +20,7 @@ public:
     MatrixRf vjp(const MatrixRf& z, const MatrixRf& u) const override;
     MatrixRf jvp(const MatrixRf& z, const MatrixRf& v) const override;
 
-private:
+  private:
     int latent_;
     TileShape shape_;
     MatrixRf w_;  // output x latent
@@ -34,6 +34,7 @@ struct SyntheticRun {
     RunFigureInputs inputs;
 };
 // frames: tour length; points: plan length. requires: frames >= 40, latent >= 2.
-std::unique_ptr<SyntheticRun> make_synthetic_run(int frames, int latent, int points, const TileShape& shape, std::uint64_t seed);
+std::unique_ptr<SyntheticRun> make_synthetic_run(int frames, int latent, int points,
+                                                 const TileShape& shape, std::uint64_t seed);
 
 }  // namespace lm

@@ -60,7 +60,9 @@ void main() {
     frag = mask == 1 ? vec4(v_color.rgb, v_color.a * t.r) : t * v_color;
 })";
 
-GLuint compile(GLenum kind, const char* source) { return compile_gl_shader(kind, source, "canvas"); }
+GLuint compile(GLenum kind, const char* source) {
+    return compile_gl_shader(kind, source, "canvas");
+}
 
 GLuint link(const char* vs, const char* fs) {
     const GLuint program = glCreateProgram();
@@ -99,14 +101,16 @@ struct GlState {
         glBindTexture(GL_TEXTURE_2D, atlas);
         std::vector<std::uint8_t> zeros(std::size_t(k_atlas_size) * k_atlas_size, 0);
         glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-        glTexImage2D(GL_TEXTURE_2D, 0, GL_R8, k_atlas_size, k_atlas_size, 0, GL_RED, GL_UNSIGNED_BYTE, zeros.data());
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_R8, k_atlas_size, k_atlas_size, 0, GL_RED,
+                     GL_UNSIGNED_BYTE, zeros.data());
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
         GLint max_samples = 0;
         glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
-        samples = std::clamp(int(max_samples), 1, 4);  // llvmpipe shades every sample: 8 cost ~2x 4 for no visible gain
+        samples = std::clamp(int(max_samples), 1,
+                             4);  // llvmpipe shades every sample: 8 cost ~2x 4 for no visible gain
     }
     ~GlState() {
         context.make_current();
@@ -131,7 +135,8 @@ struct GlState {
         if (g.width > 0 && g.height > 0) {
             glBindTexture(GL_TEXTURE_2D, atlas);
             glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-            glTexSubImage2D(GL_TEXTURE_2D, 0, e.x, e.y, g.width, g.height, GL_RED, GL_UNSIGNED_BYTE, g.coverage.data());
+            glTexSubImage2D(GL_TEXTURE_2D, 0, e.x, e.y, g.width, g.height, GL_RED, GL_UNSIGNED_BYTE,
+                            g.coverage.data());
         }
         shelf_x += g.width + 1;
         shelf_h = std::max(shelf_h, g.height);
@@ -148,7 +153,7 @@ GlState& gl_state() {
 }
 
 struct TextPlacement {
-    Vec2 origin;     // baseline start, pixels
+    Vec2 origin;  // baseline start, pixels
     double width = 0, ascent = 0, descent = 0;
 };
 
@@ -164,7 +169,9 @@ TextPlacement place_text(std::string_view utf8, Vec2 at, const TextStyle& style)
     p.width = e.width;
     p.ascent = e.ascent;
     p.descent = e.descent;
-    const double ax = style.halign == HAlign::left ? 0 : style.halign == HAlign::center ? e.width / 2 : e.width;
+    const double ax = style.halign == HAlign::left     ? 0
+                      : style.halign == HAlign::center ? e.width / 2
+                                                       : e.width;
     const double ay = style.valign == VAlign::top        ? -e.ascent
                       : style.valign == VAlign::middle   ? (-e.ascent + e.descent) / 2
                       : style.valign == VAlign::baseline ? 0
@@ -186,7 +193,8 @@ Vec2 text_baseline_origin(std::string_view utf8, Vec2 at, const TextStyle& style
 
 RectF text_box(std::string_view utf8, Vec2 at, const TextStyle& style) {
     const TextPlacement p = place_text(utf8, at, style);
-    const Vec2 a = to_canvas(p, style.rotate90, 0, -p.ascent), b = to_canvas(p, style.rotate90, p.width, p.descent);
+    const Vec2 a = to_canvas(p, style.rotate90, 0, -p.ascent),
+               b = to_canvas(p, style.rotate90, p.width, p.descent);
     return {std::min(a.x, b.x), std::min(a.y, b.y), std::abs(b.x - a.x), std::abs(b.y - a.y)};
 }
 
@@ -198,7 +206,8 @@ struct Canvas::Impl {
     int width = 0, height = 0;
 
     void vertex(Vec2 p, Rgba c) {
-        batch.insert(batch.end(), {float(p.x), float(p.y), c.r / 255.f, c.g / 255.f, c.b / 255.f, c.a / 255.f});
+        batch.insert(batch.end(),
+                     {float(p.x), float(p.y), c.r / 255.f, c.g / 255.f, c.b / 255.f, c.a / 255.f});
     }
     void triangle(Vec2 a, Vec2 b, Vec2 c, Rgba color) {
         vertex(a, color);
@@ -215,11 +224,13 @@ struct Canvas::Impl {
         glUniform2f(glGetUniformLocation(gl->solid, "viewport"), float(width), float(height));
         glBindVertexArray(gl->vao);
         glBindBuffer(GL_ARRAY_BUFFER, gl->vbo);
-        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(batch.size() * sizeof(float)), batch.data(), GL_STREAM_DRAW);
+        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(batch.size() * sizeof(float)), batch.data(),
+                     GL_STREAM_DRAW);
         glEnableVertexAttribArray(0);
         glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
         glEnableVertexAttribArray(1);
-        glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(2 * sizeof(float)));
+        glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
+                              reinterpret_cast<void*>(2 * sizeof(float)));
         glDisableVertexAttribArray(2);
         glDrawArrays(GL_TRIANGLES, 0, GLsizei(batch.size() / 6));
         batch.clear();
@@ -236,14 +247,17 @@ struct Canvas::Impl {
         glBindTexture(GL_TEXTURE_2D, texture);
         glBindVertexArray(gl->vao);
         glBindBuffer(GL_ARRAY_BUFFER, gl->vbo);
-        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(vertices.size() * sizeof(float)), vertices.data(), GL_STREAM_DRAW);
+        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(vertices.size() * sizeof(float)), vertices.data(),
+                     GL_STREAM_DRAW);
         const GLsizei stride = 8 * sizeof(float);
         glEnableVertexAttribArray(0);
         glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, stride, nullptr);
         glEnableVertexAttribArray(1);
-        glVertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(2 * sizeof(float)));
+        glVertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, stride,
+                              reinterpret_cast<void*>(2 * sizeof(float)));
         glEnableVertexAttribArray(2);
-        glVertexAttribPointer(2, 4, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(4 * sizeof(float)));
+        glVertexAttribPointer(2, 4, GL_FLOAT, GL_FALSE, stride,
+                              reinterpret_cast<void*>(4 * sizeof(float)));
         glDrawArrays(GL_TRIANGLES, 0, GLsizei(vertices.size() / 8));
     }
     void apply_clip() {
@@ -262,13 +276,15 @@ struct Canvas::Impl {
         const double dx = b.x - a.x, dy = b.y - a.y, length = std::hypot(dx, dy);
         if (length < 1e-9) return;
         const double nx = -dy / length * width / 2, ny = dx / length * width / 2;
-        quad({a.x + nx, a.y + ny}, {b.x + nx, b.y + ny}, {b.x - nx, b.y - ny}, {a.x - nx, a.y - ny}, color);
+        quad({a.x + nx, a.y + ny}, {b.x + nx, b.y + ny}, {b.x - nx, b.y - ny}, {a.x - nx, a.y - ny},
+             color);
     }
     void disk(Vec2 c, double r, Rgba color) {
         const int n = std::clamp(int(r * 1.5) + 12, 16, 96);
         for (int i = 0; i < n; ++i) {
             const double t0 = 2 * k_pi * i / n, t1 = 2 * k_pi * (i + 1) / n;
-            triangle(c, {c.x + r * std::cos(t0), c.y + r * std::sin(t0)}, {c.x + r * std::cos(t1), c.y + r * std::sin(t1)}, color);
+            triangle(c, {c.x + r * std::cos(t0), c.y + r * std::sin(t0)},
+                     {c.x + r * std::cos(t1), c.y + r * std::sin(t1)}, color);
         }
     }
     void solid_polyline(const std::vector<Vec2>& pts, double width, Rgba color) {
@@ -279,7 +295,8 @@ struct Canvas::Impl {
     }
 };
 
-Canvas::Canvas(int width, int height, Rgba background) : impl_(std::make_unique<Impl>()), width_(width), height_(height) {
+Canvas::Canvas(int width, int height, Rgba background)
+    : impl_(std::make_unique<Impl>()), width_(width), height_(height) {
     LM_CHECK(width >= 1 && height >= 1, "canvas size must be positive");
     Impl& m = *impl_;
     m.gl = &gl_state();
@@ -298,7 +315,8 @@ Canvas::Canvas(int width, int height, Rgba background) : impl_(std::make_unique<
     glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
     glGenFramebuffers(1, &m.resolve_fbo);
     glBindFramebuffer(GL_FRAMEBUFFER, m.resolve_fbo);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, m.resolve_color);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
+                              m.resolve_color);
     glBindFramebuffer(GL_FRAMEBUFFER, m.ms_fbo);
     glViewport(0, 0, width, height);
     glDisable(GL_DEPTH_TEST);
@@ -326,10 +344,13 @@ void Canvas::fill_rect(const RectF& r, Rgba color) {
 
 void Canvas::stroke_rect(const RectF& r, const StrokeStyle& stroke) {
     // Drawn inside-centred on the edges; corners filled so thick frames look closed.
-    polyline({{r.x, r.y}, {r.right(), r.y}, {r.right(), r.bottom()}, {r.x, r.bottom()}}, stroke, true);
+    polyline({{r.x, r.y}, {r.right(), r.y}, {r.right(), r.bottom()}, {r.x, r.bottom()}}, stroke,
+             true);
 }
 
-void Canvas::line(Vec2 a, Vec2 b, const StrokeStyle& stroke) { polyline({a, b}, stroke); }
+void Canvas::line(Vec2 a, Vec2 b, const StrokeStyle& stroke) {
+    polyline({a, b}, stroke);
+}
 
 void Canvas::polyline(const std::vector<Vec2>& points, const StrokeStyle& stroke, bool closed) {
     std::vector<Vec2> pts = points;
@@ -348,10 +369,13 @@ void Canvas::polyline(const std::vector<Vec2>& points, const StrokeStyle& stroke
         }
         return;
     }
-    for (const auto& piece : dash_polyline(pts, stroke.dash)) impl_->solid_polyline(piece, stroke.width, stroke.color);
+    for (const auto& piece : dash_polyline(pts, stroke.dash))
+        impl_->solid_polyline(piece, stroke.width, stroke.color);
 }
 
-void Canvas::fill_circle(Vec2 center, double radius, Rgba color) { impl_->disk(center, radius, color); }
+void Canvas::fill_circle(Vec2 center, double radius, Rgba color) {
+    impl_->disk(center, radius, color);
+}
 
 void Canvas::stroke_circle(Vec2 center, double radius, const StrokeStyle& stroke) {
     const int n = std::clamp(int(radius * 1.5) + 16, 24, 128);
@@ -367,15 +391,18 @@ void Canvas::stroke_circle(Vec2 center, double radius, const StrokeStyle& stroke
     const double r0 = std::max(0.0, radius - stroke.width / 2), r1 = radius + stroke.width / 2;
     for (int i = 0; i < n; ++i) {
         const double t0 = 2 * k_pi * i / n, t1 = 2 * k_pi * (i + 1) / n;
-        const Vec2 a{center.x + r0 * std::cos(t0), center.y + r0 * std::sin(t0)}, b{center.x + r1 * std::cos(t0), center.y + r1 * std::sin(t0)};
-        const Vec2 c{center.x + r1 * std::cos(t1), center.y + r1 * std::sin(t1)}, d{center.x + r0 * std::cos(t1), center.y + r0 * std::sin(t1)};
+        const Vec2 a{center.x + r0 * std::cos(t0), center.y + r0 * std::sin(t0)},
+            b{center.x + r1 * std::cos(t0), center.y + r1 * std::sin(t0)};
+        const Vec2 c{center.x + r1 * std::cos(t1), center.y + r1 * std::sin(t1)},
+            d{center.x + r0 * std::cos(t1), center.y + r0 * std::sin(t1)};
         impl_->quad(a, b, c, d, stroke.color);
     }
 }
 
 void Canvas::fill_polygon(const std::vector<Vec2>& polygon, Rgba color) {
     const std::vector<int> tris = triangulate_polygon(polygon);
-    for (std::size_t i = 0; i + 2 < tris.size(); i += 3) impl_->triangle(polygon[tris[i]], polygon[tris[i + 1]], polygon[tris[i + 2]], color);
+    for (std::size_t i = 0; i + 2 < tris.size(); i += 3)
+        impl_->triangle(polygon[tris[i]], polygon[tris[i + 1]], polygon[tris[i + 2]], color);
 }
 
 void Canvas::arrow(Vec2 a, Vec2 b, const StrokeStyle& stroke, double head) {
@@ -387,11 +414,13 @@ void Canvas::arrow(Vec2 a, Vec2 b, const StrokeStyle& stroke, double head) {
     StrokeStyle shaft = stroke;
     line(a, {base.x + ux * 0.5, base.y + uy * 0.5}, shaft);
     const double w = h * 0.45;
-    impl_->triangle(b, {base.x - uy * w, base.y + ux * w}, {base.x + uy * w, base.y - ux * w}, stroke.color);
+    impl_->triangle(b, {base.x - uy * w, base.y + ux * w}, {base.x + uy * w, base.y - ux * w},
+                    stroke.color);
 }
 
 void Canvas::image(const RectF& dest, const Image8& image, Filter filter) {
-    LM_CHECK(image.channels == 1 || image.channels == 3 || image.channels == 4, "canvas image: 1, 3 or 4 channels");
+    LM_CHECK(image.channels == 1 || image.channels == 3 || image.channels == 4,
+             "canvas image: 1, 3 or 4 channels");
     if (image.width == 0 || image.height == 0) return;
     std::vector<std::uint8_t> rgba(std::size_t(image.width) * image.height * 4, 255);
     for (std::size_t p = 0; p < std::size_t(image.width) * image.height; ++p)
@@ -404,15 +433,18 @@ void Canvas::image(const RectF& dest, const Image8& image, Filter filter) {
     glGenTextures(1, &texture);
     glBindTexture(GL_TEXTURE_2D, texture);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, image.width, image.height, 0, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, image.width, image.height, 0, GL_RGBA,
+                 GL_UNSIGNED_BYTE, rgba.data());
     const GLint f = filter == Filter::nearest ? GL_NEAREST : GL_LINEAR;
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, f);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, f);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-    const float x0 = float(dest.x), y0 = float(dest.y), x1 = float(dest.right()), y1 = float(dest.bottom());
-    const std::vector<float> v = {x0, y0, 0, 0, 1, 1, 1, 1, x1, y0, 1, 0, 1, 1, 1, 1, x1, y1, 1, 1, 1, 1, 1, 1,
-                                  x0, y0, 0, 0, 1, 1, 1, 1, x1, y1, 1, 1, 1, 1, 1, 1, x0, y1, 0, 1, 1, 1, 1, 1};
+    const float x0 = float(dest.x), y0 = float(dest.y), x1 = float(dest.right()),
+                y1 = float(dest.bottom());
+    const std::vector<float> v = {x0, y0, 0, 0, 1, 1, 1, 1, x1, y0, 1, 0, 1, 1, 1, 1,
+                                  x1, y1, 1, 1, 1, 1, 1, 1, x0, y0, 0, 0, 1, 1, 1, 1,
+                                  x1, y1, 1, 1, 1, 1, 1, 1, x0, y1, 0, 1, 1, 1, 1, 1};
     impl_->draw_textured(v, texture, false);
     glDeleteTextures(1, &texture);
 }
@@ -432,10 +464,15 @@ RectF Canvas::text(std::string_view utf8, Vec2 at, const TextStyle& style) {
             const AtlasEntry e = impl_->gl->place(codes[i], style.size, g);
             const double lx0 = std::round(pen / 64.0) + g.left, ly0 = -g.top;
             const double lx1 = lx0 + g.width, ly1 = ly0 + g.height;
-            const Vec2 q00 = to_canvas(p, style.rotate90, lx0, ly0), q10 = to_canvas(p, style.rotate90, lx1, ly0);
-            const Vec2 q11 = to_canvas(p, style.rotate90, lx1, ly1), q01 = to_canvas(p, style.rotate90, lx0, ly1);
-            const float u0 = e.x * inv, v0 = e.y * inv, u1 = (e.x + g.width) * inv, v1 = (e.y + g.height) * inv;
-            auto push = [&](Vec2 q, float u, float t) { v.insert(v.end(), {float(q.x), float(q.y), u, t, cr, cg, cb, ca}); };
+            const Vec2 q00 = to_canvas(p, style.rotate90, lx0, ly0),
+                       q10 = to_canvas(p, style.rotate90, lx1, ly0);
+            const Vec2 q11 = to_canvas(p, style.rotate90, lx1, ly1),
+                       q01 = to_canvas(p, style.rotate90, lx0, ly1);
+            const float u0 = e.x * inv, v0 = e.y * inv, u1 = (e.x + g.width) * inv,
+                        v1 = (e.y + g.height) * inv;
+            auto push = [&](Vec2 q, float u, float t) {
+                v.insert(v.end(), {float(q.x), float(q.y), u, t, cr, cg, cb, ca});
+            };
             push(q00, u0, v0);
             push(q10, u1, v0);
             push(q11, u1, v1);
@@ -476,7 +513,8 @@ Image8 Canvas::finish() {
     glDisable(GL_SCISSOR_TEST);
     glBindFramebuffer(GL_READ_FRAMEBUFFER, m.ms_fbo);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m.resolve_fbo);
-    glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT,
+                      GL_NEAREST);
     glBindFramebuffer(GL_READ_FRAMEBUFFER, m.resolve_fbo);
     std::vector<std::uint8_t> rgba(std::size_t(width_) * height_ * 4);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
@@ -485,7 +523,8 @@ Image8 Canvas::finish() {
     m.apply_clip();
     Image8 out(width_, height_, 3);
     for (int y = 0; y < height_; ++y) {
-        const std::uint8_t* row = rgba.data() + std::size_t(height_ - 1 - y) * width_ * 4;  // GL rows are bottom first
+        const std::uint8_t* row =
+            rgba.data() + std::size_t(height_ - 1 - y) * width_ * 4;  // GL rows are bottom first
         for (int x = 0; x < width_; ++x)
             for (int c = 0; c < 3; ++c) out.at(x, y, c) = row[x * 4 + c];
     }

@@ -45,7 +45,7 @@ class Canvas final : public DrawTarget {
     // Resolves the multisampled buffer; ensures: width x height x 3 pixels, top row first.
     Image8 finish();
 
-private:
+  private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
     int width_, height_;

@@ -1,7 +1,7 @@
 #include "render/gl/context.h"
 
-#include <GL/osmesa.h>
 #include <GL/gl.h>
+#include <GL/osmesa.h>
 
 #include <stdexcept>
 #include <string>
@@ -17,12 +17,18 @@ struct GlContext::Impl {
 };
 
 GlContext::GlContext(int width, int height) : impl_(std::make_unique<Impl>()) {
-    const int attributes[] = {OSMESA_FORMAT,        OSMESA_RGBA,
-                              OSMESA_DEPTH_BITS,    24,
-                              OSMESA_STENCIL_BITS,  8,
-                              OSMESA_PROFILE,       OSMESA_CORE_PROFILE,
-                              OSMESA_CONTEXT_MAJOR_VERSION, 3,
-                              OSMESA_CONTEXT_MINOR_VERSION, 3,
+    const int attributes[] = {OSMESA_FORMAT,
+                              OSMESA_RGBA,
+                              OSMESA_DEPTH_BITS,
+                              24,
+                              OSMESA_STENCIL_BITS,
+                              8,
+                              OSMESA_PROFILE,
+                              OSMESA_CORE_PROFILE,
+                              OSMESA_CONTEXT_MAJOR_VERSION,
+                              3,
+                              OSMESA_CONTEXT_MINOR_VERSION,
+                              3,
                               0};
     impl_->context = OSMesaCreateContextAttribs(attributes, nullptr);
     if (!impl_->context) throw std::runtime_error("OSMesa: cannot create a GL 3.3 core context");
@@ -52,6 +58,8 @@ Image8 GlContext::read_pixels() const {
     return out;
 }
 
-void* gl_proc_address(const char* name) { return reinterpret_cast<void*>(OSMesaGetProcAddress(name)); }
+void* gl_proc_address(const char* name) {
+    return reinterpret_cast<void*>(OSMesaGetProcAddress(name));
+}
 
 }  // namespace lm

@@ -12,7 +12,7 @@
 namespace lm {
 
 class GlContext {
-public:
+  public:
     // Creates a core-profile context of at least GL 3.3 with a width x height buffer.
     // throws std::runtime_error when OSMesa cannot create one.
     GlContext(int width, int height);
@@ -28,7 +28,7 @@ public:
     // Reads the default framebuffer, top row first, RGBA8.
     Image8 read_pixels() const;
 
-private:
+  private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
     int width_ = 0, height_ = 0;

@@ -15,13 +15,20 @@ std::u32string decode_utf8(std::string_view text) {
     std::u32string out;
     for (std::size_t i = 0; i < text.size();) {
         const unsigned char c = static_cast<unsigned char>(text[i]);
-        int extra = c < 0x80 ? 0 : (c >> 5) == 0x6 ? 1 : (c >> 4) == 0xE ? 2 : (c >> 3) == 0x1E ? 3 : -1;
+        int extra = c < 0x80           ? 0
+                    : (c >> 5) == 0x6  ? 1
+                    : (c >> 4) == 0xE  ? 2
+                    : (c >> 3) == 0x1E ? 3
+                                       : -1;
         if (extra < 0 || i + extra >= text.size()) {
             out.push_back(0xFFFD);
             ++i;
             continue;
         }
-        char32_t code = extra == 0 ? c : extra == 1 ? (c & 0x1F) : extra == 2 ? (c & 0x0F) : (c & 0x07);
+        char32_t code = extra == 0   ? c
+                        : extra == 1 ? (c & 0x1F)
+                        : extra == 2 ? (c & 0x0F)
+                                     : (c & 0x07);
         bool valid = true;
         for (int k = 1; k <= extra; ++k) {
             const unsigned char cont = static_cast<unsigned char>(text[i + k]);
@@ -60,16 +67,20 @@ struct Font::Impl {
 };
 
 Font::Font(const std::filesystem::path& file) : impl_(std::make_unique<Impl>()) {
-    if (FT_Init_FreeType(&impl_->library) != 0) throw std::runtime_error("FreeType: cannot initialise");
+    if (FT_Init_FreeType(&impl_->library) != 0)
+        throw std::runtime_error("FreeType: cannot initialise");
     if (FT_New_Face(impl_->library, file.c_str(), 0, &impl_->face) != 0)
-        throw_input_error(file.string(), "cannot open as a TrueType font (install fonts-dejavu-core or set LATENTMAP_FONT)");
+        throw_input_error(
+            file.string(),
+            "cannot open as a TrueType font (install fonts-dejavu-core or set LATENTMAP_FONT)");
 }
 
 Font::~Font() = default;
 
 std::filesystem::path Font::default_path() {
     if (const char* env = std::getenv("LATENTMAP_FONT"); env && *env) return env;
-    const std::filesystem::path shipped = std::filesystem::path(LATENTMAP_ASSET_DIR) / "fonts" / "DejaVuSans.ttf";
+    const std::filesystem::path shipped =
+        std::filesystem::path(LATENTMAP_ASSET_DIR) / "fonts" / "DejaVuSans.ttf";
     if (std::filesystem::exists(shipped)) return shipped;
     return "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 }
@@ -105,8 +116,8 @@ int Font::kerning(char32_t left, char32_t right, int size_px) const {
     if (!FT_HAS_KERNING(impl_->face)) return 0;
     impl_->set_size(size_px);
     FT_Vector delta{};
-    FT_Get_Kerning(impl_->face, FT_Get_Char_Index(impl_->face, left), FT_Get_Char_Index(impl_->face, right),
-                   FT_KERNING_DEFAULT, &delta);
+    FT_Get_Kerning(impl_->face, FT_Get_Char_Index(impl_->face, left),
+                   FT_Get_Char_Index(impl_->face, right), FT_KERNING_DEFAULT, &delta);
     return static_cast<int>(delta.x);
 }
 

@@ -15,8 +15,8 @@ namespace lm {
 
 struct GlyphBitmap {
     int width = 0, height = 0;  // bitmap size in pixels
-    int left = 0, top = 0;      // bitmap origin relative to the pen: x offset, rows above the baseline
-    int advance = 0;            // pen advance in 1/64 pixel
+    int left = 0, top = 0;  // bitmap origin relative to the pen: x offset, rows above the baseline
+    int advance = 0;        // pen advance in 1/64 pixel
     std::vector<std::uint8_t> coverage;  // width*height, row-major, top row first
 };
 
@@ -31,7 +31,7 @@ struct TextExtent {
 std::u32string decode_utf8(std::string_view text);
 
 class Font {
-public:
+  public:
     // throws InputError naming the file when it cannot be opened as a font.
     explicit Font(const std::filesystem::path& file);
     ~Font();
@@ -49,7 +49,7 @@ public:
     double ascent(int size_px) const;
     double descent(int size_px) const;
 
-private:
+  private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };

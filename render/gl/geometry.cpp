@@ -12,7 +12,9 @@ Rgba with_alpha(Rgba c, double alpha) {
 }
 
 Rgba lighten(Rgba c, double t) {
-    auto mix = [t](std::uint8_t v) { return static_cast<std::uint8_t>(std::lround(v + (255.0 - v) * std::clamp(t, 0.0, 1.0))); };
+    auto mix = [t](std::uint8_t v) {
+        return static_cast<std::uint8_t>(std::lround(v + (255.0 - v) * std::clamp(t, 0.0, 1.0)));
+    };
     return {mix(c.r), mix(c.g), mix(c.b), c.a};
 }
 
@@ -23,10 +25,12 @@ std::string to_hex(Rgba c) {
 }
 
 namespace {
-double cross(Vec2 o, Vec2 a, Vec2 b) { return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x); }
+double cross(Vec2 o, Vec2 a, Vec2 b) {
+    return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+}
 bool inside_triangle(Vec2 p, Vec2 a, Vec2 b, Vec2 c) {
     const double d1 = cross(a, b, p), d2 = cross(b, c, p), d3 = cross(c, a, p);
-    const bool negative = d1 < 0 || d2 < 0 || d3 < 0, positive = d1 > 0 || d2 > 0 || d3 > 0;
+    const bool negative = d1 < 0 || d2 < 0 || d3<0, positive = d1> 0 || d2 > 0 || d3 > 0;
     return !(negative && positive);
 }
 }  // namespace
@@ -65,7 +69,8 @@ std::vector<int> triangulate_polygon(const std::vector<Vec2>& polygon) {
             break;
         }
         if (!clipped) {  // degenerate input: fall back to a fan so something is drawn
-            for (std::size_t i = 1; i + 1 < index.size(); ++i) out.insert(out.end(), {index[0], index[i], index[i + 1]});
+            for (std::size_t i = 1; i + 1 < index.size(); ++i)
+                out.insert(out.end(), {index[0], index[i], index[i + 1]});
             return out;
         }
     }
@@ -73,7 +78,8 @@ std::vector<int> triangulate_polygon(const std::vector<Vec2>& polygon) {
     return out;
 }
 
-std::vector<std::vector<Vec2>> dash_polyline(const std::vector<Vec2>& points, const std::vector<double>& pattern) {
+std::vector<std::vector<Vec2>> dash_polyline(const std::vector<Vec2>& points,
+                                             const std::vector<double>& pattern) {
     std::vector<std::vector<Vec2>> pieces;
     if (points.size() < 2) return pieces;
     if (pattern.empty()) return {points};

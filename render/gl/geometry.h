@@ -20,7 +20,9 @@ struct RectF {
     double bottom() const { return y + h; }
     bool contains(Vec2 p) const { return p.x >= x && p.x <= x + w && p.y >= y && p.y <= y + h; }
     // True when the interiors intersect (touching edges do not count).
-    bool overlaps(const RectF& o) const { return x < o.right() && o.x < right() && y < o.bottom() && o.y < bottom(); }
+    bool overlaps(const RectF& o) const {
+        return x < o.right() && o.x < right() && y < o.bottom() && o.y < bottom();
+    }
 };
 
 struct Rgba {
@@ -36,21 +38,24 @@ Rgba lighten(Rgba c, double t);
 std::string to_hex(Rgba c);
 
 namespace palette {
-inline constexpr Rgba k_ink{33, 33, 33, 255};         // axes, text
-inline constexpr Rgba k_grid{226, 226, 226, 255};     // grid lines
-inline constexpr Rgba k_muted{110, 110, 110, 255};    // secondary text
-inline constexpr Rgba k_blue{0, 114, 178, 255};       // Okabe–Ito blue
-inline constexpr Rgba k_red{213, 94, 0, 255};         // vermillion
-inline constexpr Rgba k_green{0, 158, 115, 255};      // bluish green
+inline constexpr Rgba k_ink{33, 33, 33, 255};       // axes, text
+inline constexpr Rgba k_grid{226, 226, 226, 255};   // grid lines
+inline constexpr Rgba k_muted{110, 110, 110, 255};  // secondary text
+inline constexpr Rgba k_blue{0, 114, 178, 255};     // Okabe–Ito blue
+inline constexpr Rgba k_red{213, 94, 0, 255};       // vermillion
+inline constexpr Rgba k_green{0, 158, 115, 255};    // bluish green
 inline constexpr Rgba k_orange{230, 159, 0, 255};
-inline constexpr Rgba k_purple{204, 121, 167, 255};   // reddish purple
+inline constexpr Rgba k_purple{204, 121, 167, 255};  // reddish purple
 inline constexpr Rgba k_sky{86, 180, 233, 255};
 inline constexpr Rgba k_yellow{240, 228, 66, 255};
 inline constexpr Rgba k_black{0, 0, 0, 255};
 inline constexpr Rgba k_white{255, 255, 255, 255};
 // Categorical order used for series, rooms and planners.
-inline constexpr std::array<Rgba, 7> k_categorical{k_blue, k_red, k_green, k_orange, k_purple, k_sky, k_yellow};
-inline Rgba category(std::size_t i) { return k_categorical[i % k_categorical.size()]; }
+inline constexpr std::array<Rgba, 7> k_categorical{k_blue,   k_red, k_green, k_orange,
+                                                   k_purple, k_sky, k_yellow};
+inline Rgba category(std::size_t i) {
+    return k_categorical[i % k_categorical.size()];
+}
 }  // namespace palette
 
 // Triangulates a simple polygon (either winding, no self-intersections) by ear clipping.
@@ -58,6 +63,7 @@ inline Rgba category(std::size_t i) { return k_categorical[i % k_categorical.siz
 std::vector<int> triangulate_polygon(const std::vector<Vec2>& polygon);
 
 // Splits a polyline into dash pieces: pattern = {on, off, on, off, ...} in the polyline's units.
-std::vector<std::vector<Vec2>> dash_polyline(const std::vector<Vec2>& points, const std::vector<double>& pattern);
+std::vector<std::vector<Vec2>> dash_polyline(const std::vector<Vec2>& points,
+                                             const std::vector<double>& pattern);
 
 }  // namespace lm

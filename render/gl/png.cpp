@@ -13,12 +13,14 @@ namespace lm {
 namespace {
 
 // libpng's default handlers print to stderr; ours stay quiet (the caller reports one line).
-[[noreturn]] void quiet_error(png_structp png, png_const_charp) { png_longjmp(png, 1); }
+[[noreturn]] void quiet_error(png_structp png, png_const_charp) {
+    png_longjmp(png, 1);
+}
 void quiet_warning(png_structp, png_const_charp) {}
 
 // Owns a png_struct and its info struct, for either direction.
 class PngWriteHandle {
-public:
+  public:
     PngWriteHandle() {
         png_ = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, quiet_error, quiet_warning);
         if (png_) info_ = png_create_info_struct(png_);
@@ -29,13 +31,13 @@ public:
     png_structp png() const { return png_; }
     png_infop info() const { return info_; }
 
-private:
+  private:
     png_structp png_ = nullptr;
     png_infop info_ = nullptr;
 };
 
 class PngReadHandle {
-public:
+  public:
     PngReadHandle() {
         png_ = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, quiet_error, quiet_warning);
         if (png_) info_ = png_create_info_struct(png_);
@@ -46,7 +48,7 @@ public:
     png_structp png() const { return png_; }
     png_infop info() const { return info_; }
 
-private:
+  private:
     png_structp png_ = nullptr;
     png_infop info_ = nullptr;
 };
@@ -70,25 +72,28 @@ void read_from_string(png_structp png, png_bytep data, png_size_t length) {
 
 int color_type_for(int channels) {
     switch (channels) {
-        case 1: return PNG_COLOR_TYPE_GRAY;
-        case 3: return PNG_COLOR_TYPE_RGB;
-        case 4: return PNG_COLOR_TYPE_RGBA;
+        case 1:
+            return PNG_COLOR_TYPE_GRAY;
+        case 3:
+            return PNG_COLOR_TYPE_RGB;
+        case 4:
+            return PNG_COLOR_TYPE_RGBA;
     }
     return -1;
 }
 
 // libpng reports errors by longjmp, which skips C++ destructors. So every C++ object is made
 // before and outside these two functions, whose own locals are all trivially destructible.
-bool png_write_rows(png_structp png, png_infop info, std::string* out, const PngOptions& options, const Image8& image,
-                    png_text* chunks, int chunk_count, png_bytep* rows) {
+bool png_write_rows(png_structp png, png_infop info, std::string* out, const PngOptions& options,
+                    const Image8& image, png_text* chunks, int chunk_count, png_bytep* rows) {
     if (setjmp(png_jmpbuf(png))) return false;
     png_set_write_fn(png, out, write_to_string, nullptr);
     png_set_compression_level(png, options.compression_level);
     // SUB/UP only: libpng's adaptive choice among all five filters cost ~10% of a figure run,
     // and on flat chart colours and photo tiles these two compress as well or better.
     png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB | PNG_FILTER_UP);
-    png_set_IHDR(png, info, image.width, image.height, 8, color_type_for(image.channels), PNG_INTERLACE_NONE,
-                 PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_set_IHDR(png, info, image.width, image.height, 8, color_type_for(image.channels),
+                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     if (chunk_count > 0) png_set_text(png, info, chunks, chunk_count);
     png_set_rows(png, info, rows);
     png_write_png(png, info, PNG_TRANSFORM_IDENTITY, nullptr);
@@ -100,7 +105,8 @@ bool png_write_rows(png_structp png, png_infop info, std::string* out, const Png
 std::string encode_png(const Image8& image, const PngOptions& options) {
     LM_CHECK(color_type_for(image.channels) >= 0, "PNG needs 1, 3 or 4 channels");
     LM_CHECK(image.width > 0 && image.height > 0, "PNG needs a non-empty image");
-    LM_CHECK(image.data.size() == size_t(image.width) * image.height * image.channels, "image size mismatch");
+    LM_CHECK(image.data.size() == size_t(image.width) * image.height * image.channels,
+             "image size mismatch");
     std::string out;
     PngWriteHandle handle;
     LM_CHECK(handle.png() && handle.info(), "libpng: out of memory");
@@ -120,9 +126,10 @@ std::string encode_png(const Image8& image, const PngOptions& options) {
     }
     std::vector<png_bytep> rows(image.height);
     for (int y = 0; y < image.height; ++y)
-        rows[y] = const_cast<png_bytep>(image.data.data() + size_t(y) * image.width * image.channels);
-    if (!png_write_rows(handle.png(), handle.info(), &out, options, image, chunks.data(), static_cast<int>(chunks.size()),
-                        rows.data()))
+        rows[y] =
+            const_cast<png_bytep>(image.data.data() + size_t(y) * image.width * image.channels);
+    if (!png_write_rows(handle.png(), handle.info(), &out, options, image, chunks.data(),
+                        static_cast<int>(chunks.size()), rows.data()))
         throw std::runtime_error("libpng: cannot encode image");
     return out;
 }
@@ -134,8 +141,8 @@ void write_png(const std::filesystem::path& path, const Image8& image, const Png
 namespace {
 
 // Reads the header and sets up 8-bit output; see png_write_rows for why this is apart.
-bool png_read_header(png_structp png, png_infop info, ReadCursor* cursor, png_uint_32* width, png_uint_32* height,
-                     int* channels) {
+bool png_read_header(png_structp png, png_infop info, ReadCursor* cursor, png_uint_32* width,
+                     png_uint_32* height, int* channels) {
     if (setjmp(png_jmpbuf(png))) return false;
     png_set_read_fn(png, cursor, read_from_string);
     png_read_info(png, info);
@@ -151,7 +158,8 @@ bool png_read_header(png_structp png, png_infop info, ReadCursor* cursor, png_ui
     return true;
 }
 
-bool png_read_pixels(png_structp png, png_infop info, png_bytep* rows, png_textp* text, int* text_count) {
+bool png_read_pixels(png_structp png, png_infop info, png_bytep* rows, png_textp* text,
+                     int* text_count) {
     if (setjmp(png_jmpbuf(png))) return false;
     png_read_image(png, rows);
     png_read_end(png, info);
@@ -171,19 +179,26 @@ PngFile decode_png(const std::string& bytes, const std::string& where) {
     int channels = 0;
     if (!png_read_header(handle.png(), handle.info(), &cursor, &width, &height, &channels))
         throw_input_error(where, "damaged PNG file");
-    if (width == 0 || height == 0 || width > 65535 || height > 65535 || channels < 1 || channels > 4)
-        throw_input_error(where, "damaged PNG file (size " + std::to_string(width) + "x" + std::to_string(height) + ")");
+    if (width == 0 || height == 0 || width > 65535 || height > 65535 || channels < 1 ||
+        channels > 4)
+        throw_input_error(where, "damaged PNG file (size " + std::to_string(width) + "x" +
+                                     std::to_string(height) + ")");
     PngFile result;
     result.image = Image8(static_cast<int>(width), static_cast<int>(height), channels);
     std::vector<png_bytep> rows(height);
-    for (png_uint_32 y = 0; y < height; ++y) rows[y] = result.image.data.data() + size_t(y) * width * channels;
+    for (png_uint_32 y = 0; y < height; ++y)
+        rows[y] = result.image.data.data() + size_t(y) * width * channels;
     png_textp text = nullptr;
     int count = 0;
-    if (!png_read_pixels(handle.png(), handle.info(), rows.data(), &text, &count)) throw_input_error(where, "damaged PNG file");
-    for (int i = 0; i < count; ++i) result.text[text[i].key] = std::string(text[i].text, text[i].text_length);
+    if (!png_read_pixels(handle.png(), handle.info(), rows.data(), &text, &count))
+        throw_input_error(where, "damaged PNG file");
+    for (int i = 0; i < count; ++i)
+        result.text[text[i].key] = std::string(text[i].text, text[i].text_length);
     return result;
 }
 
-PngFile read_png(const std::filesystem::path& path) { return decode_png(read_file(path), path.string()); }
+PngFile read_png(const std::filesystem::path& path) {
+    return decode_png(read_file(path), path.string());
+}
 
 }  // namespace lm

@@ -20,7 +20,8 @@ struct PngOptions {
 // Encodes to PNG bytes in memory. requires: channels in {1,3,4}.
 std::string encode_png(const Image8& image, const PngOptions& options = {});
 // Writes atomically (temporary file then rename). throws InputError naming the path.
-void write_png(const std::filesystem::path& path, const Image8& image, const PngOptions& options = {});
+void write_png(const std::filesystem::path& path, const Image8& image,
+               const PngOptions& options = {});
 
 struct PngFile {
     Image8 image;

@@ -18,7 +18,8 @@
 namespace lm {
 
 struct Material {
-    std::string texture = "plaster";  // plaster|wood|tiles|stripes|damask|dots|carpet|fabric|books|painting|window
+    std::string texture =
+        "plaster";  // plaster|wood|tiles|stripes|damask|dots|carpet|fabric|books|painting|window
     std::array<float, 3> color{0.8f, 0.8f, 0.8f}, color2{0.6f, 0.6f, 0.6f};
     float scale = 1.f;     // metres per texture repeat
     float shine = 0.f;     // specular strength 0..1
@@ -67,7 +68,8 @@ struct TourKey {
 
 struct HousePlan {
     std::string name;
-    double ceiling_height = 2.6, door_height = 2.1, wall_thickness = 0.1, eye_height = 1.6, fov_deg = 62;
+    double ceiling_height = 2.6, door_height = 2.1, wall_thickness = 0.1, eye_height = 1.6,
+           fov_deg = 62;
     std::map<std::string, Material> materials;
     std::vector<HouseRoom> rooms;
     std::vector<HouseDoor> doors;

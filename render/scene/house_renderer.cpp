@@ -27,14 +27,27 @@ constexpr int k_lights_per_room = 4;
 struct V3 {
     double x = 0, y = 0, z = 0;
 };
-V3 operator+(V3 a, V3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-V3 operator-(V3 a, V3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-V3 operator*(V3 a, double s) { return {a.x * s, a.y * s, a.z * s}; }
-V3 cross(V3 a, V3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
-double dot(V3 a, V3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-V3 normalized(V3 a) { return a * (1.0 / std::sqrt(dot(a, a))); }
+V3 operator+(V3 a, V3 b) {
+    return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+V3 operator-(V3 a, V3 b) {
+    return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+V3 operator*(V3 a, double s) {
+    return {a.x * s, a.y * s, a.z * s};
+}
+V3 cross(V3 a, V3 b) {
+    return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+double dot(V3 a, V3 b) {
+    return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+V3 normalized(V3 a) {
+    return a * (1.0 / std::sqrt(dot(a, a)));
+}
 
-// Per-vertex layout: position 3, normal 3, uv 2, colour1 3, colour2 3, layer, emissive, shine, room.
+// Per-vertex layout: position 3, normal 3, uv 2, colour1 3, colour2 3, layer, emissive, shine,
+// room.
 constexpr int k_floats = 19;
 
 struct Surface {
@@ -45,7 +58,7 @@ struct Surface {
 };
 
 class MeshBuilder {
-public:
+  public:
     std::vector<float> data;
 
     // Quad origin + s*du + t*dv, s,t in [0,1], facing `normal`.
@@ -78,30 +91,36 @@ public:
                 u = p.x / repeat, v = p.z / repeat;
             }
             const auto& m = surface.material;
-            const float values[k_floats] = {float(p.x), float(p.y), float(p.z), float(normal.x), float(normal.y),
-                                            float(normal.z), float(u), float(v), m.color[0], m.color[1], m.color[2],
-                                            m.color2[0], m.color2[1], m.color2[2], float(surface.layer), m.emissive,
-                                            m.shine, float(surface.room)};
+            const float values[k_floats] = {float(p.x),      float(p.y),      float(p.z),
+                                            float(normal.x), float(normal.y), float(normal.z),
+                                            float(u),        float(v),        m.color[0],
+                                            m.color[1],      m.color[2],      m.color2[0],
+                                            m.color2[1],     m.color2[2],     float(surface.layer),
+                                            m.emissive,      m.shine,         float(surface.room)};
             data.insert(data.end(), values, values + k_floats - 1);
             data.push_back(0);  // padding keeps the stride a round 19 floats
         }
     }
 
-    void box(double x0, double y0, double z0, double x1, double y1, double z1, const Surface& s, bool bottom) {
+    void box(double x0, double y0, double z0, double x1, double y1, double z1, const Surface& s,
+             bool bottom) {
         const double dx = x1 - x0, dy = y1 - y0, dz = z1 - z0;
-        face({x0, y0, z1}, {dx, 0, 0}, {0, dy, 0}, {0, 0, 1}, s);     // top
+        face({x0, y0, z1}, {dx, 0, 0}, {0, dy, 0}, {0, 0, 1}, s);  // top
         if (bottom) face({x0, y1, z0}, {dx, 0, 0}, {0, -dy, 0}, {0, 0, -1}, s);
-        face({x0, y0, z0}, {dx, 0, 0}, {0, 0, dz}, {0, -1, 0}, s);    // south
-        face({x1, y1, z0}, {-dx, 0, 0}, {0, 0, dz}, {0, 1, 0}, s);    // north
-        face({x0, y1, z0}, {0, -dy, 0}, {0, 0, dz}, {-1, 0, 0}, s);   // west
-        face({x1, y0, z0}, {0, dy, 0}, {0, 0, dz}, {1, 0, 0}, s);     // east
+        face({x0, y0, z0}, {dx, 0, 0}, {0, 0, dz}, {0, -1, 0}, s);   // south
+        face({x1, y1, z0}, {-dx, 0, 0}, {0, 0, dz}, {0, 1, 0}, s);   // north
+        face({x0, y1, z0}, {0, -dy, 0}, {0, 0, dz}, {-1, 0, 0}, s);  // west
+        face({x1, y0, z0}, {0, dy, 0}, {0, 0, dz}, {1, 0, 0}, s);    // east
     }
 
-    void cylinder(double cx, double cy, double r, double z0, double z1, const Surface& s, bool bottom) {
+    void cylinder(double cx, double cy, double r, double z0, double z1, const Surface& s,
+                  bool bottom) {
         const int segments = 20;
         for (int k = 0; k < segments; ++k) {
-            const double a0 = 2 * k_pi * k / segments, a1 = 2 * k_pi * (k + 1) / segments, am = (a0 + a1) / 2;
-            const V3 p0{cx + r * std::cos(a0), cy + r * std::sin(a0), z0}, p1{cx + r * std::cos(a1), cy + r * std::sin(a1), z0};
+            const double a0 = 2 * k_pi * k / segments, a1 = 2 * k_pi * (k + 1) / segments,
+                         am = (a0 + a1) / 2;
+            const V3 p0{cx + r * std::cos(a0), cy + r * std::sin(a0), z0},
+                p1{cx + r * std::cos(a1), cy + r * std::sin(a1), z0};
             face(p0, p1 - p0, {0, 0, z1 - z0}, {std::cos(am), std::sin(am), 0}, s);
             const V3 c{cx, cy, z1};
             triangle(c, V3{p0.x, p0.y, z1}, V3{p1.x, p1.y, z1}, {0, 0, 1}, s);
@@ -192,7 +211,9 @@ void main() {
 }
 )";
 
-GLuint compile(GLenum kind, const char* source) { return compile_gl_shader(kind, source, "house"); }
+GLuint compile(GLenum kind, const char* source) {
+    return compile_gl_shader(kind, source, "house");
+}
 
 }  // namespace
 
@@ -205,7 +226,13 @@ struct HouseRenderer::Impl {
     GLint u_view_proj = -1, u_eye = -1;
 
     Impl(const HousePlan& p, int s, int supersample)
-        : plan(p), size(s), ss(supersample > 0 ? supersample : (s <= 128 ? 4 : s <= 256 ? 2 : 1)), full(s * ss),
+        : plan(p),
+          size(s),
+          ss(supersample > 0 ? supersample
+                             : (s <= 128   ? 4
+                                : s <= 256 ? 2
+                                           : 1)),
+          full(s * ss),
           context(full, full) {
         LM_CHECK(plan.rooms.size() <= size_t(k_max_rooms), "at most 16 rooms");
         build_program();
@@ -224,7 +251,8 @@ struct HouseRenderer::Impl {
     }
 
     void build_program() {
-        GLuint vs = compile(GL_VERTEX_SHADER, k_vertex_shader), fs = compile(GL_FRAGMENT_SHADER, k_fragment_shader);
+        GLuint vs = compile(GL_VERTEX_SHADER, k_vertex_shader),
+               fs = compile(GL_FRAGMENT_SHADER, k_fragment_shader);
         program = glCreateProgram();
         glAttachShader(program, vs);
         glAttachShader(program, fs);
@@ -246,8 +274,8 @@ struct HouseRenderer::Impl {
         glGenTextures(1, &texture);
         glActiveTexture(GL_TEXTURE0);
         glBindTexture(GL_TEXTURE_2D_ARRAY, texture);
-        glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_RGBA8, k_texture_size, k_texture_size, GLsizei(texture_names().size()), 0,
-                     GL_RGBA, GL_UNSIGNED_BYTE, layers.data());
+        glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_RGBA8, k_texture_size, k_texture_size,
+                     GLsizei(texture_names().size()), 0, GL_RGBA, GL_UNSIGNED_BYTE, layers.data());
         glGenerateMipmap(GL_TEXTURE_2D_ARRAY);
         glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
         glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
@@ -278,15 +306,20 @@ struct HouseRenderer::Impl {
     // One wall of room `r`, seen from inside: on the edge line x = `line` (or y = `line` when
     // `horizontal`), from s0 to s1 along it, its face half a wall thickness towards the room
     // (`inward`: +1 or -1); `holes` (doors, windows) cut out with reveals down to the line.
-    void wall(MeshBuilder& mesh, int r, bool horizontal, double line, double inward, double s0, double s1,
-              const std::vector<Hole>& holes) {
+    void wall(MeshBuilder& mesh, int r, bool horizontal, double line, double inward, double s0,
+              double s1, const std::vector<Hole>& holes) {
         const HouseRoom& room = plan.rooms[r];
         const double h = plan.wall_thickness / 2, H = plan.ceiling_height;
         const Surface ws = surface(room.wall_material, r);
-        const Surface skirt = plan.materials.count("skirting") ? surface("skirting", r) : builtin({0.93f, 0.93f, 0.91f}, 0, r);
-        const Surface frame = plan.materials.count("frame_white") ? surface("frame_white", r) : builtin({0.95f, 0.95f, 0.94f}, 0, r);
+        const Surface skirt = plan.materials.count("skirting")
+                                  ? surface("skirting", r)
+                                  : builtin({0.93f, 0.93f, 0.91f}, 0, r);
+        const Surface frame = plan.materials.count("frame_white")
+                                  ? surface("frame_white", r)
+                                  : builtin({0.95f, 0.95f, 0.94f}, 0, r);
         const Surface floor = surface(room.floor_material, r);
-        const Surface glass = plan.materials.count("window") ? surface("window", r) : builtin({0.8f, 0.9f, 1.0f}, 1, r);
+        const Surface glass = plan.materials.count("window") ? surface("window", r)
+                                                             : builtin({0.8f, 0.9f, 1.0f}, 1, r);
         // Map (s along the wall, depth d into the room from the edge line, z) to the world.
         auto at = [&](double s, double d, double z) -> V3 {
             return horizontal ? V3{s, line + inward * d, z} : V3{line + inward * d, s, z};
@@ -342,8 +375,8 @@ struct HouseRenderer::Impl {
                 const double w = 0.045, d = 0.04;
                 auto bar = [&](double sa, double sb, double za, double zb) {
                     V3 p = at(sa, 0.002, za), q = at(sb, 0.002 + d, zb);
-                    mesh.box(std::min(p.x, q.x), std::min(p.y, q.y), za, std::max(p.x, q.x), std::max(p.y, q.y), zb,
-                             frame, true);
+                    mesh.box(std::min(p.x, q.x), std::min(p.y, q.y), za, std::max(p.x, q.x),
+                             std::max(p.y, q.y), zb, frame, true);
                 };
                 bar(a, b, o.z0, o.z0 + w);
                 bar(a, b, o.z1 - w, o.z1);
@@ -354,8 +387,8 @@ struct HouseRenderer::Impl {
                 bar(a, b, zt - w / 2, zt + w / 2);
                 // Sill board.
                 V3 p = at(a - 0.05, h, o.z0 - 0.03), q = at(b + 0.05, h + 0.06, o.z0);
-                mesh.box(std::min(p.x, q.x), std::min(p.y, q.y), o.z0 - 0.03, std::max(p.x, q.x), std::max(p.y, q.y), o.z0,
-                         frame, true);
+                mesh.box(std::min(p.x, q.x), std::min(p.y, q.y), o.z0 - 0.03, std::max(p.x, q.x),
+                         std::max(p.y, q.y), o.z0, frame, true);
             } else {
                 mesh.face(at(a, 0, 0.001), along * (b - a), normal * h, {0, 0, 1}, floor);
             }
@@ -368,8 +401,10 @@ struct HouseRenderer::Impl {
         for (int r = 0; r < int(plan.rooms.size()); ++r) {
             const HouseRoom& room = plan.rooms[r];
             const double x0 = room.x0 + h, y0 = room.y0 + h, x1 = room.x1 - h, y1 = room.y1 - h;
-            mesh.face({x0, y0, 0}, {x1 - x0, 0, 0}, {0, y1 - y0, 0}, {0, 0, 1}, surface(room.floor_material, r));
-            mesh.face({x0, y0, H}, {x1 - x0, 0, 0}, {0, y1 - y0, 0}, {0, 0, -1}, surface(room.ceiling_material, r));
+            mesh.face({x0, y0, 0}, {x1 - x0, 0, 0}, {0, y1 - y0, 0}, {0, 0, 1},
+                      surface(room.floor_material, r));
+            mesh.face({x0, y0, H}, {x1 - x0, 0, 0}, {0, y1 - y0, 0}, {0, 0, -1},
+                      surface(room.ceiling_material, r));
             struct Edge {
                 bool horizontal;
                 double line, inward, s0, s1;
@@ -381,7 +416,8 @@ struct HouseRenderer::Impl {
             for (const Edge& e : edges) {
                 std::vector<Hole> holes;
                 auto on_edge = [&](Point2 a, Point2 b) {
-                    if (e.horizontal) return std::fabs(a.y - e.line) < 1e-6 && std::fabs(b.y - e.line) < 1e-6;
+                    if (e.horizontal)
+                        return std::fabs(a.y - e.line) < 1e-6 && std::fabs(b.y - e.line) < 1e-6;
                     return std::fabs(a.x - e.line) < 1e-6 && std::fabs(b.x - e.line) < 1e-6;
                 };
                 for (const HouseDoor& d : plan.doors) {
@@ -401,8 +437,9 @@ struct HouseRenderer::Impl {
             }
             for (const RoomLight& l : room.lights)
                 if (l.at[2] > H - 0.3) {
-                    const Surface lamp = plan.materials.count("ceiling_lamp") ? surface("ceiling_lamp", r)
-                                                                              : builtin({1, 0.98f, 0.92f}, 0.9f, r);
+                    const Surface lamp = plan.materials.count("ceiling_lamp")
+                                             ? surface("ceiling_lamp", r)
+                                             : builtin({1, 0.98f, 0.92f}, 0.9f, r);
                     mesh.cylinder(l.at[0], l.at[1], 0.17, H - 0.05, H - 0.001, lamp, true);
                 }
         }
@@ -418,43 +455,51 @@ struct HouseRenderer::Impl {
         glBindVertexArray(vao);
         glGenBuffers(1, &vbo);
         glBindBuffer(GL_ARRAY_BUFFER, vbo);
-        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(mesh.data.size() * sizeof(float)), mesh.data.data(), GL_STATIC_DRAW);
+        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(mesh.data.size() * sizeof(float)),
+                     mesh.data.data(), GL_STATIC_DRAW);
         const GLsizei stride = k_floats * sizeof(float);
         const int sizes[6] = {3, 3, 2, 3, 3, 4};
         size_t offset = 0;
         for (int a = 0; a < 6; ++a) {
             glEnableVertexAttribArray(a);
-            glVertexAttribPointer(a, sizes[a], GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offset * sizeof(float)));
+            glVertexAttribPointer(a, sizes[a], GL_FLOAT, GL_FALSE, stride,
+                                  reinterpret_cast<void*>(offset * sizeof(float)));
             offset += sizes[a];
         }
         upload_lights();
     }
 
     void upload_lights() {
-        std::vector<float> pos(64 * 4, 0.f), col(64 * 4, 0.f), rect(16 * 4, 0.f), ambient(16 * 4, 0.f);
+        std::vector<float> pos(64 * 4, 0.f), col(64 * 4, 0.f), rect(16 * 4, 0.f),
+            ambient(16 * 4, 0.f);
         for (int r = 0; r < int(plan.rooms.size()); ++r) {
             const HouseRoom& room = plan.rooms[r];
             const double h = plan.wall_thickness / 2;
             rect[r * 4 + 0] = float(room.x0 + h), rect[r * 4 + 1] = float(room.y0 + h);
             rect[r * 4 + 2] = float(room.x1 - h), rect[r * 4 + 3] = float(room.y1 - h);
-            for (int c = 0; c < 3; ++c) ambient[r * 4 + c] = room.ambient[c] * room.ambient[c] * 1.6f;
+            for (int c = 0; c < 3; ++c)
+                ambient[r * 4 + c] = room.ambient[c] * room.ambient[c] * 1.6f;
             int n = 0;
             auto add = [&](V3 at, std::array<float, 3> colour, float power) {
                 if (n >= k_lights_per_room) return;
                 const int i = r * k_lights_per_room + n++;
-                pos[i * 4 + 0] = float(at.x), pos[i * 4 + 1] = float(at.y), pos[i * 4 + 2] = float(at.z);
+                pos[i * 4 + 0] = float(at.x), pos[i * 4 + 1] = float(at.y),
+                            pos[i * 4 + 2] = float(at.z);
                 for (int c = 0; c < 3; ++c) col[i * 4 + c] = colour[c] * power;
             };
-            for (const RoomLight& l : room.lights) add({l.at[0], l.at[1], l.at[2]}, l.color, 1.6f * l.power);
+            for (const RoomLight& l : room.lights)
+                add({l.at[0], l.at[1], l.at[2]}, l.color, 1.6f * l.power);
             // Daylight through each window, from a point just inside it.
             for (const HouseWindow& w : plan.windows) {
                 if (w.room != room.name) continue;
                 const double cx = (w.a.x + w.b.x) / 2, cy = (w.a.y + w.b.y) / 2;
                 const double dx = (room.x0 + room.x1) / 2 - cx, dy = (room.y0 + room.y1) / 2 - cy;
                 const bool horizontal = std::fabs(w.a.y - w.b.y) < 1e-9;
-                const V3 in = horizontal ? V3{0, dy > 0 ? 1.0 : -1.0, 0} : V3{dx > 0 ? 1.0 : -1.0, 0, 0};
+                const V3 in =
+                    horizontal ? V3{0, dy > 0 ? 1.0 : -1.0, 0} : V3{dx > 0 ? 1.0 : -1.0, 0, 0};
                 const double area = std::hypot(w.b.x - w.a.x, w.b.y - w.a.y) * (w.top - w.sill);
-                add(V3{cx, cy, (w.sill + w.top) / 2} + in * 0.7, {0.85f, 0.92f, 1.0f}, float(0.45 * area));
+                add(V3{cx, cy, (w.sill + w.top) / 2} + in * 0.7, {0.85f, 0.92f, 1.0f},
+                    float(0.45 * area));
             }
         }
         glUniform4fv(glGetUniformLocation(program, "u_light_pos"), 64, pos.data());
@@ -467,15 +512,30 @@ struct HouseRenderer::Impl {
         context.make_current();
         const double yaw = pose.yaw_deg * k_pi / 180, pitch = pose.pitch_deg * k_pi / 180;
         const V3 eye{pose.x, pose.y, pose.z};
-        const V3 f{std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw), std::sin(pitch)};
+        const V3 f{std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw),
+                   std::sin(pitch)};
         const V3 s = normalized(cross(f, {0, 0, 1}));
         const V3 u = cross(s, f);
         const double near = 0.04, far = 40, t = 1.0 / std::tan(plan.fov_deg * k_pi / 360);
         // Column-major view and projection, multiplied here in double precision.
-        double view[16] = {s.x, u.x, -f.x, 0, s.y, u.y, -f.y, 0, s.z, u.z, -f.z, 0,
-                           -dot(s, eye), -dot(u, eye), dot(f, eye), 1};
-        double proj[16] = {t, 0, 0, 0, 0, t, 0, 0, 0, 0, (far + near) / (near - far), -1,
-                           0, 0, 2 * far * near / (near - far), 0};
+        double view[16] = {s.x, u.x, -f.x, 0, s.y,          u.y,          -f.y,        0,
+                           s.z, u.z, -f.z, 0, -dot(s, eye), -dot(u, eye), dot(f, eye), 1};
+        double proj[16] = {t,
+                           0,
+                           0,
+                           0,
+                           0,
+                           t,
+                           0,
+                           0,
+                           0,
+                           0,
+                           (far + near) / (near - far),
+                           -1,
+                           0,
+                           0,
+                           2 * far * near / (near - far),
+                           0};
         float vp[16];
         for (int c = 0; c < 4; ++c)
             for (int r = 0; r < 4; ++r) {
@@ -509,7 +569,11 @@ struct HouseRenderer::Impl {
 HouseRenderer::HouseRenderer(const HousePlan& plan, int size, int supersample)
     : impl_(std::make_unique<Impl>(plan, size, supersample)) {}
 HouseRenderer::~HouseRenderer() = default;
-int HouseRenderer::size() const { return impl_->size; }
-Image8 HouseRenderer::render(const Pose& pose) { return impl_->render(pose); }
+int HouseRenderer::size() const {
+    return impl_->size;
+}
+Image8 HouseRenderer::render(const Pose& pose) {
+    return impl_->render(pose);
+}
 
 }  // namespace lm

@@ -14,7 +14,7 @@
 namespace lm {
 
 class HouseRenderer {
-public:
+  public:
     // supersample 0 = automatic (4 for frames up to 128 px, then 2, then 1).
     HouseRenderer(const HousePlan& plan, int size, int supersample = 0);
     ~HouseRenderer();
@@ -25,7 +25,7 @@ public:
     // An RGB size x size view from pose (x, y, z in metres; yaw/pitch as in core/data/poses.h).
     Image8 render(const Pose& pose);
 
-private:
+  private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };

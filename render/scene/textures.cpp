@@ -11,20 +11,25 @@ constexpr double k_pi = 3.14159265358979323846;
 constexpr int N = k_texture_size;
 
 std::uint32_t hash2(int x, int y, std::uint32_t salt) {
-    std::uint32_t h = std::uint32_t(x) * 0x8da6b343u ^ std::uint32_t(y) * 0xd8163841u ^ salt * 0xcb1ab31fu;
+    std::uint32_t h =
+        std::uint32_t(x) * 0x8da6b343u ^ std::uint32_t(y) * 0xd8163841u ^ salt * 0xcb1ab31fu;
     h ^= h >> 13;
     h *= 0x85ebca6bu;
     h ^= h >> 16;
     return h;
 }
-double hash01(int x, int y, std::uint32_t salt) { return (hash2(x, y, salt) & 0xffffff) / double(0x1000000); }
+double hash01(int x, int y, std::uint32_t salt) {
+    return (hash2(x, y, salt) & 0xffffff) / double(0x1000000);
+}
 
 // Tileable value noise with `cells` cells across the layer.
 double value_noise(double u, double v, int cells, std::uint32_t salt) {
     const double x = u * cells, y = v * cells;
     const int ix = int(std::floor(x)), iy = int(std::floor(y));
     const double fx = x - ix, fy = y - iy;
-    auto at = [&](int i, int j) { return hash01(((i % cells) + cells) % cells, ((j % cells) + cells) % cells, salt); };
+    auto at = [&](int i, int j) {
+        return hash01(((i % cells) + cells) % cells, ((j % cells) + cells) % cells, salt);
+    };
     const double sx = fx * fx * (3 - 2 * fx), sy = fy * fy * (3 - 2 * fy);
     const double a = at(ix, iy) + sx * (at(ix + 1, iy) - at(ix, iy));
     const double b = at(ix, iy + 1) + sx * (at(ix + 1, iy + 1) - at(ix, iy + 1));
@@ -48,7 +53,9 @@ double smooth(double e0, double e1, double x) {
 
 using Texel = std::pair<double, double>;  // red (colour mix), green (brightness)
 
-Texel plaster(double u, double v) { return {0.0, 0.5 + 0.10 * (fbm(u, v, 8, 1) - 0.5)}; }
+Texel plaster(double u, double v) {
+    return {0.0, 0.5 + 0.10 * (fbm(u, v, 8, 1) - 0.5)};
+}
 
 Texel wood(double u, double v) {
     const int planks = 8;
@@ -57,7 +64,8 @@ Texel wood(double u, double v) {
     // A joint somewhere along each plank.
     const double joint = std::fmod(v + offset, 1.0);
     const double across = u * planks - p;
-    const double grain = std::sin((v * 6 + 2.5 * fbm(u, v, 4, 3 + p) + offset * 9) * 2 * k_pi * 1.5);
+    const double grain =
+        std::sin((v * 6 + 2.5 * fbm(u, v, 4, 3 + p) + offset * 9) * 2 * k_pi * 1.5);
     double r = 0.5 + 0.35 * grain + 0.15 * (fbm(u * 4, v, 16, 5) - 0.5);
     double g = 0.5 + 0.16 * (hash01(p, 1, 11) - 0.5);
     if (across < 0.03 || across > 0.97 || joint < 0.006) g = 0.22;
@@ -163,8 +171,9 @@ Texel window(double u, double v) {
 }  // namespace
 
 const std::vector<std::string>& texture_names() {
-    static const std::vector<std::string> names = {"plaster", "wood",   "tiles", "stripes",  "damask", "dots",
-                                                   "carpet",  "fabric", "books", "painting", "window"};
+    static const std::vector<std::string> names = {"plaster", "wood",     "tiles",  "stripes",
+                                                   "damask",  "dots",     "carpet", "fabric",
+                                                   "books",   "painting", "window"};
     return names;
 }
 
@@ -176,7 +185,8 @@ float texture_units(const std::string& name) {
 
 std::vector<std::uint8_t> make_texture_layers() {
     using Fn = Texel (*)(double, double);
-    const Fn fns[] = {plaster, wood, tiles, stripes, damask, dots, carpet, fabric, books, painting, window};
+    const Fn fns[] = {plaster, wood,   tiles, stripes,  damask, dots,
+                      carpet,  fabric, books, painting, window};
     const size_t layers = texture_names().size();
     std::vector<std::uint8_t> out(layers * N * N * 4);
     for (size_t l = 0; l < layers; ++l)

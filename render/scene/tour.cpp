@@ -30,8 +30,10 @@ struct Sample {
 };
 
 Sample linear_at(const std::vector<TourKey>& keys, double t) {
-    if (t <= keys.front().frame) return {keys.front().x, keys.front().y, keys.front().yaw_deg, keys.front().pitch_deg};
-    if (t >= keys.back().frame) return {keys.back().x, keys.back().y, keys.back().yaw_deg, keys.back().pitch_deg};
+    if (t <= keys.front().frame)
+        return {keys.front().x, keys.front().y, keys.front().yaw_deg, keys.front().pitch_deg};
+    if (t >= keys.back().frame)
+        return {keys.back().x, keys.back().y, keys.back().yaw_deg, keys.back().pitch_deg};
     size_t i = 1;
     while (keys[i].frame < t) ++i;
     const TourKey &a = keys[i - 1], &b = keys[i];
@@ -107,15 +109,18 @@ std::vector<Pose> tour_poses(const HousePlan& plan, int count, std::uint64_t see
     return poses;
 }
 
-std::vector<Pose> novel_poses(const HousePlan& plan, const std::vector<Pose>& tour, int count, std::uint64_t seed) {
+std::vector<Pose> novel_poses(const HousePlan& plan, const std::vector<Pose>& tour, int count,
+                              std::uint64_t seed) {
     Random random{seed * 0x9E3779B97F4A7C15ull + 101};
     const FloorPlan floor = plan.floorplan();
     double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
     for (const HouseRoom& r : plan.rooms)
-        x0 = std::min(x0, r.x0), y0 = std::min(y0, r.y0), x1 = std::max(x1, r.x1), y1 = std::max(y1, r.y1);
+        x0 = std::min(x0, r.x0), y0 = std::min(y0, r.y0), x1 = std::max(x1, r.x1),
+        y1 = std::max(y1, r.y1);
     std::vector<Pose> out;
     for (long attempt = 0; int(out.size()) < count; ++attempt) {
-        if (attempt > 200000L + 1000L * count) throw_input_error(plan.name, "cannot find free poses off the tour");
+        if (attempt > 200000L + 1000L * count)
+            throw_input_error(plan.name, "cannot find free poses off the tour");
         Pose p;
         p.x = random.uniform(x0, x1);
         p.y = random.uniform(y0, y1);

@@ -19,6 +19,7 @@ std::vector<Pose> tour_poses(const HousePlan& plan, int count, std::uint64_t see
 
 // `count` random views off the tour: free positions (0.3 m from walls and furniture), random
 // heading, either 0.3 m away from every tour pose or turned 30 degrees from the nearest one.
-std::vector<Pose> novel_poses(const HousePlan& plan, const std::vector<Pose>& tour, int count, std::uint64_t seed);
+std::vector<Pose> novel_poses(const HousePlan& plan, const std::vector<Pose>& tour, int count,
+                              std::uint64_t seed);
 
 }  // namespace lm

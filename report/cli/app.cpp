@@ -1,5 +1,5 @@
-#include "core/common/version.h"
 #include "report/cli/app.h"
+#include "core/common/version.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -11,10 +11,12 @@
 namespace lm::cli {
 
 std::unique_ptr<CLI::App> make_app() {
-    auto app = std::make_unique<CLI::App>("latentmap: learned maps of a camera tour, routes planned on them, and reports",
-                                          "latentmap");
+    auto app = std::make_unique<CLI::App>(
+        "latentmap: learned maps of a camera tour, routes planned on them, and reports",
+        "latentmap");
     app->require_subcommand(1);
-    app->set_version_flag("--version", std::string(lm::program_version()) + " (" + lm::source_revision() + ")");
+    app->set_version_flag("--version",
+                          std::string(lm::program_version()) + " (" + lm::source_revision() + ")");
     add_house_command(*app);
     add_frames_command(*app);
     add_train_command(*app);

@@ -36,15 +36,18 @@ MatrixRf random_matrix(int rows, int cols, std::mt19937& random, float scale) {
 // Passes every call through to the decoder, counting rows and wall time of its decodes and VJPs:
 // what a plan's time is made of (decoded rows × cost per row, VJP rows × cost per row).
 class CountingDecoder : public LatentDecoder {
-public:
+  public:
     explicit CountingDecoder(const LatentDecoder& decoder) : decoder_(decoder) {}
     int latent_dim() const override { return decoder_.latent_dim(); }
     int output_dim() const override { return decoder_.output_dim(); }
     MatrixRf decode(const MatrixRf& z) const override {
-        return counted(z, decode_rows, decode_s, [&] { return decoder_.decode(z); }, &decode_calls);
+        return counted(
+            z, decode_rows, decode_s, [&] { return decoder_.decode(z); }, &decode_calls);
     }
     MatrixRf decode_cached(ForwardCache* cache, const MatrixRf& z) const override {
-        return counted(z, decode_rows, decode_s, [&] { return decoder_.decode_cached(cache, z); }, &decode_calls);
+        return counted(
+            z, decode_rows, decode_s, [&] { return decoder_.decode_cached(cache, z); },
+            &decode_calls);
     }
     MatrixRf vjp(const MatrixRf& z, const MatrixRf& u) const override {
         return counted(z, vjp_rows, vjp_s, [&] { return decoder_.vjp(z, u); });
@@ -65,9 +68,10 @@ public:
     mutable long decode_rows = 0, decode_calls = 0, vjp_rows = 0;
     mutable double decode_s = 0, vjp_s = 0;
 
-private:
+  private:
     template <typename F>
-    static MatrixRf counted(const MatrixRf& z, long& rows, double& seconds, F call, long* calls = nullptr) {
+    static MatrixRf counted(const MatrixRf& z, long& rows, double& seconds, F call,
+                            long* calls = nullptr) {
         rows += z.rows();
         if (calls) ++*calls;
         MatrixRf out;
@@ -101,32 +105,36 @@ nlohmann::json bench_plan(bool json) {
     query.to = latents.row(1);
     int length_sweeps = 0, energy_sweeps = 0, sequential_sweeps = 0;
     vae.decode(MatrixRf(latents.topRows(50)));  // warm-up: oneDNN builds its kernels on first use
-    const double decode_batch =
-        time_seconds([&] { vae.decode(MatrixRf(latents.topRows(50))); }, 3);
-    const double decode_single = time_seconds([&] { vae.decode(MatrixRf(latents.topRows(1))); }, 20);
+    const double decode_batch = time_seconds([&] { vae.decode(MatrixRf(latents.topRows(50))); }, 3);
+    const double decode_single =
+        time_seconds([&] { vae.decode(MatrixRf(latents.topRows(1))); }, 20);
     note(json, "decode ms/image (batch 50)", 1000 * decode_batch / 50, "ms");
     note(json, "decode one image", 1000 * decode_single, "ms");
-    const double vjp_single =
-        time_seconds([&] { vae.vjp(MatrixRf(latents.topRows(1)), MatrixRf::Ones(1, vae.output_dim())); }, 20);
+    const double vjp_single = time_seconds(
+        [&] { vae.vjp(MatrixRf(latents.topRows(1)), MatrixRf::Ones(1, vae.output_dim())); }, 20);
     note(json, "vjp one image", 1000 * vjp_single, "ms");
     const CountingDecoder counted(vae);
-    const double gd_length =
-        time_seconds([&] { length_sweeps = make_planner("gd-length", options)->plan(counted, query).sweeps; });
+    const double gd_length = time_seconds(
+        [&] { length_sweeps = make_planner("gd-length", options)->plan(counted, query).sweeps; });
     note(json, "gd-length 50x50", gd_length, "s");
     // The same plan again, on the same model: what `latentmap benchmark` pays per plan once
     // oneDNN has built its kernels for every batch size and the buffers have grown.
-    const double gd_length_again = time_seconds([&] { make_planner("gd-length", options)->plan(vae, query); });
+    const double gd_length_again =
+        time_seconds([&] { make_planner("gd-length", options)->plan(vae, query); });
     note(json, "gd-length 50x50, second plan", gd_length_again, "s");
     PlannerOptions sequential = options;
     sequential.sequential = true;
-    const double gd_length_sequential =
-        time_seconds([&] { sequential_sweeps = make_planner("gd-length", sequential)->plan(vae, query).sweeps; });
+    const double gd_length_sequential = time_seconds([&] {
+        sequential_sweeps = make_planner("gd-length", sequential)->plan(vae, query).sweeps;
+    });
     note(json, "gd-length one point per call", gd_length_sequential, "s");
-    const double gd_energy = time_seconds([&] { energy_sweeps = make_planner("gd-energy", options)->plan(vae, query).sweeps; });
+    const double gd_energy = time_seconds(
+        [&] { energy_sweeps = make_planner("gd-energy", options)->plan(vae, query).sweeps; });
 
     GraphOptions graph_options;
     LatentGraph graph;
-    const double build = time_seconds([&] { graph = build_latent_graph(vae, latents, graph_options); });
+    const double build =
+        time_seconds([&] { graph = build_latent_graph(vae, latents, graph_options); });
     note(json, "graph build 1000 frames", build, "s");
     graph_options.jvp = true;
     const double build_jvp = time_seconds([&] { build_latent_graph(vae, latents, graph_options); });
@@ -134,14 +142,16 @@ nlohmann::json bench_plan(bool json) {
     const auto graph_planner = make_planner("graph", options, graph_ptr);
     std::uniform_int_distribution<int> pick(0, frames - 1);
     const int queries = 50;
-    const double query_time = time_seconds([&] {
-        PlanQuery q;
-        q.from_node = pick(random);
-        q.to_node = pick(random);
-        q.from = latents.row(q.from_node);
-        q.to = latents.row(q.to_node);
-        graph_planner->plan(vae, q);
-    }, queries);
+    const double query_time = time_seconds(
+        [&] {
+            PlanQuery q;
+            q.from_node = pick(random);
+            q.to_node = pick(random);
+            q.from = latents.row(q.from_node);
+            q.to = latents.row(q.to_node);
+            graph_planner->plan(vae, q);
+        },
+        queries);
 
     std::uniform_real_distribution<float> uniform(0, 1);
     MatrixRf images(frames, vae.output_dim());
@@ -149,52 +159,60 @@ nlohmann::json bench_plan(bool json) {
     const FrameMatcher matcher(images, config.width, config.height, config.channels, latents);
     const MatrixRf points = images.topRows(50) * 0.9f;
     const double matching = time_seconds([&] { matcher.nearest_euclidean(points); }, 20);
-    const double matching_ssim = time_seconds([&] { matcher.nearest_ssim(points.topRows(5)); }) / 5.0 * 50.0;
+    const double matching_ssim =
+        time_seconds([&] { matcher.nearest_ssim(points.topRows(5)); }) / 5.0 * 50.0;
 
-    nlohmann::json result = {
-        {"network", to_json(config)},
-        {"frames", frames},
-        {"decode_ms_per_image_batch50", 1000 * decode_batch / 50},
-        {"decode_ms_single", 1000 * decode_single},
-        {"vjp_ms_single", 1000 * vjp_single},
-        {"gd_length_50x50_s", gd_length},
-        {"gd_length_sweeps", length_sweeps},
-        {"gd_length_50x50_second_s", gd_length_again},
-        {"gd_length_decoded_rows", counted.decode_rows},
-        {"gd_length_decode_calls", counted.decode_calls},
-        {"gd_length_decode_s", counted.decode_s},
-        {"gd_length_vjp_rows", counted.vjp_rows},
-        {"gd_length_vjp_s", counted.vjp_s},
-        {"gd_length_sequential_50x50_s", gd_length_sequential},
-        {"gd_length_sequential_sweeps", sequential_sweeps},
-        {"gd_energy_50x50_s", gd_energy},
-        {"gd_energy_sweeps", energy_sweeps},
-        {"graph_build_1000_s", build},
-        {"graph_build_1000_jvp_s", build_jvp},
-        {"graph_edges", graph.edge_count()},
-        {"graph_query_ms", 1000 * query_time},
-        {"match_50x1000_ms", 1000 * matching},
-        {"match_ssim_50x1000_ms", 1000 * matching_ssim},
-        {"targets", {{"gd_length_50x50_s", 2.0}, {"graph_query_ms", 10.0}, {"graph_build_1000_s", 10.0},
-                     {"match_50x1000_ms", 10.0}}},
-        {"note", "wall-clock on a CPU shared with other processes; noisy"}};
+    nlohmann::json result = {{"network", to_json(config)},
+                             {"frames", frames},
+                             {"decode_ms_per_image_batch50", 1000 * decode_batch / 50},
+                             {"decode_ms_single", 1000 * decode_single},
+                             {"vjp_ms_single", 1000 * vjp_single},
+                             {"gd_length_50x50_s", gd_length},
+                             {"gd_length_sweeps", length_sweeps},
+                             {"gd_length_50x50_second_s", gd_length_again},
+                             {"gd_length_decoded_rows", counted.decode_rows},
+                             {"gd_length_decode_calls", counted.decode_calls},
+                             {"gd_length_decode_s", counted.decode_s},
+                             {"gd_length_vjp_rows", counted.vjp_rows},
+                             {"gd_length_vjp_s", counted.vjp_s},
+                             {"gd_length_sequential_50x50_s", gd_length_sequential},
+                             {"gd_length_sequential_sweeps", sequential_sweeps},
+                             {"gd_energy_50x50_s", gd_energy},
+                             {"gd_energy_sweeps", energy_sweeps},
+                             {"graph_build_1000_s", build},
+                             {"graph_build_1000_jvp_s", build_jvp},
+                             {"graph_edges", graph.edge_count()},
+                             {"graph_query_ms", 1000 * query_time},
+                             {"match_50x1000_ms", 1000 * matching},
+                             {"match_ssim_50x1000_ms", 1000 * matching_ssim},
+                             {"targets",
+                              {{"gd_length_50x50_s", 2.0},
+                               {"graph_query_ms", 10.0},
+                               {"graph_build_1000_s", 10.0},
+                               {"match_50x1000_ms", 10.0}}},
+                             {"note", "wall-clock on a CPU shared with other processes; noisy"}};
     if (!json) {
         std::printf("bench plan (thesis network, random weights; CPU shared, numbers are noisy)\n");
         std::printf("  decode, batch of 50        %8.2f ms/image\n", 1000 * decode_batch / 50);
         std::printf("  decode, one image          %8.2f ms\n", 1000 * decode_single);
         std::printf("  vjp, one image             %8.2f ms\n", 1000 * vjp_single);
-        std::printf("  gd-length 50 pts x %2d sw   %8.2f s    (target < 2 s)\n", length_sweeps, gd_length);
-        std::printf("    of which decodes          %8.2f s    (%ld rows in %ld calls)\n", counted.decode_s,
-                    counted.decode_rows, counted.decode_calls);
-        std::printf("    of which VJPs             %8.2f s    (%ld rows)\n", counted.vjp_s, counted.vjp_rows);
-        std::printf("  gd-length, the same again  %8.2f s    (second plan in this process)\n", gd_length_again);
-        std::printf("  gd-length, 1 point/call x %2d %5.2f s    (same updates, no wavefront)\n", sequential_sweeps,
-                    gd_length_sequential);
+        std::printf("  gd-length 50 pts x %2d sw   %8.2f s    (target < 2 s)\n", length_sweeps,
+                    gd_length);
+        std::printf("    of which decodes          %8.2f s    (%ld rows in %ld calls)\n",
+                    counted.decode_s, counted.decode_rows, counted.decode_calls);
+        std::printf("    of which VJPs             %8.2f s    (%ld rows)\n", counted.vjp_s,
+                    counted.vjp_rows);
+        std::printf("  gd-length, the same again  %8.2f s    (second plan in this process)\n",
+                    gd_length_again);
+        std::printf("  gd-length, 1 point/call x %2d %5.2f s    (same updates, no wavefront)\n",
+                    sequential_sweeps, gd_length_sequential);
         std::printf("  gd-energy 50 pts x %2d sw   %8.2f s\n", energy_sweeps, gd_energy);
-        std::printf("  graph build, 1000 frames   %8.2f s    (target < 10 s; %d edges, 1 midpoint each)\n", build,
-                    graph.edge_count());
+        std::printf(
+            "  graph build, 1000 frames   %8.2f s    (target < 10 s; %d edges, 1 midpoint each)\n",
+            build, graph.edge_count());
         std::printf("  graph build, JVP weights   %8.2f s\n", build_jvp);
-        std::printf("  graph query                %8.3f ms   (target < 10 ms)\n", 1000 * query_time);
+        std::printf("  graph query                %8.3f ms   (target < 10 ms)\n",
+                    1000 * query_time);
         std::printf("  match 50 x 1000 euclidean  %8.3f ms   (target < 10 ms)\n", 1000 * matching);
         std::printf("  match 50 x 1000 ssim       %8.1f ms\n", 1000 * matching_ssim);
     }

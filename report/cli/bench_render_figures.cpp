@@ -1,11 +1,11 @@
 // Figure timings for `latentmap bench render`: a 15×15 grid slice of the thesis network
 // (random weights; 225 decodes plus k-means, drawing and PNG encoding) and every figure of a
 // synthetic run (300 frames, 4-d latent, 50-point plans) written to a temporary folder.
-#include "core/common/version.h"
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <random>
+#include "core/common/version.h"
 
 #include "core/model/vae.h"
 #include "render/figures/figures.h"
@@ -51,18 +51,26 @@ nlohmann::json bench_render_figures(bool json) {
     const double draw_s = since(start) - decode_s - layout_s;
     const std::string png = encode_png(pixels);
     const double grid_s = since(start);
-    out["grid_15x15"] = {{"seconds", grid_s}, {"decode_seconds", decode_s},
-                         {"first_decode_seconds", cold_decode_s}, {"kmeans_and_layout_seconds", layout_s},
-                         {"draw_seconds", draw_s}, {"png_seconds", grid_s - decode_s - layout_s - draw_s},
-                         {"width", pixels.width}, {"height", pixels.height}, {"limit_seconds", 1.0}, {"ok", grid_s < 1.0}};
+    out["grid_15x15"] = {{"seconds", grid_s},
+                         {"decode_seconds", decode_s},
+                         {"first_decode_seconds", cold_decode_s},
+                         {"kmeans_and_layout_seconds", layout_s},
+                         {"draw_seconds", draw_s},
+                         {"png_seconds", grid_s - decode_s - layout_s - draw_s},
+                         {"width", pixels.width},
+                         {"height", pixels.height},
+                         {"limit_seconds", 1.0},
+                         {"ok", grid_s < 1.0}};
 
     auto run = make_synthetic_run(300, config.latent, 50, shape, 3);
     run->inputs.decoder = &vae;
     run->inputs.layers = vae.describe();
     const std::filesystem::path folder =
-        std::filesystem::temp_directory_path() / ("latentmap-bench-figures-" + std::to_string(std::random_device{}() % 1000000));
+        std::filesystem::temp_directory_path() /
+        ("latentmap-bench-figures-" + std::to_string(std::random_device{}() % 1000000));
     start = std::chrono::steady_clock::now();
-    const auto outcomes = render_run_figures(run->inputs, folder, {{"revision", lm::source_revision()}});
+    const auto outcomes =
+        render_run_figures(run->inputs, folder, {{"revision", lm::source_revision()}});
     const double all_s = since(start);
     std::error_code ec;
     std::filesystem::remove_all(folder, ec);
@@ -73,12 +81,19 @@ nlohmann::json bench_render_figures(bool json) {
             per[f.name] = f.seconds;
             ++written;
         }
-    out["all_figures"] = {{"seconds", all_s}, {"figures", written}, {"limit_seconds", 10.0}, {"ok", all_s < 10.0}, {"per_figure_seconds", per}};
+    out["all_figures"] = {{"seconds", all_s},
+                          {"figures", written},
+                          {"limit_seconds", 10.0},
+                          {"ok", all_s < 10.0},
+                          {"per_figure_seconds", per}};
     if (!json) {
-        std::printf("figures: 15x15 grid slice %.3f s (decode %.3f, k-means+layout %.3f, draw %.3f, png %.3f) [limit 1 s]\n", grid_s,
-                    decode_s, layout_s, draw_s, grid_s - decode_s - layout_s - draw_s);
+        std::printf(
+            "figures: 15x15 grid slice %.3f s (decode %.3f, k-means+layout %.3f, draw %.3f, png "
+            "%.3f) [limit 1 s]\n",
+            grid_s, decode_s, layout_s, draw_s, grid_s - decode_s - layout_s - draw_s);
         std::printf("         (the process's first 225-image decode: %.3f s)\n", cold_decode_s);
-        std::printf("figures: %d figures of a synthetic run in %.2f s [limit 10 s]\n", written, all_s);
+        std::printf("figures: %d figures of a synthetic run in %.2f s [limit 10 s]\n", written,
+                    all_s);
         for (const auto& f : outcomes)
             if (f.written) std::printf("  %-34s %.3f s\n", f.name.c_str(), f.seconds);
     }

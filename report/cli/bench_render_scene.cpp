@@ -25,11 +25,15 @@ nlohmann::json bench_render_scene(bool json) {
     const auto end = clock::now();
     const double seconds = std::chrono::duration<double>(end - ready).count();
     const double setup = std::chrono::duration<double>(ready - start).count();
-    nlohmann::json result = {{"frames", 1000}, {"size", 60}, {"supersample", 4}, {"seconds", seconds},
-                             {"setup_seconds", setup}, {"frames_per_s", 1000 / seconds}, {"checksum", checksum}};
+    nlohmann::json result = {{"frames", 1000},         {"size", 60},
+                             {"supersample", 4},       {"seconds", seconds},
+                             {"setup_seconds", setup}, {"frames_per_s", 1000 / seconds},
+                             {"checksum", checksum}};
     if (!json)
-        std::printf("render scene: 1000 frames 60x60 (4x supersampled) in %.2f s = %.1f frames/s (setup %.2f s)\n", seconds,
-                    1000 / seconds, setup);
+        std::printf(
+            "render scene: 1000 frames 60x60 (4x supersampled) in %.2f s = %.1f frames/s (setup "
+            "%.2f s)\n",
+            seconds, 1000 / seconds, setup);
     return result;
 }
 

@@ -42,21 +42,25 @@ double timed_epoch(Vae& vae, nn::Optimizer& optimizer, const MatrixRf& frames, n
         for (int i = 0; i < n; ++i)
             std::copy(frames.row(order[begin + i]).data(), frames.row(order[begin + i]).data() + d,
                       x.data() + std::size_t(i) * d);
-        train_step(vae, optimizer, x.data(), n, rng, TemporalBatch{&temporal, order.data() + begin});
+        train_step(vae, optimizer, x.data(), n, rng,
+                   TemporalBatch{&temporal, order.data() + begin});
     }
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 // Thesis epochs and epochs with the time-contrastive term (the demo's weight), alternating, so
 // both see the same machine; the ratio of the fastest of each is the term's cost.
-nlohmann::json bench_temporal_epochs(Vae& vae, nn::Optimizer& optimizer, const MatrixRf& frames, nn::Rng& rng) {
+nlohmann::json bench_temporal_epochs(Vae& vae, nn::Optimizer& optimizer, const MatrixRf& frames,
+                                     nn::Rng& rng) {
     constexpr int k_rounds = 2, k_batch = 20;
     TemporalOptions temporal;
     temporal.weight = k_demo_temporal_weight;
     double thesis = 1e30, with_term = 1e30;
     for (int r = 0; r < k_rounds; ++r) {
-        thesis = std::min(thesis, timed_epoch(vae, optimizer, frames, rng, TemporalOptions{}, k_batch));
-        with_term = std::min(with_term, timed_epoch(vae, optimizer, frames, rng, temporal, k_batch));
+        thesis =
+            std::min(thesis, timed_epoch(vae, optimizer, frames, rng, TemporalOptions{}, k_batch));
+        with_term =
+            std::min(with_term, timed_epoch(vae, optimizer, frames, rng, temporal, k_batch));
     }
     return {{"weight", temporal.weight},
             {"thesis_epoch_s", thesis},
@@ -83,12 +87,15 @@ nlohmann::json bench_train(bool json) {
     const auto t0 = std::chrono::steady_clock::now();
     double loss = 0;
     for (int s = 0; s < k_steps; ++s) loss = step(s).loss / k_batch;
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const nlohmann::json temporal = bench_temporal_epochs(vae, *optimizer, frames, rng);
 
     auto& impl = vae.impl();
     double flops_per_image = 0;
-    auto add_flops = [&](const nn::Layer& l) { flops_per_image += 3 * forward_flops(l); };  // fwd + bwd data + bwd weights
+    auto add_flops = [&](const nn::Layer& l) {
+        flops_per_image += 3 * forward_flops(l);
+    };  // fwd + bwd data + bwd weights
     for (auto& l : impl.encoder) add_flops(*l);
     add_flops(*impl.mu_head);
     add_flops(*impl.logvar_head);
@@ -98,7 +105,8 @@ nlohmann::json bench_train(bool json) {
     set_layer_profile(&profile);
     const auto p0 = std::chrono::steady_clock::now();
     for (int s = 0; s < k_profile_steps; ++s) step(s);
-    const double profiled = std::chrono::duration<double>(std::chrono::steady_clock::now() - p0).count();
+    const double profiled =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - p0).count();
     set_layer_profile(nullptr);
 
     rusage usage{};
@@ -121,10 +129,17 @@ nlohmann::json bench_train(bool json) {
         for (std::size_t i = 0; i < ls.size(); ++i) {
             const auto it = profile.layers.find(ls[i].get());
             if (it == profile.layers.end()) continue;
-            const double f = it->second.forward / k_profile_steps * 1e3, b = it->second.backward / k_profile_steps * 1e3;
+            const double f = it->second.forward / k_profile_steps * 1e3,
+                         b = it->second.backward / k_profile_steps * 1e3;
             accounted += f + b;
-            layers.push_back({{"part", part}, {"name", names[i]}, {"layer", ls[i]->describe()}, {"forward_ms", f},
-                              {"backward_ms", b}, {"gflop_per_s", f + b > 0 ? 3 * forward_flops(*ls[i]) * k_batch / ((f + b) * 1e-3) * 1e-9 : 0.0}});
+            layers.push_back({{"part", part},
+                              {"name", names[i]},
+                              {"layer", ls[i]->describe()},
+                              {"forward_ms", f},
+                              {"backward_ms", b},
+                              {"gflop_per_s", f + b > 0 ? 3 * forward_flops(*ls[i]) * k_batch /
+                                                              ((f + b) * 1e-3) * 1e-9
+                                                        : 0.0}});
         }
     };
     list("encoder", impl.encoder, impl.encoder_names);
@@ -133,22 +148,32 @@ nlohmann::json bench_train(bool json) {
     result["step_ms_profiled"] = profiled / k_profile_steps * 1e3;
     result["other_ms"] = profiled / k_profile_steps * 1e3 - accounted;
     if (!json) {
-        std::printf("train bench: thesis VAE (%lld parameters), batch %d, %d threads, %d steps on %d synthetic 60x60x3 frames\n",
-                    (long long)vae.parameter_count(), k_batch, k_threads, k_steps, k_frames);
-        std::printf("  %.1f images/s   %.2f s/epoch (1000 frames)   %.1f GFLOP/s (%.3f GFLOP/image)   peak memory %.0f MB\n",
-                    images_per_s, seconds, flops_per_image * images_per_s * 1e-9, flops_per_image * 1e-9,
-                    double(usage.ru_maxrss) / 1024.0);
-        std::printf("  per step (profiled, %d steps): %.1f ms\n", k_profile_steps, profiled / k_profile_steps * 1e3);
-        std::printf("  with --temporal %g: %.2f s/epoch against %.2f s (thesis), ratio %.2f (fastest of %d each, alternating)\n",
-                    temporal["weight"].get<double>(), temporal["temporal_epoch_s"].get<double>(),
-                    temporal["thesis_epoch_s"].get<double>(), temporal["ratio"].get<double>(),
-                    temporal["rounds"].get<int>());
-        std::printf("  %-8s %-22s %-38s %10s %10s %8s\n", "part", "name", "layer", "fwd ms", "bwd ms", "GFLOP/s");
+        std::printf(
+            "train bench: thesis VAE (%lld parameters), batch %d, %d threads, %d steps on %d "
+            "synthetic 60x60x3 frames\n",
+            (long long)vae.parameter_count(), k_batch, k_threads, k_steps, k_frames);
+        std::printf(
+            "  %.1f images/s   %.2f s/epoch (1000 frames)   %.1f GFLOP/s (%.3f GFLOP/image)   peak "
+            "memory %.0f MB\n",
+            images_per_s, seconds, flops_per_image * images_per_s * 1e-9, flops_per_image * 1e-9,
+            double(usage.ru_maxrss) / 1024.0);
+        std::printf("  per step (profiled, %d steps): %.1f ms\n", k_profile_steps,
+                    profiled / k_profile_steps * 1e3);
+        std::printf(
+            "  with --temporal %g: %.2f s/epoch against %.2f s (thesis), ratio %.2f (fastest of %d "
+            "each, alternating)\n",
+            temporal["weight"].get<double>(), temporal["temporal_epoch_s"].get<double>(),
+            temporal["thesis_epoch_s"].get<double>(), temporal["ratio"].get<double>(),
+            temporal["rounds"].get<int>());
+        std::printf("  %-8s %-22s %-38s %10s %10s %8s\n", "part", "name", "layer", "fwd ms",
+                    "bwd ms", "GFLOP/s");
         for (const auto& l : layers)
-            std::printf("  %-8s %-22s %-38s %10.2f %10.2f %8.1f\n", l["part"].get<std::string>().c_str(),
-                        l["name"].get<std::string>().c_str(), l["layer"].get<std::string>().c_str(),
-                        l["forward_ms"].get<double>(), l["backward_ms"].get<double>(), l["gflop_per_s"].get<double>());
-        std::printf("  other (loss, heads, optimiser): %.2f ms\n", result["other_ms"].get<double>());
+            std::printf("  %-8s %-22s %-38s %10.2f %10.2f %8.1f\n",
+                        l["part"].get<std::string>().c_str(), l["name"].get<std::string>().c_str(),
+                        l["layer"].get<std::string>().c_str(), l["forward_ms"].get<double>(),
+                        l["backward_ms"].get<double>(), l["gflop_per_s"].get<double>());
+        std::printf("  other (loss, heads, optimiser): %.2f ms\n",
+                    result["other_ms"].get<double>());
     }
     return result;
 }

@@ -32,7 +32,8 @@ std::vector<float> parse_point(const std::string& text, int dims) {
         out.push_back(float(v));
     }
     if (int(out.size()) != dims)
-        throw_input_error("--z \"" + text + "\"", "expected " + std::to_string(dims) + " comma-separated numbers, got " +
+        throw_input_error("--z \"" + text + "\"", "expected " + std::to_string(dims) +
+                                                      " comma-separated numbers, got " +
                                                       std::to_string(out.size()));
     return out;
 }
@@ -40,14 +41,16 @@ std::vector<float> parse_point(const std::string& text, int dims) {
 }  // namespace
 
 void add_decode_command(CLI::App& app) {
-    auto* command = app.add_subcommand("decode", "Decode latent points with a trained run's model into PNG images");
+    auto* command = app.add_subcommand(
+        "decode", "Decode latent points with a trained run's model into PNG images");
     struct Flags {
         std::string run, out;
         std::vector<std::string> points;
     };
     auto flags = std::make_shared<Flags>();
     command->add_option("--run", flags->run, "Run folder with model.lmv")->required();
-    command->add_option("--z", flags->points, "A latent point \"a,b,c,d\" (repeat for more)")->required();
+    command->add_option("--z", flags->points, "A latent point \"a,b,c,d\" (repeat for more)")
+        ->required();
     command->add_option("--out", flags->out, "Folder for decoded_001.png, …")->required();
     command->callback([flags] {
         const Vae vae = load_vae(std::filesystem::path(flags->run) / "model.lmv");
@@ -59,7 +62,8 @@ void add_decode_command(CLI::App& app) {
         }
         const MatrixRf images = vae.decode(z);
         for (Eigen::Index i = 0; i < images.rows(); ++i) {
-            const Image8 image = to_8bit(from_chw(images.row(i).data(), c.width, c.height, c.channels));
+            const Image8 image =
+                to_8bit(from_chw(images.row(i).data(), c.width, c.height, c.channels));
             char name[32];
             std::snprintf(name, sizeof(name), "decoded_%03d.png", int(i + 1));
             PngOptions options;

@@ -1,14 +1,14 @@
-// `latentmap demo`: the whole study on the built-in house and the second house, as a chain of the CLI's own
-// commands run in-process. Each stage has a key (a SHA-256 over the source revision, the
+// `latentmap demo`: the whole study on the built-in house and the second house, as a chain of the
+// CLI's own commands run in-process. Each stage has a key (a SHA-256 over the source revision, the
 // stage's command line and the keys of the stages it reads); a stage whose key matches the
 // one recorded after its last success, and whose output exists, is reused, so a second
 // demo finishes in seconds and a changed parameter reruns exactly what depends on it.
-#include "core/common/version.h"
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <string>
 #include <vector>
+#include "core/common/version.h"
 
 #include "core/common/error.h"
 #include "core/common/files.h"
@@ -44,7 +44,7 @@ std::string join(const std::vector<std::string>& words) {
 }
 
 class StageRunner {
-public:
+  public:
     explicit StageRunner(fs::path out) : stamps_(std::move(out) / ".stages") {}
 
     // Runs `arguments` unless the recorded key for `name` matches and `output` exists.
@@ -52,8 +52,10 @@ public:
     // optional: a stage whose failure (exit 2, e.g. a graph that does not connect the two
     // frames) is reported and recorded, and the study goes on without it.
     std::string run(const std::string& name, const std::vector<std::string>& arguments,
-                    const fs::path& output, const std::string& upstream_key, bool optional = false) {
-        const std::string key = sha256_hex(std::string(lm::source_revision()) + "\n" + join(arguments) + "\n" + upstream_key);
+                    const fs::path& output, const std::string& upstream_key,
+                    bool optional = false) {
+        const std::string key = sha256_hex(std::string(lm::source_revision()) + "\n" +
+                                           join(arguments) + "\n" + upstream_key);
         const fs::path stamp = stamps_ / (name + ".key");
         std::error_code ec;
         ++index_;
@@ -71,23 +73,26 @@ public:
         const auto start = std::chrono::steady_clock::now();
         const int code = run_command_line(arguments);
         if (code == 2 && optional) {
-            std::printf("demo: [%d] %s: failed (see the line above); left out of the study\n", index_, name.c_str());
+            std::printf("demo: [%d] %s: failed (see the line above); left out of the study\n",
+                        index_, name.c_str());
             std::fflush(stdout);
             write_file_atomic(stamp, key + "\nfailed\n");
             return key;
         }
         if (code != 0) {
-            std::fprintf(stderr, "latentmap: demo: stage %s failed (exit %d)\n", name.c_str(), code);
+            std::fprintf(stderr, "latentmap: demo: stage %s failed (exit %d)\n", name.c_str(),
+                         code);
             throw ExitCode{code};
         }
-        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        const double seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         std::printf("demo: [%d] %s: done in %.1f s\n", index_, name.c_str(), seconds);
         std::fflush(stdout);
         write_file_atomic(stamp, key);
         return key;
     }
 
-private:
+  private:
     fs::path stamps_;
     int index_ = 0;
 };
@@ -104,16 +109,26 @@ struct DemoSizes {
     std::string seed;
 };
 
-HouseStages run_house(StageRunner& stages, const std::string& label, const fs::path& folder, const fs::path& plan,
-                      const DemoSizes& sizes, const std::string& thesis_methods) {
+HouseStages run_house(StageRunner& stages, const std::string& label, const fs::path& folder,
+                      const fs::path& plan, const DemoSizes& sizes,
+                      const std::string& thesis_methods) {
     HouseStages h{folder / "house", folder / "run", folder / "run-temporal", "", ""};
-    const std::vector<std::string> house = {"house",   "--out", h.data.string(), "--frames", std::to_string(sizes.frames),
-                                            "--seed",  sizes.seed, "--novel", std::to_string(sizes.novel),
-                                            "--plan",  plan.string()};
-    const std::string house_key =
-        stages.run(label + "house", house, h.data / "dataset.json", fs::exists(plan) ? sha256_file(plan) : "");
-    const std::vector<std::string> train = {"train", "--data", h.data.string(), "--epochs", std::to_string(sizes.epochs),
-                                            "--seed", sizes.seed};
+    const std::vector<std::string> house = {"house",
+                                            "--out",
+                                            h.data.string(),
+                                            "--frames",
+                                            std::to_string(sizes.frames),
+                                            "--seed",
+                                            sizes.seed,
+                                            "--novel",
+                                            std::to_string(sizes.novel),
+                                            "--plan",
+                                            plan.string()};
+    const std::string house_key = stages.run(label + "house", house, h.data / "dataset.json",
+                                             fs::exists(plan) ? sha256_file(plan) : "");
+    const std::vector<std::string> train = {
+        "train",  "--data",  h.data.string(), "--epochs", std::to_string(sizes.epochs),
+        "--seed", sizes.seed};
     auto with = [](std::vector<std::string> a, const std::vector<std::string>& b) {
         a.insert(a.end(), b.begin(), b.end());
         return a;
@@ -123,17 +138,29 @@ HouseStages run_house(StageRunner& stages, const std::string& label, const fs::p
     h.thesis_train_key = stages.run(label + "train", with(train, {"--out", h.thesis_run.string()}),
                                     h.thesis_run / "model.lmv", house_key);
     const std::string temporal_key =
-        stages.run(label + "train-temporal", with(train, {"--out", h.temporal_run.string(), "--temporal", weight}),
+        stages.run(label + "train-temporal",
+                   with(train, {"--out", h.temporal_run.string(), "--temporal", weight}),
                    h.temporal_run / "model.lmv", house_key);
     auto benchmark = [&](const fs::path& run, const std::string& methods) {
-        return std::vector<std::string>{"benchmark", "--run",   run.string(), "--pairs", std::to_string(sizes.pairs),
-                                        "--seed",    sizes.seed, "--methods", methods,   "--novel",
-                                        std::to_string(sizes.novel), "--localise", "appearance"};
+        return std::vector<std::string>{"benchmark",
+                                        "--run",
+                                        run.string(),
+                                        "--pairs",
+                                        std::to_string(sizes.pairs),
+                                        "--seed",
+                                        sizes.seed,
+                                        "--methods",
+                                        methods,
+                                        "--novel",
+                                        std::to_string(sizes.novel),
+                                        "--localise",
+                                        "appearance"};
     };
     h.benchmarks_key = stages.run(label + "benchmark", benchmark(h.thesis_run, thesis_methods),
                                   h.thesis_run / "benchmark.json", h.thesis_train_key);
-    h.benchmarks_key += stages.run(label + "benchmark-temporal", benchmark(h.temporal_run, k_ablation_methods),
-                                   h.temporal_run / "benchmark.json", temporal_key);
+    h.benchmarks_key +=
+        stages.run(label + "benchmark-temporal", benchmark(h.temporal_run, k_ablation_methods),
+                   h.temporal_run / "benchmark.json", temporal_key);
     return h;
 }
 
@@ -141,32 +168,37 @@ void run_demo(const DemoOptions& options) {
     const fs::path out = fs::absolute(options.out);
     const DemoSizes sizes{options.frames > 0 ? options.frames : (options.quick ? 240 : 1000),
                           options.epochs > 0 ? options.epochs : (options.quick ? 4 : 40),
-                          options.pairs > 0 ? options.pairs : (options.quick ? 12 : 200), options.quick ? 20 : 200,
-                          std::to_string(options.seed)};
+                          options.pairs > 0 ? options.pairs : (options.quick ? 12 : 200),
+                          options.quick ? 20 : 200, std::to_string(options.seed)};
     fs::create_directories(out);
 
     StageRunner stages(out);
     const fs::path houses = fs::path(LATENTMAP_ASSET_DIR) / "houses";
     // The built-in house is the study; the second house, which no parameter is tuned on,
     // checks that what the ablation shows carries over.
-    const HouseStages main = run_house(stages, "", out, houses / "default.json", sizes, k_benchmark_methods);
-    const HouseStages second = run_house(stages, "second-", out / "second", houses / "second.json", sizes, k_ablation_methods);
+    const HouseStages main =
+        run_house(stages, "", out, houses / "default.json", sizes, k_benchmark_methods);
+    const HouseStages second = run_house(stages, "second-", out / "second", houses / "second.json",
+                                         sizes, k_ablation_methods);
     const fs::path run = main.thesis_run;
     std::string plans_key = main.thesis_train_key;
     for (const auto& name : k_cases)
         for (const auto& method : k_methods) {
-            std::vector<std::string> arguments = {"plan", "--run", run.string(), "--case", name, "--method", method};
+            std::vector<std::string> arguments = {"plan", "--run",    run.string(), "--case",
+                                                  name,   "--method", method};
             // The descent planners cost a batch-1 decode and VJP per point per sweep; --quick
             // keeps them to a few sweeps so the whole study stays under a minute.
-            if (options.quick && method.rfind("gd-", 0) == 0) arguments.insert(arguments.end(), {"--sweeps", "5"});
-            plans_key += stages.run("plan-" + name + "-" + method, arguments, run / "plans", main.thesis_train_key, true);
+            if (options.quick && method.rfind("gd-", 0) == 0)
+                arguments.insert(arguments.end(), {"--sweeps", "5"});
+            plans_key += stages.run("plan-" + name + "-" + method, arguments, run / "plans",
+                                    main.thesis_train_key, true);
         }
-    const std::string ablation_key = stages.run(
-        "ablation",
-        {"ablation", "--out", (run / "ablation.json").string(),
-         "default=" + main.thesis_run.string() + "," + main.temporal_run.string(),
-         "second=" + second.thesis_run.string() + "," + second.temporal_run.string()},
-        run / "ablation.json", main.benchmarks_key + second.benchmarks_key);
+    const std::string ablation_key =
+        stages.run("ablation",
+                   {"ablation", "--out", (run / "ablation.json").string(),
+                    "default=" + main.thesis_run.string() + "," + main.temporal_run.string(),
+                    "second=" + second.thesis_run.string() + "," + second.temporal_run.string()},
+                   run / "ablation.json", main.benchmarks_key + second.benchmarks_key);
     const std::string figures_key =
         stages.run("figures", {"figures", "--run", run.string(), "--format", "both"},
                    run / "figures", plans_key + main.benchmarks_key + ablation_key);
@@ -178,13 +210,23 @@ void run_demo(const DemoOptions& options) {
 
 void add_demo_command(CLI::App& app) {
     auto options = std::make_shared<DemoOptions>();
-    auto* command = app.add_subcommand("demo", "Run the whole study on the built-in house and print the report's path");
-    command->add_option("--out", options->out, "Output folder (reused between runs)")->capture_default_str();
-    command->add_flag("--quick", options->quick, "Small and fast: 240 frames, 4 epochs, 12 benchmark pairs, 20 novel views");
-    command->add_option("--seed", options->seed, "Seed for the house, training and benchmark")->capture_default_str();
-    command->add_option("--frames", options->frames, "Tour frames (default 1000, or 240 with --quick)")->check(CLI::Range(60, 20000));
-    command->add_option("--epochs", options->epochs, "Training epochs (default 40, or 4 with --quick)")->check(CLI::Range(1, 100000));
-    command->add_option("--pairs", options->pairs, "Benchmark pairs (default 200, or 12 with --quick)")->check(CLI::Range(1, 100000));
+    auto* command = app.add_subcommand(
+        "demo", "Run the whole study on the built-in house and print the report's path");
+    command->add_option("--out", options->out, "Output folder (reused between runs)")
+        ->capture_default_str();
+    command->add_flag("--quick", options->quick,
+                      "Small and fast: 240 frames, 4 epochs, 12 benchmark pairs, 20 novel views");
+    command->add_option("--seed", options->seed, "Seed for the house, training and benchmark")
+        ->capture_default_str();
+    command
+        ->add_option("--frames", options->frames, "Tour frames (default 1000, or 240 with --quick)")
+        ->check(CLI::Range(60, 20000));
+    command
+        ->add_option("--epochs", options->epochs, "Training epochs (default 40, or 4 with --quick)")
+        ->check(CLI::Range(1, 100000));
+    command
+        ->add_option("--pairs", options->pairs, "Benchmark pairs (default 200, or 12 with --quick)")
+        ->check(CLI::Range(1, 100000));
     command->callback([options] { run_demo(*options); });
 }
 

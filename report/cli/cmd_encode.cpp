@@ -10,13 +10,15 @@
 namespace lm::cli {
 
 void add_encode_command(CLI::App& app) {
-    auto* command = app.add_subcommand("encode", "Encode frames with a trained run's model into a latent CSV");
+    auto* command =
+        app.add_subcommand("encode", "Encode frames with a trained run's model into a latent CSV");
     struct Flags {
         std::string run, images, data, out;
     };
     auto flags = std::make_shared<Flags>();
     command->add_option("--run", flags->run, "Run folder with model.lmv")->required();
-    auto* images = command->add_option("--images", flags->images, "Folder of PNG/JPEG images (natural order)");
+    auto* images =
+        command->add_option("--images", flags->images, "Folder of PNG/JPEG images (natural order)");
     auto* data = command->add_option("--data", flags->data, "Data set folder (DATA/frames)");
     images->excludes(data);
     command->add_option("--out", flags->out, "CSV file to write")->required();
@@ -24,7 +26,8 @@ void add_encode_command(CLI::App& app) {
         const Vae vae = load_vae(std::filesystem::path(flags->run) / "model.lmv");
         const auto& c = vae.config();
         if (c.channels != 3 || c.width != c.height)
-            throw_input_error(flags->run, "encode reads RGB frames; this model has " + std::to_string(c.channels) + " channels");
+            throw_input_error(flags->run, "encode reads RGB frames; this model has " +
+                                              std::to_string(c.channels) + " channels");
         MatrixRf frames;
         if (!flags->data.empty()) {
             frames = load_dataset(flags->data, c.width).frames;

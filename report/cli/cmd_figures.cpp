@@ -1,9 +1,9 @@
 // `latentmap figures --run RUN [--format png|svg|both]`: every catalogue figure the run's files
 // allow, into RUN/figures/ as PNG and/or SVG drawn from the same figure data. Figures whose
 // inputs are absent are listed as skipped with the reason; damaged inputs exit 2.
-#include "core/common/version.h"
 #include <chrono>
 #include <cstdio>
+#include "core/common/version.h"
 
 #include "core/common/error.h"
 #include "report/cli/commands.h"
@@ -12,7 +12,8 @@
 namespace lm::cli {
 
 void add_figures_command(CLI::App& app) {
-    auto* command = app.add_subcommand("figures", "Render every figure a run's data allows into RUN/figures/");
+    auto* command =
+        app.add_subcommand("figures", "Render every figure a run's data allows into RUN/figures/");
     auto run = std::make_shared<std::string>();
     auto format = std::make_shared<std::string>("png");
     command->add_option("--run", *run, "Run folder (from `latentmap train`)")->required();
@@ -46,8 +47,10 @@ void add_figures_command(CLI::App& app) {
                 std::printf("skipped %s: %s\n", o.name.c_str(), o.reason.c_str());
             }
         }
-        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        std::printf("%d figures written to %s, %d skipped, %.2f s\n", written, (dir / "figures").string().c_str(), skipped, seconds);
+        const double seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        std::printf("%d figures written to %s, %d skipped, %.2f s\n", written,
+                    (dir / "figures").string().c_str(), skipped, seconds);
     });
 }
 

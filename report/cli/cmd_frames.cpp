@@ -2,8 +2,8 @@
 // folder (natural order), with optional ground-truth poses. Everything is read and checked
 // first, written into a temporary sibling folder, and renamed into place at the end, so bad
 // input leaves nothing half-written.
-#include "core/common/version.h"
 #include <unistd.h>
+#include "core/common/version.h"
 
 #include <cmath>
 #include <cstdio>
@@ -78,18 +78,22 @@ nlohmann::json level(MatchedPoses& matched, const std::string& up_text) {
 }
 
 void run_frames(const FramesFlags& f) {
-    if (f.video.empty() == f.images.empty()) throw_input_error("frames", "expected exactly one of --video FILE or --images DIR");
-    if (f.size < 8 || f.size > 1024) throw_input_error("--size", "expected a size from 8 to 1024 pixels");
+    if (f.video.empty() == f.images.empty())
+        throw_input_error("frames", "expected exactly one of --video FILE or --images DIR");
+    if (f.size < 8 || f.size > 1024)
+        throw_input_error("--size", "expected a size from 8 to 1024 pixels");
     if (f.count < 0 || f.count > 100000)
         throw_input_error("--count", "expected a number of frames in 1..100000");
     const bool video = !f.video.empty();
-    if (!video && (!f.from.empty() || !f.to.empty())) throw_input_error("--from/--to", "only apply to --video");
+    if (!video && (!f.from.empty() || !f.to.empty()))
+        throw_input_error("--from/--to", "only apply to --video");
     const double from = f.from.empty() ? 0.0 : parse_clock_time(f.from, "--from");
     const double to = f.to.empty() ? -1.0 : parse_clock_time(f.to, "--to");
 
     if (!f.up.empty() && f.poses.empty()) throw_input_error("--up", "only applies with --poses");
-    ImportedFrames frames = video ? import_video(f.video, from, to, f.count > 0 ? f.count : 1000, f.size)
-                                  : import_images(f.images, f.count, f.size);
+    ImportedFrames frames =
+        video ? import_video(f.video, from, to, f.count > 0 ? f.count : 1000, f.size)
+              : import_images(f.images, f.count, f.size);
     if (frames.skipped > 0)
         std::printf("frames: skipped %d depth, mask or other non-colour images in %s\n",
                     frames.skipped, f.images.c_str());
@@ -105,10 +109,15 @@ void run_frames(const FramesFlags& f) {
 
     nlohmann::json source;
     if (video)
-        source = {{"kind", "video"}, {"path", fs::absolute(f.video).string()}, {"from_s", from},
-                  {"to_s", to}, {"sha256", sha256_file(f.video)}};
+        source = {{"kind", "video"},
+                  {"path", fs::absolute(f.video).string()},
+                  {"from_s", from},
+                  {"to_s", to},
+                  {"sha256", sha256_file(f.video)}};
     else
-        source = {{"kind", "images"}, {"folder", fs::absolute(f.images).string()}, {"first", frames.names.front()},
+        source = {{"kind", "images"},
+                  {"folder", fs::absolute(f.images).string()},
+                  {"first", frames.names.front()},
                   {"last", frames.names.back()}};
     if (!f.poses.empty()) source["poses"] = fs::absolute(f.poses).string();
     if (frames.skipped > 0) source["skipped_non_colour"] = frames.skipped;
@@ -152,23 +161,30 @@ void run_frames(const FramesFlags& f) {
         throw_input_error(out.string(), "cannot move the finished data set into place");
     }
     if (had_old) fs::remove_all(old, ec);
-    std::printf("frames: wrote %d frames (%dx%d)%s to %s\n", int(frames.images.size()), f.size, f.size,
-                poses.empty() ? "" : " with poses", out.string().c_str());
+    std::printf("frames: wrote %d frames (%dx%d)%s to %s\n", int(frames.images.size()), f.size,
+                f.size, poses.empty() ? "" : " with poses", out.string().c_str());
 }
 
 }  // namespace
 
 void add_frames_command(CLI::App& app) {
     auto flags = std::make_shared<FramesFlags>();
-    auto* command = app.add_subcommand("frames", "Make a data set folder from a video or an image folder (and poses)");
-    command->add_option("--video", flags->video, "Video file; frames at equal time intervals between --from and --to");
-    command->add_option("--images", flags->images, "Folder of PNG/JPEG images, taken in natural order");
+    auto* command = app.add_subcommand(
+        "frames", "Make a data set folder from a video or an image folder (and poses)");
+    command->add_option("--video", flags->video,
+                        "Video file; frames at equal time intervals between --from and --to");
+    command->add_option("--images", flags->images,
+                        "Folder of PNG/JPEG images, taken in natural order");
     command->add_option("--out", flags->out, "Data set folder to write")->required();
-    command->add_option("--from", flags->from, "Start time in the video (37, 0:37, 1:02:03; default 0)");
+    command->add_option("--from", flags->from,
+                        "Start time in the video (37, 0:37, 1:02:03; default 0)");
     command->add_option("--to", flags->to, "End time in the video (default: its end)");
-    command->add_option("--count", flags->count, "Number of frames (video: default 1000; images: default all)");
-    command->add_option("--size", flags->size, "Frame width and height in pixels")->capture_default_str();
-    command->add_option("--poses", flags->poses, "Ground truth: TUM groundtruth.txt, 7-Scenes folder, or poses.csv");
+    command->add_option("--count", flags->count,
+                        "Number of frames (video: default 1000; images: default all)");
+    command->add_option("--size", flags->size, "Frame width and height in pixels")
+        ->capture_default_str();
+    command->add_option("--poses", flags->poses,
+                        "Ground truth: TUM groundtruth.txt, 7-Scenes folder, or poses.csv");
     command->add_option(
         "--up", flags->up,
         "Up direction x,y,z in the pose file's axes (7-Scenes: 0,-1,0); default: the normal of the "

@@ -22,8 +22,9 @@ void add_report_command(CLI::App& app) {
                                        "from RUN/figures. With GITHUB_STEP_SUMMARY set, "
                                        "RUN/summary.md is appended to that file.");
     command->add_option("--run", options->run, "Run folder")->required();
-    command->add_flag("--single-file", options->single_file,
-                      "Also write RUN/report/report-single.html with every image embedded as a data URI");
+    command->add_flag(
+        "--single-file", options->single_file,
+        "Also write RUN/report/report-single.html with every image embedded as a data URI");
     command->callback([options] {
         ReportOptions report_options;
         report_options.single_file = options->single_file;
@@ -31,7 +32,8 @@ void add_report_command(CLI::App& app) {
         for (const auto& note : result.notes) std::printf("note: %s\n", note.c_str());
         std::printf("report: %zu figures\n", result.figures.size());
         std::printf("summary: %s\nmanifest: %s\n", result.summary.c_str(), result.manifest.c_str());
-        if (!result.single_file.empty()) std::printf("single file: %s\n", result.single_file.c_str());
+        if (!result.single_file.empty())
+            std::printf("single file: %s\n", result.single_file.c_str());
         append_step_summary(result.summary);
         std::printf("%s\n", result.index.c_str());
     });

@@ -13,7 +13,9 @@
 namespace lm::cli {
 
 void add_train_command(CLI::App& app) {
-    auto* command = app.add_subcommand("train", "Train the VAE on DATA/frames into a run folder (history, checkpoint, latent codes)");
+    auto* command = app.add_subcommand(
+        "train",
+        "Train the VAE on DATA/frames into a run folder (history, checkpoint, latent codes)");
     struct Flags {
         std::string data, out;
         TrainOptions options;
@@ -21,32 +23,52 @@ void add_train_command(CLI::App& app) {
     };
     auto flags = std::make_shared<Flags>();
     auto& o = flags->options;
-    command->add_option("--data", flags->data, "Data set folder (DATA/frames/*.png|jpg)")->required();
-    command->add_option("--out", flags->out, "Run folder to write (created if missing)")->required();
+    command->add_option("--data", flags->data, "Data set folder (DATA/frames/*.png|jpg)")
+        ->required();
+    command->add_option("--out", flags->out, "Run folder to write (created if missing)")
+        ->required();
     command->add_option("--latent", o.model.latent, "Latent dimension")->capture_default_str();
-    command->add_option("--epochs", o.epochs, "Number of epochs (total, also when resuming)")->capture_default_str();
+    command->add_option("--epochs", o.epochs, "Number of epochs (total, also when resuming)")
+        ->capture_default_str();
     command->add_option("--batch", o.batch, "Mini-batch size")->capture_default_str();
     command->add_option("--optimizer", o.optimizer, "rmsprop or adam")->capture_default_str();
     command->add_option("--lr", o.lr, "Learning rate")->capture_default_str();
-    command->add_option("--decay", o.decay, "Keras-style learning-rate decay per step")->capture_default_str();
-    command->add_option("--seed", o.seed, "Seed of weights, shuffling, dropout and sampling")->capture_default_str();
-    command->add_option("--threads", o.threads, "Threads (same seed + threads = same numbers)")->capture_default_str();
-    command->add_option("--checkpoint-every", o.checkpoint_every, "Write model.lmv every K epochs")->capture_default_str();
+    command->add_option("--decay", o.decay, "Keras-style learning-rate decay per step")
+        ->capture_default_str();
+    command->add_option("--seed", o.seed, "Seed of weights, shuffling, dropout and sampling")
+        ->capture_default_str();
+    command->add_option("--threads", o.threads, "Threads (same seed + threads = same numbers)")
+        ->capture_default_str();
+    command->add_option("--checkpoint-every", o.checkpoint_every, "Write model.lmv every K epochs")
+        ->capture_default_str();
     command->add_flag("--resume", o.resume, "Continue from RUN/model.lmv");
-    command->add_option("--size", flags->size, "Frame size the model sees (size x size x 3)")->capture_default_str();
-    command->add_option("--filters", o.model.filters, "Convolution channels")->capture_default_str();
+    command->add_option("--size", flags->size, "Frame size the model sees (size x size x 3)")
+        ->capture_default_str();
+    command->add_option("--filters", o.model.filters, "Convolution channels")
+        ->capture_default_str();
     command->add_option("--hidden", o.model.hidden, "Dense width")->capture_default_str();
     command->add_option("--dropout", o.model.dropout, "Dropout rate")->capture_default_str();
-    command->add_option("--temporal", o.temporal.weight,
-                        "Weight of the time-contrastive term learned from the tour order (0: the thesis's loss)")
+    command
+        ->add_option("--temporal", o.temporal.weight,
+                     "Weight of the time-contrastive term learned from the tour order (0: the "
+                     "thesis's loss)")
         ->capture_default_str();
-    command->add_option("--temporal-window", o.temporal.window, "Frames this many tour steps apart or fewer are near")
+    command
+        ->add_option("--temporal-window", o.temporal.window,
+                     "Frames this many tour steps apart or fewer are near")
         ->capture_default_str();
-    command->add_option("--temporal-far", o.temporal.far, "Frames more than this many tour steps apart are far")
+    command
+        ->add_option("--temporal-far", o.temporal.far,
+                     "Frames more than this many tour steps apart are far")
         ->capture_default_str();
-    command->add_option("--temporal-margin", o.temporal.margin, "Far frames are pushed this far apart in latent space")
+    command
+        ->add_option("--temporal-margin", o.temporal.margin,
+                     "Far frames are pushed this far apart in latent space")
         ->capture_default_str();
-    command->add_option("--stop-after", o.stop_after, "Stop after this epoch as if interrupted (for tests)")->group("");
+    command
+        ->add_option("--stop-after", o.stop_after,
+                     "Stop after this epoch as if interrupted (for tests)")
+        ->group("");
     command->callback([flags, command] {
         auto options = flags->options;
         for (const char* name : {"--latent", "--filters", "--hidden", "--dropout", "--batch",
@@ -54,13 +76,14 @@ void add_train_command(CLI::App& app) {
                                  "--temporal-window", "--temporal-far", "--temporal-margin"})
             if (command->count(name) > 0) options.given.push_back(name);
         if (flags->size < 4 || flags->size > 4096 || flags->size % 2)
-            throw_input_error("--size", "expected an even number in 4..4096, got " + std::to_string(flags->size));
+            throw_input_error(
+                "--size", "expected an even number in 4..4096, got " + std::to_string(flags->size));
         options.model.width = options.model.height = flags->size;
         options.model.channels = 3;
         validate(options);  // before the (slow) data set load
         const Dataset data = load_dataset(flags->data, flags->size);
-        std::cout << "training on " << data.count() << " frames of " << data.width << "x" << data.height << " from "
-                  << data.folder.string() << std::endl;
+        std::cout << "training on " << data.count() << " frames of " << data.width << "x"
+                  << data.height << " from " << data.folder.string() << std::endl;
         const RunLock lock(flags->out);  // one writer per run folder
         // SIGINT finishes the current epoch, writes its checkpoint and stops; a second SIGINT
         // kills at once (every file is written atomically, so nothing is left half-written).
@@ -72,7 +95,8 @@ void add_train_command(CLI::App& app) {
         std::signal(SIGINT, SIG_DFL);
         if (result.interrupted) throw ExitCode{130};
         if (!result.history.empty())
-            std::cout << "final loss " << result.history.back().loss << " nats per image" << std::endl;
+            std::cout << "final loss " << result.history.back().loss << " nats per image"
+                      << std::endl;
         std::cout << "run folder: " << flags->out << std::endl;
     });
 }

@@ -18,18 +18,22 @@ struct NavRun {
     explicit NavRun(Vae v) : vae(std::move(v)) {}
 };
 
-NavSession& session_of(NavRun& run) { return *run.session; }
+NavSession& session_of(NavRun& run) {
+    return *run.session;
+}
 
 NovelViews load_novel_views(NavRun& run, int count) {
     const auto folder = run.data / "novel";
-    const std::string render = " (render them with `latentmap house --out " + run.data.string() + " --novel " +
-                               std::to_string(count) + "`)";
+    const std::string render = " (render them with `latentmap house --out " + run.data.string() +
+                               " --novel " + std::to_string(count) + "`)";
     if (!std::filesystem::is_directory(folder / "frames"))
         throw_input_error(folder.string(), "no novel views in the data set" + render);
     const Dataset novel = load_dataset(folder, run.vae.config().width);
-    if (!novel.has_poses()) throw_input_error((folder / "poses.csv").string(), "novel views need their poses");
+    if (!novel.has_poses())
+        throw_input_error((folder / "poses.csv").string(), "novel views need their poses");
     if (novel.count() < count)
-        throw_input_error(folder.string(), "holds " + std::to_string(novel.count()) + " novel views, fewer than --novel " +
+        throw_input_error(folder.string(), "holds " + std::to_string(novel.count()) +
+                                               " novel views, fewer than --novel " +
                                                std::to_string(count) + render);
     NovelViews out;
     out.images = novel.frames.topRows(count);
@@ -40,10 +44,12 @@ NovelViews load_novel_views(NavRun& run, int count) {
 }
 
 std::shared_ptr<NavRun> load_nav_run(const std::filesystem::path& run) {
-    if (!std::filesystem::is_directory(run)) throw_input_error(run.string(), "expected a run folder");
+    if (!std::filesystem::is_directory(run))
+        throw_input_error(run.string(), "expected a run folder");
     const auto model_file = run / "model.lmv";
     if (!std::filesystem::exists(model_file))
-        throw_input_error(model_file.string(), "no model in this run folder (train one with `latentmap train`)");
+        throw_input_error(model_file.string(),
+                          "no model in this run folder (train one with `latentmap train`)");
     const auto config_file = run / "config.json";
     const nlohmann::json config = read_json(config_file);
     check_run_format(config, config_file);
@@ -54,7 +60,8 @@ std::shared_ptr<NavRun> load_nav_run(const std::filesystem::path& run) {
     const Vae& vae = loaded->vae;
     const Dataset dataset = load_dataset(config["data"].get<std::string>(), vae.config().width);
     if (dataset.frames.cols() != vae.output_dim())
-        throw_input_error(config["data"].get<std::string>(), "frames do not match the model's image size");
+        throw_input_error(config["data"].get<std::string>(),
+                          "frames do not match the model's image size");
 
     NavData data;
     data.decoder = &loaded->vae;
@@ -98,10 +105,13 @@ std::shared_ptr<NavRun> load_nav_run(const std::filesystem::path& run) {
 void check_planner_bounds(int points, int sweeps, int k, int samples, int window) {
     if (points < 2 || points > 10000)
         throw_input_error("--points", "expected 2..10000 points, got " + std::to_string(points));
-    if (sweeps < 0 || sweeps > 100000) throw_input_error("--sweeps", "expected an integer in 0..100000");
+    if (sweeps < 0 || sweeps > 100000)
+        throw_input_error("--sweeps", "expected an integer in 0..100000");
     if (k < 1 || k > 1000) throw_input_error("--k", "expected an integer in 1..1000");
-    if (samples < 0 || samples > 1000) throw_input_error("--samples", "expected an integer in 0..1000");
-    if (window < 0 || window > 1000) throw_input_error("--window", "expected tour steps in 0..1000");
+    if (samples < 0 || samples > 1000)
+        throw_input_error("--samples", "expected an integer in 0..1000");
+    if (window < 0 || window > 1000)
+        throw_input_error("--window", "expected tour steps in 0..1000");
 }
 
 std::vector<int> parse_frame_list(const std::string& option, const std::string& text, int count) {
@@ -117,7 +127,9 @@ std::vector<int> parse_frame_list(const std::string& option, const std::string& 
         } catch (const std::exception&) {
             used = 0;
         }
-        if (used != token.size()) throw_input_error(option, "expected frame numbers separated by commas, got '" + token + "'");
+        if (used != token.size())
+            throw_input_error(option,
+                              "expected frame numbers separated by commas, got '" + token + "'");
         rows.push_back(frame_row(option, frame, count));
     }
     if (rows.empty()) throw_input_error(option, "expected at least one frame number");

@@ -1,7 +1,7 @@
-// Every reader of outside data (and of the run folder's caches), by fuzz-target name: feed(target, bytes) hands the bytes to
-// that reader (through a scratch file, as users give files) and swallows InputError, the
-// expected answer to bad bytes. Any other exception or a crash is a bug in the reader.
-// Used by the libFuzzer targets (tests/fuzz/fuzz_*.cpp) and by the normal test suite, which
+// Every reader of outside data (and of the run folder's caches), by fuzz-target name: feed(target,
+// bytes) hands the bytes to that reader (through a scratch file, as users give files) and swallows
+// InputError, the expected answer to bad bytes. Any other exception or a crash is a bug in the
+// reader. Used by the libFuzzer targets (tests/fuzz/fuzz_*.cpp) and by the normal test suite, which
 // replays every file of tests/fuzz/corpus/<target>/ (test_fuzz_corpus.cpp).
 #pragma once
 
@@ -23,7 +23,8 @@ namespace lm::fuzz {
 
 // The bytes as the file `suffix` names, handed to `read`.
 template <typename Reader>
-void through_file(const std::string& suffix, const std::uint8_t* data, std::size_t size, Reader read) {
+void through_file(const std::string& suffix, const std::uint8_t* data, std::size_t size,
+                  Reader read) {
     write_scratch(scratch_path(suffix), data, size);
     read(scratch_path(suffix));
 }
@@ -49,8 +50,8 @@ inline void feed(const std::string& target, const std::uint8_t* data, std::size_
         } else if (target == "run_folder") {
             // The first byte picks which run-folder file the rest becomes.
             if (size == 0) return;
-            static const char* names[] = {"config.json", "history.csv", "latent.csv", "plans/1-300-gd-length.json",
-                                          "benchmark.json"};
+            static const char* names[] = {"config.json", "history.csv", "latent.csv",
+                                          "plans/1-300-gd-length.json", "benchmark.json"};
             const auto& run = scratch_path("-run");
             std::filesystem::remove_all(run);
             std::filesystem::create_directories(run / "plans");
@@ -65,8 +66,10 @@ inline void feed(const std::string& target, const std::uint8_t* data, std::size_
             bytes.append(reinterpret_cast<const char*>(&crc), sizeof(crc));
             const auto& file = scratch_path(".bin");
             write_scratch(file, reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
-            if (data[0] % 2 == 0) load_graph(file, "fuzz-key");
-            else load_latents(file, "fuzz-key");
+            if (data[0] % 2 == 0)
+                load_graph(file, "fuzz-key");
+            else
+                load_latents(file, "fuzz-key");
         } else {
             LM_CHECK(false, "fuzz::feed: unknown target");
         }

@@ -18,11 +18,14 @@ namespace lm::fuzz {
 inline const std::filesystem::path& scratch_path(const std::string& suffix) {
     static std::map<std::string, std::filesystem::path> paths;
     auto [it, added] = paths.try_emplace(suffix);
-    if (added) it->second = std::filesystem::temp_directory_path() / ("latentmap-fuzz-" + std::to_string(::getpid()) + suffix);
+    if (added)
+        it->second = std::filesystem::temp_directory_path() /
+                     ("latentmap-fuzz-" + std::to_string(::getpid()) + suffix);
     return it->second;
 }
 
-inline void write_scratch(const std::filesystem::path& path, const std::uint8_t* data, size_t size) {
+inline void write_scratch(const std::filesystem::path& path, const std::uint8_t* data,
+                          size_t size) {
     FILE* file = std::fopen(path.c_str(), "wb");
     if (!file) std::abort();
     if (size) std::fwrite(data, 1, size, file);
