@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 
 #include <cmath>
+#include <numbers>
 
 #include "core/common/error.h"
 
@@ -10,7 +11,6 @@ namespace lm {
 
 namespace {
 
-constexpr double k_pi = 3.14159265358979323846;
 // The floor normal is trusted when the middle spread (variance) is at least this many times
 // the smallest; a tour along a line has two alike small spreads and no defined normal.
 constexpr double k_min_plane_ratio = 4.0;
@@ -20,7 +20,7 @@ Eigen::Vector3d vec(const Vec3d& v) {
 }
 
 double tilt_of(const Eigen::Vector3d& up) {
-    return std::acos(std::clamp(up.normalized().z(), -1.0, 1.0)) * 180.0 / k_pi;
+    return std::acos(std::clamp(up.normalized().z(), -1.0, 1.0)) * 180.0 / std::numbers::pi;
 }
 
 // The smallest rotation taking unit `up` to +z (Rodrigues about up × z).
@@ -89,7 +89,8 @@ void level_poses(std::vector<Pose>& poses, const Vec3d& up) {
     const Eigen::Matrix3d r = rotation_to_z(vec(up).normalized());
     for (Pose& p : poses) {
         const Eigen::Vector3d at = r * Eigen::Vector3d(p.x, p.y, p.z);
-        const double yaw = p.yaw_deg * k_pi / 180, pitch = p.pitch_deg * k_pi / 180;
+        const double yaw = p.yaw_deg * std::numbers::pi / 180,
+                     pitch = p.pitch_deg * std::numbers::pi / 180;
         const Eigen::Vector3d view =
             r * Eigen::Vector3d(std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw),
                                 std::sin(pitch));

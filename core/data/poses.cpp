@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <numbers>
 #include <regex>
 #include <sstream>
 
@@ -14,7 +15,6 @@ namespace lm {
 
 namespace {
 
-constexpr double k_pi = 3.14159265358979323846;
 const char* const k_csv_header = "frame,x,y,z,yaw_deg,pitch_deg,room";
 
 std::string where_line(const fs::path& file, int line) {
@@ -106,8 +106,8 @@ std::string csv_field(const std::string& s) {
 }  // namespace
 
 void yaw_pitch_from_view(double dx, double dy, double dz, double& yaw_deg, double& pitch_deg) {
-    yaw_deg = std::atan2(dy, dx) * 180.0 / k_pi;
-    pitch_deg = std::atan2(dz, std::hypot(dx, dy)) * 180.0 / k_pi;
+    yaw_deg = std::atan2(dy, dx) * 180.0 / std::numbers::pi;
+    pitch_deg = std::atan2(dz, std::hypot(dx, dy)) * 180.0 / std::numbers::pi;
 }
 
 std::vector<Pose> read_poses_csv(const fs::path& file) {

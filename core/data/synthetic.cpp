@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -25,7 +26,7 @@ MatrixRf synthetic_frames(int count, int size, std::uint64_t seed) {
     nn::Rng rng(seed);
     std::vector<Blob> blobs(4);
     for (auto& b : blobs) {
-        b.phase = rng.uniform() * 2 * M_PI;
+        b.phase = rng.uniform() * 2 * std::numbers::pi;
         b.speed_x = 1 + double(rng.below(2));
         b.speed_y = 1 + double(rng.below(3));
         b.radius = 0.12 + 0.1 * rng.uniform();
@@ -38,7 +39,7 @@ MatrixRf synthetic_frames(int count, int size, std::uint64_t seed) {
     MatrixRf frames(count, 3 * size * size);
     const int plane = size * size;
     for (int i = 0; i < count; ++i) {
-        const double t = 2 * M_PI * double(i) / double(count);
+        const double t = 2 * std::numbers::pi * double(i) / double(count);
         float* out = frames.row(i).data();
         for (int y = 0; y < size; ++y)
             for (int x = 0; x < size; ++x) {

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 
 namespace lm::nn {
 
@@ -47,9 +48,9 @@ class Rng {
         while (u <= 0) u = uniform();
         const double v = uniform();
         const double r = std::sqrt(-2.0 * std::log(u));
-        spare_ = r * std::sin(2.0 * M_PI * v);
+        spare_ = r * std::sin(2.0 * std::numbers::pi * v);
         has_spare_ = true;
-        return r * std::cos(2.0 * M_PI * v);
+        return r * std::cos(2.0 * std::numbers::pi * v);
     }
 
     struct State {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <random>
 #include <tuple>
 
@@ -132,10 +133,10 @@ std::unique_ptr<SyntheticRun> make_synthetic_run(int frame_count, int latent, in
         pose.x = a.x + (b.x - a.x) * u;
         pose.y = a.y + (b.y - a.y) * u;
         pose.z = 1.5;
-        pose.yaw_deg = std::atan2(b.y - a.y, b.x - a.x) * 180 / 3.14159265358979;
+        pose.yaw_deg = std::atan2(b.y - a.y, b.x - a.x) * 180 / std::numbers::pi;
         pose.room = room_of(pose.x, pose.y);
         in.poses.push_back(pose);
-        const double theta = 2 * 3.14159265358979 * i / frame_count;
+        const double theta = 2 * std::numbers::pi * i / frame_count;
         for (int j = 0; j < latent; ++j) {
             const double base = j == 0   ? std::cos(theta)
                                 : j == 1 ? std::sin(theta)

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -20,7 +21,6 @@ namespace lm {
 
 namespace {
 
-constexpr double k_pi = 3.14159265358979323846;
 constexpr int k_atlas_size = 2048;
 
 const char* k_solid_vs = R"(#version 330 core
@@ -282,7 +282,7 @@ struct Canvas::Impl {
     void disk(Vec2 c, double r, Rgba color) {
         const int n = std::clamp(int(r * 1.5) + 12, 16, 96);
         for (int i = 0; i < n; ++i) {
-            const double t0 = 2 * k_pi * i / n, t1 = 2 * k_pi * (i + 1) / n;
+            const double t0 = 2 * std::numbers::pi * i / n, t1 = 2 * std::numbers::pi * (i + 1) / n;
             triangle(c, {c.x + r * std::cos(t0), c.y + r * std::sin(t0)},
                      {c.x + r * std::cos(t1), c.y + r * std::sin(t1)}, color);
         }
@@ -382,7 +382,7 @@ void Canvas::stroke_circle(Vec2 center, double radius, const StrokeStyle& stroke
     if (!stroke.dash.empty()) {
         std::vector<Vec2> pts;
         for (int i = 0; i <= n; ++i) {
-            const double t = 2 * k_pi * i / n;
+            const double t = 2 * std::numbers::pi * i / n;
             pts.push_back({center.x + radius * std::cos(t), center.y + radius * std::sin(t)});
         }
         polyline(pts, stroke);
@@ -390,7 +390,7 @@ void Canvas::stroke_circle(Vec2 center, double radius, const StrokeStyle& stroke
     }
     const double r0 = std::max(0.0, radius - stroke.width / 2), r1 = radius + stroke.width / 2;
     for (int i = 0; i < n; ++i) {
-        const double t0 = 2 * k_pi * i / n, t1 = 2 * k_pi * (i + 1) / n;
+        const double t0 = 2 * std::numbers::pi * i / n, t1 = 2 * std::numbers::pi * (i + 1) / n;
         const Vec2 a{center.x + r0 * std::cos(t0), center.y + r0 * std::sin(t0)},
             b{center.x + r1 * std::cos(t0), center.y + r1 * std::sin(t0)};
         const Vec2 c{center.x + r1 * std::cos(t1), center.y + r1 * std::sin(t1)},

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -20,7 +21,6 @@ namespace lm {
 
 namespace {
 
-constexpr double k_pi = 3.14159265358979323846;
 constexpr int k_max_rooms = 16;
 constexpr int k_lights_per_room = 4;
 
@@ -117,8 +117,8 @@ class MeshBuilder {
                   bool bottom) {
         const int segments = 20;
         for (int k = 0; k < segments; ++k) {
-            const double a0 = 2 * k_pi * k / segments, a1 = 2 * k_pi * (k + 1) / segments,
-                         am = (a0 + a1) / 2;
+            const double a0 = 2 * std::numbers::pi * k / segments,
+                         a1 = 2 * std::numbers::pi * (k + 1) / segments, am = (a0 + a1) / 2;
             const V3 p0{cx + r * std::cos(a0), cy + r * std::sin(a0), z0},
                 p1{cx + r * std::cos(a1), cy + r * std::sin(a1), z0};
             face(p0, p1 - p0, {0, 0, z1 - z0}, {std::cos(am), std::sin(am), 0}, s);
@@ -510,13 +510,15 @@ struct HouseRenderer::Impl {
 
     Image8 render(const Pose& pose) {
         context.make_current();
-        const double yaw = pose.yaw_deg * k_pi / 180, pitch = pose.pitch_deg * k_pi / 180;
+        const double yaw = pose.yaw_deg * std::numbers::pi / 180,
+                     pitch = pose.pitch_deg * std::numbers::pi / 180;
         const V3 eye{pose.x, pose.y, pose.z};
         const V3 f{std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw),
                    std::sin(pitch)};
         const V3 s = normalized(cross(f, {0, 0, 1}));
         const V3 u = cross(s, f);
-        const double near = 0.04, far = 40, t = 1.0 / std::tan(plan.fov_deg * k_pi / 360);
+        const double near = 0.04, far = 40,
+                     t = 1.0 / std::tan(plan.fov_deg * std::numbers::pi / 360);
         // Column-major view and projection, multiplied here in double precision.
         double view[16] = {s.x, u.x, -f.x, 0, s.y,          u.y,          -f.y,        0,
                            s.z, u.z, -f.z, 0, -dot(s, eye), -dot(u, eye), dot(f, eye), 1};

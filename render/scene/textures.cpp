@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace lm {
 
 namespace {
 
-constexpr double k_pi = 3.14159265358979323846;
 constexpr int N = k_texture_size;
 
 std::uint32_t hash2(int x, int y, std::uint32_t salt) {
@@ -65,7 +65,7 @@ Texel wood(double u, double v) {
     const double joint = std::fmod(v + offset, 1.0);
     const double across = u * planks - p;
     const double grain =
-        std::sin((v * 6 + 2.5 * fbm(u, v, 4, 3 + p) + offset * 9) * 2 * k_pi * 1.5);
+        std::sin((v * 6 + 2.5 * fbm(u, v, 4, 3 + p) + offset * 9) * 2 * std::numbers::pi * 1.5);
     double r = 0.5 + 0.35 * grain + 0.15 * (fbm(u * 4, v, 16, 5) - 0.5);
     double g = 0.5 + 0.16 * (hash01(p, 1, 11) - 0.5);
     if (across < 0.03 || across > 0.97 || joint < 0.006) g = 0.22;
@@ -122,7 +122,8 @@ Texel carpet(double u, double v) {
 }
 
 Texel fabric(double u, double v) {
-    const double w = std::sin(u * 2 * k_pi * 32) * std::sin(v * 2 * k_pi * 32);
+    const double w =
+        std::sin(u * 2 * std::numbers::pi * 32) * std::sin(v * 2 * std::numbers::pi * 32);
     return {0.5 + 0.5 * w, 0.5 + 0.06 * (fbm(u, v, 8, 41) - 0.5) + 0.05 * w};
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "core/common/error.h"
 
@@ -9,7 +10,6 @@ namespace lm {
 
 namespace {
 
-constexpr double k_pi = 3.14159265358979323846;
 constexpr double k_smooth_sigma = 5.0;  // tour frames (of 1000)
 
 // splitmix64: tiny, fully specified, identical everywhere.
@@ -63,7 +63,7 @@ struct Wobble {
         double total = 0;
         for (int k = 0; k < 4; ++k) {
             period[k] = r.uniform(14.0, 90.0);
-            phase[k] = r.uniform(0, 2 * k_pi);
+            phase[k] = r.uniform(0, 2 * std::numbers::pi);
             weight[k] = r.uniform(0.4, 1.0);
             total += weight[k];
         }
@@ -71,7 +71,8 @@ struct Wobble {
     }
     double at(double t) const {
         double v = 0;
-        for (int k = 0; k < 4; ++k) v += weight[k] * std::sin(2 * k_pi * t / period[k] + phase[k]);
+        for (int k = 0; k < 4; ++k)
+            v += weight[k] * std::sin(2 * std::numbers::pi * t / period[k] + phase[k]);
         return v;
     }
 };
