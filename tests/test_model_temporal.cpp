@@ -51,7 +51,6 @@ TrainOptions small_options(int epochs) {
     o.optimizer = "rmsprop";
     o.lr = 0.002f;
     o.checkpoint_every = 2;
-    o.progress = false;
     return o;
 }
 

@@ -55,7 +55,6 @@ TrainOptions tiny_options(int epochs) {
     o.lr = 0.003f;
     o.threads = 2;
     o.checkpoint_every = 2;
-    o.progress = false;
     return o;
 }
 
@@ -288,4 +287,27 @@ TEST_CASE("CLI train, encode and decode on a small data set", "[train]") {
                                       " --z 0,0 --out " + (dir / "png").string());
     CHECK(broken.exit_code == 2);
     CHECK_THAT(broken.output, Catch::Contains("truncated"));
+}
+
+TEST_CASE("a progress callback hears every step and the end; the log then has no epoch lines",
+          "[train]") {
+    test::TempDir run("progress");
+    const Dataset data = synthetic_dataset(16, 12, 3);  // 2 steps of 8 per epoch
+    TrainOptions o = tiny_options(3);
+    std::vector<TrainProgress> heard;
+    o.progress = [&](const TrainProgress& p) { heard.push_back(p); };
+    std::ostringstream log;
+    const TrainResult r = train_run(data, run.path(), o, log);
+    REQUIRE(r.completed);
+    REQUIRE(heard.size() == 3 * 2 + 1);
+    CHECK(heard[0].epoch == 1);
+    CHECK(heard[0].step == 1);
+    CHECK(heard[0].steps == 2);
+    CHECK(heard[5].epoch == 3);
+    CHECK(heard[5].step == 2);
+    CHECK(heard[5].mean_loss == Approx(r.history.back().loss).epsilon(1e-9));
+    CHECK(heard[5].eta_seconds == Approx(0).margin(1e-9));
+    for (size_t i = 0; i + 1 < heard.size(); ++i) CHECK_FALSE(heard[i].finished);
+    CHECK(heard.back().finished);
+    CHECK(log.str().find("epoch 1/3") == std::string::npos);
 }

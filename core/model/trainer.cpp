@@ -2,8 +2,6 @@
 
 #include <csignal>
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -230,16 +228,6 @@ void write_history(const fs::path& file, const std::vector<EpochRecord>& h, bool
     write_file_atomic(file, out.str());
 }
 
-std::string clock_text(double seconds) {
-    const long s = long(std::lround(std::max(0.0, seconds)));
-    char text[32];
-    if (s >= 3600)
-        std::snprintf(text, sizeof(text), "%ld:%02ld:%02ld", s / 3600, (s / 60) % 60, s % 60);
-    else
-        std::snprintf(text, sizeof(text), "%ld:%02ld", s / 60, s % 60);
-    return text;
-}
-
 // train --resume: an option given on the command line that differs from the run's value is
 // refused (it would otherwise be ignored), naming both values.
 void check_resume_conflicts(const TrainOptions& requested, const TrainOptions& run,
@@ -276,148 +264,231 @@ void check_resume_conflicts(const TrainOptions& requested, const TrainOptions& r
 
 }  // namespace
 
-TrainResult train_run(const Dataset& data, const fs::path& run, const TrainOptions& requested,
-                      std::ostream& log) {
-    validate(requested);
-    TrainOptions options = requested;
-    const fs::path checkpoint = run / "model.lmv";
-    const fs::path config_file = run / "config.json";
-    if (data.width != options.model.width || data.height != options.model.height ||
-        data.channels != options.model.channels)
-        if (!options.resume)
-            throw_input_error(data.folder.string(), "frames are " + std::to_string(data.width) +
-                                                        "x" + std::to_string(data.height) +
-                                                        " but the model expects " +
-                                                        std::to_string(options.model.width) + "x" +
-                                                        std::to_string(options.model.height));
-    nn::set_threads(options.threads);
+namespace {
 
+// The model, optimiser and rng a run starts from: fresh, or a checkpoint's (--resume).
+struct RunStart {
     std::optional<Vae> vae;
     std::unique_ptr<nn::Optimizer> optimizer;
-    nn::Rng rng(options.seed ^ 0x7472616e);
-    TrainResult result;
-    int start_epoch = 0;
-    if (options.resume) {
-        if (!fs::exists(checkpoint))
-            throw_input_error(checkpoint.string(), "no checkpoint to resume from");
-        if (fs::exists(config_file)) check_run_format(read_json(config_file), config_file);
-        Checkpoint saved = read_checkpoint(checkpoint);
-        if (!saved.optimizer || !saved.training.is_object())
-            throw_input_error(checkpoint.string(),
-                              "checkpoint holds no training state (cannot resume)");
+    int epoch = 0;  // the last finished epoch
+};
+
+// --resume: the checkpoint's model, optimiser, rng and history; `options` takes the run's
+// fixed options (a conflicting request is refused). throws InputError naming the file.
+RunStart resume_run(const Dataset& data, const fs::path& run, const TrainOptions& requested,
+                    TrainOptions& options, nn::Rng& rng, TrainResult& result) {
+    const fs::path checkpoint = run / "model.lmv", config_file = run / "config.json";
+    if (!fs::exists(checkpoint))
+        throw_input_error(checkpoint.string(), "no checkpoint to resume from");
+    if (fs::exists(config_file)) check_run_format(read_json(config_file), config_file);
+    Checkpoint saved = read_checkpoint(checkpoint);
+    if (!saved.optimizer || !saved.training.is_object())
+        throw_input_error(checkpoint.string(),
+                          "checkpoint holds no training state (cannot resume)");
+    RunStart start;
+    try {
+        const auto& t = saved.training;
+        const auto& o = t.at("options");
+        options.model = saved.vae.config();
+        options.batch = o.at("batch").get<int>();
+        options.optimizer = o.at("optimizer").get<std::string>();
+        options.lr = o.at("lr").get<float>();
+        options.decay = o.at("decay").get<float>();
+        options.temporal = temporal_from_json(o.value("temporal", nlohmann::json()));
         try {
-            const auto& t = saved.training;
-            const auto& o = t.at("options");
-            options.model = saved.vae.config();
-            options.batch = o.at("batch").get<int>();
-            options.optimizer = o.at("optimizer").get<std::string>();
-            options.lr = o.at("lr").get<float>();
-            options.decay = o.at("decay").get<float>();
-            options.temporal = temporal_from_json(o.value("temporal", nlohmann::json()));
-            try {
-                validate(options.temporal);
-            } catch (const InputError& e) {
-                throw_input_error(checkpoint.string(),
-                                  std::string("bad temporal options: ") + e.what());
-            }
-            options.seed = o.at("seed").get<std::uint64_t>();
-            start_epoch = t.at("epoch").get<int>();
-            nn::Rng::State s;
-            s.words = t.at("rng").at("words").get<std::array<std::uint64_t, 4>>();
-            s.has_spare = t.at("rng").at("has_spare").get<bool>();
-            s.spare = t.at("rng").at("spare").get<double>();
-            rng.set_state(s);
-            result.history = history_from_json(t.at("history"));
-            if (t.at("data_hash").get<std::string>() != data.hash)
-                throw_input_error(data.folder.string(),
-                                  "data set differs from the one this run was trained on (hash)");
-        } catch (const nlohmann::json::exception& e) {
-            throw_input_error(checkpoint.string(), std::string("bad training state: ") + e.what());
+            validate(options.temporal);
+        } catch (const InputError& e) {
+            throw_input_error(checkpoint.string(),
+                              std::string("bad temporal options: ") + e.what());
         }
-        if (data.width != options.model.width || data.height != options.model.height)
+        options.seed = o.at("seed").get<std::uint64_t>();
+        start.epoch = t.at("epoch").get<int>();
+        nn::Rng::State s;
+        s.words = t.at("rng").at("words").get<std::array<std::uint64_t, 4>>();
+        s.has_spare = t.at("rng").at("has_spare").get<bool>();
+        s.spare = t.at("rng").at("spare").get<double>();
+        rng.set_state(s);
+        result.history = history_from_json(t.at("history"));
+        if (t.at("data_hash").get<std::string>() != data.hash)
             throw_input_error(data.folder.string(),
-                              "frames are loaded at " + std::to_string(data.width) + "x" +
-                                  std::to_string(data.height) + " but " + checkpoint.string() +
-                                  " holds a " + std::to_string(options.model.width) + "x" +
-                                  std::to_string(options.model.height) +
-                                  " model (resume with its --size)");
-        check_resume_conflicts(requested, options, checkpoint);
-        vae.emplace(std::move(saved.vae));
-        optimizer = std::move(saved.optimizer);
-        log << "resuming " << run.string() << " from epoch " << start_epoch << "\n";
-    } else {
-        vae.emplace(options.model, options.seed);
-        optimizer = nn::make_optimizer(options.optimizer, options.lr, options.decay, "--optimizer");
+                              "data set differs from the one this run was trained on (hash)");
+    } catch (const nlohmann::json::exception& e) {
+        throw_input_error(checkpoint.string(), std::string("bad training state: ") + e.what());
     }
+    if (data.width != options.model.width || data.height != options.model.height)
+        throw_input_error(data.folder.string(),
+                          "frames are loaded at " + std::to_string(data.width) + "x" +
+                              std::to_string(data.height) + " but " + checkpoint.string() +
+                              " holds a " + std::to_string(options.model.width) + "x" +
+                              std::to_string(options.model.height) +
+                              " model (resume with its --size)");
+    check_resume_conflicts(requested, options, checkpoint);
+    start.vae.emplace(std::move(saved.vae));
+    start.optimizer = std::move(saved.optimizer);
+    return start;
+}
+
+// What a checkpoint keeps beside the weights so that --resume continues exactly.
+nlohmann::json training_state(int epoch, const TrainOptions& options, const nn::Rng& rng,
+                              const std::vector<EpochRecord>& history, const Dataset& data) {
+    return {{"epoch", epoch},
+            {"options", to_json(options)},
+            {"rng", rng_json(rng)},
+            {"history", history_json(history, options.temporal.enabled())},
+            {"data", data.folder.string()},
+            {"data_hash", data.hash}};
+}
+
+RunStart fresh_run(const TrainOptions& options) {
+    RunStart start;
+    start.vae.emplace(options.model, options.seed);
+    start.optimizer =
+        nn::make_optimizer(options.optimizer, options.lr, options.decay, "--optimizer");
+    return start;
+}
+
+void write_run_config(const fs::path& file, const TrainOptions& options, const Dataset& data) {
     nlohmann::json config = to_json(options);
     config["format"] = k_run_format;
     config["data"] = data.folder.string();
     config["data_hash"] = data.hash;
     config["frames"] = data.count();
-    write_json_atomic(config_file, config);
+    write_json_atomic(file, config);
+}
 
-    auto training_state = [&](int epoch) {
-        nlohmann::json o = to_json(options);
-        return nlohmann::json{{"epoch", epoch},
-                              {"options", o},
-                              {"rng", rng_json(rng)},
-                              {"history", history_json(result.history, options.temporal.enabled())},
-                              {"data", data.folder.string()},
-                              {"data_hash", data.hash}};
-    };
+// "epoch 3/40 loss … (reconstruction …, kl …[, temporal …]) 1.99 s"
+std::string epoch_line(const EpochRecord& r, int epochs, bool temporal) {
+    char temporal_part[48] = "";
+    if (temporal)
+        std::snprintf(temporal_part, sizeof(temporal_part), ", temporal %.3f", r.temporal);
+    char line[200];
+    std::snprintf(line, sizeof(line),
+                  "epoch %d/%d loss %.3f (reconstruction %.3f, kl %.3f%s) %.2f s", r.epoch, epochs,
+                  r.loss, r.reconstruction, r.kl, temporal_part, r.seconds);
+    return line;
+}
 
-    const int count = data.count();
-    const int d = int(data.frames.cols());
-    if (options.temporal.enabled() && count < 2)
-        throw_input_error("--temporal",
-                          "needs at least two frames, the data set has " + std::to_string(count));
+// One epoch's steps in `order`; the loss summed over its images. Reports every step to
+// options.progress; throws InputError when the loss stops being finite.
+BatchLoss train_epoch(Vae& vae, nn::Optimizer& optimizer, const Dataset& data,
+                      const TrainOptions& options, const std::vector<int>& order, nn::Rng& rng,
+                      const std::function<void(int step, int steps, double mean_loss)>& on_step,
+                      const std::function<std::string()>& checkpoint_text, int epoch,
+                      const fs::path& run) {
+    const int count = data.count(), d = int(data.frames.cols());
     std::vector<float> batch(static_cast<std::size_t>(options.batch) * d);
-    const bool bar = options.progress && ::isatty(2);
-    const auto run_start = std::chrono::steady_clock::now();
-    int last_checkpoint = start_epoch;
-    for (int epoch = start_epoch + 1; epoch <= options.epochs; ++epoch) {
-        const auto t0 = std::chrono::steady_clock::now();
-        const std::vector<int> batches = epoch_order(count, options.temporal, rng);
-        BatchLoss sum;
-        const int steps = (count + options.batch - 1) / options.batch;
-        for (int s = 0; s < steps; ++s) {
-            const int begin = s * options.batch, n = std::min(options.batch, count - begin);
-            for (int i = 0; i < n; ++i)
-                std::copy(data.frames.row(batches[std::size_t(begin + i)]).data(),
-                          data.frames.row(batches[std::size_t(begin + i)]).data() + d,
-                          batch.data() + std::size_t(i) * d);
-            const TemporalBatch temporal{&options.temporal, batches.data() + begin};
-            const BatchLoss l = train_step(*vae, *optimizer, batch.data(), n, rng, temporal);
-            if (!std::isfinite(l.loss)) {
-                if (bar) std::fprintf(stderr, "\n");
-                throw_input_error(
-                    run.string(),
-                    "training stopped: the loss became " +
-                        std::string(std::isnan(l.loss) ? "NaN" : "infinite") + " at epoch " +
-                        std::to_string(epoch) + " step " + std::to_string(s + 1) +
-                        " (try a lower --lr); last good checkpoint kept: " +
-                        (fs::exists(checkpoint) ? checkpoint.string() + " (epoch " +
-                                                      std::to_string(last_checkpoint) + ")"
-                                                : std::string("none yet")));
-            }
-            sum.loss += l.loss;
-            sum.reconstruction += l.reconstruction;
-            sum.kl += l.kl;
-            sum.temporal += l.temporal;
-            if (bar) {
-                const double elapsed =
-                    std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start)
-                        .count();
-                const double done = double(epoch - 1 - start_epoch) + double(s + 1) / steps;
-                const double eta = elapsed / done * (double(options.epochs - start_epoch) - done);
-                const int width = 30, filled = int(width * (s + 1) / steps);
-                std::fprintf(stderr, "\repoch %d/%d [%s%s] loss %.2f  ETA %s   ", epoch,
-                             options.epochs, std::string(std::size_t(filled), '#').c_str(),
-                             std::string(std::size_t(width - filled), '.').c_str(),
-                             sum.loss / (begin + n), clock_text(eta).c_str());
-                std::fflush(stderr);
-            }
+    BatchLoss sum;
+    const int steps = (count + options.batch - 1) / options.batch;
+    for (int s = 0; s < steps; ++s) {
+        const int begin = s * options.batch, n = std::min(options.batch, count - begin);
+        for (int i = 0; i < n; ++i) {
+            const float* row = data.frames.row(order[std::size_t(begin + i)]).data();
+            std::copy(row, row + d, batch.data() + std::size_t(i) * d);
         }
+        const TemporalBatch temporal{&options.temporal, order.data() + begin};
+        const BatchLoss l = train_step(vae, optimizer, batch.data(), n, rng, temporal);
+        if (!std::isfinite(l.loss))
+            throw_input_error(
+                run.string(),
+                "training stopped: the loss became " +
+                    std::string(std::isnan(l.loss) ? "NaN" : "infinite") + " at epoch " +
+                    std::to_string(epoch) + " step " + std::to_string(s + 1) +
+                    " (try a lower --lr); last good checkpoint kept: " + checkpoint_text());
+        sum.loss += l.loss;
+        sum.reconstruction += l.reconstruction;
+        sum.kl += l.kl;
+        sum.temporal += l.temporal;
+        on_step(s + 1, steps, sum.loss / (begin + n));
+    }
+    return sum;
+}
+
+void check_frame_size(const Dataset& data, const VaeConfig& model) {
+    if (data.width != model.width || data.height != model.height || data.channels != model.channels)
+        throw_input_error(data.folder.string(),
+                          "frames are " + std::to_string(data.width) + "x" +
+                              std::to_string(data.height) + " but the model expects " +
+                              std::to_string(model.width) + "x" + std::to_string(model.height));
+}
+
+// Feeds options.progress (when set): every step, with the run's time left at its pace so far,
+// and once more when the run ends, however it ends.
+class ProgressReporter {
+  public:
+    ProgressReporter(const TrainOptions& options, int first_epoch)
+        : options_(options), first_epoch_(first_epoch), start_(std::chrono::steady_clock::now()) {
+        last_.epoch = first_epoch;
+        last_.epochs = options.epochs;
+    }
+    void step(int epoch, int step, int steps, double mean_loss) {
+        if (!options_.progress) return;
+        const double elapsed =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+        const double done = double(epoch - 1 - first_epoch_) + double(step) / steps;
+        const double left = elapsed / done * (double(options_.epochs - first_epoch_) - done);
+        last_ = {epoch, options_.epochs, step, steps, mean_loss, left};
+        options_.progress(last_);
+    }
+    void finish() {
+        if (!options_.progress) return;
+        last_.finished = true;
+        options_.progress(last_);
+    }
+
+  private:
+    const TrainOptions& options_;
+    int first_epoch_;
+    std::chrono::steady_clock::time_point start_;
+    TrainProgress last_;
+};
+
+}  // namespace
+
+TrainResult train_run(const Dataset& data, const fs::path& run, const TrainOptions& requested,
+                      std::ostream& log) {
+    validate(requested);
+    TrainOptions options = requested;
+    const fs::path checkpoint = run / "model.lmv";
+    if (!options.resume) check_frame_size(data, options.model);
+    nn::set_threads(options.threads);
+    nn::Rng rng(options.seed ^ 0x7472616e);
+    TrainResult result;
+    RunStart start = options.resume ? resume_run(data, run, requested, options, rng, result)
+                                    : fresh_run(options);
+    if (options.resume) log << "resuming " << run.string() << " from epoch " << start.epoch << "\n";
+    Vae& vae = *start.vae;
+    nn::Optimizer& optimizer = *start.optimizer;
+    write_run_config(run / "config.json", options, data);
+    if (options.temporal.enabled() && data.count() < 2)
+        throw_input_error("--temporal", "needs at least two frames, the data set has " +
+                                            std::to_string(data.count()));
+    auto save = [&](int epoch) {
+        save_checkpoint(checkpoint, vae, &optimizer,
+                        training_state(epoch, options, rng, result.history, data));
+    };
+    int last_checkpoint = start.epoch;
+    auto checkpoint_text = [&] {
+        return fs::exists(checkpoint)
+                   ? checkpoint.string() + " (epoch " + std::to_string(last_checkpoint) + ")"
+                   : std::string("none yet");
+    };
+    ProgressReporter progress(options, start.epoch);
+    auto finish = [&] { progress.finish(); };
+    for (int epoch = start.epoch + 1; epoch <= options.epochs; ++epoch) {
+        const auto t0 = std::chrono::steady_clock::now();
+        auto on_step = [&](int step, int steps, double mean_loss) {
+            progress.step(epoch, step, steps, mean_loss);
+        };
+        BatchLoss sum;
+        try {
+            sum = train_epoch(vae, optimizer, data, options,
+                              epoch_order(data.count(), options.temporal, rng), rng, on_step,
+                              checkpoint_text, epoch, run);
+        } catch (const InputError&) {
+            finish();
+            throw;
+        }
+        const int count = data.count();
         const double seconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         result.history.push_back({epoch, sum.loss / count, sum.reconstruction / count,
@@ -425,36 +496,27 @@ TrainResult train_run(const Dataset& data, const fs::path& run, const TrainOptio
         write_history(run / "history.csv", result.history, options.temporal.enabled());
         const bool stop_now = g_stop_requested != 0;
         if (stop_now || epoch % options.checkpoint_every == 0 || epoch == options.epochs) {
-            save_checkpoint(checkpoint, *vae, optimizer.get(), training_state(epoch));
+            save(epoch);
             last_checkpoint = epoch;
         }
-        if (!bar) {
-            char line[200];
-            const EpochRecord& r = result.history.back();
-            char temporal_part[48] = "";
-            if (options.temporal.enabled())
-                std::snprintf(temporal_part, sizeof(temporal_part), ", temporal %.3f", r.temporal);
-            std::snprintf(line, sizeof(line),
-                          "epoch %d/%d loss %.3f (reconstruction %.3f, kl %.3f%s) %.2f s", epoch,
-                          options.epochs, r.loss, r.reconstruction, r.kl, temporal_part, seconds);
-            log << line << std::endl;
-        }
+        if (!options.progress)
+            log << epoch_line(result.history.back(), options.epochs, options.temporal.enabled())
+                << std::endl;
         if (stop_now) {
-            if (bar) std::fprintf(stderr, "\n");
+            finish();
             log << "interrupted: checkpoint of epoch " << epoch << " written to "
                 << checkpoint.string() << "; continue with --resume" << std::endl;
             result.interrupted = true;
             return result;
         }
         if (options.stop_after && epoch == options.stop_after) {
-            if (bar) std::fprintf(stderr, "\n");
+            finish();
             return result;
         }
     }
-    if (bar) std::fprintf(stderr, "\n");
-    if (start_epoch >= options.epochs && !fs::exists(checkpoint))
-        save_checkpoint(checkpoint, *vae, optimizer.get(), training_state(start_epoch));
-    write_latent_csv(run / "latent.csv", *vae, data.frames);
+    finish();
+    if (start.epoch >= options.epochs && !fs::exists(checkpoint)) save(start.epoch);
+    write_latent_csv(run / "latent.csv", vae, data.frames);
     result.completed = true;
     return result;
 }

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <iosfwd>
 #include <string>
 #include <vector>
@@ -48,6 +49,16 @@ BatchLoss train_step(Vae& vae, nn::Optimizer& optimizer, const float* x, int n, 
 // (temporal_epoch_order). requires: count >= 1 (>= 2 with the term on).
 std::vector<int> epoch_order(int count, const TemporalOptions& temporal, nn::Rng& rng);
 
+// Where a run is, after each training step: for a progress display, which is the caller's
+// (core draws nothing).
+struct TrainProgress {
+    int epoch = 0, epochs = 0;
+    int step = 0, steps = 0;  // within the epoch
+    double mean_loss = 0;     // over the epoch's images so far
+    double eta_seconds = 0;   // left for the run, at its pace so far
+    bool finished = false;    // the last call: the run ended, stopped or failed
+};
+
 struct TrainOptions {
     VaeConfig model;
     int epochs = 100;
@@ -63,8 +74,10 @@ struct TrainOptions {
     // Options the user gave explicitly ("--latent", "--lr", ...). On resume, each of these that
     // the run fixes (model, optimiser, batch, seed, temporal term) must equal the run's value.
     std::vector<std::string> given;
-    int stop_after = 0;    // for tests: return after this epoch as if killed (0 = never)
-    bool progress = true;  // progress bar when stderr is a terminal
+    int stop_after = 0;  // for tests: return after this epoch as if killed (0 = never)
+    // Called after every step and once with `finished`; when set, the per-epoch lines are not
+    // written to the log (the display shows the run instead). Empty: a line per epoch.
+    std::function<void(const TrainProgress&)> progress;
 };
 // requires sane values; throws InputError naming the option otherwise.
 void validate(const TrainOptions& options);

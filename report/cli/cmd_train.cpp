@@ -9,6 +9,7 @@
 #include "core/data/dataset.h"
 #include "core/model/trainer.h"
 #include "report/cli/commands.h"
+#include "report/cli/progress_line.h"
 
 namespace lm::cli {
 
@@ -91,6 +92,16 @@ void add_train_command(CLI::App& app) {
             request_training_stop();
             std::signal(SIGINT, SIG_DFL);
         });
+        // On a terminal, a bar rewritten in place instead of a line per epoch.
+        if (::isatty(2))
+            options.progress = [](const TrainProgress& p) {
+                if (p.step > 0)
+                    std::fprintf(stderr, "\repoch %d/%d %s loss %.2f  ETA %s   ", p.epoch, p.epochs,
+                                 bar_text(p.step, p.steps).c_str(), p.mean_loss,
+                                 clock_text(p.eta_seconds).c_str());
+                if (p.finished && p.step > 0) std::fprintf(stderr, "\n");
+                std::fflush(stderr);
+            };
         const TrainResult result = train_run(data, flags->out, options, std::cout);
         std::signal(SIGINT, SIG_DFL);
         if (result.interrupted) throw ExitCode{130};

@@ -4,10 +4,28 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <string>
 
 namespace lm::cli {
+
+// "[#########.....]": `done` of `total` as a bar `width` characters wide.
+inline std::string bar_text(int done, int total, int width = 30) {
+    const int filled = total > 0 ? width * done / total : 0;
+    return "[" + std::string(filled, '#') + std::string(width - filled, '.') + "]";
+}
+
+// "m:ss", or "h:mm:ss" from an hour on.
+inline std::string clock_text(double seconds) {
+    const long s = long(std::lround(seconds > 0 ? seconds : 0.0));
+    char text[32];
+    if (s >= 3600)
+        std::snprintf(text, sizeof(text), "%ld:%02ld:%02ld", s / 3600, (s / 60) % 60, s % 60);
+    else
+        std::snprintf(text, sizeof(text), "%ld:%02ld", s / 60, s % 60);
+    return text;
+}
 
 class ProgressLine {
   public:
@@ -16,9 +34,7 @@ class ProgressLine {
     void step(int done) {
         if (total_ <= 0) return;
         if (tty_) {
-            const int width = 30, filled = width * done / total_;
-            std::fprintf(stderr, "\r%s [%s%s] %d/%d", what_.c_str(),
-                         std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(),
+            std::fprintf(stderr, "\r%s %s %d/%d", what_.c_str(), bar_text(done, total_).c_str(),
                          done, total_);
             if (done == total_) std::fprintf(stderr, "\n");
         } else if (done == total_ || (done * 10 / total_) != ((done - 1) * 10 / total_)) {
