@@ -408,8 +408,15 @@ TEST_CASE("feature similarity matches in the features' space", "[nav]") {
     CHECK(matcher.nearest_euclidean(query) == std::vector<int>{0});
     CHECK_THROWS_WITH(matcher.nearest_feature(query), Catch::Contains("--similarity"));
     const FirstPixels features;
-    matcher.use_features(&features, features.features(frames));
+    int asked = 0;
+    matcher.use_features(&features, [&](const MatrixRf& f) {
+        ++asked;
+        return features.features(f);
+    });
+    CHECK(asked == 0);  // nothing computed until a match needs it
     CHECK(matcher.nearest_feature(query) == std::vector<int>{1});
+    CHECK(matcher.nearest_feature(query) == std::vector<int>{1});
+    CHECK(asked == 1);  // once
     CHECK(parse_similarity("feature") == Similarity::feature);
     CHECK(similarity_name(Similarity::feature) == "feature");
 }

@@ -473,7 +473,6 @@ TrainResult train_run(const Dataset& data, const fs::path& run, const TrainOptio
                    : std::string("none yet");
     };
     ProgressReporter progress(options, start.epoch);
-    auto finish = [&] { progress.finish(); };
     for (int epoch = start.epoch + 1; epoch <= options.epochs; ++epoch) {
         const auto t0 = std::chrono::steady_clock::now();
         auto on_step = [&](int step, int steps, double mean_loss) {
@@ -485,7 +484,7 @@ TrainResult train_run(const Dataset& data, const fs::path& run, const TrainOptio
                               epoch_order(data.count(), options.temporal, rng), rng, on_step,
                               checkpoint_text, epoch, run);
         } catch (const InputError&) {
-            finish();
+            progress.finish();
             throw;
         }
         const int count = data.count();
@@ -503,18 +502,18 @@ TrainResult train_run(const Dataset& data, const fs::path& run, const TrainOptio
             log << epoch_line(result.history.back(), options.epochs, options.temporal.enabled())
                 << std::endl;
         if (stop_now) {
-            finish();
+            progress.finish();
             log << "interrupted: checkpoint of epoch " << epoch << " written to "
                 << checkpoint.string() << "; continue with --resume" << std::endl;
             result.interrupted = true;
             return result;
         }
         if (options.stop_after && epoch == options.stop_after) {
-            finish();
+            progress.finish();
             return result;
         }
     }
-    finish();
+    progress.finish();
     if (start.epoch >= options.epochs && !fs::exists(checkpoint)) save(start.epoch);
     write_latent_csv(run / "latent.csv", vae, data.frames);
     result.completed = true;

@@ -93,6 +93,13 @@ struct FrameMatcher::SsimCache {
     std::vector<Stats> frames;
 };
 
+struct FrameMatcher::FeatureCache {
+    std::once_flag once;
+    FrameFeatures load;
+    MatrixRf frames;
+    Eigen::VectorXf norms;
+};
+
 FrameMatcher::FrameMatcher(MatrixRf frames, int width, int height, int channels, MatrixRf latents)
     : frames_(std::move(frames)),
       latents_(std::move(latents)),
@@ -123,21 +130,27 @@ std::vector<int> FrameMatcher::nearest_latent(const MatrixRf& z) const {
     return nearest_rows(z, latents_, latent_norms_);
 }
 
-void FrameMatcher::use_features(const ImageFeatures* features, MatrixRf frame_features) {
-    LM_CHECK(features && frame_features.rows() == frames_.rows(),
-             "use_features: one feature row per frame");
+void FrameMatcher::use_features(const ImageFeatures* features, FrameFeatures frame_features) {
+    LM_CHECK(features && frame_features, "use_features: no feature space");
     features_ = features;
-    frame_features_ = std::move(frame_features);
-    feature_norms_ = frame_features_.rowwise().squaredNorm();
+    feature_cache_ = std::make_unique<FeatureCache>();
+    feature_cache_->load = std::move(frame_features);
 }
 
 std::vector<int> FrameMatcher::nearest_feature(const MatrixRf& images) const {
     if (!features_)
         throw_input_error("--similarity", "feature similarity needs a model with image features");
     LM_CHECK(images.cols() == frames_.cols(), "nearest_feature: image size");
+    FeatureCache& cache = *feature_cache_;
+    std::call_once(cache.once, [&] {
+        cache.frames = cache.load(frames_);
+        LM_CHECK(cache.frames.rows() == frames_.rows(),
+                 "nearest_feature: one feature row per frame");
+        cache.norms = cache.frames.rowwise().squaredNorm();
+    });
     const MatrixRf f = features_->features(images);
-    LM_CHECK(f.cols() == frame_features_.cols(), "nearest_feature: feature size");
-    return nearest_rows(f, frame_features_, feature_norms_);
+    LM_CHECK(f.cols() == cache.frames.cols(), "nearest_feature: feature size");
+    return nearest_rows(f, cache.frames, cache.norms);
 }
 
 double FrameMatcher::ssim(const float* a, const float* b) const {

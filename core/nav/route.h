@@ -6,6 +6,7 @@
 // Ties go to the lowest frame row. Rows returned are 0-based training-frame rows.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -36,9 +37,11 @@ class FrameMatcher {
     // Nearest in the feature space set by use_features. requires: use_features was called.
     std::vector<int> nearest_feature(const MatrixRf& images) const;
 
-    // Feature similarity: `features` (must outlive the matcher) and the frames' features in it
-    // (one row per frame, e.g. loaded from the run's cache).
-    void use_features(const ImageFeatures* features, MatrixRf frame_features);
+    // Feature similarity: `features` (must outlive the matcher), and what gives the frames'
+    // features in it (one row per frame, e.g. the run's cache): asked on the first
+    // nearest_feature call only, so matchers that never use features pay nothing.
+    using FrameFeatures = std::function<MatrixRf(const MatrixRf& frames)>;
+    void use_features(const ImageFeatures* features, FrameFeatures frame_features);
     bool has_features() const { return features_ != nullptr; }
 
     // Decodes the path when the similarity needs images, then matches.
@@ -54,8 +57,8 @@ class FrameMatcher {
     MatrixRf latents_;
     Eigen::VectorXf latent_norms_;
     const ImageFeatures* features_ = nullptr;
-    MatrixRf frame_features_;
-    Eigen::VectorXf feature_norms_;
+    struct FeatureCache;
+    std::unique_ptr<FeatureCache> feature_cache_;  // the frames' features, on first use
     int width_, height_, channels_;
     struct SsimCache;
     mutable std::unique_ptr<SsimCache>

@@ -36,9 +36,10 @@ struct NavData {
     std::string key;                     // identifies model + data for the graph cache
     std::filesystem::path cache_folder;  // empty: graphs are not cached on disk
     double temporal_margin = 0;  // the model's --temporal-margin; 0: trained without the term
-    const ImageFeatures* features =
-        nullptr;              // for --similarity feature (must outlive the session), or null
-    MatrixRf frame_features;  // the frames in that space, one row per frame
+    // For --similarity feature, or null: the space (must outlive the session) and what gives
+    // the frames' features in it, asked on first use (FrameMatcher::use_features).
+    const ImageFeatures* features = nullptr;
+    FrameMatcher::FrameFeatures frame_features;
 };
 
 struct PlanSettings {

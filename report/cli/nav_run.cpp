@@ -79,16 +79,17 @@ std::shared_ptr<NavRun> load_nav_run(const std::filesystem::path& run) {
         vae.encode(dataset.frames, data.latents, logvar);  // encode batches internally
         save_latents(latents_file, data.latents, data.key);
     }
-    // The frames' learned features (--similarity feature), cached beside the latents.
-    const auto features_file = run / "features.bin";
-    if (auto cached = load_latents(features_file, data.key + "|features");
-        cached && cached->rows() == dataset.frames.rows()) {
-        data.frame_features = std::move(*cached);
-    } else {
-        data.frame_features = vae.features(dataset.frames);
-        save_latents(features_file, data.frame_features, data.key + "|features");
-    }
-    data.features = &loaded->vae;
+    // The frames' learned features (--similarity feature), cached beside the latents when a
+    // plan first asks for them.
+    data.features = &vae;
+    data.frame_features = [&vae, file = run / "features.bin",
+                           key = data.key + "|features"](const MatrixRf& frames) {
+        if (auto cached = load_latents(file, key); cached && cached->rows() == frames.rows())
+            return std::move(*cached);
+        MatrixRf features = vae.features(frames);
+        save_latents(file, features, key);
+        return features;
+    };
     data.poses = dataset.poses;
     data.cache_folder = run;
     // A model trained with the time-contrastive term: its margin says what the latent calls near.
