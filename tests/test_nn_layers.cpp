@@ -446,6 +446,37 @@ TEST_CASE("ReLU, Sigmoid, Dropout and Reshape: reference values and finite diffe
     CHECK(flatten.describe() == "Flatten");
 }
 
+TEST_CASE("LeakyReLU: reference values, finite differences, tangent, channel blocks", "[nn]") {
+    Rng rng(21);
+    Tensor x(2, Shape{16, 3, 3});
+    fill_normal(x, rng);
+    LeakyReLU leaky(x.shape, 0.2f);
+    CHECK(leaky.describe() == "LeakyReLU 0.2");
+    Tensor y;
+    leaky.forward(x, y, Pass{});
+    for (std::size_t i = 0; i < x.size(); ++i) {
+        const float v = x.data[i];
+        CHECK(y.data[i] == (v > 0 ? v : 0.2f * v));
+    }
+    // Finite differences of the input gradient (no parameters); h small against the inputs'
+    // distance from the kink at 0.
+    check_gradients(leaky, 2, 22, false, 1e-3);
+    // The tangent is the same linear map as the backward pass (the Jacobian is diagonal).
+    Tensor v(2, x.shape), jv, jtv;
+    fill_normal(v, rng);
+    leaky.tangent(x, y, v, jv);
+    leaky.backward(x, y, v, &jtv, false);
+    CHECK(as_vector(jv) == as_vector(jtv));
+    // Element-wise: a convolution followed by it keeps its output blocked for the next one.
+    std::vector<std::unique_ptr<Layer>> layers;
+    layers.push_back(std::make_unique<Conv2D>(Shape{3, 8, 8}, 16, 3, 1, Padding::same));
+    layers.push_back(std::make_unique<LeakyReLU>(Shape{16, 8, 8}, 0.2f));
+    layers.push_back(std::make_unique<Conv2D>(Shape{16, 8, 8}, 16, 3, 1, Padding::same));
+    keep_channel_blocks(layers);
+    CHECK(static_cast<Conv2D&>(*layers[0]).blocked_output());
+    CHECK_FALSE(static_cast<Conv2D&>(*layers[2]).blocked_output());
+}
+
 TEST_CASE("RMSprop and Adam steps follow the Keras update rules", "[nn]") {
     Dense layer(Shape{2, 1, 1}, 1);
     auto params = layer.parameters();

@@ -9,6 +9,7 @@
 #include <array>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <functional>
 #include <map>
@@ -938,6 +939,52 @@ void ReLU::tangent(const Tensor&, const Tensor& y, const Tensor& dx, Tensor& dy)
     });
 }
 
+LeakyReLU::LeakyReLU(Shape input, float slope) : Layer(input), slope_(slope) {
+    LM_CHECK(slope >= 0.f && slope < 1.f, "LeakyReLU: slope must be in [0, 1)");
+    output_ = input;
+}
+
+std::string LeakyReLU::describe() const {
+    char text[48];
+    std::snprintf(text, sizeof(text), "LeakyReLU %g", double(slope_));
+    return text;
+}
+
+void LeakyReLU::forward(const Tensor& x, Tensor& y, const Pass&) {
+    y.resize(x.n, output_);
+    y.channel_blocks = x.channel_blocks;
+    const float a = slope_;
+    for_blocks(y.size(), [&](std::size_t b, std::size_t e) {
+        segment(y, b, e) = segment(x, b, e).max(a * segment(x, b, e));
+    });
+}
+
+// The slope is chosen by the sign of the output, which is the sign of the input (slope >= 0).
+void LeakyReLU::backward(const Tensor& x, const Tensor& y, const Tensor& dy, Tensor* dx, bool) {
+    if (!dx) return;
+    LM_CHECK(dy.channel_blocks == y.channel_blocks,
+             "LeakyReLU gradient layout differs from its output's");
+    dx->resize(x.n, input_);
+    dx->channel_blocks = dy.channel_blocks;
+    const float a = slope_;
+    for_blocks(dx->size(), [&](std::size_t b, std::size_t e) {
+        segment(*dx, b, e) =
+            (segment(y, b, e) > 0.f).select(segment(dy, b, e), a * segment(dy, b, e));
+    });
+}
+
+void LeakyReLU::tangent(const Tensor&, const Tensor& y, const Tensor& dx, Tensor& dy) {
+    LM_CHECK(dx.channel_blocks == y.channel_blocks,
+             "LeakyReLU tangent layout differs from its output's");
+    dy.resize(dx.n, output_);
+    dy.channel_blocks = dx.channel_blocks;
+    const float a = slope_;
+    for_blocks(dy.size(), [&](std::size_t b, std::size_t e) {
+        segment(dy, b, e) =
+            (segment(y, b, e) > 0.f).select(segment(dx, b, e), a * segment(dx, b, e));
+    });
+}
+
 void Sigmoid::forward(const Tensor& x, Tensor& y, const Pass&) {
     y.resize(x.n, output_);
     y.channel_blocks = x.channel_blocks;
@@ -1048,7 +1095,7 @@ void keep_channel_blocks(const std::vector<std::unique_ptr<Layer>>& layers) {
     };
     auto element_wise = [](Layer* layer) {
         const std::string kind = layer->kind();
-        return kind == "relu" || kind == "sigmoid";
+        return kind == "relu" || kind == "leaky_relu" || kind == "sigmoid";
     };
     for (std::size_t i = 0; i < layers.size(); ++i) {
         if (!convolution(layers[i].get())) continue;

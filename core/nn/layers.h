@@ -187,6 +187,23 @@ class ReLU : public Layer {
     void tangent(const Tensor& x, const Tensor& y, const Tensor& dx, Tensor& dy) override;
 };
 
+// max(x, slope·x): the discriminator's activation (a ReLU that passes a little of the negative
+// side, so the generator's gradient never vanishes on a whole region). requires: 0 <= slope < 1.
+class LeakyReLU : public Layer {
+  public:
+    LeakyReLU(Shape input, float slope);
+    std::string kind() const override { return "leaky_relu"; }
+    std::string describe() const override;
+    void forward(const Tensor& x, Tensor& y, const Pass& pass) override;
+    void backward(const Tensor& x, const Tensor& y, const Tensor& dy, Tensor* dx,
+                  bool param_grads) override;
+    void tangent(const Tensor& x, const Tensor& y, const Tensor& dx, Tensor& dy) override;
+    float slope() const { return slope_; }
+
+  private:
+    float slope_;
+};
+
 class Sigmoid : public Layer {
   public:
     explicit Sigmoid(Shape input) : Layer(input) { output_ = input; }
@@ -234,8 +251,8 @@ class Reshape : public Layer {
 
 // Keeps the activations between consecutive convolutions of a layer list channel-blocked:
 // sets blocked output on every Conv2D or ConvTranspose2D with a multiple of 16 filters whose
-// output reaches another of them through ReLU and sigmoid layers only. (Not through dropout:
-// its training masks follow buffer order, so a blocked layout would drop other values.)
+// output reaches another of them through ReLU, LeakyReLU and sigmoid layers only. (Not through
+// dropout: its training masks follow buffer order, so a blocked layout would drop other values.)
 // Values are unchanged, bit for bit: the same oneDNN kernels run on the same numbers, minus
 // the layout conversions around each convolution. Every other layer output, and so the list's
 // input and output, stay NCHW.
