@@ -138,7 +138,8 @@ std::unique_ptr<FiguresRun> load_figures_run(const fs::path& dir) {
     RunFigureInputs& in = out->inputs;
     in.run_name = run.name;
     for (const auto& h : run.history)
-        in.history.push_back({h.epoch, h.loss, h.reconstruction, h.kl, h.seconds, h.temporal});
+        in.history.push_back(
+            {h.epoch, h.loss, h.reconstruction, h.kl, h.seconds, h.temporal, h.discriminator});
     if (run.config.contains("seed") && run.config["seed"].is_number_unsigned())
         in.seed = run.config["seed"].get<std::uint64_t>();
 

@@ -244,18 +244,35 @@ std::string training_section(const RunFolder& run, ReportBuilder& b) {
     const auto best =
         std::min_element(run.history.begin(), run.history.end(),
                          [](const HistoryRow& a, const HistoryRow& c) { return a.loss < c.loss; });
+    const bool vaegan = field(run.config, "loss") == json("vae-gan");
+    if (vaegan)
+        out +=
+            "<p>This run was trained with <code>--loss vae-gan</code> (Larsen et al. 2016): the "
+            "reconstruction term is measured in a discriminator's intermediate features instead "
+            "of pixels, the decoder also learns to fool the discriminator, and the "
+            "discriminator's own loss is drawn as its own part of the loss figure.</p>\n";
     std::vector<std::vector<html::Cell>> rows = {
         {html::text_cell("epochs"), html::num_cell(last.epoch)},
         {html::text_cell("final loss (−ELBO, nats/image)"), html::num_cell(last.loss)},
-        {html::text_cell("final reconstruction (BCE)"), html::num_cell(last.reconstruction)},
+        {html::text_cell(vaegan ? "final reconstruction (discriminator features)"
+                                : "final reconstruction (BCE)"),
+         html::num_cell(last.reconstruction)},
         {html::text_cell("final KL"), html::num_cell(last.kl)},
         {html::text_cell("best loss (epoch " + std::to_string(best->epoch) + ")"),
          html::num_cell(best->loss)},
         {html::text_cell("training time (s)"), html::num_cell(run.training_seconds())},
     };
+    if (last.discriminator)
+        rows.push_back(
+            {html::text_cell("final discriminator loss"), html::num_cell(*last.discriminator)});
     for (const char* key : {"optimizer", "lr", "batch"}) {
         const json& v = field(run.config, key);
         if (!v.is_null()) rows.push_back({html::text_cell(key), html::json_cell(v)});
+    }
+    if (vaegan) {
+        const json& gamma = field(field(run.config, "vaegan"), "gamma");
+        if (!gamma.is_null())
+            rows.push_back({html::text_cell("γ (vae-gan)"), html::json_cell(gamma)});
     }
     out += html::table({"", "value"}, rows, "Final ELBO parts (last row of history.csv)");
     out += "<p class=\"note\">Training time is " +

@@ -54,13 +54,22 @@ double parse_double(const std::string& text, const std::string& where, const std
 
 std::vector<HistoryRow> read_history(const fs::path& file, bool& cumulative) {
     const auto lines = lines_of(read_file(file));
-    const bool temporal =
-        !lines.empty() && lines[0] == "epoch,loss,reconstruction,kl,seconds,temporal";
-    if (lines.empty() || (lines[0] != "epoch,loss,reconstruction,kl,seconds" && !temporal))
+    const std::string base = "epoch,loss,reconstruction,kl,seconds";
+    bool temporal = false, discriminator = false, known = false;
+    for (const bool t : {false, true})
+        for (const bool d : {false, true})
+            if (!lines.empty() &&
+                lines[0] == base + (t ? ",temporal" : "") + (d ? ",discriminator" : "")) {
+                temporal = t;
+                discriminator = d;
+                known = true;
+            }
+    if (!known)
         throw_input_error(file.string() + ":1",
                           "expected the header 'epoch,loss,reconstruction,kl,seconds' "
-                          "(with ',temporal' for a run trained with --temporal)");
-    const size_t columns = temporal ? 6 : 5;
+                          "(with ',temporal' for a run trained with --temporal, then "
+                          "',discriminator' for one trained with --loss vae-gan)");
+    const size_t columns = 5 + size_t(temporal) + size_t(discriminator);
     std::vector<HistoryRow> rows;
     for (size_t i = 1; i < lines.size(); ++i) {
         const std::string where = file.string() + ":" + std::to_string(i + 1);
@@ -75,6 +84,8 @@ std::vector<HistoryRow> read_history(const fs::path& file, bool& cumulative) {
         row.kl = parse_double(cells[3], where, "kl");
         row.seconds = parse_double(cells[4], where, "seconds");
         if (temporal) row.temporal = parse_double(cells[5], where, "temporal");
+        if (discriminator)
+            row.discriminator = parse_double(cells[columns - 1], where, "discriminator");
         rows.push_back(row);
     }
     // The schema does not say whether "seconds" is per epoch or a clock; a column that rises

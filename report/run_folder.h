@@ -20,6 +20,7 @@ struct HistoryRow {
     int epoch = 0;
     double loss = 0, reconstruction = 0, kl = 0, seconds = 0;
     std::optional<double> temporal;  // the time-contrastive part (runs trained with --temporal)
+    std::optional<double> discriminator;  // the discriminator's loss (runs trained with vae-gan)
 };
 
 struct PlanFile {

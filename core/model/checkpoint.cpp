@@ -1,10 +1,12 @@
 #include "core/model/checkpoint.h"
 
 #include <cstring>
+#include <functional>
 #include <map>
 
 #include "core/common/error.h"
 #include "core/common/files.h"
+#include "core/model/discriminator_impl.h"
 #include "core/model/vae_impl.h"
 
 namespace lm {
@@ -62,46 +64,75 @@ struct StoredTensor {
 
 }  // namespace
 
+namespace {
+
+nlohmann::json optimizer_json(const nn::Optimizer* optimizer) {
+    if (!optimizer) return nullptr;
+    nlohmann::json o{{"name", optimizer->name()},
+                     {"learning_rate", optimizer->learning_rate},
+                     {"decay", optimizer->decay},
+                     {"iterations", optimizer->iterations},
+                     {"slots", optimizer->slot_names}};
+    if (auto* r = dynamic_cast<const nn::RmsProp*>(optimizer)) {
+        o["rho"] = r->rho;
+        o["epsilon"] = r->epsilon;
+    } else if (auto* a = dynamic_cast<const nn::Adam*>(optimizer)) {
+        o["beta1"] = a->beta1;
+        o["beta2"] = a->beta2;
+        o["epsilon"] = a->epsilon;
+    }
+    return o;
+}
+
+using NamedParams = std::vector<std::pair<std::string, nn::Param*>>;
+
+// The parameters under `prefix`, then (when the optimiser holds a slot per parameter) its
+// slots under "<optimizer_prefix><slot>/<parameter>"; returns how many tensors it wrote.
+std::uint32_t put_network(std::string& body, const NamedParams& named, const std::string& prefix,
+                          const nn::Optimizer* optimizer, const std::string& optimizer_prefix) {
+    std::uint32_t count = 0;
+    for (auto& [name, p] : named) {
+        put_tensor(body, prefix + name, p->dims, p->value.ptr(), p->value.size());
+        ++count;
+    }
+    const bool has_slots =
+        optimizer && !optimizer->slots.empty() && optimizer->slots[0].size() == named.size();
+    if (has_slots)
+        for (std::size_t s = 0; s < optimizer->slots.size(); ++s)
+            for (std::size_t i = 0; i < named.size(); ++i) {
+                put_tensor(body, optimizer_prefix + optimizer->slot_names[s] + "/" + named[i].first,
+                           named[i].second->dims, optimizer->slots[s][i].data(),
+                           optimizer->slots[s][i].size());
+                ++count;
+            }
+    return count;
+}
+
+}  // namespace
+
 void save_checkpoint(const std::filesystem::path& file, Vae& vae, const nn::Optimizer* optimizer,
-                     const nlohmann::json& training) {
+                     const nlohmann::json& training, Discriminator* discriminator,
+                     const nn::Optimizer* discriminator_optimizer) {
     auto named = vae.impl().named_parameters();
     nlohmann::json header;
     header["architecture"] = to_json(vae.config());
     header["parameters"] = vae.parameter_count();
-    if (optimizer) {
-        nlohmann::json o{{"name", optimizer->name()},
-                         {"learning_rate", optimizer->learning_rate},
-                         {"decay", optimizer->decay},
-                         {"iterations", optimizer->iterations},
-                         {"slots", optimizer->slot_names}};
-        if (auto* r = dynamic_cast<const nn::RmsProp*>(optimizer)) {
-            o["rho"] = r->rho;
-            o["epsilon"] = r->epsilon;
-        } else if (auto* a = dynamic_cast<const nn::Adam*>(optimizer)) {
-            o["beta1"] = a->beta1;
-            o["beta2"] = a->beta2;
-            o["epsilon"] = a->epsilon;
-        }
-        header["optimizer"] = o;
-    } else {
-        header["optimizer"] = nullptr;
-    }
+    header["optimizer"] = optimizer_json(optimizer);
     header["training"] = training;
+    if (discriminator)
+        header["discriminator"] = {{"architecture", to_json(discriminator->config())},
+                                   {"parameters", discriminator->parameter_count()},
+                                   {"optimizer", optimizer_json(discriminator_optimizer)}};
     const std::string header_text = header.dump();
 
+    std::string tensors;
+    std::uint32_t count = put_network(tensors, named, "", optimizer, "optimizer/");
+    if (discriminator)
+        count += put_network(tensors, discriminator->impl().named_parameters(), "discriminator/",
+                             discriminator_optimizer, "discriminator/optimizer/");
     std::string body;
-    const bool has_slots =
-        optimizer && !optimizer->slots.empty() && optimizer->slots[0].size() == named.size();
-    std::uint32_t count = std::uint32_t(named.size());
-    if (has_slots) count += std::uint32_t(optimizer->slots.size() * named.size());
     put<std::uint32_t>(body, count);
-    for (auto& [name, p] : named) put_tensor(body, name, p->dims, p->value.ptr(), p->value.size());
-    if (has_slots)
-        for (std::size_t s = 0; s < optimizer->slots.size(); ++s)
-            for (std::size_t i = 0; i < named.size(); ++i)
-                put_tensor(body, "optimizer/" + optimizer->slot_names[s] + "/" + named[i].first,
-                           named[i].second->dims, optimizer->slots[s][i].data(),
-                           optimizer->slots[s][i].size());
+    body += tensors;
 
     std::string out(k_magic, sizeof(k_magic));
     put<std::uint32_t>(out, k_checkpoint_version);
@@ -114,6 +145,51 @@ void save_checkpoint(const std::filesystem::path& file, Vae& vae, const nn::Opti
     LM_CHECK(out.size() == total, "checkpoint length");
     write_file_atomic(file, out);
 }
+
+namespace {
+
+using Take = std::function<bool(const std::string&, const std::vector<int>&, float*, std::size_t)>;
+
+// The optimiser a header describes (null when it holds none) with its slots when `slots` and
+// the file holds them; throws InputError naming `where`.
+std::unique_ptr<nn::Optimizer> read_optimizer(const nlohmann::json& o, const std::string& where,
+                                              bool slots, const NamedParams& named,
+                                              const std::string& prefix, const Take& take) {
+    if (!o.is_object()) return nullptr;
+    std::unique_ptr<nn::Optimizer> out;
+    try {
+        out =
+            nn::make_optimizer(o.at("name").get<std::string>(), o.at("learning_rate").get<float>(),
+                               o.at("decay").get<float>(), where + ": optimizer");
+        out->iterations = o.at("iterations").get<std::int64_t>();
+        if (auto* rms = dynamic_cast<nn::RmsProp*>(out.get())) {
+            rms->rho = o.at("rho").get<float>();
+            rms->epsilon = o.at("epsilon").get<float>();
+        } else if (auto* adam = dynamic_cast<nn::Adam*>(out.get())) {
+            adam->beta1 = o.at("beta1").get<float>();
+            adam->beta2 = o.at("beta2").get<float>();
+            adam->epsilon = o.at("epsilon").get<float>();
+        }
+    } catch (const nlohmann::json::exception& e) {
+        throw_input_error(where, std::string("bad optimizer state: ") + e.what());
+    }
+    if (!slots || named.empty()) return out;
+    const std::string first_slot = prefix + out->slot_names[0] + "/" + named[0].first;
+    if (!take(first_slot, {}, nullptr, 0)) return out;
+    out->slots.assign(out->slot_names.size(), {});
+    for (std::size_t s = 0; s < out->slot_names.size(); ++s) {
+        out->slots[s].resize(named.size());
+        for (std::size_t i = 0; i < named.size(); ++i) {
+            auto& dest = out->slots[s][i];
+            dest.resize(named[i].second->value.size());
+            take(prefix + out->slot_names[s] + "/" + named[i].first, named[i].second->dims,
+                 dest.data(), dest.size());
+        }
+    }
+    return out;
+}
+
+}  // namespace
 
 Checkpoint read_checkpoint(const std::filesystem::path& file, bool optimizer_slots) {
     const std::string where = file.string();
@@ -180,10 +256,12 @@ Checkpoint read_checkpoint(const std::filesystem::path& file, bool optimizer_slo
     }
 
     Checkpoint out{Vae::with_zero_weights(config), nullptr,
-                   header.value("training", nlohmann::json())};
+                   header.value("training", nlohmann::json()), std::nullopt, nullptr};
     auto named = out.vae.impl().named_parameters();
-    auto take = [&](const std::string& name, const std::vector<int>& dims, float* dest,
-                    std::size_t size) {
+    // dest null: only whether the file holds `name`.
+    const Take take = [&](const std::string& name, const std::vector<int>& dims, float* dest,
+                          std::size_t size) {
+        if (!dest) return tensors.count(name) > 0;
         auto it = tensors.find(name);
         if (it == tensors.end())
             throw_input_error(where, "checkpoint has no tensor \"" + name + "\"");
@@ -192,42 +270,26 @@ Checkpoint read_checkpoint(const std::filesystem::path& file, bool optimizer_slo
             throw_input_error(where,
                               "tensor \"" + name + "\" has the wrong shape for this architecture");
         std::memcpy(dest, bytes.data() + it->second.offset, size * sizeof(float));
+        return true;
     };
     for (auto& [name, p] : named) take(name, p->dims, p->value.ptr(), p->value.size());
 
-    const auto& o = header.value("optimizer", nlohmann::json());
-    if (o.is_object()) {
-        try {
-            out.optimizer = nn::make_optimizer(o.at("name").get<std::string>(),
-                                               o.at("learning_rate").get<float>(),
-                                               o.at("decay").get<float>(), where + ": optimizer");
-            out.optimizer->iterations = o.at("iterations").get<std::int64_t>();
-            if (auto* rms = dynamic_cast<nn::RmsProp*>(out.optimizer.get())) {
-                rms->rho = o.at("rho").get<float>();
-                rms->epsilon = o.at("epsilon").get<float>();
-            } else if (auto* adam = dynamic_cast<nn::Adam*>(out.optimizer.get())) {
-                adam->beta1 = o.at("beta1").get<float>();
-                adam->beta2 = o.at("beta2").get<float>();
-                adam->epsilon = o.at("epsilon").get<float>();
-            }
-        } catch (const nlohmann::json::exception& e) {
-            throw_input_error(where, std::string("bad optimizer state: ") + e.what());
-        }
-        const std::string first_slot =
-            "optimizer/" + out.optimizer->slot_names[0] + "/" + named[0].first;
-        const bool has_slots = optimizer_slots && tensors.count(first_slot) > 0;
-        if (has_slots) {
-            out.optimizer->slots.assign(out.optimizer->slot_names.size(), {});
-            for (std::size_t s = 0; s < out.optimizer->slot_names.size(); ++s) {
-                out.optimizer->slots[s].resize(named.size());
-                for (std::size_t i = 0; i < named.size(); ++i) {
-                    auto& dest = out.optimizer->slots[s][i];
-                    dest.resize(named[i].second->value.size());
-                    take("optimizer/" + out.optimizer->slot_names[s] + "/" + named[i].first,
-                         named[i].second->dims, dest.data(), dest.size());
-                }
-            }
-        }
+    out.optimizer = read_optimizer(header.value("optimizer", nlohmann::json()), where,
+                                   optimizer_slots, named, "optimizer/", take);
+
+    if (header.contains("discriminator") && !header["discriminator"].is_null()) {
+        const auto& dj = header["discriminator"];
+        if (version < 2 || !dj.is_object())
+            throw_input_error(where, "bad \"discriminator\" in the checkpoint header");
+        const DiscriminatorConfig dc = discriminator_config_from_json(
+            dj.value("architecture", nlohmann::json()), where + ": discriminator architecture");
+        out.discriminator.emplace(Discriminator::with_zero_weights(dc));
+        auto dnamed = out.discriminator->impl().named_parameters();
+        for (auto& [name, p] : dnamed)
+            take("discriminator/" + name, p->dims, p->value.ptr(), p->value.size());
+        out.discriminator_optimizer =
+            read_optimizer(dj.value("optimizer", nlohmann::json()), where + ": discriminator",
+                           optimizer_slots, dnamed, "discriminator/optimizer/", take);
     }
     return out;
 }

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <iomanip>
 #include <numeric>
 #include <optional>
@@ -156,6 +157,8 @@ void validate(const TrainOptions& o) {
         throw_input_error("--threads", "expected an integer in 1..256");
     if (o.checkpoint_every < 1) throw_input_error("--checkpoint-every", "expected an integer >= 1");
     validate(o.temporal);
+    validate_loss_name(o.loss);
+    if (o.loss == "vae-gan") validate(o.vaegan);
 }
 
 nlohmann::json to_json(const TrainOptions& o) {
@@ -169,6 +172,10 @@ nlohmann::json to_json(const TrainOptions& o) {
                         {"threads", o.threads},
                         {"checkpoint_every", o.checkpoint_every}};
     if (o.temporal.enabled()) j["temporal"] = to_json(o.temporal);  // absent: the thesis's loss
+    if (o.loss != "bce") {  // absent: the thesis's binary cross-entropy
+        j["loss"] = o.loss;
+        j["vaegan"] = to_json(o.vaegan);
+    }
     return j;
 }
 
@@ -191,11 +198,13 @@ void write_latent_csv(const fs::path& file, const Vae& vae, const MatrixRf& fram
 
 namespace {
 
-nlohmann::json history_json(const std::vector<EpochRecord>& h, bool temporal) {
+// Positional rows: epoch, loss, reconstruction, kl, seconds[, temporal[, discriminator]].
+nlohmann::json history_json(const std::vector<EpochRecord>& h, bool temporal, bool vaegan) {
     nlohmann::json out = nlohmann::json::array();
     for (const auto& r : h) {
         out.push_back({r.epoch, r.loss, r.reconstruction, r.kl, r.seconds});
-        if (temporal) out.back().push_back(r.temporal);
+        if (temporal || vaegan) out.back().push_back(r.temporal);
+        if (vaegan) out.back().push_back(r.discriminator);
     }
     return out;
 }
@@ -205,7 +214,8 @@ std::vector<EpochRecord> history_from_json(const nlohmann::json& j) {
     for (const auto& r : j)
         out.push_back({r.at(0).get<int>(), r.at(1).get<double>(), r.at(2).get<double>(),
                        r.at(3).get<double>(), r.at(4).get<double>(),
-                       r.size() > 5 ? r.at(5).get<double>() : 0.0});
+                       r.size() > 5 ? r.at(5).get<double>() : 0.0,
+                       r.size() > 6 ? r.at(6).get<double>() : 0.0});
     return out;
 }
 
@@ -214,15 +224,19 @@ nlohmann::json rng_json(const nn::Rng& rng) {
     return {{"words", s.words}, {"has_spare", s.has_spare}, {"spare", s.spare}};
 }
 
-// The thesis's columns; a run with the time-contrastive term appends its part as "temporal".
-void write_history(const fs::path& file, const std::vector<EpochRecord>& h, bool temporal) {
+// The thesis's columns; a run with the time-contrastive term appends its part as "temporal", a
+// vae-gan run the discriminator's loss as "discriminator".
+void write_history(const fs::path& file, const std::vector<EpochRecord>& h, bool temporal,
+                   bool vaegan) {
     std::ostringstream out;
-    out << "epoch,loss,reconstruction,kl,seconds" << (temporal ? ",temporal" : "") << "\n"
+    out << "epoch,loss,reconstruction,kl,seconds" << (temporal ? ",temporal" : "")
+        << (vaegan ? ",discriminator" : "") << "\n"
         << std::setprecision(10);
     for (const auto& r : h) {
         out << r.epoch << "," << r.loss << "," << r.reconstruction << "," << r.kl << ","
             << r.seconds;
         if (temporal) out << "," << r.temporal;
+        if (vaegan) out << "," << r.discriminator;
         out << "\n";
     }
     write_file_atomic(file, out.str());
@@ -250,7 +264,10 @@ void check_resume_conflicts(const TrainOptions& requested, const TrainOptions& r
         {"--temporal", text(requested.temporal.weight), text(run.temporal.weight)},
         {"--temporal-window", text(requested.temporal.window), text(run.temporal.window)},
         {"--temporal-far", text(requested.temporal.far), text(run.temporal.far)},
-        {"--temporal-margin", text(requested.temporal.margin), text(run.temporal.margin)}};
+        {"--temporal-margin", text(requested.temporal.margin), text(run.temporal.margin)},
+        {"--loss", requested.loss, run.loss},
+        {"--gamma", text(requested.vaegan.gamma), text(run.vaegan.gamma)},
+        {"--dis-filters", text(requested.vaegan.filters), text(run.vaegan.filters)}};
     for (const auto& [name, wanted, saved] : fixed) {
         const bool given = std::find(requested.given.begin(), requested.given.end(), name) !=
                            requested.given.end();
@@ -270,6 +287,8 @@ namespace {
 struct RunStart {
     std::optional<Vae> vae;
     std::unique_ptr<nn::Optimizer> optimizer;
+    std::optional<Discriminator> discriminator;  // vae-gan only
+    std::unique_ptr<nn::Optimizer> discriminator_optimizer;
     int epoch = 0;  // the last finished epoch
 };
 
@@ -301,6 +320,14 @@ RunStart resume_run(const Dataset& data, const fs::path& run, const TrainOptions
             throw_input_error(checkpoint.string(),
                               std::string("bad temporal options: ") + e.what());
         }
+        options.loss = o.value("loss", std::string("bce"));
+        options.vaegan = vaegan_from_json(o.value("vaegan", nlohmann::json()));
+        try {
+            validate_loss_name(options.loss);
+            if (options.loss == "vae-gan") validate(options.vaegan);
+        } catch (const InputError& e) {
+            throw_input_error(checkpoint.string(), std::string("bad loss options: ") + e.what());
+        }
         options.seed = o.at("seed").get<std::uint64_t>();
         start.epoch = t.at("epoch").get<int>();
         nn::Rng::State s;
@@ -323,20 +350,28 @@ RunStart resume_run(const Dataset& data, const fs::path& run, const TrainOptions
                               std::to_string(options.model.height) +
                               " model (resume with its --size)");
     check_resume_conflicts(requested, options, checkpoint);
+    if (options.loss == "vae-gan" && (!saved.discriminator || !saved.discriminator_optimizer))
+        throw_input_error(checkpoint.string(),
+                          "a vae-gan run's checkpoint holds no discriminator (cannot resume)");
     start.vae.emplace(std::move(saved.vae));
     start.optimizer = std::move(saved.optimizer);
+    if (options.loss == "vae-gan") {
+        start.discriminator.emplace(std::move(*saved.discriminator));
+        start.discriminator_optimizer = std::move(saved.discriminator_optimizer);
+    }
     return start;
 }
 
 // What a checkpoint keeps beside the weights so that --resume continues exactly.
 nlohmann::json training_state(int epoch, const TrainOptions& options, const nn::Rng& rng,
                               const std::vector<EpochRecord>& history, const Dataset& data) {
-    return {{"epoch", epoch},
-            {"options", to_json(options)},
-            {"rng", rng_json(rng)},
-            {"history", history_json(history, options.temporal.enabled())},
-            {"data", data.folder.string()},
-            {"data_hash", data.hash}};
+    return {
+        {"epoch", epoch},
+        {"options", to_json(options)},
+        {"rng", rng_json(rng)},
+        {"history", history_json(history, options.temporal.enabled(), options.loss == "vae-gan")},
+        {"data", data.folder.string()},
+        {"data_hash", data.hash}};
 }
 
 RunStart fresh_run(const TrainOptions& options) {
@@ -344,6 +379,16 @@ RunStart fresh_run(const TrainOptions& options) {
     start.vae.emplace(options.model, options.seed);
     start.optimizer =
         nn::make_optimizer(options.optimizer, options.lr, options.decay, "--optimizer");
+    if (options.loss == "vae-gan") {
+        DiscriminatorConfig c;
+        c.width = options.model.width;
+        c.height = options.model.height;
+        c.channels = options.model.channels;
+        c.filters = options.vaegan.filters;
+        start.discriminator.emplace(c, options.seed);
+        start.discriminator_optimizer =
+            nn::make_optimizer(options.optimizer, options.lr, options.decay, "--optimizer");
+    }
     return start;
 }
 
@@ -357,10 +402,15 @@ void write_run_config(const fs::path& file, const TrainOptions& options, const D
 }
 
 // "epoch 3/40 loss … (reconstruction …, kl …[, temporal …]) 1.99 s"
-std::string epoch_line(const EpochRecord& r, int epochs, bool temporal) {
-    char temporal_part[48] = "";
+std::string epoch_line(const EpochRecord& r, int epochs, bool temporal, bool vaegan) {
+    char temporal_part[96] = "";
     if (temporal)
         std::snprintf(temporal_part, sizeof(temporal_part), ", temporal %.3f", r.temporal);
+    if (vaegan) {
+        const std::size_t used = std::strlen(temporal_part);
+        std::snprintf(temporal_part + used, sizeof(temporal_part) - used, ", discriminator %.3f",
+                      r.discriminator);
+    }
     char line[200];
     std::snprintf(line, sizeof(line),
                   "epoch %d/%d loss %.3f (reconstruction %.3f, kl %.3f%s) %.2f s", r.epoch, epochs,
@@ -370,7 +420,8 @@ std::string epoch_line(const EpochRecord& r, int epochs, bool temporal) {
 
 // One epoch's steps in `order`; the loss summed over its images. Reports every step to
 // options.progress; throws InputError when the loss stops being finite.
-BatchLoss train_epoch(Vae& vae, nn::Optimizer& optimizer, const Dataset& data,
+BatchLoss train_epoch(Vae& vae, nn::Optimizer& optimizer, Discriminator* discriminator,
+                      nn::Optimizer* discriminator_optimizer, const Dataset& data,
                       const TrainOptions& options, const std::vector<int>& order, nn::Rng& rng,
                       const std::function<void(int step, int steps, double mean_loss)>& on_step,
                       const std::function<std::string()>& checkpoint_text, int epoch,
@@ -386,18 +437,23 @@ BatchLoss train_epoch(Vae& vae, nn::Optimizer& optimizer, const Dataset& data,
             std::copy(row, row + d, batch.data() + std::size_t(i) * d);
         }
         const TemporalBatch temporal{&options.temporal, order.data() + begin};
-        const BatchLoss l = train_step(vae, optimizer, batch.data(), n, rng, temporal);
-        if (!std::isfinite(l.loss))
+        const BatchLoss l =
+            discriminator
+                ? vaegan_train_step(vae, *discriminator, optimizer, *discriminator_optimizer,
+                                    batch.data(), n, rng, options.vaegan, temporal)
+                : train_step(vae, optimizer, batch.data(), n, rng, temporal);
+        if (!std::isfinite(l.loss + l.discriminator))
             throw_input_error(
                 run.string(),
                 "training stopped: the loss became " +
-                    std::string(std::isnan(l.loss) ? "NaN" : "infinite") + " at epoch " +
-                    std::to_string(epoch) + " step " + std::to_string(s + 1) +
+                    std::string(std::isnan(l.loss + l.discriminator) ? "NaN" : "infinite") +
+                    " at epoch " + std::to_string(epoch) + " step " + std::to_string(s + 1) +
                     " (try a lower --lr); last good checkpoint kept: " + checkpoint_text());
         sum.loss += l.loss;
         sum.reconstruction += l.reconstruction;
         sum.kl += l.kl;
         sum.temporal += l.temporal;
+        sum.discriminator += l.discriminator;
         on_step(s + 1, steps, sum.loss / (begin + n));
     }
     return sum;
@@ -462,9 +518,13 @@ TrainResult train_run(const Dataset& data, const fs::path& run, const TrainOptio
     if (options.temporal.enabled() && data.count() < 2)
         throw_input_error("--temporal", "needs at least two frames, the data set has " +
                                             std::to_string(data.count()));
+    Discriminator* discriminator = start.discriminator ? &*start.discriminator : nullptr;
+    nn::Optimizer* discriminator_optimizer = start.discriminator_optimizer.get();
+    const bool vaegan = discriminator != nullptr;
     auto save = [&](int epoch) {
         save_checkpoint(checkpoint, vae, &optimizer,
-                        training_state(epoch, options, rng, result.history, data));
+                        training_state(epoch, options, rng, result.history, data), discriminator,
+                        discriminator_optimizer);
     };
     int last_checkpoint = start.epoch;
     auto checkpoint_text = [&] {
@@ -480,7 +540,7 @@ TrainResult train_run(const Dataset& data, const fs::path& run, const TrainOptio
         };
         BatchLoss sum;
         try {
-            sum = train_epoch(vae, optimizer, data, options,
+            sum = train_epoch(vae, optimizer, discriminator, discriminator_optimizer, data, options,
                               epoch_order(data.count(), options.temporal, rng), rng, on_step,
                               checkpoint_text, epoch, run);
         } catch (const InputError&) {
@@ -491,15 +551,17 @@ TrainResult train_run(const Dataset& data, const fs::path& run, const TrainOptio
         const double seconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         result.history.push_back({epoch, sum.loss / count, sum.reconstruction / count,
-                                  sum.kl / count, seconds, sum.temporal / count});
-        write_history(run / "history.csv", result.history, options.temporal.enabled());
+                                  sum.kl / count, seconds, sum.temporal / count,
+                                  sum.discriminator / count});
+        write_history(run / "history.csv", result.history, options.temporal.enabled(), vaegan);
         const bool stop_now = g_stop_requested != 0;
         if (stop_now || epoch % options.checkpoint_every == 0 || epoch == options.epochs) {
             save(epoch);
             last_checkpoint = epoch;
         }
         if (!options.progress)
-            log << epoch_line(result.history.back(), options.epochs, options.temporal.enabled())
+            log << epoch_line(result.history.back(), options.epochs, options.temporal.enabled(),
+                              vaegan)
                 << std::endl;
         if (stop_now) {
             progress.finish();

@@ -2,7 +2,8 @@
 // train_run: shuffled mini-batches from a seed; RUN/config.json at the start, history.csv
 // after every epoch, model.lmv every `checkpoint_every` epochs and at the end (atomic),
 // latent.csv at the end. resume continues from model.lmv (weights, optimiser state, RNG
-// state, epoch, history) and reproduces the uninterrupted run exactly (same threads).
+// state, epoch, history; for vae-gan the discriminator and its optimiser too) and reproduces
+// the uninterrupted run exactly (same threads).
 // A NaN/Inf loss stops with an InputError naming the run; the last good checkpoint stays.
 #pragma once
 
@@ -16,8 +17,10 @@
 #include <nlohmann/json.hpp>
 
 #include "core/data/dataset.h"
+#include "core/model/discriminator.h"
 #include "core/model/temporal.h"
 #include "core/model/vae.h"
+#include "core/model/vaegan.h"
 #include "core/nn/optimizer.h"
 #include "core/nn/rng.h"
 
@@ -26,6 +29,7 @@ namespace lm {
 // Sums over a batch of the per-image terms (nats).
 struct BatchLoss {
     double loss = 0, reconstruction = 0, kl = 0, temporal = 0;  // loss = the sum of the parts
+    double discriminator = 0;  // vae-gan: L_GAN, the discriminator's loss (not part of loss)
 };
 
 // The tour positions of a batch's images, for the time-contrastive term (off when null).
@@ -43,6 +47,18 @@ BatchLoss elbo_gradients(Vae& vae, const float* x, int n, nn::Rng& rng,
 // elbo_gradients followed by one optimiser step.
 BatchLoss train_step(Vae& vae, nn::Optimizer& optimizer, const float* x, int n, nn::Rng& rng,
                      const TemporalBatch& temporal = {});
+
+// vae-gan (core/model/vaegan.h): loss = L_llike + KL (+ temporal), discriminator = L_GAN; the
+// gradients of the batch means of each network's objective left in its parameters' grads.
+BatchLoss vaegan_gradients(Vae& vae, Discriminator& discriminator, const float* x, int n,
+                           nn::Rng& rng, const VaeGanOptions& options,
+                           const TemporalBatch& temporal = {});
+
+// vaegan_gradients followed by one step of each optimiser.
+BatchLoss vaegan_train_step(Vae& vae, Discriminator& discriminator, nn::Optimizer& optimizer,
+                            nn::Optimizer& discriminator_optimizer, const float* x, int n,
+                            nn::Rng& rng, const VaeGanOptions& options,
+                            const TemporalBatch& temporal = {});
 
 // The data set rows of one epoch in batch order, as train_run draws them from rng: a shuffled
 // permutation, or with the time-contrastive term on, its anchors and partners
@@ -67,6 +83,8 @@ struct TrainOptions {
     float lr = 0.001f;
     float decay = 0.f;         // Keras-style learning-rate decay per step
     TemporalOptions temporal;  // train --temporal W (off: the thesis)
+    std::string loss = "bce";  // train --loss: "bce" (the thesis) or "vae-gan"
+    VaeGanOptions vaegan;      // with --loss vae-gan
     std::uint64_t seed = 1;
     int threads = 2;
     int checkpoint_every = 10;
@@ -86,7 +104,8 @@ nlohmann::json to_json(const TrainOptions& options);
 struct EpochRecord {
     int epoch = 0;
     double loss = 0, reconstruction = 0, kl = 0, seconds = 0;
-    double temporal = 0;  // the time-contrastive part of loss (0 when off)
+    double temporal = 0;       // the time-contrastive part of loss (0 when off)
+    double discriminator = 0;  // vae-gan: the discriminator's loss L_GAN (0 for bce)
 };
 
 struct TrainResult {

@@ -39,7 +39,8 @@ void save_figure_svg(const std::filesystem::path& path, const FigureSpec& spec,
 struct EpochRow {
     int epoch = 0;
     double loss = 0, reconstruction = 0, kl = 0, seconds = 0;
-    std::optional<double> temporal;  // time-contrastive part, drawn beside the KL when present
+    std::optional<double> temporal;       // time-contrastive part, drawn beside the KL when present
+    std::optional<double> discriminator;  // vae-gan: the discriminator's loss, its own panel
 };
 // A linear axis drawn over the rows from the second on when the first epoch's values lie so
 // far above them that the rest would fill less than a third of the axis (the first epoch's

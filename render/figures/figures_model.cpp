@@ -153,16 +153,17 @@ FigureSpec loss_figure(const std::vector<EpochRow>& history, bool log_y) {
     f.width = 1100;
     f.height = 440;
     f.title = "Training loss (negative ELBO per image)";
-    PanelSpec left, right;
+    PanelSpec left, right, adversarial;
     left.title = "loss and reconstruction";
     right.title = "KL divergence";
-    for (PanelSpec* p : {&left, &right}) {
+    adversarial.title = "discriminator loss";
+    for (PanelSpec* p : {&left, &right, &adversarial}) {
         p->x.label = "epoch";
         p->y.label = log_y ? "nats per image (log scale)" : "nats per image";
         p->y.scale = log_y ? AxisScale::log : AxisScale::linear;
         p->y.grid = true;
     }
-    LineSpec loss, recon, kl, temporal;
+    LineSpec loss, recon, kl, temporal, discriminator;
     loss.legend = "loss";
     loss.color = palette::k_blue;
     recon.legend = "reconstruction";
@@ -173,22 +174,30 @@ FigureSpec loss_figure(const std::vector<EpochRow>& history, bool log_y) {
     temporal.legend = "temporal term";
     temporal.color = palette::k_orange;
     temporal.dash = {3, 3};
+    discriminator.legend = "discriminator (real vs made)";
+    discriminator.color = palette::k_orange;
     for (const auto& row : history) {
         loss.points.push_back({double(row.epoch), row.loss});
         recon.points.push_back({double(row.epoch), row.reconstruction});
         kl.points.push_back({double(row.epoch), row.kl});
         if (row.temporal) temporal.points.push_back({double(row.epoch), *row.temporal});
+        if (row.discriminator)
+            discriminator.points.push_back({double(row.epoch), *row.discriminator});
     }
     if (history.size() < 30)
-        loss.marker_radius = recon.marker_radius = kl.marker_radius = temporal.marker_radius = 2.5;
+        loss.marker_radius = recon.marker_radius = kl.marker_radius = temporal.marker_radius =
+            discriminator.marker_radius = 2.5;
     left.lines = {loss, recon};
     right.lines = {kl};
     if (!temporal.points.empty()) {
         right.title = "KL divergence and temporal term";
         right.lines.push_back(temporal);
     }
+    const bool with_discriminator = !discriminator.points.empty();
+    if (with_discriminator) adversarial.lines = {discriminator};
     std::vector<std::string> left_out;
-    for (PanelSpec* p : {&left, &right}) {
+    for (PanelSpec* p : {&left, &right, &adversarial}) {
+        if (p->lines.empty()) continue;
         std::vector<std::vector<double>> values;
         for (const LineSpec& l : p->lines) {
             values.emplace_back();
@@ -206,6 +215,10 @@ FigureSpec loss_figure(const std::vector<EpochRow>& history, bool log_y) {
         f.note += " nats) so that the later epochs can be read.";
     }
     f.panels = {left, right};
+    if (with_discriminator) {
+        f.width = 1500;
+        f.panels.push_back(adversarial);
+    }
     return f;
 }
 

@@ -67,14 +67,29 @@ void add_train_command(CLI::App& app) {
                      "Far frames are pushed this far apart in latent space")
         ->capture_default_str();
     command
+        ->add_option("--loss", o.loss,
+                     "bce (the thesis: binary cross-entropy in pixels) or vae-gan (reconstruction "
+                     "in a discriminator's features, plus the adversarial term)")
+        ->capture_default_str();
+    command
+        ->add_option("--gamma", o.vaegan.gamma,
+                     "vae-gan: weight of the decoder's reconstruction against fooling the "
+                     "discriminator")
+        ->capture_default_str();
+    command
+        ->add_option("--dis-filters", o.vaegan.filters,
+                     "vae-gan: the discriminator's convolution channels")
+        ->capture_default_str();
+    command
         ->add_option("--stop-after", o.stop_after,
                      "Stop after this epoch as if interrupted (for tests)")
         ->group("");
     command->callback([flags, command] {
         auto options = flags->options;
-        for (const char* name : {"--latent", "--filters", "--hidden", "--dropout", "--batch",
-                                 "--optimizer", "--lr", "--decay", "--seed", "--temporal",
-                                 "--temporal-window", "--temporal-far", "--temporal-margin"})
+        for (const char* name :
+             {"--latent", "--filters", "--hidden", "--dropout", "--batch", "--optimizer", "--lr",
+              "--decay", "--seed", "--temporal", "--temporal-window", "--temporal-far",
+              "--temporal-margin", "--loss", "--gamma", "--dis-filters"})
             if (command->count(name) > 0) options.given.push_back(name);
         if (flags->size < 4 || flags->size > 4096 || flags->size % 2)
             throw_input_error(

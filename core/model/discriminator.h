@@ -1,0 +1,56 @@
+// The VAE-GAN's discriminator (docs/design.md "The model", `train --loss vae-gan`; Larsen et
+// al. 2016): a small convolutional network that scores an image as real (logit > 0) or made by
+// the decoder, and whose intermediate features Dis_l are the learned similarity the VAE's
+// reconstruction term is measured in. Images are rows of a MatrixRf: CHW flattened, in [0,1].
+//   Conv2D C→f/2 k4 s2 same, LeakyReLU 0.2 → Conv2D f/2→f k4 s2 same, LeakyReLU 0.2 →
+//   Conv2D f→f k3 s2 same (its output is Dis_l) → LeakyReLU 0.2 → Flatten → Dense 1 (the logit).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/model/vae.h"
+
+namespace lm {
+
+struct DiscriminatorConfig {
+    int width = 60, height = 60, channels = 3;
+    int filters = 32;    // channels of the last two convolutions (the first has half)
+    float slope = 0.2f;  // LeakyReLU slope
+};
+nlohmann::json to_json(const DiscriminatorConfig& config);
+// throws InputError naming `where` and the field.
+DiscriminatorConfig discriminator_config_from_json(const nlohmann::json& j,
+                                                   const std::string& where);
+void validate_discriminator_config(const DiscriminatorConfig& config, const std::string& where);
+
+class Discriminator {
+  public:
+    Discriminator(const DiscriminatorConfig& config, std::uint64_t seed);  // Glorot, zero biases
+    static Discriminator with_zero_weights(const DiscriminatorConfig& config);
+    ~Discriminator();
+    Discriminator(Discriminator&&) noexcept;
+    Discriminator& operator=(Discriminator&&) noexcept;
+
+    const DiscriminatorConfig& config() const;
+    int feature_dim() const;  // size of Dis_l per image
+    std::int64_t parameter_count() const;
+    std::vector<LayerSummary> describe() const;  // part "discriminator"
+
+    // Evaluation passes (no state kept): the logits (batch x 1) and Dis_l (batch x feature_dim).
+    MatrixRf logits(const MatrixRf& x);
+    MatrixRf features(const MatrixRf& x);
+
+    struct Impl;
+    Impl& impl();  // for the trainer and checkpoint code in core/model only
+
+  private:
+    explicit Discriminator(std::unique_ptr<Impl> impl);
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace lm

@@ -1,0 +1,211 @@
+// VAE-GAN training (core/model/vaegan.h): one forward pass of encoder, decoder (reconstructions
+// and prior samples in one batch) and discriminator (real, reconstructed and sampled images in
+// one batch), then each network's gradient from its own objective.
+#include "core/model/vaegan.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/common/error.h"
+#include "core/model/discriminator_impl.h"
+#include "core/model/trainer.h"
+#include "core/model/vae_impl.h"
+
+namespace lm {
+
+using nn::Pass;
+using nn::Tensor;
+
+void validate(const VaeGanOptions& o) {
+    if (!(std::isfinite(o.gamma) && o.gamma >= 0 && o.gamma <= 1e6))
+        throw_input_error("--gamma", "expected a weight in 0..1e6");
+    if (o.filters < 2 || o.filters > 1024)
+        throw_input_error("--dis-filters", "expected an integer in 2..1024");
+}
+
+nlohmann::json to_json(const VaeGanOptions& o) {
+    return {{"gamma", o.gamma}, {"filters", o.filters}};
+}
+
+VaeGanOptions vaegan_from_json(const nlohmann::json& j) {
+    VaeGanOptions o;
+    if (!j.is_object()) return o;
+    o.gamma = j.value("gamma", o.gamma);
+    o.filters = j.value("filters", o.filters);
+    return o;
+}
+
+void validate_loss_name(const std::string& loss) {
+    if (loss != "bce" && loss != "vae-gan")
+        throw_input_error("--loss", "expected bce or vae-gan, got \"" + loss + "\"");
+}
+
+namespace {
+
+// Scratch buffers reused between steps of one pair of networks (training is single-caller).
+struct GanBuffers {
+    std::vector<Tensor> enc, dec, dis, enc_grads, dec_grads, dis_grads;
+    Tensor mu, logvar, eps, dz, dmu, dlogvar, dh, dh2;
+    Tensor dlogit, dfeature, dimage_enc, dimage_gan, dy_dec;
+};
+
+GanBuffers& gan_buffers_for(const Vae& vae, const Discriminator& dis) {
+    thread_local const Vae* owner = nullptr;
+    thread_local const Discriminator* owner_dis = nullptr;
+    thread_local GanBuffers buffers;
+    if (owner != &vae || owner_dis != &dis) {
+        buffers = GanBuffers{};
+        owner = &vae;
+        owner_dis = &dis;
+    }
+    return buffers;
+}
+
+// log(1 + e^v), stable for any v.
+double softplus(double v) {
+    return std::max(v, 0.0) + std::log1p(std::exp(-std::fabs(v)));
+}
+
+double sigmoid(double v) {
+    return v >= 0 ? 1.0 / (1.0 + std::exp(-v)) : std::exp(v) / (1.0 + std::exp(v));
+}
+
+}  // namespace
+
+BatchLoss vaegan_gradients(Vae& vae, Discriminator& discriminator, const float* x, int n,
+                           nn::Rng& rng, const VaeGanOptions& options,
+                           const TemporalBatch& temporal) {
+    auto& m = vae.impl();
+    auto& dm = discriminator.impl();
+    auto& b = gan_buffers_for(vae, discriminator);
+    const int k = m.config.latent;
+    const nn::Shape image = m.input_shape();
+    const std::size_t d = std::size_t(image.size());
+    LM_CHECK(dm.input_shape() == image, "vae-gan: discriminator and VAE image sizes differ");
+    const Pass pass{true, &rng};
+
+    // Encoder, then z = μ + σ ⊙ ε for the n images and n draws z_p from the prior.
+    if (b.enc.empty()) b.enc.resize(1);
+    b.enc[0].resize(n, image);
+    std::copy(x, x + b.enc[0].size(), b.enc[0].ptr());
+    m.encode_pass(b.enc, b.mu, b.logvar, pass);
+    b.eps.resize(n, m.latent_shape());
+    for (float& e : b.eps.data) e = float(rng.normal());
+    if (b.dec.empty()) b.dec.resize(1);
+    b.dec[0].resize(2 * n, m.latent_shape());
+    const auto mu = b.mu.array(), lv = b.logvar.array();
+    const std::size_t nk = std::size_t(n) * k;
+    Eigen::Map<Eigen::ArrayXf>(b.dec[0].ptr(), Eigen::Index(nk)) =
+        mu + (0.5f * lv).exp() * b.eps.array();
+    for (std::size_t i = nk; i < 2 * nk; ++i) b.dec[0].data[i] = float(rng.normal());
+
+    // Decoder on both halves: rows [0, n) are x̃, rows [n, 2n) are x_p.
+    Vae::Impl::forward(m.decoder, m.decoder.size(), b.dec, pass);
+    const Tensor& decoded = b.dec.back();
+
+    // Discriminator on x, x̃ and x_p: rows [0, n), [n, 2n), [2n, 3n).
+    if (b.dis.empty()) b.dis.resize(1);
+    b.dis[0].resize(3 * n, image);
+    std::copy(x, x + n * d, b.dis[0].ptr());
+    std::copy(decoded.ptr(), decoded.ptr() + 2 * n * d, b.dis[0].ptr() + n * d);
+    Vae::Impl::forward(dm.layers, dm.layers.size(), b.dis, Pass{});
+    const Tensor& features = b.dis[dm.feature_end];
+    const Tensor& logits = b.dis.back();
+    LM_CHECK(!features.channel_blocks, "vae-gan: Dis_l left channel-blocked");
+    const std::size_t fd = std::size_t(features.shape.size());
+
+    BatchLoss out;
+    const double inv_n = 1.0 / n;
+    // L_GAN and its gradient in the logits: for the discriminator, and negated (generated rows
+    // only) for the decoder.
+    b.dlogit.resize(3 * n, logits.shape);
+    Tensor dlogit_dec(3 * n, logits.shape);
+    for (int i = 0; i < 3 * n; ++i) {
+        const double a = logits.data[std::size_t(i)], s = sigmoid(a);
+        const bool real = i < n;
+        out.discriminator += real ? softplus(-a) : softplus(a);  // −log D(x), −log(1 − D(·))
+        b.dlogit.data[std::size_t(i)] = float((real ? s - 1.0 : s) * inv_n);
+        dlogit_dec.data[std::size_t(i)] = real ? 0.f : float(-s * inv_n);
+    }
+    // L_llike and its gradient in Dis_l(x̃).
+    b.dfeature.resize(3 * n, features.shape);
+    b.dfeature.zero();
+    for (int i = 0; i < n; ++i) {
+        const float* real = features.ptr() + std::size_t(i) * fd;
+        const float* recon = features.ptr() + std::size_t(n + i) * fd;
+        float* g = b.dfeature.ptr() + std::size_t(n + i) * fd;
+        double sum = 0;
+        for (std::size_t j = 0; j < fd; ++j) {
+            const double diff = double(recon[j]) - double(real[j]);
+            sum += diff * diff;
+            g[j] = float(diff * inv_n);
+        }
+        out.reconstruction += 0.5 * sum;
+    }
+
+    // Discriminator: parameter gradients of L_GAN.
+    Vae::Impl::backward(dm.layers, dm.layers.size(), b.dis, b.dis_grads, b.dlogit, nullptr, true);
+    // Image gradients through the discriminator (its parameters untouched): of L_llike
+    // (dimage_enc), and of the decoder's −L_GAN (dimage_gan).
+    Vae::Impl::backward(dm.layers, 0, dm.feature_end, b.dis, b.dis_grads, b.dfeature, &b.dimage_enc,
+                        false);
+    Tensor dfeature_gan;
+    Vae::Impl::backward(dm.layers, dm.feature_end, dm.layers.size(), b.dis, b.dis_grads, dlogit_dec,
+                        &dfeature_gan, false);
+    Vae::Impl::backward(dm.layers, 0, dm.feature_end, b.dis, b.dis_grads, dfeature_gan,
+                        &b.dimage_gan, false);
+
+    // Decoder: parameter gradients of γ·L_llike − L_GAN on x̃ and x_p.
+    const float gamma = float(options.gamma);
+    b.dy_dec.resize(2 * n, image);
+    for (std::size_t i = 0; i < 2 * n * d; ++i)
+        b.dy_dec.data[i] =
+            b.dimage_gan.data[n * d + i] + (i < n * d ? gamma * b.dimage_enc.data[n * d + i] : 0.f);
+    Vae::Impl::backward(m.decoder, m.decoder.size(), b.dec, b.dec_grads, b.dy_dec, nullptr, true);
+    // The encoder's path: L_llike alone back to z (no parameter gradients).
+    std::copy(b.dimage_enc.ptr() + n * d, b.dimage_enc.ptr() + 2 * n * d, b.dy_dec.ptr());
+    std::fill(b.dy_dec.ptr() + n * d, b.dy_dec.ptr() + 2 * n * d, 0.f);
+    Vae::Impl::backward(m.decoder, m.decoder.size(), b.dec, b.dec_grads, b.dy_dec, &b.dz, false);
+
+    // Encoder: KL + L_llike (+ the temporal term), as in elbo_gradients.
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < k; ++j) {
+            const double mv = b.mu.data[std::size_t(i) * k + j],
+                         lvv = b.logvar.data[std::size_t(i) * k + j];
+            out.kl += -0.5 * (1 + lvv - mv * mv - std::exp(lvv));
+        }
+    out.loss = out.reconstruction + out.kl;
+    const float inv_nf = float(inv_n);
+    b.dmu.resize(n, m.latent_shape());
+    b.dlogvar.resize(n, m.latent_shape());
+    const auto dz = Eigen::Map<const Eigen::ArrayXf>(b.dz.ptr(), Eigen::Index(nk));
+    const auto sigma = (0.5f * lv).exp();
+    b.dmu.array() = dz + mu * inv_nf;
+    b.dlogvar.array() = dz * b.eps.array() * 0.5f * sigma + 0.5f * (lv.exp() - 1.f) * inv_nf;
+    if (temporal.options && temporal.options->enabled()) {
+        LM_CHECK(temporal.frames != nullptr,
+                 "vaegan_gradients: the temporal term needs the batch's frames");
+        out.temporal =
+            temporal_term(b.mu.ptr(), temporal.frames, n, k, *temporal.options, b.dmu.ptr());
+        out.loss += out.temporal;
+    }
+    m.mu_head->backward(b.enc.back(), b.mu, b.dmu, &b.dh, true);
+    m.logvar_head->backward(b.enc.back(), b.logvar, b.dlogvar, &b.dh2, true);
+    b.dh.array() += b.dh2.array();
+    Vae::Impl::backward(m.encoder, m.encoder.size(), b.enc, b.enc_grads, b.dh, nullptr, true);
+    return out;
+}
+
+BatchLoss vaegan_train_step(Vae& vae, Discriminator& discriminator, nn::Optimizer& optimizer,
+                            nn::Optimizer& discriminator_optimizer, const float* x, int n,
+                            nn::Rng& rng, const VaeGanOptions& options,
+                            const TemporalBatch& temporal) {
+    const BatchLoss loss = vaegan_gradients(vae, discriminator, x, n, rng, options, temporal);
+    if (std::isfinite(loss.loss) && std::isfinite(loss.discriminator)) {
+        optimizer.step(vae.impl().parameters());
+        discriminator_optimizer.step(discriminator.impl().parameters());
+    }
+    return loss;
+}
+
+}  // namespace lm

@@ -1,0 +1,281 @@
+// VAE-GAN (train --loss vae-gan): the discriminator's shapes, every network's gradient of its
+// own objective against finite differences, same seed → same numbers, interrupted + resumed ==
+// uninterrupted for both networks, its history and config, an old-format (version 1)
+// checkpoint that still loads and resumes, and the CLI's bad input for the new options.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <sstream>
+
+#include "core/common/error.h"
+#include "core/common/files.h"
+#include "core/data/synthetic.h"
+#include "core/model/checkpoint.h"
+#include "core/model/discriminator_impl.h"
+#include "core/model/trainer.h"
+#include "core/model/vae_impl.h"
+#include "render/figures/figures.h"
+#include "report/run_folder.h"
+#include "tests/parameter_gradients.h"
+#include "tests/support.h"
+
+using namespace lm;
+
+namespace {
+
+VaeConfig small_config(int size) {
+    VaeConfig c;
+    c.width = c.height = size;
+    c.filters = 4;
+    c.hidden = 24;
+    c.latent = 2;
+    c.dropout = 0.2f;
+    return c;
+}
+
+DiscriminatorConfig small_discriminator(int size) {
+    DiscriminatorConfig c;
+    c.width = c.height = size;
+    c.filters = 8;
+    return c;
+}
+
+Dataset small_dataset(int count) {
+    Dataset d;
+    d.folder = "synthetic";
+    d.width = d.height = 12;
+    d.channels = 3;
+    d.frames = synthetic_frames(count, 12, 4);
+    d.hash = "synthetic-vaegan-" + std::to_string(count);
+    return d;
+}
+
+TrainOptions gan_options(int epochs) {
+    TrainOptions o;
+    o.model = small_config(12);
+    o.epochs = epochs;
+    o.batch = 8;
+    o.optimizer = "rmsprop";
+    o.lr = 0.002f;
+    o.checkpoint_every = 2;
+    o.loss = "vae-gan";
+    o.vaegan.filters = 8;
+    return o;
+}
+
+std::string history_text(const std::vector<EpochRecord>& h) {
+    std::ostringstream out;
+    out.precision(17);
+    for (const auto& r : h)
+        out << r.loss << "," << r.reconstruction << "," << r.kl << "," << r.discriminator << ";";
+    return out.str();
+}
+
+// Small nonzero biases: zero ones put whole regions exactly on ReLU kinks (see the ELBO test).
+template <class Named>
+void jitter_biases(Named named, std::uint64_t seed) {
+    nn::Rng jitter(seed);
+    for (auto& [name, p] : named)
+        if (p->name == "bias")
+            for (float& v : p->value.data) v = float(0.1 * (jitter.uniform() - 0.5));
+}
+
+}  // namespace
+
+TEST_CASE("discriminator: 60x60 → Dis_l 32x8x8 → one logit, the same whatever the batch",
+          "[model]") {
+    Discriminator dis(DiscriminatorConfig{}, 3);
+    CHECK(dis.feature_dim() == 32 * 8 * 8);
+    const auto layers = dis.describe();
+    REQUIRE(layers.size() == 8);
+    CHECK(layers[0].output_shape == std::vector<int>{16, 30, 30});
+    CHECK(layers[2].output_shape == std::vector<int>{32, 15, 15});
+    CHECK(layers[4].output_shape == std::vector<int>{32, 8, 8});
+    CHECK(layers.back().output_shape == std::vector<int>{1});
+    CHECK(dis.parameter_count() ==
+          (16 * 3 * 16 + 16) + (32 * 16 * 16 + 32) + (32 * 32 * 9 + 32) + (2048 + 1));
+    const MatrixRf x = synthetic_frames(5, 60, 2);
+    const MatrixRf all = dis.logits(x), one = dis.logits(x.topRows(1));
+    REQUIRE(all.rows() == 5);
+    REQUIRE(all.cols() == 1);
+    CHECK(one(0, 0) == Approx(all(0, 0)).epsilon(1e-5));
+    CHECK(dis.features(x).cols() == 2048);
+}
+
+TEST_CASE(
+    "vae-gan gradients: encoder, decoder and discriminator each match finite differences "
+    "of their own objective",
+    "[model]") {
+    const int size = 12, n = 3;
+    Vae vae(small_config(size), 5);
+    Discriminator dis(small_discriminator(size), 6);
+    jitter_biases(vae.impl().named_parameters(), 11);
+    jitter_biases(dis.impl().named_parameters(), 12);
+    VaeGanOptions o;
+    o.gamma = 0.5;  // both parts of the decoder's objective matter at this γ
+    o.filters = 8;
+    const MatrixRf x = synthetic_frames(n, size, 2);
+    const nn::Rng start(17);
+    auto run = [&] {
+        nn::Rng r = start;  // the same dropout masks, ε and prior draws every time
+        return vaegan_gradients(vae, dis, x.data(), n, r, o);
+    };
+    const BatchLoss l = run();
+    CHECK(l.loss == Approx(l.reconstruction + l.kl));
+    CHECK(l.reconstruction > 0);
+    CHECK(l.discriminator > 0);
+    const auto named = vae.impl().named_parameters();
+    // The decoder's parameters follow the encoder's heads (z_mean, z_log_var).
+    std::size_t decoder_begin = 0;
+    for (std::size_t i = 0; i < named.size(); ++i)
+        if (named[i].first.rfind("z_log_var", 0) == 0) decoder_begin = i + 1;
+    REQUIRE(decoder_begin > 0);
+    REQUIRE(decoder_begin < named.size());
+
+    SECTION("encoder: KL + L_llike") {
+        const auto [checked, agreed] = test::check_parameter_gradients(
+            named, 0, decoder_begin, [&] { return (run().loss) / n; }, 2e-3f);
+        REQUIRE(checked >= 20);
+        CHECK(agreed >= checked - 2);
+    }
+    SECTION("decoder: γ · L_llike − L_GAN") {
+        const auto [checked, agreed] = test::check_parameter_gradients(
+            named, decoder_begin, named.size(),
+            [&] {
+                const BatchLoss b = run();
+                return (o.gamma * b.reconstruction - b.discriminator) / n;
+            },
+            2e-3f);
+        REQUIRE(checked >= 20);
+        CHECK(agreed >= checked - 2);
+    }
+    SECTION("discriminator: L_GAN") {
+        const auto dnamed = dis.impl().named_parameters();
+        const auto [checked, agreed] = test::check_parameter_gradients(
+            dnamed, 0, dnamed.size(), [&] { return run().discriminator / n; }, 2e-3f);
+        REQUIRE(checked >= 12);
+        CHECK(agreed >= checked - 1);
+    }
+}
+
+TEST_CASE("vae-gan training: same seed same numbers, resumed equals uninterrupted, its files",
+          "[train]") {
+    test::TempDir whole("gan-whole"), again("gan-again"), parts("gan-parts");
+    const Dataset data = small_dataset(24);
+    const TrainOptions o = gan_options(5);
+    std::ostringstream log;
+    const auto first = train_run(data, whole.path(), o, log);
+    REQUIRE(first.completed);
+    INFO(history_text(first.history));
+    for (const auto& r : first.history) CHECK(r.discriminator > 0);
+    CHECK_THAT(log.str(), Catch::Contains(", discriminator "));
+    const auto second = train_run(data, again.path(), o, log);
+    CHECK(history_text(first.history) == history_text(second.history));
+    CHECK(read_file(whole / "latent.csv") == read_file(again / "latent.csv"));
+
+    TrainOptions killed = o;
+    killed.stop_after = 3;  // checkpoint at 2; epoch 3 is lost as in a kill
+    train_run(data, parts.path(), killed, log);
+    TrainOptions resumed = o;
+    resumed.resume = true;
+    resumed.loss = "bce";  // not given: the checkpoint's loss wins
+    const auto rest = train_run(data, parts.path(), resumed, log);
+    REQUIRE(rest.completed);
+    CHECK(history_text(rest.history) == history_text(first.history));
+    CHECK(read_file(whole / "latent.csv") == read_file(parts / "latent.csv"));
+    // Both networks and both optimisers resumed: the discriminators end bit-identical.
+    Checkpoint a = read_checkpoint(whole / "model.lmv"), b = read_checkpoint(parts / "model.lmv");
+    REQUIRE(a.discriminator);
+    REQUIRE(b.discriminator);
+    REQUIRE(a.discriminator_optimizer);
+    CHECK(a.discriminator_optimizer->iterations == 5 * 3);
+    const MatrixRf x = data.frames.topRows(4);
+    const MatrixRf la = a.discriminator->logits(x), lb = b.discriminator->logits(x);
+    CHECK(std::memcmp(la.data(), lb.data(), sizeof(float) * la.size()) == 0);
+
+    const std::string history = read_file(whole / "history.csv");
+    CHECK(history.rfind("epoch,loss,reconstruction,kl,seconds,discriminator\n", 0) == 0);
+    // The report's reader and the loss figure see the discriminator's part.
+    const RunFolder folder = read_run_folder(whole.path());
+    REQUIRE(folder.history.size() == 5);
+    REQUIRE(folder.history.back().discriminator);
+    CHECK(*folder.history.back().discriminator == Approx(first.history.back().discriminator));
+    std::vector<EpochRow> rows;
+    for (const auto& h : folder.history)
+        rows.push_back(
+            {h.epoch, h.loss, h.reconstruction, h.kl, h.seconds, h.temporal, h.discriminator});
+    const FigureSpec figure = loss_figure(rows, false);
+    REQUIRE(figure.panels.size() == 3);
+    CHECK(figure.panels[2].title == "discriminator loss");
+    for (auto& r : rows) r.discriminator.reset();
+    CHECK(loss_figure(rows, false).panels.size() == 2);  // a bce run's figure is unchanged
+    const auto config = read_json(whole / "config.json");
+    CHECK(config["loss"] == "vae-gan");
+    CHECK(config["vaegan"]["gamma"].get<double>() == Approx(1e-5));
+
+    // A resume asking for another loss is refused, naming the option.
+    TrainOptions other = o;
+    other.resume = true;
+    other.epochs = 6;
+    other.loss = "bce";
+    other.given = {"--loss"};
+    CHECK_THROWS_WITH(train_run(data, parts.path(), other, log), Catch::Contains("--loss"));
+}
+
+TEST_CASE("a version-1 checkpoint (written before the discriminator) loads and resumes",
+          "[model]") {
+    const std::filesystem::path fixture =
+        std::filesystem::path(LATENTMAP_SOURCE_DIR) / "tests/fixtures/checkpoint-v1.lmv";
+    const std::string bytes = read_file(fixture);
+    std::uint32_t version = 0;
+    std::memcpy(&version, bytes.data() + 8, 4);
+    REQUIRE(version == 1);
+    Checkpoint old = read_checkpoint(fixture);
+    CHECK_FALSE(old.discriminator);
+    REQUIRE(old.optimizer);
+    CHECK(old.optimizer->iterations == 8);
+    CHECK(old.optimizer->slots.size() == 1);
+    CHECK(old.vae.config().width == 12);
+    CHECK(old.vae.config().hidden == 8);
+    const MatrixRf image = old.vae.decode(MatrixRf::Constant(1, 2, 0.5f));
+    CHECK(image.allFinite());
+    CHECK(old.training["epoch"] == 2);
+
+    // Resume it for one more epoch on frames with the run's data hash: a bce run continues.
+    test::TempDir run("v1-resume");
+    std::filesystem::copy_file(fixture, run / "model.lmv");
+    Dataset data;
+    data.folder = "synthetic";
+    data.width = data.height = 12;
+    data.channels = 3;
+    data.frames = synthetic_frames(16, 12, 1);
+    data.hash = old.training["data_hash"].get<std::string>();
+    TrainOptions o;
+    o.resume = true;
+    o.epochs = 3;
+    std::ostringstream log;
+    const auto result = train_run(data, run.path(), o, log);
+    CHECK(result.completed);
+    REQUIRE(result.history.size() == 3);
+    const std::string saved = read_file(run / "model.lmv");
+    std::memcpy(&version, saved.data() + 8, 4);
+    CHECK(version == k_checkpoint_version);
+    CHECK_FALSE(read_checkpoint(run / "model.lmv").discriminator);
+}
+
+TEST_CASE("CLI: train --loss and --gamma name what they expect", "[cli]") {
+    test::TempDir dir("gan-cli");
+    const auto bad = test::run_cli("train --data " + (dir / "none").string() + " --out " +
+                                   (dir / "run").string() + " --loss wgan");
+    INFO(bad.output);
+    CHECK(bad.exit_code == 2);
+    CHECK_THAT(bad.output, Catch::Contains("--loss"));
+    CHECK_THAT(bad.output, Catch::Contains("bce or vae-gan"));
+    CHECK(test::error_lines(bad.output) == 1);
+    const auto gamma = test::run_cli("train --data " + (dir / "none").string() + " --out " +
+                                     (dir / "run").string() + " --loss vae-gan --gamma -1");
+    CHECK(gamma.exit_code == 2);
+    CHECK_THAT(gamma.output, Catch::Contains("--gamma"));
+}
