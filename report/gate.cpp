@@ -30,6 +30,8 @@ constexpr MetricKind k_metrics[] = {
     {"epochs", false, false},
     {"train_seconds", false, false},
     {"train_images_per_s", false, false},
+    {"gradient_ratio", false, false},
+    {"ssim", false, false},
     {"success", true, true},
     {"spl", true, true},
     {"success_shortcut", true, true},
@@ -78,6 +80,10 @@ void add_training(const RunFolder& run, std::vector<GateMetric>& out) {
     std::optional<double> rate;
     if (history && frames && seconds > 0) rate = *frames * double(run.history.size()) / seconds;
     add(out, "train_images_per_s", rate);
+    if (run.sharpness) {  // runs trained before sharpness.json existed have none
+        add(out, "gradient_ratio", number_of(json_field(*run.sharpness, "gradient_ratio")));
+        add(out, "ssim", number_of(json_field(*run.sharpness, "ssim")));
+    }
 }
 
 void add_benchmark(const json& bench, std::vector<GateMetric>& out) {

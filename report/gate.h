@@ -2,7 +2,8 @@
 // compare's summary.md shows), a parsed SPEC, and the verdict of a run against its baseline.
 //
 // Metric names: run-wide `loss`, `reconstruction`, `kl` (last row of history.csv), `epochs`,
-// `train_seconds`, `train_images_per_s` (frames × epochs / training time); per planner of
+// `train_seconds`, `train_images_per_s` (frames × epochs / training time), `gradient_ratio` and
+// `ssim` (sharpness.json, when the run has one); per planner of
 // benchmark.json `success`, `spl`, `success_shortcut`, `spl_shortcut`, `shortcut_precision`,
 // `distinct_ratio`, `length_ratio`, `ms_per_plan`, named `<metric>/<planner>`; from novel views
 // `localisation_rate` and `novel_success/<planner>`, `novel_spl/<planner>`.

@@ -275,6 +275,20 @@ std::string training_section(const RunFolder& run, ReportBuilder& b) {
             rows.push_back({html::text_cell("γ (vae-gan)"), html::json_cell(gamma)});
     }
     out += html::table({"", "value"}, rows, "Final ELBO parts (last row of history.csv)");
+    if (run.sharpness) {
+        const json& s = *run.sharpness;
+        std::vector<std::vector<html::Cell>> sharp = {
+            {html::text_cell("image-gradient magnitude, reconstructions / frames"),
+             html::json_cell(field(s, "gradient_ratio"))},
+            {html::text_cell("SSIM of reconstructions against the frames"),
+             html::json_cell(field(s, "ssim"))},
+            {html::text_cell("frames measured"), html::json_cell(field(s, "count"))},
+        };
+        out += html::table({"", "value"}, sharp,
+                           "Sharpness of reconstructions (sharpness.json: the same frames, spread "
+                           "evenly over the tour, for every run of a data set; 1 = as sharp as "
+                           "the frames)");
+    }
     out += "<p class=\"note\">Training time is " +
            std::string(run.history_cumulative
                            ? "the last value of the seconds column (it reads as a clock)"

@@ -410,6 +410,13 @@ RunFolder read_run_folder(const fs::path& dir, bool config_required) {
                          });
     }
     if (fs::exists(dir / "ablation.json")) run.ablation = read_ablation(dir / "ablation.json");
+    if (fs::exists(dir / "sharpness.json")) {
+        const fs::path file = dir / "sharpness.json";
+        run.sharpness = read_json(file);
+        for (const char* key : {"gradient_ratio", "ssim"})
+            if (!run.sharpness->is_object() || !(*run.sharpness)[key].is_number())
+                throw_input_error(file.string() + ": " + key, "expected a number");
+    }
     if (fs::exists(dir / "benchmark.json")) {
         const fs::path file = dir / "benchmark.json";
         run.benchmark = read_json(file);

@@ -1,5 +1,6 @@
 // A run folder read for reporting (docs/design.md "Run folder"; schemas in the CLI docs):
-// config.json, history.csv, latent.csv, model.lmv, plans/*.json, benchmark.json, figures/*.png
+// config.json, history.csv, latent.csv, model.lmv, sharpness.json, plans/*.json, benchmark.json,
+// figures/*.png
 // and the data set folder that config.json names. config.json marks a run folder; every other
 // file is optional; a file that exists but is malformed throws InputError naming it. This is
 // the one reader of these files. Nothing here renders or writes.
@@ -46,6 +47,8 @@ struct RunFolder {
     std::vector<PlanFile> plans;  // ordered: thesis cases first, then natural order
     std::optional<nlohmann::json> benchmark;
     std::optional<nlohmann::json> ablation;  // RUN/ablation.json (report/ablation.h)
+    // RUN/sharpness.json (core/model/sharpness.h): gradient_ratio, ssim, frames, ...
+    std::optional<nlohmann::json> sharpness;
     // The data set named by config.json "data".
     std::filesystem::path data_dir;
     bool data_found = false;

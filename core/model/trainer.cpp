@@ -17,6 +17,7 @@
 #include "core/common/error.h"
 #include "core/common/files.h"
 #include "core/model/checkpoint.h"
+#include "core/model/sharpness.h"
 #include "core/model/vae_impl.h"
 
 namespace lm {
@@ -578,6 +579,7 @@ TrainResult train_run(const Dataset& data, const fs::path& run, const TrainOptio
     progress.finish();
     if (start.epoch >= options.epochs && !fs::exists(checkpoint)) save(start.epoch);
     write_latent_csv(run / "latent.csv", vae, data.frames);
+    write_sharpness(run / "sharpness.json", measure_sharpness(vae, data.frames));
     result.completed = true;
     return result;
 }

@@ -1,9 +1,9 @@
 // Training the VAE (docs/design.md "The model", "Run folder").
 // train_run: shuffled mini-batches from a seed; RUN/config.json at the start, history.csv
 // after every epoch, model.lmv every `checkpoint_every` epochs and at the end (atomic),
-// latent.csv at the end. resume continues from model.lmv (weights, optimiser state, RNG
-// state, epoch, history; for vae-gan the discriminator and its optimiser too) and reproduces
-// the uninterrupted run exactly (same threads).
+// latent.csv and sharpness.json (core/model/sharpness.h) at the end. resume continues from
+// model.lmv (weights, optimiser state, RNG state, epoch, history; for vae-gan the discriminator
+// and its optimiser too) and reproduces the uninterrupted run exactly (same threads).
 // A NaN/Inf loss stops with an InputError naming the run; the last good checkpoint stays.
 #pragma once
 
