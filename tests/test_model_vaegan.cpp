@@ -265,7 +265,8 @@ TEST_CASE("a version-1 checkpoint (written before the discriminator) loads and r
     CHECK_FALSE(read_checkpoint(run / "model.lmv").discriminator);
 }
 
-TEST_CASE("CLI: train --loss and --gamma name what they expect", "[cli]") {
+TEST_CASE("CLI: train --loss and --gamma name what they expect, as bench train --loss does",
+          "[cli]") {
     test::TempDir dir("gan-cli");
     const auto bad = test::run_cli("train --data " + (dir / "none").string() + " --out " +
                                    (dir / "run").string() + " --loss wgan");
@@ -278,4 +279,7 @@ TEST_CASE("CLI: train --loss and --gamma name what they expect", "[cli]") {
                                      (dir / "run").string() + " --loss vae-gan --gamma -1");
     CHECK(gamma.exit_code == 2);
     CHECK_THAT(gamma.output, Catch::Contains("--gamma"));
+    const auto bench = test::run_cli("bench train --loss pixels");
+    CHECK(bench.exit_code == 2);
+    CHECK_THAT(bench.output, Catch::Contains("--loss"));
 }

@@ -1,7 +1,8 @@
 // `latentmap bench train`: the thesis network (60x60x3, latent 4, batch 20) trained on
 // 1000 synthetic frames with 2 threads for a fixed number of steps (one epoch), then a
 // profiled pass for per-layer forward/backward times. Prints images/s, s/epoch, GFLOP/s
-// and peak memory, and the time-contrastive term's cost per epoch; --json prints one object.
+// and peak memory, and the time-contrastive term's cost per epoch (with --loss vae-gan also
+// vae-gan's); --json prints one object.
 #include <sys/resource.h>
 
 #include <chrono>
@@ -69,9 +70,52 @@ nlohmann::json bench_temporal_epochs(Vae& vae, nn::Optimizer& optimizer, const M
             {"rounds", k_rounds}};
 }
 
+// One vae-gan epoch of shuffled batches (the same order as timed_epoch's). Returns the seconds.
+double timed_vaegan_epoch(Vae& vae, Discriminator& discriminator, nn::Optimizer& optimizer,
+                          nn::Optimizer& discriminator_optimizer, const MatrixRf& frames,
+                          nn::Rng& rng, int batch) {
+    const int count = int(frames.rows()), d = int(frames.cols());
+    const std::vector<int> order = epoch_order(count, TemporalOptions{}, rng);
+    std::vector<float> x(std::size_t(batch) * d);
+    const VaeGanOptions options;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int begin = 0; begin < count; begin += batch) {
+        const int n = std::min(batch, count - begin);
+        for (int i = 0; i < n; ++i)
+            std::copy(frames.row(order[begin + i]).data(), frames.row(order[begin + i]).data() + d,
+                      x.data() + std::size_t(i) * d);
+        vaegan_train_step(vae, discriminator, optimizer, discriminator_optimizer, x.data(), n, rng,
+                          options);
+    }
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Thesis epochs and vae-gan epochs (a second model of the same seed with its discriminator),
+// alternating, so both see the same machine; the ratio of the fastest of each is vae-gan's cost.
+nlohmann::json bench_vaegan_epochs(Vae& vae, nn::Optimizer& optimizer, const MatrixRf& frames,
+                                   nn::Rng& rng) {
+    constexpr int k_rounds = 2, k_batch = 20;
+    Vae gan_vae(VaeConfig{}, 1);
+    Discriminator discriminator(DiscriminatorConfig{}, 1);
+    auto gan_optimizer = nn::make_optimizer("rmsprop", 0.001f, 0.f, "bench");
+    auto discriminator_optimizer = nn::make_optimizer("rmsprop", 0.001f, 0.f, "bench");
+    double thesis = 1e30, gan = 1e30;
+    for (int r = 0; r < k_rounds; ++r) {
+        thesis =
+            std::min(thesis, timed_epoch(vae, optimizer, frames, rng, TemporalOptions{}, k_batch));
+        gan = std::min(gan, timed_vaegan_epoch(gan_vae, discriminator, *gan_optimizer,
+                                               *discriminator_optimizer, frames, rng, k_batch));
+    }
+    return {{"thesis_epoch_s", thesis},
+            {"vaegan_epoch_s", gan},
+            {"ratio", gan / thesis},
+            {"rounds", k_rounds},
+            {"discriminator_parameters", discriminator.parameter_count()}};
+}
+
 }  // namespace
 
-nlohmann::json bench_train(bool json) {
+nlohmann::json bench_train(bool json, const std::string& loss_name) {
     constexpr int k_frames = 1000, k_batch = 20, k_threads = 2, k_warmup = 5, k_profile_steps = 10;
     constexpr int k_steps = k_frames / k_batch;  // one epoch
     nn::set_threads(k_threads);
@@ -90,6 +134,9 @@ nlohmann::json bench_train(bool json) {
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const nlohmann::json temporal = bench_temporal_epochs(vae, *optimizer, frames, rng);
+    const nlohmann::json vaegan = loss_name == "vae-gan"
+                                      ? bench_vaegan_epochs(vae, *optimizer, frames, rng)
+                                      : nlohmann::json();
 
     auto& impl = vae.impl();
     double flops_per_image = 0;
@@ -123,6 +170,7 @@ nlohmann::json bench_train(bool json) {
                           {"final_loss", loss},
                           {"parameters", vae.parameter_count()},
                           {"temporal", temporal}};
+    if (!vaegan.is_null()) result["vaegan"] = vaegan;
     nlohmann::json layers = nlohmann::json::array();
     double accounted = 0;
     auto list = [&](const char* part, auto& ls, const std::vector<std::string>& names) {
@@ -165,6 +213,13 @@ nlohmann::json bench_train(bool json) {
             temporal["weight"].get<double>(), temporal["temporal_epoch_s"].get<double>(),
             temporal["thesis_epoch_s"].get<double>(), temporal["ratio"].get<double>(),
             temporal["rounds"].get<int>());
+        if (!vaegan.is_null())
+            std::printf(
+                "  with --loss vae-gan: %.2f s/epoch against %.2f s (thesis), ratio %.2f (fastest "
+                "of %d each, alternating; discriminator %lld parameters)\n",
+                vaegan["vaegan_epoch_s"].get<double>(), vaegan["thesis_epoch_s"].get<double>(),
+                vaegan["ratio"].get<double>(), vaegan["rounds"].get<int>(),
+                (long long)vaegan["discriminator_parameters"].get<std::int64_t>());
         std::printf("  %-8s %-22s %-38s %10s %10s %8s\n", "part", "name", "layer", "fwd ms",
                     "bwd ms", "GFLOP/s");
         for (const auto& l : layers)

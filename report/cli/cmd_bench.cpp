@@ -2,6 +2,7 @@
 // separate step, never as timed tests.
 #include <iostream>
 
+#include "core/model/vaegan.h"
 #include "report/cli/commands.h"
 
 namespace lm::cli {
@@ -21,8 +22,17 @@ void add_bench_command(CLI::App& app) {
             if (flags->json) std::cout << result.dump() << std::endl;
         });
     };
+    auto loss = std::make_shared<std::string>("bce");
     add("train", "Train the thesis network on synthetic frames; images/s, GFLOP/s, per-layer times",
-        [](bool json) { return bench_train(json); });
+        [loss](bool json) {
+            validate_loss_name(*loss);
+            return bench_train(json, *loss);
+        });
+    bench->get_subcommand("train")
+        ->add_option("--loss", *loss,
+                     "vae-gan: also time thesis and vae-gan epochs side by side (bce: the thesis "
+                     "alone)")
+        ->capture_default_str();
     add("plan", "Planner, graph and matching timings on the thesis network",
         [](bool json) { return bench_plan(json); });
     add("render", "House tour frames/s and figure timings", [](bool json) {

@@ -27,7 +27,8 @@ void add_bench_command(CLI::App& app);      // benchmarks: train | plan | render
 inline constexpr double k_demo_temporal_weight = 50;
 
 // Benchmarks, one per area; each returns one JSON object and prints its table when !json.
-nlohmann::json bench_train(bool json);
+// loss "vae-gan" adds thesis and vae-gan epochs side by side (the "vaegan" member).
+nlohmann::json bench_train(bool json, const std::string& loss = "bce");
 nlohmann::json bench_plan(bool json);
 nlohmann::json bench_render_scene(bool json);
 nlohmann::json bench_render_figures(bool json);
