@@ -448,22 +448,27 @@ nlohmann::json NavSession::novel_benchmark(const MatrixRf& images, const MatrixR
         for (const Pose& p : data_.poses)
             localisable[v] = localisable[v] || within_limits(views[v], p);
     const int localisable_count = int(std::count(localisable.begin(), localisable.end(), true));
-    std::vector<int> nodes;
-    nlohmann::json localisers = nlohmann::json::object();
-    for (const Localiser l : all_localisers()) {
-        const std::vector<int> found = localise_views(l, images, latents);
-        int localised = 0;
-        for (size_t v = 0; v < views.size(); ++v)
-            localised += localisable[v] && within_limits(views[v], data_.poses[found[v]]);
-        localisers[localiser_name(l)] = {{"localised", localised},
-                                         {"rate", rate_or_null(localised, localisable_count)}};
-        if (l == localise) nodes = found;
-    }
-    // Pairs are drawn among the localisable views: with one end that no tour frame shows, no
-    // map could succeed, and such pairs would only dilute every planner alike.
+    // Only the localisable views are localised: pairs are drawn among them (with one end that no
+    // tour frame shows, no map could succeed, and such pairs would only dilute every planner).
     std::vector<int> usable;
     for (size_t v = 0; v < views.size(); ++v)
         if (localisable[v]) usable.push_back(int(v));
+    const Eigen::VectorXi rows = Eigen::Map<const Eigen::VectorXi>(usable.data(), usable.size());
+    const MatrixRf usable_images = images(rows, Eigen::all);
+    const MatrixRf usable_latents = latents(rows, Eigen::all);
+    std::vector<int> nodes(views.size(), -1);
+    nlohmann::json localisers = nlohmann::json::object();
+    for (const Localiser l : all_localisers()) {
+        const std::vector<int> found =
+            usable.empty() ? std::vector<int>{} : localise_views(l, usable_images, usable_latents);
+        int localised = 0;
+        for (size_t u = 0; u < usable.size(); ++u)
+            localised += within_limits(views[usable[u]], data_.poses[found[u]]);
+        localisers[localiser_name(l)] = {{"localised", localised},
+                                         {"rate", rate_or_null(localised, localisable_count)}};
+        if (l == localise)
+            for (size_t u = 0; u < usable.size(); ++u) nodes[usable[u]] = found[u];
+    }
     std::vector<std::pair<int, int>> list;
     if (usable.size() >= 2)
         for (const auto& [a, b] : random_pairs(int(usable.size()), pairs, seed))

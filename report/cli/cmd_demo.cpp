@@ -169,7 +169,7 @@ void run_demo(const DemoOptions& options) {
     const DemoSizes sizes{options.frames > 0 ? options.frames : (options.quick ? 240 : 1000),
                           options.epochs > 0 ? options.epochs : (options.quick ? 4 : 40),
                           options.pairs > 0 ? options.pairs : (options.quick ? 12 : 200),
-                          options.quick ? 20 : 200, std::to_string(options.seed)};
+                          options.quick ? 20 : 1000, std::to_string(options.seed)};
     fs::create_directories(out);
 
     StageRunner stages(out);
