@@ -516,16 +516,20 @@ const json* planner_named(const json& bench, const std::string& name) {
     return nullptr;
 }
 
-// "; by localiser: latent 2, euclidean 9, appearance 15" (localise.h), or "" for older files.
+// "; by localiser: latent 2 (3 near misses), …" (localise.h), or "" for older files.
 std::string localisers_text(const json& novel) {
     const json& all = field(novel, "localisers");
     if (!all.is_object()) return "";
     std::string out = "; by localiser:";
-    for (const auto& [name, l] : all.items())
-        out += " " + html::escape(name) + " " +
-               html::escape(html::value_text(field(l, "localised"))) + ",";
+    for (const auto& [name, l] : all.items()) {
+        out +=
+            " " + html::escape(name) + " " + html::escape(html::value_text(field(l, "localised")));
+        if (l.contains("near_misses"))
+            out += " (" + html::escape(html::value_text(l["near_misses"])) + " near misses)";
+        out += ",";
+    }
     out.pop_back();
-    return out;
+    return out + " — a near miss finds a node within 1 m and 60° of the view";
 }
 
 std::string novel_section(const json& novel) {

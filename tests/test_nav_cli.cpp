@@ -127,9 +127,11 @@ TEST_CASE("benchmark --novel, a temporal run and the ablation over them", "[nav]
     CHECK(b["novel"]["views"] == 8);
     CHECK(b["novel"]["localisable"].get<int>() <= 8);
     CHECK(b["novel"]["planners"].size() == 3);
-    for (const char* l : {"latent", "euclidean", "appearance"})
-        CHECK(b["novel"]["localisers"][l]["localised"].get<int>() <=
+    for (const char* l : {"latent", "euclidean", "appearance"}) {
+        const auto& found = b["novel"]["localisers"][l];
+        CHECK(found["localised"].get<int>() + found["near_misses"].get<int>() <=
               b["novel"]["localisable"].get<int>());
+    }
     // 60 frames of the house tour are too far apart for a followable walk: SPL may be null.
     for (const auto& p : b["planners"]) CHECK(p.contains("spl"));
 

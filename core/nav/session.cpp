@@ -457,15 +457,27 @@ nlohmann::json NavSession::novel_benchmark(const MatrixRf& images, const MatrixR
     const MatrixRf usable_images = images(rows, Eigen::all);
     const MatrixRf usable_latents = latents(rows, Eigen::all);
     std::vector<int> nodes(views.size(), -1);
+    // A miss within twice both limits found the right stretch of tour, if not the right frame;
+    // counting those apart tells a near miss from a look-alike elsewhere.
+    PoseGraphOptions twice_the_limits;
+    twice_the_limits.max_step_m *= 2;
+    twice_the_limits.max_heading_deg *= 2;
     nlohmann::json localisers = nlohmann::json::object();
     for (const Localiser l : all_localisers()) {
         const std::vector<int> found =
             usable.empty() ? std::vector<int>{} : localise_views(l, usable_images, usable_latents);
-        int localised = 0;
-        for (size_t u = 0; u < usable.size(); ++u)
-            localised += within_limits(views[usable[u]], data_.poses[found[u]]);
+        int localised = 0, near_misses = 0;
+        for (size_t u = 0; u < usable.size(); ++u) {
+            const Pose& view = views[usable[u]];
+            const Pose& node = data_.poses[found[u]];
+            if (within_limits(view, node))
+                ++localised;
+            else if (within_limits(view, node, twice_the_limits))
+                ++near_misses;
+        }
         localisers[localiser_name(l)] = {{"localised", localised},
-                                         {"rate", rate_or_null(localised, localisable_count)}};
+                                         {"rate", rate_or_null(localised, localisable_count)},
+                                         {"near_misses", near_misses}};
         if (l == localise)
             for (size_t u = 0; u < usable.size(); ++u) nodes[usable[u]] = found[u];
     }

@@ -31,9 +31,9 @@ void print_novel(const nlohmann::json& novel) {
         number_or_dash(novel["localisation_rate"], "%.1f%%", 100.0).c_str());
     std::printf("localised by");
     for (const auto& [name, l] : novel["localisers"].items())
-        std::printf(" %s %d (%s)", name.c_str(), l["localised"].get<int>(),
-                    number_or_dash(l["rate"], "%.1f%%", 100.0).c_str());
-    std::printf("\n");
+        std::printf(" %s %d (%s, %d near misses)", name.c_str(), l["localised"].get<int>(),
+                    number_or_dash(l["rate"], "%.1f%%", 100.0).c_str(), l.value("near_misses", 0));
+    std::printf("\n(a near miss: the node found is within 1 m and 60 deg of the view)\n");
     std::printf(
         "%-15s %8s %6s   (%d random pairs of localisable views, %d with a followable walk; view -> "
         "route -> view)\n",
