@@ -8,6 +8,11 @@
 
 #include "core/common/error.h"
 #include "core/common/files.h"
+#include "core/common/image.h"
+#include "core/data/dataset.h"
+#include "core/model/sharpness.h"
+#include "core/model/vae.h"
+#include "render/figures/figures.h"
 #include "render/gl/png.h"
 #include "report/gate.h"
 #include "report/html.h"
@@ -256,6 +261,100 @@ MetricTable training_table(const std::vector<RunFolder>& runs) {
     return table;
 }
 
+// The reconstructions' sharpness (RUN/sharpness.json) and a vae-gan run's discriminator loss:
+// rows only for what some run has, so comparisons of runs without them are unchanged.
+MetricTable sharpness_table(const std::vector<RunFolder>& runs) {
+    MetricTable table{"Reconstruction sharpness (sharpness.json) and the discriminator", {}};
+    for (const char* key : {"gradient_ratio", "ssim"}) {
+        std::vector<json> values;
+        bool any = false;
+        for (const auto& run : runs) {
+            values.push_back(run.sharpness ? field(*run.sharpness, key) : json(nullptr));
+            any = any || !values.back().is_null();
+        }
+        if (any) table.rows.push_back(metric_row(key, values));
+    }
+    std::vector<json> values;
+    bool any = false;
+    for (const auto& run : runs) {
+        const bool has = !run.history.empty() && run.history.back().discriminator;
+        values.push_back(has ? json(*run.history.back().discriminator) : json(nullptr));
+        any = any || has;
+    }
+    if (any) table.rows.push_back(metric_row("final discriminator loss", values));
+    return table;
+}
+
+bool is_vaegan(const RunFolder& run) {
+    return field(run.config, "loss") == json("vae-gan");
+}
+
+// DIR/reconstructions-compare.png when the runs hold a bce and a vae-gan model: the first bce
+// run's frames (ten of the frames sharpness.json measures), under them the reconstructions of
+// that run and of every vae-gan run of the same frame size. Returns "" when not drawn.
+std::string reconstructions_compare(const std::vector<RunFolder>& runs,
+                                    const std::vector<ComparedRun>& names, const fs::path& out,
+                                    std::vector<std::string>& warnings) {
+    const fs::path file = out / "reconstructions-compare.png";
+    std::error_code ec;
+    fs::remove(file, ec);
+    std::optional<std::size_t> bce;
+    std::vector<std::size_t> gans;
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+        if (!runs[i].has_model) continue;
+        if (is_vaegan(runs[i]))
+            gans.push_back(i);
+        else if (!bce)
+            bce = i;
+    }
+    if (!bce || gans.empty()) return "";
+    const RunFolder& base = runs[*bce];
+    if (!base.data_found || base.frame_files.empty()) {
+        warnings.push_back("reconstructions-compare.png not drawn: " + base.name +
+                           " has no data set frames");
+        return "";
+    }
+    const Vae bce_vae = load_vae(base.dir / "model.lmv");
+    const VaeConfig c = bce_vae.config();
+    const int count = int(base.frame_files.size());
+    const std::vector<int> measured = sharpness_frames(count);
+    std::vector<int> picked;
+    for (std::size_t i = 0; i < measured.size();
+         i += std::max<std::size_t>(1, measured.size() / 10))
+        if (picked.size() < 10) picked.push_back(measured[i]);
+    MatrixRf frames(Eigen::Index(picked.size()), c.channels * c.width * c.height);
+    std::vector<int> numbers;
+    for (std::size_t i = 0; i < picked.size(); ++i) {
+        const std::vector<float> chw =
+            to_chw(load_image(base.frame_files[std::size_t(picked[i])], c.width, c.height));
+        std::copy(chw.begin(), chw.end(), frames.row(Eigen::Index(i)).data());
+        numbers.push_back(picked[i] + 1);
+    }
+    auto reconstruct = [&](const Vae& vae) {
+        MatrixRf mu, logvar;
+        vae.encode(frames, mu, logvar);
+        return vae.decode(mu);
+    };
+    std::vector<ReconstructionRow> rows;
+    rows.push_back({"bce: " + names[*bce].name, reconstruct(bce_vae)});
+    for (std::size_t g : gans) {
+        const Vae vae = load_vae(runs[g].dir / "model.lmv");
+        const VaeConfig gc = vae.config();
+        if (gc.width != c.width || gc.height != c.height || gc.channels != c.channels) {
+            warnings.push_back("reconstructions-compare.png leaves out " + names[g].name +
+                               ": its model sees another frame size");
+            continue;
+        }
+        rows.push_back({"vae-gan: " + names[g].name, reconstruct(vae)});
+    }
+    if (rows.size() < 2) return "";
+    save_figure(file,
+                reconstructions_compare_figure(frames, rows, numbers,
+                                               TileShape{c.width, c.height, c.channels}),
+                {{"figure", "reconstructions-compare"}});
+    return file.filename().string();
+}
+
 // One row per plan ("key method", first-seen order) and plan metric that some run has.
 MetricTable plan_table(const std::vector<RunFolder>& runs) {
     std::vector<std::string> plan_ids;
@@ -413,8 +512,11 @@ Comparison build_comparison(const std::vector<fs::path>& run_dirs, const fs::pat
     comparison.warnings = comparability_warnings(runs, comparison.runs);
     comparison.all_parameters = options.all_parameters;
     comparison.parameters = parameter_rows(runs);
-    comparison.metrics = {training_table(runs), plan_table(runs), benchmark_table(runs)};
+    comparison.metrics = {training_table(runs), sharpness_table(runs), plan_table(runs),
+                          benchmark_table(runs)};
     comparison.figures = compare_figures(runs, out);
+    comparison.reconstructions =
+        reconstructions_compare(runs, comparison.runs, out, comparison.warnings);
     return comparison;
 }
 

@@ -119,6 +119,9 @@ struct Comparison {
     std::vector<GateMetricRow> gate_metrics;
     std::vector<MetricTable> metrics;     // training, plans, benchmark
     std::vector<ComparedFigure> figures;  // every figure of any run, natural order
+    // "reconstructions-compare.png" (relative to DIR) when the runs hold a bce and a vae-gan
+    // model: the same frames and each model's reconstructions; "" otherwise.
+    std::string reconstructions;
 };
 
 // Reads the runs and builds the comparison; copies the figures held by several runs under

@@ -167,6 +167,14 @@ std::string figures_section(const Comparison& c) {
         if (figure.holders.size() >= 2) shared += side_by_side(c, figure);
     }
     std::string out = "<section id=\"figures\">\n<h2>Figures</h2>\n";
+    if (!c.reconstructions.empty())
+        out +=
+            "<p>The same frames and each model's reconstructions (the thesis's Fig 4.4 "
+            "kind): the bce run against every vae-gan run.</p>\n<div class=\"figures "
+            "wide\">\n" +
+            html::figure(c.reconstructions, "reconstructions compared",
+                         "Frames, then each model's reconstructions", std::nullopt) +
+            "</div>\n";
     out +=
         "<p>Each figure present in several runs, side by side, then the per-pixel absolute "
         "difference from the first "

@@ -88,6 +88,8 @@ std::string comparison_markdown(const Comparison& c) {
     md +=
         "\nMetric names are those `--fail-on` takes (`latentmap compare --help`); rates are "
         "fractions, their changes in percentage points (pt).\n";
+    if (!c.reconstructions.empty())
+        md += "\nFrames and each model's reconstructions: `" + c.reconstructions + "`.\n";
     md += "\nFull comparison: `index.html`.\n";
     return md;
 }

@@ -11,12 +11,14 @@
 
 #include "core/common/error.h"
 #include "core/common/files.h"
+#include "core/data/dataset.h"
 #include "core/data/synthetic.h"
 #include "core/model/checkpoint.h"
 #include "core/model/discriminator_impl.h"
 #include "core/model/trainer.h"
 #include "core/model/vae_impl.h"
 #include "render/figures/figures.h"
+#include "report/compare.h"
 #include "report/run_folder.h"
 #include "tests/parameter_gradients.h"
 #include "tests/support.h"
@@ -282,4 +284,29 @@ TEST_CASE("CLI: train --loss and --gamma name what they expect, as bench train -
     const auto bench = test::run_cli("bench train --loss pixels");
     CHECK(bench.exit_code == 2);
     CHECK_THAT(bench.output, Catch::Contains("--loss"));
+}
+
+TEST_CASE("compare of a bce and a vae-gan run: reconstructions side by side, sharpness deltas",
+          "[report]") {
+    test::TempDir dir("gan-compare");
+    write_synthetic_dataset(dir / "data", 24, 12, 3);
+    const Dataset data = load_dataset(dir / "data", 12);
+    TrainOptions o = gan_options(2);
+    std::ostringstream log;
+    train_run(data, dir / "gan", o, log);
+    o.loss = "bce";
+    train_run(data, dir / "bce", o, log);
+    train_run(data, dir / "bce2", o, log);
+
+    const auto result = write_comparison({dir / "bce", dir / "gan"}, dir / "cmp");
+    CHECK(std::filesystem::exists(dir / "cmp/reconstructions-compare.png"));
+    const std::string index = read_file(result.index), summary = read_file(result.summary);
+    CHECK_THAT(index, Catch::Contains("reconstructions-compare.png"));
+    CHECK_THAT(index, Catch::Contains("final discriminator loss"));
+    CHECK_THAT(summary, Catch::Contains("reconstructions-compare.png"));
+    CHECK_THAT(summary, Catch::Contains("`gradient_ratio`"));
+    CHECK_THAT(summary, Catch::Contains("`ssim`"));
+    // Two bce runs: no such figure (and an old one is removed).
+    write_comparison({dir / "bce", dir / "bce2"}, dir / "cmp");
+    CHECK_FALSE(std::filesystem::exists(dir / "cmp/reconstructions-compare.png"));
 }

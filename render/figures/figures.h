@@ -85,6 +85,17 @@ MatrixRf prior_samples(int latent_dim, int count, std::uint64_t seed);
 FigureSpec samples_figure(const MatrixRf& decoded, const TileShape& shape, int columns,
                           int scale = 2);
 
+// reconstructions-compare.png (latentmap compare of a bce and a vae-gan run; thesis Fig 4.4's
+// kind): frames in the top row, below them each model's reconstructions, one titled row each.
+struct ReconstructionRow {
+    std::string title;
+    MatrixRf images;  // one per frame
+};
+FigureSpec reconstructions_compare_figure(const MatrixRf& frames,
+                                          const std::vector<ReconstructionRow>& rows,
+                                          const std::vector<int>& frame_numbers,
+                                          const TileShape& shape, int scale = 2);
+
 // reconstructions.png — frames (top) above their reconstructions (bottom), frame numbers.
 FigureSpec reconstructions_figure(const MatrixRf& frames, const MatrixRf& reconstructions,
                                   const std::vector<int>& frame_numbers, const TileShape& shape,

@@ -401,6 +401,30 @@ FigureSpec reconstructions_figure(const MatrixRf& frames, const MatrixRf& recons
     return f;
 }
 
+FigureSpec reconstructions_compare_figure(const MatrixRf& frames,
+                                          const std::vector<ReconstructionRow>& rows,
+                                          const std::vector<int>& frame_numbers,
+                                          const TileShape& shape, int scale) {
+    std::vector<TileBlock> blocks(rows.size() + 1);
+    blocks[0].title = "frames";
+    for (std::size_t r = 0; r < rows.size(); ++r) {
+        LM_CHECK(rows[r].images.rows() == frames.rows(), "reconstructions-compare: one per frame");
+        blocks[r + 1].title = rows[r].title;
+    }
+    for (int i = 0; i < frames.rows(); ++i) {
+        const std::string caption =
+            i < int(frame_numbers.size()) ? "#" + std::to_string(frame_numbers[i]) : "";
+        blocks[0].tiles.push_back(tile_from_row(frames.row(i).data(), shape));
+        blocks[0].captions.push_back(caption);
+        for (std::size_t r = 0; r < rows.size(); ++r) {
+            blocks[r + 1].tiles.push_back(tile_from_row(rows[r].images.row(i).data(), shape));
+            blocks[r + 1].captions.push_back(caption);
+        }
+    }
+    const int columns = std::min<int>(10, std::max<int>(1, int(frames.rows())));
+    return route_strip_figure("Frames and each model's reconstructions", blocks, columns, scale);
+}
+
 // ---- architecture --------------------------------------------------------------------------
 
 namespace {
