@@ -39,7 +39,8 @@ void save_figure_svg(const std::filesystem::path& path, const FigureSpec& spec,
 struct EpochRow {
     int epoch = 0;
     double loss = 0, reconstruction = 0, kl = 0, seconds = 0;
-    std::optional<double> temporal;  // time-contrastive part, drawn beside the KL when present
+    std::optional<double> temporal;       // time-contrastive part, drawn beside the KL when present
+    std::optional<double> discriminator;  // vae-gan: the discriminator's loss, its own panel
 };
 // A linear axis drawn over the rows from the second on when the first epoch's values lie so
 // far above them that the rest would fill less than a third of the axis (the first epoch's
@@ -83,6 +84,17 @@ GridFigure grid_figure_from_images(const MatrixRf& decoded, const TileShape& sha
 MatrixRf prior_samples(int latent_dim, int count, std::uint64_t seed);
 FigureSpec samples_figure(const MatrixRf& decoded, const TileShape& shape, int columns,
                           int scale = 2);
+
+// reconstructions-compare.png (latentmap compare of a bce and a vae-gan run; thesis Fig 4.4's
+// kind): frames in the top row, below them each model's reconstructions, one titled row each.
+struct ReconstructionRow {
+    std::string title;
+    MatrixRf images;  // one per frame
+};
+FigureSpec reconstructions_compare_figure(const MatrixRf& frames,
+                                          const std::vector<ReconstructionRow>& rows,
+                                          const std::vector<int>& frame_numbers,
+                                          const TileShape& shape, int scale = 2);
 
 // reconstructions.png — frames (top) above their reconstructions (bottom), frame numbers.
 FigureSpec reconstructions_figure(const MatrixRf& frames, const MatrixRf& reconstructions,

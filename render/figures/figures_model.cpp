@@ -153,16 +153,17 @@ FigureSpec loss_figure(const std::vector<EpochRow>& history, bool log_y) {
     f.width = 1100;
     f.height = 440;
     f.title = "Training loss (negative ELBO per image)";
-    PanelSpec left, right;
+    PanelSpec left, right, adversarial;
     left.title = "loss and reconstruction";
     right.title = "KL divergence";
-    for (PanelSpec* p : {&left, &right}) {
+    adversarial.title = "discriminator loss";
+    for (PanelSpec* p : {&left, &right, &adversarial}) {
         p->x.label = "epoch";
         p->y.label = log_y ? "nats per image (log scale)" : "nats per image";
         p->y.scale = log_y ? AxisScale::log : AxisScale::linear;
         p->y.grid = true;
     }
-    LineSpec loss, recon, kl, temporal;
+    LineSpec loss, recon, kl, temporal, discriminator;
     loss.legend = "loss";
     loss.color = palette::k_blue;
     recon.legend = "reconstruction";
@@ -173,22 +174,30 @@ FigureSpec loss_figure(const std::vector<EpochRow>& history, bool log_y) {
     temporal.legend = "temporal term";
     temporal.color = palette::k_orange;
     temporal.dash = {3, 3};
+    discriminator.legend = "discriminator (real vs made)";
+    discriminator.color = palette::k_orange;
     for (const auto& row : history) {
         loss.points.push_back({double(row.epoch), row.loss});
         recon.points.push_back({double(row.epoch), row.reconstruction});
         kl.points.push_back({double(row.epoch), row.kl});
         if (row.temporal) temporal.points.push_back({double(row.epoch), *row.temporal});
+        if (row.discriminator)
+            discriminator.points.push_back({double(row.epoch), *row.discriminator});
     }
     if (history.size() < 30)
-        loss.marker_radius = recon.marker_radius = kl.marker_radius = temporal.marker_radius = 2.5;
+        loss.marker_radius = recon.marker_radius = kl.marker_radius = temporal.marker_radius =
+            discriminator.marker_radius = 2.5;
     left.lines = {loss, recon};
     right.lines = {kl};
     if (!temporal.points.empty()) {
         right.title = "KL divergence and temporal term";
         right.lines.push_back(temporal);
     }
+    const bool with_discriminator = !discriminator.points.empty();
+    if (with_discriminator) adversarial.lines = {discriminator};
     std::vector<std::string> left_out;
-    for (PanelSpec* p : {&left, &right}) {
+    for (PanelSpec* p : {&left, &right, &adversarial}) {
+        if (p->lines.empty()) continue;
         std::vector<std::vector<double>> values;
         for (const LineSpec& l : p->lines) {
             values.emplace_back();
@@ -206,6 +215,10 @@ FigureSpec loss_figure(const std::vector<EpochRow>& history, bool log_y) {
         f.note += " nats) so that the later epochs can be read.";
     }
     f.panels = {left, right};
+    if (with_discriminator) {
+        f.width = 1500;
+        f.panels.push_back(adversarial);
+    }
     return f;
 }
 
@@ -386,6 +399,30 @@ FigureSpec reconstructions_figure(const MatrixRf& frames, const MatrixRf& recons
     FigureSpec f =
         route_strip_figure("Frames and their reconstructions", {real, recon}, columns, scale);
     return f;
+}
+
+FigureSpec reconstructions_compare_figure(const MatrixRf& frames,
+                                          const std::vector<ReconstructionRow>& rows,
+                                          const std::vector<int>& frame_numbers,
+                                          const TileShape& shape, int scale) {
+    std::vector<TileBlock> blocks(rows.size() + 1);
+    blocks[0].title = "frames";
+    for (std::size_t r = 0; r < rows.size(); ++r) {
+        LM_CHECK(rows[r].images.rows() == frames.rows(), "reconstructions-compare: one per frame");
+        blocks[r + 1].title = rows[r].title;
+    }
+    for (int i = 0; i < frames.rows(); ++i) {
+        const std::string caption =
+            i < int(frame_numbers.size()) ? "#" + std::to_string(frame_numbers[i]) : "";
+        blocks[0].tiles.push_back(tile_from_row(frames.row(i).data(), shape));
+        blocks[0].captions.push_back(caption);
+        for (std::size_t r = 0; r < rows.size(); ++r) {
+            blocks[r + 1].tiles.push_back(tile_from_row(rows[r].images.row(i).data(), shape));
+            blocks[r + 1].captions.push_back(caption);
+        }
+    }
+    const int columns = std::min<int>(10, std::max<int>(1, int(frames.rows())));
+    return route_strip_figure("Frames and each model's reconstructions", blocks, columns, scale);
 }
 
 // ---- architecture --------------------------------------------------------------------------
