@@ -1,12 +1,15 @@
 #include "report/figures_run.h"
 
+#include <algorithm>
 #include <sstream>
 
 #include "core/common/error.h"
 #include "core/common/files.h"
 #include "core/data/floorplan.h"
 #include "core/data/poses.h"
+#include "core/nav/planner.h"
 #include "render/gl/png.h"
+#include "report/html.h"
 #include "report/run_folder.h"
 
 namespace lm {
@@ -104,6 +107,25 @@ MatrixRf points_of(const json& plan, const std::string& field, const std::string
         }
     }
     return out;
+}
+
+bool nonempty_array(const json& value) {
+    return value.is_array() && !value.empty();
+}
+
+// Every entry a frame number within 1..count, as `figures` draws a route (and at least one).
+bool frames_in_range(const json& frames, std::size_t count) {
+    if (!nonempty_array(frames)) return false;
+    for (const auto& f : frames)
+        if (!f.is_number_integer() || f.get<long long>() < 1 ||
+            f.get<long long>() > static_cast<long long>(count))
+            return false;
+    return true;
+}
+
+// Latent points (arrays) of size k, at least one, as `figures` decodes them.
+bool points_of_size(const json& points, int k) {
+    return nonempty_array(points) && points[0].is_array() && int(points[0].size()) == k;
 }
 
 }  // namespace
@@ -230,6 +252,76 @@ std::unique_ptr<FiguresRun> load_figures_run(const fs::path& dir) {
     }
     if (run.ablation) in.ablation = ablation_panels(*run.ablation);
     return out;
+}
+
+bool frames_usable(const RunFolder& run) {
+    if (!run.data_found || run.frame_files.empty()) return false;
+    const json& model = json_field(run.config, "model");
+    const json& width_field = json_field(model, "width");
+    const json& height_field = json_field(model, "height");
+    const int width = width_field.is_number_integer() ? width_field.get<int>() : 0;
+    const int height = height_field.is_number_integer() ? height_field.get<int>() : 0;
+    for (const auto& file : run.frame_files) {
+        const auto size = html::png_size(file);
+        if (!size) return false;
+        if (width > 0 && height > 0 && (size->width != width || size->height != height))
+            return false;
+    }
+    return true;
+}
+
+FigureAvailability figure_availability(const RunFolder& run) {
+    FigureAvailability a;
+    const bool frames = frames_usable(run);
+    const std::size_t frame_count = frames ? run.frame_files.size() : 0;
+    const int k = run.has_model ? run.latent_size() : 0;
+    a.model_reason = "no model (model.lmv)";
+    a.latent_dim = k;
+    const auto bit = [](bool present, unsigned input) { return present ? input : 0u; };
+    const Eigen::Index latent_rows = run.latent_mu.rows();
+    a.inputs =
+        bit(!run.history.empty(), k_input_history) | bit(run.has_model, k_input_model) |
+        bit(frames, k_input_frames) |
+        bit(latent_rows > 0 && (!frames || std::size_t(latent_rows) == frame_count) &&
+                run.latent_mu.cols() == k,
+            k_input_frame_latents) |
+        bit(run.has_model, k_input_layers) | bit(run.has_floorplan || run.has_poses, k_input_map) |
+        bit(run.has_poses, k_input_poses) | bit(latent_rows > 0, k_input_latent) |
+        bit(run.benchmark && nonempty_array(json_field(*run.benchmark, "planners")),
+            k_input_benchmark) |
+        bit(run.ablation && nonempty_array(json_field(*run.ablation, "houses")), k_input_ablation);
+    for (const auto& key : run.plan_keys()) {
+        std::vector<const PlanFile*> plans = run.plans_for(key);
+        std::stable_sort(plans.begin(), plans.end(), [](const PlanFile* x, const PlanFile* y) {
+            return figure_preference(x->method) < figure_preference(y->method);
+        });
+        CaseInputs inputs;
+        inputs.name = key;
+        for (const PlanFile* plan : plans) {
+            inputs.methods.push_back(plan->method);
+            inputs.plan_inputs.push_back(
+                bit(frames && frames_in_range(json_field(plan->json, "route"), frame_count),
+                    k_input_route_frames));
+            const json& history = json_field(plan->json, "history");
+            inputs.inputs |= bit(nonempty_array(json_field(history, "length")) ||
+                                     nonempty_array(json_field(history, "energy")),
+                                 k_input_descent_history);
+        }
+        const json& lead = plans.front()->json;
+        const json& distdiff = json_field(lead, "distdiff");
+        const json& neighbours = json_field(lead, "neighbours");
+        inputs.inputs |=
+            bit(frames && frames_in_range(json_field(lead, "ideal_route"), frame_count),
+                k_input_ideal_frames) |
+            bit(points_of_size(json_field(lead, "ideal_path"), k), k_input_ideal_path) |
+            bit(nonempty_array(json_field(distdiff, "image")) ||
+                    nonempty_array(json_field(distdiff, "latent")),
+                k_input_distdiff) |
+            bit(nonempty_array(json_field(neighbours, "route_image")), k_input_neighbours_image) |
+            bit(nonempty_array(json_field(neighbours, "route_latent")), k_input_neighbours_latent);
+        a.cases.push_back(inputs);
+    }
+    return a;
 }
 
 }  // namespace lm

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/model/vae.h"
+#include "render/figures/catalogue.h"
 #include "render/figures/run_figures.h"
 #include "report/run_folder.h"  // read_latent_means
 
@@ -28,5 +29,12 @@ std::unique_ptr<FiguresRun> load_figures_run(const std::filesystem::path& run);
 // One plan file's JSON → figure data. throws InputError "<file>: field '<f>': expected …".
 PlanFigureData plan_figure_data(const nlohmann::json& plan, const std::string& key,
                                 const std::string& file);
+
+// Whether `figures` can read the data set's frames: PNG files at the model's size.
+bool frames_usable(const RunFolder& run);
+
+// What `figures` finds to draw in the run, judged from its files alone (the model and frames
+// are not loaded): `report` requires a figure only when plan_figures() says it is written.
+FigureAvailability figure_availability(const RunFolder& run);
 
 }  // namespace lm

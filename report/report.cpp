@@ -11,6 +11,8 @@
 #include "core/common/files.h"
 #include "core/common/version.h"
 #include "core/nav/planner.h"
+#include "render/figures/catalogue.h"
+#include "report/figures_run.h"
 #include "report/html.h"
 #include "report/run_folder.h"
 
@@ -44,24 +46,6 @@ std::string case_thesis(const std::string& key, int offset) {
            fig_number(14 + offset) + " (another start/goal pair)";
 }
 
-// Real-frame figures need PNG frames at the model's size (what `figures` loads); else it skips
-// them.
-bool frames_usable(const RunFolder& run) {
-    if (!run.data_found || run.frame_files.empty()) return false;
-    const json& model = field(run.config, "model");
-    const int width =
-        field(model, "width").is_number_integer() ? field(model, "width").get<int>() : 0;
-    const int height =
-        field(model, "height").is_number_integer() ? field(model, "height").get<int>() : 0;
-    for (const auto& file : run.frame_files) {
-        const auto size = html::png_size(file);
-        if (!size) return false;
-        if (width > 0 && height > 0 && (size->width != width || size->height != height))
-            return false;
-    }
-    return true;
-}
-
 std::string pair_title(const std::string& key, const PlanFile& plan) {
     const std::string frames =
         "frame " + std::to_string(plan.from) + " → " + std::to_string(plan.to);
@@ -79,15 +63,30 @@ void flatten(const json& value, const std::string& prefix,
     }
 }
 
+// The catalogue's caption of figure `id` (render/figures/catalogue.h), each {name} marker
+// replaced by its value (HTML, already escaped).
+std::string catalogue_caption(std::string_view id,
+                              const std::vector<std::pair<std::string, std::string>>& values = {}) {
+    std::string text = catalogue_figure(id).caption;
+    for (const auto& [name, value] : values) {
+        const std::string marker = "{" + name + "}";
+        const auto at = text.find(marker);
+        if (at != std::string::npos) text.replace(at, marker.size(), value);
+    }
+    return text;
+}
+
 class ReportBuilder {
   public:
-    ReportBuilder(const RunFolder& run) : run_(run) {}
+    ReportBuilder(const RunFolder& run)
+        : run_(run), planned_(plan_figures(figure_availability(run))) {}
 
-    // A figure of the catalogue. `required`: its inputs exist, so it must be in RUN/figures.
+    // A figure of the catalogue: shown when RUN/figures has it; missing when `figures` would
+    // have written it (the catalogue's decision for this run), so the report refuses.
     std::string figure(const std::string& file, const std::string& what, const std::string& thesis,
-                       bool required, const std::string& css = "") {
+                       const std::string& css = "") {
         if (!run_.has_figure(file)) {
-            if (required) missing_.push_back(file);
+            if (planned_written(planned_, file)) missing_.push_back(file);
             return "";
         }
         if (std::find(used_.begin(), used_.end(), file) == used_.end()) used_.push_back(file);
@@ -118,6 +117,7 @@ class ReportBuilder {
 
   private:
     const RunFolder& run_;
+    const std::vector<PlannedFigure> planned_;  // what `figures` writes for this run
     std::vector<std::string> missing_, used_, svgs_, notes_;
     std::vector<std::pair<fs::path, std::string>> frame_copies_;  // source, name under img/frames/
 };
@@ -213,12 +213,13 @@ std::string data_section(const RunFolder& run, ReportBuilder& b) {
                 "frames of the plans.</p>\n";
         }
     }
+    const CatalogueFigure& floorplan = catalogue_figure("floorplan");
     std::string figs = b.figure(
         "floorplan.png",
-        run.has_floorplan ? "The floor plan with room names (from floorplan.json)."
+        run.has_floorplan ? catalogue_caption("floorplan")
                           : "No floorplan.json: the camera tour seen from above (poses.csv), "
                             "coloured by frame number, stands in for the floor plan.",
-        run.has_floorplan ? "Fig 6.1" : "", run.has_floorplan || run.has_poses);
+        run.has_floorplan ? floorplan.thesis : "");
     if (!figs.empty()) out += "<div class=\"figures\">\n" + figs + "</div>\n";
     if (!run.has_floorplan && !run.has_poses && run.data_found)
         out +=
@@ -265,8 +266,8 @@ std::string training_section(const RunFolder& run, ReportBuilder& b) {
            "; times are wall-clock on a shared machine.</p>\n";
     const bool two_d = run.latent_size() == 2;
     out += "<div class=\"figures wide\">\n" +
-           b.figure("loss.png", "Training loss per epoch with its reconstruction and KL parts.",
-                    two_d ? "Fig B.1 (2-D latent model)" : "Fig 4.1", true) +
+           b.figure("loss.png", catalogue_caption("loss"),
+                    two_d ? "Fig B.1 (2-D latent model)" : catalogue_figure("loss").thesis) +
            "</div>\n</section>\n";
     return out;
 }
@@ -283,49 +284,30 @@ std::string map_section(const RunFolder& run, ReportBuilder& b) {
     for (const auto& file : run.figures) {
         if (file.rfind("grid-d", 0) != 0) continue;
         const std::string dims = file.substr(6, file.size() - 6 - 4);
-        std::string what = "Decoded images on a grid over latent dimensions";
-        std::string thesis = "Fig C.1";
+        std::string dims_text = html::escape(dims);
+        std::string thesis = catalogue_figure("grid").thesis;
         if (dims.size() == 2) {
             const int a = dims[0] - '0', c = dims[1] - '0';
-            what += " " + std::to_string(a) + " and " + std::to_string(c);
+            dims_text = std::to_string(a) + " and " + std::to_string(c);
             if (k == 2)
                 thesis = "Fig B.2 (2-D latent model)";
             else if (a == k - 1 && c == k)
                 thesis = "Fig 4.2 (the last two dimensions)";
             else if (a == 1 && c == 2)
                 thesis = "Fig C.2 (the first two dimensions)";
-        } else {
-            what += " " + html::escape(dims);
         }
-        what +=
-            ", the others fixed; circles mark representative images found automatically (k-means "
-            "medoids), "
-            "which the thesis circled by hand.";
-        figs += b.figure(file, what, thesis, false);
+        figs += b.figure(file, catalogue_caption("grid", {{"dims", dims_text}}), thesis);
         ++grids;
     }
-    if (grids == 0 && run.has_model) {
+    // Without any grid, the one over the last two dimensions stands for all (when it is due).
+    if (grids == 0)
         b.figure("grid-d" +
                      (k >= 2 ? std::to_string(k - 1) + std::to_string(k) : std::string("12")) +
                      ".png",
-                 "", "", true);
-    }
-    figs += b.figure("samples.png", "Images decoded from samples of the prior N(0, I).",
-                     "Fig 4.3 (the thesis shows MNIST samples of related work for comparison)",
-                     run.has_model);
-    figs += b.figure("reconstructions.png",
-                     "Training frames beside their reconstructions through encoder and decoder.",
-                     "Fig 4.4 (the thesis shows related work's reconstructions)",
-                     run.has_model && frames_usable(run) && run.has_latent);
-    figs += b.figure("latent-map.png",
-                     "Encoded training frames (two latent dimensions or PCA) coloured by room, the "
-                     "tour order as a "
-                     "thin line, planned paths on top.",
-                     "", run.has_latent);
-    figs += b.figure("architecture.png",
-                     "The network drawn from the model object: one box per layer with its output "
-                     "shape and parameter count.",
-                     "Fig A.1, A.2", run.has_model);
+                 "", "");
+    for (const char* id : {"samples", "reconstructions", "latent-map", "architecture"})
+        figs +=
+            b.figure(std::string(id) + ".png", catalogue_caption(id), catalogue_figure(id).thesis);
     if (!figs.empty()) out += "<div class=\"figures\">\n" + figs + "</div>\n";
     if (!run.has_model)
         out += b.note_html(
@@ -360,8 +342,7 @@ std::string navigation_section(const RunFolder& run, ReportBuilder& b) {
         out += "</section>\n";
         return out;
     }
-    const bool frames_ok = frames_usable(run);
-    if (run.data_found && !frames_ok)
+    if (run.data_found && !frames_usable(run))
         out += b.note_html(
             "The data set's frames are not PNG files at the model's size: no real-frame route "
             "strips.");
@@ -408,69 +389,42 @@ std::string navigation_section(const RunFolder& run, ReportBuilder& b) {
         const int points =
             field(first.json, "points").is_number() ? field(first.json, "points").get<int>() : 0;
         std::string figs;
+        const auto thesis = [&](const char* id) {
+            const int n = catalogue_figure(id).case_figure;
+            return n < 0 ? std::string() : case_thesis(key, n);
+        };
+        const auto case_figure = [&](const char* id, const std::string& caption,
+                                     const std::string& css = "") {
+            return b.figure(case_figure_file(catalogue_figure(id), key), caption, thesis(id), css);
+        };
         for (const PlanFile* plan : plans) {
-            figs += b.figure("route-" + key + "-" + plan->method + ".png",
-                             "Route planned by <code>" + html::escape(plan->method) +
-                                 "</code>: generated images over their nearest real frames (" +
-                                 html::escape(html::value_text(field(plan->json, "similarity"))) +
-                                 " similarity); repeated frames are marked.",
-                             case_thesis(key, 0), frames_ok, "span");
+            const std::string similarity =
+                html::escape(html::value_text(field(plan->json, "similarity")));
+            figs += b.figure(case_figure_file(catalogue_figure("route"), key, plan->method),
+                             catalogue_caption("route", {{"method", html::escape(plan->method)},
+                                                         {"similarity", similarity}}),
+                             thesis("route"), "span");
         }
-        // The per-case figures are drawn from one plan, the thesis's method first (as `figures`
-        // does).
+        const std::string points_text =
+            points ? " (" + std::to_string(points) + " frames)" : std::string();
+        figs += case_figure("route-ideal",
+                            catalogue_caption("route-ideal", {{"points", points_text}}), "span");
+        figs +=
+            case_figure("route-reconstructed", catalogue_caption("route-reconstructed"), "span");
+        figs += case_figure(
+            "overlay",
+            catalogue_caption(
+                "overlay",
+                {{"map", run.has_floorplan ? "Floor plan" : "The camera tour seen from above"}}));
+        for (const char* id : {"distdiff", "neighbours-image", "neighbours-latent", "convergence"})
+            figs += case_figure(id, catalogue_caption(id));
+        if (!figs.empty()) out += "<div class=\"figures\">\n" + figs + "</div>\n";
+        // The per-case figures are drawn from the lead plan, the thesis's method first.
         const PlanFile* lead =
             *std::min_element(plans.begin(), plans.end(), [](const PlanFile* a, const PlanFile* c) {
                 return figure_preference(a->method) < figure_preference(c->method);
             });
-        const bool ideal = nonempty_array(field(lead->json, "ideal_route"));
-        const bool ideal_path = nonempty_array(field(lead->json, "ideal_path"));
-        const json& dd = field(lead->json, "distdiff");
-        const bool distdiff =
-            nonempty_array(field(dd, "image")) || nonempty_array(field(dd, "latent"));
-        const json& nb = field(lead->json, "neighbours");
-        const bool neighbours_image = nonempty_array(field(nb, "route_image"));
-        const bool neighbours_latent = nonempty_array(field(nb, "route_latent"));
-        bool history = false;
-        for (const PlanFile* plan : plans) {
-            const json& h = field(plan->json, "history");
-            history =
-                history || nonempty_array(field(h, "length")) || nonempty_array(field(h, "energy"));
-        }
-        figs += b.figure("route-" + key + "-ideal.png",
-                         "The ideal route" +
-                             std::string(points ? " (" + std::to_string(points) + " frames)" : "") +
-                             ": given with --ideal, or the shortest path through the pose graph.",
-                         case_thesis(key, 1), ideal && frames_ok, "span");
-        figs += b.figure("route-" + key + "-reconstructed.png",
-                         "The ideal route's frames fed through encoder and decoder.",
-                         case_thesis(key, 2), ideal_path && run.has_model, "span");
-        figs += b.figure(
-            "overlay-" + key + ".png",
-            std::string(run.has_floorplan ? "Floor plan" : "The camera tour seen from above") +
-                " with each planner's route as numbered frames in order; steps over 0.5 m in red, "
-                "the ideal route dashed, start and goal marked.",
-            "", run.has_poses);
-        figs += b.figure("distdiff-" + key + ".png",
-                         "Distance differences along the ideal route: neighbour distance minus the "
-                         "distance to a random "
-                         "training frame, in image space (left) and latent space (right); zero "
-                         "marked. Negative means "
-                         "neighbours are closer than random pairs.",
-                         case_thesis(key, 3), distdiff);
-        figs += b.figure("neighbours-image-" + key + ".png",
-                         "Distances between neighbouring images: planned route (blue) against the "
-                         "ideal route (red), "
-                         "shared bins.",
-                         case_thesis(key, 4), neighbours_image);
-        figs += b.figure("neighbours-latent-" + key + ".png",
-                         "Distances between neighbouring latent points: planned path (left) and "
-                         "ideal path (right).",
-                         case_thesis(key, 5), neighbours_latent);
-        figs += b.figure("convergence-" + key + ".png",
-                         "Path length and curve energy per sweep of the descent planners.", "",
-                         history);
-        if (!figs.empty()) out += "<div class=\"figures\">\n" + figs + "</div>\n";
-        if (!ideal)
+        if (!nonempty_array(field(lead->json, "ideal_route")))
             out += b.note_html(
                 key + ": the plans carry no ideal route: no ideal or reconstructed route strips.");
         out += "</section>\n";
@@ -586,9 +540,8 @@ std::string ablation_section(const RunFolder& run, ReportBuilder& b) {
                         "SPL (shortcut pairs)", "shortcut precision", "novel views localised",
                         "success from novel views", "SPL from novel views"},
                        rows, "Ablation (ablation.json)");
-    const std::string fig =
-        b.figure("ablation.png",
-                 "Success, SPL and SPL over the shortcut pairs for each map, per house.", "", true);
+    const std::string fig = b.figure("ablation.png", catalogue_caption("ablation"),
+                                     catalogue_figure("ablation").thesis);
     if (!fig.empty()) out += "<div class=\"figures\">\n" + fig + "</div>\n";
     return out + "</section>\n";
 }
@@ -636,9 +589,8 @@ std::string benchmark_section(const RunFolder& run, ReportBuilder& b) {
                         "median distinct ratio", "median length ratio", "ms per plan"},
                        rows, "Planners over random pairs (benchmark.json)");
     if (field(bench, "novel").is_object()) out += novel_section(bench["novel"]);
-    const std::string fig = b.figure(
-        "benchmark.png", "Success, SPL and SPL over the shortcut pairs per planner; planning time.",
-        "", true);
+    const std::string fig = b.figure("benchmark.png", catalogue_caption("benchmark"),
+                                     catalogue_figure("benchmark").thesis);
     if (!fig.empty()) out += "<div class=\"figures\">\n" + fig + "</div>\n";
     return out + "</section>\n";
 }
@@ -793,7 +745,7 @@ ReportResult write_report(const fs::path& run_dir, const ReportOptions& options)
     std::string extra;
     for (const auto& file : run.figures)
         if (std::find(b.used().begin(), b.used().end(), file) == b.used().end())
-            extra += b.figure(file, "A figure of the run outside the catalogue.", "", false);
+            extra += b.figure(file, "A figure of the run outside the catalogue.", "");
     if (!extra.empty())
         body += "<section id=\"other\">\n<h2>Other figures</h2>\n<div class=\"figures\">\n" +
                 extra + "</div>\n</section>\n";

@@ -4,13 +4,13 @@
 #include <atomic>
 #include <chrono>
 #include <exception>
-#include <functional>
 #include <map>
-#include <set>
+#include <string_view>
 #include <thread>
 
 #include "core/common/error.h"
 #include "core/nav/planner.h"
+#include "render/figures/catalogue.h"
 #include "render/figures/figures_common.h"
 
 namespace lm {
@@ -102,209 +102,303 @@ void draw_jobs(std::vector<DrawJob>& jobs) {
 
 }  // namespace
 
-RunFigureSet build_run_figures(const RunFigureInputs& in, const PngText& text) {
-    RunFigureSet set;
-    std::vector<FigureOutcome>& out = set.outcomes;
-    // Builds the figure's data now (decoding runs here, one call at a time); drawing waits.
-    auto emit = [&](const std::string& name, const std::string& missing,
-                    const std::function<FigureSpec()>& build, const std::string& parameters = "") {
-        FigureOutcome o;
-        o.name = name;
-        if (!missing.empty()) {
-            o.reason = missing;
-            out.push_back(o);
-            return;
-        }
-        const auto start = std::chrono::steady_clock::now();
-        BuiltFigure figure;
-        figure.outcome = out.size();
-        figure.name = name;
-        figure.text = text;
-        figure.text["figure"] = name.substr(0, name.size() - 4);
-        if (!in.run_name.empty()) figure.text["run"] = in.run_name;
-        if (!parameters.empty()) figure.text["parameters"] = parameters;
-        figure.spec = build();
-        figure.build_seconds =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        set.figures.push_back(std::move(figure));
-        out.push_back(o);
-    };
-    const bool decoder = in.decoder && decoder_matches(*in.decoder, in.shape);
-    const std::string no_model =
-        in.decoder ? "the model's output does not match the frame size" : "no model (model.lmv)";
-    const bool frames = in.frames && in.frames->rows() > 0 && in.frames->cols() == in.shape.size();
+namespace {
 
-    emit("loss.png", in.history.empty() ? "no training history (history.csv)" : "",
-         [&] { return loss_figure(in.history, false); });
+// A case's plans (those sharing a start/goal pair), in figure_preference order.
+struct PlanCase {
+    std::string name;
+    std::vector<const PlanFigureData*> plans;  // the first is the lead plan
+};
 
-    // Grids over every pair of latent dimensions (thesis Fig 4.2 used dims 3,4; C.1/C.2 dims 1,2).
-    const int k = decoder ? in.decoder->latent_dim() : 0;
-    if (!decoder) emit("grid-d12.png", no_model, nullptr);
-    for (int a = 0; a < k; ++a)
-        for (int b = a + 1; b < k; ++b) {
-            GridOptions o;
-            o.dim_a = a;
-            o.dim_b = b;
-            o.n = in.grid_n;
-            o.seed = in.seed;
-            const std::string name =
-                "grid-d" + std::to_string(a + 1) + std::to_string(b + 1) + ".png";
-            emit(
-                name, "", [&] { return grid_figure(*in.decoder, in.shape, o).spec; },
-                "n=" + std::to_string(o.n) + " mapping=inverse_cdf range=0.05..0.95 others=0 k=" +
-                    std::to_string(o.representatives));
-        }
-    emit(
-        "samples.png", decoder ? "" : no_model,
-        [&] {
-            return samples_figure(in.decoder->decode(prior_samples(k, 40, in.seed)), in.shape, 10);
-        },
-        "count=40 seed=" + std::to_string(in.seed));
-    const bool latent =
-        in.latent_mu.rows() > 0 && (!frames || in.latent_mu.rows() == in.frames->rows());
-    emit("reconstructions.png",
-         !decoder                              ? no_model
-         : !frames                             ? "no data set frames"
-         : !latent || in.latent_mu.cols() != k ? "no encoded frames (latent.csv)"
-                                               : "",
-         [&] {
-             const int count = std::min<int>(10, int(in.frames->rows()));
-             std::vector<int> numbers;
-             MatrixRf real(count, in.frames->cols()), mu(count, k);
-             for (int i = 0; i < count; ++i) {
-                 const int row =
-                     int(std::lround(double(in.frames->rows() - 1) * i / std::max(1, count - 1)));
-                 numbers.push_back(row + 1);
-                 real.row(i) = in.frames->row(row);
-                 mu.row(i) = in.latent_mu.row(row);
-             }
-             return reconstructions_figure(real, in.decoder->decode(mu), numbers, in.shape);
-         });
-    emit("architecture.png", in.layers.empty() ? "no model description" : "",
-         [&] { return architecture_figure(in.layers, in.input_shape); });
-    // Without a floor plan, the tour's ground positions are the map (floorplan.png and overlays).
-    MapBase map;
-    map.plan = in.floorplan;
-    for (const auto& pose : in.poses) map.tour.push_back({pose.x, pose.y});
-    const bool has_map = map.plan || !map.tour.empty();
-    emit("floorplan.png", has_map ? "" : "no floor plan (floorplan.json) and no poses",
-         [&] { return map.plan ? floorplan_figure(*map.plan) : trajectory_figure(map.tour); });
-
-    // Plans, grouped by case.
-    std::vector<std::string> cases;
-    std::map<std::string, std::vector<const PlanFigureData*>> by_case;
-    for (const auto& p : in.plans) {
-        if (!by_case.count(p.name)) cases.push_back(p.name);
-        by_case[p.name].push_back(&p);
+// Plans grouped by case, in first-seen order.
+std::vector<PlanCase> plan_cases(const std::vector<PlanFigureData>& plans) {
+    std::vector<PlanCase> cases;
+    for (const auto& p : plans) {
+        auto it = std::find_if(cases.begin(), cases.end(),
+                               [&](const PlanCase& c) { return c.name == p.name; });
+        if (it == cases.end()) it = cases.insert(cases.end(), PlanCase{p.name, {}});
+        it->plans.push_back(&p);
     }
-    for (auto& [name, plans] : by_case)
-        std::stable_sort(plans.begin(), plans.end(), [](auto* a, auto* b) {
+    for (auto& c : cases)
+        std::stable_sort(c.plans.begin(), c.plans.end(), [](auto* a, auto* b) {
             return figure_preference(a->method) < figure_preference(b->method);
         });
-    for (const auto& name : cases) {
-        const auto& plans = by_case[name];
-        for (const PlanFigureData* p : plans) {
-            const bool ok = frames && route_in_range(p->route, in.frames->rows());
-            emit("route-" + name + "-" + p->method + ".png",
-                 ok ? "" : "no data set frames for the route", [&] {
-                     std::vector<TileBlock> blocks;
-                     if (decoder && p->path.rows() > 0 && p->path.cols() == k)
-                         blocks.push_back(decoded_block("generated images along the path",
-                                                        in.decoder->decode(p->path), in.shape));
-                     const std::string title = is_graph_planner(p->method)
-                                                   ? "route: the graph's own frames"
-                                                   : "nearest real frames";
-                     blocks.push_back(route_frames_block(strip_title(title, p->route), *in.frames,
-                                                         strip_frames(p->route), in.shape));
-                     return route_strip_figure("Route " + name + ", " + p->method, blocks);
-                 });
+    return cases;
+}
+
+// The catalogue inputs these figure inputs hold (render/figures/catalogue.h).
+FigureAvailability figure_availability(const RunFigureInputs& in,
+                                       const std::vector<PlanCase>& cases) {
+    FigureAvailability a;
+    const bool decoder = in.decoder && decoder_matches(*in.decoder, in.shape);
+    const bool frames = in.frames && in.frames->rows() > 0 && in.frames->cols() == in.shape.size();
+    const Eigen::Index frame_count = frames ? in.frames->rows() : 0;
+    const int k = decoder ? in.decoder->latent_dim() : 0;
+    a.model_reason =
+        in.decoder ? "the model's output does not match the frame size" : "no model (model.lmv)";
+    a.latent_dim = k;
+    const auto bit = [](bool present, unsigned input) { return present ? input : 0u; };
+    const Eigen::Index latent_rows = in.latent_mu.rows();
+    a.inputs =
+        bit(!in.history.empty(), k_input_history) | bit(decoder, k_input_model) |
+        bit(frames, k_input_frames) |
+        bit(latent_rows > 0 && (!frames || latent_rows == frame_count) && in.latent_mu.cols() == k,
+            k_input_frame_latents) |
+        bit(!in.layers.empty(), k_input_layers) |
+        bit(in.floorplan || !in.poses.empty(), k_input_map) |
+        bit(!in.poses.empty(), k_input_poses) | bit(latent_rows > 0, k_input_latent) |
+        bit(!in.benchmark.empty(), k_input_benchmark) | bit(!in.ablation.empty(), k_input_ablation);
+    for (const PlanCase& c : cases) {
+        CaseInputs inputs;
+        inputs.name = c.name;
+        for (const PlanFigureData* p : c.plans) {
+            inputs.methods.push_back(p->method);
+            inputs.plan_inputs.push_back(
+                bit(frames && route_in_range(p->route, frame_count), k_input_route_frames));
+            inputs.inputs |= bit(!p->history_length.empty() || !p->history_energy.empty(),
+                                 k_input_descent_history);
         }
-        const PlanFigureData& first = *plans.front();
-        const bool ideal_ok = frames && route_in_range(first.ideal_route, in.frames->rows());
-        emit("route-" + name + "-ideal.png", ideal_ok ? "" : "no ideal route frames", [&] {
-            return route_strip_figure("Ideal route " + name,
-                                      {route_frames_block("ideal route (real frames)", *in.frames,
-                                                          first.ideal_route, in.shape)});
-        });
-        emit("route-" + name + "-reconstructed.png",
-             !decoder                                                       ? no_model
-             : first.ideal_path.rows() == 0 || first.ideal_path.cols() != k ? "no ideal path"
-                                                                            : "",
-             [&] {
-                 std::vector<TileBlock> blocks{
-                     decoded_block("ideal route through encoder and decoder",
-                                   in.decoder->decode(first.ideal_path), in.shape)};
-                 if (ideal_ok)
-                     blocks.push_back(route_frames_block("ideal route (real frames)", *in.frames,
-                                                         first.ideal_route, in.shape));
-                 return route_strip_figure("Reconstructed ideal route " + name, blocks);
-             });
-        emit("distdiff-" + name + ".png",
-             first.distdiff_image.empty() && first.distdiff_latent.empty()
-                 ? "no distance differences in the plan"
-                 : "",
-             [&] {
-                 return distdiff_figure(first.distdiff_image, first.distdiff_latent,
-                                        "Ideal route " + name + ": neighbour vs random distances");
-             });
-        emit("neighbours-image-" + name + ".png",
-             first.route_image.empty() ? "no neighbour distances in the plan" : "", [&] {
-                 return neighbours_image_figure(
-                     first.route_image, first.ideal_image,
-                     "Neighbour distances in image space, " + name + " (" + first.method + ")");
-             });
-        emit("neighbours-latent-" + name + ".png",
-             first.route_latent.empty() ? "no neighbour distances in the plan" : "", [&] {
-                 return neighbours_latent_figure(
-                     first.route_latent, first.ideal_latent,
-                     "Neighbour distances in latent space, " + name + " (" + first.method + ")");
-             });
-        emit("overlay-" + name + ".png", in.poses.empty() ? "no poses" : "", [&] {
-            std::map<int, Vec2> where;
-            for (const auto& pose : in.poses) where[pose.frame] = {pose.x, pose.y};
-            auto positions = [&](const std::vector<int>& route) {
-                std::vector<Vec2> v;
-                for (int f : route)
-                    if (where.count(f)) v.push_back(where[f]);
-                return v;
-            };
-            std::vector<PlannedRoute> routes;
-            for (const PlanFigureData* p : plans)
-                routes.push_back({p->method, positions(p->route)});
-            const std::string on =
-                map.plan ? " on the floor plan" : " on the camera tour seen from above";
-            return overlay_figure(map, routes, positions(first.ideal_route),
-                                  "Routes for " + name + on);
-        });
+        const PlanFigureData& lead = *c.plans.front();
+        inputs.inputs |=
+            bit(frames && route_in_range(lead.ideal_route, frame_count), k_input_ideal_frames) |
+            bit(lead.ideal_path.rows() > 0 && lead.ideal_path.cols() == k, k_input_ideal_path) |
+            bit(!lead.distdiff_image.empty() || !lead.distdiff_latent.empty(), k_input_distdiff) |
+            bit(!lead.route_image.empty(), k_input_neighbours_image) |
+            bit(!lead.route_latent.empty(), k_input_neighbours_latent);
+        a.cases.push_back(inputs);
+    }
+    return a;
+}
+
+// Builds the data of each catalogue figure from the run's inputs (decoding runs here).
+class FigureBuilder {
+  public:
+    FigureBuilder(const RunFigureInputs& in, const std::vector<PlanCase>& cases, int latent_dim)
+        : in_(in), cases_(cases), k_(latent_dim) {
+        // Without a floor plan, the tour's ground positions are the map (floorplan.png, overlays).
+        map_.plan = in.floorplan;
+        for (const auto& pose : in.poses) map_.tour.push_back({pose.x, pose.y});
+    }
+
+    FigureSpec build(const PlannedFigure& f) const {
+        using Step = FigureSpec (FigureBuilder::*)(const PlannedFigure&) const;
+        static const std::map<std::string_view, Step> steps = {
+            {"loss", &FigureBuilder::loss},
+            {"grid", &FigureBuilder::grid},
+            {"samples", &FigureBuilder::samples},
+            {"reconstructions", &FigureBuilder::reconstructions},
+            {"architecture", &FigureBuilder::architecture},
+            {"floorplan", &FigureBuilder::floorplan},
+            {"route", &FigureBuilder::route},
+            {"route-ideal", &FigureBuilder::route_ideal},
+            {"route-reconstructed", &FigureBuilder::route_reconstructed},
+            {"distdiff", &FigureBuilder::distdiff},
+            {"neighbours-image", &FigureBuilder::neighbours_image},
+            {"neighbours-latent", &FigureBuilder::neighbours_latent},
+            {"overlay", &FigureBuilder::overlay},
+            {"convergence", &FigureBuilder::convergence},
+            {"latent-map", &FigureBuilder::latent_map},
+            {"benchmark", &FigureBuilder::benchmark},
+            {"ablation", &FigureBuilder::ablation},
+        };
+        return (this->*steps.at(f.figure->id))(f);
+    }
+
+    // The "parameters" text of the figure's file ("" for none).
+    std::string parameters(const PlannedFigure& f) const {
+        const std::string_view id = f.figure->id;
+        if (id == "grid") {
+            const GridOptions o = grid_options(f);
+            return "n=" + std::to_string(o.n) +
+                   " mapping=inverse_cdf range=0.05..0.95 others=0 k=" +
+                   std::to_string(o.representatives);
+        }
+        if (id == "samples") return "count=40 seed=" + std::to_string(in_.seed);
+        return "";
+    }
+
+  private:
+    const PlanCase& plan_case(const PlannedFigure& f) const { return cases_[f.case_index]; }
+    const PlanFigureData& lead(const PlannedFigure& f) const { return *plan_case(f).plans.front(); }
+
+    GridOptions grid_options(const PlannedFigure& f) const {
+        GridOptions o;
+        o.dim_a = f.dim_a;
+        o.dim_b = f.dim_b;
+        o.n = in_.grid_n;
+        o.seed = in_.seed;
+        return o;
+    }
+
+    FigureSpec loss(const PlannedFigure&) const { return loss_figure(in_.history, false); }
+
+    // Grids over every pair of latent dimensions (thesis Fig 4.2 used dims 3,4; C.1/C.2 1,2).
+    FigureSpec grid(const PlannedFigure& f) const {
+        return grid_figure(*in_.decoder, in_.shape, grid_options(f)).spec;
+    }
+
+    FigureSpec samples(const PlannedFigure&) const {
+        return samples_figure(in_.decoder->decode(prior_samples(k_, 40, in_.seed)), in_.shape, 10);
+    }
+
+    // Ten frames evenly spaced over the tour beside their decoded means.
+    FigureSpec reconstructions(const PlannedFigure&) const {
+        const int count = std::min<int>(10, int(in_.frames->rows()));
+        std::vector<int> numbers;
+        MatrixRf real(count, in_.frames->cols()), mu(count, k_);
+        for (int i = 0; i < count; ++i) {
+            const int row =
+                int(std::lround(double(in_.frames->rows() - 1) * i / std::max(1, count - 1)));
+            numbers.push_back(row + 1);
+            real.row(i) = in_.frames->row(row);
+            mu.row(i) = in_.latent_mu.row(row);
+        }
+        return reconstructions_figure(real, in_.decoder->decode(mu), numbers, in_.shape);
+    }
+
+    FigureSpec architecture(const PlannedFigure&) const {
+        return architecture_figure(in_.layers, in_.input_shape);
+    }
+
+    FigureSpec floorplan(const PlannedFigure&) const {
+        return map_.plan ? floorplan_figure(*map_.plan) : trajectory_figure(map_.tour);
+    }
+
+    FigureSpec route(const PlannedFigure& f) const {
+        const std::string& name = plan_case(f).name;
+        const PlanFigureData& p = *plan_case(f).plans[f.plan_index];
+        std::vector<TileBlock> blocks;
+        if (in_.decoder && decoder_matches(*in_.decoder, in_.shape) && p.path.rows() > 0 &&
+            p.path.cols() == k_)
+            blocks.push_back(decoded_block("generated images along the path",
+                                           in_.decoder->decode(p.path), in_.shape));
+        const std::string title =
+            is_graph_planner(p.method) ? "route: the graph's own frames" : "nearest real frames";
+        blocks.push_back(route_frames_block(strip_title(title, p.route), *in_.frames,
+                                            strip_frames(p.route), in_.shape));
+        return route_strip_figure("Route " + name + ", " + p.method, blocks);
+    }
+
+    FigureSpec route_ideal(const PlannedFigure& f) const {
+        return route_strip_figure("Ideal route " + plan_case(f).name,
+                                  {route_frames_block("ideal route (real frames)", *in_.frames,
+                                                      lead(f).ideal_route, in_.shape)});
+    }
+
+    FigureSpec route_reconstructed(const PlannedFigure& f) const {
+        const PlanFigureData& first = lead(f);
+        std::vector<TileBlock> blocks{decoded_block("ideal route through encoder and decoder",
+                                                    in_.decoder->decode(first.ideal_path),
+                                                    in_.shape)};
+        const bool frames =
+            in_.frames && in_.frames->rows() > 0 && in_.frames->cols() == in_.shape.size();
+        if (frames && route_in_range(first.ideal_route, in_.frames->rows()))
+            blocks.push_back(route_frames_block("ideal route (real frames)", *in_.frames,
+                                                first.ideal_route, in_.shape));
+        return route_strip_figure("Reconstructed ideal route " + plan_case(f).name, blocks);
+    }
+
+    FigureSpec distdiff(const PlannedFigure& f) const {
+        return distdiff_figure(
+            lead(f).distdiff_image, lead(f).distdiff_latent,
+            "Ideal route " + plan_case(f).name + ": neighbour vs random distances");
+    }
+
+    FigureSpec neighbours_image(const PlannedFigure& f) const {
+        const PlanFigureData& first = lead(f);
+        return neighbours_image_figure(
+            first.route_image, first.ideal_image,
+            "Neighbour distances in image space, " + plan_case(f).name + " (" + first.method + ")");
+    }
+
+    FigureSpec neighbours_latent(const PlannedFigure& f) const {
+        const PlanFigureData& first = lead(f);
+        return neighbours_latent_figure(first.route_latent, first.ideal_latent,
+                                        "Neighbour distances in latent space, " +
+                                            plan_case(f).name + " (" + first.method + ")");
+    }
+
+    // Every planner's route of the case on the map, as ground positions of its frames.
+    FigureSpec overlay(const PlannedFigure& f) const {
+        std::map<int, Vec2> where;
+        for (const auto& pose : in_.poses) where[pose.frame] = {pose.x, pose.y};
+        auto positions = [&](const std::vector<int>& route) {
+            std::vector<Vec2> v;
+            for (int frame : route)
+                if (where.count(frame)) v.push_back(where[frame]);
+            return v;
+        };
+        std::vector<PlannedRoute> routes;
+        for (const PlanFigureData* p : plan_case(f).plans)
+            routes.push_back({p->method, positions(p->route)});
+        const std::string on =
+            map_.plan ? " on the floor plan" : " on the camera tour seen from above";
+        return overlay_figure(map_, routes, positions(lead(f).ideal_route),
+                              "Routes for " + plan_case(f).name + on);
+    }
+
+    FigureSpec convergence(const PlannedFigure& f) const {
         std::vector<ConvergenceSeries> series;
-        for (const PlanFigureData* p : plans)
+        for (const PlanFigureData* p : plan_case(f).plans)
             if (!p->history_length.empty() || !p->history_energy.empty())
                 series.push_back({p->method, p->history_length, p->history_energy});
-        emit("convergence-" + name + ".png", series.empty() ? "no descent planner history" : "",
-             [&] {
-                 return convergence_figure(series, "Convergence of the descent planners, " + name);
-             });
+        return convergence_figure(series,
+                                  "Convergence of the descent planners, " + plan_case(f).name);
     }
-    if (cases.empty()) out.push_back({"route-*.png", false, "no plans (plans/*.json)"});
 
-    emit("latent-map.png", in.latent_mu.rows() == 0 ? "no encoded frames (latent.csv)" : "", [&] {
+    FigureSpec latent_map(const PlannedFigure&) const {
         LatentMapInput m;
-        m.mu = in.latent_mu;
-        m.pca = in.latent_mu.cols() > 2;
-        const bool any_room = std::any_of(in.poses.begin(), in.poses.end(),
+        m.mu = in_.latent_mu;
+        m.pca = in_.latent_mu.cols() > 2;
+        const bool any_room = std::any_of(in_.poses.begin(), in_.poses.end(),
                                           [](const Pose& p) { return !p.room.empty(); });
-        if (any_room && in.poses.size() == std::size_t(in.latent_mu.rows()))
-            for (const auto& pose : in.poses) m.rooms.push_back(pose.room);
-        for (const std::string& name : cases)
-            for (const PlanFigureData* p : by_case[name])
-                if (p->path.cols() == in.latent_mu.cols())
-                    m.paths.push_back({p->method, name, p->path});
+        if (any_room && in_.poses.size() == std::size_t(in_.latent_mu.rows()))
+            for (const auto& pose : in_.poses) m.rooms.push_back(pose.room);
+        for (const PlanCase& c : cases_)
+            for (const PlanFigureData* p : c.plans)
+                if (p->path.cols() == in_.latent_mu.cols())
+                    m.paths.push_back({p->method, c.name, p->path});
         return latent_map_figure(m);
-    });
-    emit("benchmark.png", in.benchmark.empty() ? "no benchmark (benchmark.json)" : "",
-         [&] { return benchmark_figure(in.benchmark); });
-    emit("ablation.png", in.ablation.empty() ? "no ablation (ablation.json)" : "",
-         [&] { return ablation_figure(in.ablation); });
+    }
+
+    FigureSpec benchmark(const PlannedFigure&) const { return benchmark_figure(in_.benchmark); }
+    FigureSpec ablation(const PlannedFigure&) const { return ablation_figure(in_.ablation); }
+
+    const RunFigureInputs& in_;
+    const std::vector<PlanCase>& cases_;
+    const int k_;
+    MapBase map_;
+};
+
+}  // namespace
+
+RunFigureSet build_run_figures(const RunFigureInputs& in, const PngText& text) {
+    const std::vector<PlanCase> cases = plan_cases(in.plans);
+    const FigureAvailability available = figure_availability(in, cases);
+    const FigureBuilder builder(in, cases, available.latent_dim);
+    RunFigureSet set;
+    for (const PlannedFigure& planned : plan_figures(available)) {
+        FigureOutcome outcome;
+        outcome.name = planned.file;
+        outcome.reason = planned.reason;
+        if (planned.reason.empty()) {
+            // The figure's data now (decoding included, one call at a time); drawing waits.
+            const auto start = std::chrono::steady_clock::now();
+            BuiltFigure figure;
+            figure.outcome = set.outcomes.size();
+            figure.name = planned.file;
+            figure.text = text;
+            figure.text["figure"] = planned.file.substr(0, planned.file.size() - 4);
+            if (!in.run_name.empty()) figure.text["run"] = in.run_name;
+            const std::string parameters = builder.parameters(planned);
+            if (!parameters.empty()) figure.text["parameters"] = parameters;
+            figure.spec = builder.build(planned);
+            figure.build_seconds =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            set.figures.push_back(std::move(figure));
+        }
+        set.outcomes.push_back(outcome);
+    }
     return set;
 }
 
