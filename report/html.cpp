@@ -1,4 +1,5 @@
 #include "report/html.h"
+#include "core/common/text.h"
 #include "core/common/version.h"
 
 #include <cmath>
@@ -20,30 +21,7 @@
 namespace lm::html {
 
 std::string escape(std::string_view text) {
-    std::string out;
-    out.reserve(text.size());
-    for (char c : text) {
-        switch (c) {
-            case '&':
-                out += "&amp;";
-                break;
-            case '<':
-                out += "&lt;";
-                break;
-            case '>':
-                out += "&gt;";
-                break;
-            case '"':
-                out += "&quot;";
-                break;
-            case '\'':
-                out += "&#39;";
-                break;
-            default:
-                out += c;
-        }
-    }
-    return out;
+    return escape_markup(text, Markup::html);
 }
 
 std::string number(double value) {

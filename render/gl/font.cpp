@@ -11,44 +11,6 @@
 
 namespace lm {
 
-std::u32string decode_utf8(std::string_view text) {
-    std::u32string out;
-    for (std::size_t i = 0; i < text.size();) {
-        const unsigned char c = static_cast<unsigned char>(text[i]);
-        int extra = c < 0x80           ? 0
-                    : (c >> 5) == 0x6  ? 1
-                    : (c >> 4) == 0xE  ? 2
-                    : (c >> 3) == 0x1E ? 3
-                                       : -1;
-        if (extra < 0 || i + extra >= text.size()) {
-            out.push_back(0xFFFD);
-            ++i;
-            continue;
-        }
-        char32_t code = extra == 0   ? c
-                        : extra == 1 ? (c & 0x1F)
-                        : extra == 2 ? (c & 0x0F)
-                                     : (c & 0x07);
-        bool valid = true;
-        for (int k = 1; k <= extra; ++k) {
-            const unsigned char cont = static_cast<unsigned char>(text[i + k]);
-            if ((cont >> 6) != 0x2) {
-                valid = false;
-                break;
-            }
-            code = (code << 6) | (cont & 0x3F);
-        }
-        if (!valid) {
-            out.push_back(0xFFFD);
-            ++i;
-            continue;
-        }
-        out.push_back(code);
-        i += extra + 1;
-    }
-    return out;
-}
-
 struct Font::Impl {
     FT_Library library = nullptr;
     FT_Face face = nullptr;

@@ -11,6 +11,8 @@
 #include <string_view>
 #include <vector>
 
+#include "core/common/text.h"  // decode_utf8
+
 namespace lm {
 
 struct GlyphBitmap {
@@ -26,9 +28,6 @@ struct TextExtent {
     double descent = 0;  // font descender below the baseline, pixels (positive)
     double height() const { return ascent + descent; }
 };
-
-// Decodes UTF-8; invalid bytes become U+FFFD.
-std::u32string decode_utf8(std::string_view text);
 
 class Font {
   public:

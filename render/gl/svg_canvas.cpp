@@ -77,55 +77,7 @@ std::string base64(const std::string& bytes) {
     return out;
 }
 
-void append_utf8(std::string& out, char32_t c) {
-    if (c < 0x80) {
-        out += char(c);
-    } else if (c < 0x800) {
-        out += char(0xC0 | (c >> 6));
-        out += char(0x80 | (c & 0x3F));
-    } else if (c < 0x10000) {
-        out += char(0xE0 | (c >> 12));
-        out += char(0x80 | ((c >> 6) & 0x3F));
-        out += char(0x80 | (c & 0x3F));
-    } else {
-        out += char(0xF0 | (c >> 18));
-        out += char(0x80 | ((c >> 12) & 0x3F));
-        out += char(0x80 | ((c >> 6) & 0x3F));
-        out += char(0x80 | (c & 0x3F));
-    }
-}
-
 }  // namespace
-
-std::string xml_escape(std::string_view text) {
-    std::string out;
-    for (char32_t c : decode_utf8(text)) {
-        switch (c) {
-            case '&':
-                out += "&amp;";
-                break;
-            case '<':
-                out += "&lt;";
-                break;
-            case '>':
-                out += "&gt;";
-                break;
-            case '"':
-                out += "&quot;";
-                break;
-            case '\'':
-                out += "&apos;";
-                break;
-            default:
-                // XML 1.0 allows no other control characters, nor surrogates or U+FFFE/FFFF.
-                if ((c < 0x20 && c != '\t' && c != '\n' && c != '\r') ||
-                    (c >= 0xD800 && c < 0xE000) || c == 0xFFFE || c == 0xFFFF)
-                    break;
-                append_utf8(out, c);
-        }
-    }
-    return out;
-}
 
 SvgCanvas::SvgCanvas(int width, int height, Rgba background) : width_(width), height_(height) {
     LM_CHECK(width >= 1 && height >= 1, "svg canvas needs a positive size");

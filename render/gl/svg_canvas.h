@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/common/text.h"  // xml_escape
 #include "render/gl/draw_target.h"
 
 namespace lm {
@@ -46,8 +47,5 @@ class SvgCanvas final : public DrawTarget {
     std::string body_, defs_;
     int clips_open_ = 0, clip_count_ = 0;
 };
-
-// XML text escaping (&, <, >, ", '); invalid UTF-8 bytes become U+FFFD so the document parses.
-std::string xml_escape(std::string_view text);
 
 }  // namespace lm
