@@ -398,28 +398,11 @@ int legend_clutter(const PanelSpec& p, const RectF& box) {
     return score;
 }
 
-void layout_panel(const FigureSpec& fig, PanelSpec& p, const RectF& cell, bool centre_fixed) {
-    p.box = cell;
-    p.tick_label_boxes.clear();
-    Extent ex, ey;
-    data_extents(p, ex, ey);
-    p.y.headroom = !p.bars.empty();  // value labels and bar tops need air below the frame
+// The plot rectangle inside the cell, with the axes' limits and ticks resolved: the y tick
+// labels' width decides the plot width, which decides the x ticks, so it takes three passes.
+RectF plot_area(const FigureSpec& fig, PanelSpec& p, const RectF& cell, const Extent& ex,
+                const Extent& ey, double top, double bottom, double legend_right_w) {
     const double tick_h = text_height(fig.tick_size), label_h = text_height(fig.label_size);
-    const auto entries = legend_entries(p);
-    const bool legend_below = p.legend == LegendPlace::below && !entries.empty();
-    const bool legend_right = p.legend == LegendPlace::outside_right && !entries.empty();
-    RectF legend = entries.empty() || p.legend == LegendPlace::none ? RectF{}
-                   : legend_below ? legend_row_size(entries, fig.tick_size)
-                                  : legend_size(entries, fig.tick_size);
-
-    double top = cell.y + (p.title.empty() ? 4 : std::ceil(label_h + 8));
-    double bottom = cell.bottom();
-    if (p.x.visible)
-        bottom -=
-            std::ceil(k_tick_length + k_tick_gap + tick_h + (p.x.label.empty() ? 2 : label_h + 6));
-    if (legend_below) bottom -= legend.h + 6;
-
-    // Two passes: the y tick labels' width decides the plot width, which decides the x ticks.
     int target_x = 6, target_y = 6;
     RectF plot;
     for (int pass = 0; pass < 3; ++pass) {
@@ -437,8 +420,7 @@ void layout_panel(const FigureSpec& fig, PanelSpec& p, const RectF& cell, bool c
         double last_half = 6;
         if (p.x.visible && !p.x.ticks.labels.empty())
             last_half = std::max(6.0, text_width(p.x.ticks.labels.back(), fig.tick_size) / 2 + 2);
-        const double right =
-            cell.right() - std::ceil(last_half) - (legend_right ? legend.w + 14 : 0);
+        const double right = cell.right() - std::ceil(last_half) - legend_right_w;
         plot = {std::round(left), std::round(top), std::round(std::max(10.0, right - left)),
                 std::round(std::max(10.0, bottom - top))};
         const double xw = plot.w, yh = plot.h;
@@ -448,6 +430,11 @@ void layout_panel(const FigureSpec& fig, PanelSpec& p, const RectF& cell, bool c
         target_x = std::clamp(int(xw / std::max(widest + 24, 60.0)), 2, 10);
         target_y = std::clamp(int(yh / std::max(tick_h * 3, 40.0)), 2, 10);
     }
+    return plot;
+}
+
+// A fixed plot size (centred when asked), or equal aspect: one data unit as long on both axes.
+RectF fit_plot(const PanelSpec& p, RectF plot, bool centre_fixed) {
     if (p.fixed_plot_w > 0 && p.fixed_plot_h > 0) {
         if (centre_fixed)
             plot.x = std::round(plot.x + std::max(0.0, (plot.w - p.fixed_plot_w) / 2));
@@ -459,9 +446,13 @@ void layout_panel(const FigureSpec& fig, PanelSpec& p, const RectF& cell, bool c
         const double w = std::round(dx * scale), h = std::round(dy * scale);
         plot = {std::round(plot.x + (plot.w - w) / 2), std::round(plot.y + (plot.h - h) / 2), w, h};
     }
-    p.plot = plot;
+    return plot;
+}
 
-    // Tick labels thinned until they do not overlap.
+// Tick labels thinned until they do not overlap, and the boxes of those kept.
+void place_tick_labels(const FigureSpec& fig, PanelSpec& p) {
+    const RectF& plot = p.plot;
+    const double tick_h = text_height(fig.tick_size);
     if (p.x.visible) {
         p.x.ticks = thin_ticks(
             p.x.ticks, 8,
@@ -489,6 +480,12 @@ void layout_panel(const FigureSpec& fig, PanelSpec& p, const RectF& cell, bool c
                 text_box(p.y.ticks.labels[i], {plot.x - k_tick_length - k_tick_gap, y}, s));
         }
     }
+}
+
+// The title over the plot, the x label under the tick labels, the y label left of them.
+void place_titles(const FigureSpec& fig, PanelSpec& p, const RectF& cell) {
+    const RectF& plot = p.plot;
+    const double tick_h = text_height(fig.tick_size);
     double ylabel_right = plot.x - k_tick_length - k_tick_gap;
     for (const auto& b : p.tick_label_boxes)
         if (b.right() <= plot.x) ylabel_right = std::min(ylabel_right, b.x);
@@ -507,46 +504,77 @@ void layout_panel(const FigureSpec& fig, PanelSpec& p, const RectF& cell, bool c
             ? RectF{}
             : text_box(p.y.label, {ylabel_right - 6, plot.y + plot.h / 2},
                        {fig.label_size, palette::k_ink, HAlign::center, VAlign::bottom, true});
+}
 
-    // Legend: below the panel, a fixed corner, or the inside corner with the least data under it.
+// Legend: below the panel, a fixed corner, or the inside corner with the least data under it.
+void place_legend(const FigureSpec& fig, PanelSpec& p, const RectF& legend, bool has_entries) {
+    const RectF& plot = p.plot;
     p.legend_box = {};
-    if (!entries.empty() && p.legend != LegendPlace::none) {
-        if (legend_right) {
-            p.legend_box = {std::round(plot.right() + 14), plot.y, legend.w, legend.h};
-        } else if (legend_below) {
-            const double y =
-                (p.x.visible ? std::max(p.xlabel_box.bottom(),
-                                        plot.bottom() + k_tick_length + k_tick_gap + tick_h)
-                             : plot.bottom()) +
-                6;
-            p.legend_box = {std::round(plot.x + (plot.w - legend.w) / 2), std::round(y), legend.w,
-                            legend.h};
-        } else {
-            const double inset = 8;
-            auto corner = [&](LegendPlace place) {
-                const bool right =
-                    place == LegendPlace::top_right || place == LegendPlace::bottom_right;
-                const bool topc = place == LegendPlace::top_right || place == LegendPlace::top_left;
-                return RectF{std::round(right ? plot.right() - inset - legend.w : plot.x + inset),
-                             std::round(topc ? plot.y + inset : plot.bottom() - inset - legend.h),
-                             legend.w, legend.h};
-            };
-            LegendPlace place = p.legend;
-            if (place == LegendPlace::automatic) {
-                int best = std::numeric_limits<int>::max();
-                for (LegendPlace c : {LegendPlace::top_right, LegendPlace::top_left,
-                                      LegendPlace::bottom_right, LegendPlace::bottom_left}) {
-                    const RectF r = corner(c);
-                    const int score = legend_clutter(p, {r.x - 6, r.y - 6, r.w + 12, r.h + 12});
-                    if (score < best) {
-                        best = score;
-                        place = c;
-                    }
+    if (!has_entries || p.legend == LegendPlace::none) return;
+    if (p.legend == LegendPlace::outside_right) {
+        p.legend_box = {std::round(plot.right() + 14), plot.y, legend.w, legend.h};
+    } else if (p.legend == LegendPlace::below) {
+        const double tick_h = text_height(fig.tick_size);
+        const double y =
+            (p.x.visible ? std::max(p.xlabel_box.bottom(),
+                                    plot.bottom() + k_tick_length + k_tick_gap + tick_h)
+                         : plot.bottom()) +
+            6;
+        p.legend_box = {std::round(plot.x + (plot.w - legend.w) / 2), std::round(y), legend.w,
+                        legend.h};
+    } else {
+        const double inset = 8;
+        auto corner = [&](LegendPlace place) {
+            const bool right =
+                place == LegendPlace::top_right || place == LegendPlace::bottom_right;
+            const bool topc = place == LegendPlace::top_right || place == LegendPlace::top_left;
+            return RectF{std::round(right ? plot.right() - inset - legend.w : plot.x + inset),
+                         std::round(topc ? plot.y + inset : plot.bottom() - inset - legend.h),
+                         legend.w, legend.h};
+        };
+        LegendPlace place = p.legend;
+        if (place == LegendPlace::automatic) {
+            int best = std::numeric_limits<int>::max();
+            for (LegendPlace c : {LegendPlace::top_right, LegendPlace::top_left,
+                                  LegendPlace::bottom_right, LegendPlace::bottom_left}) {
+                const RectF r = corner(c);
+                const int score = legend_clutter(p, {r.x - 6, r.y - 6, r.w + 12, r.h + 12});
+                if (score < best) {
+                    best = score;
+                    place = c;
                 }
             }
-            p.legend_box = corner(place);
         }
+        p.legend_box = corner(place);
     }
+}
+
+// Lays a panel out in its cell: the plot rectangle, its ticks, titles and legend.
+void layout_panel(const FigureSpec& fig, PanelSpec& p, const RectF& cell, bool centre_fixed) {
+    p.box = cell;
+    p.tick_label_boxes.clear();
+    Extent ex, ey;
+    data_extents(p, ex, ey);
+    p.y.headroom = !p.bars.empty();  // value labels and bar tops need air below the frame
+    const double tick_h = text_height(fig.tick_size), label_h = text_height(fig.label_size);
+    const auto entries = legend_entries(p);
+    const bool legend_below = p.legend == LegendPlace::below && !entries.empty();
+    const bool legend_right = p.legend == LegendPlace::outside_right && !entries.empty();
+    const RectF legend = entries.empty() || p.legend == LegendPlace::none ? RectF{}
+                         : legend_below ? legend_row_size(entries, fig.tick_size)
+                                        : legend_size(entries, fig.tick_size);
+    const double top = cell.y + (p.title.empty() ? 4 : std::ceil(label_h + 8));
+    double bottom = cell.bottom();
+    if (p.x.visible)
+        bottom -=
+            std::ceil(k_tick_length + k_tick_gap + tick_h + (p.x.label.empty() ? 2 : label_h + 6));
+    if (legend_below) bottom -= legend.h + 6;
+    const RectF plot =
+        plot_area(fig, p, cell, ex, ey, top, bottom, legend_right ? legend.w + 14 : 0);
+    p.plot = fit_plot(p, plot, centre_fixed);
+    place_tick_labels(fig, p);
+    place_titles(fig, p, cell);
+    place_legend(fig, p, legend, !entries.empty());
 }
 
 }  // namespace
@@ -702,9 +730,8 @@ void draw_legend(DrawTarget& canvas, const FigureSpec& fig, const PanelSpec& p) 
     }
 }
 
-void draw_panel(DrawTarget& canvas, const FigureSpec& fig, const PanelSpec& p) {
+void draw_grid(DrawTarget& canvas, const PanelSpec& p) {
     const RectF& plot = p.plot;
-    if (p.plot_background.a) canvas.fill_rect(plot, p.plot_background);
     const StrokeStyle grid{palette::k_grid, 1};
     if (p.x.grid)
         for (double v : p.x.ticks.values) {
@@ -716,7 +743,9 @@ void draw_panel(DrawTarget& canvas, const FigureSpec& fig, const PanelSpec& p) {
             const double y = std::floor(to_pixels(p, {p.x.lo, v}).y) + 0.5;
             canvas.line({plot.x, y}, {plot.right(), y}, grid);
         }
-    if (p.clip) canvas.push_clip(plot);
+}
+
+void draw_tiles(DrawTarget& canvas, const PanelSpec& p) {
     for (const auto& t : p.tiles) {
         const Vec2 a = to_pixels(p, {t.x0, t.y0}), c = to_pixels(p, {t.x1, t.y1});
         const RectF r{std::round(std::min(a.x, c.x)), std::round(std::min(a.y, c.y)),
@@ -728,46 +757,56 @@ void draw_panel(DrawTarget& canvas, const FigureSpec& fig, const PanelSpec& p) {
                                {t.border, t.border_width});
         }
     }
-    for (const auto& s : p.shapes_below) draw_shape(canvas, p, s);
-    for (const auto& b : p.bars) {
-        const double base = p.y.scale == AxisScale::log ? p.y.lo : 0.0;
-        if (b.style == BarStyle::filled) {
-            for (std::size_t i = 0; i < b.height.size(); ++i) {
-                if (p.y.scale == AxisScale::log && b.height[i] <= 0) continue;
-                const Vec2 a = to_pixels(p, {b.left[i], b.height[i]}),
-                           c = to_pixels(p, {b.right[i], base});
-                // Half a pixel off each side leaves a hairline between adjacent bins.
-                const double x0 = std::min(a.x, c.x) + 0.5,
-                             w = std::max(1.0, std::abs(c.x - a.x) - 1);
-                canvas.fill_rect({x0, std::min(a.y, c.y), w, std::abs(c.y - a.y)},
-                                 with_alpha(b.color, b.alpha));
-            }
-        } else {
-            // A step outline: up the left edge, along the top, down between bins.
-            std::vector<Vec2> pts;
-            for (std::size_t i = 0; i < b.height.size(); ++i) {
-                const double h =
-                    p.y.scale == AxisScale::log && b.height[i] <= 0 ? base : b.height[i];
-                if (i == 0 || b.left[i] != b.right[i - 1]) {
-                    if (!pts.empty()) pts.push_back(to_pixels(p, {b.right[i - 1], base}));
-                    pts.push_back(to_pixels(p, {b.left[i], base}));
-                }
-                pts.push_back(to_pixels(p, {b.left[i], h}));
-                pts.push_back(to_pixels(p, {b.right[i], h}));
-            }
-            if (!b.height.empty()) pts.push_back(to_pixels(p, {b.right.back(), base}));
-            if (b.alpha < 1) {
-                for (std::size_t i = 0; i < b.height.size(); ++i) {
-                    const Vec2 a = to_pixels(p, {b.left[i], b.height[i]}),
-                               c = to_pixels(p, {b.right[i], base});
-                    canvas.fill_rect({std::min(a.x, c.x), std::min(a.y, c.y), std::abs(c.x - a.x),
-                                      std::abs(c.y - a.y)},
-                                     with_alpha(b.color, b.alpha));
-                }
-            }
-            canvas.polyline(pts, {b.color, 2.0});
+}
+
+void draw_filled_bars(DrawTarget& canvas, const PanelSpec& p, const BarSpec& b, double base) {
+    for (std::size_t i = 0; i < b.height.size(); ++i) {
+        if (p.y.scale == AxisScale::log && b.height[i] <= 0) continue;
+        const Vec2 a = to_pixels(p, {b.left[i], b.height[i]}), c = to_pixels(p, {b.right[i], base});
+        // Half a pixel off each side leaves a hairline between adjacent bins.
+        const double x0 = std::min(a.x, c.x) + 0.5, w = std::max(1.0, std::abs(c.x - a.x) - 1);
+        canvas.fill_rect({x0, std::min(a.y, c.y), w, std::abs(c.y - a.y)},
+                         with_alpha(b.color, b.alpha));
+    }
+}
+
+// A step outline: up the left edge, along the top, down between bins (over a pale fill when
+// the bars are translucent).
+void draw_outline_bars(DrawTarget& canvas, const PanelSpec& p, const BarSpec& b, double base) {
+    std::vector<Vec2> pts;
+    for (std::size_t i = 0; i < b.height.size(); ++i) {
+        const double h = p.y.scale == AxisScale::log && b.height[i] <= 0 ? base : b.height[i];
+        if (i == 0 || b.left[i] != b.right[i - 1]) {
+            if (!pts.empty()) pts.push_back(to_pixels(p, {b.right[i - 1], base}));
+            pts.push_back(to_pixels(p, {b.left[i], base}));
+        }
+        pts.push_back(to_pixels(p, {b.left[i], h}));
+        pts.push_back(to_pixels(p, {b.right[i], h}));
+    }
+    if (!b.height.empty()) pts.push_back(to_pixels(p, {b.right.back(), base}));
+    if (b.alpha < 1) {
+        for (std::size_t i = 0; i < b.height.size(); ++i) {
+            const Vec2 a = to_pixels(p, {b.left[i], b.height[i]}),
+                       c = to_pixels(p, {b.right[i], base});
+            canvas.fill_rect(
+                {std::min(a.x, c.x), std::min(a.y, c.y), std::abs(c.x - a.x), std::abs(c.y - a.y)},
+                with_alpha(b.color, b.alpha));
         }
     }
+    canvas.polyline(pts, {b.color, 2.0});
+}
+
+void draw_bars(DrawTarget& canvas, const PanelSpec& p) {
+    const double base = p.y.scale == AxisScale::log ? p.y.lo : 0.0;
+    for (const auto& b : p.bars) {
+        if (b.style == BarStyle::filled)
+            draw_filled_bars(canvas, p, b, base);
+        else
+            draw_outline_bars(canvas, p, b, base);
+    }
+}
+
+void draw_lines(DrawTarget& canvas, const PanelSpec& p) {
     for (const auto& l : p.lines) {
         std::vector<Vec2> px;
         for (Vec2 v : l.points) {
@@ -780,6 +819,10 @@ void draw_panel(DrawTarget& canvas, const FigureSpec& fig, const PanelSpec& p) {
         if (l.marker_radius > 0)
             for (Vec2 v : px) canvas.fill_circle(v, l.marker_radius, l.color);
     }
+}
+
+void draw_markers(DrawTarget& canvas, const PanelSpec& p) {
+    const RectF& plot = p.plot;
     for (const auto& m : p.markers) {
         if (m.vertical) {
             const double x = to_pixels(p, {m.value, p.y.lo}).x;
@@ -789,8 +832,10 @@ void draw_panel(DrawTarget& canvas, const FigureSpec& fig, const PanelSpec& p) {
             canvas.line({plot.x, y}, {plot.right(), y}, {m.color, m.width, m.dash});
         }
     }
-    for (const auto& s : p.shapes) draw_shape(canvas, p, s);
-    if (p.clip) canvas.pop_clip();
+}
+
+// Bar value labels and free labels, drawn outside the clip.
+void draw_labels(DrawTarget& canvas, const FigureSpec& fig, const PanelSpec& p) {
     for (const auto& b : p.bars)
         for (std::size_t i = 0; i < b.value_labels.size() && i < b.height.size(); ++i) {
             const Vec2 top = to_pixels(p, {(b.left[i] + b.right[i]) / 2, b.height[i]});
@@ -807,7 +852,11 @@ void draw_panel(DrawTarget& canvas, const FigureSpec& fig, const PanelSpec& p) {
         }
         canvas.text(l.text, pos, style);
     }
-    // Axes: thin dark lines on the left and bottom, outward ticks.
+}
+
+// Axes: thin dark lines on the left and bottom, outward ticks with their labels.
+void draw_axes(DrawTarget& canvas, const FigureSpec& fig, const PanelSpec& p) {
+    const RectF& plot = p.plot;
     const StrokeStyle axis{palette::k_ink, 1};
     const double ax = std::floor(plot.x) - 0.5, ay = std::floor(plot.bottom()) + 0.5;
     if (p.frame && p.x.visible) canvas.line({ax - 0.5, ay}, {plot.right(), ay}, axis);
@@ -827,8 +876,12 @@ void draw_panel(DrawTarget& canvas, const FigureSpec& fig, const PanelSpec& p) {
             canvas.text(p.y.ticks.labels[i], {plot.x - k_tick_length - k_tick_gap, y},
                         {fig.tick_size, palette::k_ink, HAlign::right, VAlign::middle});
         }
+}
+
+// The panel title and the axis labels, in the boxes layout_panel placed.
+void draw_titles(DrawTarget& canvas, const FigureSpec& fig, const PanelSpec& p) {
     if (!p.title.empty())
-        canvas.text(p.title, {plot.x + plot.w / 2, p.box.y + 2},
+        canvas.text(p.title, {p.plot.x + p.plot.w / 2, p.box.y + 2},
                     {fig.label_size, palette::k_ink, HAlign::center, VAlign::top});
     if (p.xlabel_box.w > 0)
         canvas.text(p.x.label, {p.xlabel_box.x + p.xlabel_box.w / 2, p.xlabel_box.y},
@@ -836,6 +889,23 @@ void draw_panel(DrawTarget& canvas, const FigureSpec& fig, const PanelSpec& p) {
     if (p.ylabel_box.w > 0)
         canvas.text(p.y.label, {p.ylabel_box.right(), p.ylabel_box.y + p.ylabel_box.h / 2},
                     {fig.label_size, palette::k_ink, HAlign::center, VAlign::bottom, true});
+}
+
+// Back to front: background, grid, data (clipped to the plot), labels, axes, titles, legend.
+void draw_panel(DrawTarget& canvas, const FigureSpec& fig, const PanelSpec& p) {
+    if (p.plot_background.a) canvas.fill_rect(p.plot, p.plot_background);
+    draw_grid(canvas, p);
+    if (p.clip) canvas.push_clip(p.plot);
+    draw_tiles(canvas, p);
+    for (const auto& s : p.shapes_below) draw_shape(canvas, p, s);
+    draw_bars(canvas, p);
+    draw_lines(canvas, p);
+    draw_markers(canvas, p);
+    for (const auto& s : p.shapes) draw_shape(canvas, p, s);
+    if (p.clip) canvas.pop_clip();
+    draw_labels(canvas, fig, p);
+    draw_axes(canvas, fig, p);
+    draw_titles(canvas, fig, p);
     draw_legend(canvas, fig, p);
 }
 

@@ -267,6 +267,136 @@ FigureSpec overlay_figure(const FloorPlan& plan, const std::vector<PlannedRoute>
     return overlay_figure(base, routes, ideal, title, jump_m);
 }
 
+namespace {
+
+// A route's steps: blue when a robot could take them, red when they jump further than jump_m.
+// Returns whether any step jumps.
+bool add_route_steps(PanelSpec& p, const std::vector<Vec2>& positions, double jump_m) {
+    bool any_jump = false;
+    for (std::size_t i = 0; i + 1 < positions.size(); ++i) {
+        const Vec2 a = positions[i], c = positions[i + 1];
+        const bool jump = std::hypot(c.x - a.x, c.y - a.y) > jump_m;
+        any_jump |= jump;
+        ShapeSpec s;
+        s.kind = ShapeKind::polyline;
+        s.points = {a, c};
+        s.stroke = jump ? palette::k_red : palette::k_blue;
+        s.stroke_width = jump ? 2.4 : 2;
+        p.shapes.push_back(s);
+    }
+    return any_jump;
+}
+
+// A route's points, one per run of identical positions (a route often stays put): the index of
+// the run's first point and the position.
+std::vector<std::pair<std::size_t, Vec2>> position_runs(const std::vector<Vec2>& positions) {
+    std::vector<std::pair<std::size_t, Vec2>> groups;
+    for (std::size_t i = 0; i < positions.size(); ++i) {
+        const Vec2 v = positions[i];
+        if (groups.empty() ||
+            std::hypot(groups.back().second.x - v.x, groups.back().second.y - v.y) > 1e-9)
+            groups.push_back({i, v});
+    }
+    return groups;
+}
+
+// The runs that get a number: at most ~25, none closer than min_gap to another (dense routes,
+// e.g. the tour's, bunch where the camera slows down); the first and the last are always
+// numbered, the last displacing crowded neighbours.
+std::vector<std::size_t> numbered_runs(const std::vector<std::pair<std::size_t, Vec2>>& groups,
+                                       double min_gap) {
+    const std::size_t stride = std::max<std::size_t>(1, (groups.size() + 24) / 25);
+    auto near = [&](std::size_t g, std::size_t h) {
+        return std::hypot(groups[g].second.x - groups[h].second.x,
+                          groups[g].second.y - groups[h].second.y) < min_gap;
+    };
+    std::vector<std::size_t> numbered;
+    for (std::size_t g = 0; g < groups.size(); ++g) {
+        const bool last = g + 1 == groups.size();
+        if (g % stride != 0 && !last) continue;
+        if (last) {
+            while (numbered.size() > 1 && near(numbered.back(), g)) numbered.pop_back();
+            numbered.push_back(g);  // g > every entry, so never a duplicate
+            continue;
+        }
+        if (std::none_of(numbered.begin(), numbered.end(),
+                         [&](std::size_t h) { return near(h, g); }))
+            numbered.push_back(g);
+    }
+    return numbered;
+}
+
+// A dot per run of positions and the numbers of the numbered runs.
+void add_route_points(PanelSpec& p, const std::vector<Vec2>& positions, double min_gap) {
+    const auto groups = position_runs(positions);
+    for (std::size_t g = 0; g < groups.size(); ++g) {
+        ShapeSpec dot;
+        dot.kind = ShapeKind::circle;
+        dot.points = {groups[g].second};
+        dot.radius_px = 3.2;
+        dot.fill = palette::k_blue;
+        dot.stroke = palette::k_white;
+        dot.stroke_width = 1;
+        p.shapes.push_back(dot);
+    }
+    for (const std::size_t g : numbered_runs(groups, min_gap)) {
+        LabelSpec l;
+        l.text = std::to_string(groups[g].first + 1);
+        l.at = groups[g].second;
+        l.offset_px = {5, -5};
+        l.halign = HAlign::left;
+        l.valign = VAlign::bottom;
+        l.size = 10;
+        l.background = with_alpha(palette::k_white, 0.7);
+        p.labels.push_back(l);
+    }
+}
+
+void add_start_and_goal(PanelSpec& p, const std::vector<Vec2>& positions) {
+    if (positions.empty()) return;
+    ShapeSpec start, goal;
+    start.kind = goal.kind = ShapeKind::circle;
+    start.points = {positions.front()};
+    goal.points = {positions.back()};
+    start.radius_px = goal.radius_px = 7;
+    start.fill = palette::k_green;
+    goal.fill = palette::k_black;
+    start.stroke = goal.stroke = palette::k_white;
+    start.stroke_width = goal.stroke_width = 1.5;
+    p.shapes.push_back(start);
+    p.shapes.push_back(goal);
+}
+
+// One planner's panel: the map, the ideal route dashed, the route's steps, points and ends.
+PanelSpec overlay_panel(const MapBase& base, const Bounds& b, const PlannedRoute& route,
+                        const std::vector<Vec2>& ideal, double jump_m) {
+    PanelSpec p;
+    p.title = route.method;
+    add_map(p, base);
+    if (ideal.size() >= 2) {
+        LineSpec l;
+        l.points = ideal;
+        l.color = palette::k_muted;
+        l.width = 2;
+        l.dash = {6, 4};
+        l.legend = "ideal route";
+        p.lines.push_back(l);
+    }
+    const bool any_jump = add_route_steps(p, route.positions, jump_m);
+    add_route_points(p, route.positions, 0.04 * (b.x1 - b.x0));
+    add_start_and_goal(p, route.positions);
+    p.legend_extra.push_back({"route step", palette::k_blue, LegendKind::line});
+    if (any_jump)
+        p.legend_extra.push_back(
+            {"step > " + fixed(jump_m, 1) + " m", palette::k_red, LegendKind::line});
+    p.legend_extra.push_back({"start", palette::k_green, LegendKind::marker});
+    p.legend_extra.push_back({"goal", palette::k_black, LegendKind::marker});
+    p.legend = LegendPlace::below;
+    return p;
+}
+
+}  // namespace
+
 FigureSpec overlay_figure(const MapBase& base, const std::vector<PlannedRoute>& routes,
                           const std::vector<Vec2>& ideal, const std::string& title, double jump_m) {
     FigureSpec f;
@@ -279,105 +409,8 @@ FigureSpec overlay_figure(const MapBase& base, const std::vector<PlannedRoute>& 
     const double cell_w = f.columns == 1 ? 820 : 520;
     f.width = int(cell_w * f.columns + 40);
     f.height = int(rows * (cell_w * aspect + 150) + 60);
-    for (const PlannedRoute& route : routes) {
-        PanelSpec p;
-        p.title = route.method;
-        add_map(p, base);
-        if (ideal.size() >= 2) {
-            LineSpec l;
-            l.points = ideal;
-            l.color = palette::k_muted;
-            l.width = 2;
-            l.dash = {6, 4};
-            l.legend = "ideal route";
-            p.lines.push_back(l);
-        }
-        // Steps: blue when a robot could take them, red when they jump further than jump_m.
-        bool any_jump = false;
-        for (std::size_t i = 0; i + 1 < route.positions.size(); ++i) {
-            const Vec2 a = route.positions[i], c = route.positions[i + 1];
-            const bool jump = std::hypot(c.x - a.x, c.y - a.y) > jump_m;
-            any_jump |= jump;
-            ShapeSpec s;
-            s.kind = ShapeKind::polyline;
-            s.points = {a, c};
-            s.stroke = jump ? palette::k_red : palette::k_blue;
-            s.stroke_width = jump ? 2.4 : 2;
-            p.shapes.push_back(s);
-        }
-        // Points, numbered once per run of identical positions (a route often stays put).
-        std::vector<std::pair<std::size_t, Vec2>> groups;
-        for (std::size_t i = 0; i < route.positions.size(); ++i) {
-            const Vec2 v = route.positions[i];
-            if (groups.empty() ||
-                std::hypot(groups.back().second.x - v.x, groups.back().second.y - v.y) > 1e-9)
-                groups.push_back({i, v});
-        }
-        // At most ~25 numbers, none closer than 4% of the plan's width to another (dense
-        // routes, e.g. the tour's, bunch where the camera slows down); the first and the last
-        // point are always numbered, the last displacing crowded neighbours.
-        const std::size_t stride = std::max<std::size_t>(1, (groups.size() + 24) / 25);
-        const double min_gap = 0.04 * (b.x1 - b.x0);
-        auto near = [&](std::size_t g, std::size_t h) {
-            return std::hypot(groups[g].second.x - groups[h].second.x,
-                              groups[g].second.y - groups[h].second.y) < min_gap;
-        };
-        std::vector<std::size_t> numbered;
-        for (std::size_t g = 0; g < groups.size(); ++g) {
-            const bool last = g + 1 == groups.size();
-            if (g % stride != 0 && !last) continue;
-            if (last) {
-                while (numbered.size() > 1 && near(numbered.back(), g)) numbered.pop_back();
-                numbered.push_back(g);  // g > every entry, so never a duplicate
-                continue;
-            }
-            if (std::none_of(numbered.begin(), numbered.end(),
-                             [&](std::size_t h) { return near(h, g); }))
-                numbered.push_back(g);
-        }
-        for (std::size_t g = 0; g < groups.size(); ++g) {
-            ShapeSpec dot;
-            dot.kind = ShapeKind::circle;
-            dot.points = {groups[g].second};
-            dot.radius_px = 3.2;
-            dot.fill = palette::k_blue;
-            dot.stroke = palette::k_white;
-            dot.stroke_width = 1;
-            p.shapes.push_back(dot);
-        }
-        for (const std::size_t g : numbered) {
-            LabelSpec l;
-            l.text = std::to_string(groups[g].first + 1);
-            l.at = groups[g].second;
-            l.offset_px = {5, -5};
-            l.halign = HAlign::left;
-            l.valign = VAlign::bottom;
-            l.size = 10;
-            l.background = with_alpha(palette::k_white, 0.7);
-            p.labels.push_back(l);
-        }
-        if (!route.positions.empty()) {
-            ShapeSpec start, goal;
-            start.kind = goal.kind = ShapeKind::circle;
-            start.points = {route.positions.front()};
-            goal.points = {route.positions.back()};
-            start.radius_px = goal.radius_px = 7;
-            start.fill = palette::k_green;
-            goal.fill = palette::k_black;
-            start.stroke = goal.stroke = palette::k_white;
-            start.stroke_width = goal.stroke_width = 1.5;
-            p.shapes.push_back(start);
-            p.shapes.push_back(goal);
-        }
-        p.legend_extra.push_back({"route step", palette::k_blue, LegendKind::line});
-        if (any_jump)
-            p.legend_extra.push_back(
-                {"step > " + fixed(jump_m, 1) + " m", palette::k_red, LegendKind::line});
-        p.legend_extra.push_back({"start", palette::k_green, LegendKind::marker});
-        p.legend_extra.push_back({"goal", palette::k_black, LegendKind::marker});
-        p.legend = LegendPlace::below;
-        f.panels.push_back(std::move(p));
-    }
+    for (const PlannedRoute& route : routes)
+        f.panels.push_back(overlay_panel(base, b, route, ideal, jump_m));
     f.note =
         "Numbers: position of the point in the route (1 = start); a number is shown once per run "
         "of repeated frames.";
@@ -435,20 +468,28 @@ void add_latent_paths(PanelSpec& p, const std::vector<LatentMapPath>& paths,
                                           : dashes[q % dashes.size()]});
 }
 
-}  // namespace
+// The plane a latent map is drawn in: two chosen dimensions, or the top two principal
+// directions of the encoded frames.
+struct LatentProjection {
+    Eigen::MatrixXd basis;    // latent x 2
+    Eigen::RowVectorXd mean;  // subtracted first (zero for chosen dimensions)
+    std::string xlabel, ylabel;
 
-FigureSpec latent_map_figure(const LatentMapInput& in) {
+    std::vector<Vec2> operator()(const MatrixRf& m) const {
+        std::vector<Vec2> out;
+        const Eigen::MatrixXd p = (m.cast<double>().rowwise() - mean) * basis;
+        for (Eigen::Index i = 0; i < p.rows(); ++i) out.push_back({p(i, 0), p(i, 1)});
+        return out;
+    }
+};
+
+LatentProjection latent_projection(const LatentMapInput& in) {
     const int k = int(in.mu.cols());
-    LM_CHECK(k >= 1 && in.mu.rows() >= 1, "latent map needs encoded frames");
-    // Projection: two chosen dims, or the top two principal directions of the encoded frames.
-    Eigen::MatrixXd basis = Eigen::MatrixXd::Zero(k, 2);
-    Eigen::RowVectorXd mean = Eigen::RowVectorXd::Zero(k);
-    std::string xl, yl;
-    const bool pca = in.pca && k > 2;
-    if (pca) {
+    LatentProjection proj{Eigen::MatrixXd::Zero(k, 2), Eigen::RowVectorXd::Zero(k), "", ""};
+    if (in.pca && k > 2) {
         const Eigen::MatrixXd x = in.mu.cast<double>();
-        mean = x.colwise().mean();
-        const Eigen::MatrixXd centred = x.rowwise() - mean;
+        proj.mean = x.colwise().mean();
+        const Eigen::MatrixXd centred = x.rowwise() - proj.mean;
         const Eigen::MatrixXd cov =
             centred.transpose() * centred / std::max<Eigen::Index>(1, x.rows() - 1);
         Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(cov);
@@ -457,47 +498,34 @@ FigureSpec latent_map_figure(const LatentMapInput& in) {
             Eigen::Index arg;
             v.cwiseAbs().maxCoeff(&arg);
             if (v(arg) < 0) v = -v;  // fixed sign so the picture does not flip between runs
-            basis.col(j) = v;
+            proj.basis.col(j) = v;
         }
         const double total = solver.eigenvalues().sum();
-        xl = "PC 1 (" + fixed(100 * solver.eigenvalues()(k - 1) / std::max(total, 1e-12), 0) +
-             "% of variance)";
-        yl = "PC 2 (" + fixed(100 * solver.eigenvalues()(k - 2) / std::max(total, 1e-12), 0) +
-             "% of variance)";
+        proj.xlabel = "PC 1 (" +
+                      fixed(100 * solver.eigenvalues()(k - 1) / std::max(total, 1e-12), 0) +
+                      "% of variance)";
+        proj.ylabel = "PC 2 (" +
+                      fixed(100 * solver.eigenvalues()(k - 2) / std::max(total, 1e-12), 0) +
+                      "% of variance)";
     } else {
         const int a = std::clamp(in.dim_a, 0, k - 1), b = std::clamp(in.dim_b, 0, k - 1);
-        basis(a, 0) = 1;
-        if (k > 1) basis(b, 1) = 1;
-        xl = "μ" + subscript(a + 1);
-        yl = "μ" + subscript(b + 1);
+        proj.basis(a, 0) = 1;
+        if (k > 1) proj.basis(b, 1) = 1;
+        proj.xlabel = "μ" + subscript(a + 1);
+        proj.ylabel = "μ" + subscript(b + 1);
     }
-    auto project = [&](const MatrixRf& m) {
-        std::vector<Vec2> out;
-        const Eigen::MatrixXd p = (m.cast<double>().rowwise() - mean) * basis;
-        for (Eigen::Index i = 0; i < p.rows(); ++i) out.push_back({p(i, 0), p(i, 1)});
-        return out;
-    };
-    const std::vector<Vec2> points = project(in.mu);
-    FigureSpec f;
-    f.width = 980;
-    f.height = 760;
-    f.title = "Latent map of the tour (encoder means)";
-    PanelSpec p;
-    p.x.label = xl;
-    p.y.label = yl;
-    p.x.grid = p.y.grid = true;
-    LineSpec tour;
-    tour.points = points;
-    tour.color = {170, 170, 170, 255};
-    tour.width = 0.8;
-    p.lines.push_back(tour);
+    return proj;
+}
+
+// The encoded frames coloured by room (one marker series per room, for the legend), or by
+// frame number when the frames have no rooms.
+void add_encoded_frames(PanelSpec& p, const std::vector<Vec2>& points, const LatentMapInput& in) {
     const bool rooms = in.rooms.size() == points.size() && !in.rooms.empty();
-    std::map<std::string, std::size_t> room_index;
     if (rooms) {
+        std::map<std::string, std::size_t> room_index;
         for (const auto& r : in.rooms)
             if (!room_index.count(r)) room_index.emplace(r, room_index.size());
-        for (const auto& [name, index] :
-             room_index) {  // one marker series per room, for the legend
+        for (const auto& [name, index] : room_index) {
             LineSpec s;
             s.width = 0;
             s.marker_radius = 3;
@@ -509,19 +537,41 @@ FigureSpec latent_map_figure(const LatentMapInput& in) {
                 if (in.rooms[i] == name) s.points.push_back(points[i]);
             p.lines.push_back(s);
         }
-    } else {
-        for (std::size_t i = 0; i < points.size(); ++i) {
-            ShapeSpec dot;
-            dot.kind = ShapeKind::circle;
-            dot.points = {points[i]};
-            dot.radius_px = 3;
-            dot.fill = sequential(points.size() > 1 ? double(i) / (points.size() - 1) : 0.0);
-            p.shapes_below.push_back(dot);
-        }
-        p.legend_extra.push_back({"frame 1", sequential(0), LegendKind::marker});
-        p.legend_extra.push_back(
-            {"frame " + std::to_string(points.size()), sequential(1), LegendKind::marker});
+        return;
     }
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        ShapeSpec dot;
+        dot.kind = ShapeKind::circle;
+        dot.points = {points[i]};
+        dot.radius_px = 3;
+        dot.fill = sequential(points.size() > 1 ? double(i) / (points.size() - 1) : 0.0);
+        p.shapes_below.push_back(dot);
+    }
+    p.legend_extra.push_back({"frame 1", sequential(0), LegendKind::marker});
+    p.legend_extra.push_back(
+        {"frame " + std::to_string(points.size()), sequential(1), LegendKind::marker});
+}
+
+}  // namespace
+
+FigureSpec latent_map_figure(const LatentMapInput& in) {
+    LM_CHECK(in.mu.cols() >= 1 && in.mu.rows() >= 1, "latent map needs encoded frames");
+    const LatentProjection project = latent_projection(in);
+    const std::vector<Vec2> points = project(in.mu);
+    FigureSpec f;
+    f.width = 980;
+    f.height = 760;
+    f.title = "Latent map of the tour (encoder means)";
+    PanelSpec p;
+    p.x.label = project.xlabel;
+    p.y.label = project.ylabel;
+    p.x.grid = p.y.grid = true;
+    LineSpec tour;
+    tour.points = points;
+    tour.color = {170, 170, 170, 255};
+    tour.width = 0.8;
+    p.lines.push_back(tour);
+    add_encoded_frames(p, points, in);
     add_latent_paths(p, in.paths, project);
     p.legend = LegendPlace::outside_right;
     f.note =

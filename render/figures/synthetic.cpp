@@ -104,23 +104,9 @@ std::vector<double> neighbour_distances(const MatrixRf& rows) {
     return d;
 }
 
-}  // namespace
-
-std::unique_ptr<SyntheticRun> make_synthetic_run(int frame_count, int latent, int points,
-                                                 const TileShape& shape, std::uint64_t seed) {
-    LM_CHECK(frame_count >= 40 && latent >= 2 && points >= 2, "synthetic run too small");
-    auto run = std::make_unique<SyntheticRun>();
-    run->decoder = std::make_unique<SigmoidDecoder>(latent, shape, seed);
-    RunFigureInputs& in = run->inputs;
-    in.run_name = "synthetic";
-    in.shape = shape;
-    in.decoder = run->decoder.get();
-    in.input_shape = {shape.channels, shape.height, shape.width};
-    in.seed = seed;
-    std::mt19937_64 rng(seed + 1);
-    std::normal_distribution<float> noise(0.f, 1.f);
-
-    // A loop through the four rooms; the latent code follows the loop smoothly.
+// A loop through the four rooms: one pose per frame, and a latent code that follows the loop
+// smoothly (rows of the returned matrix).
+MatrixRf synthetic_tour(int frame_count, int latent, std::vector<Pose>& poses) {
     const std::vector<Vec2> corners = {{2, 1.5}, {6, 1.5}, {6, 4.5}, {2, 4.5}, {2, 1.5}};
     MatrixRf z(frame_count, latent);
     for (int i = 0; i < frame_count; ++i) {
@@ -135,7 +121,7 @@ std::unique_ptr<SyntheticRun> make_synthetic_run(int frame_count, int latent, in
         pose.z = 1.5;
         pose.yaw_deg = std::atan2(b.y - a.y, b.x - a.x) * 180 / std::numbers::pi;
         pose.room = room_of(pose.x, pose.y);
-        in.poses.push_back(pose);
+        poses.push_back(pose);
         const double theta = 2 * std::numbers::pi * i / frame_count;
         for (int j = 0; j < latent; ++j) {
             const double base = j == 0   ? std::cos(theta)
@@ -144,14 +130,12 @@ std::unique_ptr<SyntheticRun> make_synthetic_run(int frame_count, int latent, in
             z(i, j) = float(1.4 * base);
         }
     }
-    run->frames = run->decoder->decode(z);
-    for (Eigen::Index i = 0; i < run->frames.size(); ++i)
-        run->frames.data()[i] = std::clamp(run->frames.data()[i] + 0.02f * noise(rng), 0.f, 1.f);
-    in.frames = &run->frames;
-    in.latent_mu = z;
-    for (Eigen::Index i = 0; i < z.size(); ++i) in.latent_mu.data()[i] += 0.05f * noise(rng);
-    in.floorplan = synthetic_plan();
+    return z;
+}
 
+// Forty epochs of a loss that falls like a real run's: reconstruction down, KL up.
+std::vector<EpochRow> synthetic_history() {
+    std::vector<EpochRow> history;
     for (int e = 1; e <= 40; ++e) {
         EpochRow r;
         r.epoch = e;
@@ -159,14 +143,17 @@ std::unique_ptr<SyntheticRun> make_synthetic_run(int frame_count, int latent, in
         r.reconstruction = 4200 + 2600 * std::exp(-e / 8.0);
         r.loss = r.reconstruction + r.kl;
         r.seconds = 1.2;
-        in.history.push_back(r);
+        history.push_back(r);
     }
+    return history;
+}
 
-    // Layers shaped like the thesis network at this tile size.
+// Layers shaped like the thesis network at this tile size.
+std::vector<LayerSummary> thesis_layers(const TileShape& shape, int latent) {
     const int c = shape.channels, h = shape.height, w = shape.width, f = 32, hidden = 256;
     const int h2 = h / 2, w2 = w / 2;
     const std::int64_t flat = std::int64_t(f) * h2 * w2;
-    in.layers = {
+    return {
         {"encoder", "conv2d_1", "Conv2D 3→3 k2 same, ReLU", {c, h, w}, std::int64_t(c) * c * 4 + c},
         {"encoder",
          "conv2d_2",
@@ -213,68 +200,81 @@ std::unique_ptr<SyntheticRun> make_synthetic_run(int frame_count, int latent, in
          {c, h, w},
          std::int64_t(f) * c * 4 + c},
     };
+}
 
-    // Plans for case1 (1 → middle of the tour): a straight line, a descent along the tour, a graph
-    // route.
+// The case1 plan's ideal route (1 → middle of the tour) with its distances, shared by every
+// planner's plan.
+PlanFigureData ideal_plan(const SyntheticRun& run, int points, std::mt19937_64& rng) {
+    const RunFigureInputs& in = run.inputs;
+    const int frame_count = int(run.frames.rows()), latent = int(in.latent_mu.cols());
     const int from = 1, to = frame_count / 2;
-    PlanFigureData ideal_template;
-    ideal_template.name = "case1";
+    PlanFigureData ideal;
+    ideal.name = "case1";
     for (int i = 0; i < points; ++i)
-        ideal_template.ideal_route.push_back(
-            from + int(std::lround(double(to - from) * i / (points - 1))));
-    ideal_template.ideal_path.resize(points, latent);
+        ideal.ideal_route.push_back(from + int(std::lround(double(to - from) * i / (points - 1))));
+    ideal.ideal_path.resize(points, latent);
     for (int i = 0; i < points; ++i)
-        ideal_template.ideal_path.row(i) = in.latent_mu.row(ideal_template.ideal_route[i] - 1);
-    MatrixRf ideal_frames(points, shape.size());
-    for (int i = 0; i < points; ++i)
-        ideal_frames.row(i) = run->frames.row(ideal_template.ideal_route[i] - 1);
-    const std::vector<double> ideal_image = neighbour_distances(ideal_frames),
-                              ideal_latent = neighbour_distances(ideal_template.ideal_path);
+        ideal.ideal_path.row(i) = in.latent_mu.row(ideal.ideal_route[i] - 1);
+    MatrixRf ideal_frames(points, run.frames.cols());
+    for (int i = 0; i < points; ++i) ideal_frames.row(i) = run.frames.row(ideal.ideal_route[i] - 1);
+    ideal.ideal_image = neighbour_distances(ideal_frames);
+    ideal.ideal_latent = neighbour_distances(ideal.ideal_path);
+    const std::vector<double>& ideal_image = ideal.ideal_image;
+    const std::vector<double>& ideal_latent = ideal.ideal_latent;
     std::uniform_int_distribution<int> any_frame(0, frame_count - 1);
     for (int i = 0; i < points; ++i) {
         const int r = any_frame(rng);
-        ideal_template.distdiff_image.push_back(
+        ideal.distdiff_image.push_back(
             (i + 1 < points ? ideal_image[std::min(i, points - 2)] : ideal_image.back()) -
-            (ideal_frames.row(i) - run->frames.row(r)).norm());
-        ideal_template.distdiff_latent.push_back(
+            (ideal_frames.row(i) - run.frames.row(r)).norm());
+        ideal.distdiff_latent.push_back(
             (i + 1 < points ? ideal_latent[std::min(i, points - 2)] : ideal_latent.back()) -
-            (ideal_template.ideal_path.row(i) - in.latent_mu.row(r)).norm());
+            (ideal.ideal_path.row(i) - in.latent_mu.row(r)).norm());
     }
-    for (const char* method : {"straight", "gd-energy", "graph"}) {
-        PlanFigureData p = ideal_template;
-        p.method = method;
-        p.path.resize(points, latent);
-        const std::string m = method;
-        for (int i = 0; i < points; ++i) {
-            const double t = double(i) / (points - 1);
-            if (m == "straight")
-                p.path.row(i) = (1 - t) * z.row(from - 1) + t * z.row(to - 1);
-            else
-                p.path.row(i) =
-                    p.ideal_path.row(i) +
-                    0.05f * Eigen::RowVectorXf::NullaryExpr(latent, [&] { return noise(rng); });
+    return ideal;
+}
+
+// One planner's case1 plan: a straight line between the ends, or the ideal path with noise (a
+// descent along the tour, a graph route); its route is the nearest frames of the decoded path.
+// `noise` is the run's one normal distribution: it keeps a drawn value between calls.
+PlanFigureData method_plan(const SyntheticRun& run, const PlanFigureData& ideal, const MatrixRf& z,
+                           const std::string& method, std::mt19937_64& rng,
+                           std::normal_distribution<float>& noise) {
+    const int points = int(ideal.ideal_route.size()), latent = int(z.cols());
+    const int from = 1, to = int(run.frames.rows()) / 2;
+    PlanFigureData p = ideal;
+    p.method = method;
+    p.path.resize(points, latent);
+    for (int i = 0; i < points; ++i) {
+        const double t = double(i) / (points - 1);
+        if (method == "straight")
+            p.path.row(i) = (1 - t) * z.row(from - 1) + t * z.row(to - 1);
+        else
+            p.path.row(i) = p.ideal_path.row(i) + 0.05f * Eigen::RowVectorXf::NullaryExpr(
+                                                              latent, [&] { return noise(rng); });
+    }
+    const MatrixRf decoded = run.decoder->decode(p.path);
+    p.route = nearest_frames(decoded, run.frames);
+    MatrixRf route_frames(points, run.frames.cols());
+    for (int i = 0; i < points; ++i) route_frames.row(i) = run.frames.row(p.route[i] - 1);
+    p.route_image = neighbour_distances(route_frames);
+    p.route_latent = neighbour_distances(p.path);
+    if (method == "gd-energy")
+        for (int s = 0; s < 30; ++s) {
+            p.history_length.push_back(40 + 25 * std::exp(-s / 5.0));
+            p.history_energy.push_back(60 + 90 * std::exp(-s / 4.0));
         }
-        const MatrixRf decoded = run->decoder->decode(p.path);
-        p.route = nearest_frames(decoded, run->frames);
-        MatrixRf route_frames(points, shape.size());
-        for (int i = 0; i < points; ++i) route_frames.row(i) = run->frames.row(p.route[i] - 1);
-        p.route_image = neighbour_distances(route_frames);
-        p.ideal_image = ideal_image;
-        p.route_latent = neighbour_distances(p.path);
-        p.ideal_latent = ideal_latent;
-        if (m == "gd-energy")
-            for (int s = 0; s < 30; ++s) {
-                p.history_length.push_back(40 + 25 * std::exp(-s / 5.0));
-                p.history_energy.push_back(60 + 90 * std::exp(-s / 4.0));
-            }
-        in.plans.push_back(std::move(p));
-    }
+    return p;
+}
+
+std::vector<BenchmarkRow> synthetic_benchmark() {
     const std::tuple<const char*, double, double, double, double> rows[] = {
         {"straight", 0.1, 0.12, 0.4, 0.08},
         {"gd-length", 0.45, 0.5, 35, 0.4},
         {"gd-energy", 0.7, 0.78, 41, 0.6},
         {"graph", 0.92, 0.9, 6.5, 0.85},
         {"graph-tour", 0.97, 0.94, 7.2, 0.9}};
+    std::vector<BenchmarkRow> benchmark;
     for (const auto& [method, followable, distinct, ms, spl] : rows) {
         BenchmarkRow r;
         r.method = method;
@@ -283,8 +283,13 @@ std::unique_ptr<SyntheticRun> make_synthetic_run(int frame_count, int latent, in
         r.ms_per_plan = ms;
         r.spl = spl;
         r.spl_shortcut = 0.8 * spl;
-        in.benchmark.push_back(r);
+        benchmark.push_back(r);
     }
+    return benchmark;
+}
+
+std::vector<AblationPanel> synthetic_ablation() {
+    std::vector<AblationPanel> panels;
     for (const char* house : {"default", "second"}) {
         AblationPanel panel{house, {}};
         for (const auto& [label, success, spl] : {std::tuple{"thesis VAE", 0.02, 0.02},
@@ -298,8 +303,43 @@ std::unique_ptr<SyntheticRun> make_synthetic_run(int frame_count, int latent, in
             r.spl_shortcut = 0.9 * spl;
             panel.rows.push_back(r);
         }
-        in.ablation.push_back(panel);
+        panels.push_back(panel);
     }
+    return panels;
+}
+
+}  // namespace
+
+std::unique_ptr<SyntheticRun> make_synthetic_run(int frame_count, int latent, int points,
+                                                 const TileShape& shape, std::uint64_t seed) {
+    LM_CHECK(frame_count >= 40 && latent >= 2 && points >= 2, "synthetic run too small");
+    auto run = std::make_unique<SyntheticRun>();
+    run->decoder = std::make_unique<SigmoidDecoder>(latent, shape, seed);
+    RunFigureInputs& in = run->inputs;
+    in.run_name = "synthetic";
+    in.shape = shape;
+    in.decoder = run->decoder.get();
+    in.input_shape = {shape.channels, shape.height, shape.width};
+    in.seed = seed;
+    // One generator and one normal distribution for every draw, in this order: frame noise,
+    // latent noise, the ideal route's random frames, the plans' path noise.
+    std::mt19937_64 rng(seed + 1);
+    std::normal_distribution<float> noise(0.f, 1.f);
+    const MatrixRf z = synthetic_tour(frame_count, latent, in.poses);
+    run->frames = run->decoder->decode(z);
+    for (Eigen::Index i = 0; i < run->frames.size(); ++i)
+        run->frames.data()[i] = std::clamp(run->frames.data()[i] + 0.02f * noise(rng), 0.f, 1.f);
+    in.frames = &run->frames;
+    in.latent_mu = z;
+    for (Eigen::Index i = 0; i < z.size(); ++i) in.latent_mu.data()[i] += 0.05f * noise(rng);
+    in.floorplan = synthetic_plan();
+    in.history = synthetic_history();
+    in.layers = thesis_layers(shape, latent);
+    const PlanFigureData ideal = ideal_plan(*run, points, rng);
+    for (const char* method : {"straight", "gd-energy", "graph"})
+        in.plans.push_back(method_plan(*run, ideal, z, method, rng, noise));
+    in.benchmark = synthetic_benchmark();
+    in.ablation = synthetic_ablation();
     return run;
 }
 
