@@ -323,6 +323,92 @@ html::Cell followable_cell(const json& value) {
     return cell;
 }
 
+// Every planner's metrics of one start/goal pair (RUN/plans/*.json).
+std::string plan_metrics_table(const std::vector<const PlanFile*>& plans) {
+    std::vector<std::vector<html::Cell>> rows;
+    for (const PlanFile* plan : plans) {
+        const json& m = field(plan->json, "metrics");
+        const json& rooms = field(m, "rooms");
+        std::string room_text =
+            nonempty_array(rooms) ? html::value_text(field(m, "distinct_rooms")) : "—";
+        if (nonempty_array(rooms)) {
+            room_text += " (";
+            for (size_t i = 0; i < rooms.size(); ++i)
+                room_text += (i ? ", " : "") + html::value_text(rooms[i]);
+            room_text += ")";
+        }
+        rows.push_back(
+            {html::text_cell(plan->method), html::json_cell(field(m, "distinct_frames")),
+             html::json_cell(field(m, "distinct_ideal")),
+             html::json_cell(field(m, "distinct_ratio")), html::text_cell(room_text),
+             html::json_cell(field(m, "max_step_m")), html::json_cell(field(m, "max_heading_deg")),
+             followable_cell(field(m, "followable")), html::json_cell(field(m, "spl")),
+             html::json_cell(field(m, "length_m")), html::json_cell(field(m, "length_ratio")),
+             html::json_cell(field(plan->json, "seconds"))});
+    }
+    return html::table(
+        {"method", "distinct frames", "distinct ideal", "distinct ratio", "rooms", "max step (m)",
+         "max heading (°)", "success", "SPL", "length (m)", "length ratio", "seconds"},
+        rows, "Evaluation of every planner (from RUN/plans/*.json; thesis: 4/50, 3/50, 2/50)");
+}
+
+// The figures of one start/goal pair: each planner's route, then the pair's own figures.
+std::string pair_figures(const RunFolder& run, ReportBuilder& b, const std::string& key,
+                         const std::vector<const PlanFile*>& plans) {
+    const PlanFile& first = *plans.front();
+    const int points =
+        field(first.json, "points").is_number() ? field(first.json, "points").get<int>() : 0;
+    std::string figs;
+    const auto thesis = [&](const char* id) {
+        const int n = catalogue_figure(id).case_figure;
+        return n < 0 ? std::string() : case_thesis(key, n);
+    };
+    const auto case_figure = [&](const char* id, const std::string& caption,
+                                 const std::string& css = "") {
+        return b.figure(case_figure_file(catalogue_figure(id), key), caption, thesis(id), css);
+    };
+    for (const PlanFile* plan : plans) {
+        const std::string similarity =
+            html::escape(html::value_text(field(plan->json, "similarity")));
+        figs += b.figure(case_figure_file(catalogue_figure("route"), key, plan->method),
+                         catalogue_caption("route", {{"method", html::escape(plan->method)},
+                                                     {"similarity", similarity}}),
+                         thesis("route"), "span");
+    }
+    const std::string points_text =
+        points ? " (" + std::to_string(points) + " frames)" : std::string();
+    figs += case_figure("route-ideal", catalogue_caption("route-ideal", {{"points", points_text}}),
+                        "span");
+    figs += case_figure("route-reconstructed", catalogue_caption("route-reconstructed"), "span");
+    figs += case_figure(
+        "overlay",
+        catalogue_caption(
+            "overlay",
+            {{"map", run.has_floorplan ? "Floor plan" : "The camera tour seen from above"}}));
+    for (const char* id : {"distdiff", "neighbours-image", "neighbours-latent", "convergence"})
+        figs += case_figure(id, catalogue_caption(id));
+    return figs;
+}
+
+// One start/goal pair: its metrics table, figures and notes.
+std::string pair_section(const RunFolder& run, ReportBuilder& b, const std::string& key) {
+    const auto plans = run.plans_for(key);
+    std::string out = "<section id=\"plan-" + html::escape(key) + "\">\n<h3>" +
+                      html::escape(pair_title(key, *plans.front())) + "</h3>\n";
+    out += plan_metrics_table(plans);
+    const std::string figs = pair_figures(run, b, key, plans);
+    if (!figs.empty()) out += "<div class=\"figures\">\n" + figs + "</div>\n";
+    // The per-case figures are drawn from the lead plan, the thesis's method first.
+    const PlanFile* lead =
+        *std::min_element(plans.begin(), plans.end(), [](const PlanFile* a, const PlanFile* c) {
+            return figure_preference(a->method) < figure_preference(c->method);
+        });
+    if (!nonempty_array(field(lead->json, "ideal_route")))
+        out += b.note_html(
+            key + ": the plans carry no ideal route: no ideal or reconstructed route strips.");
+    return out + "</section>\n";
+}
+
 std::string navigation_section(const RunFolder& run, ReportBuilder& b) {
     std::string out = "<section id=\"navigation\">\n<h2>4. Navigation</h2>\n";
     out +=
@@ -354,81 +440,7 @@ std::string navigation_section(const RunFolder& run, ReportBuilder& b) {
         out += b.note_html(
             "The data set has no floor plan: overlays draw the routes on the camera tour seen from "
             "above.");
-    for (const auto& key : run.plan_keys()) {
-        const auto plans = run.plans_for(key);
-        const PlanFile& first = *plans.front();
-        out += "<section id=\"plan-" + html::escape(key) + "\">\n<h3>" +
-               html::escape(pair_title(key, first)) + "</h3>\n";
-        std::vector<std::vector<html::Cell>> rows;
-        for (const PlanFile* plan : plans) {
-            const json& m = field(plan->json, "metrics");
-            const json& rooms = field(m, "rooms");
-            std::string room_text =
-                nonempty_array(rooms) ? html::value_text(field(m, "distinct_rooms")) : "—";
-            if (nonempty_array(rooms)) {
-                room_text += " (";
-                for (size_t i = 0; i < rooms.size(); ++i)
-                    room_text += (i ? ", " : "") + html::value_text(rooms[i]);
-                room_text += ")";
-            }
-            rows.push_back(
-                {html::text_cell(plan->method), html::json_cell(field(m, "distinct_frames")),
-                 html::json_cell(field(m, "distinct_ideal")),
-                 html::json_cell(field(m, "distinct_ratio")), html::text_cell(room_text),
-                 html::json_cell(field(m, "max_step_m")),
-                 html::json_cell(field(m, "max_heading_deg")),
-                 followable_cell(field(m, "followable")), html::json_cell(field(m, "spl")),
-                 html::json_cell(field(m, "length_m")), html::json_cell(field(m, "length_ratio")),
-                 html::json_cell(field(plan->json, "seconds"))});
-        }
-        out += html::table(
-            {"method", "distinct frames", "distinct ideal", "distinct ratio", "rooms",
-             "max step (m)", "max heading (°)", "success", "SPL", "length (m)", "length ratio",
-             "seconds"},
-            rows, "Evaluation of every planner (from RUN/plans/*.json; thesis: 4/50, 3/50, 2/50)");
-        const int points =
-            field(first.json, "points").is_number() ? field(first.json, "points").get<int>() : 0;
-        std::string figs;
-        const auto thesis = [&](const char* id) {
-            const int n = catalogue_figure(id).case_figure;
-            return n < 0 ? std::string() : case_thesis(key, n);
-        };
-        const auto case_figure = [&](const char* id, const std::string& caption,
-                                     const std::string& css = "") {
-            return b.figure(case_figure_file(catalogue_figure(id), key), caption, thesis(id), css);
-        };
-        for (const PlanFile* plan : plans) {
-            const std::string similarity =
-                html::escape(html::value_text(field(plan->json, "similarity")));
-            figs += b.figure(case_figure_file(catalogue_figure("route"), key, plan->method),
-                             catalogue_caption("route", {{"method", html::escape(plan->method)},
-                                                         {"similarity", similarity}}),
-                             thesis("route"), "span");
-        }
-        const std::string points_text =
-            points ? " (" + std::to_string(points) + " frames)" : std::string();
-        figs += case_figure("route-ideal",
-                            catalogue_caption("route-ideal", {{"points", points_text}}), "span");
-        figs +=
-            case_figure("route-reconstructed", catalogue_caption("route-reconstructed"), "span");
-        figs += case_figure(
-            "overlay",
-            catalogue_caption(
-                "overlay",
-                {{"map", run.has_floorplan ? "Floor plan" : "The camera tour seen from above"}}));
-        for (const char* id : {"distdiff", "neighbours-image", "neighbours-latent", "convergence"})
-            figs += case_figure(id, catalogue_caption(id));
-        if (!figs.empty()) out += "<div class=\"figures\">\n" + figs + "</div>\n";
-        // The per-case figures are drawn from the lead plan, the thesis's method first.
-        const PlanFile* lead =
-            *std::min_element(plans.begin(), plans.end(), [](const PlanFile* a, const PlanFile* c) {
-                return figure_preference(a->method) < figure_preference(c->method);
-            });
-        if (!nonempty_array(field(lead->json, "ideal_route")))
-            out += b.note_html(
-                key + ": the plans carry no ideal route: no ideal or reconstructed route strips.");
-        out += "</section>\n";
-    }
+    for (const auto& key : run.plan_keys()) out += pair_section(run, b, key);
     out += "</section>\n";
     return out;
 }
@@ -727,13 +739,8 @@ json manifest_json(const RunFolder& run, const json& versions) {
             {"files", files}};
 }
 
-}  // namespace
-
-ReportResult write_report(const fs::path& run_dir, const ReportOptions& options) {
-    const RunFolder run = read_run_folder(run_dir);
-    const json versions = html::library_versions();
-    ReportBuilder b(run);
-
+// The report's sections in order, then any figure of RUN/figures that no section claimed.
+std::string report_body(const RunFolder& run, ReportBuilder& b, const json& versions) {
     std::string body;
     body += data_section(run, b);
     body += training_section(run, b);
@@ -750,18 +757,22 @@ ReportResult write_report(const fs::path& run_dir, const ReportOptions& options)
         body += "<section id=\"other\">\n<h2>Other figures</h2>\n<div class=\"figures\">\n" +
                 extra + "</div>\n</section>\n";
     body += run_card_section(run, versions);
+    return body;
+}
 
-    if (!b.missing().empty()) {
-        std::string others;
-        for (size_t i = 1; i < b.missing().size(); ++i)
-            others += (i > 1 ? ", " : "") + b.missing()[i];
-        throw_input_error(run.figure_path(b.missing().front()).string(),
-                          "missing figure that the report references" +
-                              (others.empty() ? std::string() : " (also missing: " + others + ")") +
-                              "; run `latentmap figures --run " + run_dir.string() + "` first");
-    }
+// throws InputError naming the first figure the report needs and RUN/figures lacks.
+void require_figures(const RunFolder& run, const ReportBuilder& b, const fs::path& run_dir) {
+    if (b.missing().empty()) return;
+    std::string others;
+    for (size_t i = 1; i < b.missing().size(); ++i) others += (i > 1 ? ", " : "") + b.missing()[i];
+    throw_input_error(run.figure_path(b.missing().front()).string(),
+                      "missing figure that the report references" +
+                          (others.empty() ? std::string() : " (also missing: " + others + ")") +
+                          "; run `latentmap figures --run " + run_dir.string() + "` first");
+}
 
-    // Header: title, headline numbers, contents.
+// Title, headline numbers and contents.
+std::string report_header(const RunFolder& run) {
     std::string head = "<header>\n<h1>latentmap report: " + html::escape(run.name) + "</h1>\n";
     head +=
         "<p class=\"subtitle\">A representation map of a camera tour learned by a variational "
@@ -797,14 +808,11 @@ ReportResult write_report(const fs::path& run_dir, const ReportOptions& options)
         "map</a><a href=\"#navigation\">4. Navigation</a><a href=\"#benchmark\">5. Benchmark</a>" +
         std::string(run.ablation ? "<a href=\"#ablation\">6. Ablation</a>" : "") +
         "<a href=\"#run-card\">Run card</a></nav>\n</header>\n";
-    const std::string footer = "Written by <code>latentmap report</code> " +
-                               std::string(lm::program_version()) + " (" + lm::source_revision() +
-                               ") from <code>" + html::escape(run.dir.string()) + "</code>.";
-    const std::string page =
-        html::page_begin("latentmap report: " + run.name) + head + body + html::page_end(footer);
+    return head;
+}
 
-    // Copy the images next to the page, so RUN/report/ is one self-contained folder.
-    const fs::path report_dir = run.dir / "report";
+// Copies every image the page shows next to it, so RUN/report/ is one self-contained folder.
+void copy_images(const RunFolder& run, ReportBuilder& b, const fs::path& report_dir) {
     std::error_code ec;
     fs::remove_all(report_dir / "img", ec);
     for (const auto& file : b.used())
@@ -813,28 +821,48 @@ ReportResult write_report(const fs::path& run_dir, const ReportOptions& options)
         write_file_atomic(report_dir / "img" / file, read_file(run.figure_path(file)));
     for (const auto& [source, name] : b.frame_copies())
         write_file_atomic(report_dir / "img" / name, read_file(source));
+}
 
+// The page with every image embedded as a data URI.
+std::string single_file_page(const std::string& page, const RunFolder& run, ReportBuilder& b) {
+    std::string single = page;
+    auto embed = [&](const std::string& name, const fs::path& source) {
+        const std::string needle = "src=\"img/" + html::escape(name) + "\"";
+        std::string mime = "image/png";
+        const std::string ext = source.extension().string();
+        if (ext == ".jpg" || ext == ".jpeg" || ext == ".JPG" || ext == ".JPEG") mime = "image/jpeg";
+        const std::string uri =
+            "src=\"data:" + mime + ";base64," + html::base64(read_file(source)) + "\"";
+        for (size_t at = single.find(needle); at != std::string::npos;
+             at = single.find(needle, at + uri.size()))
+            single.replace(at, needle.size(), uri);
+    };
+    for (const auto& file : b.used()) embed(file, run.figure_path(file));
+    for (const auto& [source, name] : b.frame_copies()) embed(name, source);
+    return single;
+}
+
+}  // namespace
+
+ReportResult write_report(const fs::path& run_dir, const ReportOptions& options) {
+    const RunFolder run = read_run_folder(run_dir);
+    const json versions = html::library_versions();
+    ReportBuilder b(run);
+    const std::string body = report_body(run, b, versions);
+    require_figures(run, b, run_dir);
+    const std::string footer = "Written by <code>latentmap report</code> " +
+                               std::string(lm::program_version()) + " (" + lm::source_revision() +
+                               ") from <code>" + html::escape(run.dir.string()) + "</code>.";
+    const std::string page = html::page_begin("latentmap report: " + run.name) +
+                             report_header(run) + body + html::page_end(footer);
+    const fs::path report_dir = run.dir / "report";
+    copy_images(run, b, report_dir);
     ReportResult result;
     result.index = report_dir / "index.html";
     write_file_atomic(result.index, page);
     if (options.single_file) {
-        std::string single = page;
-        auto embed = [&](const std::string& name, const fs::path& source) {
-            const std::string needle = "src=\"img/" + html::escape(name) + "\"";
-            std::string mime = "image/png";
-            const std::string ext = source.extension().string();
-            if (ext == ".jpg" || ext == ".jpeg" || ext == ".JPG" || ext == ".JPEG")
-                mime = "image/jpeg";
-            const std::string uri =
-                "src=\"data:" + mime + ";base64," + html::base64(read_file(source)) + "\"";
-            for (size_t at = single.find(needle); at != std::string::npos;
-                 at = single.find(needle, at + uri.size()))
-                single.replace(at, needle.size(), uri);
-        };
-        for (const auto& file : b.used()) embed(file, run.figure_path(file));
-        for (const auto& [source, name] : b.frame_copies()) embed(name, source);
         result.single_file = report_dir / "report-single.html";
-        write_file_atomic(result.single_file, single);
+        write_file_atomic(result.single_file, single_file_page(page, run, b));
     }
     result.summary = run.dir / "summary.md";
     write_file_atomic(result.summary, summary_markdown(run));

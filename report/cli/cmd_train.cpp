@@ -13,6 +13,7 @@
 
 namespace lm::cli {
 
+// Long: one declaration per option of `train`, in --help order, then the callback that runs it.
 void add_train_command(CLI::App& app) {
     auto* command = app.add_subcommand(
         "train",
