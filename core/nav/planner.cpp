@@ -33,10 +33,10 @@ class StraightPlanner : public Planner {
 
 // Thesis Eq 5.2–5.3: Gauss–Seidel sweeps over the middle points, in order; each point steps
 // down the gradient of its two adjacent decoded segment lengths. The step is normalised to the
-// local latent spacing and backtracked, and kept only when those two lengths shrink, so the
+// local latent spacing and backtracked, and accepted only when those two lengths shrink, so the
 // total decoded length never increases. Per point: one VJP, and up to six trial steps (t, t/2,
-// …, t/32) until one is kept, t chosen from what the point's last kept step showed of the
-// curvature (StepMemory); the neighbours' images are kept from earlier updates, and so is
+// …, t/32) until one is accepted, t chosen from what the point's last accepted step showed of
+// the curvature (StepMemory); the neighbours' images are held from earlier updates, and so is
 // each point's forward pass, which its next VJP reuses when the decoder offers that
 // (LatentDecoder::ForwardCache).
 // Decodes go through that cache too (decode_cached): neighbouring trials share most of a
@@ -129,7 +129,7 @@ class LengthPlanner : public Planner {
                 if (should_stop(before, length)) last_sweep = s;
             }
         }
-        // Later sweeps may have begun on the first points before the last kept sweep ended.
+        // Later sweeps may have begun on the first points before the last accepted sweep ended.
         z.middleRows(1, n - 2) = z_after[(result.sweeps - 1) % window].middleRows(1, n - 2);
     }
 
@@ -141,9 +141,9 @@ class LengthPlanner : public Planner {
 
     // What a point's updates carry to its next one.
     //  - trial: the first trial step without a curvature, as a fraction of the local latent
-    //    spacing: 1.5 × the step kept (doubling missed three times in four), or the last
+    //    spacing: 1.5 × the step accepted (doubling missed three times in four), or the last
     //    halving after six misses.
-    //  - curvature: c of the quadratic f0 − |g| d + c d² / 2 through the last kept step (its
+    //  - curvature: c of the quadratic f0 − |g| d + c d² / 2 through the last accepted step (its
     //    latent length d and two-segment length f); 0 when none, or when it was not convex.
     // With a curvature the first trial goes to k_overshoot × its minimum, |g| / c, but at most
     // k_model_cap × trial and at most the spacing. The two segments' length is a sum of two
@@ -185,19 +185,19 @@ class LengthPlanner : public Planner {
             gnorm[r] = grad.row(r).norm();
             spacing[r] = 0.5f * (z.row(i + 1) - z.row(i - 1)).norm();
             if (gnorm[r] > 0 && spacing[r] > 0) pending.push_back(r);
-            const StepMemory& kept = memory[i];
-            t[r] = kept.trial;
-            if (kept.curvature > 0 && spacing[r] > 0)
-                t[r] = std::min({k_overshoot * gnorm[r] / (kept.curvature * spacing[r]),
-                                 k_model_cap * kept.trial, 1.0});
+            const StepMemory& last = memory[i];
+            t[r] = last.trial;
+            if (last.curvature > 0 && spacing[r] > 0)
+                t[r] = std::min({k_overshoot * gnorm[r] / (last.curvature * spacing[r]),
+                                 k_model_cap * last.trial, 1.0});
         }
         // One trial per pending point and round, all in one call, halving t after each miss.
-        // Decoding t and t/2 together (the first that shrinks kept) makes the same choices with
-        // more rows, and a round of few rows costs about as much a row as a full one.
-        // A trial that rounds back to the point itself cannot shorten anything, nor can the
-        // smaller ones after it: such a point misses its remaining rounds without a decode.
-        // Points whose every trial missed carry t/64 on (and keep their curvature, so the next
-        // first trial is at most 4 × t/64), and reach this within a few sweeps.
+        // Decoding t and t/2 together (the first that shrinks is accepted) makes the same choices
+        // with more rows, and a round of few rows costs about as much a row as a full one. A trial
+        // that rounds back to the point itself cannot shorten anything, nor can the smaller ones
+        // after it: such a point misses its remaining rounds without a decode. Points whose every
+        // trial missed carry t/64 on (and hold their curvature, so the next first trial is at most
+        // 4 × t/64), and reach this within a few sweeps.
         for (int round = 0; round < k_trials && !pending.empty(); ++round) {
             MatrixRf candidate(pending.size(), z.cols());
             size_t moving = 0;

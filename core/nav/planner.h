@@ -2,7 +2,7 @@
 //   straight, gd-length (thesis Eq 5.2–5.3), gd-energy, graph, graph-tour, graph-verified, tour
 //   (docs/design.md "Planners").
 // Every planner returns `points` latent rows whose first/last rows are exactly the query's ends.
-// Descent planners never increase their objective (a step is kept only when it lowers it).
+// Descent planners never increase their objective (a step is accepted only when it lowers it).
 // Graph planners also return the graph's own frames (rows) as the route: every frame of the
 // graph path when it has more than `points` (dropping frames would open gaps a robot cannot
 // follow), else resampled up to `points` by arc length.

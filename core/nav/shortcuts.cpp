@@ -54,11 +54,11 @@ std::vector<std::vector<int>> nearest_far_frames(const MatrixRf& features, int c
             order.clear();
             for (int j = 0; j < n; ++j)
                 if (std::abs(j - self) > gap && d(r, j) < edge) order.push_back(j);
-            const int keep = std::min<int>(count, int(order.size()));
-            std::partial_sort(order.begin(), order.begin() + keep, order.end(), [&](int a, int b) {
-                return d(r, a) < d(r, b) || (d(r, a) == d(r, b) && a < b);
-            });
-            out[self].assign(order.begin(), order.begin() + keep);
+            const int nearest = std::min<int>(count, int(order.size()));
+            std::partial_sort(
+                order.begin(), order.begin() + nearest, order.end(),
+                [&](int a, int b) { return d(r, a) < d(r, b) || (d(r, a) == d(r, b) && a < b); });
+            out[self].assign(order.begin(), order.begin() + nearest);
         }
     }
     return out;

@@ -1,7 +1,7 @@
 // Shortcuts verified before they are trusted (docs/design.md "Planners", `graph-verified`).
 // A shortcut joins two frames far apart in the tour that show the same place. Look-alike
 // places (plain walls, twin rooms) match single frames as well as true revisits do, so a pair
-// i–j is kept only when the match holds over a window, in order, both ways (sequence matching,
+// i–j is trusted only when the match holds over a window, in order, both ways (sequence matching,
 // as SeqSLAM-style loop closure does): for most offsets q in −w..w, frame j+q is among the few
 // nearest far frames of i+q and i+q among those of j+q, each within `slack` tour steps (a far
 // frame counts only when nearer than the tour's own frames just past `min_gap`). The

@@ -95,27 +95,27 @@ float* arena(int position, std::size_t bytes) {
 // same weights call after call (a gd-length plan would reorder them at every call); training
 // changes them every step, and then pays a comparison and a copy per call. Shared
 // state of the layer's engine, like its kernels: one caller at a time (the Vae's lock).
-struct KeptWeights {
+struct CachedWeights {
     memory::desc want;
     FloatBuffer plain, reordered;
 };
 
 // One argument of a primitive: the caller's plain buffer, and the primitive's own layout
 // when that differs (then a cached reorder moves data across, through arena `position`, or
-// into `kept` for weights).
+// into `cached` for weights).
 struct Slot {
     memory user, inner;
     bool reorder_needed = false;
     int position = 0;
     dnnl::reorder to_inner, to_user;
-    KeptWeights* kept = nullptr;
+    CachedWeights* cached = nullptr;
 
     void init(const memory::desc& plain, const memory::desc& want, int arena_position,
-              KeptWeights* weights = nullptr) {
+              CachedWeights* weights = nullptr) {
         user = memory(plain, cpu_engine(), DNNL_MEMORY_NONE);
         reorder_needed = !(plain == want);
         position = arena_position;
-        kept = weights;
+        cached = weights;
         if (reorder_needed) {
             inner = memory(want, cpu_engine(), DNNL_MEMORY_NONE);
             to_inner = dnnl::reorder(user, inner);
@@ -125,22 +125,22 @@ struct Slot {
     memory& in(const float* p) {
         user.set_data_handle(const_cast<float*>(p));
         if (!reorder_needed) return user;
-        if (kept) return in_kept(p);
+        if (cached) return in_cached(p);
         inner.set_data_handle(arena(position, inner.get_desc().get_size()));
         to_inner.execute(cpu_stream(), user, inner);
         return inner;
     }
-    memory& in_kept(const float* p) {
+    memory& in_cached(const float* p) {
         const std::size_t count = user.get_desc().get_size() / sizeof(float);
         // The bytes decide, not the buffer: equal bytes reorder to equal weights.
-        const bool same = kept->plain.size() == count &&
-                          std::memcmp(kept->plain.data(), p, count * sizeof(float)) == 0;
-        if (kept->reordered.empty())
-            kept->reordered.resize(inner.get_desc().get_size() / sizeof(float));
-        inner.set_data_handle(kept->reordered.data());
+        const bool same = cached->plain.size() == count &&
+                          std::memcmp(cached->plain.data(), p, count * sizeof(float)) == 0;
+        if (cached->reordered.empty())
+            cached->reordered.resize(inner.get_desc().get_size() / sizeof(float));
+        inner.set_data_handle(cached->reordered.data());
         if (same) return inner;
         to_inner.execute(cpu_stream(), user, inner);
-        kept->plain.assign(p, p + count);
+        cached->plain.assign(p, p + count);
         return inner;
     }
     memory& out(float* p) {
@@ -267,13 +267,13 @@ struct Conv2D::Engine {
     int kernel, stride, pt, pb, pl, pr;
     FloatBuffer zero_bias;
     // Reordered weights, one per layout the kernels want (shared by every batch size).
-    std::vector<std::unique_ptr<KeptWeights>> kept_weights;
-    KeptWeights* kept_for(const memory::desc& want) {
-        for (const auto& k : kept_weights)
+    std::vector<std::unique_ptr<CachedWeights>> cached_weights;
+    CachedWeights* cached_for(const memory::desc& want) {
+        for (const auto& k : cached_weights)
             if (k->want == want) return k.get();
-        kept_weights.push_back(std::make_unique<KeptWeights>());
-        kept_weights.back()->want = want;
-        return kept_weights.back().get();
+        cached_weights.push_back(std::make_unique<CachedWeights>());
+        cached_weights.back()->want = want;
+        return cached_weights.back().get();
     }
 
     struct Prims {
@@ -344,7 +344,7 @@ struct Conv2D::Engine {
         prims->fwd = dnnl::convolution_forward(fpd);
         prims->forward_kernel = fpd.impl_info_str();
         prims->f_src.init(src_plain, fpd.src_desc(), 0);
-        prims->f_wei.init(wei_plain, fpd.weights_desc(), 1, kept_for(fpd.weights_desc()));
+        prims->f_wei.init(wei_plain, fpd.weights_desc(), 1, cached_for(fpd.weights_desc()));
         prims->f_bias.init(bias_plain, fpd.bias_desc(), 2);
         prims->f_dst.init(dst_plain, fpd.dst_desc(), 3);
 
@@ -354,7 +354,7 @@ struct Conv2D::Engine {
         prims->bwd_data = dnnl::convolution_backward_data(bpd);
         prims->backward_data_kernel = bpd.impl_info_str();
         prims->d_ddst.init(dst_plain, bpd.diff_dst_desc(), 0);
-        prims->d_wei.init(wei_plain, bpd.weights_desc(), 1, kept_for(bpd.weights_desc()));
+        prims->d_wei.init(wei_plain, bpd.weights_desc(), 1, cached_for(bpd.weights_desc()));
         prims->d_dsrc.init(src_plain, bpd.diff_src_desc(), 2);
 
         prims->make_bwd_weights = [=](Prims& p) {
