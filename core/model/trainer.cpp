@@ -17,6 +17,7 @@
 #include "core/common/error.h"
 #include "core/common/files.h"
 #include "core/model/checkpoint.h"
+#include "core/model/encoder_backward.h"
 #include "core/model/sharpness.h"
 #include "core/model/vae_impl.h"
 
@@ -37,9 +38,9 @@ using nn::Tensor;
 namespace {
 
 // Scratch buffers reused between steps of one model (training is single-caller).
-struct StepBuffers {
-    std::vector<Tensor> enc, dec, enc_grads, dec_grads;
-    Tensor mu, logvar, eps, dz, dmu, dlogvar, dh, dh2, da;
+struct StepBuffers : EncoderStepBuffers {
+    std::vector<Tensor> dec, dec_grads;
+    Tensor da;
 };
 
 StepBuffers& buffers_for(Vae& vae) {
@@ -53,6 +54,30 @@ StepBuffers& buffers_for(Vae& vae) {
 }
 
 }  // namespace
+
+double encoder_backward(Vae::Impl& m, EncoderStepBuffers& b, int n, float inv_n,
+                        const TemporalBatch& temporal, const char* who) {
+    const int k = m.config.latent;
+    const auto mu = b.mu.array(), lv = b.logvar.array();
+    const auto dz = Eigen::Map<const Eigen::ArrayXf>(b.dz.ptr(), Eigen::Index(n) * k);
+    b.dmu.resize(n, m.latent_shape());
+    b.dlogvar.resize(n, m.latent_shape());
+    const auto sigma = (0.5f * lv).exp();
+    b.dmu.array() = dz + mu * inv_n;
+    b.dlogvar.array() = dz * b.eps.array() * 0.5f * sigma + 0.5f * (lv.exp() - 1.f) * inv_n;
+    double temporal_loss = 0;
+    if (temporal.options && temporal.options->enabled()) {
+        LM_CHECK(temporal.frames != nullptr,
+                 std::string(who) + ": the temporal term needs the batch's frames");
+        temporal_loss =
+            temporal_term(b.mu.ptr(), temporal.frames, n, k, *temporal.options, b.dmu.ptr());
+    }
+    m.mu_head->backward(b.enc.back(), b.mu, b.dmu, &b.dh, true);
+    m.logvar_head->backward(b.enc.back(), b.logvar, b.dlogvar, &b.dh2, true);
+    b.dh.array() += b.dh2.array();
+    Vae::Impl::backward(m.encoder, m.encoder.size(), b.enc, b.enc_grads, b.dh, nullptr, true);
+    return temporal_loss;
+}
 
 BatchLoss elbo_gradients(Vae& vae, const float* x, int n, nn::Rng& rng,
                          const TemporalBatch& temporal) {
@@ -105,23 +130,8 @@ BatchLoss elbo_gradients(Vae& vae, const float* x, int n, nn::Rng& rng,
     out.loss = out.reconstruction + out.kl;
 
     Vae::Impl::backward(m.decoder, logits_end, b.dec, b.dec_grads, b.da, &b.dz, true);
-    b.dmu.resize(n, m.latent_shape());
-    b.dlogvar.resize(n, m.latent_shape());
-    const auto sigma = (0.5f * lv).exp();
-    b.dmu.array() = b.dz.array() + mu * inv_n;
-    b.dlogvar.array() =
-        b.dz.array() * b.eps.array() * 0.5f * sigma + 0.5f * (lv.exp() - 1.f) * inv_n;
-    if (temporal.options && temporal.options->enabled()) {
-        LM_CHECK(temporal.frames != nullptr,
-                 "elbo_gradients: the temporal term needs the batch's frames");
-        out.temporal =
-            temporal_term(b.mu.ptr(), temporal.frames, n, k, *temporal.options, b.dmu.ptr());
-        out.loss += out.temporal;
-    }
-    m.mu_head->backward(b.enc.back(), b.mu, b.dmu, &b.dh, true);
-    m.logvar_head->backward(b.enc.back(), b.logvar, b.dlogvar, &b.dh2, true);
-    b.dh.array() += b.dh2.array();
-    Vae::Impl::backward(m.encoder, m.encoder.size(), b.enc, b.enc_grads, b.dh, nullptr, true);
+    out.temporal = encoder_backward(m, b, n, inv_n, temporal, "elbo_gradients");
+    out.loss += out.temporal;
     return out;
 }
 

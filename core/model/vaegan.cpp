@@ -8,6 +8,7 @@
 
 #include "core/common/error.h"
 #include "core/model/discriminator_impl.h"
+#include "core/model/encoder_backward.h"
 #include "core/model/trainer.h"
 #include "core/model/vae_impl.h"
 
@@ -43,9 +44,8 @@ void validate_loss_name(const std::string& loss) {
 namespace {
 
 // Scratch buffers reused between steps of one pair of networks (training is single-caller).
-struct GanBuffers {
-    std::vector<Tensor> enc, dec, dis, enc_grads, dec_grads, dis_grads;
-    Tensor mu, logvar, eps, dz, dmu, dlogvar, dh, dh2;
+struct GanBuffers : EncoderStepBuffers {
+    std::vector<Tensor> dec, dis, dec_grads, dis_grads;
     Tensor dlogit, dfeature, dimage_enc, dimage_gan, dy_dec;
 };
 
@@ -175,24 +175,8 @@ BatchLoss vaegan_gradients(Vae& vae, Discriminator& discriminator, const float* 
             out.kl += -0.5 * (1 + lvv - mv * mv - std::exp(lvv));
         }
     out.loss = out.reconstruction + out.kl;
-    const float inv_nf = float(inv_n);
-    b.dmu.resize(n, m.latent_shape());
-    b.dlogvar.resize(n, m.latent_shape());
-    const auto dz = Eigen::Map<const Eigen::ArrayXf>(b.dz.ptr(), Eigen::Index(nk));
-    const auto sigma = (0.5f * lv).exp();
-    b.dmu.array() = dz + mu * inv_nf;
-    b.dlogvar.array() = dz * b.eps.array() * 0.5f * sigma + 0.5f * (lv.exp() - 1.f) * inv_nf;
-    if (temporal.options && temporal.options->enabled()) {
-        LM_CHECK(temporal.frames != nullptr,
-                 "vaegan_gradients: the temporal term needs the batch's frames");
-        out.temporal =
-            temporal_term(b.mu.ptr(), temporal.frames, n, k, *temporal.options, b.dmu.ptr());
-        out.loss += out.temporal;
-    }
-    m.mu_head->backward(b.enc.back(), b.mu, b.dmu, &b.dh, true);
-    m.logvar_head->backward(b.enc.back(), b.logvar, b.dlogvar, &b.dh2, true);
-    b.dh.array() += b.dh2.array();
-    Vae::Impl::backward(m.encoder, m.encoder.size(), b.enc, b.enc_grads, b.dh, nullptr, true);
+    out.temporal = encoder_backward(m, b, n, float(inv_n), temporal, "vaegan_gradients");
+    out.loss += out.temporal;
     return out;
 }
 
