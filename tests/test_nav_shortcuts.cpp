@@ -69,9 +69,11 @@ TEST_CASE("appearance features: grey patches at mean 0, and a plain image is all
     std::uniform_real_distribution<float> uniform(0.f, 1.f);
     for (int i = 0; i < frames.cols(); ++i) frames(0, i) = uniform(random);
     frames.row(1).setConstant(0.7f);
-    const MatrixRf f = appearance_features(frames, 8, 8, 3, 4);
+    const FeatureImages images = appearance_features(frames, 8, 8, 3, 4);
+    const MatrixRf& f = images.rows;
     REQUIRE(f.rows() == 2);
     REQUIRE(f.cols() == 64);
+    REQUIRE(images.width == 8);
     for (int by = 0; by < 8; by += 4)
         for (int bx = 0; bx < 8; bx += 4) {
             double sum = 0;
@@ -81,13 +83,25 @@ TEST_CASE("appearance features: grey patches at mean 0, and a plain image is all
         }
     CHECK(f.row(0).norm() > 1.f);
     CHECK(f.row(1).norm() == Approx(0).margin(1e-5));
+
+    const FeatureImages pooled = appearance_features(frames, 8, 8, 3, 4, 2);
+    REQUIRE(pooled.width == 4);
+    REQUIRE(pooled.rows.cols() == 16);
+    CHECK(pooled.rows(0, 5) == Approx((f(0, 18) + f(0, 19) + f(0, 26) + f(0, 27)) / 4));
+    ShortcutOptions o;
+    CHECK(feature_pool(o, 60) == 3);
+    CHECK(feature_pool(o, 12) == 1);
+    o.pool = 2;
+    CHECK(feature_pool(o, 60) == 2);
 }
 
 TEST_CASE("verified shortcuts keep a revisit walked in order and drop a one-frame look-alike",
           "[nav]") {
-    const MatrixRf f = revisit_features();
+    const FeatureImages images{revisit_features(), 16, 1};
+    const MatrixRf& f = images.rows;
     ShortcutOptions o;
-    const auto pairs = verified_shortcuts(f, MatrixRf(), o);
+    o.shift_x = 0;  // feature vectors, not images
+    const auto pairs = verified_shortcuts(images, MatrixRf(), o);
     int revisit = 0;
     for (const auto& [a, b] : pairs) {
         INFO(a << "-" << b);
@@ -109,15 +123,50 @@ TEST_CASE("verified shortcuts keep a revisit walked in order and drop a one-fram
         MatrixRf latents = MatrixRf::Zero(120, 2);
         for (int i = 60; i < 120; ++i) latents(i, 0) = 5;
         o.near_latent = 1;
-        CHECK(verified_shortcuts(f, latents, o).empty());
+        CHECK(verified_shortcuts(images, latents, o).empty());
     }
     SECTION("a window of one frame (w = 0) takes the look-alike too") {
         o.window = 0;
         o.neighbours = 1;
         bool alias = false;
-        for (const auto& [a, b] : verified_shortcuts(f, MatrixRf(), o)) alias = alias || b == 100;
+        for (const auto& [a, b] : verified_shortcuts(images, MatrixRf(), o))
+            alias = alias || b == 100;
         CHECK(alias);
     }
+}
+
+TEST_CASE("verified shortcuts find a revisit seen a few pixels to the side", "[nav]") {
+    // 120 frames of 60 × 60: each shows its own random texture of 3 × 3 pixel cells, but frames
+    // 60..80 show frames 5..25 again, moved 6 pixels sideways (a revisit a little off the line).
+    const int size = 60, cell = 3, cells = size / cell;
+    std::mt19937 random(3);
+    std::uniform_real_distribution<float> uniform(0.f, 1.f);
+    std::vector<MatrixRf> textures(99, MatrixRf(cells, cells));
+    for (MatrixRf& t : textures)
+        for (int i = 0; i < t.size(); ++i) t.data()[i] = uniform(random);
+    MatrixRf frames(120, size * size * 3);
+    for (int f = 0; f < 120; ++f) {
+        const bool revisit = f >= 60 && f <= 80;
+        const MatrixRf& t = textures[revisit ? f - 55 : f < 60 ? f : f - 21];
+        const int shift = revisit ? 6 : 0;
+        for (int c = 0; c < 3; ++c)
+            for (int y = 0; y < size; ++y)
+                for (int x = 0; x < size; ++x)
+                    frames(f, (c * size + y) * size + x) =
+                        t(y / cell, ((x + shift) % size) / cell) * (0.8f + 0.1f * c);
+    }
+    ShortcutOptions o;
+    const FeatureImages images =
+        appearance_features(frames, size, size, 3, o.patch, feature_pool(o, size));
+    REQUIRE(images.width == 20);
+    const auto pairs = verified_shortcuts(images, MatrixRf(), o);
+    CHECK(pairs.size() >= 10);
+    for (const auto& [a, b] : pairs) {
+        INFO(a << "-" << b);
+        CHECK(std::abs(b - (a + 55)) <= o.slack);
+    }
+    o.shift_x = 0;  // the same images compared in place: the revisit is not found
+    CHECK(verified_shortcuts(images, MatrixRf(), o).size() < 3);
 }
 
 TEST_CASE("shortest walk, the tour's walk, SPL and shortcut precision by hand", "[nav]") {

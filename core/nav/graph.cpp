@@ -147,12 +147,12 @@ std::set<std::pair<int, int>> nearest_neighbour_pairs(const MatrixRf& latents, i
 }  // namespace
 
 LatentGraph build_latent_graph(const LatentDecoder& decoder, const MatrixRf& latents,
-                               const GraphOptions& options, const MatrixRf* features) {
+                               const GraphOptions& options, const FeatureImages* features) {
     const int n = static_cast<int>(latents.rows());
     LM_CHECK(n >= 2 && (options.k >= 1 || (options.k == 0 && options.tour_edges)) &&
                  options.samples >= 0,
              "build_latent_graph: bad arguments");
-    LM_CHECK(!options.verified || (features && features->rows() == n),
+    LM_CHECK(!options.verified || (features && features->rows.rows() == n),
              "build_latent_graph: features per frame");
     std::set<std::pair<int, int>> pairs;
     if (options.verified) {
@@ -331,7 +331,8 @@ std::string graph_cache_key(const GraphOptions& options, const std::string& mode
         key += "|verified w=" + std::to_string(s.window) + " m=" + std::to_string(s.neighbours) +
                " slack=" + std::to_string(s.slack) + " agree=" + std::to_string(s.agreement) +
                " gap=" + std::to_string(s.min_gap) + " patch=" + std::to_string(s.patch) +
-               " near=" + std::to_string(s.near_latent);
+               " pool=" + std::to_string(s.pool) + " shift=" + std::to_string(s.shift_x) + "," +
+               std::to_string(s.shift_y) + " near=" + std::to_string(s.near_latent);
     }
     return key;
 }

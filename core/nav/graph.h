@@ -48,7 +48,8 @@ LatentGraph graph_from_edges(MatrixRf nodes, const std::vector<Edge>& edges);
 // the k-NN edges. requires: rows >= 2, and k >= 1, or k = 0 with tour_edges (the tour
 // alone); features with one row per latent when verified.
 LatentGraph build_latent_graph(const LatentDecoder& decoder, const MatrixRf& latents,
-                               const GraphOptions& options, const MatrixRf* features = nullptr);
+                               const GraphOptions& options,
+                               const FeatureImages* features = nullptr);
 
 using GraphPath = ShortestPath;  // from ... to (never empty: unreachable goals throw)
 
@@ -72,7 +73,7 @@ void save_latents(const std::filesystem::path& file, const MatrixRf& latents,
 std::optional<MatrixRf> load_latents(const std::filesystem::path& file, const std::string& key);
 
 // Cache file name for options, e.g. "graph-k10.bin", "graph-k10-s1-tour.bin",
-// "graph-verified-w4-tour.bin".
+// "graph-verified-w6-tour.bin".
 std::string graph_cache_name(const GraphOptions& options);
 std::string graph_cache_key(const GraphOptions& options, const std::string& model_and_data_hash);
 

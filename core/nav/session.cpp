@@ -107,11 +107,13 @@ std::vector<int> NavSession::localise_views(Localiser localiser, const MatrixRf&
     return {};
 }
 
-const MatrixRf& NavSession::appearance(int patch) {
-    if (!appearance_ || appearance_patch_ != patch) {
-        appearance_ =
-            appearance_features(data_.frames, data_.width, data_.height, data_.channels, patch);
-        appearance_patch_ = patch;
+const FeatureImages& NavSession::appearance(const ShortcutOptions& options) {
+    const int pool = feature_pool(options, std::min(data_.width, data_.height));
+    if (!appearance_ || appearance_patch_ != options.patch || appearance_pool_ != pool) {
+        appearance_ = appearance_features(data_.frames, data_.width, data_.height, data_.channels,
+                                          options.patch, pool);
+        appearance_patch_ = options.patch;
+        appearance_pool_ = pool;
     }
     return *appearance_;
 }
@@ -137,9 +139,8 @@ std::shared_ptr<const LatentGraph> NavSession::graph(
                           : "k=" + std::to_string(options.k)) +
                      ")");
         const auto start = Clock::now();
-        loaded =
-            build_latent_graph(*data_.decoder, data_.latents, options,
-                               options.verified ? &appearance(options.shortcuts.patch) : nullptr);
+        loaded = build_latent_graph(*data_.decoder, data_.latents, options,
+                                    options.verified ? &appearance(options.shortcuts) : nullptr);
         if (!file.empty()) save_graph(file, *loaded, key);
         if (progress)
             progress("graph: " + std::to_string(loaded->edge_count()) + " edges in " +

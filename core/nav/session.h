@@ -146,13 +146,13 @@ class NavSession {
     // The training frame (row) each view is localised on.
     std::vector<int> localise_views(Localiser localiser, const MatrixRf& images,
                                     const MatrixRf& latents) const;
-    const MatrixRf& appearance(int patch);
+    const FeatureImages& appearance(const ShortcutOptions& options);
 
     NavData data_;
     FrameMatcher matcher_;
     std::map<std::string, std::shared_ptr<const LatentGraph>> graphs_;
-    std::optional<MatrixRf> appearance_;  // appearance_features of the frames, on first use
-    int appearance_patch_ = 0;
+    std::optional<FeatureImages> appearance_;  // appearance_features of the frames, on first use
+    int appearance_patch_ = 0, appearance_pool_ = 0;
 };
 
 // Checks a 1-based frame number against the count; throws InputError naming the option.

@@ -34,18 +34,59 @@ void normalise_block(float* grey, int width, int x0, int y0, int x1, int y1) {
             grey[y * width + x] = float((grey[y * width + x] - mean) / spread);
 }
 
+// Block means of single-channel images: (height / pool) × (width / pool) per row.
+FeatureImages pooled(const MatrixRf& images, int width, int height, int pool) {
+    FeatureImages out{MatrixRf::Zero(images.rows(), Eigen::Index(width / pool) * (height / pool)),
+                      width / pool, height / pool};
+    const float scale = 1.0f / float(pool * pool);
+    for (Eigen::Index r = 0; r < images.rows(); ++r)
+        for (int y = 0; y < out.height * pool; ++y)
+            for (int x = 0; x < out.width * pool; ++x)
+                out.rows(r, (y / pool) * out.width + x / pool) += scale * images(r, y * width + x);
+    return out;
+}
+
+// The pixels of every image inside the rectangle [x0, x1) × [y0, y1), one row per image.
+MatrixRf crop(const FeatureImages& f, Eigen::Index first, Eigen::Index count, int x0, int x1,
+              int y0, int y1) {
+    MatrixRf out(count, Eigen::Index(x1 - x0) * (y1 - y0));
+    for (Eigen::Index r = 0; r < count; ++r)
+        for (int y = y0; y < y1; ++y)
+            for (int x = x0; x < x1; ++x)
+                out(r, (y - y0) * (x1 - x0) + x - x0) = f.rows(first + r, y * f.width + x);
+    return out;
+}
+
+// Rows start..start+rows of the features against every row: the least mean squared
+// difference over shifts (dx, dy) within the limits, the first image moved by the shift, each
+// mean over the two images' overlap. One product per shift keeps it a matrix multiply.
+MatrixRf shifted_distances(const FeatureImages& f, Eigen::Index start, Eigen::Index rows,
+                           int shift_x, int shift_y) {
+    MatrixRf best = MatrixRf::Constant(rows, f.rows.rows(), std::numeric_limits<float>::infinity());
+    for (int dy = -shift_y; dy <= shift_y; ++dy)
+        for (int dx = -shift_x; dx <= shift_x; ++dx) {
+            const int x0 = std::max(0, -dx), x1 = std::min(f.width, f.width - dx);
+            const int y0 = std::max(0, -dy), y1 = std::min(f.height, f.height - dy);
+            const MatrixRf a = crop(f, start, rows, x0 + dx, x1 + dx, y0 + dy, y1 + dy);
+            const MatrixRf b = crop(f, 0, f.rows.rows(), x0, x1, y0, y1);
+            const MatrixRf d = squared_distances(a, b, b.rowwise().squaredNorm());
+            best = best.cwiseMin(d / float(a.cols()));
+        }
+    return best;
+}
+
 // For every frame, its `count` nearest frames more than `gap` tour steps away (nearest first),
 // among those nearer than the tour's own frames just past the gap: on a stretch that merely
 // changes slowly (a long plain corridor), the nearest far frame is the one at the gap's edge,
 // at every offset alike, and must not pass for a revisit.
-std::vector<std::vector<int>> nearest_far_frames(const MatrixRf& features, int count, int gap) {
-    const int n = int(features.rows());
-    const Eigen::VectorXf norms = features.rowwise().squaredNorm();
+std::vector<std::vector<int>> nearest_far_frames(const FeatureImages& features, int count, int gap,
+                                                 int shift_x, int shift_y) {
+    const int n = int(features.rows.rows());
     std::vector<std::vector<int>> out(n);
     std::vector<int> order;
     for (int start = 0; start < n; start += k_chunk) {
         const int rows = std::min(k_chunk, n - start);
-        const MatrixRf d = squared_distances(features.middleRows(start, rows), features, norms);
+        const MatrixRf d = shifted_distances(features, start, rows, shift_x, shift_y);
         for (int r = 0; r < rows; ++r) {
             const int self = start + r;
             float edge = std::numeric_limits<float>::infinity();
@@ -88,10 +129,15 @@ bool holds_over_window(const std::vector<std::vector<int>>& nearest, int i, int 
 
 }  // namespace
 
-MatrixRf appearance_features(const MatrixRf& frames, int width, int height, int channels,
-                             int patch) {
-    LM_CHECK(patch >= 2 && width > 0 && height > 0 && channels > 0 &&
-                 frames.cols() == Eigen::Index(width) * height * channels,
+int feature_pool(const ShortcutOptions& options, int width) {
+    if (options.pool > 0) return options.pool;
+    return std::max(1, width / 20);
+}
+
+FeatureImages appearance_features(const MatrixRf& frames, int width, int height, int channels,
+                                  int patch, int pool) {
+    LM_CHECK(patch >= 2 && width > 0 && height > 0 && channels > 0 && pool >= 1 && pool <= width &&
+                 pool <= height && frames.cols() == Eigen::Index(width) * height * channels,
              "appearance_features: bad arguments");
     const int pixels = width * height;
     MatrixRf out(frames.rows(), pixels);
@@ -108,19 +154,25 @@ MatrixRf appearance_features(const MatrixRf& frames, int width, int height, int 
                 normalise_block(grey, width, x0, y0, std::min(width, x0 + patch),
                                 std::min(height, y0 + patch));
     }
-    return out;
+    return pool == 1 ? FeatureImages{std::move(out), width, height}
+                     : pooled(out, width, height, pool);
 }
 
-std::vector<std::pair<int, int>> verified_shortcuts(const MatrixRf& features,
+std::vector<std::pair<int, int>> verified_shortcuts(const FeatureImages& features,
                                                     const MatrixRf& latents,
                                                     const ShortcutOptions& o) {
     LM_CHECK(o.window >= 0 && o.neighbours >= 1 && o.slack >= 0 && o.agreement >= 0 &&
-                 o.agreement <= 1 && o.min_gap >= 1,
+                 o.agreement <= 1 && o.min_gap >= 1 && o.shift_x >= 0 && o.shift_x < 0.5 &&
+                 o.shift_y >= 0 && o.shift_y < 0.5,
              "verified_shortcuts: bad options");
-    LM_CHECK(o.near_latent <= 0 || latents.rows() == features.rows(),
+    LM_CHECK(features.width > 0 && features.height > 0 &&
+                 features.rows.cols() == Eigen::Index(features.width) * features.height,
+             "verified_shortcuts: features are not images");
+    LM_CHECK(o.near_latent <= 0 || latents.rows() == features.rows.rows(),
              "verified_shortcuts: one latent per frame");
     const std::vector<std::vector<int>> nearest =
-        nearest_far_frames(features, o.neighbours, o.min_gap);
+        nearest_far_frames(features, o.neighbours, o.min_gap, int(o.shift_x * features.width),
+                           int(o.shift_y * features.height));
     std::vector<std::pair<int, int>> out;
     for (int i = 0; i < int(nearest.size()); ++i)
         for (int j : nearest[i]) {
