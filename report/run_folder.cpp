@@ -3,9 +3,8 @@
 #include "report/ablation.h"
 
 #include <algorithm>
-#include <cmath>
-#include <sstream>
 
+#include "core/common/csv.h"
 #include "core/common/error.h"
 #include "core/common/files.h"
 #include "core/nav/planner.h"
@@ -16,76 +15,38 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::vector<std::string> split(const std::string& line, char separator) {
-    std::vector<std::string> out;
-    std::string item;
-    std::istringstream in(line);
-    while (std::getline(in, item, separator)) out.push_back(item);
-    if (!line.empty() && line.back() == separator) out.emplace_back();
-    return out;
-}
-
-std::vector<std::string> lines_of(const std::string& text) {
-    std::vector<std::string> out;
-    std::istringstream in(text);
-    std::string line;
-    while (std::getline(in, line)) {
-        if (!line.empty() && line.back() == '\r') line.pop_back();
-        if (!line.empty()) out.push_back(line);
-    }
-    return out;
-}
-
-// A finite number in a CSV cell; "nan" and "inf" are refused like any other non-number.
-double parse_double(const std::string& text, const std::string& where, const std::string& field) {
-    double value = 0;
-    try {
-        size_t used = 0;
-        value = std::stod(text, &used);
-        if (used != text.size()) throw std::invalid_argument(text);
-    } catch (const std::exception&) {
-        value = std::nan("");
-    }
-    if (!std::isfinite(value))
-        throw_input_error(where,
-                          "field '" + field + "': expected a finite number, found '" + text + "'");
-    return value;
-}
-
 std::vector<HistoryRow> read_history(const fs::path& file, bool& cumulative) {
-    const auto lines = lines_of(read_file(file));
-    const std::string base = "epoch,loss,reconstruction,kl,seconds";
+    const CsvTable table = read_csv(file);
+    const std::vector<std::string> base = {"epoch", "loss", "reconstruction", "kl", "seconds"};
     bool temporal = false, discriminator = false, known = false;
     for (const bool t : {false, true})
-        for (const bool d : {false, true})
-            if (!lines.empty() &&
-                lines[0] == base + (t ? ",temporal" : "") + (d ? ",discriminator" : "")) {
+        for (const bool d : {false, true}) {
+            std::vector<std::string> header = base;
+            if (t) header.push_back("temporal");
+            if (d) header.push_back("discriminator");
+            if (table.header == header) {
                 temporal = t;
                 discriminator = d;
                 known = true;
             }
+        }
     if (!known)
         throw_input_error(file.string() + ":1",
                           "expected the header 'epoch,loss,reconstruction,kl,seconds' "
                           "(with ',temporal' for a run trained with --temporal, then "
                           "',discriminator' for one trained with --loss vae-gan)");
-    const size_t columns = 5 + size_t(temporal) + size_t(discriminator);
+    const std::size_t columns = table.header.size();
     std::vector<HistoryRow> rows;
-    for (size_t i = 1; i < lines.size(); ++i) {
-        const std::string where = file.string() + ":" + std::to_string(i + 1);
-        const auto cells = split(lines[i], ',');
-        if (cells.size() != columns)
-            throw_input_error(where,
-                              "expected " + std::to_string(columns) + " comma-separated values");
+    for (const CsvRow& cells : table.rows) {
+        cells.expect_fields(columns, "one per header column");
         HistoryRow row;
-        row.epoch = static_cast<int>(parse_double(cells[0], where, "epoch"));
-        row.loss = parse_double(cells[1], where, "loss");
-        row.reconstruction = parse_double(cells[2], where, "reconstruction");
-        row.kl = parse_double(cells[3], where, "kl");
-        row.seconds = parse_double(cells[4], where, "seconds");
-        if (temporal) row.temporal = parse_double(cells[5], where, "temporal");
-        if (discriminator)
-            row.discriminator = parse_double(cells[columns - 1], where, "discriminator");
+        row.epoch = static_cast<int>(cells.number(0, "epoch"));
+        row.loss = cells.number(1, "loss");
+        row.reconstruction = cells.number(2, "reconstruction");
+        row.kl = cells.number(3, "kl");
+        row.seconds = cells.number(4, "seconds");
+        if (temporal) row.temporal = cells.number(5, "temporal");
+        if (discriminator) row.discriminator = cells.number(columns - 1, "discriminator");
         rows.push_back(row);
     }
     // The schema does not say whether "seconds" is per epoch or a clock; a column that rises
@@ -284,25 +245,23 @@ PlanFile read_plan(const fs::path& file) {
 }  // namespace
 
 MatrixRf read_latent_means(const fs::path& file) {
-    const auto lines = lines_of(read_file(file));
-    if (lines.empty())
+    const CsvTable table = read_csv(file);
+    const auto& header = table.header;
+    if (header.empty())
         throw_input_error(file.string(), "expected a header line and one row per frame");
-    const auto header = split(lines[0], ',');
     if (header.size() < 3 || header[0] != "frame" || (header.size() - 1) % 2 != 0 ||
         header[1] != "mu_1")
         throw_input_error(file.string() + ":1",
                           "expected the header 'frame,mu_1..mu_k,logvar_1..logvar_k'");
     const std::size_t k = (header.size() - 1) / 2;
-    MatrixRf out(lines.size() - 1, Eigen::Index(k));
-    for (std::size_t i = 1; i < lines.size(); ++i) {
-        const std::string where = file.string() + ":" + std::to_string(i + 1);
-        const auto cells = split(lines[i], ',');
-        if (cells.size() != 2 * k + 1)
-            throw_input_error(where,
-                              "expected " + std::to_string(2 * k + 1) + " comma-separated values");
-        for (std::size_t j = 1; j < cells.size(); ++j) {
-            const double v = parse_double(cells[j], where, header[j]);
-            if (j <= k) out(Eigen::Index(i - 1), Eigen::Index(j - 1)) = float(v);
+    MatrixRf out(Eigen::Index(table.rows.size()), Eigen::Index(k));
+    for (std::size_t i = 0; i < table.rows.size(); ++i) {
+        const CsvRow& cells = table.rows[i];
+        cells.expect_fields(2 * k + 1, "frame, " + std::to_string(k) + " means, " +
+                                           std::to_string(k) + " log-variances");
+        for (std::size_t j = 1; j < cells.fields.size(); ++j) {
+            const double v = cells.number(j, header[j]);
+            if (j <= k) out(Eigen::Index(i), Eigen::Index(j - 1)) = float(v);
         }
     }
     return out;

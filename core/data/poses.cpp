@@ -8,6 +8,7 @@
 #include <regex>
 #include <sstream>
 
+#include "core/common/csv.h"
 #include "core/common/error.h"
 #include "core/common/files.h"
 
@@ -39,53 +40,12 @@ std::string trim(const std::string& s) {
     return s.substr(a, b - a + 1);
 }
 
-// Splits one CSV line; fields may be double-quoted ("" inside quotes is one quote).
-std::vector<std::string> split_csv(const std::string& line, bool& ok) {
-    std::vector<std::string> fields;
-    std::string field;
-    bool quoted = false;
-    ok = true;
-    for (size_t i = 0; i < line.size(); ++i) {
-        char c = line[i];
-        if (quoted) {
-            if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-                field += '"';
-                ++i;
-            } else if (c == '"') {
-                quoted = false;
-            } else {
-                field += c;
-            }
-        } else if (c == '"') {
-            quoted = true;
-        } else if (c == ',') {
-            fields.push_back(field);
-            field.clear();
-        } else {
-            field += c;
-        }
-    }
-    if (quoted) ok = false;
-    fields.push_back(field);
-    return fields;
-}
-
 bool parse_double(const std::string& text, double& value) {
     std::string s = trim(text);
     if (s.empty()) return false;
     char* end = nullptr;
     value = std::strtod(s.c_str(), &end);
     return end == s.c_str() + s.size() && std::isfinite(value);
-}
-
-bool parse_int(const std::string& text, int& value) {
-    std::string s = trim(text);
-    if (s.empty()) return false;
-    char* end = nullptr;
-    long v = std::strtol(s.c_str(), &end, 10);
-    if (end != s.c_str() + s.size() || v < -2147483647L || v > 2147483647L) return false;
-    value = static_cast<int>(v);
-    return true;
 }
 
 std::string format_double(double v) {
@@ -96,13 +56,6 @@ std::string format_double(double v) {
     return s;
 }
 
-std::string csv_field(const std::string& s) {
-    if (s.find_first_of(",\"\n") == std::string::npos) return s;
-    std::string out = "\"";
-    for (char c : s) out += (c == '"') ? std::string("\"\"") : std::string(1, c);
-    return out + "\"";
-}
-
 }  // namespace
 
 void yaw_pitch_from_view(double dx, double dy, double dz, double& yaw_deg, double& pitch_deg) {
@@ -111,34 +64,25 @@ void yaw_pitch_from_view(double dx, double dy, double dz, double& yaw_deg, doubl
 }
 
 std::vector<Pose> read_poses_csv(const fs::path& file) {
-    const std::vector<std::string> lines = split_lines(read_file(file));
-    if (lines.empty() || trim(lines[0]) != k_csv_header)
+    const CsvTable table = read_csv(file);
+    const std::vector<std::string> header = {"frame",   "x",         "y",   "z",
+                                             "yaw_deg", "pitch_deg", "room"};
+    if (table.header != header)
         throw_input_error(where_line(file, 1),
                           std::string("expected the header \"") + k_csv_header + "\"");
     std::vector<Pose> poses;
-    for (size_t i = 1; i < lines.size(); ++i) {
-        const int number = static_cast<int>(i) + 1;
-        if (trim(lines[i]).empty()) continue;
-        bool ok = true;
-        std::vector<std::string> f = split_csv(lines[i], ok);
-        if (!ok || f.size() != 7)
-            throw_input_error(where_line(file, number),
-                              "expected 7 comma-separated fields: " + std::string(k_csv_header));
+    for (const CsvRow& row : table.rows) {
+        row.expect_fields(header.size(), k_csv_header);
         Pose p;
-        if (!parse_int(f[0], p.frame) || p.frame < 1)
-            throw_input_error(where_line(file, number),
-                              "frame: expected a positive integer, found \"" + f[0] + "\"");
+        p.frame = row.integer(0, "frame");
+        if (p.frame < 1)
+            throw_input_error(row.where(), "field 'frame': expected a positive integer, found '" +
+                                               row.fields[0] + "'");
         double* values[] = {&p.x, &p.y, &p.z, &p.yaw_deg, &p.pitch_deg};
-        const char* names[] = {"x", "y", "z", "yaw_deg", "pitch_deg"};
-        for (int k = 0; k < 5; ++k)
-            if (!parse_double(f[1 + k], *values[k]))
-                throw_input_error(where_line(file, number),
-                                  std::string(names[k]) + ": expected a finite number, found \"" +
-                                      f[1 + k] + "\"");
-        p.room = trim(f[6]);
+        for (std::size_t k = 0; k < 5; ++k) *values[k] = row.number(1 + k, header[1 + k]);
+        p.room = trim(row.fields[6]);
         if (!poses.empty() && p.frame <= poses.back().frame)
-            throw_input_error(where_line(file, number),
-                              "frame: expected frames in increasing order");
+            throw_input_error(row.where(), "field 'frame': expected frames in increasing order");
         poses.push_back(p);
     }
     return poses;
