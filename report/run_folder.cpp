@@ -7,6 +7,7 @@
 #include "core/common/csv.h"
 #include "core/common/error.h"
 #include "core/common/files.h"
+#include "core/common/json_fields.h"
 #include "core/nav/planner.h"
 
 namespace lm {
@@ -107,10 +108,7 @@ void check_fields(const nlohmann::json& object,
     for (const auto& [key, kind] : fields) {
         const auto it = object.find(key);
         if (it == object.end() || it->is_null() || has_kind(*it, kind)) continue;
-        std::string found = it->dump();
-        if (found.size() > 40) found = found.substr(0, 37) + "...";
-        throw_input_error(file.string(), "field '" + prefix + key + "': expected " +
-                                             kind_text(kind) + ", found " + found);
+        throw_field_error(file.string(), prefix + key, kind_text(kind), &*it);
     }
 }
 

@@ -2,6 +2,7 @@
 #include "core/model/discriminator.h"
 
 #include "core/common/error.h"
+#include "core/common/json_fields.h"
 #include "core/model/discriminator_impl.h"
 #include "core/model/vae_impl.h"
 
@@ -32,20 +33,13 @@ void validate_discriminator_config(const DiscriminatorConfig& c, const std::stri
 
 DiscriminatorConfig discriminator_config_from_json(const nlohmann::json& j,
                                                    const std::string& where) {
-    if (!j.is_object()) throw_input_error(where, "expected a JSON object with the sizes");
+    const JsonFields f(j, where, "", "a JSON object with the sizes");
     DiscriminatorConfig c;
-    auto get_int = [&](const char* key, int& out) {
-        if (!j.contains(key) || !j[key].is_number_integer())
-            throw_input_error(where + ": " + key, "expected an integer");
-        out = j[key].get<int>();
-    };
-    get_int("width", c.width);
-    get_int("height", c.height);
-    get_int("channels", c.channels);
-    get_int("filters", c.filters);
-    if (!j.contains("slope") || !j["slope"].is_number())
-        throw_input_error(where + ": slope", "expected a number in [0,1)");
-    c.slope = j["slope"].get<float>();
+    c.width = f.integer("width");
+    c.height = f.integer("height");
+    c.channels = f.integer("channels");
+    c.filters = f.integer("filters");
+    c.slope = float(f.number("slope", "a number in [0,1)"));
     validate_discriminator_config(c, where);
     return c;
 }

@@ -5,6 +5,7 @@
 #include <cstdlib>
 
 #include "core/common/error.h"
+#include "core/common/json_fields.h"
 
 namespace lm {
 
@@ -24,13 +25,14 @@ nlohmann::json to_json(const TemporalOptions& o) {
     return {{"weight", o.weight}, {"window", o.window}, {"far", o.far}, {"margin", o.margin}};
 }
 
-TemporalOptions temporal_from_json(const nlohmann::json& j) {
+TemporalOptions temporal_from_json(const nlohmann::json& j, const std::string& where) {
     TemporalOptions o;
     if (!j.is_object()) return o;
-    o.weight = j.value("weight", o.weight);
-    o.window = j.value("window", o.window);
-    o.far = j.value("far", o.far);
-    o.margin = j.value("margin", o.margin);
+    const JsonFields f(j, where);
+    o.weight = f.number_or("weight", o.weight);
+    o.window = f.integer_or("window", o.window);
+    o.far = f.integer_or("far", o.far);
+    o.margin = f.number_or("margin", o.margin);
     return o;
 }
 

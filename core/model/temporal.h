@@ -29,7 +29,8 @@ struct TemporalOptions {
 void validate(const TemporalOptions& options);
 nlohmann::json to_json(const TemporalOptions& options);
 // Reads the fields to_json writes; missing fields keep their defaults (older checkpoints: off).
-TemporalOptions temporal_from_json(const nlohmann::json& j);
+// throws InputError "<where>: field '<f>': expected ..." for a field of the wrong type.
+TemporalOptions temporal_from_json(const nlohmann::json& j, const std::string& where);
 
 // The term for one batch: mu holds n rows of k latent means (row-major), frames their tour
 // positions (0-based rows of the data set). Returns the batch's sum of per-image terms, n · T,

@@ -16,6 +16,7 @@
 
 #include "core/common/error.h"
 #include "core/common/files.h"
+#include "core/common/json_fields.h"
 #include "core/model/checkpoint.h"
 #include "core/model/encoder_backward.h"
 #include "core/model/sharpness.h"
@@ -317,37 +318,41 @@ RunStart resume_run(const Dataset& data, const fs::path& run, const TrainOptions
                           "checkpoint holds no training state (cannot resume)");
     RunStart start;
     try {
+        const std::string where = checkpoint.string() + ": training";
+        const JsonFields fields(saved.training, where);
+        const JsonFields o = fields.object("options");
         const auto& t = saved.training;
-        const auto& o = t.at("options");
         options.model = saved.vae.config();
-        options.batch = o.at("batch").get<int>();
-        options.optimizer = o.at("optimizer").get<std::string>();
-        options.lr = o.at("lr").get<float>();
-        options.decay = o.at("decay").get<float>();
-        options.temporal = temporal_from_json(o.value("temporal", nlohmann::json()));
+        options.batch = o.integer("batch");
+        options.optimizer = o.string("optimizer");
+        options.lr = float(o.number("lr"));
+        options.decay = float(o.number("decay"));
+        options.temporal = temporal_from_json(o.json().value("temporal", nlohmann::json()),
+                                              where + ": options.temporal");
         try {
             validate(options.temporal);
         } catch (const InputError& e) {
             throw_input_error(checkpoint.string(),
                               std::string("bad temporal options: ") + e.what());
         }
-        options.loss = o.value("loss", std::string("bce"));
-        options.vaegan = vaegan_from_json(o.value("vaegan", nlohmann::json()));
+        options.loss = o.string_or("loss", "bce");
+        options.vaegan = vaegan_from_json(o.json().value("vaegan", nlohmann::json()),
+                                          where + ": options.vaegan");
         try {
             validate_loss_name(options.loss);
             if (options.loss == "vae-gan") validate(options.vaegan);
         } catch (const InputError& e) {
             throw_input_error(checkpoint.string(), std::string("bad loss options: ") + e.what());
         }
-        options.seed = o.at("seed").get<std::uint64_t>();
-        start.epoch = t.at("epoch").get<int>();
+        options.seed = o.json().at("seed").get<std::uint64_t>();
+        start.epoch = fields.integer("epoch");
         nn::Rng::State s;
         s.words = t.at("rng").at("words").get<std::array<std::uint64_t, 4>>();
         s.has_spare = t.at("rng").at("has_spare").get<bool>();
         s.spare = t.at("rng").at("spare").get<double>();
         rng.set_state(s);
         result.history = history_from_json(t.at("history"));
-        if (t.at("data_hash").get<std::string>() != data.hash)
+        if (fields.string("data_hash") != data.hash)
             throw_input_error(data.folder.string(),
                               "data set differs from the one this run was trained on (hash)");
     } catch (const nlohmann::json::exception& e) {

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "core/common/error.h"
+#include "core/common/json_fields.h"
 #include "core/model/affine_pieces.h"
 #include "core/model/vae_impl.h"
 
@@ -23,23 +24,15 @@ nlohmann::json to_json(const VaeConfig& c) {
 }
 
 VaeConfig vae_config_from_json(const nlohmann::json& j, const std::string& where) {
-    if (!j.is_object()) throw_input_error(where, "expected a JSON object with the model's sizes");
+    const JsonFields f(j, where, "", "a JSON object with the model's sizes");
     VaeConfig c;
-    auto get_int = [&](const char* key, int& out) {
-        if (!j.contains(key)) throw_input_error(where + ": " + key, "missing");
-        if (!j[key].is_number_integer())
-            throw_input_error(where + ": " + key, "expected an integer");
-        out = j[key].get<int>();
-    };
-    get_int("width", c.width);
-    get_int("height", c.height);
-    get_int("channels", c.channels);
-    get_int("filters", c.filters);
-    get_int("hidden", c.hidden);
-    get_int("latent", c.latent);
-    if (!j.contains("dropout") || !j["dropout"].is_number())
-        throw_input_error(where + ": dropout", "expected a number in [0,1)");
-    c.dropout = j["dropout"].get<float>();
+    c.width = f.integer("width");
+    c.height = f.integer("height");
+    c.channels = f.integer("channels");
+    c.filters = f.integer("filters");
+    c.hidden = f.integer("hidden");
+    c.latent = f.integer("latent");
+    c.dropout = float(f.number("dropout", "a number in [0,1)"));
     validate_vae_config(c, where);
     return c;
 }

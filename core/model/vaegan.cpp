@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "core/common/error.h"
+#include "core/common/json_fields.h"
 #include "core/model/discriminator_impl.h"
 #include "core/model/encoder_backward.h"
 #include "core/model/trainer.h"
@@ -28,11 +29,12 @@ nlohmann::json to_json(const VaeGanOptions& o) {
     return {{"gamma", o.gamma}, {"filters", o.filters}};
 }
 
-VaeGanOptions vaegan_from_json(const nlohmann::json& j) {
+VaeGanOptions vaegan_from_json(const nlohmann::json& j, const std::string& where) {
     VaeGanOptions o;
     if (!j.is_object()) return o;
-    o.gamma = j.value("gamma", o.gamma);
-    o.filters = j.value("filters", o.filters);
+    const JsonFields f(j, where);
+    o.gamma = f.number_or("gamma", o.gamma);
+    o.filters = f.integer_or("filters", o.filters);
     return o;
 }
 

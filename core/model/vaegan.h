@@ -29,7 +29,9 @@ struct VaeGanOptions {
 // throws InputError naming the option.
 void validate(const VaeGanOptions& options);
 nlohmann::json to_json(const VaeGanOptions& options);
-VaeGanOptions vaegan_from_json(const nlohmann::json& j);  // missing fields keep the defaults
+// Missing fields keep the defaults; throws InputError "<where>: field '<f>': expected ..." for a
+// field of the wrong type.
+VaeGanOptions vaegan_from_json(const nlohmann::json& j, const std::string& where);
 
 // "bce" (the thesis) or "vae-gan"; anything else: InputError naming --loss.
 void validate_loss_name(const std::string& loss);

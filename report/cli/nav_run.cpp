@@ -5,6 +5,7 @@
 
 #include "core/common/error.h"
 #include "core/common/files.h"
+#include "core/common/json_fields.h"
 #include "core/data/dataset.h"
 #include "core/model/vae.h"
 #include "core/nav/graph.h"
@@ -53,15 +54,14 @@ std::shared_ptr<NavRun> load_nav_run(const std::filesystem::path& run) {
     const auto config_file = run / "config.json";
     const nlohmann::json config = read_json(config_file);
     check_run_format(config, config_file);
-    if (!config.contains("data") || !config["data"].is_string())
-        throw_input_error(config_file.string(), "field \"data\": expected the data set folder");
+    const JsonFields fields(config, config_file.string());
+    const std::string data_folder = fields.string("data", "the data set folder");
     auto loaded = std::make_shared<NavRun>(load_vae(model_file));
-    loaded->data = config["data"].get<std::string>();
+    loaded->data = data_folder;
     const Vae& vae = loaded->vae;
-    const Dataset dataset = load_dataset(config["data"].get<std::string>(), vae.config().width);
+    const Dataset dataset = load_dataset(data_folder, vae.config().width);
     if (dataset.frames.cols() != vae.output_dim())
-        throw_input_error(config["data"].get<std::string>(),
-                          "frames do not match the model's image size");
+        throw_input_error(data_folder, "frames do not match the model's image size");
 
     NavData data;
     data.decoder = &loaded->vae;
@@ -93,12 +93,8 @@ std::shared_ptr<NavRun> load_nav_run(const std::filesystem::path& run) {
     data.poses = dataset.poses;
     data.cache_folder = run;
     // A model trained with the time-contrastive term: its margin says what the latent calls near.
-    if (config.contains("temporal") && config["temporal"].is_object()) {
-        const nlohmann::json& temporal = config["temporal"];
-        if (!temporal.contains("margin") || !temporal["margin"].is_number())
-            throw_input_error(config_file.string(), "field \"temporal.margin\": expected a number");
-        data.temporal_margin = temporal["margin"].get<double>();
-    }
+    if (config.contains("temporal") && config["temporal"].is_object())
+        data.temporal_margin = fields.object("temporal").number("margin");
     loaded->session = std::make_unique<NavSession>(std::move(data));
     return loaded;
 }
