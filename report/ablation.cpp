@@ -2,6 +2,7 @@
 
 #include "core/common/error.h"
 #include "core/common/files.h"
+#include "core/data/run_folder.h"
 
 namespace lm {
 
@@ -16,7 +17,7 @@ const json& member(const json& object, const char* key) {
 }
 
 json benchmark_of(const fs::path& run) {
-    const fs::path file = run / "benchmark.json";
+    const fs::path file = RunFolder{run}.benchmark_file();
     if (!fs::exists(file))
         throw_input_error(
             file.string(),
@@ -31,7 +32,7 @@ const json& planner_entry(const json& bench, const std::string& method, const fs
     for (const auto& p : bench["planners"])
         if (member(p, "method") == method) return p;
     throw_input_error(
-        (run / "benchmark.json").string(),
+        RunFolder{run}.benchmark_file().string(),
         "no \"" + method + "\" planner (benchmark it with --methods ..." + method + ")");
 }
 
@@ -64,8 +65,9 @@ json row_json(const AblationRow& row, const fs::path& run, const json& bench) {
 // The two runs of a house must differ in the temporal term alone: the same data set, one run
 // with the term and one without, benchmarked on the same pairs.
 void check_comparable(const AblationSource& source, const json& thesis, const json& temporal) {
-    const fs::path thesis_config = source.thesis_run / "config.json",
-                   temporal_config = source.temporal_run / "config.json";
+    const RunFolder thesis_run{source.thesis_run}, temporal_run{source.temporal_run};
+    const fs::path thesis_config = thesis_run.config_file(),
+                   temporal_config = temporal_run.config_file();
     const json a = read_json(thesis_config), b = read_json(temporal_config);
     if (member(a, "temporal").is_object())
         throw_input_error(thesis_config.string(),
@@ -78,9 +80,9 @@ void check_comparable(const AblationSource& source, const json& thesis, const js
                           "field \"data_hash\": the two runs were trained on different data sets");
     for (const char* key : {"pairs", "seed"})
         if (member(thesis, key) != member(temporal, key))
-            throw_input_error((source.temporal_run / "benchmark.json").string(),
+            throw_input_error(temporal_run.benchmark_file().string(),
                               std::string("field \"") + key + "\": differs from " +
-                                  (source.thesis_run / "benchmark.json").string() +
+                                  thesis_run.benchmark_file().string() +
                                   " (benchmark both on the same pairs)");
 }
 

@@ -314,7 +314,7 @@ std::string reconstructions_compare(const std::vector<RunFolder>& runs,
                            " has no data set frames");
         return "";
     }
-    const Vae bce_vae = load_vae(base.dir / "model.lmv");
+    const Vae bce_vae = load_vae(base.model_file());
     const VaeConfig c = bce_vae.config();
     const int count = int(base.frame_files.size());
     const std::vector<int> measured = sharpness_frames(count);
@@ -338,7 +338,7 @@ std::string reconstructions_compare(const std::vector<RunFolder>& runs,
     std::vector<ReconstructionRow> rows;
     rows.push_back({"bce: " + names[*bce].name, reconstruct(bce_vae)});
     for (std::size_t g : gans) {
-        const Vae vae = load_vae(runs[g].dir / "model.lmv");
+        const Vae vae = load_vae(runs[g].model_file());
         const VaeConfig gc = vae.config();
         if (gc.width != c.width || gc.height != c.height || gc.channels != c.channels) {
             warnings.push_back("reconstructions-compare.png leaves out " + names[g].name +

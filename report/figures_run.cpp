@@ -166,7 +166,7 @@ std::unique_ptr<FiguresRun> load_figures_run(const fs::path& dir) {
         in.seed = run.config["seed"].get<std::uint64_t>();
 
     if (run.has_model) {
-        out->vae.emplace(load_vae(dir / "model.lmv"));
+        out->vae.emplace(load_vae(run.model_file()));
         const VaeConfig& c = out->vae->config();
         in.shape = {c.width, c.height, c.channels};
         in.decoder = &*out->vae;
@@ -174,7 +174,7 @@ std::unique_ptr<FiguresRun> load_figures_run(const fs::path& dir) {
         in.input_shape = {c.channels, c.height, c.width};
     } else if (run.config.contains("model") && run.config["model"].is_object()) {
         const VaeConfig c =
-            vae_config_from_json(run.config["model"], (dir / "config.json").string() + ": model");
+            vae_config_from_json(run.config["model"], run.config_file().string() + ": model");
         in.shape = {c.width, c.height, c.channels};
     }
     in.latent_mu = run.latent_mu;
@@ -225,7 +225,7 @@ std::unique_ptr<FiguresRun> load_figures_run(const fs::path& dir) {
         in.plans.push_back(plan_figure_data(plan.json, plan.key, plan.file.string()));
 
     if (run.benchmark) {
-        const std::string file = (dir / "benchmark.json").string();
+        const std::string file = run.benchmark_file().string();
         const json& b = *run.benchmark;
         if (!b.contains("planners") || !b["planners"].is_array())
             throw_input_error(file, "field 'planners': expected an array");

@@ -890,7 +890,7 @@ ReportResult write_report(const fs::path& run_dir, const ReportOptions& options)
                                ") from <code>" + html::escape(run.dir.string()) + "</code>.";
     const std::string page = html::page_begin("latentmap report: " + run.name) +
                              report_header(run) + body + html::page_end(footer);
-    const fs::path report_dir = run.dir / "report";
+    const fs::path report_dir = run.report_dir();
     copy_images(run, b, report_dir);
     ReportResult result;
     result.index = report_dir / "index.html";
@@ -899,9 +899,9 @@ ReportResult write_report(const fs::path& run_dir, const ReportOptions& options)
         result.single_file = report_dir / "report-single.html";
         write_file_atomic(result.single_file, single_file_page(page, run, b));
     }
-    result.summary = run.dir / "summary.md";
+    result.summary = run.summary_file();
     write_file_atomic(result.summary, summary_markdown(run));
-    result.manifest = run.dir / "manifest.json";
+    result.manifest = run.manifest_file();
     write_json_atomic(result.manifest, manifest_json(run, versions));
     result.figures = b.used();
     result.notes = b.notes();

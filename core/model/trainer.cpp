@@ -7,7 +7,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <iomanip>
 #include <numeric>
 #include <optional>
 #include <ostream>
@@ -17,6 +16,7 @@
 #include "core/common/error.h"
 #include "core/common/files.h"
 #include "core/common/json_fields.h"
+#include "core/data/run_folder.h"
 #include "core/model/checkpoint.h"
 #include "core/model/encoder_backward.h"
 #include "core/model/sharpness.h"
@@ -194,18 +194,7 @@ nlohmann::json to_json(const TrainOptions& o) {
 void write_latent_csv(const fs::path& file, const Vae& vae, const MatrixRf& frames) {
     MatrixRf mu, logvar;
     vae.encode(frames, mu, logvar);
-    std::ostringstream out;
-    out << "frame";
-    for (int j = 1; j <= mu.cols(); ++j) out << ",mu_" << j;
-    for (int j = 1; j <= mu.cols(); ++j) out << ",logvar_" << j;
-    out << "\n" << std::setprecision(9);
-    for (Eigen::Index i = 0; i < mu.rows(); ++i) {
-        out << (i + 1);
-        for (Eigen::Index j = 0; j < mu.cols(); ++j) out << "," << mu(i, j);
-        for (Eigen::Index j = 0; j < mu.cols(); ++j) out << "," << logvar(i, j);
-        out << "\n";
-    }
-    write_file_atomic(file, out.str());
+    write_latent_csv(file, mu, logvar);
 }
 
 namespace {
@@ -236,22 +225,14 @@ nlohmann::json rng_json(const nn::Rng& rng) {
     return {{"words", s.words}, {"has_spare", s.has_spare}, {"spare", s.spare}};
 }
 
-// The thesis's columns; a run with the time-contrastive term appends its part as "temporal", a
-// vae-gan run the discriminator's loss as "discriminator".
-void write_history(const fs::path& file, const std::vector<EpochRecord>& h, bool temporal,
+// history.csv's rows: the optional columns are written when the run has them.
+void write_history(const RunFolder& run, const std::vector<EpochRecord>& h, bool temporal,
                    bool vaegan) {
-    std::ostringstream out;
-    out << "epoch,loss,reconstruction,kl,seconds" << (temporal ? ",temporal" : "")
-        << (vaegan ? ",discriminator" : "") << "\n"
-        << std::setprecision(10);
-    for (const auto& r : h) {
-        out << r.epoch << "," << r.loss << "," << r.reconstruction << "," << r.kl << ","
-            << r.seconds;
-        if (temporal) out << "," << r.temporal;
-        if (vaegan) out << "," << r.discriminator;
-        out << "\n";
-    }
-    write_file_atomic(file, out.str());
+    std::vector<HistoryRow> rows;
+    for (const auto& r : h)
+        rows.push_back(
+            {r.epoch, r.loss, r.reconstruction, r.kl, r.seconds, r.temporal, r.discriminator});
+    write_history(run.history_file(), rows, temporal, vaegan);
 }
 
 // train --resume: an option given on the command line that differs from the run's value is
@@ -308,7 +289,8 @@ struct RunStart {
 // fixed options (a conflicting request is refused). throws InputError naming the file.
 RunStart resume_run(const Dataset& data, const fs::path& run, const TrainOptions& requested,
                     TrainOptions& options, nn::Rng& rng, TrainResult& result) {
-    const fs::path checkpoint = run / "model.lmv", config_file = run / "config.json";
+    const RunFolder folder{run};
+    const fs::path checkpoint = folder.model_file(), config_file = folder.config_file();
     if (!fs::exists(checkpoint))
         throw_input_error(checkpoint.string(), "no checkpoint to resume from");
     if (fs::exists(config_file)) check_run_format(read_json(config_file), config_file);
@@ -408,13 +390,12 @@ RunStart fresh_run(const TrainOptions& options) {
     return start;
 }
 
-void write_run_config(const fs::path& file, const TrainOptions& options, const Dataset& data) {
+void write_run_config(const RunFolder& run, const TrainOptions& options, const Dataset& data) {
     nlohmann::json config = to_json(options);
-    config["format"] = k_run_format;
     config["data"] = data.folder.string();
     config["data_hash"] = data.hash;
     config["frames"] = data.count();
-    write_json_atomic(file, config);
+    write_run_config(run, config);
 }
 
 // "epoch 3/40 loss … (reconstruction …, kl …[, temporal …]) 1.99 s"
@@ -520,7 +501,8 @@ TrainResult train_run(const Dataset& data, const fs::path& run, const TrainOptio
                       std::ostream& log) {
     validate(requested);
     TrainOptions options = requested;
-    const fs::path checkpoint = run / "model.lmv";
+    const RunFolder folder{run};
+    const fs::path checkpoint = folder.model_file();
     if (!options.resume) check_frame_size(data, options.model);
     nn::set_threads(options.threads);
     nn::Rng rng(options.seed ^ 0x7472616e);
@@ -530,7 +512,7 @@ TrainResult train_run(const Dataset& data, const fs::path& run, const TrainOptio
     if (options.resume) log << "resuming " << run.string() << " from epoch " << start.epoch << "\n";
     Vae& vae = *start.vae;
     nn::Optimizer& optimizer = *start.optimizer;
-    write_run_config(run / "config.json", options, data);
+    write_run_config(folder, options, data);
     if (options.temporal.enabled() && data.count() < 2)
         throw_input_error("--temporal", "needs at least two frames, the data set has " +
                                             std::to_string(data.count()));
@@ -569,7 +551,7 @@ TrainResult train_run(const Dataset& data, const fs::path& run, const TrainOptio
         result.history.push_back({epoch, sum.loss / count, sum.reconstruction / count,
                                   sum.kl / count, seconds, sum.temporal / count,
                                   sum.discriminator / count});
-        write_history(run / "history.csv", result.history, options.temporal.enabled(), vaegan);
+        write_history(folder, result.history, options.temporal.enabled(), vaegan);
         const bool stop_now = g_stop_requested != 0;
         if (stop_now || epoch % options.checkpoint_every == 0 || epoch == options.epochs) {
             save(epoch);
@@ -593,8 +575,8 @@ TrainResult train_run(const Dataset& data, const fs::path& run, const TrainOptio
     }
     progress.finish();
     if (start.epoch >= options.epochs && !fs::exists(checkpoint)) save(start.epoch);
-    write_latent_csv(run / "latent.csv", vae, data.frames);
-    write_sharpness(run / "sharpness.json", measure_sharpness(vae, data.frames));
+    write_latent_csv(folder.latent_file(), vae, data.frames);
+    write_sharpness(folder.sharpness_file(), measure_sharpness(vae, data.frames));
     result.completed = true;
     return result;
 }

@@ -8,6 +8,7 @@
 
 #include "core/common/error.h"
 #include "core/common/files.h"
+#include "core/data/run_folder.h"
 #include "report/cli/commands.h"
 #include "report/cli/nav_run.h"
 
@@ -82,8 +83,9 @@ void run_benchmark(const BenchmarkFlags& flags) {
         result["novel"] =
             session.novel_benchmark(views->images, views->latents, views->poses, localise,
                                     flags.pairs, flags.seed, methods, settings);
-    const auto file = std::filesystem::path(flags.run) / "benchmark.json";
-    write_json_atomic(file, result);
+    const RunFolder folder{flags.run};
+    const auto file = folder.benchmark_file();
+    write_benchmark(folder, result);
     std::printf(
         "benchmark: %d random pairs, seed %llu, %d points, %s matching (ideal from poses: %d "
         "pairs)\n",

@@ -6,6 +6,7 @@
 
 #include "core/common/error.h"
 #include "core/common/image.h"
+#include "core/data/run_folder.h"
 #include "core/model/vae.h"
 #include "render/gl/png.h"
 #include "report/cli/commands.h"
@@ -53,7 +54,7 @@ void add_decode_command(CLI::App& app) {
         ->required();
     command->add_option("--out", flags->out, "Folder for decoded_001.png, …")->required();
     command->callback([flags] {
-        const Vae vae = load_vae(std::filesystem::path(flags->run) / "model.lmv");
+        const Vae vae = load_vae(RunFolder{flags->run}.model_file());
         const auto& c = vae.config();
         MatrixRf z(Eigen::Index(flags->points.size()), vae.latent_dim());
         for (std::size_t i = 0; i < flags->points.size(); ++i) {

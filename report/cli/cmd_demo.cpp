@@ -12,6 +12,7 @@
 
 #include "core/common/error.h"
 #include "core/common/files.h"
+#include "core/data/run_folder.h"
 #include "report/cli/app.h"
 #include "report/cli/commands.h"
 
@@ -136,11 +137,11 @@ HouseStages run_house(StageRunner& stages, const std::string& label, const fs::p
     char weight[32];
     std::snprintf(weight, sizeof weight, "%g", k_demo_temporal_weight);
     h.thesis_train_key = stages.run(label + "train", with(train, {"--out", h.thesis_run.string()}),
-                                    h.thesis_run / "model.lmv", house_key);
+                                    RunFolder{h.thesis_run}.model_file(), house_key);
     const std::string temporal_key =
         stages.run(label + "train-temporal",
                    with(train, {"--out", h.temporal_run.string(), "--temporal", weight}),
-                   h.temporal_run / "model.lmv", house_key);
+                   RunFolder{h.temporal_run}.model_file(), house_key);
     auto benchmark = [&](const fs::path& run, const std::string& methods) {
         return std::vector<std::string>{"benchmark",
                                         "--run",
@@ -157,10 +158,10 @@ HouseStages run_house(StageRunner& stages, const std::string& label, const fs::p
                                         "appearance"};
     };
     h.benchmarks_key = stages.run(label + "benchmark", benchmark(h.thesis_run, thesis_methods),
-                                  h.thesis_run / "benchmark.json", h.thesis_train_key);
+                                  RunFolder{h.thesis_run}.benchmark_file(), h.thesis_train_key);
     h.benchmarks_key +=
         stages.run(label + "benchmark-temporal", benchmark(h.temporal_run, k_ablation_methods),
-                   h.temporal_run / "benchmark.json", temporal_key);
+                   RunFolder{h.temporal_run}.benchmark_file(), temporal_key);
     return h;
 }
 
@@ -190,18 +191,18 @@ void run_demo(const DemoOptions& options) {
             // keeps them to a few sweeps so the whole study stays under a minute.
             if (options.quick && method.rfind("gd-", 0) == 0)
                 arguments.insert(arguments.end(), {"--sweeps", "5"});
-            plans_key += stages.run("plan-" + name + "-" + method, arguments, run / "plans",
-                                    main.thesis_train_key, true);
+            plans_key += stages.run("plan-" + name + "-" + method, arguments,
+                                    RunFolder{run}.plans_dir(), main.thesis_train_key, true);
         }
     const std::string ablation_key =
         stages.run("ablation",
-                   {"ablation", "--out", (run / "ablation.json").string(),
+                   {"ablation", "--out", RunFolder{run}.ablation_file().string(),
                     "default=" + main.thesis_run.string() + "," + main.temporal_run.string(),
                     "second=" + second.thesis_run.string() + "," + second.temporal_run.string()},
-                   run / "ablation.json", main.benchmarks_key + second.benchmarks_key);
+                   RunFolder{run}.ablation_file(), main.benchmarks_key + second.benchmarks_key);
     const std::string figures_key =
         stages.run("figures", {"figures", "--run", run.string(), "--format", "both"},
-                   run / "figures", plans_key + main.benchmarks_key + ablation_key);
+                   RunFolder{run}.figures_dir(), plans_key + main.benchmarks_key + ablation_key);
     stages.run("report", {"report", "--run", run.string()}, run / "report/index.html", figures_key);
     std::printf("%s\n", (run / "report/index.html").c_str());
 }

@@ -3,6 +3,7 @@
 
 #include "core/common/error.h"
 #include "core/data/dataset.h"
+#include "core/data/run_folder.h"
 #include "core/model/trainer.h"
 #include "core/model/vae.h"
 #include "report/cli/commands.h"
@@ -23,7 +24,7 @@ void add_encode_command(CLI::App& app) {
     images->excludes(data);
     command->add_option("--out", flags->out, "CSV file to write")->required();
     command->callback([flags] {
-        const Vae vae = load_vae(std::filesystem::path(flags->run) / "model.lmv");
+        const Vae vae = load_vae(RunFolder{flags->run}.model_file());
         const auto& c = vae.config();
         if (c.channels != 3 || c.width != c.height)
             throw_input_error(flags->run, "encode reads RGB frames; this model has " +

@@ -32,7 +32,8 @@ void add_figures_command(CLI::App& app) {
         for (const auto& note : loaded->notes) std::printf("note: %s\n", note.c_str());
         const PngText text = {{"revision", lm::source_revision()}};
         const FigureFormats formats{*format != "svg", *format != "png"};
-        const auto outcomes = render_run_figures(loaded->inputs, dir / "figures", text, formats);
+        const auto outcomes =
+            render_run_figures(loaded->inputs, RunFolder{dir}.figures_dir(), text, formats);
         int written = 0, skipped = 0;
         for (const auto& o : outcomes) {
             if (o.written) {
@@ -50,7 +51,7 @@ void add_figures_command(CLI::App& app) {
         const double seconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         std::printf("%d figures written to %s, %d skipped, %.2f s\n", written,
-                    (dir / "figures").string().c_str(), skipped, seconds);
+                    RunFolder{dir}.figures_dir().string().c_str(), skipped, seconds);
     });
 }
 

@@ -7,6 +7,7 @@
 
 #include "core/common/error.h"
 #include "core/common/files.h"
+#include "core/data/run_folder.h"
 #include "report/cli/commands.h"
 #include "report/cli/nav_run.h"
 
@@ -90,10 +91,8 @@ void run_plan(const PlanFlags& flags) {
                       [](const std::string& line) { std::cerr << line << std::endl; });
     }
     const nlohmann::json plan = session.plan(a, b, flags.method, settings);
-    const auto file =
-        std::filesystem::path(flags.run) / "plans" /
-        (std::to_string(from) + "-" + std::to_string(to) + "-" + flags.method + ".json");
-    write_json_atomic(file, plan);
+    const auto file = RunFolder{flags.run}.plan_file(from, to, flags.method);
+    write_plan(file, plan);
 
     const auto& m = plan["metrics"];
     std::printf("plan %lld -> %lld  method %s  points %d  similarity %s%s\n", from, to,

@@ -7,6 +7,7 @@
 #include "core/common/files.h"
 #include "core/common/json_fields.h"
 #include "core/data/dataset.h"
+#include "core/data/run_folder.h"
 #include "core/model/vae.h"
 #include "core/nav/graph.h"
 
@@ -47,11 +48,12 @@ NovelViews load_novel_views(NavRun& run, int count) {
 std::shared_ptr<NavRun> load_nav_run(const std::filesystem::path& run) {
     if (!std::filesystem::is_directory(run))
         throw_input_error(run.string(), "expected a run folder");
-    const auto model_file = run / "model.lmv";
+    const RunFolder folder{run};
+    const auto model_file = folder.model_file();
     if (!std::filesystem::exists(model_file))
         throw_input_error(model_file.string(),
                           "no model in this run folder (train one with `latentmap train`)");
-    const auto config_file = run / "config.json";
+    const auto config_file = folder.config_file();
     const nlohmann::json config = read_json(config_file);
     check_run_format(config, config_file);
     const JsonFields fields(config, config_file.string());
@@ -70,7 +72,7 @@ std::shared_ptr<NavRun> load_nav_run(const std::filesystem::path& run) {
     data.channels = dataset.channels;
     data.frames = dataset.frames;
     data.key = sha256_file(model_file) + "|" + dataset.hash;
-    const auto latents_file = run / "latents.bin";
+    const auto latents_file = folder.latents_cache();
     if (auto cached = load_latents(latents_file, data.key);
         cached && cached->rows() == dataset.frames.rows() && cached->cols() == vae.latent_dim()) {
         data.latents = std::move(*cached);
@@ -82,7 +84,7 @@ std::shared_ptr<NavRun> load_nav_run(const std::filesystem::path& run) {
     // The frames' learned features (--similarity feature), cached beside the latents when a
     // plan first asks for them.
     data.features = &vae;
-    data.frame_features = [&vae, file = run / "features.bin",
+    data.frame_features = [&vae, file = folder.features_cache(),
                            key = data.key + "|features"](const MatrixRf& frames) {
         if (auto cached = load_latents(file, key); cached && cached->rows() == frames.rows())
             return std::move(*cached);
