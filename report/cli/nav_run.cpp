@@ -5,7 +5,9 @@
 
 #include "core/common/error.h"
 #include "core/common/files.h"
+#include "core/common/json_fields.h"
 #include "core/data/dataset.h"
+#include "core/data/run_folder.h"
 #include "core/model/vae.h"
 #include "core/nav/graph.h"
 
@@ -46,22 +48,22 @@ NovelViews load_novel_views(NavRun& run, int count) {
 std::shared_ptr<NavRun> load_nav_run(const std::filesystem::path& run) {
     if (!std::filesystem::is_directory(run))
         throw_input_error(run.string(), "expected a run folder");
-    const auto model_file = run / "model.lmv";
+    const RunFolder folder{run};
+    const auto model_file = folder.model_file();
     if (!std::filesystem::exists(model_file))
         throw_input_error(model_file.string(),
                           "no model in this run folder (train one with `latentmap train`)");
-    const auto config_file = run / "config.json";
+    const auto config_file = folder.config_file();
     const nlohmann::json config = read_json(config_file);
     check_run_format(config, config_file);
-    if (!config.contains("data") || !config["data"].is_string())
-        throw_input_error(config_file.string(), "field \"data\": expected the data set folder");
+    const JsonFields fields(config, config_file.string());
+    const std::string data_folder = fields.string("data", "the data set folder");
     auto loaded = std::make_shared<NavRun>(load_vae(model_file));
-    loaded->data = config["data"].get<std::string>();
+    loaded->data = data_folder;
     const Vae& vae = loaded->vae;
-    const Dataset dataset = load_dataset(config["data"].get<std::string>(), vae.config().width);
+    const Dataset dataset = load_dataset(data_folder, vae.config().width);
     if (dataset.frames.cols() != vae.output_dim())
-        throw_input_error(config["data"].get<std::string>(),
-                          "frames do not match the model's image size");
+        throw_input_error(data_folder, "frames do not match the model's image size");
 
     NavData data;
     data.decoder = &loaded->vae;
@@ -70,7 +72,7 @@ std::shared_ptr<NavRun> load_nav_run(const std::filesystem::path& run) {
     data.channels = dataset.channels;
     data.frames = dataset.frames;
     data.key = sha256_file(model_file) + "|" + dataset.hash;
-    const auto latents_file = run / "latents.bin";
+    const auto latents_file = folder.latents_cache();
     if (auto cached = load_latents(latents_file, data.key);
         cached && cached->rows() == dataset.frames.rows() && cached->cols() == vae.latent_dim()) {
         data.latents = std::move(*cached);
@@ -82,7 +84,7 @@ std::shared_ptr<NavRun> load_nav_run(const std::filesystem::path& run) {
     // The frames' learned features (--similarity feature), cached beside the latents when a
     // plan first asks for them.
     data.features = &vae;
-    data.frame_features = [&vae, file = run / "features.bin",
+    data.frame_features = [&vae, file = folder.features_cache(),
                            key = data.key + "|features"](const MatrixRf& frames) {
         if (auto cached = load_latents(file, key); cached && cached->rows() == frames.rows())
             return std::move(*cached);
@@ -93,12 +95,8 @@ std::shared_ptr<NavRun> load_nav_run(const std::filesystem::path& run) {
     data.poses = dataset.poses;
     data.cache_folder = run;
     // A model trained with the time-contrastive term: its margin says what the latent calls near.
-    if (config.contains("temporal") && config["temporal"].is_object()) {
-        const nlohmann::json& temporal = config["temporal"];
-        if (!temporal.contains("margin") || !temporal["margin"].is_number())
-            throw_input_error(config_file.string(), "field \"temporal.margin\": expected a number");
-        data.temporal_margin = temporal["margin"].get<double>();
-    }
+    if (config.contains("temporal") && config["temporal"].is_object())
+        data.temporal_margin = fields.object("temporal").number("margin");
     loaded->session = std::make_unique<NavSession>(std::move(data));
     return loaded;
 }
