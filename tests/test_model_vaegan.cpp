@@ -1,7 +1,8 @@
 // VAE-GAN (train --loss vae-gan): the discriminator's shapes, every network's gradient of its
 // own objective against finite differences, same seed → same numbers, interrupted + resumed ==
 // uninterrupted for both networks, its history and config, an old-format (version 1)
-// checkpoint that still loads and resumes, and the CLI's bad input for the new options.
+// checkpoint that still loads and resumes, the CLI's bad input for the new options, and
+// --similarity feature in the discriminator's features for a vae-gan run.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -17,7 +18,10 @@
 #include "core/model/discriminator_impl.h"
 #include "core/model/trainer.h"
 #include "core/model/vae_impl.h"
+#include "core/nav/graph.h"
+#include "core/nav/session.h"
 #include "render/figures/figures.h"
+#include "report/cli/nav_run.h"
 #include "report/compare.h"
 #include "report/run_folder.h"
 #include "tests/parameter_gradients.h"
@@ -309,4 +313,64 @@ TEST_CASE("compare of a bce and a vae-gan run: reconstructions side by side, sha
     // Two bce runs: no such figure (and an old one is removed).
     write_comparison({dir / "bce", dir / "bce2"}, dir / "cmp");
     CHECK_FALSE(std::filesystem::exists(dir / "cmp/reconstructions-compare.png"));
+}
+
+TEST_CASE("--similarity feature: a vae-gan run's is the discriminator's Dis_l, cached per space",
+          "[nav]") {
+    test::TempDir dir("gan-feature");
+    write_synthetic_dataset(dir / "data", 24, 12, 3);
+    const Dataset data = load_dataset(dir / "data", 12);
+    TrainOptions o = gan_options(2);
+    std::ostringstream log;
+    train_run(data, dir / "gan", o, log);
+    o.loss = "bce";
+    train_run(data, dir / "bce", o, log);
+
+    const Checkpoint gan = read_checkpoint(dir / "gan/model.lmv", false);
+    REQUIRE(gan.discriminator);
+    const auto run = cli::load_nav_run(dir / "gan");
+    NavSession& session = cli::session_of(*run);
+    REQUIRE(session.data().features);
+    CHECK(session.data().feature_space == "discriminator");
+    const MatrixRf& frames = session.data().frames;
+    const MatrixRf dis = gan.discriminator->features(frames);
+    const MatrixRf enc = gan.vae.features(frames);
+    const MatrixRf space = session.data().features->features(frames);
+    REQUIRE(space.cols() == gan.discriminator->feature_dim());
+    CHECK(space.cols() != enc.cols());
+    CHECK(space == dis);
+
+    // A plan's decoded route is the nearest frame in Dis_l of each decoded point.
+    PlanSettings settings;
+    settings.planner.points = 8;
+    settings.similarity = Similarity::feature;
+    const nlohmann::json plan = session.plan(2, 20, "straight", settings);
+    CHECK(plan["feature_space"] == "discriminator");
+    MatrixRf path(8, gan.vae.latent_dim());
+    for (int r = 0; r < 8; ++r)
+        for (int c = 0; c < path.cols(); ++c) path(r, c) = plan["path"][r][c].get<float>();
+    const MatrixRf points = gan.discriminator->features(gan.vae.decode(path));
+    for (int r = 1; r + 1 < 8; ++r) {
+        Eigen::Index best = 0;
+        (dis.rowwise() - points.row(r)).rowwise().squaredNorm().minCoeff(&best);
+        CHECK(plan["decoded_route"][r].get<int>() == int(best) + 1);
+    }
+
+    // The frames' features are cached in the run folder under the space's key, and read back.
+    const auto file = dir / "gan/features.bin";
+    REQUIRE(std::filesystem::exists(file));
+    const auto cached = load_latents(file, session.data().key + "|features|discriminator");
+    REQUIRE(cached);
+    CHECK(*cached == dis);
+    CHECK_FALSE(load_latents(file, session.data().key + "|features|encoder"));
+    const auto again = cli::load_nav_run(dir / "gan");
+    CHECK(cli::session_of(*again).data().frame_features(frames) == dis);
+
+    // A bce run keeps the encoder's features.
+    const auto bce = cli::load_nav_run(dir / "bce");
+    const NavData& bce_data = cli::session_of(*bce).data();
+    CHECK(bce_data.feature_space == "encoder");
+    const Vae bce_vae = load_vae(dir / "bce/model.lmv");
+    CHECK(bce_data.features->features(frames) == bce_vae.features(frames));
+
 }

@@ -1,6 +1,8 @@
 // The VAE-GAN discriminator: layer list, evaluation passes, describe().
 #include "core/model/discriminator.h"
 
+#include <algorithm>
+
 #include "core/common/error.h"
 #include "core/model/discriminator_impl.h"
 #include "core/model/vae_impl.h"
@@ -132,25 +134,35 @@ std::vector<LayerSummary> Discriminator::describe() const {
 }
 
 namespace {
+
+constexpr int k_chunk = 64;  // rows per evaluation pass: bounds memory whatever the row count
+
+// Layers [0, end) on the rows of x, a chunk at a time; one output row per image.
 MatrixRf run_to(Discriminator::Impl& m, const MatrixRf& x, std::size_t end) {
     LM_CHECK(x.cols() == m.input_shape().size(), "discriminator: image size");
+    std::lock_guard lock(m.mutex);
+    MatrixRf out(x.rows(), m.layers[end - 1]->output_shape().size());
     std::vector<Tensor> acts(1);
-    acts[0].resize(int(x.rows()), m.input_shape());
-    std::copy(x.data(), x.data() + x.size(), acts[0].ptr());
-    Vae::Impl::forward(m.layers, end, acts, Pass{});
-    const Tensor& y = acts[end];
-    LM_CHECK(!y.channel_blocks, "discriminator: an output left channel-blocked");
-    MatrixRf out(x.rows(), y.shape.size());
-    std::copy(y.ptr(), y.ptr() + y.size(), out.data());
+    for (Eigen::Index begin = 0; begin < x.rows(); begin += k_chunk) {
+        const int n = int(std::min<Eigen::Index>(k_chunk, x.rows() - begin));
+        acts.resize(1);
+        acts[0].resize(n, m.input_shape());
+        std::copy(x.row(begin).data(), x.row(begin).data() + acts[0].size(), acts[0].ptr());
+        Vae::Impl::forward(m.layers, end, acts, Pass{});
+        const Tensor& y = acts[end];
+        LM_CHECK(!y.channel_blocks, "discriminator: an output left channel-blocked");
+        std::copy(y.ptr(), y.ptr() + y.size(), out.row(begin).data());
+    }
     return out;
 }
+
 }  // namespace
 
-MatrixRf Discriminator::logits(const MatrixRf& x) {
+MatrixRf Discriminator::logits(const MatrixRf& x) const {
     return run_to(*impl_, x, impl_->layers.size());
 }
 
-MatrixRf Discriminator::features(const MatrixRf& x) {
+MatrixRf Discriminator::features(const MatrixRf& x) const {
     return run_to(*impl_, x, impl_->feature_end);
 }
 

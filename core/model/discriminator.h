@@ -4,6 +4,8 @@
 // reconstruction term is measured in. Images are rows of a MatrixRf: CHW flattened, in [0,1].
 //   Conv2D C→f/2 k4 s2 same, LeakyReLU 0.2 → Conv2D f/2→f k4 s2 same, LeakyReLU 0.2 →
 //   Conv2D f→f k3 s2 same (its output is Dis_l) → LeakyReLU 0.2 → Flatten → Dense 1 (the logit).
+// As an ImageFeatures, its features are Dis_l unpooled and unscaled, so the nearest frame under
+// them is the one L_llike, the VAE-GAN's reconstruction term, calls closest (--similarity feature).
 #pragma once
 
 #include <cstdint>
@@ -14,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/model/vae.h"
+#include "core/nav/image_features.h"
 
 namespace lm {
 
@@ -28,11 +31,11 @@ DiscriminatorConfig discriminator_config_from_json(const nlohmann::json& j,
                                                    const std::string& where);
 void validate_discriminator_config(const DiscriminatorConfig& config, const std::string& where);
 
-class Discriminator {
+class Discriminator : public ImageFeatures {
   public:
     Discriminator(const DiscriminatorConfig& config, std::uint64_t seed);  // Glorot, zero biases
     static Discriminator with_zero_weights(const DiscriminatorConfig& config);
-    ~Discriminator();
+    ~Discriminator() override;
     Discriminator(Discriminator&&) noexcept;
     Discriminator& operator=(Discriminator&&) noexcept;
 
@@ -41,9 +44,10 @@ class Discriminator {
     std::int64_t parameter_count() const;
     std::vector<LayerSummary> describe() const;  // part "discriminator"
 
-    // Evaluation passes (no state kept): the logits (batch x 1) and Dis_l (batch x feature_dim).
-    MatrixRf logits(const MatrixRf& x);
-    MatrixRf features(const MatrixRf& x);
+    // Evaluation passes (no state kept; safe from several threads; any number of rows, run in
+    // chunks): the logits (rows x 1) and Dis_l (rows x feature_dim).
+    MatrixRf logits(const MatrixRf& x) const;
+    MatrixRf features(const MatrixRf& x) const override;
 
     struct Impl;
     Impl& impl();  // for the trainer and checkpoint code in core/model only

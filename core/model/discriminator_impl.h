@@ -4,6 +4,7 @@
 #pragma once
 
 #include <memory>
+#include <mutex>
 #include <string>
 #include <utility>
 #include <vector>
@@ -18,6 +19,7 @@ struct Discriminator::Impl {
     std::vector<std::unique_ptr<nn::Layer>> layers;
     std::vector<std::string> names;
     std::size_t feature_end = 0;
+    mutable std::mutex mutex;  // guards the evaluation passes (logits, features)
 
     explicit Impl(const DiscriminatorConfig& c);
     nn::Shape input_shape() const { return {config.channels, config.height, config.width}; }

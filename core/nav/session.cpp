@@ -227,6 +227,7 @@ nlohmann::json NavSession::plan(int from, int to, const std::string& method,
     j["method"] = method;
     j["points"] = settings.planner.points;
     j["similarity"] = similarity_name(settings.similarity);
+    if (settings.similarity == Similarity::feature) j["feature_space"] = data_.feature_space;
     j["path"] = matrix_rows(result.path);
     j["route"] = rows_to_frames(route);
     j["graph_route"] =
@@ -532,18 +533,20 @@ nlohmann::json NavSession::benchmark(int pairs, std::uint64_t seed,
         ideal_from_poses += p.ideal_source == "poses";
         shortcut_count += p.shortcut_pair;
     }
-    return {{"pairs", pairs},
-            {"seed", seed},
-            {"points", settings.planner.points},
-            {"similarity", similarity_name(settings.similarity)},
-            {"pair_frames", pair_json},
-            {"ideal_from_poses", ideal_from_poses},
-            {"shortest_m", shortest},
-            {"tour_m", tour},
-            {"shortcut_pairs",
-             data_.poses.empty() ? nlohmann::json(nullptr) : nlohmann::json(shortcut_count)},
-            {"shortcut_pair_ratio", k_shortcut_pair_ratio},
-            {"planners", planners}};
+    nlohmann::json out = {{"pairs", pairs},
+                          {"seed", seed},
+                          {"points", settings.planner.points},
+                          {"similarity", similarity_name(settings.similarity)},
+                          {"pair_frames", pair_json},
+                          {"ideal_from_poses", ideal_from_poses},
+                          {"shortest_m", shortest},
+                          {"tour_m", tour},
+                          {"shortcut_pairs", data_.poses.empty() ? nlohmann::json(nullptr)
+                                                                 : nlohmann::json(shortcut_count)},
+                          {"shortcut_pair_ratio", k_shortcut_pair_ratio},
+                          {"planners", planners}};
+    if (settings.similarity == Similarity::feature) out["feature_space"] = data_.feature_space;
+    return out;
 }
 
 }  // namespace lm

@@ -40,6 +40,7 @@ struct NavData {
     // the frames' features in it, asked on first use (FrameMatcher::use_features).
     const ImageFeatures* features = nullptr;
     FrameMatcher::FrameFeatures frame_features;
+    std::string feature_space;  // its name in plan and benchmark JSON ("encoder", ...)
 };
 
 struct PlanSettings {

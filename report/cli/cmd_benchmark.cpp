@@ -131,9 +131,9 @@ void add_benchmark_command(CLI::App& app) {
     command->add_option("--methods", flags->methods, "Planners, comma separated (default: all)");
     command->add_option("--points", flags->points, "Points on each path")->capture_default_str();
     command
-        ->add_option(
-            "--similarity", flags->similarity,
-            "euclidean | ssim | latent | feature (the encoder's pooled convolution features)")
+        ->add_option("--similarity", flags->similarity,
+                     "euclidean | ssim | latent | feature (a vae-gan run's discriminator features, "
+                     "else the encoder's)")
         ->capture_default_str();
     command->add_option("--sweeps", flags->sweeps, "Descent sweeps")->capture_default_str();
     command->add_option("--k", flags->k, "Graph neighbours per frame")->capture_default_str();

@@ -158,9 +158,9 @@ void add_plan_command(CLI::App& app) {
     command->add_option("--ideal", flags->ideal,
                         "Ideal route as frame numbers, e.g. 1,2,5 (default: pose graph)");
     command
-        ->add_option(
-            "--similarity", flags->similarity,
-            "euclidean | ssim | latent | feature (the encoder's pooled convolution features)")
+        ->add_option("--similarity", flags->similarity,
+                     "euclidean | ssim | latent | feature (a vae-gan run's discriminator features, "
+                     "else the encoder's)")
         ->capture_default_str();
     command->add_option("--sweeps", flags->sweeps, "Descent sweeps")->capture_default_str();
     command->add_option("--step", flags->step, "First trial step, fraction of the latent spacing")

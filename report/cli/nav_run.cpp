@@ -1,11 +1,13 @@
 #include "report/cli/nav_run.h"
 
 #include <cstdio>
+#include <optional>
 #include <sstream>
 
 #include "core/common/error.h"
 #include "core/common/files.h"
 #include "core/data/dataset.h"
+#include "core/model/checkpoint.h"
 #include "core/model/vae.h"
 #include "core/nav/graph.h"
 
@@ -13,10 +15,36 @@ namespace lm::cli {
 
 struct NavRun {
     Vae vae;
+    std::optional<Discriminator> discriminator;  // a vae-gan run's
     std::unique_ptr<NavSession> session;
     std::filesystem::path data;  // the data set folder
-    explicit NavRun(Vae v) : vae(std::move(v)) {}
+    explicit NavRun(Checkpoint c)
+        : vae(std::move(c.vae)), discriminator(std::move(c.discriminator)) {}
 };
+
+namespace {
+
+// --similarity feature's space: the discriminator's Dis_l for a vae-gan run (the features its
+// reconstruction term is measured in), else the encoder's pooled convolution. The frames'
+// features are computed when a plan first asks and cached in RUN/features.bin, keyed by the
+// space so a cache of the other one is never read.
+void use_feature_space(const NavRun& run, const std::filesystem::path& folder, NavData& data) {
+    const ImageFeatures* space =
+        run.discriminator ? static_cast<const ImageFeatures*>(&*run.discriminator) : &run.vae;
+    data.features = space;
+    data.feature_space = run.discriminator ? "discriminator" : "encoder";
+    data.frame_features = [space, file = folder / "features.bin",
+                           key = data.key + "|features|" +
+                                 data.feature_space](const MatrixRf& frames) {
+        if (auto cached = load_latents(file, key); cached && cached->rows() == frames.rows())
+            return std::move(*cached);
+        MatrixRf features = space->features(frames);
+        save_latents(file, features, key);
+        return features;
+    };
+}
+
+}  // namespace
 
 NavSession& session_of(NavRun& run) {
     return *run.session;
@@ -55,7 +83,7 @@ std::shared_ptr<NavRun> load_nav_run(const std::filesystem::path& run) {
     check_run_format(config, config_file);
     if (!config.contains("data") || !config["data"].is_string())
         throw_input_error(config_file.string(), "field \"data\": expected the data set folder");
-    auto loaded = std::make_shared<NavRun>(load_vae(model_file));
+    auto loaded = std::make_shared<NavRun>(read_checkpoint(model_file, false));
     loaded->data = config["data"].get<std::string>();
     const Vae& vae = loaded->vae;
     const Dataset dataset = load_dataset(config["data"].get<std::string>(), vae.config().width);
@@ -79,17 +107,7 @@ std::shared_ptr<NavRun> load_nav_run(const std::filesystem::path& run) {
         vae.encode(dataset.frames, data.latents, logvar);  // encode batches internally
         save_latents(latents_file, data.latents, data.key);
     }
-    // The frames' learned features (--similarity feature), cached beside the latents when a
-    // plan first asks for them.
-    data.features = &vae;
-    data.frame_features = [&vae, file = run / "features.bin",
-                           key = data.key + "|features"](const MatrixRf& frames) {
-        if (auto cached = load_latents(file, key); cached && cached->rows() == frames.rows())
-            return std::move(*cached);
-        MatrixRf features = vae.features(frames);
-        save_latents(file, features, key);
-        return features;
-    };
+    use_feature_space(*loaded, run, data);
     data.poses = dataset.poses;
     data.cache_folder = run;
     // A model trained with the time-contrastive term: its margin says what the latent calls near.
