@@ -355,13 +355,39 @@ std::string reconstructions_compare(const std::vector<RunFolder>& runs,
     return file.filename().string();
 }
 
+// The similarity a plan or benchmark matched its decoded points with: "euclidean", "feature
+// (discriminator)", ...; null when the file does not say.
+json similarity_of(const json& j) {
+    const json name = field(j, "similarity");
+    if (!name.is_string()) return nullptr;
+    const json space = field(j, "feature_space");
+    return space.is_string() ? json(name.get<std::string>() + " (" + space.get<std::string>() + ")")
+                             : name;
+}
+
+// A row of the similarities, when some run's is not the default euclidean (so runs planned
+// with --similarity feature are labelled beside their metrics).
+void add_similarity_row(MetricTable& table, const std::string& name, std::vector<json> values) {
+    if (std::any_of(values.begin(), values.end(),
+                    [](const json& v) { return v.is_string() && v != "euclidean"; }))
+        table.rows.push_back(metric_row(name, std::move(values)));
+}
+
 // One row per plan ("key method", first-seen order) and plan metric that some run has.
 MetricTable plan_table(const std::vector<RunFolder>& runs) {
     std::vector<std::string> plan_ids;
     for (const auto& run : runs)
         for (const auto& plan : run.plans) add_unique(plan_ids, plan.key + " " + plan.method);
     MetricTable table{"Plans (RUN/plans/*.json metrics)", {}};
-    for (const auto& id : plan_ids)
+    for (const auto& id : plan_ids) {
+        std::vector<json> similarities;
+        for (const auto& run : runs) {
+            json value = nullptr;
+            for (const auto& plan : run.plans)
+                if (plan.key + " " + plan.method == id) value = similarity_of(plan.json);
+            similarities.push_back(value);
+        }
+        add_similarity_row(table, id + ": similarity", similarities);
         for (const char* metric : k_plan_metrics) {
             std::vector<json> values;
             for (const auto& run : runs) {
@@ -375,6 +401,7 @@ MetricTable plan_table(const std::vector<RunFolder>& runs) {
                             [](const json& v) { return !v.is_null(); }))
                 table.rows.push_back(metric_row(id + ": " + metric, values));
         }
+    }
     return table;
 }
 
@@ -386,6 +413,10 @@ MetricTable benchmark_table(const std::vector<RunFolder>& runs) {
             for (const auto& p : (*run.benchmark)["planners"])
                 add_unique(planners, html::value_text(field(p, "method")));
     MetricTable table{"Benchmark (benchmark.json)", {}};
+    std::vector<json> similarities;
+    for (const auto& run : runs)
+        similarities.push_back(run.benchmark ? similarity_of(*run.benchmark) : json(nullptr));
+    add_similarity_row(table, "similarity", similarities);
     for (const auto& method : planners)
         for (const char* metric : k_benchmark_metrics) {
             std::vector<json> values;

@@ -373,4 +373,12 @@ TEST_CASE("--similarity feature: a vae-gan run's is the discriminator's Dis_l, c
     const Vae bce_vae = load_vae(dir / "bce/model.lmv");
     CHECK(bce_data.features->features(frames) == bce_vae.features(frames));
 
+    // compare labels the plans that matched in a feature space.
+    const auto planned = test::run_cli("plan --run " + (dir / "gan").string() +
+                                       " --from 3 --to 20 --method straight --points 8 "
+                                       "--similarity feature");
+    INFO(planned.output);
+    REQUIRE(planned.exit_code == 0);
+    const auto compared = write_comparison({dir / "bce", dir / "gan"}, dir / "cmp");
+    CHECK_THAT(read_file(compared.index), Catch::Contains("feature (discriminator)"));
 }
