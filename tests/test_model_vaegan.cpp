@@ -122,6 +122,8 @@ TEST_CASE(
     VaeGanOptions o;
     o.gamma = 0.5;  // both parts of the decoder's objective matter at this γ
     o.filters = 8;
+    o.pixel = GENERATE(0.0, 0.25);  // the paper's objective, and with the pixel BCE added
+    INFO("pixel " << o.pixel);
     const MatrixRf x = synthetic_frames(n, size, 2);
     const nn::Rng start(17);
     auto run = [&] {
@@ -140,13 +142,13 @@ TEST_CASE(
     REQUIRE(decoder_begin > 0);
     REQUIRE(decoder_begin < named.size());
 
-    SECTION("encoder: KL + L_llike") {
+    SECTION("encoder: KL + L_llike (+ pixel · BCE)") {
         const auto [checked, agreed] = test::check_parameter_gradients(
             named, 0, decoder_begin, [&] { return (run().loss) / n; }, 2e-3f);
         REQUIRE(checked >= 20);
         CHECK(agreed >= checked - 2);
     }
-    SECTION("decoder: γ · L_llike − L_GAN") {
+    SECTION("decoder: γ · (L_llike + pixel · BCE) − L_GAN") {
         const auto [checked, agreed] = test::check_parameter_gradients(
             named, decoder_begin, named.size(),
             [&] {
@@ -381,4 +383,62 @@ TEST_CASE("--similarity feature: a vae-gan run's is the discriminator's Dis_l, c
     REQUIRE(planned.exit_code == 0);
     const auto compared = write_comparison({dir / "bce", dir / "gan"}, dir / "cmp");
     CHECK_THAT(read_file(compared.index), Catch::Contains("feature (discriminator)"));
+}
+
+TEST_CASE("vae-gan equilibrium rule: pause the discriminator when too good, the decoder when weak",
+          "[model]") {
+    const double low = k_equilibrium - k_equilibrium_margin,
+                 high = k_equilibrium + k_equilibrium_margin;
+    auto steps = [](double real, double sampled) {
+        const EquilibriumSteps s = equilibrium_steps(real, sampled);
+        return std::make_pair(s.discriminator, s.decoder);
+    };
+    CHECK(steps(0.68, 0.68) == std::make_pair(true, true));
+    CHECK(steps(low - 0.01, 0.68) == std::make_pair(false, true));   // too good on real images
+    CHECK(steps(0.68, low - 0.01) == std::make_pair(false, true));   // too good on samples
+    CHECK(steps(high + 0.01, 0.68) == std::make_pair(true, false));  // too weak
+    CHECK(steps(0.68, high + 0.01) == std::make_pair(true, false));
+    CHECK(steps(low - 0.01, high + 0.01) == std::make_pair(true, true));  // both: both step
+    CHECK(steps(low, high) == std::make_pair(true, true));                // the band is closed
+}
+
+TEST_CASE("vae-gan --balance, --pixel, --dis-lr-scale: recorded, same seed same numbers",
+          "[train]") {
+    test::TempDir a("gan-balance-a"), b("gan-balance-b");
+    const Dataset data = small_dataset(24);
+    TrainOptions o = gan_options(3);
+    o.vaegan.balance = true;
+    o.vaegan.pixel = 0.5;
+    o.vaegan.dis_lr_scale = 0.5;
+    std::ostringstream log;
+    const auto first = train_run(data, a.path(), o, log);
+    const auto second = train_run(data, b.path(), o, log);
+    REQUIRE(first.completed);
+    CHECK(history_text(first.history) == history_text(second.history));
+    for (const auto& r : first.history) {
+        CHECK(r.paused_discriminator + r.paused_decoder <= 3);  // 24 frames, batch 8
+    }
+    const auto config = read_json(a / "config.json");
+    CHECK(config["vaegan"]["balance"] == true);
+    CHECK(config["vaegan"]["pixel"].get<double>() == Approx(0.5));
+    CHECK(config["vaegan"]["dis_lr_scale"].get<double>() == Approx(0.5));
+    Checkpoint saved = read_checkpoint(a / "model.lmv");
+    REQUIRE(saved.discriminator_optimizer);
+    CHECK(saved.discriminator_optimizer->learning_rate == Approx(0.5 * o.lr));
+
+    // The pixel term is part of the reconstruction the history reports: more than without it.
+    TrainOptions plain = gan_options(3);
+    test::TempDir c("gan-balance-c");
+    const auto without = train_run(data, c.path(), plain, log);
+    CHECK(first.history.front().reconstruction > without.history.front().reconstruction);
+
+    // Bad values name their option.
+    for (const std::string bad : {"--pixel -1", "--dis-lr-scale 0"}) {
+        const auto out = test::run_cli("train --data " + (a / "none").string() + " --out " +
+                                       (a / "run").string() + " --loss vae-gan " + bad);
+        INFO(out.output);
+        CHECK(out.exit_code == 2);
+        CHECK_THAT(out.output, Catch::Contains(bad.substr(0, bad.find(' '))));
+        CHECK(test::error_lines(out.output) == 1);
+    }
 }

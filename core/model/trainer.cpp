@@ -278,7 +278,10 @@ void check_resume_conflicts(const TrainOptions& requested, const TrainOptions& r
         {"--temporal-margin", text(requested.temporal.margin), text(run.temporal.margin)},
         {"--loss", requested.loss, run.loss},
         {"--gamma", text(requested.vaegan.gamma), text(run.vaegan.gamma)},
-        {"--dis-filters", text(requested.vaegan.filters), text(run.vaegan.filters)}};
+        {"--dis-filters", text(requested.vaegan.filters), text(run.vaegan.filters)},
+        {"--pixel", text(requested.vaegan.pixel), text(run.vaegan.pixel)},
+        {"--balance", text(int(requested.vaegan.balance)), text(int(run.vaegan.balance))},
+        {"--dis-lr-scale", text(requested.vaegan.dis_lr_scale), text(run.vaegan.dis_lr_scale)}};
     for (const auto& [name, wanted, saved] : fixed) {
         const bool given = std::find(requested.given.begin(), requested.given.end(), name) !=
                            requested.given.end();
@@ -398,7 +401,8 @@ RunStart fresh_run(const TrainOptions& options) {
         c.filters = options.vaegan.filters;
         start.discriminator.emplace(c, options.seed);
         start.discriminator_optimizer =
-            nn::make_optimizer(options.optimizer, options.lr, options.decay, "--optimizer");
+            nn::make_optimizer(options.optimizer, float(options.lr * options.vaegan.dis_lr_scale),
+                               options.decay, "--optimizer");
     }
     return start;
 }
@@ -414,7 +418,7 @@ void write_run_config(const fs::path& file, const TrainOptions& options, const D
 
 // "epoch 3/40 loss … (reconstruction …, kl …[, temporal …]) 1.99 s"
 std::string epoch_line(const EpochRecord& r, int epochs, bool temporal, bool vaegan) {
-    char temporal_part[96] = "";
+    char temporal_part[160] = "";
     if (temporal)
         std::snprintf(temporal_part, sizeof(temporal_part), ", temporal %.3f", r.temporal);
     if (vaegan) {
@@ -422,7 +426,13 @@ std::string epoch_line(const EpochRecord& r, int epochs, bool temporal, bool vae
         std::snprintf(temporal_part + used, sizeof(temporal_part) - used, ", discriminator %.3f",
                       r.discriminator);
     }
-    char line[200];
+    if (r.paused_discriminator + r.paused_decoder > 0) {
+        const std::size_t used = std::strlen(temporal_part);
+        std::snprintf(temporal_part + used, sizeof(temporal_part) - used,
+                      ", paused: discriminator %d, decoder %d", r.paused_discriminator,
+                      r.paused_decoder);
+    }
+    char line[280];
     std::snprintf(line, sizeof(line),
                   "epoch %d/%d loss %.3f (reconstruction %.3f, kl %.3f%s) %.2f s", r.epoch, epochs,
                   r.loss, r.reconstruction, r.kl, temporal_part, r.seconds);
@@ -465,6 +475,8 @@ BatchLoss train_epoch(Vae& vae, nn::Optimizer& optimizer, Discriminator* discrim
         sum.kl += l.kl;
         sum.temporal += l.temporal;
         sum.discriminator += l.discriminator;
+        sum.paused_discriminator += l.paused_discriminator;
+        sum.paused_decoder += l.paused_decoder;
         on_step(s + 1, steps, sum.loss / (begin + n));
     }
     return sum;
@@ -563,7 +575,8 @@ TrainResult train_run(const Dataset& data, const fs::path& run, const TrainOptio
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         result.history.push_back({epoch, sum.loss / count, sum.reconstruction / count,
                                   sum.kl / count, seconds, sum.temporal / count,
-                                  sum.discriminator / count});
+                                  sum.discriminator / count, sum.paused_discriminator,
+                                  sum.paused_decoder});
         write_history(run / "history.csv", result.history, options.temporal.enabled(), vaegan);
         const bool stop_now = g_stop_requested != 0;
         if (stop_now || epoch % options.checkpoint_every == 0 || epoch == options.epochs) {

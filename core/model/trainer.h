@@ -30,6 +30,10 @@ namespace lm {
 struct BatchLoss {
     double loss = 0, reconstruction = 0, kl = 0, temporal = 0;  // loss = the sum of the parts
     double discriminator = 0;  // vae-gan: L_GAN, the discriminator's loss (not part of loss)
+    // vae-gan: the batch means of −log D(x) and −log(1 − D(x_p)) (the equilibrium rule's costs)
+    double dis_real = 0, dis_sampled = 0;
+    // vae-gan --balance: batches that did not step the discriminator, the decoder
+    int paused_discriminator = 0, paused_decoder = 0;
 };
 
 // The tour positions of a batch's images, for the time-contrastive term (off when null).
@@ -54,7 +58,8 @@ BatchLoss vaegan_gradients(Vae& vae, Discriminator& discriminator, const float* 
                            nn::Rng& rng, const VaeGanOptions& options,
                            const TemporalBatch& temporal = {});
 
-// vaegan_gradients followed by one step of each optimiser.
+// vaegan_gradients followed by one step of each optimiser (with options.balance, of those the
+// equilibrium rule lets step).
 BatchLoss vaegan_train_step(Vae& vae, Discriminator& discriminator, nn::Optimizer& optimizer,
                             nn::Optimizer& discriminator_optimizer, const float* x, int n,
                             nn::Rng& rng, const VaeGanOptions& options,
@@ -106,6 +111,8 @@ struct EpochRecord {
     double loss = 0, reconstruction = 0, kl = 0, seconds = 0;
     double temporal = 0;       // the time-contrastive part of loss (0 when off)
     double discriminator = 0;  // vae-gan: the discriminator's loss L_GAN (0 for bce)
+    // vae-gan --balance: the epoch's batches that paused each network (shown, not saved)
+    int paused_discriminator = 0, paused_decoder = 0;
 };
 
 struct TrainResult {

@@ -22,10 +22,18 @@ void validate(const VaeGanOptions& o) {
         throw_input_error("--gamma", "expected a weight in 0..1e6");
     if (o.filters < 2 || o.filters > 1024)
         throw_input_error("--dis-filters", "expected an integer in 2..1024");
+    if (!(std::isfinite(o.pixel) && o.pixel >= 0 && o.pixel <= 1e6))
+        throw_input_error("--pixel", "expected a weight in 0..1e6");
+    if (!(std::isfinite(o.dis_lr_scale) && o.dis_lr_scale > 0 && o.dis_lr_scale <= 1e3))
+        throw_input_error("--dis-lr-scale", "expected a factor in (0, 1000]");
 }
 
 nlohmann::json to_json(const VaeGanOptions& o) {
-    return {{"gamma", o.gamma}, {"filters", o.filters}};
+    return {{"gamma", o.gamma},
+            {"filters", o.filters},
+            {"pixel", o.pixel},
+            {"balance", o.balance},
+            {"dis_lr_scale", o.dis_lr_scale}};
 }
 
 VaeGanOptions vaegan_from_json(const nlohmann::json& j) {
@@ -33,7 +41,20 @@ VaeGanOptions vaegan_from_json(const nlohmann::json& j) {
     if (!j.is_object()) return o;
     o.gamma = j.value("gamma", o.gamma);
     o.filters = j.value("filters", o.filters);
+    o.pixel = j.value("pixel", o.pixel);
+    o.balance = j.value("balance", o.balance);
+    o.dis_lr_scale = j.value("dis_lr_scale", o.dis_lr_scale);
     return o;
+}
+
+EquilibriumSteps equilibrium_steps(double real_cost, double sampled_cost) {
+    const double low = k_equilibrium - k_equilibrium_margin,
+                 high = k_equilibrium + k_equilibrium_margin;
+    EquilibriumSteps out;
+    out.discriminator = !(real_cost < low || sampled_cost < low);  // not when it is too good
+    out.decoder = !(real_cost > high || sampled_cost > high);      // not when it is too weak
+    if (!out.discriminator && !out.decoder) out.discriminator = out.decoder = true;
+    return out;
 }
 
 void validate_loss_name(const std::string& loss) {
@@ -46,7 +67,7 @@ namespace {
 // Scratch buffers reused between steps of one pair of networks (training is single-caller).
 struct GanBuffers : EncoderStepBuffers {
     std::vector<Tensor> dec, dis, dec_grads, dis_grads;
-    Tensor dlogit, dfeature, dimage_enc, dimage_gan, dy_dec;
+    Tensor dlogit, dfeature, dimage_enc, dimage_gan, dy_dec, dlogits;
 };
 
 GanBuffers& gan_buffers_for(const Vae& vae, const Discriminator& dis) {
@@ -72,19 +93,17 @@ double sigmoid(double v) {
 
 }  // namespace
 
-BatchLoss vaegan_gradients(Vae& vae, Discriminator& discriminator, const float* x, int n,
-                           nn::Rng& rng, const VaeGanOptions& options,
-                           const TemporalBatch& temporal) {
-    auto& m = vae.impl();
-    auto& dm = discriminator.impl();
-    auto& b = gan_buffers_for(vae, discriminator);
+namespace {
+
+// Encoder, z = μ + σ ⊙ ε, the decoder on the n reconstructions' z and n prior draws (rows
+// [0, n) of b.dec are x̃, [n, 2n) x_p), and the discriminator on x, x̃ and x_p (rows [0, n),
+// [n, 2n), [2n, 3n) of b.dis).
+void forward_all(Vae::Impl& m, Discriminator::Impl& dm, GanBuffers& b, const float* x, int n,
+                 nn::Rng& rng) {
     const int k = m.config.latent;
     const nn::Shape image = m.input_shape();
     const std::size_t d = std::size_t(image.size());
-    LM_CHECK(dm.input_shape() == image, "vae-gan: discriminator and VAE image sizes differ");
     const Pass pass{true, &rng};
-
-    // Encoder, then z = μ + σ ⊙ ε for the n images and n draws z_p from the prior.
     if (b.enc.empty()) b.enc.resize(1);
     b.enc[0].resize(n, image);
     std::copy(x, x + b.enc[0].size(), b.enc[0].ptr());
@@ -98,36 +117,36 @@ BatchLoss vaegan_gradients(Vae& vae, Discriminator& discriminator, const float* 
     Eigen::Map<Eigen::ArrayXf>(b.dec[0].ptr(), Eigen::Index(nk)) =
         mu + (0.5f * lv).exp() * b.eps.array();
     for (std::size_t i = nk; i < 2 * nk; ++i) b.dec[0].data[i] = float(rng.normal());
-
-    // Decoder on both halves: rows [0, n) are x̃, rows [n, 2n) are x_p.
     Vae::Impl::forward(m.decoder, m.decoder.size(), b.dec, pass);
     const Tensor& decoded = b.dec.back();
-
-    // Discriminator on x, x̃ and x_p: rows [0, n), [n, 2n), [2n, 3n).
     if (b.dis.empty()) b.dis.resize(1);
     b.dis[0].resize(3 * n, image);
     std::copy(x, x + n * d, b.dis[0].ptr());
     std::copy(decoded.ptr(), decoded.ptr() + 2 * n * d, b.dis[0].ptr() + n * d);
     Vae::Impl::forward(dm.layers, dm.layers.size(), b.dis, Pass{});
+}
+
+// L_GAN with its logit gradients (b.dlogit for the discriminator, `dlogit_dec` for the
+// decoder's −L_GAN), and L_llike with its gradient in Dis_l(x̃) (b.dfeature).
+void gan_terms(const Discriminator::Impl& dm, GanBuffers& b, int n, Tensor& dlogit_dec,
+               BatchLoss& out) {
     const Tensor& features = b.dis[dm.feature_end];
     const Tensor& logits = b.dis.back();
     LM_CHECK(!features.channel_blocks, "vae-gan: Dis_l left channel-blocked");
     const std::size_t fd = std::size_t(features.shape.size());
-
-    BatchLoss out;
     const double inv_n = 1.0 / n;
-    // L_GAN and its gradient in the logits: for the discriminator, and negated (generated rows
-    // only) for the decoder.
     b.dlogit.resize(3 * n, logits.shape);
-    Tensor dlogit_dec(3 * n, logits.shape);
+    dlogit_dec.resize(3 * n, logits.shape);
     for (int i = 0; i < 3 * n; ++i) {
         const double a = logits.data[std::size_t(i)], s = sigmoid(a);
         const bool real = i < n;
-        out.discriminator += real ? softplus(-a) : softplus(a);  // −log D(x), −log(1 − D(·))
+        const double cost = real ? softplus(-a) : softplus(a);  // −log D(x), −log(1 − D(·))
+        out.discriminator += cost;
+        if (real) out.dis_real += cost * inv_n;
+        if (i >= 2 * n) out.dis_sampled += cost * inv_n;
         b.dlogit.data[std::size_t(i)] = float((real ? s - 1.0 : s) * inv_n);
         dlogit_dec.data[std::size_t(i)] = real ? 0.f : float(-s * inv_n);
     }
-    // L_llike and its gradient in Dis_l(x̃).
     b.dfeature.resize(3 * n, features.shape);
     b.dfeature.zero();
     for (int i = 0; i < n; ++i) {
@@ -142,6 +161,56 @@ BatchLoss vaegan_gradients(Vae& vae, Discriminator& discriminator, const float* 
         }
         out.reconstruction += 0.5 * sum;
     }
+}
+
+// The pixel BCE of the n reconstructions, summed (from the decoder's logits, stably).
+double pixel_bce(const Vae::Impl& m, const GanBuffers& b, const float* x, int n) {
+    const Tensor& a = b.dec[m.decoder.size() - 1];
+    const std::size_t nd = std::size_t(n) * std::size_t(m.input_shape().size());
+    double sum = 0;
+    for (std::size_t i = 0; i < nd; ++i) {
+        const float v = a.data[i];
+        sum += double(std::max(v, 0.f) - x[i] * v + std::log1p(std::exp(-std::fabs(v))));
+    }
+    return sum;
+}
+
+// The decoder's backward pass from image gradients `dy` (2n rows), plus `pixel` times the
+// gradient of the batch-mean pixel BCE on its first n rows (added at the logits, where the
+// sigmoid folds into it stably): parameter gradients, or the gradient in z (`dz`).
+void decoder_backward(Vae::Impl& m, GanBuffers& b, const float* x, int n, float pixel,
+                      const Tensor& dy, Tensor* dz, bool param_grads) {
+    const std::size_t end = m.decoder.size();
+    if (pixel == 0.f) {
+        Vae::Impl::backward(m.decoder, end, b.dec, b.dec_grads, dy, dz, param_grads);
+        return;
+    }
+    Vae::Impl::backward(m.decoder, end - 1, end, b.dec, b.dec_grads, dy, &b.dlogits, false);
+    const Tensor& decoded = b.dec.back();
+    const std::size_t nd = std::size_t(n) * std::size_t(m.input_shape().size());
+    const float scale = pixel / float(n);
+    for (std::size_t i = 0; i < nd; ++i) b.dlogits.data[i] += scale * (decoded.data[i] - x[i]);
+    Vae::Impl::backward(m.decoder, end - 1, b.dec, b.dec_grads, b.dlogits, dz, param_grads);
+}
+
+}  // namespace
+
+BatchLoss vaegan_gradients(Vae& vae, Discriminator& discriminator, const float* x, int n,
+                           nn::Rng& rng, const VaeGanOptions& options,
+                           const TemporalBatch& temporal) {
+    auto& m = vae.impl();
+    auto& dm = discriminator.impl();
+    auto& b = gan_buffers_for(vae, discriminator);
+    const int k = m.config.latent;
+    const std::size_t d = std::size_t(m.input_shape().size());
+    LM_CHECK(dm.input_shape() == m.input_shape(),
+             "vae-gan: discriminator and VAE image sizes differ");
+    forward_all(m, dm, b, x, n, rng);
+    BatchLoss out;
+    Tensor dlogit_dec;
+    gan_terms(dm, b, n, dlogit_dec, out);
+    const float pixel = float(options.pixel);
+    if (pixel > 0.f) out.reconstruction += options.pixel * pixel_bce(m, b, x, n);
 
     // Discriminator: parameter gradients of L_GAN.
     Vae::Impl::backward(dm.layers, dm.layers.size(), b.dis, b.dis_grads, b.dlogit, nullptr, true);
@@ -155,17 +224,17 @@ BatchLoss vaegan_gradients(Vae& vae, Discriminator& discriminator, const float* 
     Vae::Impl::backward(dm.layers, 0, dm.feature_end, b.dis, b.dis_grads, dfeature_gan,
                         &b.dimage_gan, false);
 
-    // Decoder: parameter gradients of γ·L_llike − L_GAN on x̃ and x_p.
+    // Decoder: parameter gradients of γ·(L_llike + pixel·BCE) − L_GAN on x̃ and x_p.
     const float gamma = float(options.gamma);
-    b.dy_dec.resize(2 * n, image);
+    b.dy_dec.resize(2 * n, m.input_shape());
     for (std::size_t i = 0; i < 2 * n * d; ++i)
         b.dy_dec.data[i] =
             b.dimage_gan.data[n * d + i] + (i < n * d ? gamma * b.dimage_enc.data[n * d + i] : 0.f);
-    Vae::Impl::backward(m.decoder, m.decoder.size(), b.dec, b.dec_grads, b.dy_dec, nullptr, true);
-    // The encoder's path: L_llike alone back to z (no parameter gradients).
+    decoder_backward(m, b, x, n, gamma * pixel, b.dy_dec, nullptr, true);
+    // The encoder's path: L_llike + pixel·BCE alone back to z (no parameter gradients).
     std::copy(b.dimage_enc.ptr() + n * d, b.dimage_enc.ptr() + 2 * n * d, b.dy_dec.ptr());
     std::fill(b.dy_dec.ptr() + n * d, b.dy_dec.ptr() + 2 * n * d, 0.f);
-    Vae::Impl::backward(m.decoder, m.decoder.size(), b.dec, b.dec_grads, b.dy_dec, &b.dz, false);
+    decoder_backward(m, b, x, n, pixel, b.dy_dec, &b.dz, false);
 
     // Encoder: KL + L_llike (+ the temporal term), as in elbo_gradients.
     for (int i = 0; i < n; ++i)
@@ -175,7 +244,7 @@ BatchLoss vaegan_gradients(Vae& vae, Discriminator& discriminator, const float* 
             out.kl += -0.5 * (1 + lvv - mv * mv - std::exp(lvv));
         }
     out.loss = out.reconstruction + out.kl;
-    out.temporal = encoder_backward(m, b, n, float(inv_n), temporal, "vaegan_gradients");
+    out.temporal = encoder_backward(m, b, n, float(1.0 / n), temporal, "vaegan_gradients");
     out.loss += out.temporal;
     return out;
 }
@@ -184,11 +253,18 @@ BatchLoss vaegan_train_step(Vae& vae, Discriminator& discriminator, nn::Optimize
                             nn::Optimizer& discriminator_optimizer, const float* x, int n,
                             nn::Rng& rng, const VaeGanOptions& options,
                             const TemporalBatch& temporal) {
-    const BatchLoss loss = vaegan_gradients(vae, discriminator, x, n, rng, options, temporal);
-    if (std::isfinite(loss.loss) && std::isfinite(loss.discriminator)) {
-        optimizer.step(vae.impl().parameters());
-        discriminator_optimizer.step(discriminator.impl().parameters());
-    }
+    BatchLoss loss = vaegan_gradients(vae, discriminator, x, n, rng, options, temporal);
+    if (!std::isfinite(loss.loss) || !std::isfinite(loss.discriminator)) return loss;
+    const EquilibriumSteps steps =
+        options.balance ? equilibrium_steps(loss.dis_real, loss.dis_sampled) : EquilibriumSteps{};
+    const bool step_dis = steps.discriminator, step_dec = steps.decoder;
+    if (!step_dec)
+        for (auto& layer : vae.impl().decoder)
+            for (nn::Param* p : layer->parameters()) p->grad.zero();
+    optimizer.step(vae.impl().parameters());
+    if (step_dis) discriminator_optimizer.step(discriminator.impl().parameters());
+    loss.paused_discriminator = !step_dis;
+    loss.paused_decoder = !step_dec;
     return loss;
 }
 

@@ -11,6 +11,16 @@
 //   decoder        γ · L_llike − L_GAN
 //   discriminator  L_GAN
 // The encoder gets no gradient of L_GAN; the discriminator none of L_llike.
+// Options beyond the paper's objective, each off by default:
+//   pixel    adds pixel · BCE(x, x̃), the thesis's reconstruction term, to the encoder's and the
+//            decoder's objective (and to L_llike as history.csv reports it)
+//   balance  the equilibrium rule of the authors' code: a batch whose discriminator cost on
+//            the real images (mean −log D(x)) or on the prior samples (mean −log(1 − D(x_p)))
+//            is below k_equilibrium − k_equilibrium_margin does not step the discriminator;
+//            one above k_equilibrium + k_equilibrium_margin does not step the decoder (its
+//            gradient is zeroed, so with RMSprop it stays where it is); both step when both
+//            would pause
+//   dis_lr_scale  the discriminator's learning rate over the run's --lr
 #pragma once
 
 #include <string>
@@ -23,8 +33,21 @@ struct VaeGanOptions {
     // γ, the weight of the decoder's reconstruction against fooling the discriminator: the
     // authors' published CelebA setting.
     double gamma = 1e-5;
-    int filters = 32;  // the discriminator's convolution channels
+    int filters = 32;         // the discriminator's convolution channels
+    double pixel = 0;         // weight of the pixel BCE added to L_llike (0: the paper's objective)
+    bool balance = false;     // pause the network that is ahead (the equilibrium rule)
+    double dis_lr_scale = 1;  // the discriminator's learning rate over the run's --lr
 };
+
+// The equilibrium band of the authors' code, on the discriminator's per-image costs (nats).
+inline constexpr double k_equilibrium = 0.68, k_equilibrium_margin = 0.35;
+
+// The equilibrium rule: which networks a batch steps, from the discriminator's mean cost on the
+// real images and on the prior samples.
+struct EquilibriumSteps {
+    bool discriminator = true, decoder = true;
+};
+EquilibriumSteps equilibrium_steps(double real_cost, double sampled_cost);
 
 // throws InputError naming the option.
 void validate(const VaeGanOptions& options);

@@ -82,6 +82,18 @@ void add_train_command(CLI::App& app) {
                      "vae-gan: the discriminator's convolution channels")
         ->capture_default_str();
     command
+        ->add_option("--pixel", o.vaegan.pixel,
+                     "vae-gan: weight of the pixel cross-entropy added to the reconstruction "
+                     "term (0: the paper's objective)")
+        ->capture_default_str();
+    command->add_flag("--balance", o.vaegan.balance,
+                      "vae-gan: pause the discriminator when it is too good and the decoder when "
+                      "it is too weak (the authors' equilibrium rule, 0.68 +- 0.35)");
+    command
+        ->add_option("--dis-lr-scale", o.vaegan.dis_lr_scale,
+                     "vae-gan: the discriminator's learning rate over --lr")
+        ->capture_default_str();
+    command
         ->add_option("--stop-after", o.stop_after,
                      "Stop after this epoch as if interrupted (for tests)")
         ->group("");
@@ -90,7 +102,8 @@ void add_train_command(CLI::App& app) {
         for (const char* name :
              {"--latent", "--filters", "--hidden", "--dropout", "--batch", "--optimizer", "--lr",
               "--decay", "--seed", "--temporal", "--temporal-window", "--temporal-far",
-              "--temporal-margin", "--loss", "--gamma", "--dis-filters"})
+              "--temporal-margin", "--loss", "--gamma", "--dis-filters", "--pixel", "--balance",
+              "--dis-lr-scale"})
             if (command->count(name) > 0) options.given.push_back(name);
         if (flags->size < 4 || flags->size > 4096 || flags->size % 2)
             throw_input_error(
