@@ -1,7 +1,8 @@
 // VAE-GAN (train --loss vae-gan): the discriminator's shapes, every network's gradient of its
 // own objective against finite differences, same seed → same numbers, interrupted + resumed ==
 // uninterrupted for both networks, its history and config, an old-format (version 1)
-// checkpoint that still loads and resumes, and the CLI's bad input for the new options.
+// checkpoint that still loads and resumes, the CLI's bad input for the new options, and
+// --similarity feature in the discriminator's features for a vae-gan run.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -17,7 +18,10 @@
 #include "core/model/discriminator_impl.h"
 #include "core/model/trainer.h"
 #include "core/model/vae_impl.h"
+#include "core/nav/graph.h"
+#include "core/nav/session.h"
 #include "render/figures/figures.h"
+#include "report/cli/nav_run.h"
 #include "report/compare.h"
 #include "report/run_folder.h"
 #include "tests/parameter_gradients.h"
@@ -118,6 +122,8 @@ TEST_CASE(
     VaeGanOptions o;
     o.gamma = 0.5;  // both parts of the decoder's objective matter at this γ
     o.filters = 8;
+    o.pixel = GENERATE(0.0, 0.25);  // the paper's objective, and with the pixel BCE added
+    INFO("pixel " << o.pixel);
     const MatrixRf x = synthetic_frames(n, size, 2);
     const nn::Rng start(17);
     auto run = [&] {
@@ -136,13 +142,13 @@ TEST_CASE(
     REQUIRE(decoder_begin > 0);
     REQUIRE(decoder_begin < named.size());
 
-    SECTION("encoder: KL + L_llike") {
+    SECTION("encoder: KL + L_llike (+ pixel · BCE)") {
         const auto [checked, agreed] = test::check_parameter_gradients(
             named, 0, decoder_begin, [&] { return (run().loss) / n; }, 2e-3f);
         REQUIRE(checked >= 20);
         CHECK(agreed >= checked - 2);
     }
-    SECTION("decoder: γ · L_llike − L_GAN") {
+    SECTION("decoder: γ · (L_llike + pixel · BCE) − L_GAN") {
         const auto [checked, agreed] = test::check_parameter_gradients(
             named, decoder_begin, named.size(),
             [&] {
@@ -309,4 +315,130 @@ TEST_CASE("compare of a bce and a vae-gan run: reconstructions side by side, sha
     // Two bce runs: no such figure (and an old one is removed).
     write_comparison({dir / "bce", dir / "bce2"}, dir / "cmp");
     CHECK_FALSE(std::filesystem::exists(dir / "cmp/reconstructions-compare.png"));
+}
+
+TEST_CASE("--similarity feature: a vae-gan run's is the discriminator's Dis_l, cached per space",
+          "[nav]") {
+    test::TempDir dir("gan-feature");
+    write_synthetic_dataset(dir / "data", 24, 12, 3);
+    const Dataset data = load_dataset(dir / "data", 12);
+    TrainOptions o = gan_options(2);
+    std::ostringstream log;
+    train_run(data, dir / "gan", o, log);
+    o.loss = "bce";
+    train_run(data, dir / "bce", o, log);
+
+    const Checkpoint gan = read_checkpoint(dir / "gan/model.lmv", false);
+    REQUIRE(gan.discriminator);
+    const auto run = cli::load_nav_run(dir / "gan");
+    NavSession& session = cli::session_of(*run);
+    REQUIRE(session.data().features);
+    CHECK(session.data().feature_space == "discriminator");
+    const MatrixRf& frames = session.data().frames;
+    const MatrixRf dis = gan.discriminator->features(frames);
+    const MatrixRf enc = gan.vae.features(frames);
+    const MatrixRf space = session.data().features->features(frames);
+    REQUIRE(space.cols() == gan.discriminator->feature_dim());
+    CHECK(space.cols() != enc.cols());
+    CHECK(space == dis);
+
+    // A plan's decoded route is the nearest frame in Dis_l of each decoded point.
+    PlanSettings settings;
+    settings.planner.points = 8;
+    settings.similarity = Similarity::feature;
+    const nlohmann::json plan = session.plan(2, 20, "straight", settings);
+    CHECK(plan["feature_space"] == "discriminator");
+    MatrixRf path(8, gan.vae.latent_dim());
+    for (int r = 0; r < 8; ++r)
+        for (int c = 0; c < path.cols(); ++c) path(r, c) = plan["path"][r][c].get<float>();
+    const MatrixRf points = gan.discriminator->features(gan.vae.decode(path));
+    for (int r = 1; r + 1 < 8; ++r) {
+        Eigen::Index best = 0;
+        (dis.rowwise() - points.row(r)).rowwise().squaredNorm().minCoeff(&best);
+        CHECK(plan["decoded_route"][r].get<int>() == int(best) + 1);
+    }
+
+    // The frames' features are cached in the run folder under the space's key, and read back.
+    const auto file = dir / "gan/features.bin";
+    REQUIRE(std::filesystem::exists(file));
+    const auto cached = load_latents(file, session.data().key + "|features|discriminator");
+    REQUIRE(cached);
+    CHECK(*cached == dis);
+    CHECK_FALSE(load_latents(file, session.data().key + "|features|encoder"));
+    const auto again = cli::load_nav_run(dir / "gan");
+    CHECK(cli::session_of(*again).data().frame_features(frames) == dis);
+
+    // A bce run keeps the encoder's features.
+    const auto bce = cli::load_nav_run(dir / "bce");
+    const NavData& bce_data = cli::session_of(*bce).data();
+    CHECK(bce_data.feature_space == "encoder");
+    const Vae bce_vae = load_vae(dir / "bce/model.lmv");
+    CHECK(bce_data.features->features(frames) == bce_vae.features(frames));
+
+    // compare labels the plans that matched in a feature space.
+    const auto planned = test::run_cli("plan --run " + (dir / "gan").string() +
+                                       " --from 3 --to 20 --method straight --points 8 "
+                                       "--similarity feature");
+    INFO(planned.output);
+    REQUIRE(planned.exit_code == 0);
+    const auto compared = write_comparison({dir / "bce", dir / "gan"}, dir / "cmp");
+    CHECK_THAT(read_file(compared.index), Catch::Contains("feature (discriminator)"));
+}
+
+TEST_CASE("vae-gan equilibrium rule: pause the discriminator when too good, the decoder when weak",
+          "[model]") {
+    const double low = k_equilibrium - k_equilibrium_margin,
+                 high = k_equilibrium + k_equilibrium_margin;
+    auto steps = [](double real, double sampled) {
+        const EquilibriumSteps s = equilibrium_steps(real, sampled);
+        return std::make_pair(s.discriminator, s.decoder);
+    };
+    CHECK(steps(0.68, 0.68) == std::make_pair(true, true));
+    CHECK(steps(low - 0.01, 0.68) == std::make_pair(false, true));   // too good on real images
+    CHECK(steps(0.68, low - 0.01) == std::make_pair(false, true));   // too good on samples
+    CHECK(steps(high + 0.01, 0.68) == std::make_pair(true, false));  // too weak
+    CHECK(steps(0.68, high + 0.01) == std::make_pair(true, false));
+    CHECK(steps(low - 0.01, high + 0.01) == std::make_pair(true, true));  // both: both step
+    CHECK(steps(low, high) == std::make_pair(true, true));                // the band is closed
+}
+
+TEST_CASE("vae-gan --balance, --pixel, --dis-lr-scale: recorded, same seed same numbers",
+          "[train]") {
+    test::TempDir a("gan-balance-a"), b("gan-balance-b");
+    const Dataset data = small_dataset(24);
+    TrainOptions o = gan_options(3);
+    o.vaegan.balance = true;
+    o.vaegan.pixel = 0.5;
+    o.vaegan.dis_lr_scale = 0.5;
+    std::ostringstream log;
+    const auto first = train_run(data, a.path(), o, log);
+    const auto second = train_run(data, b.path(), o, log);
+    REQUIRE(first.completed);
+    CHECK(history_text(first.history) == history_text(second.history));
+    for (const auto& r : first.history) {
+        CHECK(r.paused_discriminator + r.paused_decoder <= 3);  // 24 frames, batch 8
+    }
+    const auto config = read_json(a / "config.json");
+    CHECK(config["vaegan"]["balance"] == true);
+    CHECK(config["vaegan"]["pixel"].get<double>() == Approx(0.5));
+    CHECK(config["vaegan"]["dis_lr_scale"].get<double>() == Approx(0.5));
+    Checkpoint saved = read_checkpoint(a / "model.lmv");
+    REQUIRE(saved.discriminator_optimizer);
+    CHECK(saved.discriminator_optimizer->learning_rate == Approx(0.5 * o.lr));
+
+    // The pixel term is part of the reconstruction the history reports: more than without it.
+    TrainOptions plain = gan_options(3);
+    test::TempDir c("gan-balance-c");
+    const auto without = train_run(data, c.path(), plain, log);
+    CHECK(first.history.front().reconstruction > without.history.front().reconstruction);
+
+    // Bad values name their option.
+    for (const std::string bad : {"--pixel -1", "--dis-lr-scale 0"}) {
+        const auto out = test::run_cli("train --data " + (a / "none").string() + " --out " +
+                                       (a / "run").string() + " --loss vae-gan " + bad);
+        INFO(out.output);
+        CHECK(out.exit_code == 2);
+        CHECK_THAT(out.output, Catch::Contains(bad.substr(0, bad.find(' '))));
+        CHECK(test::error_lines(out.output) == 1);
+    }
 }
