@@ -3,5 +3,6 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
+bash scripts/check-test-names.sh
 cd build
 OMP_NUM_THREADS=2 ctest --output-on-failure -j1

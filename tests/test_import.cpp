@@ -200,7 +200,7 @@ TEST_CASE("levelling: a trajectory tilted by 25 degrees is found and turned leve
     CHECK(estimate_up(line, {}).source == "assumed");
 }
 
-TEST_CASE("frames --poses levels a tilted 7-Scenes tour and records it; --up overrides",
+TEST_CASE("frames --poses levels a tilted 7-Scenes tour and records it, and --up overrides",
           "[house][import]") {
     test::TempDir dir("tilt");
     const auto cameras = tour(24, tilt_by(25));

@@ -29,7 +29,7 @@ TEST_CASE("sharpness: gradient magnitude by hand, the same frames for every run"
     CHECK(picked[99] == 990);
 }
 
-TEST_CASE("every run ends with sharpness.json; the report and the gate read it", "[train]") {
+TEST_CASE("every run ends with sharpness.json, and the report and the gate read it", "[train]") {
     test::TempDir run("sharpness");
     Dataset data;
     data.folder = "synthetic";

@@ -159,7 +159,7 @@ TEST_CASE("temporal epoch order: anchors from the permutation, each with a partn
 }
 
 TEST_CASE(
-    "train --temporal: W = 0 is the thesis run; a temporal run records its part and resumes "
+    "train --temporal: W = 0 is the thesis run, and a temporal run records its part and resumes "
     "exactly",
     "[train]") {
     const Dataset data = small_dataset(24);

@@ -96,8 +96,9 @@ TEST_CASE("ELBO gradients match finite differences of the loss", "[model]") {
     CHECK(agreed >= checked - 2);
 }
 
-TEST_CASE("training a tiny model lowers the loss by a third; same seed gives the same history",
-          "[train]") {
+TEST_CASE(
+    "training a tiny model lowers the loss by a third, and the same seed gives the same history",
+    "[train]") {
     test::TempDir a("train-a"), b("train-b");
     const Dataset data = synthetic_dataset(40, 12, 4);
     TrainOptions o = tiny_options(12);
@@ -289,7 +290,7 @@ TEST_CASE("CLI train, encode and decode on a small data set", "[train]") {
     CHECK_THAT(broken.output, Catch::Contains("truncated"));
 }
 
-TEST_CASE("a progress callback hears every step and the end; the log then has no epoch lines",
+TEST_CASE("a progress callback hears every step and the end, and the log then has no epoch lines",
           "[train]") {
     test::TempDir run("progress");
     const Dataset data = synthetic_dataset(16, 12, 3);  // 2 steps of 8 per epoch

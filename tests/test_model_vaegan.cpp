@@ -317,7 +317,7 @@ TEST_CASE("compare of a bce and a vae-gan run: reconstructions side by side, sha
     CHECK_FALSE(std::filesystem::exists(dir / "cmp/reconstructions-compare.png"));
 }
 
-TEST_CASE("--similarity feature: a vae-gan run's is the discriminator's Dis_l, cached per space",
+TEST_CASE("feature similarity of a vae-gan run is the discriminator's Dis_l, cached per space",
           "[nav]") {
     test::TempDir dir("gan-feature");
     write_synthetic_dataset(dir / "data", 24, 12, 3);

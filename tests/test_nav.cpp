@@ -334,7 +334,7 @@ TEST_CASE("the tour planner follows the recorded tour and its route keeps every 
     CHECK(figure_preference("tour") < figure_preference("straight"));
 }
 
-TEST_CASE("graph edge weights are decoded segment lengths; the cache round-trips", "[nav]") {
+TEST_CASE("graph edge weights are decoded segment lengths, and the cache round-trips", "[nav]") {
     test::LinearDecoder decoder(2, 5, 3);
     MatrixRf latents(30, 2);
     std::mt19937 random(9);

@@ -130,7 +130,7 @@ TEST_CASE("gate rules: units and directions", "[report][gate]") {
     CHECK_THROWS_AS(parse_fail_on("loss:+1pt"), InputError);
 }
 
-TEST_CASE("CI: GITHUB_STEP_SUMMARY gets summary.md appended; piped output has no escape codes",
+TEST_CASE("CI: GITHUB_STEP_SUMMARY gets summary.md appended, and piped output has no escape codes",
           "[report][gate]") {
     TwoRuns runs;
     const fs::path step = runs.dir / "step-summary.md";

@@ -10,7 +10,7 @@
 
 using namespace lm;
 
-TEST_CASE("a run folder has one writer; a stale lock is recovered", "[common][lock]") {
+TEST_CASE("a run folder has one writer, and a stale lock is recovered", "[common][lock]") {
     test::TempDir dir("lock");
     const auto run = dir / "run";
     {
