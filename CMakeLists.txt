@@ -83,6 +83,12 @@ add_library(report STATIC ${REPORT_SOURCES})
 target_link_libraries(report PUBLIC render core CLI11::CLI11 PRIVATE OpenSSL::Crypto ${OpenCV_LIBS}
   DNNL::dnnl PNG::PNG Freetype::Freetype ZLIB::ZLIB)
 target_include_directories(report PRIVATE ${OpenCV_INCLUDE_DIRS} ${CMAKE_BINARY_DIR}/generated)
+# bench plan draws its latent points with std::normal_distribution, inlined into the file. With
+# FMA contraction the compiler may fuse its multiply-adds or not depending on the code around
+# them, which moves a point by an ulp; gd-length's accept/reject tests then take other steps
+# and the decoded-row counts change with any edit of the file. Without contraction every
+# operation rounds as written, so the points, and the counts, depend on the seed alone.
+set_source_files_properties(report/cli/bench_plan.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 # The report stylesheet is compiled in, so a report never depends on where the binary runs.
 file(READ ${CMAKE_SOURCE_DIR}/assets/css/report.css LATENTMAP_REPORT_CSS)
 configure_file(report/report_css.h.in ${CMAKE_BINARY_DIR}/generated/report/report_css.h @ONLY)
