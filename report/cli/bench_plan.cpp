@@ -87,6 +87,174 @@ void note(bool json, const char* what, double value, const char* unit) {
     if (!json) std::fprintf(stderr, "  ... %-28s %10.3f %s\n", what, value, unit);
 }
 
+// Decode and VJP costs of the bare network, after a warm-up decode.
+struct InferenceTimes {
+    double decode_batch = 0, decode_single = 0, vjp_single = 0;  // s per call
+};
+
+InferenceTimes time_inference(const Vae& vae, const MatrixRf& latents, bool json) {
+    InferenceTimes t;
+    vae.decode(MatrixRf(latents.topRows(50)));  // warm-up: oneDNN builds its kernels on first use
+    t.decode_batch = time_seconds([&] { vae.decode(MatrixRf(latents.topRows(50))); }, 3);
+    t.decode_single = time_seconds([&] { vae.decode(MatrixRf(latents.topRows(1))); }, 20);
+    note(json, "decode ms/image (batch 50)", 1000 * t.decode_batch / 50, "ms");
+    note(json, "decode one image", 1000 * t.decode_single, "ms");
+    t.vjp_single = time_seconds(
+        [&] { vae.vjp(MatrixRf(latents.topRows(1)), MatrixRf::Ones(1, vae.output_dim())); }, 20);
+    note(json, "vjp one image", 1000 * t.vjp_single, "ms");
+    return t;
+}
+
+// The descent planners on one query: gd-length (counted, then again, then one point per
+// call) and gd-energy.
+struct DescentTimes {
+    double gd_length = 0, gd_length_again = 0, gd_length_sequential = 0, gd_energy = 0;  // s
+    int length_sweeps = 0, energy_sweeps = 0, sequential_sweeps = 0;
+    long decode_rows = 0, decode_calls = 0, vjp_rows = 0;  // of the counted gd-length plan
+    double decode_s = 0, vjp_s = 0;
+};
+
+DescentTimes time_descent(const Vae& vae, const PlannerOptions& options, const PlanQuery& query,
+                          bool json) {
+    DescentTimes t;
+    const CountingDecoder counted(vae);
+    t.gd_length = time_seconds(
+        [&] { t.length_sweeps = make_planner("gd-length", options)->plan(counted, query).sweeps; });
+    note(json, "gd-length 50x50", t.gd_length, "s");
+    t.decode_rows = counted.decode_rows;
+    t.decode_calls = counted.decode_calls;
+    t.decode_s = counted.decode_s;
+    t.vjp_rows = counted.vjp_rows;
+    t.vjp_s = counted.vjp_s;
+    // The same plan again, on the same model: what `latentmap benchmark` pays per plan once
+    // oneDNN has built its kernels for every batch size and the buffers have grown.
+    t.gd_length_again = time_seconds([&] { make_planner("gd-length", options)->plan(vae, query); });
+    note(json, "gd-length 50x50, second plan", t.gd_length_again, "s");
+    PlannerOptions sequential = options;
+    sequential.sequential = true;
+    t.gd_length_sequential = time_seconds([&] {
+        t.sequential_sweeps = make_planner("gd-length", sequential)->plan(vae, query).sweeps;
+    });
+    note(json, "gd-length one point per call", t.gd_length_sequential, "s");
+    t.gd_energy = time_seconds(
+        [&] { t.energy_sweeps = make_planner("gd-energy", options)->plan(vae, query).sweeps; });
+    return t;
+}
+
+// The latent graph over the frames: its build (decoded and JVP weights) and random queries.
+struct GraphTimes {
+    double build = 0, build_jvp = 0, query = 0;  // s
+    int edges = 0;
+};
+
+GraphTimes time_graph(const Vae& vae, const MatrixRf& latents, const PlannerOptions& options,
+                      std::mt19937& random, bool json) {
+    GraphTimes t;
+    GraphOptions graph_options;
+    LatentGraph graph;
+    t.build = time_seconds([&] { graph = build_latent_graph(vae, latents, graph_options); });
+    note(json, "graph build 1000 frames", t.build, "s");
+    graph_options.jvp = true;
+    t.build_jvp = time_seconds([&] { build_latent_graph(vae, latents, graph_options); });
+    t.edges = graph.edge_count();
+    auto graph_ptr = std::make_shared<const LatentGraph>(graph);
+    const auto graph_planner = make_planner("graph", options, graph_ptr);
+    std::uniform_int_distribution<int> pick(0, int(latents.rows()) - 1);
+    const int queries = 50;
+    t.query = time_seconds(
+        [&] {
+            PlanQuery q;
+            q.from_node = pick(random);
+            q.to_node = pick(random);
+            q.from = latents.row(q.from_node);
+            q.to = latents.row(q.to_node);
+            graph_planner->plan(vae, q);
+        },
+        queries);
+    return t;
+}
+
+// Matching 50 points against random frames, Euclidean and SSIM (the SSIM time scaled up from 5).
+struct MatchTimes {
+    double euclidean = 0, ssim = 0;  // s
+};
+
+MatchTimes time_matching(const Vae& vae, const VaeConfig& config, const MatrixRf& latents,
+                         std::mt19937& random) {
+    std::uniform_real_distribution<float> uniform(0, 1);
+    MatrixRf images(latents.rows(), vae.output_dim());
+    for (Eigen::Index i = 0; i < images.size(); ++i) images.data()[i] = uniform(random);
+    const FrameMatcher matcher(images, config.width, config.height, config.channels, latents);
+    const MatrixRf points = images.topRows(50) * 0.9f;
+    MatchTimes t;
+    t.euclidean = time_seconds([&] { matcher.nearest_euclidean(points); }, 20);
+    t.ssim = time_seconds([&] { matcher.nearest_ssim(points.topRows(5)); }) / 5.0 * 50.0;
+    return t;
+}
+
+nlohmann::json result_json(const VaeConfig& config, int frames, const InferenceTimes& inference,
+                           const DescentTimes& descent, const GraphTimes& graph,
+                           const MatchTimes& matching) {
+    return {{"network", to_json(config)},
+            {"frames", frames},
+            {"decode_ms_per_image_batch50", 1000 * inference.decode_batch / 50},
+            {"decode_ms_single", 1000 * inference.decode_single},
+            {"vjp_ms_single", 1000 * inference.vjp_single},
+            {"gd_length_50x50_s", descent.gd_length},
+            {"gd_length_sweeps", descent.length_sweeps},
+            {"gd_length_50x50_second_s", descent.gd_length_again},
+            {"gd_length_decoded_rows", descent.decode_rows},
+            {"gd_length_decode_calls", descent.decode_calls},
+            {"gd_length_decode_s", descent.decode_s},
+            {"gd_length_vjp_rows", descent.vjp_rows},
+            {"gd_length_vjp_s", descent.vjp_s},
+            {"gd_length_sequential_50x50_s", descent.gd_length_sequential},
+            {"gd_length_sequential_sweeps", descent.sequential_sweeps},
+            {"gd_energy_50x50_s", descent.gd_energy},
+            {"gd_energy_sweeps", descent.energy_sweeps},
+            {"graph_build_1000_s", graph.build},
+            {"graph_build_1000_jvp_s", graph.build_jvp},
+            {"graph_edges", graph.edges},
+            {"graph_query_ms", 1000 * graph.query},
+            {"match_50x1000_ms", 1000 * matching.euclidean},
+            {"match_ssim_50x1000_ms", 1000 * matching.ssim},
+            {"targets",
+             {{"gd_length_50x50_s", 2.0},
+              {"graph_query_ms", 10.0},
+              {"graph_build_1000_s", 10.0},
+              {"match_50x1000_ms", 10.0}}},
+            {"note", "wall-clock on a CPU shared with other processes; noisy"}};
+}
+
+void print_result(const InferenceTimes& inference, const DescentTimes& descent,
+                  const GraphTimes& graph, const MatchTimes& matching) {
+    std::printf("bench plan (thesis network, random weights; CPU shared, numbers are noisy)\n");
+    std::printf("  decode, batch of 50        %8.2f ms/image\n",
+                1000 * inference.decode_batch / 50);
+    std::printf("  decode, one image          %8.2f ms\n", 1000 * inference.decode_single);
+    std::printf("  vjp, one image             %8.2f ms\n", 1000 * inference.vjp_single);
+    std::printf("  gd-length 50 pts x %2d sw   %8.2f s    (target < 2 s)\n", descent.length_sweeps,
+                descent.gd_length);
+    std::printf("    of which decodes          %8.2f s    (%ld rows in %ld calls)\n",
+                descent.decode_s, descent.decode_rows, descent.decode_calls);
+    std::printf("    of which VJPs             %8.2f s    (%ld rows)\n", descent.vjp_s,
+                descent.vjp_rows);
+    std::printf("  gd-length, the same again  %8.2f s    (second plan in this process)\n",
+                descent.gd_length_again);
+    std::printf("  gd-length, 1 point/call x %2d %5.2f s    (same updates, no wavefront)\n",
+                descent.sequential_sweeps, descent.gd_length_sequential);
+    std::printf("  gd-energy 50 pts x %2d sw   %8.2f s\n", descent.energy_sweeps,
+                descent.gd_energy);
+    std::printf(
+        "  graph build, 1000 frames   %8.2f s    (target < 10 s; %d edges, 1 midpoint each)\n",
+        graph.build, graph.edges);
+    std::printf("  graph build, JVP weights   %8.2f s\n", graph.build_jvp);
+    std::printf("  graph query                %8.3f ms   (target < 10 ms)\n", 1000 * graph.query);
+    std::printf("  match 50 x 1000 euclidean  %8.3f ms   (target < 10 ms)\n",
+                1000 * matching.euclidean);
+    std::printf("  match 50 x 1000 ssim       %8.1f ms\n", 1000 * matching.ssim);
+}
+
 }  // namespace
 
 nlohmann::json bench_plan(bool json) {
@@ -103,120 +271,12 @@ nlohmann::json bench_plan(bool json) {
     PlanQuery query;
     query.from = latents.row(0);
     query.to = latents.row(1);
-    int length_sweeps = 0, energy_sweeps = 0, sequential_sweeps = 0;
-    vae.decode(MatrixRf(latents.topRows(50)));  // warm-up: oneDNN builds its kernels on first use
-    const double decode_batch = time_seconds([&] { vae.decode(MatrixRf(latents.topRows(50))); }, 3);
-    const double decode_single =
-        time_seconds([&] { vae.decode(MatrixRf(latents.topRows(1))); }, 20);
-    note(json, "decode ms/image (batch 50)", 1000 * decode_batch / 50, "ms");
-    note(json, "decode one image", 1000 * decode_single, "ms");
-    const double vjp_single = time_seconds(
-        [&] { vae.vjp(MatrixRf(latents.topRows(1)), MatrixRf::Ones(1, vae.output_dim())); }, 20);
-    note(json, "vjp one image", 1000 * vjp_single, "ms");
-    const CountingDecoder counted(vae);
-    const double gd_length = time_seconds(
-        [&] { length_sweeps = make_planner("gd-length", options)->plan(counted, query).sweeps; });
-    note(json, "gd-length 50x50", gd_length, "s");
-    // The same plan again, on the same model: what `latentmap benchmark` pays per plan once
-    // oneDNN has built its kernels for every batch size and the buffers have grown.
-    const double gd_length_again =
-        time_seconds([&] { make_planner("gd-length", options)->plan(vae, query); });
-    note(json, "gd-length 50x50, second plan", gd_length_again, "s");
-    PlannerOptions sequential = options;
-    sequential.sequential = true;
-    const double gd_length_sequential = time_seconds([&] {
-        sequential_sweeps = make_planner("gd-length", sequential)->plan(vae, query).sweeps;
-    });
-    note(json, "gd-length one point per call", gd_length_sequential, "s");
-    const double gd_energy = time_seconds(
-        [&] { energy_sweeps = make_planner("gd-energy", options)->plan(vae, query).sweeps; });
-
-    GraphOptions graph_options;
-    LatentGraph graph;
-    const double build =
-        time_seconds([&] { graph = build_latent_graph(vae, latents, graph_options); });
-    note(json, "graph build 1000 frames", build, "s");
-    graph_options.jvp = true;
-    const double build_jvp = time_seconds([&] { build_latent_graph(vae, latents, graph_options); });
-    auto graph_ptr = std::make_shared<const LatentGraph>(graph);
-    const auto graph_planner = make_planner("graph", options, graph_ptr);
-    std::uniform_int_distribution<int> pick(0, frames - 1);
-    const int queries = 50;
-    const double query_time = time_seconds(
-        [&] {
-            PlanQuery q;
-            q.from_node = pick(random);
-            q.to_node = pick(random);
-            q.from = latents.row(q.from_node);
-            q.to = latents.row(q.to_node);
-            graph_planner->plan(vae, q);
-        },
-        queries);
-
-    std::uniform_real_distribution<float> uniform(0, 1);
-    MatrixRf images(frames, vae.output_dim());
-    for (Eigen::Index i = 0; i < images.size(); ++i) images.data()[i] = uniform(random);
-    const FrameMatcher matcher(images, config.width, config.height, config.channels, latents);
-    const MatrixRf points = images.topRows(50) * 0.9f;
-    const double matching = time_seconds([&] { matcher.nearest_euclidean(points); }, 20);
-    const double matching_ssim =
-        time_seconds([&] { matcher.nearest_ssim(points.topRows(5)); }) / 5.0 * 50.0;
-
-    nlohmann::json result = {{"network", to_json(config)},
-                             {"frames", frames},
-                             {"decode_ms_per_image_batch50", 1000 * decode_batch / 50},
-                             {"decode_ms_single", 1000 * decode_single},
-                             {"vjp_ms_single", 1000 * vjp_single},
-                             {"gd_length_50x50_s", gd_length},
-                             {"gd_length_sweeps", length_sweeps},
-                             {"gd_length_50x50_second_s", gd_length_again},
-                             {"gd_length_decoded_rows", counted.decode_rows},
-                             {"gd_length_decode_calls", counted.decode_calls},
-                             {"gd_length_decode_s", counted.decode_s},
-                             {"gd_length_vjp_rows", counted.vjp_rows},
-                             {"gd_length_vjp_s", counted.vjp_s},
-                             {"gd_length_sequential_50x50_s", gd_length_sequential},
-                             {"gd_length_sequential_sweeps", sequential_sweeps},
-                             {"gd_energy_50x50_s", gd_energy},
-                             {"gd_energy_sweeps", energy_sweeps},
-                             {"graph_build_1000_s", build},
-                             {"graph_build_1000_jvp_s", build_jvp},
-                             {"graph_edges", graph.edge_count()},
-                             {"graph_query_ms", 1000 * query_time},
-                             {"match_50x1000_ms", 1000 * matching},
-                             {"match_ssim_50x1000_ms", 1000 * matching_ssim},
-                             {"targets",
-                              {{"gd_length_50x50_s", 2.0},
-                               {"graph_query_ms", 10.0},
-                               {"graph_build_1000_s", 10.0},
-                               {"match_50x1000_ms", 10.0}}},
-                             {"note", "wall-clock on a CPU shared with other processes; noisy"}};
-    if (!json) {
-        std::printf("bench plan (thesis network, random weights; CPU shared, numbers are noisy)\n");
-        std::printf("  decode, batch of 50        %8.2f ms/image\n", 1000 * decode_batch / 50);
-        std::printf("  decode, one image          %8.2f ms\n", 1000 * decode_single);
-        std::printf("  vjp, one image             %8.2f ms\n", 1000 * vjp_single);
-        std::printf("  gd-length 50 pts x %2d sw   %8.2f s    (target < 2 s)\n", length_sweeps,
-                    gd_length);
-        std::printf("    of which decodes          %8.2f s    (%ld rows in %ld calls)\n",
-                    counted.decode_s, counted.decode_rows, counted.decode_calls);
-        std::printf("    of which VJPs             %8.2f s    (%ld rows)\n", counted.vjp_s,
-                    counted.vjp_rows);
-        std::printf("  gd-length, the same again  %8.2f s    (second plan in this process)\n",
-                    gd_length_again);
-        std::printf("  gd-length, 1 point/call x %2d %5.2f s    (same updates, no wavefront)\n",
-                    sequential_sweeps, gd_length_sequential);
-        std::printf("  gd-energy 50 pts x %2d sw   %8.2f s\n", energy_sweeps, gd_energy);
-        std::printf(
-            "  graph build, 1000 frames   %8.2f s    (target < 10 s; %d edges, 1 midpoint each)\n",
-            build, graph.edge_count());
-        std::printf("  graph build, JVP weights   %8.2f s\n", build_jvp);
-        std::printf("  graph query                %8.3f ms   (target < 10 ms)\n",
-                    1000 * query_time);
-        std::printf("  match 50 x 1000 euclidean  %8.3f ms   (target < 10 ms)\n", 1000 * matching);
-        std::printf("  match 50 x 1000 ssim       %8.1f ms\n", 1000 * matching_ssim);
-    }
-    return result;
+    const InferenceTimes inference = time_inference(vae, latents, json);
+    const DescentTimes descent = time_descent(vae, options, query, json);
+    const GraphTimes graph = time_graph(vae, latents, options, random, json);
+    const MatchTimes matching = time_matching(vae, config, latents, random);
+    if (!json) print_result(inference, descent, graph, matching);
+    return result_json(config, frames, inference, descent, graph, matching);
 }
 
 }  // namespace lm::cli
