@@ -113,6 +113,80 @@ nlohmann::json bench_vaegan_epochs(Vae& vae, nn::Optimizer& optimizer, const Mat
             {"discriminator_parameters", discriminator.parameter_count()}};
 }
 
+// Multiply-adds x2 of one training step's passes per image: forward, backward to the data and
+// backward to the weights of every layer, each counted as one forward.
+double train_flops_per_image(const Vae::Impl& impl) {
+    double flops = 0;
+    auto add_flops = [&](const nn::Layer& l) { flops += 3 * forward_flops(l); };
+    for (auto& l : impl.encoder) add_flops(*l);
+    add_flops(*impl.mu_head);
+    add_flops(*impl.logvar_head);
+    for (auto& l : impl.decoder) add_flops(*l);
+    return flops;
+}
+
+// One row per profiled layer of `part` (forward and backward ms per step, GFLOP/s); adds the
+// rows' ms to `accounted`.
+void add_layer_rows(nlohmann::json& rows, double& accounted, const LayerProfile& profile,
+                    const char* part, const std::vector<std::unique_ptr<nn::Layer>>& layers,
+                    const std::vector<std::string>& names, int steps, int batch) {
+    for (std::size_t i = 0; i < layers.size(); ++i) {
+        const auto it = profile.layers.find(layers[i].get());
+        if (it == profile.layers.end()) continue;
+        const double f = it->second.forward / steps * 1e3, b = it->second.backward / steps * 1e3;
+        accounted += f + b;
+        rows.push_back(
+            {{"part", part},
+             {"name", names[i]},
+             {"layer", layers[i]->describe()},
+             {"forward_ms", f},
+             {"backward_ms", b},
+             {"gflop_per_s",
+              f + b > 0 ? 3 * forward_flops(*layers[i]) * batch / ((f + b) * 1e-3) * 1e-9 : 0.0}});
+    }
+}
+
+void print_train_result(const nlohmann::json& result, const nlohmann::json& layers,
+                        std::int64_t parameters, int frames, int profile_steps) {
+    const nlohmann::json& temporal = result["temporal"];
+    std::printf(
+        "train bench: thesis VAE (%lld parameters), batch %d, %d threads, %d steps on %d "
+        "synthetic 60x60x3 frames\n",
+        (long long)parameters, result["batch"].get<int>(), result["threads"].get<int>(),
+        result["steps"].get<int>(), frames);
+    std::printf(
+        "  %.1f images/s   %.2f s/epoch (1000 frames)   %.1f GFLOP/s (%.3f GFLOP/image)   peak "
+        "memory %.0f MB\n",
+        result["images_per_s"].get<double>(), result["seconds_per_epoch_1000"].get<double>(),
+        result["gflop_per_s"].get<double>(), result["gflop_per_image"].get<double>(),
+        result["peak_memory_mb"].get<double>());
+    std::printf("  per step (profiled, %d steps): %.1f ms\n", profile_steps,
+                result["step_ms_profiled"].get<double>());
+    std::printf(
+        "  with --temporal %g: %.2f s/epoch against %.2f s (thesis), ratio %.2f (fastest of %d "
+        "each, alternating)\n",
+        temporal["weight"].get<double>(), temporal["temporal_epoch_s"].get<double>(),
+        temporal["thesis_epoch_s"].get<double>(), temporal["ratio"].get<double>(),
+        temporal["rounds"].get<int>());
+    if (result.contains("vaegan")) {
+        const nlohmann::json& vaegan = result["vaegan"];
+        std::printf(
+            "  with --loss vae-gan: %.2f s/epoch against %.2f s (thesis), ratio %.2f (fastest "
+            "of %d each, alternating; discriminator %lld parameters)\n",
+            vaegan["vaegan_epoch_s"].get<double>(), vaegan["thesis_epoch_s"].get<double>(),
+            vaegan["ratio"].get<double>(), vaegan["rounds"].get<int>(),
+            (long long)vaegan["discriminator_parameters"].get<std::int64_t>());
+    }
+    std::printf("  %-8s %-22s %-38s %10s %10s %8s\n", "part", "name", "layer", "fwd ms", "bwd ms",
+                "GFLOP/s");
+    for (const auto& l : layers)
+        std::printf("  %-8s %-22s %-38s %10.2f %10.2f %8.1f\n",
+                    l["part"].get<std::string>().c_str(), l["name"].get<std::string>().c_str(),
+                    l["layer"].get<std::string>().c_str(), l["forward_ms"].get<double>(),
+                    l["backward_ms"].get<double>(), l["gflop_per_s"].get<double>());
+    std::printf("  other (loss, heads, optimiser): %.2f ms\n", result["other_ms"].get<double>());
+}
+
 }  // namespace
 
 nlohmann::json bench_train(bool json, const std::string& loss_name) {
@@ -139,14 +213,7 @@ nlohmann::json bench_train(bool json, const std::string& loss_name) {
                                       : nlohmann::json();
 
     auto& impl = vae.impl();
-    double flops_per_image = 0;
-    auto add_flops = [&](const nn::Layer& l) {
-        flops_per_image += 3 * forward_flops(l);
-    };  // fwd + bwd data + bwd weights
-    for (auto& l : impl.encoder) add_flops(*l);
-    add_flops(*impl.mu_head);
-    add_flops(*impl.logvar_head);
-    for (auto& l : impl.decoder) add_flops(*l);
+    const double flops_per_image = train_flops_per_image(impl);
 
     LayerProfile profile;
     set_layer_profile(&profile);
@@ -173,63 +240,14 @@ nlohmann::json bench_train(bool json, const std::string& loss_name) {
     if (!vaegan.is_null()) result["vaegan"] = vaegan;
     nlohmann::json layers = nlohmann::json::array();
     double accounted = 0;
-    auto list = [&](const char* part, auto& ls, const std::vector<std::string>& names) {
-        for (std::size_t i = 0; i < ls.size(); ++i) {
-            const auto it = profile.layers.find(ls[i].get());
-            if (it == profile.layers.end()) continue;
-            const double f = it->second.forward / k_profile_steps * 1e3,
-                         b = it->second.backward / k_profile_steps * 1e3;
-            accounted += f + b;
-            layers.push_back({{"part", part},
-                              {"name", names[i]},
-                              {"layer", ls[i]->describe()},
-                              {"forward_ms", f},
-                              {"backward_ms", b},
-                              {"gflop_per_s", f + b > 0 ? 3 * forward_flops(*ls[i]) * k_batch /
-                                                              ((f + b) * 1e-3) * 1e-9
-                                                        : 0.0}});
-        }
-    };
-    list("encoder", impl.encoder, impl.encoder_names);
-    list("decoder", impl.decoder, impl.decoder_names);
+    add_layer_rows(layers, accounted, profile, "encoder", impl.encoder, impl.encoder_names,
+                   k_profile_steps, k_batch);
+    add_layer_rows(layers, accounted, profile, "decoder", impl.decoder, impl.decoder_names,
+                   k_profile_steps, k_batch);
     result["layers"] = layers;
     result["step_ms_profiled"] = profiled / k_profile_steps * 1e3;
     result["other_ms"] = profiled / k_profile_steps * 1e3 - accounted;
-    if (!json) {
-        std::printf(
-            "train bench: thesis VAE (%lld parameters), batch %d, %d threads, %d steps on %d "
-            "synthetic 60x60x3 frames\n",
-            (long long)vae.parameter_count(), k_batch, k_threads, k_steps, k_frames);
-        std::printf(
-            "  %.1f images/s   %.2f s/epoch (1000 frames)   %.1f GFLOP/s (%.3f GFLOP/image)   peak "
-            "memory %.0f MB\n",
-            images_per_s, seconds, flops_per_image * images_per_s * 1e-9, flops_per_image * 1e-9,
-            double(usage.ru_maxrss) / 1024.0);
-        std::printf("  per step (profiled, %d steps): %.1f ms\n", k_profile_steps,
-                    profiled / k_profile_steps * 1e3);
-        std::printf(
-            "  with --temporal %g: %.2f s/epoch against %.2f s (thesis), ratio %.2f (fastest of %d "
-            "each, alternating)\n",
-            temporal["weight"].get<double>(), temporal["temporal_epoch_s"].get<double>(),
-            temporal["thesis_epoch_s"].get<double>(), temporal["ratio"].get<double>(),
-            temporal["rounds"].get<int>());
-        if (!vaegan.is_null())
-            std::printf(
-                "  with --loss vae-gan: %.2f s/epoch against %.2f s (thesis), ratio %.2f (fastest "
-                "of %d each, alternating; discriminator %lld parameters)\n",
-                vaegan["vaegan_epoch_s"].get<double>(), vaegan["thesis_epoch_s"].get<double>(),
-                vaegan["ratio"].get<double>(), vaegan["rounds"].get<int>(),
-                (long long)vaegan["discriminator_parameters"].get<std::int64_t>());
-        std::printf("  %-8s %-22s %-38s %10s %10s %8s\n", "part", "name", "layer", "fwd ms",
-                    "bwd ms", "GFLOP/s");
-        for (const auto& l : layers)
-            std::printf("  %-8s %-22s %-38s %10.2f %10.2f %8.1f\n",
-                        l["part"].get<std::string>().c_str(), l["name"].get<std::string>().c_str(),
-                        l["layer"].get<std::string>().c_str(), l["forward_ms"].get<double>(),
-                        l["backward_ms"].get<double>(), l["gflop_per_s"].get<double>());
-        std::printf("  other (loss, heads, optimiser): %.2f ms\n",
-                    result["other_ms"].get<double>());
-    }
+    if (!json) print_train_result(result, layers, vae.parameter_count(), k_frames, k_profile_steps);
     return result;
 }
 
