@@ -154,6 +154,88 @@ PlanFigureData plan_figure_data(const json& plan, const std::string& key, const 
     return p;
 }
 
+namespace {
+
+// The model's shape, decoder and layer list when the run has a model; else the shape alone
+// from config.json's "model", when it says.
+void read_model(const RunFolder& run, FiguresRun& out) {
+    RunFigureInputs& in = out.inputs;
+    if (run.has_model) {
+        out.vae.emplace(load_vae(run.model_file()));
+        const VaeConfig& c = out.vae->config();
+        in.shape = {c.width, c.height, c.channels};
+        in.decoder = &*out.vae;
+        in.layers = out.vae->describe();
+        in.input_shape = {c.channels, c.height, c.width};
+    } else if (run.config.contains("model") && run.config["model"].is_object()) {
+        const VaeConfig c =
+            vae_config_from_json(run.config["model"], run.config_file().string() + ": model");
+        in.shape = {c.width, c.height, c.channels};
+    }
+}
+
+// Frames at the model's size, read as PNG (what `house` and `frames` write), into out.frames;
+// the first file that is not such a PNG leaves them unread, with a note saying why.
+void read_frames(const RunFolder& run, FiguresRun& out) {
+    RunFigureInputs& in = out.inputs;
+    MatrixRf frames(run.frame_files.size(), in.shape.size());
+    for (std::size_t i = 0; i < run.frame_files.size(); ++i) {
+        const fs::path file = run.frame_files[i];
+        if (file.extension() != ".png" && file.extension() != ".PNG") {
+            out.notes.push_back(file.string() + ": not a PNG; real-frame figures skipped");
+            return;
+        }
+        const Image8 im = read_png(file).image;
+        if (im.width != in.shape.width || im.height != in.shape.height) {
+            out.notes.push_back(file.string() + ": " + std::to_string(im.width) + "x" +
+                                std::to_string(im.height) + ", the model expects " +
+                                std::to_string(in.shape.width) + "x" +
+                                std::to_string(in.shape.height) + "; real-frame figures skipped");
+            return;
+        }
+        const int plane = im.width * im.height;
+        for (int y = 0; y < im.height; ++y)
+            for (int x = 0; x < im.width; ++x)
+                for (int c = 0; c < in.shape.channels; ++c) {
+                    const int source = im.channels >= 3 ? std::min(c, 2) : 0;
+                    frames(i, c * plane + y * im.width + x) = im.at(x, y, source) / 255.f;
+                }
+    }
+    out.frames = std::move(frames);
+    in.frames = &out.frames;
+}
+
+// benchmark.json's planner rows. throws InputError naming the file and the field.
+std::vector<BenchmarkRow> benchmark_rows(const json& b, const std::string& file) {
+    if (!b.contains("planners") || !b["planners"].is_array())
+        throw_input_error(file, "field 'planners': expected an array");
+    std::vector<BenchmarkRow> rows;
+    for (const auto& p : b["planners"]) {
+        BenchmarkRow r;
+        if (!p.contains("method") || !p["method"].is_string())
+            throw_input_error(file, "field 'planners[].method': expected a name");
+        r.method = p["method"].get<std::string>();
+        auto number = [&](const char* field, double& v) {
+            if (!p.contains(field) || p[field].is_null()) return false;
+            if (!p[field].is_number())
+                throw_input_error(
+                    file, std::string("field 'planners[].") + field + "': expected a number");
+            v = p[field].get<double>();
+            return true;
+        };
+        r.has_followable = number("followable_rate", r.followable_rate);
+        number("median_distinct_ratio", r.median_distinct_ratio);
+        number("ms_per_plan", r.ms_per_plan);
+        double value = 0;
+        if (number("spl", value)) r.spl = value;
+        if (number("spl_shortcut", value)) r.spl_shortcut = value;
+        rows.push_back(r);
+    }
+    return rows;
+}
+
+}  // namespace
+
 std::unique_ptr<FiguresRun> load_figures_run(const fs::path& dir) {
     const RunFolder run = read_run_folder(dir);
     auto out = std::make_unique<FiguresRun>();
@@ -164,56 +246,11 @@ std::unique_ptr<FiguresRun> load_figures_run(const fs::path& dir) {
             {h.epoch, h.loss, h.reconstruction, h.kl, h.seconds, h.temporal, h.discriminator});
     if (run.config.contains("seed") && run.config["seed"].is_number_unsigned())
         in.seed = run.config["seed"].get<std::uint64_t>();
-
-    if (run.has_model) {
-        out->vae.emplace(load_vae(run.model_file()));
-        const VaeConfig& c = out->vae->config();
-        in.shape = {c.width, c.height, c.channels};
-        in.decoder = &*out->vae;
-        in.layers = out->vae->describe();
-        in.input_shape = {c.channels, c.height, c.width};
-    } else if (run.config.contains("model") && run.config["model"].is_object()) {
-        const VaeConfig c =
-            vae_config_from_json(run.config["model"], run.config_file().string() + ": model");
-        in.shape = {c.width, c.height, c.channels};
-    }
+    read_model(run, *out);
     in.latent_mu = run.latent_mu;
 
     if (run.data_found) {
-        // Frames at the model's size, read as PNG (what `house` and `frames` write).
-        if (!run.frame_files.empty()) {
-            MatrixRf frames(run.frame_files.size(), in.shape.size());
-            bool ok = true;
-            for (std::size_t i = 0; i < run.frame_files.size() && ok; ++i) {
-                const fs::path file = run.frame_files[i];
-                if (file.extension() != ".png" && file.extension() != ".PNG") {
-                    out->notes.push_back(file.string() + ": not a PNG; real-frame figures skipped");
-                    ok = false;
-                    break;
-                }
-                const Image8 im = read_png(file).image;
-                if (im.width != in.shape.width || im.height != in.shape.height) {
-                    out->notes.push_back(file.string() + ": " + std::to_string(im.width) + "x" +
-                                         std::to_string(im.height) + ", the model expects " +
-                                         std::to_string(in.shape.width) + "x" +
-                                         std::to_string(in.shape.height) +
-                                         "; real-frame figures skipped");
-                    ok = false;
-                    break;
-                }
-                const int plane = im.width * im.height;
-                for (int y = 0; y < im.height; ++y)
-                    for (int x = 0; x < im.width; ++x)
-                        for (int c = 0; c < in.shape.channels; ++c) {
-                            const int source = im.channels >= 3 ? std::min(c, 2) : 0;
-                            frames(i, c * plane + y * im.width + x) = im.at(x, y, source) / 255.f;
-                        }
-            }
-            if (ok) {
-                out->frames = std::move(frames);
-                in.frames = &out->frames;
-            }
-        }
+        if (!run.frame_files.empty()) read_frames(run, *out);
         if (run.has_poses) in.poses = read_poses_csv(run.data_dir / "poses.csv");
         if (run.has_floorplan) in.floorplan = read_floorplan(run.data_dir / "floorplan.json");
     } else if (run.has_config) {
@@ -223,34 +260,7 @@ std::unique_ptr<FiguresRun> load_figures_run(const fs::path& dir) {
 
     for (const auto& plan : run.plans)
         in.plans.push_back(plan_figure_data(plan.json, plan.key, plan.file.string()));
-
-    if (run.benchmark) {
-        const std::string file = run.benchmark_file().string();
-        const json& b = *run.benchmark;
-        if (!b.contains("planners") || !b["planners"].is_array())
-            throw_input_error(file, "field 'planners': expected an array");
-        for (const auto& p : b["planners"]) {
-            BenchmarkRow r;
-            if (!p.contains("method") || !p["method"].is_string())
-                throw_input_error(file, "field 'planners[].method': expected a name");
-            r.method = p["method"].get<std::string>();
-            auto number = [&](const char* field, double& v) {
-                if (!p.contains(field) || p[field].is_null()) return false;
-                if (!p[field].is_number())
-                    throw_input_error(
-                        file, std::string("field 'planners[].") + field + "': expected a number");
-                v = p[field].get<double>();
-                return true;
-            };
-            r.has_followable = number("followable_rate", r.followable_rate);
-            number("median_distinct_ratio", r.median_distinct_ratio);
-            number("ms_per_plan", r.ms_per_plan);
-            double value = 0;
-            if (number("spl", value)) r.spl = value;
-            if (number("spl_shortcut", value)) r.spl_shortcut = value;
-            in.benchmark.push_back(r);
-        }
-    }
+    if (run.benchmark) in.benchmark = benchmark_rows(*run.benchmark, run.benchmark_file().string());
     if (run.ablation) in.ablation = ablation_panels(*run.ablation);
     return out;
 }
