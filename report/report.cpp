@@ -143,11 +143,8 @@ std::string headline_item(const std::string& label, const std::string& value) {
            html::escape(value) + "</span></div>";
 }
 
-std::string data_section(const RunFolder& run, ReportBuilder& b) {
-    std::string out = "<section id=\"data\">\n<h2>1. The data set</h2>\n";
-    out +=
-        "<p>The camera tour the map is learned from (thesis §4.1): frames in tour order, numbered "
-        "from 1.</p>\n";
+// The data set's counts: folder, frames, model input, poses, floor plan, data hash.
+std::string data_counts_table(const RunFolder& run) {
     const json& model = field(run.config, "model");
     std::vector<std::vector<html::Cell>> rows;
     rows.push_back({html::text_cell("folder"),
@@ -176,43 +173,45 @@ std::string data_section(const RunFolder& run, ReportBuilder& b) {
         {html::text_cell("data hash (SHA-256)"),
          html::raw_cell("<code>" + html::escape(html::value_text(field(run.config, "data_hash"))) +
                         "</code>")});
-    out += html::table({"", "value"}, rows, "Counts", false);
+    return html::table({"", "value"}, rows, "Counts", false);
+}
 
-    if (!run.data_found) {
-        out += b.note_html(
-            run.data_dir.empty()
-                ? "config.json names no data set: no sample frames, counts or provenance."
-                : "The data set folder " + run.data_dir.string() +
-                      " was not found: no sample frames or provenance.");
-    } else {
-        if (!run.provenance.empty()) {
-            std::vector<std::pair<std::string, json>> items;
-            flatten(run.provenance, "", items);
-            std::vector<std::vector<html::Cell>> prov;
-            for (const auto& [key, value] : items)
-                prov.push_back({html::Cell{key, false, false, "key"}, html::json_cell(value)});
-            out +=
-                "<h3>Provenance</h3>\n" + html::table({"dataset.json", "value"}, prov, "", false);
-        } else {
-            out += b.note_html("The data set has no dataset.json: provenance unknown.");
-        }
-        const auto frames = sample_frames(run);
-        if (!frames.empty()) {
-            out += "<h3>Sample frames</h3>\n<div class=\"frames\">\n";
-            for (int frame : frames) {
-                const fs::path& source = run.frame_files[frame - 1];
-                const std::string name = "frames/" + source.filename().string();
-                b.frame_copies().emplace_back(source, name);
-                std::optional<html::PixelSize> size;
-                if (source.extension() == ".png") size = html::png_size(source);
-                out += html::figure("img/" + name, "frame " + std::to_string(frame),
-                                    "frame " + std::to_string(frame), size);
-            }
-            out +=
-                "</div>\n<p class=\"note\">Evenly spaced over the tour, plus the start and goal "
-                "frames of the plans.</p>\n";
-        }
+// dataset.json flattened into a table, or a note that there is none.
+std::string provenance_part(const RunFolder& run, ReportBuilder& b) {
+    if (run.provenance.empty())
+        return b.note_html("The data set has no dataset.json: provenance unknown.");
+    std::vector<std::pair<std::string, json>> items;
+    flatten(run.provenance, "", items);
+    std::vector<std::vector<html::Cell>> prov;
+    for (const auto& [key, value] : items)
+        prov.push_back({html::Cell{key, false, false, "key"}, html::json_cell(value)});
+    return "<h3>Provenance</h3>\n" + html::table({"dataset.json", "value"}, prov, "", false);
+}
+
+// The sample frames (sample_frames), each queued for copying under img/frames/.
+std::string sample_frames_part(const RunFolder& run, ReportBuilder& b) {
+    const auto frames = sample_frames(run);
+    if (frames.empty()) return "";
+    std::string out = "<h3>Sample frames</h3>\n<div class=\"frames\">\n";
+    for (int frame : frames) {
+        const fs::path& source = run.frame_files[frame - 1];
+        const std::string name = "frames/" + source.filename().string();
+        b.frame_copies().emplace_back(source, name);
+        std::optional<html::PixelSize> size;
+        if (source.extension() == ".png") size = html::png_size(source);
+        out += html::figure("img/" + name, "frame " + std::to_string(frame),
+                            "frame " + std::to_string(frame), size);
     }
+    out +=
+        "</div>\n<p class=\"note\">Evenly spaced over the tour, plus the start and goal "
+        "frames of the plans.</p>\n";
+    return out;
+}
+
+// The floor plan figure, or the tour from above standing in for it, or a note that neither is
+// there.
+std::string floorplan_part(const RunFolder& run, ReportBuilder& b) {
+    std::string out;
     const CatalogueFigure& floorplan = catalogue_figure("floorplan");
     std::string figs = b.figure(
         "floorplan.png",
@@ -224,6 +223,26 @@ std::string data_section(const RunFolder& run, ReportBuilder& b) {
     if (!run.has_floorplan && !run.has_poses && run.data_found)
         out +=
             b.note_html("The data set has no floorplan.json and no poses: no floor plan figure.");
+    return out;
+}
+
+std::string data_section(const RunFolder& run, ReportBuilder& b) {
+    std::string out = "<section id=\"data\">\n<h2>1. The data set</h2>\n";
+    out +=
+        "<p>The camera tour the map is learned from (thesis §4.1): frames in tour order, numbered "
+        "from 1.</p>\n";
+    out += data_counts_table(run);
+    if (!run.data_found) {
+        out += b.note_html(
+            run.data_dir.empty()
+                ? "config.json names no data set: no sample frames, counts or provenance."
+                : "The data set folder " + run.data_dir.string() +
+                      " was not found: no sample frames or provenance.");
+    } else {
+        out += provenance_part(run, b);
+        out += sample_frames_part(run, b);
+    }
+    out += floorplan_part(run, b);
     out += "</section>\n";
     return out;
 }
