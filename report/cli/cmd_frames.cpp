@@ -77,16 +77,80 @@ nlohmann::json level(MatchedPoses& matched, const std::string& up_text) {
     return record;
 }
 
-void run_frames(const FramesFlags& f) {
+// The flags' combinations and ranges. throws InputError naming the flag.
+void check_flags(const FramesFlags& f) {
     if (f.video.empty() == f.images.empty())
         throw_input_error("frames", "expected exactly one of --video FILE or --images DIR");
     if (f.size < 8 || f.size > 1024)
         throw_input_error("--size", "expected a size from 8 to 1024 pixels");
     if (f.count < 0 || f.count > 100000)
         throw_input_error("--count", "expected a number of frames in 1..100000");
-    const bool video = !f.video.empty();
-    if (!video && (!f.from.empty() || !f.to.empty()))
+    if (f.video.empty() && (!f.from.empty() || !f.to.empty()))
         throw_input_error("--from/--to", "only apply to --video");
+}
+
+// dataset.json's "source": the video (path, times, hash) or the image folder (first and last
+// names), and the pose file when there is one.
+nlohmann::json source_record(const FramesFlags& f, const ImportedFrames& frames, double from,
+                             double to) {
+    nlohmann::json source;
+    if (!f.video.empty())
+        source = {{"kind", "video"},
+                  {"path", fs::absolute(f.video).string()},
+                  {"from_s", from},
+                  {"to_s", to},
+                  {"sha256", sha256_file(f.video)}};
+    else
+        source = {{"kind", "images"},
+                  {"folder", fs::absolute(f.images).string()},
+                  {"first", frames.names.front()},
+                  {"last", frames.names.back()}};
+    if (!f.poses.empty()) source["poses"] = fs::absolute(f.poses).string();
+    if (frames.skipped > 0) source["skipped_non_colour"] = frames.skipped;
+    return source;
+}
+
+// The data set folder's files (frames/NNNNNN.png, poses.csv, dataset.json) under `folder`.
+void write_data_folder(const fs::path& folder, const ImportedFrames& frames,
+                       const std::vector<Pose>& poses, const nlohmann::json& dataset) {
+    ProgressLine progress("frames: writing", int(frames.images.size()));
+    for (size_t k = 0; k < frames.images.size(); ++k) {
+        char name[32];
+        std::snprintf(name, sizeof name, "%06d.png", int(k) + 1);
+        PngOptions options;
+        options.text = {{"Source", frames.names[k]}};
+        write_png(folder / "frames" / name, frames.images[k], options);
+        progress.step(int(k) + 1);
+    }
+    if (!poses.empty()) write_poses_csv(folder / "poses.csv", poses);
+    write_json_atomic(folder / "dataset.json", dataset);
+}
+
+// Swaps the finished folder into place; an old one at `out` is moved aside first, then
+// removed. On failure the old one is put back and the temporary removed.
+void swap_into_place(const fs::path& temporary, const fs::path& out, const std::string& pid) {
+    std::error_code ec;
+    const fs::path old = out.parent_path() / ("." + out.filename().string() + ".old." + pid);
+    const bool had_old = fs::exists(out, ec);
+    if (had_old) {
+        fs::rename(out, old, ec);
+        if (ec) {
+            fs::remove_all(temporary, ec);
+            throw_input_error(out.string(), "cannot replace the existing folder");
+        }
+    }
+    fs::rename(temporary, out, ec);
+    if (ec) {
+        if (had_old) fs::rename(old, out, ec);
+        fs::remove_all(temporary, ec);
+        throw_input_error(out.string(), "cannot move the finished data set into place");
+    }
+    if (had_old) fs::remove_all(old, ec);
+}
+
+void run_frames(const FramesFlags& f) {
+    check_flags(f);
+    const bool video = !f.video.empty();
     const double from = f.from.empty() ? 0.0 : parse_clock_time(f.from, "--from");
     const double to = f.to.empty() ? -1.0 : parse_clock_time(f.to, "--to");
 
@@ -107,60 +171,18 @@ void run_frames(const FramesFlags& f) {
         poses = std::move(matched.poses);
     }
 
-    nlohmann::json source;
-    if (video)
-        source = {{"kind", "video"},
-                  {"path", fs::absolute(f.video).string()},
-                  {"from_s", from},
-                  {"to_s", to},
-                  {"sha256", sha256_file(f.video)}};
-    else
-        source = {{"kind", "images"},
-                  {"folder", fs::absolute(f.images).string()},
-                  {"first", frames.names.front()},
-                  {"last", frames.names.back()}};
-    if (!f.poses.empty()) source["poses"] = fs::absolute(f.poses).string();
-    if (frames.skipped > 0) source["skipped_non_colour"] = frames.skipped;
-
-    const fs::path out = fs::absolute(f.out).lexically_normal();
-    const fs::path parent = out.parent_path();
-    const std::string pid = std::to_string(::getpid());
-    const fs::path temporary = parent / ("." + out.filename().string() + ".tmp." + pid);
-    std::error_code ec;
-    fs::remove_all(temporary, ec);
-    ProgressLine progress("frames: writing", int(frames.images.size()));
-    for (size_t k = 0; k < frames.images.size(); ++k) {
-        char name[32];
-        std::snprintf(name, sizeof name, "%06d.png", int(k) + 1);
-        PngOptions options;
-        options.text = {{"Source", frames.names[k]}};
-        write_png(temporary / "frames" / name, frames.images[k], options);
-        progress.step(int(k) + 1);
-    }
-    if (!poses.empty()) write_poses_csv(temporary / "poses.csv", poses);
-    nlohmann::json dataset = {{"source", source},
+    nlohmann::json dataset = {{"source", source_record(f, frames, from, to)},
                               {"size", f.size},
                               {"count", int(frames.images.size())},
                               {"revision", lm::source_revision()}};
     if (!levelling.is_null()) dataset["levelling"] = levelling;
-    write_json_atomic(temporary / "dataset.json", dataset);
-    // Swap the finished folder into place; an old DATA is moved aside first, then removed.
-    const fs::path old = parent / ("." + out.filename().string() + ".old." + pid);
-    const bool had_old = fs::exists(out, ec);
-    if (had_old) {
-        fs::rename(out, old, ec);
-        if (ec) {
-            fs::remove_all(temporary, ec);
-            throw_input_error(out.string(), "cannot replace the existing folder");
-        }
-    }
-    fs::rename(temporary, out, ec);
-    if (ec) {
-        if (had_old) fs::rename(old, out, ec);
-        fs::remove_all(temporary, ec);
-        throw_input_error(out.string(), "cannot move the finished data set into place");
-    }
-    if (had_old) fs::remove_all(old, ec);
+    const fs::path out = fs::absolute(f.out).lexically_normal();
+    const std::string pid = std::to_string(::getpid());
+    const fs::path temporary = out.parent_path() / ("." + out.filename().string() + ".tmp." + pid);
+    std::error_code ec;
+    fs::remove_all(temporary, ec);
+    write_data_folder(temporary, frames, poses, dataset);
+    swap_into_place(temporary, out, pid);
     std::printf("frames: wrote %d frames (%dx%d)%s to %s\n", int(frames.images.size()), f.size,
                 f.size, poses.empty() ? "" : " with poses", out.string().c_str());
 }
