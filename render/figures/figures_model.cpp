@@ -433,63 +433,57 @@ std::string shape_text(const std::vector<int>& shape) {
     for (std::size_t i = 0; i < shape.size(); ++i) s += (i ? "×" : "") + std::to_string(shape[i]);
     return s.empty() ? "—" : s;
 }
-}  // namespace
 
-FigureSpec architecture_figure(const std::vector<LayerSummary>& layers,
-                               const std::vector<int>& input_shape) {
-    constexpr double box_w = 360, box_h = 44, gap = 18, column_gap = 90, header = 34;
-    std::vector<const LayerSummary*> encoder, decoder;
-    std::int64_t enc_params = 0, dec_params = 0;
-    for (const auto& l : layers) {
-        if (l.part == "decoder") {
-            decoder.push_back(&l);
-            dec_params += l.parameters;
-        } else {
-            encoder.push_back(&l);
-            enc_params += l.parameters;
-        }
-    }
-    const std::size_t rows = std::max(encoder.size() + 1, decoder.size() + 1);
-    PanelSpec p = pixel_panel(2 * box_w + column_gap, header + rows * (box_h + gap));
-    auto box = [&](double x, double y, Rgba fill, const std::string& line1,
-                   const std::string& line2) {
+// The architecture panel's drawing steps: two columns of boxes joined by arrows.
+class ArchitecturePanel {
+  public:
+    static constexpr double box_w = 360, box_h = 44, gap = 18, column_gap = 90, header = 34;
+
+    explicit ArchitecturePanel(std::size_t rows)
+        : panel_(pixel_panel(2 * box_w + column_gap, header + rows * (box_h + gap))) {}
+
+    // A box at (x, y) with a title line and a muted detail line.
+    void box(double x, double y, Rgba fill, const std::string& line1, const std::string& line2) {
         ShapeSpec s;
         s.kind = ShapeKind::rect;
         s.points = {{x, y}, {x + box_w, y + box_h}};
         s.fill = fill;
         s.stroke = {90, 90, 90, 255};
         s.stroke_width = 1;
-        p.shapes_below.push_back(s);
+        panel_.shapes_below.push_back(s);
         LabelSpec a;
         a.text = line1;
         a.at = {x + 10, y + box_h * 0.34};
         a.size = 12;
         a.halign = HAlign::left;
-        p.labels.push_back(a);
+        panel_.labels.push_back(a);
         LabelSpec b = a;
         b.text = line2;
         b.at = {x + 10, y + box_h * 0.72};
         b.size = 11;
         b.color = palette::k_muted;
-        p.labels.push_back(b);
-    };
-    auto arrow = [&](Vec2 a, Vec2 b) {
+        panel_.labels.push_back(b);
+    }
+
+    void arrow(Vec2 a, Vec2 b) {
         ShapeSpec s;
         s.kind = ShapeKind::arrow;
         s.points = {a, b};
         s.stroke = {90, 90, 90, 255};
         s.stroke_width = 1.4;
-        p.shapes.push_back(s);
-    };
-    auto column = [&](double x0, const std::string& name,
-                      const std::vector<const LayerSummary*>& part, Rgba fill,
-                      const std::string& first_line, const std::string& first_detail,
-                      std::int64_t total) {
+        panel_.shapes.push_back(s);
+    }
+
+    // A column at x0: a heading with the part's parameters, a first box (the input), then one
+    // box per layer, each below an arrow. Returns the last box's top.
+    double column(double x0, const std::string& name, const std::vector<const LayerSummary*>& part,
+                  Rgba fill, const std::string& first_line, const std::string& first_detail,
+                  std::int64_t total) {
         LabelSpec h;
         h.text = name + " — " + thousands(total) + " parameters";
         h.at = {x0 + box_w / 2, header / 2};
         h.size = 13;
-        p.labels.push_back(h);
+        panel_.labels.push_back(h);
         double y = header;
         box(x0, y, lighten(palette::k_muted, 0.85), first_line, first_detail);
         for (const LayerSummary* l : part) {
@@ -501,30 +495,57 @@ FigureSpec architecture_figure(const std::vector<LayerSummary>& layers,
                     " parameters");
         }
         return y;
-    };
+    }
+
+    // The sampled code links the encoder's last box (top at enc_end) to the decoder's first:
+    // an elbow connector ending in an arrow.
+    void link(double enc_end) {
+        const double mid = box_w + column_gap / 2;
+        ShapeSpec elbow;
+        elbow.kind = ShapeKind::polyline;
+        elbow.points = {
+            {box_w, enc_end + box_h / 2}, {mid, enc_end + box_h / 2}, {mid, header + box_h / 2}};
+        elbow.stroke = {90, 90, 90, 255};
+        elbow.stroke_width = 1.4;
+        panel_.shapes.push_back(elbow);
+        arrow({mid, header + box_h / 2}, {box_w + column_gap, header + box_h / 2});
+    }
+
+    const PanelSpec& panel() const { return panel_; }
+
+  private:
+    PanelSpec panel_;
+};
+}  // namespace
+
+FigureSpec architecture_figure(const std::vector<LayerSummary>& layers,
+                               const std::vector<int>& input_shape) {
+    std::vector<const LayerSummary*> encoder, decoder;
+    std::int64_t enc_params = 0, dec_params = 0;
+    for (const auto& l : layers) {
+        if (l.part == "decoder") {
+            decoder.push_back(&l);
+            dec_params += l.parameters;
+        } else {
+            encoder.push_back(&l);
+            enc_params += l.parameters;
+        }
+    }
+    ArchitecturePanel p(std::max(encoder.size() + 1, decoder.size() + 1));
     int latent = 0;
     if (!encoder.empty() && !encoder.back()->output_shape.empty())
         latent = encoder.back()->output_shape.back();
-    const double enc_end = column(0, "Encoder", encoder, lighten(palette::k_blue, 0.82), "Input",
-                                  "image " + shape_text(input_shape), enc_params);
-    column(box_w + column_gap, "Decoder", decoder, lighten(palette::k_green, 0.82),
-           "Latent z = μ + σ ⊙ ε",
-           "sample, " + (latent ? std::to_string(latent) : std::string("k")) + " values",
-           dec_params);
-    // The sampled code links the encoder's last box to the decoder's first: an elbow connector.
-    const double mid = box_w + column_gap / 2;
-    ShapeSpec elbow;
-    elbow.kind = ShapeKind::polyline;
-    elbow.points = {
-        {box_w, enc_end + box_h / 2}, {mid, enc_end + box_h / 2}, {mid, header + box_h / 2}};
-    elbow.stroke = {90, 90, 90, 255};
-    elbow.stroke_width = 1.4;
-    p.shapes.push_back(elbow);
-    arrow({mid, header + box_h / 2}, {box_w + column_gap, header + box_h / 2});
+    const double enc_end = p.column(0, "Encoder", encoder, lighten(palette::k_blue, 0.82), "Input",
+                                    "image " + shape_text(input_shape), enc_params);
+    p.column(ArchitecturePanel::box_w + ArchitecturePanel::column_gap, "Decoder", decoder,
+             lighten(palette::k_green, 0.82), "Latent z = μ + σ ⊙ ε",
+             "sample, " + (latent ? std::to_string(latent) : std::string("k")) + " values",
+             dec_params);
+    p.link(enc_end);
     FigureSpec f;
     f.title = "Network: " + thousands(enc_params + dec_params) + " parameters (encoder " +
               thousands(enc_params) + ", decoder " + thousands(dec_params) + ")";
-    f.panels = {p};
+    f.panels = {p.panel()};
     fit_figure(f);
     return f;
 }
