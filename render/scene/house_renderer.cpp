@@ -303,29 +303,62 @@ struct HouseRenderer::Impl {
         return s;
     }
 
-    // One wall of room `r`, seen from inside: on the edge line x = `line` (or y = `line` when
-    // `horizontal`), from s0 to s1 along it, its face half a wall thickness towards the room
-    // (`inward`: +1 or -1); `holes` (doors, windows) cut out with reveals down to the line.
-    void wall(MeshBuilder& mesh, int r, bool horizontal, double line, double inward, double s0,
-              double s1, const std::vector<Hole>& holes) {
-        const HouseRoom& room = plan.rooms[r];
-        const double h = plan.wall_thickness / 2, H = plan.ceiling_height;
-        const Surface ws = surface(room.wall_material, r);
-        const Surface skirt = plan.materials.count("skirting")
-                                  ? surface("skirting", r)
-                                  : builtin({0.93f, 0.93f, 0.91f}, 0, r);
-        const Surface frame = plan.materials.count("frame_white")
-                                  ? surface("frame_white", r)
-                                  : builtin({0.95f, 0.95f, 0.94f}, 0, r);
-        const Surface floor = surface(room.floor_material, r);
-        const Surface glass = plan.materials.count("window") ? surface("window", r)
-                                                             : builtin({0.8f, 0.9f, 1.0f}, 1, r);
-        // Map (s along the wall, depth d into the room from the edge line, z) to the world.
-        auto at = [&](double s, double d, double z) -> V3 {
+    // A wall's frame: (s along the wall, depth d into the room from the edge line, z) to the
+    // world, for the edge line x = `line` (or y = `line` when `horizontal`) and the room on the
+    // `inward` (+1 or -1) side.
+    struct WallFrame {
+        bool horizontal;
+        double line, inward;
+        V3 at(double s, double d, double z) const {
             return horizontal ? V3{s, line + inward * d, z} : V3{line + inward * d, s, z};
-        };
-        const V3 along = horizontal ? V3{1, 0, 0} : V3{0, 1, 0};
-        const V3 normal = horizontal ? V3{0, inward, 0} : V3{inward, 0, 0};
+        }
+        V3 along() const { return horizontal ? V3{1, 0, 0} : V3{0, 1, 0}; }
+        V3 normal() const { return horizontal ? V3{0, inward, 0} : V3{inward, 0, 0}; }
+    };
+
+    // The wall's materials in room r, with built-in stand-ins for those the plan lacks.
+    struct WallSurfaces {
+        Surface wall, skirt, frame, floor, glass;
+    };
+    WallSurfaces wall_surfaces(int r) const {
+        const HouseRoom& room = plan.rooms[r];
+        return {surface(room.wall_material, r),
+                plan.materials.count("skirting") ? surface("skirting", r)
+                                                 : builtin({0.93f, 0.93f, 0.91f}, 0, r),
+                plan.materials.count("frame_white") ? surface("frame_white", r)
+                                                    : builtin({0.95f, 0.95f, 0.94f}, 0, r),
+                surface(room.floor_material, r),
+                plan.materials.count("window") ? surface("window", r)
+                                               : builtin({0.8f, 0.9f, 1.0f}, 1, r)};
+    }
+
+    // The heights of the wall left solid at `mid` along it, from 0 to H, once the holes that
+    // span `mid` are cut out.
+    static std::vector<std::pair<double, double>> solid_spans(double mid, double H,
+                                                              const std::vector<Hole>& holes) {
+        std::vector<std::pair<double, double>> solid = {{0, H}};
+        for (const Hole& o : holes) {
+            if (mid < o.a || mid > o.b) continue;
+            std::vector<std::pair<double, double>> next;
+            for (auto [z0, z1] : solid) {
+                if (o.z1 <= z0 || o.z0 >= z1) {
+                    next.push_back({z0, z1});
+                    continue;
+                }
+                if (o.z0 > z0) next.push_back({z0, o.z0});
+                if (o.z1 < z1) next.push_back({o.z1, z1});
+            }
+            solid = next;
+        }
+        return solid;
+    }
+
+    // The wall's face from s0 to s1, half a wall thickness (h) towards the room, cut at every
+    // hole's ends; each solid piece down to the floor gets a skirting board.
+    void wall_faces(MeshBuilder& mesh, const WallFrame& w, const WallSurfaces& m, double h,
+                    double s0, double s1, const std::vector<Hole>& holes) const {
+        const double H = plan.ceiling_height;
+        const V3 along = w.along(), normal = w.normal();
         // Winding does not matter (no culling); keep du along +s.
         std::vector<double> cuts = {s0, s1};
         for (const Hole& o : holes) {
@@ -336,62 +369,66 @@ struct HouseRenderer::Impl {
         for (size_t i = 0; i + 1 < cuts.size(); ++i) {
             const double a = cuts[i], b = cuts[i + 1];
             if (b - a < 1e-6) continue;
-            const double mid = (a + b) / 2;
-            std::vector<std::pair<double, double>> solid = {{0, H}};
-            for (const Hole& o : holes) {
-                if (mid < o.a || mid > o.b) continue;
-                std::vector<std::pair<double, double>> next;
-                for (auto [z0, z1] : solid) {
-                    if (o.z1 <= z0 || o.z0 >= z1) {
-                        next.push_back({z0, z1});
-                        continue;
-                    }
-                    if (o.z0 > z0) next.push_back({z0, o.z0});
-                    if (o.z1 < z1) next.push_back({o.z1, z1});
-                }
-                solid = next;
-            }
-            for (auto [z0, z1] : solid) {
+            for (auto [z0, z1] : solid_spans((a + b) / 2, H, holes)) {
                 if (z1 - z0 < 1e-6) continue;
-                mesh.face(at(a, h, z0), along * (b - a), {0, 0, z1 - z0}, normal, ws);
+                mesh.face(w.at(a, h, z0), along * (b - a), {0, 0, z1 - z0}, normal, m.wall);
                 if (z0 < 1e-6) {  // skirting board along the foot of the wall
                     const double t = 0.014, top = std::min(0.09, z1);
-                    mesh.face(at(a, h + t, 0), along * (b - a), {0, 0, top}, normal, skirt);
-                    mesh.face(at(a, h, top), along * (b - a), normal * t, {0, 0, 1}, skirt);
+                    mesh.face(w.at(a, h + t, 0), along * (b - a), {0, 0, top}, normal, m.skirt);
+                    mesh.face(w.at(a, h, top), along * (b - a), normal * t, {0, 0, 1}, m.skirt);
                 }
             }
         }
+    }
+
+    // A window in the hole from a to b along the wall: sill reveal, glass, frame, mullion,
+    // transom and sill board.
+    static void window(MeshBuilder& mesh, const WallFrame& w, const WallSurfaces& m, double h,
+                       double a, double b, const Hole& o) {
+        const V3 along = w.along(), normal = w.normal();
+        mesh.face(w.at(a, 0, o.z0), along * (b - a), normal * h, {0, 0, 1}, m.frame);
+        mesh.face(w.at(a, 0, o.z0), along * (b - a), {0, 0, o.z1 - o.z0}, normal, m.glass);
+        // Frame, mullion and transom, a little in front of the glass.
+        const double bar_w = 0.045, d = 0.04;
+        auto bar = [&](double sa, double sb, double za, double zb) {
+            V3 p = w.at(sa, 0.002, za), q = w.at(sb, 0.002 + d, zb);
+            mesh.box(std::min(p.x, q.x), std::min(p.y, q.y), za, std::max(p.x, q.x),
+                     std::max(p.y, q.y), zb, m.frame, true);
+        };
+        bar(a, b, o.z0, o.z0 + bar_w);
+        bar(a, b, o.z1 - bar_w, o.z1);
+        bar(a, a + bar_w, o.z0, o.z1);
+        bar(b - bar_w, b, o.z0, o.z1);
+        bar((a + b) / 2 - bar_w / 2, (a + b) / 2 + bar_w / 2, o.z0, o.z1);
+        const double zt = o.z0 + 0.7 * (o.z1 - o.z0);
+        bar(a, b, zt - bar_w / 2, zt + bar_w / 2);
+        // Sill board.
+        V3 p = w.at(a - 0.05, h, o.z0 - 0.03), q = w.at(b + 0.05, h + 0.06, o.z0);
+        mesh.box(std::min(p.x, q.x), std::min(p.y, q.y), o.z0 - 0.03, std::max(p.x, q.x),
+                 std::max(p.y, q.y), o.z0, m.frame, true);
+    }
+
+    // One wall of room `r`, seen from inside: on the edge line x = `line` (or y = `line` when
+    // `horizontal`), from s0 to s1 along it, its face half a wall thickness towards the room
+    // (`inward`: +1 or -1); `holes` (doors, windows) cut out with reveals down to the line.
+    void wall(MeshBuilder& mesh, int r, bool horizontal, double line, double inward, double s0,
+              double s1, const std::vector<Hole>& holes) const {
+        const double h = plan.wall_thickness / 2;
+        const WallSurfaces m = wall_surfaces(r);
+        const WallFrame w{horizontal, line, inward};
+        const V3 along = w.along(), normal = w.normal();
+        wall_faces(mesh, w, m, h, s0, s1, holes);
         for (const Hole& o : holes) {
             const double a = std::max(o.a, s0), b = std::min(o.b, s1);
             if (b - a < 1e-6) continue;
             // Reveals: sides, top and (windows) sill, from the wall face to the centre line.
-            mesh.face(at(a, 0, o.z0), normal * h, {0, 0, o.z1 - o.z0}, along, ws);
-            mesh.face(at(b, 0, o.z0), normal * h, {0, 0, o.z1 - o.z0}, along * -1, ws);
-            mesh.face(at(a, 0, o.z1), along * (b - a), normal * h, {0, 0, -1}, ws);
-            if (o.window) {
-                mesh.face(at(a, 0, o.z0), along * (b - a), normal * h, {0, 0, 1}, frame);
-                mesh.face(at(a, 0, o.z0), along * (b - a), {0, 0, o.z1 - o.z0}, normal, glass);
-                // Frame, mullion and transom, a little in front of the glass.
-                const double w = 0.045, d = 0.04;
-                auto bar = [&](double sa, double sb, double za, double zb) {
-                    V3 p = at(sa, 0.002, za), q = at(sb, 0.002 + d, zb);
-                    mesh.box(std::min(p.x, q.x), std::min(p.y, q.y), za, std::max(p.x, q.x),
-                             std::max(p.y, q.y), zb, frame, true);
-                };
-                bar(a, b, o.z0, o.z0 + w);
-                bar(a, b, o.z1 - w, o.z1);
-                bar(a, a + w, o.z0, o.z1);
-                bar(b - w, b, o.z0, o.z1);
-                bar((a + b) / 2 - w / 2, (a + b) / 2 + w / 2, o.z0, o.z1);
-                const double zt = o.z0 + 0.7 * (o.z1 - o.z0);
-                bar(a, b, zt - w / 2, zt + w / 2);
-                // Sill board.
-                V3 p = at(a - 0.05, h, o.z0 - 0.03), q = at(b + 0.05, h + 0.06, o.z0);
-                mesh.box(std::min(p.x, q.x), std::min(p.y, q.y), o.z0 - 0.03, std::max(p.x, q.x),
-                         std::max(p.y, q.y), o.z0, frame, true);
-            } else {
-                mesh.face(at(a, 0, 0.001), along * (b - a), normal * h, {0, 0, 1}, floor);
-            }
+            mesh.face(w.at(a, 0, o.z0), normal * h, {0, 0, o.z1 - o.z0}, along, m.wall);
+            mesh.face(w.at(b, 0, o.z0), normal * h, {0, 0, o.z1 - o.z0}, along * -1, m.wall);
+            mesh.face(w.at(a, 0, o.z1), along * (b - a), normal * h, {0, 0, -1}, m.wall);
+            if (o.window)
+                window(mesh, w, m, h, a, b, o);
+            else
+                mesh.face(w.at(a, 0, 0.001), along * (b - a), normal * h, {0, 0, 1}, m.floor);
         }
     }
 
