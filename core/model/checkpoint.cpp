@@ -191,11 +191,14 @@ std::unique_ptr<nn::Optimizer> read_optimizer(const nlohmann::json& o, const std
 
 }  // namespace
 
-Checkpoint read_checkpoint(const std::filesystem::path& file, bool optimizer_slots) {
-    const std::string where = file.string();
-    if (!std::filesystem::exists(file)) throw_input_error(where, "no such checkpoint file");
-    const std::string bytes = read_file(file);
-    Reader r{bytes, 0, where};
+namespace {
+
+// The envelope around header and tensors: magic, format version, total length and CRC-32.
+// Leaves r just past the total length. Returns the version. throws InputError naming the file
+// and the problem.
+std::uint32_t read_envelope(Reader& r) {
+    const std::string& bytes = r.bytes;
+    const std::string& where = r.file;
     if (bytes.size() < sizeof(k_magic) ||
         std::memcmp(bytes.data(), k_magic, sizeof(k_magic)) != 0) {
         if (bytes.size() < sizeof(k_magic) && std::memcmp(bytes.data(), k_magic, bytes.size()) == 0)
@@ -220,18 +223,26 @@ Checkpoint read_checkpoint(const std::filesystem::path& file, bool optimizer_slo
     std::memcpy(&stored_crc, bytes.data() + bytes.size() - 4, 4);
     if (std::uint32_t(crc32_of(std::string_view(bytes.data(), bytes.size() - 4))) != stored_crc)
         throw_input_error(where, "corrupted checkpoint (CRC-32 mismatch)");
+    return version;
+}
 
+// The JSON header (an object with "architecture"), read at r.
+nlohmann::json read_header(Reader& r) {
     const auto header_size = r.get<std::uint64_t>();
     nlohmann::json header;
     try {
         header = nlohmann::json::parse(r.get_bytes(header_size));
     } catch (const nlohmann::json::exception& e) {
-        throw_input_error(where, std::string("corrupted checkpoint header: ") + e.what());
+        throw_input_error(r.file, std::string("corrupted checkpoint header: ") + e.what());
     }
     if (!header.is_object() || !header.contains("architecture"))
-        throw_input_error(where, "checkpoint header has no \"architecture\"");
-    const VaeConfig config = vae_config_from_json(header["architecture"], where + ": architecture");
+        throw_input_error(r.file, "checkpoint header has no \"architecture\"");
+    return header;
+}
 
+// Where each stored tensor's floats are, by name, read at r (the floats are skipped).
+std::map<std::string, StoredTensor> read_tensor_index(Reader& r) {
+    const std::string& where = r.file;
     std::map<std::string, StoredTensor> tensors;
     const auto count = r.get<std::uint32_t>();
     for (std::uint32_t t = 0; t < count; ++t) {
@@ -254,6 +265,39 @@ Checkpoint read_checkpoint(const std::filesystem::path& file, bool optimizer_slo
         r.pos += size * sizeof(float);
         tensors[name] = std::move(st);
     }
+    return tensors;
+}
+
+// The discriminator and its optimiser from the header's "discriminator" record, when it has
+// one, into out.
+void read_discriminator(const nlohmann::json& header, std::uint32_t version, bool optimizer_slots,
+                        const std::string& where, const Take& take, Checkpoint& out) {
+    if (!header.contains("discriminator") || header["discriminator"].is_null()) return;
+    const auto& dj = header["discriminator"];
+    if (version < 2 || !dj.is_object())
+        throw_input_error(where, "bad \"discriminator\" in the checkpoint header");
+    const DiscriminatorConfig dc = discriminator_config_from_json(
+        dj.value("architecture", nlohmann::json()), where + ": discriminator architecture");
+    out.discriminator.emplace(Discriminator::with_zero_weights(dc));
+    auto dnamed = out.discriminator->impl().named_parameters();
+    for (auto& [name, p] : dnamed)
+        take("discriminator/" + name, p->dims, p->value.ptr(), p->value.size());
+    out.discriminator_optimizer =
+        read_optimizer(dj.value("optimizer", nlohmann::json()), where + ": discriminator",
+                       optimizer_slots, dnamed, "discriminator/optimizer/", take);
+}
+
+}  // namespace
+
+Checkpoint read_checkpoint(const std::filesystem::path& file, bool optimizer_slots) {
+    const std::string where = file.string();
+    if (!std::filesystem::exists(file)) throw_input_error(where, "no such checkpoint file");
+    const std::string bytes = read_file(file);
+    Reader r{bytes, 0, where};
+    const std::uint32_t version = read_envelope(r);
+    const nlohmann::json header = read_header(r);
+    const VaeConfig config = vae_config_from_json(header["architecture"], where + ": architecture");
+    const std::map<std::string, StoredTensor> tensors = read_tensor_index(r);
 
     Checkpoint out{Vae::with_zero_weights(config), nullptr,
                    header.value("training", nlohmann::json()), std::nullopt, nullptr};
@@ -276,21 +320,7 @@ Checkpoint read_checkpoint(const std::filesystem::path& file, bool optimizer_slo
 
     out.optimizer = read_optimizer(header.value("optimizer", nlohmann::json()), where,
                                    optimizer_slots, named, "optimizer/", take);
-
-    if (header.contains("discriminator") && !header["discriminator"].is_null()) {
-        const auto& dj = header["discriminator"];
-        if (version < 2 || !dj.is_object())
-            throw_input_error(where, "bad \"discriminator\" in the checkpoint header");
-        const DiscriminatorConfig dc = discriminator_config_from_json(
-            dj.value("architecture", nlohmann::json()), where + ": discriminator architecture");
-        out.discriminator.emplace(Discriminator::with_zero_weights(dc));
-        auto dnamed = out.discriminator->impl().named_parameters();
-        for (auto& [name, p] : dnamed)
-            take("discriminator/" + name, p->dims, p->value.ptr(), p->value.size());
-        out.discriminator_optimizer =
-            read_optimizer(dj.value("optimizer", nlohmann::json()), where + ": discriminator",
-                           optimizer_slots, dnamed, "discriminator/optimizer/", take);
-    }
+    read_discriminator(header, version, optimizer_slots, where, take, out);
     return out;
 }
 
