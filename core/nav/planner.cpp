@@ -158,92 +158,122 @@ class LengthPlanner : public Planner {
     static constexpr double k_overshoot = 1.5;
     static constexpr double k_model_cap = 4.0;
 
-    static void update_points(const LatentDecoder& decoder, LatentDecoder::ForwardCache* cache,
-                              const std::vector<int>& index, MatrixRf& z, MatrixRf& x,
-                              std::vector<StepMemory>& memory) {
+    // One update of the points in `index` (row r is point index[r]): where each starts, its
+    // descent direction, and its trial steps.
+    struct Descent {
+        MatrixRf zi, grad;                          // the points and their gradients
+        std::vector<double> f0, t, gnorm, spacing;  // two-segment length, trial, |grad|, spacing
+        std::vector<int> pending;                   // rows without an accepted trial yet
+    };
+
+    // Every point's gradient (one batched VJP), its two-segment length and its first trial t,
+    // from its StepMemory.
+    static Descent descent_directions(const LatentDecoder& decoder,
+                                      LatentDecoder::ForwardCache* cache,
+                                      const std::vector<int>& index, const MatrixRf& z,
+                                      const MatrixRf& x, const std::vector<StepMemory>& memory) {
         const int m = static_cast<int>(index.size());
-        if (m == 0) return;
-        MatrixRf zi(m, z.cols()), u = MatrixRf::Zero(m, x.cols());
-        std::vector<double> f0(m);
+        Descent d;
+        d.zi.resize(m, z.cols());
+        MatrixRf u = MatrixRf::Zero(m, x.cols());
+        d.f0.resize(m);
         // Rows are independent (no point in `index` is another's neighbour), so both cores share
         // these passes over the images; each row's arithmetic is the same on any thread.
 #pragma omp parallel for schedule(static) if (m > 1)
         for (int r = 0; r < m; ++r) {
             const int i = index[r];
-            zi.row(r) = z.row(i);
+            d.zi.row(r) = z.row(i);
             const float na = (x.row(i) - x.row(i - 1)).norm();
             const float nb = (x.row(i + 1) - x.row(i)).norm();
             if (na > 0) u.row(r) += (x.row(i) - x.row(i - 1)) / na;
             if (nb > 0) u.row(r) += (x.row(i) - x.row(i + 1)) / nb;
-            f0[r] = static_cast<double>(na) + static_cast<double>(nb);
+            d.f0[r] = static_cast<double>(na) + static_cast<double>(nb);
         }
-        const MatrixRf grad = decoder.vjp_kept(cache, index, zi, u);
-        std::vector<int> pending;
-        std::vector<double> t(m), gnorm(m), spacing(m);
+        d.grad = decoder.vjp_kept(cache, index, d.zi, u);
+        d.t.resize(m);
+        d.gnorm.resize(m);
+        d.spacing.resize(m);
         for (int r = 0; r < m; ++r) {
             const int i = index[r];
-            gnorm[r] = grad.row(r).norm();
-            spacing[r] = 0.5f * (z.row(i + 1) - z.row(i - 1)).norm();
-            if (gnorm[r] > 0 && spacing[r] > 0) pending.push_back(r);
+            d.gnorm[r] = d.grad.row(r).norm();
+            d.spacing[r] = 0.5f * (z.row(i + 1) - z.row(i - 1)).norm();
+            if (d.gnorm[r] > 0 && d.spacing[r] > 0) d.pending.push_back(r);
             const StepMemory& last = memory[i];
-            t[r] = last.trial;
-            if (last.curvature > 0 && spacing[r] > 0)
-                t[r] = std::min({k_overshoot * gnorm[r] / (last.curvature * spacing[r]),
-                                 k_model_cap * last.trial, 1.0});
+            d.t[r] = last.trial;
+            if (last.curvature > 0 && d.spacing[r] > 0)
+                d.t[r] = std::min({k_overshoot * d.gnorm[r] / (last.curvature * d.spacing[r]),
+                                   k_model_cap * last.trial, 1.0});
         }
-        // One trial per pending point and round, all in one call, halving t after each miss.
-        // Decoding t and t/2 together (the first that shrinks is accepted) makes the same choices
-        // with more rows, and a round of few rows costs about as much a row as a full one. A trial
-        // that rounds back to the point itself cannot shorten anything, nor can the smaller ones
-        // after it: such a point misses its remaining rounds without a decode. Points whose every
-        // trial missed carry t/64 on (and hold their curvature, so the next first trial is at most
-        // 4 × t/64), and reach this within a few sweeps.
-        for (int round = 0; round < k_trials && !pending.empty(); ++round) {
-            MatrixRf candidate(pending.size(), z.cols());
-            size_t moving = 0;
-            for (const int r : pending) {
-                // The latent step per unit t is spacing / |grad|, in float as the point is.
-                const float scale = static_cast<float>(spacing[r]) / static_cast<float>(gnorm[r]);
-                candidate.row(Eigen::Index(moving)) =
-                    zi.row(r) - static_cast<float>(t[r] * scale) * grad.row(r);
-                if (candidate.row(Eigen::Index(moving)) == zi.row(r))
-                    memory[index[r]].trial = std::ldexp(t[r], round - k_trials);
-                else
-                    pending[moving++] = r;
-            }
-            pending.resize(moving);
-            if (pending.empty()) break;
-            candidate.conservativeResize(Eigen::Index(moving), Eigen::NoChange);
-            const MatrixRf image = decoder.decode_cached(cache, candidate);
-            const int trials = static_cast<int>(pending.size());
-            std::vector<double> f(pending.size());  // the trials' two-segment lengths
+        return d;
+    }
+
+    // One backtracking round: every pending point's trial at its t, all decoded in one call.
+    // Decoding t and t/2 together (the first that shrinks is accepted) makes the same choices
+    // with more rows, and a round of few rows costs about as much a row as a full one. A trial
+    // that rounds back to the point itself cannot shorten anything, nor can the smaller ones
+    // after it: such a point misses its remaining rounds without a decode. A trial that shortens
+    // the two segments is accepted (z, x, the cache's slot and the point's StepMemory updated);
+    // the others halve t and stay pending.
+    static void backtrack_round(const LatentDecoder& decoder, LatentDecoder::ForwardCache* cache,
+                                const std::vector<int>& index, int round, Descent& d, MatrixRf& z,
+                                MatrixRf& x, std::vector<StepMemory>& memory) {
+        std::vector<int>& pending = d.pending;
+        MatrixRf candidate(pending.size(), z.cols());
+        size_t moving = 0;
+        for (const int r : pending) {
+            // The latent step per unit t is spacing / |grad|, in float as the point is.
+            const float scale = static_cast<float>(d.spacing[r]) / static_cast<float>(d.gnorm[r]);
+            candidate.row(Eigen::Index(moving)) =
+                d.zi.row(r) - static_cast<float>(d.t[r] * scale) * d.grad.row(r);
+            if (candidate.row(Eigen::Index(moving)) == d.zi.row(r))
+                memory[index[r]].trial = std::ldexp(d.t[r], round - k_trials);
+            else
+                pending[moving++] = r;
+        }
+        pending.resize(moving);
+        if (pending.empty()) return;
+        candidate.conservativeResize(Eigen::Index(moving), Eigen::NoChange);
+        const MatrixRf image = decoder.decode_cached(cache, candidate);
+        const int trials = static_cast<int>(pending.size());
+        std::vector<double> f(pending.size());  // the trials' two-segment lengths
 #pragma omp parallel for schedule(static) if (trials > 1)
-            for (int p = 0; p < trials; ++p) {
-                const int i = index[pending[p]];
-                const float ca = (image.row(p) - x.row(i - 1)).norm();
-                const float cb = (x.row(i + 1) - image.row(p)).norm();
-                f[p] = static_cast<double>(ca) + static_cast<double>(cb);
-            }
-            std::vector<int> still;
-            for (size_t p = 0; p < pending.size(); ++p) {
-                const int r = pending[p], i = index[r];
-                const Eigen::Index c = static_cast<Eigen::Index>(p);
-                if (f[p] < f0[r]) {
-                    z.row(i) = candidate.row(c);
-                    x.row(i) = image.row(c);
-                    if (cache) decoder.keep_decoded(*cache, static_cast<int>(c), i);
-                    const double d = t[r] * spacing[r];
-                    memory[i].trial = std::min(k_growth * t[r], 1.0);
-                    memory[i].curvature =
-                        std::max(0.0, 2 * (f[p] - f0[r] + gnorm[r] * d) / (d * d));
-                } else {
-                    t[r] *= 0.5;
-                    still.push_back(r);
-                }
-            }
-            pending = std::move(still);
+        for (int p = 0; p < trials; ++p) {
+            const int i = index[pending[p]];
+            const float ca = (image.row(p) - x.row(i - 1)).norm();
+            const float cb = (x.row(i + 1) - image.row(p)).norm();
+            f[p] = static_cast<double>(ca) + static_cast<double>(cb);
         }
-        for (const int r : pending) memory[index[r]].trial = t[r];
+        std::vector<int> still;
+        for (size_t p = 0; p < pending.size(); ++p) {
+            const int r = pending[p], i = index[r];
+            const Eigen::Index c = static_cast<Eigen::Index>(p);
+            if (f[p] < d.f0[r]) {
+                z.row(i) = candidate.row(c);
+                x.row(i) = image.row(c);
+                if (cache) decoder.keep_decoded(*cache, static_cast<int>(c), i);
+                const double step = d.t[r] * d.spacing[r];
+                memory[i].trial = std::min(k_growth * d.t[r], 1.0);
+                memory[i].curvature =
+                    std::max(0.0, 2 * (f[p] - d.f0[r] + d.gnorm[r] * step) / (step * step));
+            } else {
+                d.t[r] *= 0.5;
+                still.push_back(r);
+            }
+        }
+        pending = std::move(still);
+    }
+
+    // Up to k_trials rounds, halving t after each miss. Points whose every trial missed carry
+    // t/64 on (and hold their curvature, so the next first trial is at most 4 × t/64), and reach
+    // this within a few sweeps.
+    static void update_points(const LatentDecoder& decoder, LatentDecoder::ForwardCache* cache,
+                              const std::vector<int>& index, MatrixRf& z, MatrixRf& x,
+                              std::vector<StepMemory>& memory) {
+        if (index.empty()) return;
+        Descent d = descent_directions(decoder, cache, index, z, x, memory);
+        for (int round = 0; round < k_trials && !d.pending.empty(); ++round)
+            backtrack_round(decoder, cache, index, round, d, z, x, memory);
+        for (const int r : d.pending) memory[index[r]].trial = d.t[r];
     }
 
     PlannerOptions options_;
