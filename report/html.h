@@ -12,6 +12,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/common/text.h"
+
 namespace lm::html {
 
 std::string escape(std::string_view text);
@@ -21,7 +23,7 @@ std::string number(double value);
 // null -> "—", bool -> yes/no, number -> number(), string -> itself, else compact JSON.
 std::string value_text(const nlohmann::json& value);
 
-std::string base64(std::string_view bytes);
+using lm::base64;  // core/common/text.h
 
 // Width and height from a PNG's IHDR chunk, or nullopt when the file is not a PNG.
 struct PixelSize {

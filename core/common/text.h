@@ -1,6 +1,6 @@
-// UTF-8 decoding and encoding, and the one markup escaper of every document the project
-// writes: the report's and comparison's HTML (report/html.h) and the SVG figures
-// (render/gl/svg_canvas.h).
+// UTF-8 decoding and encoding, the one markup escaper of every document the project writes
+// (the report's and comparison's HTML, report/html.h, and the SVG figures,
+// render/gl/svg_canvas.h), and the one base64 encoder of the data URIs both embed.
 #pragma once
 
 #include <string>
@@ -26,5 +26,8 @@ std::string escape_markup(std::string_view text, Markup markup);
 inline std::string xml_escape(std::string_view text) {
     return escape_markup(text, Markup::xml);
 }
+
+// Standard base64 (RFC 4648 alphabet, '=' padding, no line breaks).
+std::string base64(std::string_view bytes);
 
 }  // namespace lm

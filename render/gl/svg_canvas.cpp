@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "core/common/error.h"
+#include "core/common/text.h"  // base64
 #include "render/gl/font.h"
 #include "render/gl/png.h"
 
@@ -57,24 +58,6 @@ std::string path_data(const std::vector<Vec2>& points, bool closed) {
         d += (i ? " L" : "M") + num(points[i].x) + " " + num(points[i].y);
     if (closed) d += " Z";
     return d;
-}
-
-std::string base64(const std::string& bytes) {
-    static const char k_alphabet[] =
-        "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    std::string out;
-    out.reserve((bytes.size() + 2) / 3 * 4);
-    for (std::size_t i = 0; i < bytes.size(); i += 3) {
-        const unsigned a = std::uint8_t(bytes[i]),
-                       b = i + 1 < bytes.size() ? std::uint8_t(bytes[i + 1]) : 0,
-                       c = i + 2 < bytes.size() ? std::uint8_t(bytes[i + 2]) : 0;
-        const unsigned triple = (a << 16) | (b << 8) | c;
-        out += k_alphabet[(triple >> 18) & 63];
-        out += k_alphabet[(triple >> 12) & 63];
-        out += i + 1 < bytes.size() ? k_alphabet[(triple >> 6) & 63] : '=';
-        out += i + 2 < bytes.size() ? k_alphabet[triple & 63] : '=';
-    }
-    return out;
 }
 
 }  // namespace
