@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <random>
 
+#include "core/data/synthetic.h"
+
 namespace lm::test {
 
 TempDir::TempDir(const std::string& tag) {
@@ -49,6 +51,20 @@ int error_lines(const std::string& output) {
          at = output.find("latentmap:", at + 1))
         ++count;
     return count;
+}
+
+bool contains(const std::string& text, const std::string& part) {
+    return text.find(part) != std::string::npos;
+}
+
+Dataset small_dataset(int count, const std::string& tag) {
+    Dataset d;
+    d.folder = "synthetic";
+    d.width = d.height = 12;
+    d.channels = 3;
+    d.frames = synthetic_frames(count, 12, 4);
+    d.hash = "synthetic-" + tag + "-" + std::to_string(count);
+    return d;
 }
 
 }  // namespace lm::test

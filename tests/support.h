@@ -1,8 +1,11 @@
-// Helpers for tests: a fresh temporary folder per test, and running the CLI binary.
+// Helpers for tests: a fresh temporary folder per test, running the CLI binary, and the small
+// things several test files need (a substring check, a small synthetic data set).
 #pragma once
 
 #include <filesystem>
 #include <string>
+
+#include "core/data/dataset.h"
 
 namespace lm::test {
 
@@ -32,5 +35,12 @@ CommandResult run_cli(const std::string& arguments, const std::string& shell_pre
 // How many "latentmap: …" error lines an output holds (progress lines on stdout may come
 // before or after the one error line, as the two streams share the pipe).
 int error_lines(const std::string& output);
+
+// Whether `part` occurs in `text`.
+bool contains(const std::string& text, const std::string& part);
+
+// `count` synthetic 12x12x3 frames (synthetic_frames, seed 4) as a data set whose hash is
+// "synthetic-<tag>-<count>".
+Dataset small_dataset(int count, const std::string& tag);
 
 }  // namespace lm::test

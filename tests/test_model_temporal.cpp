@@ -30,13 +30,7 @@ TemporalOptions options_on(double weight) {
 }
 
 Dataset small_dataset(int count) {
-    Dataset d;
-    d.folder = "synthetic";
-    d.width = d.height = 12;
-    d.channels = 3;
-    d.frames = synthetic_frames(count, 12, 4);
-    d.hash = "synthetic-temporal-" + std::to_string(count);
-    return d;
+    return test::small_dataset(count, "temporal");
 }
 
 TrainOptions small_options(int epochs) {

@@ -45,13 +45,7 @@ DiscriminatorConfig small_discriminator(int size) {
 }
 
 Dataset small_dataset(int count) {
-    Dataset d;
-    d.folder = "synthetic";
-    d.width = d.height = 12;
-    d.channels = 3;
-    d.frames = synthetic_frames(count, 12, 4);
-    d.hash = "synthetic-vaegan-" + std::to_string(count);
-    return d;
+    return test::small_dataset(count, "vaegan");
 }
 
 TrainOptions gan_options(int epochs) {

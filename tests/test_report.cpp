@@ -18,9 +18,7 @@ using lm::test::FixtureOptions;
 
 namespace {
 
-bool contains(const std::string& text, const std::string& part) {
-    return text.find(part) != std::string::npos;
-}
+using test::contains;
 
 // The numeric table cell the report writes for a value.
 std::string num_td(double value) {

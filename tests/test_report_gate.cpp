@@ -16,9 +16,7 @@ using namespace lm;
 
 namespace {
 
-bool contains(const std::string& text, const std::string& part) {
-    return text.find(part) != std::string::npos;
-}
+using test::contains;
 
 struct TwoRuns {
     test::TempDir dir{"gate"};
