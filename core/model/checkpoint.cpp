@@ -84,8 +84,6 @@ nlohmann::json optimizer_json(const nn::Optimizer* optimizer) {
     return o;
 }
 
-using NamedParams = std::vector<std::pair<std::string, nn::Param*>>;
-
 // The parameters under `prefix`, then (when the optimiser holds a slot per parameter) its
 // slots under "<optimizer_prefix><slot>/<parameter>"; returns how many tensors it wrote.
 std::uint32_t put_network(std::string& body, const NamedParams& named, const std::string& prefix,
@@ -113,7 +111,7 @@ std::uint32_t put_network(std::string& body, const NamedParams& named, const std
 void save_checkpoint(const std::filesystem::path& file, Vae& vae, const nn::Optimizer* optimizer,
                      const nlohmann::json& training, Discriminator* discriminator,
                      const nn::Optimizer* discriminator_optimizer) {
-    auto named = vae.impl().named_parameters();
+    auto named = vae.named_parameters();
     nlohmann::json header;
     header["architecture"] = to_json(vae.config());
     header["parameters"] = vae.parameter_count();
@@ -128,7 +126,7 @@ void save_checkpoint(const std::filesystem::path& file, Vae& vae, const nn::Opti
     std::string tensors;
     std::uint32_t count = put_network(tensors, named, "", optimizer, "optimizer/");
     if (discriminator)
-        count += put_network(tensors, discriminator->impl().named_parameters(), "discriminator/",
+        count += put_network(tensors, discriminator->named_parameters(), "discriminator/",
                              discriminator_optimizer, "discriminator/optimizer/");
     std::string body;
     put<std::uint32_t>(body, count);
@@ -279,7 +277,7 @@ void read_discriminator(const nlohmann::json& header, std::uint32_t version, boo
     const DiscriminatorConfig dc = discriminator_config_from_json(
         dj.value("architecture", nlohmann::json()), where + ": discriminator architecture");
     out.discriminator.emplace(Discriminator::with_zero_weights(dc));
-    auto dnamed = out.discriminator->impl().named_parameters();
+    auto dnamed = out.discriminator->named_parameters();
     for (auto& [name, p] : dnamed)
         take("discriminator/" + name, p->dims, p->value.ptr(), p->value.size());
     out.discriminator_optimizer =
@@ -301,7 +299,7 @@ Checkpoint read_checkpoint(const std::filesystem::path& file, bool optimizer_slo
 
     Checkpoint out{Vae::with_zero_weights(config), nullptr,
                    header.value("training", nlohmann::json()), std::nullopt, nullptr};
-    auto named = out.vae.impl().named_parameters();
+    auto named = out.vae.named_parameters();
     // dest null: only whether the file holds `name`.
     const Take take = [&](const std::string& name, const std::vector<int>& dims, float* dest,
                           std::size_t size) {

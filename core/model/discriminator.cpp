@@ -151,5 +151,11 @@ MatrixRf Discriminator::features(const MatrixRf& x) {
 Discriminator::Impl& Discriminator::impl() {
     return *impl_;
 }
+NamedParams Discriminator::named_parameters() {
+    return impl_->named_parameters();
+}
+std::vector<nn::Param*> Discriminator::parameters() {
+    return impl_->parameters();
+}
 
 }  // namespace lm

@@ -45,8 +45,12 @@ class Discriminator {
     MatrixRf logits(const MatrixRf& x);
     MatrixRf features(const MatrixRf& x);
 
+    // Every weight and bias, by name and in checkpoint order (checkpoints, optimiser steps).
+    NamedParams named_parameters();
+    std::vector<nn::Param*> parameters();
+
     struct Impl;
-    Impl& impl();  // for the trainer and checkpoint code in core/model only
+    Impl& impl();  // the layers themselves, for the vae-gan training passes in core/model
 
   private:
     explicit Discriminator(std::unique_ptr<Impl> impl);

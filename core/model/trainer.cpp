@@ -139,7 +139,7 @@ BatchLoss elbo_gradients(Vae& vae, const float* x, int n, nn::Rng& rng,
 BatchLoss train_step(Vae& vae, nn::Optimizer& optimizer, const float* x, int n, nn::Rng& rng,
                      const TemporalBatch& temporal) {
     const BatchLoss loss = elbo_gradients(vae, x, n, rng, temporal);
-    if (std::isfinite(loss.loss)) optimizer.step(vae.impl().parameters());
+    if (std::isfinite(loss.loss)) optimizer.step(vae.parameters());
     return loss;
 }
 

@@ -294,6 +294,12 @@ Vae::Impl& Vae::impl() {
     impl_->decoded_rows = 0;  // a decode before this access ran on the old weights
     return *impl_;
 }
+NamedParams Vae::named_parameters() {
+    return impl().named_parameters();
+}
+std::vector<nn::Param*> Vae::parameters() {
+    return impl().parameters();
+}
 
 namespace {
 void each_dense(std::vector<std::unique_ptr<nn::Layer>>& layers, void (nn::Dense::*action)()) {

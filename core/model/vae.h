@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -16,6 +17,13 @@
 #include "core/nav/latent_decoder.h"
 
 namespace lm {
+
+namespace nn {
+struct Param;
+}
+
+// A model's weights and biases by checkpoint name ("z_mean/weight", …).
+using NamedParams = std::vector<std::pair<std::string, nn::Param*>>;
 
 struct VaeConfig {
     int width = 60, height = 60, channels = 3;
@@ -73,9 +81,16 @@ class Vae : public LatentDecoder, public ImageFeatures {
     MatrixRf vjp_kept(const ForwardCache* cache, const std::vector<int>& slots, const MatrixRf& z,
                       const MatrixRf& u) const override;
 
+    // Every weight and bias, by name and in checkpoint order, for code that changes them
+    // (checkpoints, optimiser steps). Like impl(), drops the inference copies of the weights:
+    // take them anew for every change of weights that follows an inference call.
+    NamedParams named_parameters();
+    std::vector<nn::Param*> parameters();
+
     struct Impl;
-    // For the trainer and checkpoint code in core/model only. Drops the inference copies of the
-    // weights, so take it anew for every change of weights that follows an inference call.
+    // The layers themselves, for the training passes in core/model (trainer, vaegan) and the
+    // per-layer profile of `bench train`. Drops the inference copies of the weights, so take it
+    // anew for every change of weights that follows an inference call.
     Impl& impl();
 
   private:
