@@ -662,6 +662,9 @@ bool Vae::keep_decoded(ForwardCache& base, int row, int slot) const {
     return true;
 }
 
+// Longer than most: the checks, the kept ReLU masks (kept_relu) and the two backward routes
+// (through the affine pieces, else through the head's layers) all work on one chunk's buffers
+// under the model's lock; split apart, each step would take every one of them.
 MatrixRf Vae::vjp_kept(const ForwardCache* base, const std::vector<int>& slots, const MatrixRf& z,
                        const MatrixRf& u) const {
     LM_CHECK(z.cols() == latent_dim() && u.rows() == z.rows() && u.cols() == output_dim() &&
