@@ -294,6 +294,12 @@ Vae::Impl& Vae::impl() {
     impl_->decoded_rows = 0;  // a decode before this access ran on the old weights
     return *impl_;
 }
+NamedParams Vae::named_parameters() {
+    return impl().named_parameters();
+}
+std::vector<nn::Param*> Vae::parameters() {
+    return impl().parameters();
+}
 
 namespace {
 void each_dense(std::vector<std::unique_ptr<nn::Layer>>& layers, void (nn::Dense::*action)()) {
@@ -656,6 +662,9 @@ bool Vae::keep_decoded(ForwardCache& base, int row, int slot) const {
     return true;
 }
 
+// Longer than most: the checks, the kept ReLU masks (kept_relu) and the two backward routes
+// (through the affine pieces, else through the head's layers) all work on one chunk's buffers
+// under the model's lock; split apart, each step would take every one of them.
 MatrixRf Vae::vjp_kept(const ForwardCache* base, const std::vector<int>& slots, const MatrixRf& z,
                        const MatrixRf& u) const {
     LM_CHECK(z.cols() == latent_dim() && u.rows() == z.rows() && u.cols() == output_dim() &&
