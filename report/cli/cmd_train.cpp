@@ -13,22 +13,24 @@
 
 namespace lm::cli {
 
-// Long: one declaration per option of `train`, in --help order, then the callback that runs it.
-void add_train_command(CLI::App& app) {
-    auto* command = app.add_subcommand(
-        "train",
-        "Train the VAE on DATA/frames into a run folder (history, checkpoint, latent codes)");
-    struct Flags {
-        std::string data, out;
-        TrainOptions options;
-        int size = 60;
-    };
-    auto flags = std::make_shared<Flags>();
-    auto& o = flags->options;
-    command->add_option("--data", flags->data, "Data set folder (DATA/frames/*.png|jpg)")
-        ->required();
-    command->add_option("--out", flags->out, "Run folder to write (created if missing)")
-        ->required();
+namespace {
+
+struct TrainFlags {
+    std::string data, out;
+    TrainOptions options;
+    int size = 60;
+};
+
+// The options a resumed run must not contradict (check_resume_conflicts), when given.
+constexpr const char* k_model_options[] = {
+    "--latent",          "--filters",      "--hidden",          "--dropout",     "--batch",
+    "--optimizer",       "--lr",           "--decay",           "--seed",        "--temporal",
+    "--temporal-window", "--temporal-far", "--temporal-margin", "--loss",        "--gamma",
+    "--dis-filters",     "--pixel",        "--balance",         "--dis-lr-scale"};
+
+// The network, the optimiser and the schedule.
+void add_model_options(CLI::App* command, TrainFlags& flags) {
+    TrainOptions& o = flags.options;
     command->add_option("--latent", o.model.latent, "Latent dimension")->capture_default_str();
     command->add_option("--epochs", o.epochs, "Number of epochs (total, also when resuming)")
         ->capture_default_str();
@@ -44,12 +46,16 @@ void add_train_command(CLI::App& app) {
     command->add_option("--checkpoint-every", o.checkpoint_every, "Write model.lmv every K epochs")
         ->capture_default_str();
     command->add_flag("--resume", o.resume, "Continue from RUN/model.lmv");
-    command->add_option("--size", flags->size, "Frame size the model sees (size x size x 3)")
+    command->add_option("--size", flags.size, "Frame size the model sees (size x size x 3)")
         ->capture_default_str();
     command->add_option("--filters", o.model.filters, "Convolution channels")
         ->capture_default_str();
     command->add_option("--hidden", o.model.hidden, "Dense width")->capture_default_str();
     command->add_option("--dropout", o.model.dropout, "Dropout rate")->capture_default_str();
+}
+
+// The time-contrastive term (--temporal W; 0 is the thesis's loss).
+void add_temporal_options(CLI::App* command, TrainOptions& o) {
     command
         ->add_option("--temporal", o.temporal.weight,
                      "Weight of the time-contrastive term learned from the tour order (0: the "
@@ -67,6 +73,10 @@ void add_train_command(CLI::App& app) {
         ->add_option("--temporal-margin", o.temporal.margin,
                      "Far frames are pushed this far apart in latent space")
         ->capture_default_str();
+}
+
+// The loss: bce (the thesis) or vae-gan and its discriminator.
+void add_loss_options(CLI::App* command, TrainOptions& o) {
     command
         ->add_option("--loss", o.loss,
                      "bce (the thesis: binary cross-entropy in pixels) or vae-gan (reconstruction "
@@ -93,52 +103,69 @@ void add_train_command(CLI::App& app) {
         ->add_option("--dis-lr-scale", o.vaegan.dis_lr_scale,
                      "vae-gan: the discriminator's learning rate over --lr")
         ->capture_default_str();
+}
+
+// A bar rewritten in place on a terminal, instead of a line per epoch.
+void show_progress_bar(TrainOptions& options) {
+    options.progress = [](const TrainProgress& p) {
+        if (p.step > 0)
+            std::fprintf(stderr, "\repoch %d/%d %s loss %.2f  ETA %s   ", p.epoch, p.epochs,
+                         bar_text(p.step, p.steps).c_str(), p.mean_loss,
+                         clock_text(p.eta_seconds).c_str());
+        if (p.finished && p.step > 0) std::fprintf(stderr, "\n");
+        std::fflush(stderr);
+    };
+}
+
+// The command's run: the options checked, the data set loaded, the run trained.
+void run_train(const TrainFlags& flags, const CLI::App& command) {
+    auto options = flags.options;
+    for (const char* name : k_model_options)
+        if (command.count(name) > 0) options.given.push_back(name);
+    if (flags.size < 4 || flags.size > 4096 || flags.size % 2)
+        throw_input_error("--size",
+                          "expected an even number in 4..4096, got " + std::to_string(flags.size));
+    options.model.width = options.model.height = flags.size;
+    options.model.channels = 3;
+    validate(options);  // before the (slow) data set load
+    const Dataset data = load_dataset(flags.data, flags.size);
+    std::cout << "training on " << data.count() << " frames of " << data.width << "x" << data.height
+              << " from " << data.folder.string() << std::endl;
+    const RunLock lock(flags.out);  // one writer per run folder
+    // SIGINT finishes the current epoch, writes its checkpoint and stops; a second SIGINT
+    // kills at once (every file is written atomically, so nothing is left half-written).
+    std::signal(SIGINT, [](int) {
+        request_training_stop();
+        std::signal(SIGINT, SIG_DFL);
+    });
+    if (::isatty(2)) show_progress_bar(options);
+    const TrainResult result = train_run(data, flags.out, options, std::cout);
+    std::signal(SIGINT, SIG_DFL);
+    if (result.interrupted) throw ExitCode{130};
+    if (!result.history.empty())
+        std::cout << "final loss " << result.history.back().loss << " nats per image" << std::endl;
+    std::cout << "run folder: " << flags.out << std::endl;
+}
+
+}  // namespace
+
+void add_train_command(CLI::App& app) {
+    auto* command = app.add_subcommand(
+        "train",
+        "Train the VAE on DATA/frames into a run folder (history, checkpoint, latent codes)");
+    auto flags = std::make_shared<TrainFlags>();
+    command->add_option("--data", flags->data, "Data set folder (DATA/frames/*.png|jpg)")
+        ->required();
+    command->add_option("--out", flags->out, "Run folder to write (created if missing)")
+        ->required();
+    add_model_options(command, *flags);
+    add_temporal_options(command, flags->options);
+    add_loss_options(command, flags->options);
     command
-        ->add_option("--stop-after", o.stop_after,
+        ->add_option("--stop-after", flags->options.stop_after,
                      "Stop after this epoch as if interrupted (for tests)")
         ->group("");
-    command->callback([flags, command] {
-        auto options = flags->options;
-        for (const char* name :
-             {"--latent", "--filters", "--hidden", "--dropout", "--batch", "--optimizer", "--lr",
-              "--decay", "--seed", "--temporal", "--temporal-window", "--temporal-far",
-              "--temporal-margin", "--loss", "--gamma", "--dis-filters", "--pixel", "--balance",
-              "--dis-lr-scale"})
-            if (command->count(name) > 0) options.given.push_back(name);
-        if (flags->size < 4 || flags->size > 4096 || flags->size % 2)
-            throw_input_error(
-                "--size", "expected an even number in 4..4096, got " + std::to_string(flags->size));
-        options.model.width = options.model.height = flags->size;
-        options.model.channels = 3;
-        validate(options);  // before the (slow) data set load
-        const Dataset data = load_dataset(flags->data, flags->size);
-        std::cout << "training on " << data.count() << " frames of " << data.width << "x"
-                  << data.height << " from " << data.folder.string() << std::endl;
-        const RunLock lock(flags->out);  // one writer per run folder
-        // SIGINT finishes the current epoch, writes its checkpoint and stops; a second SIGINT
-        // kills at once (every file is written atomically, so nothing is left half-written).
-        std::signal(SIGINT, [](int) {
-            request_training_stop();
-            std::signal(SIGINT, SIG_DFL);
-        });
-        // On a terminal, a bar rewritten in place instead of a line per epoch.
-        if (::isatty(2))
-            options.progress = [](const TrainProgress& p) {
-                if (p.step > 0)
-                    std::fprintf(stderr, "\repoch %d/%d %s loss %.2f  ETA %s   ", p.epoch, p.epochs,
-                                 bar_text(p.step, p.steps).c_str(), p.mean_loss,
-                                 clock_text(p.eta_seconds).c_str());
-                if (p.finished && p.step > 0) std::fprintf(stderr, "\n");
-                std::fflush(stderr);
-            };
-        const TrainResult result = train_run(data, flags->out, options, std::cout);
-        std::signal(SIGINT, SIG_DFL);
-        if (result.interrupted) throw ExitCode{130};
-        if (!result.history.empty())
-            std::cout << "final loss " << result.history.back().loss << " nats per image"
-                      << std::endl;
-        std::cout << "run folder: " << flags->out << std::endl;
-    });
+    command->callback([flags, command] { run_train(*flags, *command); });
 }
 
 }  // namespace lm::cli
