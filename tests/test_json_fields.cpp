@@ -16,7 +16,8 @@ using Catch::Matchers::Contains;
 using nlohmann::json;
 
 TEST_CASE("json fields: required and optional members by type", "[common][json]") {
-    const json j = {{"n", 3}, {"x", 1.5}, {"s", "text"}, {"o", {{"m", 2}}}, {"z", nullptr}};
+    const json j = {{"n", 3},          {"x", 1.5},     {"s", "text"},
+                    {"o", {{"m", 2}}}, {"z", nullptr}, {"b", true}};
     const JsonFields f(j, "f.json");
     CHECK(f.integer("n") == 3);
     CHECK(f.number("x") == 1.5);
@@ -27,6 +28,8 @@ TEST_CASE("json fields: required and optional members by type", "[common][json]"
     CHECK(f.integer_or("z", 7) == 7);  // null reads as absent
     CHECK(f.number_or("x", 0) == 1.5);
     CHECK(f.string_or("absent", "d") == "d");
+    CHECK(f.boolean_or("b", false));
+    CHECK_FALSE(f.boolean_or("absent", false));
     CHECK(f.has("n"));
     CHECK_FALSE(f.has("z"));
 
@@ -37,6 +40,8 @@ TEST_CASE("json fields: required and optional members by type", "[common][json]"
     CHECK_THROWS_WITH(f.object("o").string("m"), "f.json: field 'o.m': expected a string, found 2");
     CHECK_THROWS_WITH(f.object("n"), "f.json: field 'n': expected a JSON object, found 3");
     CHECK_THROWS_WITH(f.integer_or("s", 1), Contains("field 's': expected an integer"));
+    CHECK_THROWS_WITH(f.boolean_or("n", false),
+                      "f.json: field 'n': expected true or false, found 3");
     CHECK_THROWS_WITH(JsonFields(json::array(), "a.json"), "a.json: expected a JSON object");
     const json big = {{"n", 1LL << 40}};
     CHECK_THROWS_AS(JsonFields(big, "b.json").integer("n"), InputError);

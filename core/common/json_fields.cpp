@@ -17,6 +17,9 @@ bool is_int(const nlohmann::json& v) {
 bool is_number(const nlohmann::json& v) {
     return v.is_number();
 }
+bool is_boolean(const nlohmann::json& v) {
+    return v.is_boolean();
+}
 bool is_string(const nlohmann::json& v) {
     return v.is_string();
 }
@@ -86,6 +89,11 @@ int JsonFields::integer_or(const char* key, int fallback) const {
 double JsonFields::number_or(const char* key, double fallback) const {
     const auto* v = optional(key, is_number, "a number");
     return v ? v->get<double>() : fallback;
+}
+
+bool JsonFields::boolean_or(const char* key, bool fallback) const {
+    const auto* v = optional(key, is_boolean, "true or false");
+    return v ? v->get<bool>() : fallback;
 }
 
 std::string JsonFields::string_or(const char* key, const std::string& fallback) const {

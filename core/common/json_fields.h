@@ -31,6 +31,7 @@ class JsonFields {
     // Optional members: absent or null gives `fallback`; present with another type throws.
     int integer_or(const char* key, int fallback) const;
     double number_or(const char* key, double fallback) const;
+    bool boolean_or(const char* key, bool fallback) const;
     std::string string_or(const char* key, const std::string& fallback) const;
 
     bool has(const char* key) const;  // present and not null

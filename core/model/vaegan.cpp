@@ -44,9 +44,7 @@ VaeGanOptions vaegan_from_json(const nlohmann::json& j, const std::string& where
     o.gamma = f.number_or("gamma", o.gamma);
     o.filters = f.integer_or("filters", o.filters);
     o.pixel = f.number_or("pixel", o.pixel);
-    if (f.has("balance") && !j["balance"].is_boolean())
-        throw_input_error(where, "field 'balance': expected true or false");
-    o.balance = j.value("balance", o.balance);
+    o.balance = f.boolean_or("balance", o.balance);
     o.dis_lr_scale = f.number_or("dis_lr_scale", o.dis_lr_scale);
     return o;
 }
