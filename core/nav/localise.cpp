@@ -9,20 +9,6 @@ namespace lm {
 
 namespace {
 
-// Block means of every image: channels × (height / block) × (width / block) per row.
-MatrixRf thumbnails(const MatrixRf& images, int width, int height, int channels, int block) {
-    const int tw = width / block, th = height / block;
-    MatrixRf out = MatrixRf::Zero(images.rows(), Eigen::Index(channels) * tw * th);
-    const float scale = 1.0f / float(block * block);
-    for (Eigen::Index r = 0; r < images.rows(); ++r)
-        for (int c = 0; c < channels; ++c)
-            for (int y = 0; y < th * block; ++y)
-                for (int x = 0; x < tw * block; ++x)
-                    out(r, (c * th + y / block) * tw + x / block) +=
-                        scale * images(r, (Eigen::Index(c) * height + y) * width + x);
-    return out;
-}
-
 // Mean squared difference of thumbnails a and b, b moved by (dx, dy), over their overlap.
 float shifted_difference(const float* a, const float* b, int tw, int th, int channels, int dx,
                          int dy) {
@@ -63,6 +49,22 @@ std::vector<Localiser> all_localisers() {
     return {Localiser::latent, Localiser::euclidean, Localiser::appearance};
 }
 
+MatrixRf block_means(const MatrixRf& images, int width, int height, int channels, int block) {
+    LM_CHECK(block >= 1 && block <= width && block <= height &&
+                 images.cols() == Eigen::Index(width) * height * channels,
+             "block_means: bad arguments");
+    const int tw = width / block, th = height / block;
+    MatrixRf out = MatrixRf::Zero(images.rows(), Eigen::Index(channels) * tw * th);
+    const float scale = 1.0f / float(block * block);
+    for (Eigen::Index r = 0; r < images.rows(); ++r)
+        for (int c = 0; c < channels; ++c)
+            for (int y = 0; y < th * block; ++y)
+                for (int x = 0; x < tw * block; ++x)
+                    out(r, (c * th + y / block) * tw + x / block) +=
+                        scale * images(r, (Eigen::Index(c) * height + y) * width + x);
+    return out;
+}
+
 ShiftMatchOptions shift_match_options(int width, int height) {
     LM_CHECK(width > 0 && height > 0, "shift_match_options: empty images");
     ShiftMatchOptions o;
@@ -82,8 +84,8 @@ std::vector<int> nearest_shifted(const MatrixRf& frames, const MatrixRf& views, 
                  views.cols() == frames.cols() && frames.rows() > 0,
              "nearest_shifted: bad arguments");
     const int tw = width / o.block, th = height / o.block;
-    const MatrixRf a = thumbnails(frames, width, height, channels, o.block);
-    const MatrixRf b = thumbnails(views, width, height, channels, o.block);
+    const MatrixRf a = block_means(frames, width, height, channels, o.block);
+    const MatrixRf b = block_means(views, width, height, channels, o.block);
     std::vector<int> out(views.rows());
     // Each view on its own: the result does not depend on the thread count.
 #pragma omp parallel for schedule(dynamic)

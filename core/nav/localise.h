@@ -19,6 +19,10 @@ Localiser parse_localiser(const std::string& name);  // throws InputError("--loc
 std::string localiser_name(Localiser localiser);
 std::vector<Localiser> all_localisers();
 
+// Block means of CHW images: channels × (height / block) × (width / block) per row, rows and
+// columns past the last whole block dropped. requires: 1 <= block <= width, height.
+MatrixRf block_means(const MatrixRf& images, int width, int height, int channels, int block);
+
 struct ShiftMatchOptions {
     int block = 1;    // thumbnail pixel = mean of block × block image pixels
     int shift_x = 0;  // thumbnail pixels left and right (a turn)

@@ -8,6 +8,7 @@
 
 #include "core/common/error.h"
 #include "core/nav/curve.h"
+#include "core/nav/localise.h"
 
 namespace lm {
 
@@ -32,18 +33,6 @@ void normalise_block(float* grey, int width, int x0, int y0, int x1, int y1) {
     for (int y = y0; y < y1; ++y)
         for (int x = x0; x < x1; ++x)
             grey[y * width + x] = float((grey[y * width + x] - mean) / spread);
-}
-
-// Block means of single-channel images: (height / pool) × (width / pool) per row.
-FeatureImages pooled(const MatrixRf& images, int width, int height, int pool) {
-    FeatureImages out{MatrixRf::Zero(images.rows(), Eigen::Index(width / pool) * (height / pool)),
-                      width / pool, height / pool};
-    const float scale = 1.0f / float(pool * pool);
-    for (Eigen::Index r = 0; r < images.rows(); ++r)
-        for (int y = 0; y < out.height * pool; ++y)
-            for (int x = 0; x < out.width * pool; ++x)
-                out.rows(r, (y / pool) * out.width + x / pool) += scale * images(r, y * width + x);
-    return out;
 }
 
 // The pixels of every image inside the rectangle [x0, x1) × [y0, y1), one row per image.
@@ -154,8 +143,7 @@ FeatureImages appearance_features(const MatrixRf& frames, int width, int height,
                 normalise_block(grey, width, x0, y0, std::min(width, x0 + patch),
                                 std::min(height, y0 + patch));
     }
-    return pool == 1 ? FeatureImages{std::move(out), width, height}
-                     : pooled(out, width, height, pool);
+    return {block_means(out, width, height, 1, pool), width / pool, height / pool};
 }
 
 std::vector<std::pair<int, int>> verified_shortcuts(const FeatureImages& features,
