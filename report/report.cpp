@@ -548,6 +548,14 @@ std::string localisers_text(const json& novel) {
     return out + " — a near miss finds a node within 1 m and 60° of the view";
 }
 
+// " Of the N views with a tour frame within half both limits, P are localised." or "".
+std::string inside_text(const json& novel) {
+    if (!field(novel, "inside_half_limits").is_number()) return "";
+    return " Of the " + html::escape(html::value_text(field(novel, "inside_half_limits"))) +
+           " views with a tour frame within 0.25 m and 15°, well inside the limits, " +
+           html::escape(percent_text(field(novel, "localisation_rate_inside"))) + " are localised.";
+}
+
 std::string novel_section(const json& novel) {
     std::string out =
         "<h3>Starts and goals the tour has not seen</h3>\n<p>" +
@@ -558,7 +566,7 @@ std::string novel_section(const json& novel) {
         html::escape(html::value_text(field(novel, "localise"))) +
         " nearest frame: " + html::escape(html::value_text(field(novel, "localised"))) +
         " of those (" + html::escape(percent_text(field(novel, "localisation_rate"))) + ")" +
-        localisers_text(novel) + ". Routes run view → map → view over " +
+        localisers_text(novel) + "." + inside_text(novel) + " Routes run view → map → view over " +
         html::escape(html::value_text(field(novel, "pairs"))) +
         " random pairs of the localisable views; success and SPL count the " +
         html::escape(html::value_text(field(novel, "feasible_pairs"))) +
@@ -698,6 +706,13 @@ std::string md_cell(const json& value) {
     return html::value_text(value);
 }
 
+// " (P of the N views within 0.25 m and 15°)" or "" for older files.
+std::string inside_markdown(const json& novel) {
+    if (!field(novel, "inside_half_limits").is_number()) return "";
+    return " (" + percent_text(field(novel, "localisation_rate_inside")) + " of the " +
+           md_cell(field(novel, "inside_half_limits")) + " within 0.25 m and 15°)";
+}
+
 std::string summary_markdown(const RunFolder& run) {
     std::string md = "### latentmap run `" + run.name + "` (revision `" +
                      std::string(lm::source_revision()) + "`)\n\n";
@@ -749,7 +764,8 @@ std::string summary_markdown(const RunFolder& run) {
         if (novel.is_object()) {
             md += "\nNovel views: " + md_cell(field(novel, "views")) + ", " +
                   md_cell(field(novel, "localisable")) + " localisable, localisation " +
-                  percent_text(field(novel, "localisation_rate")) + ".\n\n";
+                  percent_text(field(novel, "localisation_rate")) + inside_markdown(novel) +
+                  ".\n\n";
             md += "| planner, from novel views | success | SPL |\n|---|---:|---:|\n";
             for (const auto& p : field(novel, "planners"))
                 md += "| " + md_cell(field(p, "method")) + " | " +

@@ -131,7 +131,10 @@ TEST_CASE("benchmark --novel, a temporal run and the ablation over them", "[nav]
         const auto& found = b["novel"]["localisers"][l];
         CHECK(found["localised"].get<int>() + found["near_misses"].get<int>() <=
               b["novel"]["localisable"].get<int>());
+        CHECK(found["localised_inside"].get<int>() <= found["localised"].get<int>());
+        CHECK(found["localised_inside"].get<int>() <= b["novel"]["inside_half_limits"].get<int>());
     }
+    CHECK(b["novel"]["inside_half_limits"].get<int>() <= b["novel"]["localisable"].get<int>());
     // 60 frames of the house tour are too far apart for a followable walk: SPL may be null.
     for (const auto& p : b["planners"]) CHECK(p.contains("spl"));
 

@@ -445,10 +445,18 @@ nlohmann::json NavSession::novel_benchmark(const MatrixRf& images, const MatrixR
     if (pairs < 1) throw_input_error("--pairs", "expected at least 1");
     for (const auto& m : methods) check_planner_name(m);
     // Every localiser is scored, so one benchmark compares them; routes start from `localise`'s.
-    std::vector<bool> localisable(views.size(), false);
+    // A view with a tour frame within half both limits is well inside them; the rest sit near
+    // the limits' edge, where a frame a few centimetres along the tour decides the outcome.
+    PoseGraphOptions half_the_limits;
+    half_the_limits.max_step_m /= 2;
+    half_the_limits.max_heading_deg /= 2;
+    std::vector<bool> localisable(views.size(), false), inside(views.size(), false);
     for (size_t v = 0; v < views.size(); ++v)
-        for (const Pose& p : data_.poses)
+        for (const Pose& p : data_.poses) {
             localisable[v] = localisable[v] || within_limits(views[v], p);
+            inside[v] = inside[v] || within_limits(views[v], p, half_the_limits);
+        }
+    const int inside_count = int(std::count(inside.begin(), inside.end(), true));
     const int localisable_count = int(std::count(localisable.begin(), localisable.end(), true));
     // Only the localisable views are localised: pairs are drawn among them (with one end that no
     // tour frame shows, no map could succeed, and such pairs would only dilute every planner).
@@ -468,18 +476,23 @@ nlohmann::json NavSession::novel_benchmark(const MatrixRf& images, const MatrixR
     for (const Localiser l : all_localisers()) {
         const std::vector<int> found =
             usable.empty() ? std::vector<int>{} : localise_views(l, usable_images, usable_latents);
-        int localised = 0, near_misses = 0;
+        int localised = 0, near_misses = 0, localised_inside = 0;
         for (size_t u = 0; u < usable.size(); ++u) {
             const Pose& view = views[usable[u]];
             const Pose& node = data_.poses[found[u]];
-            if (within_limits(view, node))
+            if (within_limits(view, node)) {
                 ++localised;
-            else if (within_limits(view, node, twice_the_limits))
+                localised_inside += inside[usable[u]];
+            } else if (within_limits(view, node, twice_the_limits)) {
                 ++near_misses;
+            }
         }
-        localisers[localiser_name(l)] = {{"localised", localised},
-                                         {"rate", rate_or_null(localised, localisable_count)},
-                                         {"near_misses", near_misses}};
+        localisers[localiser_name(l)] = {
+            {"localised", localised},
+            {"rate", rate_or_null(localised, localisable_count)},
+            {"near_misses", near_misses},
+            {"localised_inside", localised_inside},
+            {"rate_inside", rate_or_null(localised_inside, inside_count)}};
         if (l == localise)
             for (size_t u = 0; u < usable.size(); ++u) nodes[usable[u]] = found[u];
     }
@@ -504,6 +517,8 @@ nlohmann::json NavSession::novel_benchmark(const MatrixRf& images, const MatrixR
             {"localisable", localisable_count},
             {"localised", localisers[localiser_name(localise)]["localised"]},
             {"localisation_rate", localisers[localiser_name(localise)]["rate"]},
+            {"inside_half_limits", inside_count},
+            {"localisation_rate_inside", localisers[localiser_name(localise)]["rate_inside"]},
             {"localisers", localisers},
             {"pairs", list.size()},
             {"feasible_pairs", std::count_if(shortest.begin(), shortest.end(),

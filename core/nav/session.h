@@ -1,5 +1,5 @@
 // One run's navigation: a decoder, its training frames and their encoder means, optional
-// poses; plans (RUN/plans/*.json schema, see prompts/schemas.md) and the random-pair
+// poses; plans (RUN/plans/*.json, docs/design.md "Run folder") and the random-pair
 // benchmark (RUN/benchmark.json). Graphs are built on first use and cached under
 // `cache_folder` keyed by `key` (model + data hash). Frame rows are 0-based inside, 1-based in
 // JSON.
@@ -107,7 +107,8 @@ class NavSession {
     // pairs of the localisable views are planned between their nodes with every method. The
     // walk is view → route → view; ℓ runs through the pose graph with both views added.
     // Reports localisation success (the node within both limits of its view) over the views
-    // that have such a tour frame at all, for every localiser ("localisers"), and success and
+    // that have such a tour frame at all and over those with one within half both limits
+    // ("inside_half_limits", "rate_inside"), for every localiser ("localisers"), and success and
     // SPL per planner over the feasible pairs (those with a followable walk between the views).
     // requires: poses; images, latents and poses of the same views.
     nlohmann::json novel_benchmark(const MatrixRf& images, const MatrixRf& latents,

@@ -35,6 +35,10 @@ void print_novel(const nlohmann::json& novel) {
         std::printf(" %s %d (%s, %d near misses)", name.c_str(), l["localised"].get<int>(),
                     number_or_dash(l["rate"], "%.1f%%", 100.0).c_str(), l.value("near_misses", 0));
     std::printf("\n(a near miss: the node found is within 1 m and 60 deg of the view)\n");
+    if (novel.contains("inside_half_limits"))
+        std::printf("of the %d views with a tour frame within 0.25 m and 15 deg: localised %s\n",
+                    novel["inside_half_limits"].get<int>(),
+                    number_or_dash(novel["localisation_rate_inside"], "%.1f%%", 100.0).c_str());
     std::printf(
         "%-15s %8s %6s   (%d random pairs of localisable views, %d with a followable walk; view -> "
         "route -> view)\n",
