@@ -377,14 +377,14 @@ void add_similarity_row(MetricTable& table, const std::string& name, std::vector
 MetricTable plan_table(const std::vector<RunFolder>& runs) {
     std::vector<std::string> plan_ids;
     for (const auto& run : runs)
-        for (const auto& plan : run.plans) add_unique(plan_ids, plan.key + " " + plan.method);
+        for (const auto& plan : run.plans) add_unique(plan_ids, plan.key + " " + plan.label);
     MetricTable table{"Plans (RUN/plans/*.json metrics)", {}};
     for (const auto& id : plan_ids) {
         std::vector<json> similarities;
         for (const auto& run : runs) {
             json value = nullptr;
             for (const auto& plan : run.plans)
-                if (plan.key + " " + plan.method == id) value = similarity_of(plan.json);
+                if (plan.key + " " + plan.label == id) value = similarity_of(plan.json);
             similarities.push_back(value);
         }
         add_similarity_row(table, id + ": similarity", similarities);
@@ -393,7 +393,7 @@ MetricTable plan_table(const std::vector<RunFolder>& runs) {
             for (const auto& run : runs) {
                 json value = nullptr;
                 for (const auto& plan : run.plans)
-                    if (plan.key + " " + plan.method == id)
+                    if (plan.key + " " + plan.label == id)
                         value = field(field(plan.json, "metrics"), metric);
                 values.push_back(value);
             }

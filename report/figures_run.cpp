@@ -137,6 +137,10 @@ PlanFigureData plan_figure_data(const json& plan, const std::string& key, const 
     const json* method = find_path(plan, "method");
     if (!method || !method->is_string()) bad_field(file, "method", "a planner name");
     p.method = method->get<std::string>();
+    const json* similarity = find_path(plan, "similarity");
+    p.label =
+        plan_label(p.method, similarity && similarity->is_string() ? similarity->get<std::string>()
+                                                                   : std::string());
     p.path = points_of(plan, "path", file, true);
     p.route = frames_of(plan, "route", file, true);
     p.ideal_route = frames_of(plan, "ideal_route", file, false);
@@ -309,7 +313,7 @@ FigureAvailability figure_availability(const RunFolder& run) {
         CaseInputs inputs;
         inputs.name = key;
         for (const PlanFile* plan : plans) {
-            inputs.methods.push_back(plan->method);
+            inputs.methods.push_back(plan->label);
             inputs.plan_inputs.push_back(
                 bit(frames && frames_in_range(json_field(plan->json, "route"), frame_count),
                     k_input_route_frames));

@@ -388,7 +388,7 @@ std::string plan_metrics_table(const std::vector<const PlanFile*>& plans) {
             room_text += ")";
         }
         rows.push_back(
-            {html::text_cell(plan->method), html::json_cell(field(m, "distinct_frames")),
+            {html::text_cell(plan->label), html::json_cell(field(m, "distinct_frames")),
              html::json_cell(field(m, "distinct_ideal")),
              html::json_cell(field(m, "distinct_ratio")), html::text_cell(room_text),
              html::json_cell(field(m, "max_step_m")), html::json_cell(field(m, "max_heading_deg")),
@@ -420,7 +420,7 @@ std::string pair_figures(const RunFolder& run, ReportBuilder& b, const std::stri
     for (const PlanFile* plan : plans) {
         const std::string similarity =
             html::escape(html::value_text(field(plan->json, "similarity")));
-        figs += b.figure(case_figure_file(catalogue_figure("route"), key, plan->method),
+        figs += b.figure(case_figure_file(catalogue_figure("route"), key, plan->label),
                          catalogue_caption("route", {{"method", html::escape(plan->method)},
                                                      {"similarity", similarity}}),
                          thesis("route"), "span");
@@ -736,7 +736,7 @@ std::string summary_markdown(const RunFolder& run) {
         md += "|---|---|---:|---:|---|---:|---:|\n";
         for (const auto& plan : run.plans) {
             const json& m = field(plan.json, "metrics");
-            md += "| " + plan.key + " | " + plan.method + " | " +
+            md += "| " + plan.key + " | " + plan.label + " | " +
                   md_cell(field(m, "distinct_frames")) + "/" + md_cell(field(m, "distinct_ideal")) +
                   " | " + md_cell(field(m, "distinct_ratio")) + " | " +
                   md_cell(field(m, "followable")) + " | " + md_cell(field(m, "max_step_m")) +

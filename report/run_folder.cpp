@@ -27,7 +27,7 @@ void sort_plans(std::vector<PlanFile>& plans) {
         if (a.key != b.key) return key_less(a.key, b.key);
         if (planner_order(a.method) != planner_order(b.method))
             return planner_order(a.method) < planner_order(b.method);
-        return a.method < b.method;
+        return a.label < b.label;
     });
 }
 

@@ -377,6 +377,21 @@ TEST_CASE("feature similarity of a vae-gan run is the discriminator's Dis_l, cac
     REQUIRE(planned.exit_code == 0);
     const auto compared = write_comparison({dir / "bce", dir / "gan"}, dir / "cmp");
     CHECK_THAT(read_file(compared.index), Catch::Contains("feature (discriminator)"));
+
+    // The same method under euclidean similarity keeps its own plan beside the feature one,
+    // and each gets its route figure.
+    const auto euclidean = test::run_cli("plan --run " + (dir / "gan").string() +
+                                         " --from 3 --to 20 --method straight --points 8");
+    INFO(euclidean.output);
+    REQUIRE(euclidean.exit_code == 0);
+    const RunFolder gan_run{dir / "gan"};
+    CHECK(read_json(gan_run.plan_file(3, 20, "straight-feature"))["similarity"] == "feature");
+    CHECK(read_json(gan_run.plan_file(3, 20, "straight"))["similarity"] == "euclidean");
+    const auto drawn = test::run_cli("figures --run " + (dir / "gan").string());
+    INFO(drawn.output);
+    REQUIRE(drawn.exit_code == 0);
+    CHECK(std::filesystem::exists(gan_run.figure_path("route-3-20-straight.png")));
+    CHECK(std::filesystem::exists(gan_run.figure_path("route-3-20-straight-feature.png")));
 }
 
 TEST_CASE("vae-gan equilibrium rule: pause the discriminator when too good, the decoder when weak",

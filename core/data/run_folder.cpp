@@ -165,8 +165,12 @@ void check_config_types(const nlohmann::json& config, const fs::path& file) {
 
 }  // namespace
 
-fs::path RunFolder::plan_file(long long from, long long to, const std::string& method) const {
-    return plans_dir() / (std::to_string(from) + "-" + std::to_string(to) + "-" + method + ".json");
+std::string plan_label(const std::string& method, const std::string& similarity) {
+    return similarity.empty() || similarity == "euclidean" ? method : method + "-" + similarity;
+}
+
+fs::path RunFolder::plan_file(long long from, long long to, const std::string& label) const {
+    return plans_dir() / (std::to_string(from) + "-" + std::to_string(to) + "-" + label + ".json");
 }
 
 bool RunFolder::has_figure(const std::string& file) const {
@@ -337,6 +341,7 @@ PlanFile read_plan(const fs::path& file) {
         throw_input_error(where + ": metrics", "expected an object");
     check_plan_types(j, file);
     plan.method = j["method"].get<std::string>();
+    plan.label = plan_label(plan.method, j.value("similarity", std::string()));
     plan.from = j["from"].get<int>();
     plan.to = j["to"].get<int>();
     if (j.contains("case") && j["case"].is_string() && !j["case"].get<std::string>().empty())

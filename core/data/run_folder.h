@@ -25,10 +25,17 @@ struct HistoryRow {
     std::optional<double> discriminator;  // the discriminator's loss (runs trained with vae-gan)
 };
 
+// A plan's name among the plans of one start/goal pair: its method, followed by
+// "-<similarity>" when decoded points were matched by another similarity than euclidean
+// ("gd-length-feature"). It names the plan's file and figures, so one method planned under
+// two similarities keeps both plans.
+std::string plan_label(const std::string& method, const std::string& similarity);
+
 struct PlanFile {
-    std::filesystem::path file;  // RUN/plans/<from>-<to>-<method>.json
+    std::filesystem::path file;  // RUN/plans/<from>-<to>-<label>.json
     std::string key;             // "case1".. when the plan names a case, else "<from>-<to>"
     std::string method;
+    std::string label;  // plan_label of the plan's method and similarity
     int from = 0, to = 0;
     nlohmann::json json;
 };
@@ -48,8 +55,8 @@ struct RunFolder {
     std::filesystem::path benchmark_file() const { return dir / "benchmark.json"; }
     std::filesystem::path ablation_file() const { return dir / "ablation.json"; }
     std::filesystem::path plans_dir() const { return dir / "plans"; }
-    // plans/<from>-<to>-<method>.json (frames numbered from 1).
-    std::filesystem::path plan_file(long long from, long long to, const std::string& method) const;
+    // plans/<from>-<to>-<label>.json (frames numbered from 1; label: plan_label).
+    std::filesystem::path plan_file(long long from, long long to, const std::string& label) const;
     std::filesystem::path latents_cache() const { return dir / "latents.bin"; }
     std::filesystem::path features_cache() const { return dir / "features.bin"; }
     std::filesystem::path figures_dir() const { return dir / "figures"; }

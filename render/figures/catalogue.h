@@ -58,8 +58,9 @@ const CatalogueFigure& catalogue_figure(std::string_view id);
 // The inputs of one case (plans sharing a start/goal pair), its plans in figure order.
 struct CaseInputs {
     std::string name;                   // case name, or "<from>-<to>"
-    std::vector<std::string> methods;   // figure_preference order; the first is the lead plan
-    std::vector<unsigned> plan_inputs;  // per method: k_input_route_frames or 0
+    std::vector<std::string> methods;   // plan labels (plan_label), figure_preference order;
+                                        // the first is the lead plan
+    std::vector<unsigned> plan_inputs;  // per plan: k_input_route_frames or 0
     unsigned inputs = 0;                // the lead plan's ideal/distdiff/neighbour bits, and
                                         // k_input_descent_history when any plan has one
 };

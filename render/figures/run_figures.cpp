@@ -152,7 +152,7 @@ FigureAvailability figure_availability(const RunFigureInputs& in,
         CaseInputs inputs;
         inputs.name = c.name;
         for (const PlanFigureData* p : c.plans) {
-            inputs.methods.push_back(p->method);
+            inputs.methods.push_back(p->label);
             inputs.plan_inputs.push_back(
                 bit(frames && route_in_range(p->route, frame_count), k_input_route_frames));
             inputs.inputs |= bit(!p->history_length.empty() || !p->history_energy.empty(),
@@ -276,7 +276,7 @@ class FigureBuilder {
             is_graph_planner(p.method) ? "route: the graph's own frames" : "nearest real frames";
         blocks.push_back(route_frames_block(strip_title(title, p.route), *in_.frames,
                                             strip_frames(p.route), in_.shape));
-        return route_strip_figure("Route " + name + ", " + p.method, blocks);
+        return route_strip_figure("Route " + name + ", " + p.label, blocks);
     }
 
     FigureSpec route_ideal(const PlannedFigure& f) const {
@@ -308,14 +308,14 @@ class FigureBuilder {
         const PlanFigureData& first = lead(f);
         return neighbours_image_figure(
             first.route_image, first.ideal_image,
-            "Neighbour distances in image space, " + plan_case(f).name + " (" + first.method + ")");
+            "Neighbour distances in image space, " + plan_case(f).name + " (" + first.label + ")");
     }
 
     FigureSpec neighbours_latent(const PlannedFigure& f) const {
         const PlanFigureData& first = lead(f);
-        return neighbours_latent_figure(first.route_latent, first.ideal_latent,
-                                        "Neighbour distances in latent space, " +
-                                            plan_case(f).name + " (" + first.method + ")");
+        return neighbours_latent_figure(
+            first.route_latent, first.ideal_latent,
+            "Neighbour distances in latent space, " + plan_case(f).name + " (" + first.label + ")");
     }
 
     // Every planner's route of the case on the map, as ground positions of its frames.
@@ -330,7 +330,7 @@ class FigureBuilder {
         };
         std::vector<PlannedRoute> routes;
         for (const PlanFigureData* p : plan_case(f).plans)
-            routes.push_back({p->method, positions(p->route)});
+            routes.push_back({p->label, positions(p->route)});
         const std::string on =
             map_.plan ? " on the floor plan" : " on the camera tour seen from above";
         return overlay_figure(map_, routes, positions(lead(f).ideal_route),
@@ -341,7 +341,7 @@ class FigureBuilder {
         std::vector<ConvergenceSeries> series;
         for (const PlanFigureData* p : plan_case(f).plans)
             if (!p->history_length.empty() || !p->history_energy.empty())
-                series.push_back({p->method, p->history_length, p->history_energy});
+                series.push_back({p->label, p->history_length, p->history_energy});
         return convergence_figure(series,
                                   "Convergence of the descent planners, " + plan_case(f).name);
     }
@@ -357,7 +357,7 @@ class FigureBuilder {
         for (const PlanCase& c : cases_)
             for (const PlanFigureData* p : c.plans)
                 if (p->path.cols() == in_.latent_mu.cols())
-                    m.paths.push_back({p->method, c.name, p->path});
+                    m.paths.push_back({p->label, c.name, p->path});
         return latent_map_figure(m);
     }
 

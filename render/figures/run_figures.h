@@ -15,11 +15,12 @@
 
 namespace lm {
 
-// One plan file's figure data (RUN/plans/<from>-<to>-<method>.json).
+// One plan file's figure data (RUN/plans/<from>-<to>-<label>.json).
 struct PlanFigureData {
     std::string name;  // case name, or "<from>-<to>"
     std::string method;
-    MatrixRf path;                        // N x latent
+    std::string label;  // plan_label (core/data/run_folder.h): names its figures and legends
+    MatrixRf path;      // N x latent
     std::vector<int> route, ideal_route;  // 1-based frame numbers
     MatrixRf ideal_path;                  // encoder means of the ideal route
     std::vector<double> distdiff_image, distdiff_latent;

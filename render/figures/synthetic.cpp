@@ -243,7 +243,7 @@ PlanFigureData method_plan(const SyntheticRun& run, const PlanFigureData& ideal,
     const int points = int(ideal.ideal_route.size()), latent = int(z.cols());
     const int from = 1, to = int(run.frames.rows()) / 2;
     PlanFigureData p = ideal;
-    p.method = method;
+    p.method = p.label = method;
     p.path.resize(points, latent);
     for (int i = 0; i < points; ++i) {
         const double t = double(i) / (points - 1);

@@ -1,6 +1,6 @@
 // `latentmap plan --run RUN --from I --to J | --case caseN [--method M] [--points 50]
-// [--ideal LIST] [--similarity S]`: one plan, written to RUN/plans/<from>-<to>-<method>.json
-// (schema in prompts/schemas.md), with a one-screen summary on stdout.
+// [--ideal LIST] [--similarity S]`: one plan, written to RUN/plans/<from>-<to>-<label>.json
+// (RunFolder::plan_file, docs/design.md), with a one-screen summary on stdout.
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -91,7 +91,8 @@ void run_plan(const PlanFlags& flags) {
                       [](const std::string& line) { std::cerr << line << std::endl; });
     }
     const nlohmann::json plan = session.plan(a, b, flags.method, settings);
-    const auto file = RunFolder{flags.run}.plan_file(from, to, flags.method);
+    const auto file =
+        RunFolder{flags.run}.plan_file(from, to, plan_label(flags.method, flags.similarity));
     write_plan(file, plan);
 
     const auto& m = plan["metrics"];
