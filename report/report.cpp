@@ -459,6 +459,37 @@ std::string pair_section(const RunFolder& run, ReportBuilder& b, const std::stri
     return out + "</section>\n";
 }
 
+// For each method planned under more than one similarity: its routes' distinct frames per
+// pair under each, and how many of them a robot could follow (thesis §7.2's feature-space
+// remedy measured against pixels). "" when every plan used one similarity.
+std::string similarity_comparison(const RunFolder& run) {
+    std::map<std::string, std::map<std::string, std::vector<const PlanFile*>>> by_method;
+    for (const auto& plan : run.plans)
+        by_method[plan.method][html::value_text(field(plan.json, "similarity"))].push_back(&plan);
+    std::string out;
+    for (const auto& [method, by_similarity] : by_method) {
+        if (by_similarity.size() < 2) continue;
+        std::vector<std::string> parts;
+        for (const auto& [similarity, plans] : by_similarity) {
+            std::string frames;
+            int followable = 0;
+            for (const PlanFile* plan : plans) {
+                const json& m = field(plan->json, "metrics");
+                frames += (frames.empty() ? "" : ", ") + plan->key + " " +
+                          html::value_text(field(m, "distinct_frames"));
+                followable += field(m, "followable") == json(true);
+            }
+            parts.push_back(similarity + ": " + frames + " distinct frames, followable on " +
+                            std::to_string(followable) + " of " + std::to_string(plans.size()));
+        }
+        std::string joined;
+        for (const auto& p : parts) joined += (joined.empty() ? "" : "; ") + p;
+        out += "<p>" + html::escape(method) + " under each similarity — " + html::escape(joined) +
+               ".</p>\n";
+    }
+    return out;
+}
+
 std::string navigation_section(const RunFolder& run, ReportBuilder& b) {
     std::string out = "<section id=\"navigation\">\n<h2>4. Navigation</h2>\n";
     out +=
@@ -490,6 +521,7 @@ std::string navigation_section(const RunFolder& run, ReportBuilder& b) {
         out += b.note_html(
             "The data set has no floor plan: overlays draw the routes on the camera tour seen from "
             "above.");
+    out += similarity_comparison(run);
     for (const auto& key : run.plan_keys()) out += pair_section(run, b, key);
     out += "</section>\n";
     return out;

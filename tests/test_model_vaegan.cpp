@@ -392,6 +392,13 @@ TEST_CASE("feature similarity of a vae-gan run is the discriminator's Dis_l, cac
     REQUIRE(drawn.exit_code == 0);
     CHECK(std::filesystem::exists(gan_run.figure_path("route-3-20-straight.png")));
     CHECK(std::filesystem::exists(gan_run.figure_path("route-3-20-straight-feature.png")));
+    // The report sets the two similarities' routes side by side.
+    const auto reported = test::run_cli("report --run " + (dir / "gan").string());
+    INFO(reported.output);
+    REQUIRE(reported.exit_code == 0);
+    const std::string page = read_file(dir / "gan" / "report" / "index.html");
+    CHECK_THAT(page, Catch::Contains("straight under each similarity — euclidean: 3-20 "));
+    CHECK_THAT(page, Catch::Contains("; feature: 3-20 "));
 }
 
 TEST_CASE("vae-gan equilibrium rule: pause the discriminator when too good, the decoder when weak",

@@ -37,6 +37,9 @@ const std::vector<std::string> k_methods = {"straight",   "gd-length",      "gd-
 const std::string k_benchmark_methods = "straight,graph,graph-tour,graph-verified,tour";
 const std::string k_ablation_methods = "graph-tour,graph-verified,tour";
 const std::vector<std::string> k_cases = {"case1", "case2", "case3"};
+// The decoded planners are planned again with the feature similarity (thesis §7.2: nearest
+// frames in the encoder's features instead of pixels), so the report shows both.
+const std::vector<std::string> k_feature_methods = {"gd-length"};
 
 std::string join(const std::vector<std::string>& words) {
     std::string out;
@@ -183,17 +186,23 @@ void run_demo(const DemoOptions& options) {
                                          sizes, k_ablation_methods);
     const fs::path run = main.thesis_run;
     std::string plans_key = main.thesis_train_key;
-    for (const auto& name : k_cases)
-        for (const auto& method : k_methods) {
-            std::vector<std::string> arguments = {"plan", "--run",    run.string(), "--case",
-                                                  name,   "--method", method};
-            // The descent planners cost a batch-1 decode and VJP per point per sweep; --quick
-            // keeps them to a few sweeps so the whole study stays under a minute.
-            if (options.quick && method.rfind("gd-", 0) == 0)
-                arguments.insert(arguments.end(), {"--sweeps", "5"});
-            plans_key += stages.run("plan-" + name + "-" + method, arguments,
-                                    RunFolder{run}.plans_dir(), main.thesis_train_key, true);
-        }
+    auto plan = [&](const std::string& name, const std::string& method,
+                    const std::string& similarity) {
+        std::vector<std::string> arguments = {"plan", "--run",    run.string(), "--case",
+                                              name,   "--method", method};
+        if (similarity != "euclidean")
+            arguments.insert(arguments.end(), {"--similarity", similarity});
+        // The descent planners cost a batch-1 decode and VJP per point per sweep; --quick
+        // keeps them to a few sweeps so the whole study stays under a minute.
+        if (options.quick && method.rfind("gd-", 0) == 0)
+            arguments.insert(arguments.end(), {"--sweeps", "5"});
+        plans_key += stages.run("plan-" + name + "-" + plan_label(method, similarity), arguments,
+                                RunFolder{run}.plans_dir(), main.thesis_train_key, true);
+    };
+    for (const auto& name : k_cases) {
+        for (const auto& method : k_methods) plan(name, method, "euclidean");
+        for (const auto& method : k_feature_methods) plan(name, method, "feature");
+    }
     const std::string ablation_key =
         stages.run("ablation",
                    {"ablation", "--out", RunFolder{run}.ablation_file().string(),
