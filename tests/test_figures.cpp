@@ -234,7 +234,7 @@ TEST_CASE("loss axis leaves out a first-epoch outlier and says so", "[figures]")
 
     std::vector<EpochRow> history;
     for (std::size_t i = 0; i < loss.size(); ++i)
-        history.push_back({int(i) + 1, loss[i], loss[i] - kl[i], kl[i], 1.0, {}});
+        history.push_back({int(i) + 1, loss[i], loss[i] - kl[i], kl[i], 1.0, {}, {}});
     FigureSpec f = loss_figure(history, false);
     layout_figure(f);
     for (const PanelSpec& p : f.panels) {
