@@ -264,7 +264,11 @@ TEST_CASE("shift-tolerant localisation finds a turned view that pixels miss", "[
     CHECK(o.block == 4);
     CHECK(o.shift_x == 5);
     CHECK(o.shift_y == 2);
+    CHECK(o.cell == 5);
+    CHECK(o.cell_shift_x == 4);
+    CHECK(o.cell_shift_y == 1);
     CHECK(shift_match_options(20, 20).block == 1);
+    CHECK(shift_match_options(20, 20).cell == 2);
     // Frame 0: vertical stripes of period 24 px; frame 1: their mean, flat. The view is frame 0
     // turned by 8 px (a third of a period): nearer the flat frame in pixels, the same place.
     auto stripes = [&](int offset) {
@@ -286,6 +290,35 @@ TEST_CASE("shift-tolerant localisation finds a turned view that pixels miss", "[
     CHECK(nearest_shifted(frames, views, w, h, c, o) == std::vector<int>{0});
     CHECK(nearest_shifted(frames, views, w, h, c, ShiftMatchOptions{4, 0, 0}) ==
           std::vector<int>{1});
+    CHECK(nearest_shifted(frames, views, w, h, c, ShiftMatchOptions{4, 5, 2, 0, 9, 0, 0}) ==
+          std::vector<int>{0});
     CHECK(parse_localiser("appearance") == Localiser::appearance);
     CHECK_THROWS_WITH(parse_localiser("ssim"), Catch::Contains("--localise"));
+}
+
+TEST_CASE("gradient histograms: one orientation per edge, unit cells, flat cells zero",
+          "[nav][localise]") {
+    const int w = 8, h = 4, c = 3, cell = 4, bins = 4;
+    // Left cell: a vertical edge (brightness rises with x), a horizontal gradient: bin 0.
+    // Right cell: brightness rises with y, a vertical gradient at 90°: bin 2 of 4.
+    MatrixRf image(1, w * h * c);
+    for (int ch = 0; ch < c; ++ch)
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x)
+                image(0, (ch * h + y) * w + x) = x < cell ? 0.1f * float(x) : 0.2f * float(y);
+    const MatrixRf g = gradient_histograms(image, w, h, c, cell, bins);
+    REQUIRE(g.cols() == bins * 2);
+    auto at = [&](int bin, int cx) { return g(0, bin * 2 + cx); };
+    // Pixels at x = 3, 4 straddle the two cells' ramps, so each cell is mostly, not only, its
+    // own orientation; both are scaled to unit length.
+    CHECK(at(0, 0) > 0.9f);
+    CHECK(at(2, 1) > 0.9f);
+    for (int cx = 0; cx < 2; ++cx) {
+        float squares = 0;
+        for (int b = 0; b < bins; ++b) squares += at(b, cx) * at(b, cx);
+        CHECK(squares == Approx(1.0f));
+    }
+    const MatrixRf flat =
+        gradient_histograms(MatrixRf::Constant(1, w * h * c, 0.5f), w, h, c, cell, bins);
+    CHECK(flat.isZero());
 }
