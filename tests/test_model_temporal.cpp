@@ -12,7 +12,7 @@
 #include "core/model/checkpoint.h"
 #include "core/model/temporal.h"
 #include "core/model/trainer.h"
-#include "core/model/vae_impl.h"
+#include "core/nn/layers.h"
 #include "tests/parameter_gradients.h"
 #include "tests/support.h"
 
@@ -104,7 +104,7 @@ TEST_CASE("ELBO with the temporal term: parameter gradients match finite differe
     VaeConfig c = small_options(1).model;
     Vae vae(c, 5);
     nn::Rng jitter(11);
-    for (auto& [name, p] : vae.impl().named_parameters())
+    for (auto& [name, p] : vae.named_parameters())
         if (p->name == "bias")
             for (float& v : p->value.data) v = float(0.1 * (jitter.uniform() - 0.5));
     const MatrixRf x = synthetic_frames(4, 12, 2);
@@ -122,7 +122,7 @@ TEST_CASE("ELBO with the temporal term: parameter gradients match finite differe
     const BatchLoss l = elbo_gradients(vae, x.data(), 4, r, batch);
     CHECK(l.temporal > 0);
     CHECK(l.loss == Approx(l.reconstruction + l.kl + l.temporal));
-    const auto named = vae.impl().named_parameters();
+    const auto named = vae.named_parameters();
     // The term reaches the encoder and the mean head only: check those parameters. The hinge
     // makes the loss curve strongly in the encoder's weights: a small step.
     std::size_t encoder_end = 0;

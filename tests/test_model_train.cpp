@@ -16,7 +16,7 @@
 #include "core/data/synthetic.h"
 #include "core/model/checkpoint.h"
 #include "core/model/trainer.h"
-#include "core/model/vae_impl.h"
+#include "core/nn/layers.h"
 #include "tests/parameter_gradients.h"
 #include "tests/support.h"
 
@@ -76,7 +76,7 @@ TEST_CASE("ELBO gradients match finite differences of the loss", "[model]") {
     // ReLU) exactly on the next ReLU's kink, where central differences see half a slope; so
     // check at a generic point with small nonzero biases.
     nn::Rng jitter(11);
-    for (auto& [name, p] : vae.impl().named_parameters())
+    for (auto& [name, p] : vae.named_parameters())
         if (p->name == "bias")
             for (float& v : p->value.data) v = float(0.1 * (jitter.uniform() - 0.5));
     const MatrixRf x = synthetic_frames(3, 8, 2);
@@ -89,7 +89,7 @@ TEST_CASE("ELBO gradients match finite differences of the loss", "[model]") {
     const BatchLoss l = elbo_gradients(vae, x.data(), 3, r);
     CHECK(l.loss == Approx(l.reconstruction + l.kl));
     CHECK(l.kl > 0);
-    const auto named = vae.impl().named_parameters();
+    const auto named = vae.named_parameters();
     const auto [checked, agreed] =
         test::check_parameter_gradients(named, 0, named.size(), loss_at, 2e-3f);
     // Float32 differences across ReLU kinks may miss one or two of ~60; the rest must agree.

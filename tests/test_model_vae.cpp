@@ -9,6 +9,7 @@
 #include "core/common/files.h"
 #include "core/model/affine_pieces.h"
 #include "core/model/checkpoint.h"
+#include "core/model/layer_profile.h"
 #include "core/model/vae.h"
 #include "core/model/vae_impl.h"
 #include "core/nav/planner.h"
@@ -209,7 +210,7 @@ TEST_CASE("vjp_kept equals vjp, and skips the forward pass only where every row 
     vae.vjp_kept(cache.get(), {7}, z.row(9), u.topRows(1));
     CHECK_FALSE(vae.keep_decoded(*cache, 0, 0));
     vae.decode(z.topRows(2));
-    vae.impl();
+    vae.named_parameters();
     CHECK_FALSE(vae.keep_decoded(*cache, 0, 0));
     vae.decode(z.topRows(2));
     vae.decode(MatrixRf(0, 3));
@@ -222,7 +223,7 @@ TEST_CASE("vjp_kept equals vjp, and skips the forward pass only where every row 
     // New weights make every kept slot stale.
     vae.decode(z.topRows(6));
     for (int r = 0; r < 6; ++r) REQUIRE(vae.keep_decoded(*cache, r, r));
-    for (auto& [name, p] : vae.impl().named_parameters())
+    for (auto& [name, p] : vae.named_parameters())
         if (name.find("weight") != std::string::npos) p->value.array() *= 1.25f;
     const std::vector<int> first = {0, 1, 2};
     CHECK(vae.vjp_kept(cache.get(), first, z.topRows(3), u.topRows(3)) ==
@@ -524,7 +525,10 @@ TEST_CASE(
         Vae vae(small_config(filters), 29);
         const MatrixRf z = random_matrix(5, 3, 71);
         const MatrixRf decoded = vae.decode(z);
-        auto& layers = vae.impl().decoder;
+        Vae::Impl same(small_config(filters));  // the model's layers and weights, to run by hand
+        const NamedParams from = vae.named_parameters(), to = same.named_parameters();
+        for (std::size_t i = 0; i < from.size(); ++i) to[i].second->value = from[i].second->value;
+        auto& layers = same.decoder;
         for (auto& layer : layers)  // as decode has them: the dense layers' inference copies
             if (auto* dense = dynamic_cast<nn::Dense*>(layer.get()))
                 dense->keep_inference_weights();
@@ -575,13 +579,15 @@ TEST_CASE("decode_cached equals decode, and vjp_kept then uses the same pieces",
     const MatrixRf expected = vae.vjp(z.topRows(10), u);
     CHECK((kept - expected).norm() <= 1e-5f * expected.norm());
     long head_backward = 0;
-    auto& layers = vae.impl().decoder;
+    std::vector<const nn::Layer*> layers;
+    for (const NamedLayer& l : vae.layers())
+        if (l.part == "decoder") layers.push_back(l.layer);
     // Nor the head's ReLU and Reshape: the pieces' backward masks the gradient itself.
-    for (int i = 0; i < 6; ++i) head_backward += profile.layers.count(layers[i].get());
+    for (int i = 0; i < 6; ++i) head_backward += profile.layers.count(layers[i]);
     CHECK(head_backward == 0);
 
     // New weights: the table is rebuilt from them.
-    for (auto& [name, p] : vae.impl().named_parameters())
+    for (auto& [name, p] : vae.named_parameters())
         if (name.find("dense") != std::string::npos) p->value.array() *= 1.5f;
     const MatrixRf scaled = vae.decode(z);
     CHECK((scaled - plain).norm() > 1e-3f * plain.norm());
@@ -609,15 +615,16 @@ TEST_CASE("checkpoint round trip gives a bit-identical decode", "[model]") {
     CHECK(back.config().filters == 4);
 }
 
-TEST_CASE("inference uses the weights as they are after every change through impl()", "[model]") {
-    // Inference keeps transposed copies of the dense weights; impl() must drop them.
+TEST_CASE("inference uses the weights as they are after every change through named_parameters()",
+          "[model]") {
+    // Inference keeps transposed copies of the dense weights; named_parameters() must drop them.
     Vae vae(small_config(), 23);
     const MatrixRf z = random_matrix(5, 3, 4);
     const MatrixRf before = vae.decode(z);
     MatrixRf mu_before, logvar_before, mu_after, logvar_after;
     const MatrixRf images = before;
     vae.encode(images, mu_before, logvar_before);
-    for (auto& [name, p] : vae.impl().named_parameters())
+    for (auto& [name, p] : vae.named_parameters())
         if (name.find("weight") != std::string::npos) p->value.array() *= 1.5f;
     const MatrixRf after = vae.decode(z);
     vae.encode(images, mu_after, logvar_after);

@@ -15,11 +15,10 @@
 #include "core/data/dataset.h"
 #include "core/data/synthetic.h"
 #include "core/model/checkpoint.h"
-#include "core/model/discriminator_impl.h"
 #include "core/model/trainer.h"
-#include "core/model/vae_impl.h"
 #include "core/nav/graph.h"
 #include "core/nav/session.h"
+#include "core/nn/layers.h"
 #include "render/figures/figures.h"
 #include "report/cli/nav_run.h"
 #include "report/compare.h"
@@ -111,8 +110,8 @@ TEST_CASE(
     const int size = 12, n = 3;
     Vae vae(small_config(size), 5);
     Discriminator dis(small_discriminator(size), 6);
-    jitter_biases(vae.impl().named_parameters(), 11);
-    jitter_biases(dis.impl().named_parameters(), 12);
+    jitter_biases(vae.named_parameters(), 11);
+    jitter_biases(dis.named_parameters(), 12);
     VaeGanOptions o;
     o.gamma = 0.5;  // both parts of the decoder's objective matter at this γ
     o.filters = 8;
@@ -128,7 +127,7 @@ TEST_CASE(
     CHECK(l.loss == Approx(l.reconstruction + l.kl));
     CHECK(l.reconstruction > 0);
     CHECK(l.discriminator > 0);
-    const auto named = vae.impl().named_parameters();
+    const auto named = vae.named_parameters();
     // The decoder's parameters follow the encoder's heads (z_mean, z_log_var).
     std::size_t decoder_begin = 0;
     for (std::size_t i = 0; i < named.size(); ++i)
@@ -154,7 +153,7 @@ TEST_CASE(
         CHECK(agreed >= checked - 2);
     }
     SECTION("discriminator: L_GAN") {
-        const auto dnamed = dis.impl().named_parameters();
+        const auto dnamed = dis.named_parameters();
         const auto [checked, agreed] = test::check_parameter_gradients(
             dnamed, 0, dnamed.size(), [&] { return run().discriminator / n; }, 2e-3f);
         REQUIRE(checked >= 12);

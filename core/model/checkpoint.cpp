@@ -6,8 +6,6 @@
 
 #include "core/common/error.h"
 #include "core/common/files.h"
-#include "core/model/discriminator_impl.h"
-#include "core/model/vae_impl.h"
 
 namespace lm {
 

@@ -160,14 +160,29 @@ MatrixRf Discriminator::features(const MatrixRf& x) const {
     return run_to(*impl_, x, impl_->feature_end);
 }
 
-Discriminator::Impl& Discriminator::impl() {
-    return *impl_;
-}
 NamedParams Discriminator::named_parameters() {
     return impl_->named_parameters();
 }
 std::vector<nn::Param*> Discriminator::parameters() {
     return impl_->parameters();
+}
+
+std::size_t Discriminator::layer_count() const {
+    return impl_->layers.size();
+}
+std::size_t Discriminator::feature_end() const {
+    return impl_->feature_end;
+}
+
+void Discriminator::forward_layers(std::vector<Tensor>& acts) {
+    Vae::Impl::forward(impl_->layers, impl_->layers.size(), acts, Pass{});
+}
+
+void Discriminator::backward_layers(std::vector<Tensor>& acts, std::vector<Tensor>& grads,
+                                    std::size_t begin, std::size_t end, const Tensor& dy,
+                                    Tensor* dx, bool param_grads) {
+    LM_CHECK(begin <= end && end <= impl_->layers.size(), "discriminator: layer range");
+    Vae::Impl::backward(impl_->layers, begin, end, acts, grads, dy, dx, param_grads);
 }
 
 }  // namespace lm

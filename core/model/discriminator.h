@@ -8,6 +8,7 @@
 // them is the one L_llike, the VAE-GAN's reconstruction term, calls closest (--similarity feature).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -53,8 +54,22 @@ class Discriminator : public ImageFeatures {
     NamedParams named_parameters();
     std::vector<nn::Param*> parameters();
 
-    struct Impl;
-    Impl& impl();  // the layers themselves, for the vae-gan training passes in core/model
+    // Training passes, for the vae-gan objective (core/model/vaegan.cpp), over caller-owned
+    // buffers as Vae's are: acts[i] the input of layer i, grads one scratch tensor per layer
+    // boundary. Layers [0, feature_end()) give Dis_l, [feature_end(), layer_count()) the logit.
+    std::size_t layer_count() const;
+    std::size_t feature_end() const;
+    // requires: acts[0] holds the images. ensures: acts[i + 1] is the output of layer i, every
+    // layer run (the evaluation passes' arithmetic: the network has no dropout).
+    void forward_layers(std::vector<nn::Tensor>& acts);
+    // Layers [begin, end) backward from dy, the gradient in acts[end]. requires: acts from
+    // forward_layers. ensures: dx (when non-null) is the gradient in acts[begin]; with
+    // param_grads, those layers' parameter gradients are written.
+    void backward_layers(std::vector<nn::Tensor>& acts, std::vector<nn::Tensor>& grads,
+                         std::size_t begin, std::size_t end, const nn::Tensor& dy, nn::Tensor* dx,
+                         bool param_grads);
+
+    struct Impl;  // the layers (core/model/discriminator_impl.h), reached through the members above
 
   private:
     explicit Discriminator(std::unique_ptr<Impl> impl);

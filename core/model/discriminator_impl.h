@@ -1,6 +1,5 @@
-// Inside of lm::Discriminator, shared by discriminator.cpp, the VAE-GAN trainer and the
-// checkpoint code (core/model only): one layer list, image → logit, with Dis_l the output of
-// layers[feature_end - 1] (acts[feature_end] of a forward pass).
+// Inside of lm::Discriminator, for discriminator.cpp (core/model only): one layer list, image →
+// logit, with Dis_l the output of layers[feature_end - 1] (acts[feature_end] of a forward pass).
 #pragma once
 
 #include <memory>

@@ -20,7 +20,6 @@
 #include "core/model/checkpoint.h"
 #include "core/model/encoder_backward.h"
 #include "core/model/sharpness.h"
-#include "core/model/vae_impl.h"
 
 namespace lm {
 
@@ -33,7 +32,6 @@ void request_training_stop() {
 }
 
 namespace fs = std::filesystem;
-using nn::Pass;
 using nn::Tensor;
 
 namespace {
@@ -56,13 +54,13 @@ StepBuffers& buffers_for(Vae& vae) {
 
 }  // namespace
 
-double encoder_backward(Vae::Impl& m, EncoderStepBuffers& b, int n, float inv_n,
+double encoder_backward(Vae& vae, EncoderStepBuffers& b, int n, float inv_n,
                         const TemporalBatch& temporal, const char* who) {
-    const int k = m.config.latent;
+    const int k = vae.latent_dim();
     const auto mu = b.mu.array(), lv = b.logvar.array();
     const auto dz = Eigen::Map<const Eigen::ArrayXf>(b.dz.ptr(), Eigen::Index(n) * k);
-    b.dmu.resize(n, m.latent_shape());
-    b.dlogvar.resize(n, m.latent_shape());
+    b.dmu.resize(n, b.mu.shape);
+    b.dlogvar.resize(n, b.mu.shape);
     const auto sigma = (0.5f * lv).exp();
     b.dmu.array() = dz + mu * inv_n;
     b.dlogvar.array() = dz * b.eps.array() * 0.5f * sigma + 0.5f * (lv.exp() - 1.f) * inv_n;
@@ -73,35 +71,27 @@ double encoder_backward(Vae::Impl& m, EncoderStepBuffers& b, int n, float inv_n,
         temporal_loss =
             temporal_term(b.mu.ptr(), temporal.frames, n, k, *temporal.options, b.dmu.ptr());
     }
-    m.mu_head->backward(b.enc.back(), b.mu, b.dmu, &b.dh, true);
-    m.logvar_head->backward(b.enc.back(), b.logvar, b.dlogvar, &b.dh2, true);
-    b.dh.array() += b.dh2.array();
-    Vae::Impl::backward(m.encoder, m.encoder.size(), b.enc, b.enc_grads, b.dh, nullptr, true);
+    vae.backward_encoder(b);
     return temporal_loss;
 }
 
 BatchLoss elbo_gradients(Vae& vae, const float* x, int n, nn::Rng& rng,
                          const TemporalBatch& temporal) {
-    auto& m = vae.impl();
     auto& b = buffers_for(vae);
-    const int k = m.config.latent;
-    const Pass pass{true, &rng};
-    if (b.enc.empty()) b.enc.resize(1);
-    b.enc[0].resize(n, m.input_shape());
-    std::copy(x, x + b.enc[0].size(), b.enc[0].ptr());
-    m.encode_pass(b.enc, b.mu, b.logvar, pass);
+    const int k = vae.latent_dim();
+    vae.forward_encoder(b, x, n, rng);
 
     // z = μ + σ ⊙ ε, σ = exp(½ log σ²)
-    b.eps.resize(n, m.latent_shape());
+    b.eps.resize(n, b.mu.shape);
     for (float& e : b.eps.data) e = float(rng.normal());
     if (b.dec.empty()) b.dec.resize(1);
-    b.dec[0].resize(n, m.latent_shape());
+    b.dec[0].resize(n, b.mu.shape);
     const auto mu = b.mu.array(), lv = b.logvar.array();
     b.dec[0].array() = mu + (0.5f * lv).exp() * b.eps.array();
 
     // Decoder up to the logits; the sigmoid is folded into a stable cross-entropy.
-    const std::size_t logits_end = m.decoder.size() - 1;
-    Vae::Impl::forward(m.decoder, logits_end, b.dec, pass);
+    const std::size_t logits_end = vae.decoder_layers() - 1;
+    vae.forward_decoder(b.dec, logits_end, rng);
     const Tensor& a = b.dec[logits_end];
     BatchLoss out;
     b.da.resize(n, a.shape);
@@ -130,8 +120,8 @@ BatchLoss elbo_gradients(Vae& vae, const float* x, int n, nn::Rng& rng,
     }
     out.loss = out.reconstruction + out.kl;
 
-    Vae::Impl::backward(m.decoder, logits_end, b.dec, b.dec_grads, b.da, &b.dz, true);
-    out.temporal = encoder_backward(m, b, n, inv_n, temporal, "elbo_gradients");
+    vae.backward_decoder(b.dec, b.dec_grads, 0, logits_end, b.da, &b.dz, true);
+    out.temporal = encoder_backward(vae, b, n, inv_n, temporal, "elbo_gradients");
     out.loss += out.temporal;
     return out;
 }

@@ -9,6 +9,8 @@
 #include "core/common/error.h"
 #include "core/common/json_fields.h"
 #include "core/model/affine_pieces.h"
+#include "core/model/layer_profile.h"
+#include "core/model/step_buffers.h"
 #include "core/model/vae_impl.h"
 
 namespace lm {
@@ -247,6 +249,39 @@ void Vae::Impl::encode_pass(std::vector<Tensor>& acts, Tensor& mu, Tensor& logva
     logvar_head->forward(acts.back(), logvar, pass);
 }
 
+void Vae::forward_encoder(EncoderStepBuffers& b, const float* x, int n, nn::Rng& rng) {
+    Impl& m = mutable_impl();
+    if (b.enc.empty()) b.enc.resize(1);
+    b.enc[0].resize(n, m.input_shape());
+    std::copy(x, x + b.enc[0].size(), b.enc[0].ptr());
+    m.encode_pass(b.enc, b.mu, b.logvar, Pass{true, &rng});
+}
+
+void Vae::backward_encoder(EncoderStepBuffers& b) {
+    Impl& m = mutable_impl();
+    m.mu_head->backward(b.enc.back(), b.mu, b.dmu, &b.dh, true);
+    m.logvar_head->backward(b.enc.back(), b.logvar, b.dlogvar, &b.dh2, true);
+    b.dh.array() += b.dh2.array();
+    Impl::backward(m.encoder, m.encoder.size(), b.enc, b.enc_grads, b.dh, nullptr, true);
+}
+
+std::size_t Vae::decoder_layers() const {
+    return impl_->decoder.size();
+}
+
+void Vae::forward_decoder(std::vector<Tensor>& acts, std::size_t end, nn::Rng& rng) {
+    Impl& m = mutable_impl();
+    LM_CHECK(end <= m.decoder.size(), "forward_decoder: past the decoder's last layer");
+    Impl::forward(m.decoder, end, acts, Pass{true, &rng});
+}
+
+void Vae::backward_decoder(std::vector<Tensor>& acts, std::vector<Tensor>& grads, std::size_t begin,
+                           std::size_t end, const Tensor& dy, Tensor* dx, bool param_grads) {
+    Impl& m = mutable_impl();
+    LM_CHECK(begin <= end && end <= m.decoder.size(), "backward_decoder: layer range");
+    Impl::backward(m.decoder, begin, end, acts, grads, dy, dx, param_grads);
+}
+
 // ---------------------------------------------------------------------------------------
 
 namespace {
@@ -287,7 +322,7 @@ int Vae::latent_dim() const {
 int Vae::output_dim() const {
     return impl_->input_shape().size();
 }
-Vae::Impl& Vae::impl() {
+Vae::Impl& Vae::mutable_impl() {
     std::lock_guard lock(impl_->mutex);
     impl_->drop_inference_weights();
     ++impl_->weights_version;
@@ -295,10 +330,27 @@ Vae::Impl& Vae::impl() {
     return *impl_;
 }
 NamedParams Vae::named_parameters() {
-    return impl().named_parameters();
+    return mutable_impl().named_parameters();
 }
 std::vector<nn::Param*> Vae::parameters() {
-    return impl().parameters();
+    return mutable_impl().parameters();
+}
+std::vector<nn::Param*> Vae::decoder_parameters() {
+    std::vector<nn::Param*> out;
+    for (auto& layer : mutable_impl().decoder)
+        for (nn::Param* p : layer->parameters()) out.push_back(p);
+    return out;
+}
+
+std::vector<NamedLayer> Vae::layers() const {
+    std::vector<NamedLayer> out;
+    for (std::size_t i = 0; i < impl_->encoder.size(); ++i)
+        out.push_back({"encoder", impl_->encoder_names[i], impl_->encoder[i].get()});
+    out.push_back({"encoder", "z_mean", impl_->mu_head.get()});
+    out.push_back({"encoder", "z_log_var", impl_->logvar_head.get()});
+    for (std::size_t i = 0; i < impl_->decoder.size(); ++i)
+        out.push_back({"decoder", impl_->decoder_names[i], impl_->decoder[i].get()});
+    return out;
 }
 
 namespace {
@@ -499,7 +551,7 @@ MatrixRf Vae::jvp(const MatrixRf& z, const MatrixRf& v) const {
 // pass only the ReLU masks and the sigmoid's output: convolutions, dense layers, reshapes and
 // dropout need the weights and the shapes alone for their input gradients. (Dropout is the
 // identity here: its last forward was the decode that filled the slot, in evaluation mode; any
-// training since went through impl(), which made the slot stale.)
+// training since went through mutable_impl(), which made the slot stale.)
 
 namespace {
 

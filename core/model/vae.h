@@ -4,6 +4,7 @@
 // Inference calls run in evaluation mode (dropout off) and are const and thread-compatible.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -19,8 +20,13 @@
 namespace lm {
 
 namespace nn {
+class Layer;
 struct Param;
-}
+class Rng;
+struct Tensor;
+}  // namespace nn
+
+struct EncoderStepBuffers;  // a training step's encoder activations (core/model/step_buffers.h)
 
 // A model's weights and biases by checkpoint name ("z_mean/weight", …).
 using NamedParams = std::vector<std::pair<std::string, nn::Param*>>;
@@ -35,6 +41,10 @@ struct VaeConfig {
 nlohmann::json to_json(const VaeConfig& config);
 VaeConfig vae_config_from_json(const nlohmann::json& j,
                                const std::string& where);  // InputError naming field
+// throws InputError naming `where` and the field. Also bounds the model's size: each dense layer
+// at most k_max_dense_weights weights.
+constexpr double k_max_dense_weights = 1e8;
+void validate_vae_config(const VaeConfig& config, const std::string& where);
 
 // One row of the architecture figure, read off the model object.
 struct LayerSummary {
@@ -44,6 +54,13 @@ struct LayerSummary {
         description;  // the layer's one-line description, e.g. "Conv2D 3→32 k2 s2 same, ReLU"
     std::vector<int> output_shape;  // per image, e.g. {32, 30, 30} or {256}
     std::int64_t parameters = 0;
+};
+
+// One layer of a model under its checkpoint name, for per-layer profiles (bench train).
+struct NamedLayer {
+    std::string part;  // "encoder" (the heads z_mean and z_log_var too) or "decoder"
+    std::string name;  // e.g. "conv2d_2"
+    const nn::Layer* layer = nullptr;
 };
 
 class Vae : public LatentDecoder, public ImageFeatures {
@@ -82,19 +99,46 @@ class Vae : public LatentDecoder, public ImageFeatures {
                       const MatrixRf& u) const override;
 
     // Every weight and bias, by name and in checkpoint order, for code that changes them
-    // (checkpoints, optimiser steps). Like impl(), drops the inference copies of the weights:
-    // take them anew for every change of weights that follows an inference call.
+    // (checkpoints, optimiser steps). Drops the inference copies of the weights: take them anew
+    // for every change of weights that follows an inference call.
     NamedParams named_parameters();
     std::vector<nn::Param*> parameters();
+    std::vector<nn::Param*> decoder_parameters();  // the decoder's share of parameters()
 
-    struct Impl;
-    // The layers themselves, for the training passes in core/model (trainer, vaegan) and the
-    // per-layer profile of `bench train`. Drops the inference copies of the weights, so take it
-    // anew for every change of weights that follows an inference call.
-    Impl& impl();
+    // Every layer in checkpoint order: the encoder's trunk, its heads, the decoder.
+    std::vector<NamedLayer> layers() const;
+
+    // Training passes, for the objectives in core/model (trainer.cpp, vaegan.cpp). Dropout is
+    // on, its masks drawn from rng. Activations live in caller-owned buffers kept across steps:
+    // acts[i] is the input of layer i, grads one scratch tensor per layer boundary. Each pass
+    // drops the inference copies of the weights, as named_parameters() does.
+    // requires: x holds n images (rows, CHW flattened). ensures: b.enc holds them and the
+    // trunk's activations, b.mu and b.logvar the heads' outputs (n x latent).
+    void forward_encoder(EncoderStepBuffers& b, const float* x, int n, nn::Rng& rng);
+    // requires: b as forward_encoder left it, b.dmu and b.dlogvar the loss's gradients in mu and
+    // logvar. ensures: the heads' and the trunk's parameter gradients written (b.dh, b.dh2,
+    // b.enc_grads: scratch).
+    void backward_encoder(EncoderStepBuffers& b);
+    // The decoder's layer count; its last layer is the sigmoid, so decoder_layers() - 1 ends
+    // at the logits.
+    std::size_t decoder_layers() const;
+    // requires: acts[0] holds the codes, end <= decoder_layers(). ensures: acts[i + 1] is the
+    // output of layer i, i < end.
+    void forward_decoder(std::vector<nn::Tensor>& acts, std::size_t end, nn::Rng& rng);
+    // Layers [begin, end) backward from dy, the gradient in acts[end]. requires: acts from
+    // forward_decoder. ensures: dx (when non-null) is the gradient in acts[begin]; with
+    // param_grads, those layers' parameter gradients are written.
+    void backward_decoder(std::vector<nn::Tensor>& acts, std::vector<nn::Tensor>& grads,
+                          std::size_t begin, std::size_t end, const nn::Tensor& dy, nn::Tensor* dx,
+                          bool param_grads);
+
+    struct Impl;  // the layers (core/model/vae_impl.h), reached through the members above only
 
   private:
     explicit Vae(std::unique_ptr<Impl> impl);
+    // The layers for a change: drops the inference copies of the weights and makes every kept
+    // forward state stale.
+    Impl& mutable_impl();
     std::unique_ptr<Impl> impl_;
 };
 

@@ -1,11 +1,11 @@
-// Inside of lm::Vae, shared by vae.cpp, the trainer and the checkpoint code (core/model only).
-// The network is three layer lists: the encoder trunk (input → dropout), the two dense
-// heads (μ, log σ²), and the decoder (z → sigmoid image). Activations of a pass live in
-// caller-owned vectors so inference (locked by `mutex`) and training never share buffers.
+// Inside of lm::Vae, for the model's own code: vae.cpp, and discriminator.cpp, which runs its
+// layers through the same passes (and the model's white-box tests). The network is three layer
+// lists: the encoder trunk (input → dropout), the two dense heads (μ, log σ²), and the decoder
+// (z → sigmoid image). Activations of a pass live in caller-owned vectors so inference (locked
+// by `mutex`) and training never share buffers.
 #pragma once
 
 #include <functional>
-#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -42,16 +42,17 @@ struct Vae::Impl {
     nn::Tensor inference_grad, inference_tangent, inference_next;
     // Which rows inference_acts hold after a decode (Vae::keep_decoded): rows [begin, begin+n)
     // of that call; n = 0 when the latest inference call was not a decode, or the weights
-    // changed after it (Vae::impl()).
+    // changed after it (Vae::mutable_impl()).
     Eigen::Index decoded_begin = 0;
     int decoded_rows = 0;
-    // Raised by every mutable access (Vae::impl()): kept forward states of older weights are stale.
+    // Raised by every mutable access (Vae::mutable_impl()): kept forward states of older weights
+    // are stale.
     std::uint64_t weights_version = 0;
     // Unique per model in this process (a forward cache names its model by it, not by address).
     const std::uint64_t id;
     // The inference copies of the dense weights (Dense::keep_inference_weights) of the encoder
     // (with its heads) or of the decoder: made by the first inference call that runs the part,
-    // dropped by Vae::impl().
+    // dropped by Vae::mutable_impl().
     void keep_encoder_weights();
     void keep_decoder_weights();
     void drop_inference_weights();
@@ -101,19 +102,5 @@ struct Vae::Impl {
     void encode_pass(std::vector<nn::Tensor>& acts, nn::Tensor& mu, nn::Tensor& logvar,
                      const nn::Pass& pass);
 };
-
-// Per-layer wall time of forward and backward passes, filled while set (benchmarks only).
-struct LayerProfile {
-    struct Entry {
-        double forward = 0, backward = 0;
-        long calls = 0;
-    };
-    std::map<const nn::Layer*, Entry> layers;
-};
-void set_layer_profile(LayerProfile* profile);  // null turns profiling off
-
-// Also bounds the model's size: each dense layer at most k_max_dense_weights weights.
-constexpr double k_max_dense_weights = 1e8;
-void validate_vae_config(const VaeConfig& config, const std::string& where);
 
 }  // namespace lm

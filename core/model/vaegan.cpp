@@ -8,14 +8,11 @@
 
 #include "core/common/error.h"
 #include "core/common/json_fields.h"
-#include "core/model/discriminator_impl.h"
 #include "core/model/encoder_backward.h"
 #include "core/model/trainer.h"
-#include "core/model/vae_impl.h"
 
 namespace lm {
 
-using nn::Pass;
 using nn::Tensor;
 
 void validate(const VaeGanOptions& o) {
@@ -100,39 +97,33 @@ namespace {
 // Encoder, z = μ + σ ⊙ ε, the decoder on the n reconstructions' z and n prior draws (rows
 // [0, n) of b.dec are x̃, [n, 2n) x_p), and the discriminator on x, x̃ and x_p (rows [0, n),
 // [n, 2n), [2n, 3n) of b.dis).
-void forward_all(Vae::Impl& m, Discriminator::Impl& dm, GanBuffers& b, const float* x, int n,
-                 nn::Rng& rng) {
-    const int k = m.config.latent;
-    const nn::Shape image = m.input_shape();
+void forward_all(Vae& vae, Discriminator& dis, GanBuffers& b, const float* x, int n, nn::Rng& rng) {
+    const int k = vae.latent_dim();
+    vae.forward_encoder(b, x, n, rng);
+    const nn::Shape image = b.enc[0].shape;
     const std::size_t d = std::size_t(image.size());
-    const Pass pass{true, &rng};
-    if (b.enc.empty()) b.enc.resize(1);
-    b.enc[0].resize(n, image);
-    std::copy(x, x + b.enc[0].size(), b.enc[0].ptr());
-    m.encode_pass(b.enc, b.mu, b.logvar, pass);
-    b.eps.resize(n, m.latent_shape());
+    b.eps.resize(n, b.mu.shape);
     for (float& e : b.eps.data) e = float(rng.normal());
     if (b.dec.empty()) b.dec.resize(1);
-    b.dec[0].resize(2 * n, m.latent_shape());
+    b.dec[0].resize(2 * n, b.mu.shape);
     const auto mu = b.mu.array(), lv = b.logvar.array();
     const std::size_t nk = std::size_t(n) * k;
     Eigen::Map<Eigen::ArrayXf>(b.dec[0].ptr(), Eigen::Index(nk)) =
         mu + (0.5f * lv).exp() * b.eps.array();
     for (std::size_t i = nk; i < 2 * nk; ++i) b.dec[0].data[i] = float(rng.normal());
-    Vae::Impl::forward(m.decoder, m.decoder.size(), b.dec, pass);
+    vae.forward_decoder(b.dec, vae.decoder_layers(), rng);
     const Tensor& decoded = b.dec.back();
     if (b.dis.empty()) b.dis.resize(1);
     b.dis[0].resize(3 * n, image);
     std::copy(x, x + n * d, b.dis[0].ptr());
     std::copy(decoded.ptr(), decoded.ptr() + 2 * n * d, b.dis[0].ptr() + n * d);
-    Vae::Impl::forward(dm.layers, dm.layers.size(), b.dis, Pass{});
+    dis.forward_layers(b.dis);
 }
 
 // L_GAN with its logit gradients (b.dlogit for the discriminator, `dlogit_dec` for the
 // decoder's −L_GAN), and L_llike with its gradient in Dis_l(x̃) (b.dfeature).
-void gan_terms(const Discriminator::Impl& dm, GanBuffers& b, int n, Tensor& dlogit_dec,
-               BatchLoss& out) {
-    const Tensor& features = b.dis[dm.feature_end];
+void gan_terms(const Discriminator& dis, GanBuffers& b, int n, Tensor& dlogit_dec, BatchLoss& out) {
+    const Tensor& features = b.dis[dis.feature_end()];
     const Tensor& logits = b.dis.back();
     LM_CHECK(!features.channel_blocks, "vae-gan: Dis_l left channel-blocked");
     const std::size_t fd = std::size_t(features.shape.size());
@@ -166,9 +157,9 @@ void gan_terms(const Discriminator::Impl& dm, GanBuffers& b, int n, Tensor& dlog
 }
 
 // The pixel BCE of the n reconstructions, summed (from the decoder's logits, stably).
-double pixel_bce(const Vae::Impl& m, const GanBuffers& b, const float* x, int n) {
-    const Tensor& a = b.dec[m.decoder.size() - 1];
-    const std::size_t nd = std::size_t(n) * std::size_t(m.input_shape().size());
+double pixel_bce(const Vae& vae, const GanBuffers& b, const float* x, int n) {
+    const Tensor& a = b.dec[vae.decoder_layers() - 1];
+    const std::size_t nd = std::size_t(n) * std::size_t(vae.output_dim());
     double sum = 0;
     for (std::size_t i = 0; i < nd; ++i) {
         const float v = a.data[i];
@@ -180,19 +171,19 @@ double pixel_bce(const Vae::Impl& m, const GanBuffers& b, const float* x, int n)
 // The decoder's backward pass from image gradients `dy` (2n rows), plus `pixel` times the
 // gradient of the batch-mean pixel BCE on its first n rows (added at the logits, where the
 // sigmoid folds into it stably): parameter gradients, or the gradient in z (`dz`).
-void decoder_backward(Vae::Impl& m, GanBuffers& b, const float* x, int n, float pixel,
-                      const Tensor& dy, Tensor* dz, bool param_grads) {
-    const std::size_t end = m.decoder.size();
+void decoder_backward(Vae& vae, GanBuffers& b, const float* x, int n, float pixel, const Tensor& dy,
+                      Tensor* dz, bool param_grads) {
+    const std::size_t end = vae.decoder_layers();
     if (pixel == 0.f) {
-        Vae::Impl::backward(m.decoder, end, b.dec, b.dec_grads, dy, dz, param_grads);
+        vae.backward_decoder(b.dec, b.dec_grads, 0, end, dy, dz, param_grads);
         return;
     }
-    Vae::Impl::backward(m.decoder, end - 1, end, b.dec, b.dec_grads, dy, &b.dlogits, false);
+    vae.backward_decoder(b.dec, b.dec_grads, end - 1, end, dy, &b.dlogits, false);
     const Tensor& decoded = b.dec.back();
-    const std::size_t nd = std::size_t(n) * std::size_t(m.input_shape().size());
+    const std::size_t nd = std::size_t(n) * std::size_t(vae.output_dim());
     const float scale = pixel / float(n);
     for (std::size_t i = 0; i < nd; ++i) b.dlogits.data[i] += scale * (decoded.data[i] - x[i]);
-    Vae::Impl::backward(m.decoder, end - 1, b.dec, b.dec_grads, b.dlogits, dz, param_grads);
+    vae.backward_decoder(b.dec, b.dec_grads, 0, end - 1, b.dlogits, dz, param_grads);
 }
 
 }  // namespace
@@ -200,43 +191,42 @@ void decoder_backward(Vae::Impl& m, GanBuffers& b, const float* x, int n, float 
 BatchLoss vaegan_gradients(Vae& vae, Discriminator& discriminator, const float* x, int n,
                            nn::Rng& rng, const VaeGanOptions& options,
                            const TemporalBatch& temporal) {
-    auto& m = vae.impl();
-    auto& dm = discriminator.impl();
     auto& b = gan_buffers_for(vae, discriminator);
-    const int k = m.config.latent;
-    const std::size_t d = std::size_t(m.input_shape().size());
-    LM_CHECK(dm.input_shape() == m.input_shape(),
+    const int k = vae.latent_dim();
+    const std::size_t d = std::size_t(vae.output_dim());
+    const VaeConfig& vc = vae.config();
+    const DiscriminatorConfig& dc = discriminator.config();
+    LM_CHECK(dc.channels == vc.channels && dc.height == vc.height && dc.width == vc.width,
              "vae-gan: discriminator and VAE image sizes differ");
-    forward_all(m, dm, b, x, n, rng);
+    forward_all(vae, discriminator, b, x, n, rng);
     BatchLoss out;
     Tensor dlogit_dec;
-    gan_terms(dm, b, n, dlogit_dec, out);
+    gan_terms(discriminator, b, n, dlogit_dec, out);
     const float pixel = float(options.pixel);
-    if (pixel > 0.f) out.reconstruction += options.pixel * pixel_bce(m, b, x, n);
+    if (pixel > 0.f) out.reconstruction += options.pixel * pixel_bce(vae, b, x, n);
 
     // Discriminator: parameter gradients of L_GAN.
-    Vae::Impl::backward(dm.layers, dm.layers.size(), b.dis, b.dis_grads, b.dlogit, nullptr, true);
+    const std::size_t fe = discriminator.feature_end(), dis_end = discriminator.layer_count();
+    discriminator.backward_layers(b.dis, b.dis_grads, 0, dis_end, b.dlogit, nullptr, true);
     // Image gradients through the discriminator (its parameters untouched): of L_llike
     // (dimage_enc), and of the decoder's −L_GAN (dimage_gan).
-    Vae::Impl::backward(dm.layers, 0, dm.feature_end, b.dis, b.dis_grads, b.dfeature, &b.dimage_enc,
-                        false);
+    discriminator.backward_layers(b.dis, b.dis_grads, 0, fe, b.dfeature, &b.dimage_enc, false);
     Tensor dfeature_gan;
-    Vae::Impl::backward(dm.layers, dm.feature_end, dm.layers.size(), b.dis, b.dis_grads, dlogit_dec,
-                        &dfeature_gan, false);
-    Vae::Impl::backward(dm.layers, 0, dm.feature_end, b.dis, b.dis_grads, dfeature_gan,
-                        &b.dimage_gan, false);
+    discriminator.backward_layers(b.dis, b.dis_grads, fe, dis_end, dlogit_dec, &dfeature_gan,
+                                  false);
+    discriminator.backward_layers(b.dis, b.dis_grads, 0, fe, dfeature_gan, &b.dimage_gan, false);
 
     // Decoder: parameter gradients of γ·(L_llike + pixel·BCE) − L_GAN on x̃ and x_p.
     const float gamma = float(options.gamma);
-    b.dy_dec.resize(2 * n, m.input_shape());
+    b.dy_dec.resize(2 * n, b.enc[0].shape);
     for (std::size_t i = 0; i < 2 * n * d; ++i)
         b.dy_dec.data[i] =
             b.dimage_gan.data[n * d + i] + (i < n * d ? gamma * b.dimage_enc.data[n * d + i] : 0.f);
-    decoder_backward(m, b, x, n, gamma * pixel, b.dy_dec, nullptr, true);
+    decoder_backward(vae, b, x, n, gamma * pixel, b.dy_dec, nullptr, true);
     // The encoder's path: L_llike + pixel·BCE alone back to z (no parameter gradients).
     std::copy(b.dimage_enc.ptr() + n * d, b.dimage_enc.ptr() + 2 * n * d, b.dy_dec.ptr());
     std::fill(b.dy_dec.ptr() + n * d, b.dy_dec.ptr() + 2 * n * d, 0.f);
-    decoder_backward(m, b, x, n, pixel, b.dy_dec, &b.dz, false);
+    decoder_backward(vae, b, x, n, pixel, b.dy_dec, &b.dz, false);
 
     // Encoder: KL + L_llike (+ the temporal term), as in elbo_gradients.
     for (int i = 0; i < n; ++i)
@@ -246,7 +236,7 @@ BatchLoss vaegan_gradients(Vae& vae, Discriminator& discriminator, const float* 
             out.kl += -0.5 * (1 + lvv - mv * mv - std::exp(lvv));
         }
     out.loss = out.reconstruction + out.kl;
-    out.temporal = encoder_backward(m, b, n, float(1.0 / n), temporal, "vaegan_gradients");
+    out.temporal = encoder_backward(vae, b, n, float(1.0 / n), temporal, "vaegan_gradients");
     out.loss += out.temporal;
     return out;
 }
@@ -261,10 +251,9 @@ BatchLoss vaegan_train_step(Vae& vae, Discriminator& discriminator, nn::Optimize
         options.balance ? equilibrium_steps(loss.dis_real, loss.dis_sampled) : EquilibriumSteps{};
     const bool step_dis = steps.discriminator, step_dec = steps.decoder;
     if (!step_dec)
-        for (auto& layer : vae.impl().decoder)
-            for (nn::Param* p : layer->parameters()) p->grad.zero();
-    optimizer.step(vae.impl().parameters());
-    if (step_dis) discriminator_optimizer.step(discriminator.impl().parameters());
+        for (nn::Param* p : vae.decoder_parameters()) p->grad.zero();
+    optimizer.step(vae.parameters());
+    if (step_dis) discriminator_optimizer.step(discriminator.parameters());
     loss.paused_discriminator = !step_dis;
     loss.paused_decoder = !step_dec;
     return loss;

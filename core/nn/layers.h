@@ -161,7 +161,7 @@ class Dense : public Layer {
     // reads that layout faster than the stored {units, inputs} from batch 4 up (the decoder's
     // 256→28800 layer most of all). forward and tangent use it while it
     // is kept; backward does not. requires: the weights do not change while it is kept (Vae
-    // keeps it for its inference calls and drops it in Vae::impl(), the way to its weights).
+    // keeps it for its inference calls and drops it at every access that may change them).
     void keep_inference_weights();
     void drop_inference_weights();
     const float* inference_weights() const {

@@ -10,8 +10,9 @@
 #include <iostream>
 
 #include "core/data/synthetic.h"
+#include "core/model/layer_profile.h"
 #include "core/model/trainer.h"
-#include "core/model/vae_impl.h"
+#include "core/nn/layers.h"
 #include "report/cli/commands.h"
 
 namespace lm::cli {
@@ -115,34 +116,29 @@ nlohmann::json bench_vaegan_epochs(Vae& vae, nn::Optimizer& optimizer, const Mat
 
 // Multiply-adds x2 of one training step's passes per image: forward, backward to the data and
 // backward to the weights of every layer, each counted as one forward.
-double train_flops_per_image(const Vae::Impl& impl) {
+double train_flops_per_image(const std::vector<NamedLayer>& layers) {
     double flops = 0;
-    auto add_flops = [&](const nn::Layer& l) { flops += 3 * forward_flops(l); };
-    for (auto& l : impl.encoder) add_flops(*l);
-    add_flops(*impl.mu_head);
-    add_flops(*impl.logvar_head);
-    for (auto& l : impl.decoder) add_flops(*l);
+    for (const NamedLayer& l : layers) flops += 3 * forward_flops(*l.layer);
     return flops;
 }
 
-// One row per profiled layer of `part` (forward and backward ms per step, GFLOP/s); adds the
-// rows' ms to `accounted`.
+// One row per profiled layer (forward and backward ms per step, GFLOP/s), in the model's order;
+// layers the profile did not time (the heads) have none. Adds the rows' ms to `accounted`.
 void add_layer_rows(nlohmann::json& rows, double& accounted, const LayerProfile& profile,
-                    const char* part, const std::vector<std::unique_ptr<nn::Layer>>& layers,
-                    const std::vector<std::string>& names, int steps, int batch) {
-    for (std::size_t i = 0; i < layers.size(); ++i) {
-        const auto it = profile.layers.find(layers[i].get());
+                    const std::vector<NamedLayer>& layers, int steps, int batch) {
+    for (const NamedLayer& l : layers) {
+        const auto it = profile.layers.find(l.layer);
         if (it == profile.layers.end()) continue;
         const double f = it->second.forward / steps * 1e3, b = it->second.backward / steps * 1e3;
         accounted += f + b;
         rows.push_back(
-            {{"part", part},
-             {"name", names[i]},
-             {"layer", layers[i]->describe()},
+            {{"part", l.part},
+             {"name", l.name},
+             {"layer", l.layer->describe()},
              {"forward_ms", f},
              {"backward_ms", b},
              {"gflop_per_s",
-              f + b > 0 ? 3 * forward_flops(*layers[i]) * batch / ((f + b) * 1e-3) * 1e-9 : 0.0}});
+              f + b > 0 ? 3 * forward_flops(*l.layer) * batch / ((f + b) * 1e-3) * 1e-9 : 0.0}});
     }
 }
 
@@ -212,8 +208,8 @@ nlohmann::json bench_train(bool json, const std::string& loss_name) {
                                       ? bench_vaegan_epochs(vae, *optimizer, frames, rng)
                                       : nlohmann::json();
 
-    auto& impl = vae.impl();
-    const double flops_per_image = train_flops_per_image(impl);
+    const std::vector<NamedLayer> model_layers = vae.layers();
+    const double flops_per_image = train_flops_per_image(model_layers);
 
     LayerProfile profile;
     set_layer_profile(&profile);
@@ -240,10 +236,7 @@ nlohmann::json bench_train(bool json, const std::string& loss_name) {
     if (!vaegan.is_null()) result["vaegan"] = vaegan;
     nlohmann::json layers = nlohmann::json::array();
     double accounted = 0;
-    add_layer_rows(layers, accounted, profile, "encoder", impl.encoder, impl.encoder_names,
-                   k_profile_steps, k_batch);
-    add_layer_rows(layers, accounted, profile, "decoder", impl.decoder, impl.decoder_names,
-                   k_profile_steps, k_batch);
+    add_layer_rows(layers, accounted, profile, model_layers, k_profile_steps, k_batch);
     result["layers"] = layers;
     result["step_ms_profiled"] = profiled / k_profile_steps * 1e3;
     result["other_ms"] = profiled / k_profile_steps * 1e3 - accounted;
