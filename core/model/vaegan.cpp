@@ -186,14 +186,51 @@ void decoder_backward(Vae& vae, GanBuffers& b, const float* x, int n, float pixe
     vae.backward_decoder(b.dec, b.dec_grads, 0, end - 1, b.dlogits, dz, param_grads);
 }
 
+// Gradients in the images x, x̃ and x_p through the discriminator: its parameter gradients of
+// L_GAN, then, its parameters untouched, the image gradients of L_llike (b.dimage_enc) and of
+// the decoder's −L_GAN (b.dimage_gan, from `dlogit_dec`).
+void discriminator_backward(Discriminator& dis, GanBuffers& b, const Tensor& dlogit_dec) {
+    const std::size_t fe = dis.feature_end(), end = dis.layer_count();
+    dis.backward_layers(b.dis, b.dis_grads, 0, end, b.dlogit, nullptr, true);
+    dis.backward_layers(b.dis, b.dis_grads, 0, fe, b.dfeature, &b.dimage_enc, false);
+    Tensor dfeature_gan;
+    dis.backward_layers(b.dis, b.dis_grads, fe, end, dlogit_dec, &dfeature_gan, false);
+    dis.backward_layers(b.dis, b.dis_grads, 0, fe, dfeature_gan, &b.dimage_gan, false);
+}
+
+// The decoder's two passes from the discriminator's image gradients: its parameter gradients
+// of γ·(L_llike + pixel·BCE) − L_GAN on x̃ and x_p, then the encoder's path, L_llike +
+// pixel·BCE alone back to z (b.dz, no parameter gradients).
+void decoder_gradients(Vae& vae, GanBuffers& b, const float* x, int n, float gamma, float pixel) {
+    const std::size_t d = std::size_t(vae.output_dim());
+    b.dy_dec.resize(2 * n, b.enc[0].shape);
+    for (std::size_t i = 0; i < 2 * n * d; ++i)
+        b.dy_dec.data[i] =
+            b.dimage_gan.data[n * d + i] + (i < n * d ? gamma * b.dimage_enc.data[n * d + i] : 0.f);
+    decoder_backward(vae, b, x, n, gamma * pixel, b.dy_dec, nullptr, true);
+    std::copy(b.dimage_enc.ptr() + n * d, b.dimage_enc.ptr() + 2 * n * d, b.dy_dec.ptr());
+    std::fill(b.dy_dec.ptr() + n * d, b.dy_dec.ptr() + 2 * n * d, 0.f);
+    decoder_backward(vae, b, x, n, pixel, b.dy_dec, &b.dz, false);
+}
+
+// The KL term of the step's n codes (n x k means and log variances in b), summed.
+double kl_term(const GanBuffers& b, int n, int k) {
+    double kl = 0;
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < k; ++j) {
+            const double mv = b.mu.data[std::size_t(i) * k + j],
+                         lvv = b.logvar.data[std::size_t(i) * k + j];
+            kl += -0.5 * (1 + lvv - mv * mv - std::exp(lvv));
+        }
+    return kl;
+}
+
 }  // namespace
 
 BatchLoss vaegan_gradients(Vae& vae, Discriminator& discriminator, const float* x, int n,
                            nn::Rng& rng, const VaeGanOptions& options,
                            const TemporalBatch& temporal) {
     auto& b = gan_buffers_for(vae, discriminator);
-    const int k = vae.latent_dim();
-    const std::size_t d = std::size_t(vae.output_dim());
     const VaeConfig& vc = vae.config();
     const DiscriminatorConfig& dc = discriminator.config();
     LM_CHECK(dc.channels == vc.channels && dc.height == vc.height && dc.width == vc.width,
@@ -204,37 +241,10 @@ BatchLoss vaegan_gradients(Vae& vae, Discriminator& discriminator, const float* 
     gan_terms(discriminator, b, n, dlogit_dec, out);
     const float pixel = float(options.pixel);
     if (pixel > 0.f) out.reconstruction += options.pixel * pixel_bce(vae, b, x, n);
-
-    // Discriminator: parameter gradients of L_GAN.
-    const std::size_t fe = discriminator.feature_end(), dis_end = discriminator.layer_count();
-    discriminator.backward_layers(b.dis, b.dis_grads, 0, dis_end, b.dlogit, nullptr, true);
-    // Image gradients through the discriminator (its parameters untouched): of L_llike
-    // (dimage_enc), and of the decoder's −L_GAN (dimage_gan).
-    discriminator.backward_layers(b.dis, b.dis_grads, 0, fe, b.dfeature, &b.dimage_enc, false);
-    Tensor dfeature_gan;
-    discriminator.backward_layers(b.dis, b.dis_grads, fe, dis_end, dlogit_dec, &dfeature_gan,
-                                  false);
-    discriminator.backward_layers(b.dis, b.dis_grads, 0, fe, dfeature_gan, &b.dimage_gan, false);
-
-    // Decoder: parameter gradients of γ·(L_llike + pixel·BCE) − L_GAN on x̃ and x_p.
-    const float gamma = float(options.gamma);
-    b.dy_dec.resize(2 * n, b.enc[0].shape);
-    for (std::size_t i = 0; i < 2 * n * d; ++i)
-        b.dy_dec.data[i] =
-            b.dimage_gan.data[n * d + i] + (i < n * d ? gamma * b.dimage_enc.data[n * d + i] : 0.f);
-    decoder_backward(vae, b, x, n, gamma * pixel, b.dy_dec, nullptr, true);
-    // The encoder's path: L_llike + pixel·BCE alone back to z (no parameter gradients).
-    std::copy(b.dimage_enc.ptr() + n * d, b.dimage_enc.ptr() + 2 * n * d, b.dy_dec.ptr());
-    std::fill(b.dy_dec.ptr() + n * d, b.dy_dec.ptr() + 2 * n * d, 0.f);
-    decoder_backward(vae, b, x, n, pixel, b.dy_dec, &b.dz, false);
-
+    discriminator_backward(discriminator, b, dlogit_dec);
+    decoder_gradients(vae, b, x, n, float(options.gamma), pixel);
     // Encoder: KL + L_llike (+ the temporal term), as in elbo_gradients.
-    for (int i = 0; i < n; ++i)
-        for (int j = 0; j < k; ++j) {
-            const double mv = b.mu.data[std::size_t(i) * k + j],
-                         lvv = b.logvar.data[std::size_t(i) * k + j];
-            out.kl += -0.5 * (1 + lvv - mv * mv - std::exp(lvv));
-        }
+    out.kl = kl_term(b, n, vae.latent_dim());
     out.loss = out.reconstruction + out.kl;
     out.temporal = encoder_backward(vae, b, n, float(1.0 / n), temporal, "vaegan_gradients");
     out.loss += out.temporal;
