@@ -497,89 +497,153 @@ class ProgressReporter {
     TrainProgress last_;
 };
 
+// The model, optimisers and rng state a run starts from: a checkpoint's (--resume; `options`
+// then takes the run's own) or fresh. Writes RUN/config.json; refuses the temporal term on fewer
+// than two frames.
+RunStart start_run(const Dataset& data, const fs::path& run, const TrainOptions& requested,
+                   TrainOptions& options, nn::Rng& rng, TrainResult& result, std::ostream& log) {
+    RunStart start = options.resume ? resume_run(data, run, requested, options, rng, result)
+                                    : fresh_run(options);
+    if (options.resume) log << "resuming " << run.string() << " from epoch " << start.epoch << "\n";
+    write_run_config(RunFolder{run}, options, data);
+    if (options.temporal.enabled() && data.count() < 2)
+        throw_input_error("--temporal", "needs at least two frames, the data set has " +
+                                            std::to_string(data.count()));
+    return start;
+}
+
+// The epochs of one run: trains each, records it in the history and history.csv, logs it, and
+// checkpoints every options.checkpoint_every epochs, at the last and on a stop request. A stop
+// request or options.stop_after ends the run early.
+class EpochLoop {
+  public:
+    EpochLoop(const Dataset& data, const fs::path& run, const TrainOptions& options,
+              RunStart& start, nn::Rng& rng, TrainResult& result, std::ostream& log)
+        : data_(data),
+          run_(run),
+          folder_{run},
+          checkpoint_(folder_.model_file()),
+          options_(options),
+          start_(start),
+          rng_(rng),
+          result_(result),
+          log_(log),
+          last_checkpoint_(start.epoch),
+          progress_(options, start.epoch) {}
+
+    // Runs epochs start.epoch + 1 .. options.epochs; false when the run stopped early.
+    // throws InputError when the loss stops being finite.
+    bool run() {
+        for (int epoch = start_.epoch + 1; epoch <= options_.epochs; ++epoch) {
+            const auto t0 = std::chrono::steady_clock::now();
+            const BatchLoss sum = train_one(epoch);
+            record(epoch, sum,
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+            if (stops_after(epoch)) return false;
+        }
+        progress_.finish();
+        return true;
+    }
+
+    void save(int epoch) {
+        save_checkpoint(checkpoint_, *start_.vae, start_.optimizer.get(),
+                        training_state(epoch, options_, rng_, result_.history, data_),
+                        discriminator(), start_.discriminator_optimizer.get());
+    }
+
+  private:
+    Discriminator* discriminator() {
+        return start_.discriminator ? &*start_.discriminator : nullptr;
+    }
+    bool vaegan() const { return start_.discriminator.has_value(); }
+
+    // The epoch's steps in a fresh order, the loss summed over its images.
+    BatchLoss train_one(int epoch) {
+        auto on_step = [&](int step, int steps, double mean_loss) {
+            progress_.step(epoch, step, steps, mean_loss);
+        };
+        auto checkpoint_text = [&] {
+            return fs::exists(checkpoint_)
+                       ? checkpoint_.string() + " (epoch " + std::to_string(last_checkpoint_) + ")"
+                       : std::string("none yet");
+        };
+        try {
+            return train_epoch(*start_.vae, *start_.optimizer, discriminator(),
+                               start_.discriminator_optimizer.get(), data_, options_,
+                               epoch_order(data_.count(), options_.temporal, rng_), rng_, on_step,
+                               checkpoint_text, epoch, run_);
+        } catch (const InputError&) {
+            progress_.finish();
+            throw;
+        }
+    }
+
+    // The epoch's means per image in the history and history.csv.
+    void record(int epoch, const BatchLoss& sum, double seconds) {
+        const int count = data_.count();
+        result_.history.push_back({epoch, sum.loss / count, sum.reconstruction / count,
+                                   sum.kl / count, seconds, sum.temporal / count,
+                                   sum.discriminator / count, sum.paused_discriminator,
+                                   sum.paused_decoder});
+        write_history(folder_, result_.history, options_.temporal.enabled(), vaegan());
+    }
+
+    // After `epoch` is recorded: its checkpoint when due, its log line; true when the run ends
+    // here (a stop request, or options.stop_after).
+    bool stops_after(int epoch) {
+        const bool stop_now = g_stop_requested != 0;
+        if (stop_now || epoch % options_.checkpoint_every == 0 || epoch == options_.epochs) {
+            save(epoch);
+            last_checkpoint_ = epoch;
+        }
+        if (!options_.progress)
+            log_ << epoch_line(result_.history.back(), options_.epochs, options_.temporal.enabled(),
+                               vaegan())
+                 << std::endl;
+        if (stop_now) {
+            progress_.finish();
+            log_ << "interrupted: checkpoint of epoch " << epoch << " written to "
+                 << checkpoint_.string() << "; continue with --resume" << std::endl;
+            result_.interrupted = true;
+            return true;
+        }
+        if (options_.stop_after && epoch == options_.stop_after) {
+            progress_.finish();
+            return true;
+        }
+        return false;
+    }
+
+    const Dataset& data_;
+    const fs::path& run_;
+    const RunFolder folder_;
+    const fs::path checkpoint_;
+    const TrainOptions& options_;
+    RunStart& start_;
+    nn::Rng& rng_;
+    TrainResult& result_;
+    std::ostream& log_;
+    int last_checkpoint_;
+    ProgressReporter progress_;
+};
+
 }  // namespace
 
 TrainResult train_run(const Dataset& data, const fs::path& run, const TrainOptions& requested,
                       std::ostream& log) {
     validate(requested);
     TrainOptions options = requested;
-    const RunFolder folder{run};
-    const fs::path checkpoint = folder.model_file();
     if (!options.resume) check_frame_size(data, options.model);
     nn::set_threads(options.threads);
     nn::Rng rng(options.seed ^ 0x7472616e);
     TrainResult result;
-    RunStart start = options.resume ? resume_run(data, run, requested, options, rng, result)
-                                    : fresh_run(options);
-    if (options.resume) log << "resuming " << run.string() << " from epoch " << start.epoch << "\n";
-    Vae& vae = *start.vae;
-    nn::Optimizer& optimizer = *start.optimizer;
-    write_run_config(folder, options, data);
-    if (options.temporal.enabled() && data.count() < 2)
-        throw_input_error("--temporal", "needs at least two frames, the data set has " +
-                                            std::to_string(data.count()));
-    Discriminator* discriminator = start.discriminator ? &*start.discriminator : nullptr;
-    nn::Optimizer* discriminator_optimizer = start.discriminator_optimizer.get();
-    const bool vaegan = discriminator != nullptr;
-    auto save = [&](int epoch) {
-        save_checkpoint(checkpoint, vae, &optimizer,
-                        training_state(epoch, options, rng, result.history, data), discriminator,
-                        discriminator_optimizer);
-    };
-    int last_checkpoint = start.epoch;
-    auto checkpoint_text = [&] {
-        return fs::exists(checkpoint)
-                   ? checkpoint.string() + " (epoch " + std::to_string(last_checkpoint) + ")"
-                   : std::string("none yet");
-    };
-    ProgressReporter progress(options, start.epoch);
-    for (int epoch = start.epoch + 1; epoch <= options.epochs; ++epoch) {
-        const auto t0 = std::chrono::steady_clock::now();
-        auto on_step = [&](int step, int steps, double mean_loss) {
-            progress.step(epoch, step, steps, mean_loss);
-        };
-        BatchLoss sum;
-        try {
-            sum = train_epoch(vae, optimizer, discriminator, discriminator_optimizer, data, options,
-                              epoch_order(data.count(), options.temporal, rng), rng, on_step,
-                              checkpoint_text, epoch, run);
-        } catch (const InputError&) {
-            progress.finish();
-            throw;
-        }
-        const int count = data.count();
-        const double seconds =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        result.history.push_back({epoch, sum.loss / count, sum.reconstruction / count,
-                                  sum.kl / count, seconds, sum.temporal / count,
-                                  sum.discriminator / count, sum.paused_discriminator,
-                                  sum.paused_decoder});
-        write_history(folder, result.history, options.temporal.enabled(), vaegan);
-        const bool stop_now = g_stop_requested != 0;
-        if (stop_now || epoch % options.checkpoint_every == 0 || epoch == options.epochs) {
-            save(epoch);
-            last_checkpoint = epoch;
-        }
-        if (!options.progress)
-            log << epoch_line(result.history.back(), options.epochs, options.temporal.enabled(),
-                              vaegan)
-                << std::endl;
-        if (stop_now) {
-            progress.finish();
-            log << "interrupted: checkpoint of epoch " << epoch << " written to "
-                << checkpoint.string() << "; continue with --resume" << std::endl;
-            result.interrupted = true;
-            return result;
-        }
-        if (options.stop_after && epoch == options.stop_after) {
-            progress.finish();
-            return result;
-        }
-    }
-    progress.finish();
-    if (start.epoch >= options.epochs && !fs::exists(checkpoint)) save(start.epoch);
-    write_latent_csv(folder.latent_file(), vae, data.frames);
-    write_sharpness(folder.sharpness_file(), measure_sharpness(vae, data.frames));
+    RunStart start = start_run(data, run, requested, options, rng, result, log);
+    EpochLoop epochs(data, run, options, start, rng, result, log);
+    if (!epochs.run()) return result;
+    const RunFolder folder{run};
+    if (start.epoch >= options.epochs && !fs::exists(folder.model_file())) epochs.save(start.epoch);
+    write_latent_csv(folder.latent_file(), *start.vae, data.frames);
+    write_sharpness(folder.sharpness_file(), measure_sharpness(*start.vae, data.frames));
     result.completed = true;
     return result;
 }
