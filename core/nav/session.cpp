@@ -275,6 +275,72 @@ nlohmann::json optional_json(const std::optional<double>& value) {
     return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
 }
 
+// Which views have a tour pose within both limits (`localisable`), and within half of each
+// (`inside`): a view well inside them, or one near the limits' edge, where a frame a few
+// centimetres along the tour decides the outcome.
+struct ViewReach {
+    std::vector<bool> localisable, inside;
+    int localisable_count = 0, inside_count = 0;
+};
+
+ViewReach reach_of(const std::vector<Pose>& views, const std::vector<Pose>& tour) {
+    PoseGraphOptions half_the_limits;
+    half_the_limits.max_step_m /= 2;
+    half_the_limits.max_heading_deg /= 2;
+    ViewReach r{std::vector<bool>(views.size(), false), std::vector<bool>(views.size(), false)};
+    for (size_t v = 0; v < views.size(); ++v)
+        for (const Pose& p : tour) {
+            r.localisable[v] = r.localisable[v] || within_limits(views[v], p);
+            r.inside[v] = r.inside[v] || within_limits(views[v], p, half_the_limits);
+        }
+    r.localisable_count = int(std::count(r.localisable.begin(), r.localisable.end(), true));
+    r.inside_count = int(std::count(r.inside.begin(), r.inside.end(), true));
+    return r;
+}
+
+// One localiser's score: found[u] is the tour row it chose for view usable[u]. A miss within
+// twice both limits found the right stretch of tour, if not the right frame; counting those
+// apart tells a near miss from a look-alike elsewhere.
+nlohmann::json localiser_score(const std::vector<int>& found, const std::vector<int>& usable,
+                               const std::vector<Pose>& views, const std::vector<Pose>& tour,
+                               const ViewReach& reach) {
+    PoseGraphOptions twice_the_limits;
+    twice_the_limits.max_step_m *= 2;
+    twice_the_limits.max_heading_deg *= 2;
+    int localised = 0, near_misses = 0, localised_inside = 0;
+    for (size_t u = 0; u < usable.size(); ++u) {
+        const Pose& view = views[usable[u]];
+        const Pose& node = tour[found[u]];
+        if (within_limits(view, node)) {
+            ++localised;
+            localised_inside += reach.inside[usable[u]];
+        } else if (within_limits(view, node, twice_the_limits)) {
+            ++near_misses;
+        }
+    }
+    return {{"localised", localised},
+            {"rate", rate_or_null(localised, reach.localisable_count)},
+            {"near_misses", near_misses},
+            {"localised_inside", localised_inside},
+            {"rate_inside", rate_or_null(localised_inside, reach.inside_count)}};
+}
+
+// ℓ of each pair of views: through the pose graph with both views added after the tour.
+std::vector<std::optional<double>> shortest_walks_between(
+    const std::vector<std::pair<int, int>>& list, const std::vector<Pose>& views,
+    const std::vector<Pose>& tour) {
+    std::vector<std::optional<double>> shortest;
+    std::vector<Pose> extended = tour;
+    const int n = int(tour.size());
+    extended.resize(n + 2);
+    for (const auto& [va, vb] : list) {
+        extended[n] = views[va];
+        extended[n + 1] = views[vb];
+        shortest.push_back(shortest_walk_m(extended, n, n + 1));
+    }
+    return shortest;
+}
+
 }  // namespace
 
 std::vector<std::pair<int, int>> random_pairs(int count, int pairs, std::uint64_t seed) {
@@ -444,55 +510,22 @@ nlohmann::json NavSession::novel_benchmark(const MatrixRf& images, const MatrixR
     if (views.size() < 2) throw_input_error("--novel", "needs at least two novel views");
     if (pairs < 1) throw_input_error("--pairs", "expected at least 1");
     for (const auto& m : methods) check_planner_name(m);
-    // Every localiser is scored, so one benchmark compares them; routes start from `localise`'s.
-    // A view with a tour frame within half both limits is well inside them; the rest sit near
-    // the limits' edge, where a frame a few centimetres along the tour decides the outcome.
-    PoseGraphOptions half_the_limits;
-    half_the_limits.max_step_m /= 2;
-    half_the_limits.max_heading_deg /= 2;
-    std::vector<bool> localisable(views.size(), false), inside(views.size(), false);
-    for (size_t v = 0; v < views.size(); ++v)
-        for (const Pose& p : data_.poses) {
-            localisable[v] = localisable[v] || within_limits(views[v], p);
-            inside[v] = inside[v] || within_limits(views[v], p, half_the_limits);
-        }
-    const int inside_count = int(std::count(inside.begin(), inside.end(), true));
-    const int localisable_count = int(std::count(localisable.begin(), localisable.end(), true));
+    const ViewReach reach = reach_of(views, data_.poses);
     // Only the localisable views are localised: pairs are drawn among them (with one end that no
     // tour frame shows, no map could succeed, and such pairs would only dilute every planner).
     std::vector<int> usable;
     for (size_t v = 0; v < views.size(); ++v)
-        if (localisable[v]) usable.push_back(int(v));
+        if (reach.localisable[v]) usable.push_back(int(v));
     const Eigen::VectorXi rows = Eigen::Map<const Eigen::VectorXi>(usable.data(), usable.size());
     const MatrixRf usable_images = images(rows, Eigen::all);
     const MatrixRf usable_latents = latents(rows, Eigen::all);
+    // Every localiser is scored, so one benchmark compares them; routes start from `localise`'s.
     std::vector<int> nodes(views.size(), -1);
-    // A miss within twice both limits found the right stretch of tour, if not the right frame;
-    // counting those apart tells a near miss from a look-alike elsewhere.
-    PoseGraphOptions twice_the_limits;
-    twice_the_limits.max_step_m *= 2;
-    twice_the_limits.max_heading_deg *= 2;
     nlohmann::json localisers = nlohmann::json::object();
     for (const Localiser l : all_localisers()) {
         const std::vector<int> found =
             usable.empty() ? std::vector<int>{} : localise_views(l, usable_images, usable_latents);
-        int localised = 0, near_misses = 0, localised_inside = 0;
-        for (size_t u = 0; u < usable.size(); ++u) {
-            const Pose& view = views[usable[u]];
-            const Pose& node = data_.poses[found[u]];
-            if (within_limits(view, node)) {
-                ++localised;
-                localised_inside += inside[usable[u]];
-            } else if (within_limits(view, node, twice_the_limits)) {
-                ++near_misses;
-            }
-        }
-        localisers[localiser_name(l)] = {
-            {"localised", localised},
-            {"rate", rate_or_null(localised, localisable_count)},
-            {"near_misses", near_misses},
-            {"localised_inside", localised_inside},
-            {"rate_inside", rate_or_null(localised_inside, inside_count)}};
+        localisers[localiser_name(l)] = localiser_score(found, usable, views, data_.poses, reach);
         if (l == localise)
             for (size_t u = 0; u < usable.size(); ++u) nodes[usable[u]] = found[u];
     }
@@ -500,24 +533,16 @@ nlohmann::json NavSession::novel_benchmark(const MatrixRf& images, const MatrixR
     if (usable.size() >= 2)
         for (const auto& [a, b] : random_pairs(int(usable.size()), pairs, seed))
             list.push_back({usable[a], usable[b]});
-    // ℓ of each pair: through the pose graph with both views added at rows n and n + 1.
-    std::vector<std::optional<double>> shortest;
-    std::vector<Pose> extended = data_.poses;
-    extended.resize(count() + 2);
-    for (const auto& [va, vb] : list) {
-        extended[count()] = views[va];
-        extended[count() + 1] = views[vb];
-        shortest.push_back(shortest_walk_m(extended, count(), count() + 1));
-    }
+    const auto shortest = shortest_walks_between(list, views, data_.poses);
     nlohmann::json planners = nlohmann::json::array();
     for (const auto& method : methods)
         planners.push_back(novel_planner(method, views, nodes, list, shortest, settings));
     return {{"views", views.size()},
             {"localise", localiser_name(localise)},
-            {"localisable", localisable_count},
+            {"localisable", reach.localisable_count},
             {"localised", localisers[localiser_name(localise)]["localised"]},
             {"localisation_rate", localisers[localiser_name(localise)]["rate"]},
-            {"inside_half_limits", inside_count},
+            {"inside_half_limits", reach.inside_count},
             {"localisation_rate_inside", localisers[localiser_name(localise)]["rate_inside"]},
             {"localisers", localisers},
             {"pairs", list.size()},
