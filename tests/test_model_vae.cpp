@@ -531,7 +531,7 @@ TEST_CASE(
         auto& layers = same.decoder;
         for (auto& layer : layers)  // as decode has them: the dense layers' inference copies
             if (auto* dense = dynamic_cast<nn::Dense*>(layer.get()))
-                dense->keep_inference_weights();
+                dense->ensure_inference_weights();
         std::vector<nn::Tensor> acts(layers.size() + 1);
         acts[0].resize(5, layers[0]->input_shape());
         std::copy(z.data(), z.data() + z.size(), acts[0].ptr());

@@ -261,7 +261,7 @@ TEST_CASE(
     }
 }
 
-TEST_CASE("keep_channel_blocks keeps convolution outputs blocked and changes no value, bit for bit",
+TEST_CASE("block_conv_chains keeps convolution outputs blocked and changes no value, bit for bit",
           "[nn]") {
     using List = std::vector<std::unique_ptr<Layer>>;
     auto add = [](List& list, auto layer) {
@@ -340,7 +340,7 @@ TEST_CASE("keep_channel_blocks keeps convolution outputs blocked and changes no 
     };
     for (const auto& [expected_blocks, make] : cases) {
         List plain_list = make(), blocked_list = make();
-        keep_channel_blocks(blocked_list);
+        block_conv_chains(blocked_list);
         const Outputs plain = run(plain_list), blocked = run(blocked_list);
         CHECK(plain.blocked == std::vector<bool>(expected_blocks.size(), false));
         CHECK(blocked.blocked == expected_blocks);
@@ -368,19 +368,19 @@ TEST_CASE("Dense matches the direct loop and its gradients match finite differen
     CHECK(layer.parameter_count() == 65);
 
     // The inference copy (transposed weights) gives the same forward and tangent.
-    Tensor v(4, layer.input_shape()), t_plain, t_kept, y_kept;
+    Tensor v(4, layer.input_shape()), t_plain, t_copy, y_copy;
     fill_normal(v, rng);
     layer.forward(x, y, Pass{});  // check_gradients ran other inputs through the layer
     layer.tangent(x, y, v, t_plain);
-    layer.keep_inference_weights();
-    layer.forward(x, y_kept, Pass{});
-    layer.tangent(x, y_kept, v, t_kept);
-    CHECK(max_rel_diff(as_vector(y_kept), as_vector(y)) < 1e-5);
-    CHECK(max_rel_diff(as_vector(t_kept), as_vector(t_plain)) < 1e-5);
+    layer.ensure_inference_weights();
+    layer.forward(x, y_copy, Pass{});
+    layer.tangent(x, y_copy, v, t_copy);
+    CHECK(max_rel_diff(as_vector(y_copy), as_vector(y)) < 1e-5);
+    CHECK(max_rel_diff(as_vector(t_copy), as_vector(t_plain)) < 1e-5);
     layer.drop_inference_weights();
     params[0]->value.data[0] += 1.0f;  // dropped: a changed weight is seen
-    layer.forward(x, y_kept, Pass{});
-    CHECK(y_kept.data[0] == Approx(y.data[0] + x.data[0]).epsilon(1e-4));
+    layer.forward(x, y_copy, Pass{});
+    CHECK(y_copy.data[0] == Approx(y.data[0] + x.data[0]).epsilon(1e-4));
 }
 
 TEST_CASE("ReLU, Sigmoid, Dropout and Reshape: reference values and finite differences", "[nn]") {
@@ -472,7 +472,7 @@ TEST_CASE("LeakyReLU: reference values, finite differences, tangent, channel blo
     layers.push_back(std::make_unique<Conv2D>(Shape{3, 8, 8}, 16, 3, 1, Padding::same));
     layers.push_back(std::make_unique<LeakyReLU>(Shape{16, 8, 8}, 0.2f));
     layers.push_back(std::make_unique<Conv2D>(Shape{16, 8, 8}, 16, 3, 1, Padding::same));
-    keep_channel_blocks(layers);
+    block_conv_chains(layers);
     CHECK(static_cast<Conv2D&>(*layers[0]).blocked_output());
     CHECK_FALSE(static_cast<Conv2D&>(*layers[2]).blocked_output());
 }

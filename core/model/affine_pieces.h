@@ -1,6 +1,6 @@
 // The decoder's head, z → Dense → ReLU → Dense (dropout is the identity at inference), is
 // piecewise affine in z: for one pattern of active hidden units it is y = A z + c. AffinePieces
-// keeps A and c for the patterns a caller meets, so a row costs (latent + 1) multiply-adds per
+// stores A and c for the patterns a caller meets, so a row costs (latent + 1) multiply-adds per
 // output instead of `hidden` (5 against 256 in the thesis VAE). A gd-length plan meets few
 // patterns over thousands of decoded rows, so the table pays for itself there. Points spread over
 // the latent space would each need a new entry, so only callers that decode nearby points use it

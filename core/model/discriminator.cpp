@@ -69,7 +69,7 @@ Discriminator::Impl::Impl(const DiscriminatorConfig& c) : config(c) {
     s = add(std::make_unique<nn::LeakyReLU>(s, a));
     s = add(std::make_unique<nn::Reshape>(s, Shape{s.size(), 1, 1}, true));
     s = add(std::make_unique<nn::Dense>(s, 1));
-    nn::keep_channel_blocks(layers);
+    nn::block_conv_chains(layers);
 }
 
 std::vector<std::pair<std::string, nn::Param*>> Discriminator::Impl::named_parameters() {

@@ -45,7 +45,7 @@ class Discriminator : public ImageFeatures {
     std::int64_t parameter_count() const;
     std::vector<LayerSummary> describe() const;  // part "discriminator"
 
-    // Evaluation passes (no state kept; safe from several threads; any number of rows, run in
+    // Evaluation passes (no state stored; safe from several threads; any number of rows, run in
     // chunks): the logits (rows x 1) and Dis_l (rows x feature_dim).
     MatrixRf logits(const MatrixRf& x) const;
     MatrixRf features(const MatrixRf& x) const override;

@@ -1,6 +1,6 @@
 // The buffers of one training step that the encoder's passes read and write: Vae's
 // forward_encoder and backward_encoder, and the objectives' encoder_backward
-// (core/model/encoder_backward.h). Caller-owned and kept across steps (core/model only).
+// (core/model/encoder_backward.h). Caller-owned and reused across steps (core/model only).
 #pragma once
 
 #include <vector>

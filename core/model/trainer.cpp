@@ -353,7 +353,7 @@ RunStart resume_run(const Dataset& data, const fs::path& run, const TrainOptions
     return start;
 }
 
-// What a checkpoint keeps beside the weights so that --resume continues exactly.
+// What a checkpoint stores beside the weights so that --resume continues exactly.
 nlohmann::json training_state(int epoch, const TrainOptions& options, const nn::Rng& rng,
                               const std::vector<EpochRecord>& history, const Dataset& data) {
     return {

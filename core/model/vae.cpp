@@ -148,8 +148,8 @@ Vae::Impl::Impl(const VaeConfig& c) : config(c), id(g_next_model_id++) {
     s = add(decoder, decoder_names, std::make_unique<nn::Sigmoid>(s));
     LM_CHECK(s == input_shape(), "decoder output shape differs from the input shape");
     check_decoder_head(decoder, head);
-    nn::keep_channel_blocks(encoder);
-    nn::keep_channel_blocks(decoder);
+    nn::block_conv_chains(encoder);
+    nn::block_conv_chains(decoder);
 }
 
 std::vector<std::pair<std::string, nn::Param*>> Vae::Impl::named_parameters() {
@@ -360,15 +360,15 @@ void each_dense(std::vector<std::unique_ptr<nn::Layer>>& layers, void (nn::Dense
 }
 }  // namespace
 
-// Dense::keep_inference_weights returns at once when the copy exists, so every call may ask.
-void Vae::Impl::keep_encoder_weights() {
-    each_dense(encoder, &nn::Dense::keep_inference_weights);
-    mu_head->keep_inference_weights();
-    logvar_head->keep_inference_weights();
+// Dense::ensure_inference_weights returns at once when the copy exists, so every call may ask.
+void Vae::Impl::ensure_encoder_weights() {
+    each_dense(encoder, &nn::Dense::ensure_inference_weights);
+    mu_head->ensure_inference_weights();
+    logvar_head->ensure_inference_weights();
 }
 
-void Vae::Impl::keep_decoder_weights() {
-    each_dense(decoder, &nn::Dense::keep_inference_weights);
+void Vae::Impl::ensure_decoder_weights() {
+    each_dense(decoder, &nn::Dense::ensure_inference_weights);
 }
 
 void Vae::Impl::drop_inference_weights() {
@@ -419,11 +419,11 @@ std::vector<LayerSummary> Vae::describe() const {
 void Vae::encode(const MatrixRf& x, MatrixRf& mu, MatrixRf& logvar) const {
     LM_CHECK(x.cols() == output_dim(), "encode: x.cols() != C*H*W");
     std::lock_guard lock(impl_->mutex);
-    impl_->keep_encoder_weights();
+    impl_->ensure_encoder_weights();
     const int k = impl_->config.latent;
     mu.resize(x.rows(), k);
     logvar.resize(x.rows(), k);
-    std::vector<Tensor> acts(1);  // the encoder is used once per run: no kept buffers
+    std::vector<Tensor> acts(1);  // the encoder is used once per run: no reused buffers
     Tensor m, lv;
     for (Eigen::Index begin = 0; begin < x.rows(); begin += k_chunk) {
         const int n = int(std::min<Eigen::Index>(k_chunk, x.rows() - begin));
@@ -492,7 +492,7 @@ MatrixRf decode_chunks(Vae::Impl& impl, const MatrixRf& z, AffinePieces* pieces)
 MatrixRf Vae::decode(const MatrixRf& z) const {
     LM_CHECK(z.cols() == latent_dim(), "decode: z.cols() != latent");
     std::lock_guard lock(impl_->mutex);
-    impl_->keep_decoder_weights();
+    impl_->ensure_decoder_weights();
     return decode_chunks(*impl_, z, nullptr);
 }
 
@@ -500,7 +500,7 @@ MatrixRf Vae::vjp(const MatrixRf& z, const MatrixRf& u) const {
     LM_CHECK(z.cols() == latent_dim() && u.rows() == z.rows() && u.cols() == output_dim(),
              "vjp: shapes");
     std::lock_guard lock(impl_->mutex);
-    impl_->keep_decoder_weights();
+    impl_->ensure_decoder_weights();
     MatrixRf out(z.rows(), latent_dim());
     std::vector<Tensor>& acts = impl_->inference_acts;
     if (acts.empty()) acts.resize(1);
@@ -524,7 +524,7 @@ MatrixRf Vae::jvp(const MatrixRf& z, const MatrixRf& v) const {
     LM_CHECK(z.cols() == latent_dim() && v.rows() == z.rows() && v.cols() == latent_dim(),
              "jvp: shapes");
     std::lock_guard lock(impl_->mutex);
-    impl_->keep_decoder_weights();
+    impl_->ensure_decoder_weights();
     MatrixRf out(z.rows(), output_dim());
     std::vector<Tensor>& acts = impl_->inference_acts;
     if (acts.empty()) acts.resize(1);
@@ -580,15 +580,15 @@ constexpr std::size_t k_no_mask = static_cast<std::size_t>(-1);
 // over the outputs: decode_cached writes acts[fused_end] and leaves the acts between stale (the
 // plain decode writes them all), so that ReLU's mask is read from acts[fused_end]; their
 // backward passes go the same way (vjp_kept): passes over the head's output a row fewer.
-constexpr int k_pieces = 128;  // patterns kept per cache (576 KB each in the thesis VAE)
+constexpr int k_pieces = 128;  // patterns stored per cache (576 KB each in the thesis VAE)
 
-// requires: a head, and the decoder's inference weights kept.
+// requires: a head, and the decoder's inference weights made (ensure_decoder_weights).
 AffineHead affine_head(const Vae::Impl& impl) {
     const auto& layers = impl.decoder;
     nn::Layer& last = *layers[impl.head.affine_end - 1];
     const auto first = layers[0]->parameters(), second = last.parameters();
     const float* w2t = dynamic_cast<const nn::Dense&>(last).inference_weights();
-    LM_CHECK(w2t, "affine_head: the inference weights are not kept");
+    LM_CHECK(w2t, "affine_head: the inference weights are not made");
     return {first[0]->value.ptr(),
             first[1]->value.ptr(),
             w2t,
@@ -608,7 +608,7 @@ void refresh(VaeForwardCache& cache, std::uint64_t weights_version) {
 
 // decode and decode_cached, in 64-row chunks (the last one's forward state stays for
 // keep_decoded); with pieces, the dense head runs through them. requires: the lock held and
-// the decoder's inference weights kept.
+// the decoder's inference weights made (ensure_decoder_weights).
 MatrixRf decode_chunks(Vae::Impl& impl, const MatrixRf& z, AffinePieces* pieces) {
     std::vector<std::unique_ptr<nn::Layer>>& layers = impl.decoder;
     MatrixRf out(z.rows(), impl.input_shape().size());
@@ -675,7 +675,7 @@ MatrixRf Vae::decode_cached(ForwardCache* base, const MatrixRf& z) const {
     if (!cache || !cache->pieces) return decode(z);
     LM_CHECK(z.cols() == latent_dim(), "decode_cached: z.cols() != latent");
     std::lock_guard lock(impl_->mutex);
-    impl_->keep_decoder_weights();
+    impl_->ensure_decoder_weights();
     refresh(*cache, impl_->weights_version);
     return decode_chunks(*impl_, z, cache->pieces.get());
 }
@@ -734,7 +734,7 @@ MatrixRf Vae::vjp_kept(const ForwardCache* base, const std::vector<int>& slots, 
         lock.unlock();
         return vjp(z, u);
     }
-    impl_->keep_decoder_weights();
+    impl_->ensure_decoder_weights();
     impl_->decoded_rows = 0;
     std::vector<std::unique_ptr<nn::Layer>>& layers = impl_->decoder;
     std::vector<Tensor>& acts = impl_->inference_acts;

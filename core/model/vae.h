@@ -109,7 +109,7 @@ class Vae : public LatentDecoder, public ImageFeatures {
     std::vector<NamedLayer> layers() const;
 
     // Training passes, for the objectives in core/model (trainer.cpp, vaegan.cpp). Dropout is
-    // on, its masks drawn from rng. Activations live in caller-owned buffers kept across steps:
+    // on, its masks drawn from rng. Activations live in caller-owned buffers reused across steps:
     // acts[i] is the input of layer i, grads one scratch tensor per layer boundary. Each pass
     // drops the inference copies of the weights, as named_parameters() does.
     // requires: x holds n images (rows, CHW flattened). ensures: b.enc holds them and the

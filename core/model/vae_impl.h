@@ -36,7 +36,7 @@ struct Vae::Impl {
     std::vector<std::string> decoder_names;
     DecoderHead head;  // checked against the layers' kinds when recorded
     mutable std::mutex mutex;
-    // Inference buffers (guarded by `mutex`), kept across calls: allocating and zero-filling
+    // Inference buffers (guarded by `mutex`), reused across calls: allocating and zero-filling
     // a decode's activations every call costs more than the arithmetic (page faults, memset).
     std::vector<nn::Tensor> inference_acts, inference_grads;
     nn::Tensor inference_grad, inference_tangent, inference_next;
@@ -50,11 +50,11 @@ struct Vae::Impl {
     std::uint64_t weights_version = 0;
     // Unique per model in this process (a forward cache names its model by it, not by address).
     const std::uint64_t id;
-    // The inference copies of the dense weights (Dense::keep_inference_weights) of the encoder
+    // The inference copies of the dense weights (Dense::ensure_inference_weights) of the encoder
     // (with its heads) or of the decoder: made by the first inference call that runs the part,
     // dropped by Vae::mutable_impl().
-    void keep_encoder_weights();
-    void keep_decoder_weights();
+    void ensure_encoder_weights();
+    void ensure_decoder_weights();
     void drop_inference_weights();
     // Capacity for `rows` rows in every decoder inference buffer a VJP uses, once: growing
     // them with the batch sizes of a plan faults in the same pages again at every new size.
@@ -81,7 +81,7 @@ struct Vae::Impl {
                         std::size_t end, std::vector<nn::Tensor>& acts, const nn::Pass& pass);
     // Backward through layers[0..end) from dy (gradient w.r.t. acts[end]); writes dx when
     // non-null (gradient w.r.t. acts[0]). grads: caller-owned, one buffer per layer boundary,
-    // kept across calls like acts (reallocating them cost page faults every step).
+    // reused across calls like acts (reallocating them cost page faults every step).
     // replace, when set, is offered each layer's input gradient first (layer index, dy, dx) and
     // returns true when it wrote dx itself (Vae::vjp_kept: ReLUs from kept masks).
     using BackwardReplacement = std::function<bool(std::size_t, const nn::Tensor&, nn::Tensor&)>;

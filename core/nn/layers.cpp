@@ -855,7 +855,7 @@ void Dense::initialise(Rng& rng) {
     bias_.value.zero();
 }
 
-void Dense::keep_inference_weights() {
+void Dense::ensure_inference_weights() {
     if (!transposed_.empty()) return;
     const int in = input_.size(), out = output_.c;
     transposed_.resize(std::size_t(in) * out);
@@ -1030,9 +1030,9 @@ void Dropout::forward(const Tensor& x, Tensor& y, const Pass& pass) {
     }
     LM_CHECK(pass.rng != nullptr, "Dropout in training needs an Rng");
     mask_.resize(x.size());
-    const float keep_scale = 1.f / (1.f - rate_);
+    const float survivor_scale = 1.f / (1.f - rate_);
     for (std::size_t i = 0; i < mask_.size(); ++i)
-        mask_[i] = pass.rng->uniform() < rate_ ? 0.f : keep_scale;
+        mask_[i] = pass.rng->uniform() < rate_ ? 0.f : survivor_scale;
     y.array() = x.array() * ConstArrayMap(mask_.data(), Eigen::Index(mask_.size()));
 }
 
@@ -1088,7 +1088,7 @@ void Reshape::tangent(const Tensor&, const Tensor&, const Tensor& dx, Tensor& dy
     dy.data = dx.data;
 }
 
-void keep_channel_blocks(const std::vector<std::unique_ptr<Layer>>& layers) {
+void block_conv_chains(const std::vector<std::unique_ptr<Layer>>& layers) {
     auto convolution = [](Layer* layer) {
         return dynamic_cast<Conv2D*>(layer) != nullptr ||
                dynamic_cast<ConvTranspose2D*>(layer) != nullptr;

@@ -82,7 +82,7 @@ class Conv2D : public Layer {
     Padding padding() const { return padding_; }
     int pad_top() const { return pad_t_; }
     int pad_left() const { return pad_l_; }
-    // Output (and the gradient it gets back) channel-blocked; see keep_channel_blocks.
+    // Output (and the gradient it gets back) channel-blocked; see block_conv_chains.
     // requires: filters % 16 == 0 when on.
     void set_blocked_output(bool on);
     bool blocked_output() const { return blocked_output_; }
@@ -159,10 +159,11 @@ class Dense : public Layer {
 
     // An inference copy of the weights, transposed ({inputs, units}): oneDNN's forward GEMM
     // reads that layout faster than the stored {units, inputs} from batch 4 up (the decoder's
-    // 256→28800 layer most of all). forward and tangent use it while it
-    // is kept; backward does not. requires: the weights do not change while it is kept (Vae
-    // keeps it for its inference calls and drops it at every access that may change them).
-    void keep_inference_weights();
+    // 256→28800 layer most of all). ensure_inference_weights makes it unless it exists; forward
+    // and tangent use it while it exists; backward does not. requires: the weights do not change
+    // while it exists (Vae makes it for its inference calls and drops it at every access that
+    // may change them).
+    void ensure_inference_weights();
     void drop_inference_weights();
     const float* inference_weights() const {
         return transposed_.empty() ? nullptr : transposed_.data();
@@ -172,7 +173,7 @@ class Dense : public Layer {
 
   private:
     Param weight_, bias_;
-    FloatBuffer transposed_;  // {inputs, units} while kept, else empty
+    FloatBuffer transposed_;  // {inputs, units} while the inference copy exists, else empty
     std::unique_ptr<Engine> engine_;
 };
 
@@ -249,14 +250,14 @@ class Reshape : public Layer {
     bool flatten_;
 };
 
-// Keeps the activations between consecutive convolutions of a layer list channel-blocked:
+// Lays out the activations between consecutive convolutions of a layer list channel-blocked:
 // sets blocked output on every Conv2D or ConvTranspose2D with a multiple of 16 filters whose
 // output reaches another of them through ReLU, LeakyReLU and sigmoid layers only. (Not through
 // dropout: its training masks follow buffer order, so a blocked layout would drop other values.)
 // Values are unchanged, bit for bit: the same oneDNN kernels run on the same numbers, minus
 // the layout conversions around each convolution. Every other layer output, and so the list's
 // input and output, stay NCHW.
-void keep_channel_blocks(const std::vector<std::unique_ptr<Layer>>& layers);
+void block_conv_chains(const std::vector<std::unique_ptr<Layer>>& layers);
 
 // Number of threads used by the layers (OpenMP for oneDNN and Eigen).
 void set_threads(int threads);

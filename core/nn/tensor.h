@@ -1,6 +1,6 @@
 // Float32 NCHW tensors for the network layers. A Tensor owns n*c*h*w floats laid out
 // batch-major, then channel, row, column; dense activations use h = w = 1. Between two
-// convolutions a network may keep them channel-blocked instead (Tensor::channel_blocks).
+// convolutions a network may lay them out channel-blocked instead (Tensor::channel_blocks).
 // `matrix()` views it as an Eigen row-major (n x c*h*w) matrix for element-wise work.
 #pragma once
 
@@ -68,7 +68,7 @@ struct Tensor {
     Shape shape;
     FloatBuffer data;
     // false: NCHW. true: oneDNN's nChw16c (channels in blocks of 16, the 16 innermost), set by a
-    // convolution told to keep it (see nn::keep_channel_blocks) and passed on by element-wise
+    // convolution told to block it (see nn::block_conv_chains) and passed on by element-wise
     // layers; requires shape.c % 16 == 0, so the same values fill the same number of floats.
     bool channel_blocks = false;
 
