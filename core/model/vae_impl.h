@@ -1,16 +1,18 @@
-// Inside of lm::Vae, for the model's own code: vae.cpp, and discriminator.cpp, which runs its
-// layers through the same passes (and the model's white-box tests). The network is three layer
-// lists: the encoder trunk (input → dropout), the two dense heads (μ, log σ²), and the decoder
-// (z → sigmoid image). Activations of a pass live in caller-owned vectors so inference (locked
-// by `mutex`) and training never share buffers.
+// Inside of lm::Vae, for the model's own code: vae.cpp, vae_fast_path.cpp, and discriminator.cpp,
+// which runs its layers through the same passes (and the model's white-box tests). The network is
+// three layer lists: the encoder trunk (input → dropout), the two dense heads (μ, log σ²), and the
+// decoder (z → sigmoid image). Activations of a pass live in caller-owned vectors so inference
+// (locked by `mutex`) and training never share buffers.
 #pragma once
 
+#include <algorithm>
 #include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
 #include <vector>
 
+#include "core/model/layer_profile.h"
 #include "core/model/vae.h"
 #include "core/nn/layers.h"
 
@@ -26,6 +28,8 @@ struct DecoderHead {
     std::size_t fused_end = 0;
     explicit operator bool() const { return fused_end > 0; }
 };
+
+class AffinePieces;  // core/model/affine_pieces.h
 
 struct Vae::Impl {
     VaeConfig config;
@@ -102,5 +106,27 @@ struct Vae::Impl {
     void encode_pass(std::vector<nn::Tensor>& acts, nn::Tensor& mu, nn::Tensor& logvar,
                      const nn::Pass& pass);
 };
+
+// Shared by the model's two files, vae.cpp and vae_fast_path.cpp.
+constexpr int k_chunk = 64;  // inference batch: bounds memory, reuses cached primitives
+
+// Rows [begin, begin+n) of m into t (reusing t's buffer when the size matches).
+inline void load_rows(nn::Tensor& t, const MatrixRf& m, Eigen::Index begin, int n,
+                      nn::Shape shape) {
+    t.resize(n, shape);
+    t.channel_blocks = false;
+    std::copy(m.data() + begin * m.cols(), m.data() + (begin + n) * m.cols(), t.ptr());
+}
+
+// The profile set_layer_profile installed (layer_profile.h), or null; the clock it uses; and
+// one forward call of `layer` that began at t0 (profile_seconds()), counted when profiling.
+// decode and decode_cached (vae_fast_path.cpp), in k_chunk-row chunks (the last one's forward
+// state stays for keep_decoded); with pieces, the dense head runs through them.
+// requires: the lock held and the decoder's inference weights made (ensure_decoder_weights).
+MatrixRf decode_chunks(Vae::Impl& impl, const MatrixRf& z, AffinePieces* pieces);
+
+LayerProfile* active_layer_profile();
+double profile_seconds();
+void profile_forward(const nn::Layer* layer, double t0);
 
 }  // namespace lm
