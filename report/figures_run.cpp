@@ -130,17 +130,13 @@ bool points_of_size(const json& points, int k) {
 
 }  // namespace
 
-PlanFigureData plan_figure_data(const json& plan, const std::string& key, const std::string& file) {
-    if (!plan.is_object()) throw_input_error(file, "expected a JSON object");
+PlanFigureData plan_figure_data(const PlanFile& plan_file) {
+    const json& plan = plan_file.json;
+    const std::string file = plan_file.file.string();
     PlanFigureData p;
-    p.name = key;
-    const json* method = find_path(plan, "method");
-    if (!method || !method->is_string()) bad_field(file, "method", "a planner name");
-    p.method = method->get<std::string>();
-    const json* similarity = find_path(plan, "similarity");
-    p.label =
-        plan_label(p.method, similarity && similarity->is_string() ? similarity->get<std::string>()
-                                                                   : std::string());
+    p.name = plan_file.key;
+    p.method = plan_file.method;
+    p.label = plan_file.label;
     p.path = points_of(plan, "path", file, true);
     p.route = frames_of(plan, "route", file, true);
     p.ideal_route = frames_of(plan, "ideal_route", file, false);
@@ -262,8 +258,7 @@ std::unique_ptr<FiguresRun> load_figures_run(const fs::path& dir) {
             "data set folder named by config.json not found; real-frame figures skipped");
     }
 
-    for (const auto& plan : run.plans)
-        in.plans.push_back(plan_figure_data(plan.json, plan.key, plan.file.string()));
+    for (const auto& plan : run.plans) in.plans.push_back(plan_figure_data(plan));
     if (run.benchmark) in.benchmark = benchmark_rows(*run.benchmark, run.benchmark_file().string());
     if (run.ablation) in.ablation = ablation_panels(*run.ablation);
     return out;

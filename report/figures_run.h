@@ -26,9 +26,8 @@ struct FiguresRun {
 
 std::unique_ptr<FiguresRun> load_figures_run(const std::filesystem::path& run);
 
-// One plan file's JSON → figure data. throws InputError "<file>: field '<f>': expected …".
-PlanFigureData plan_figure_data(const nlohmann::json& plan, const std::string& key,
-                                const std::string& file);
+// One plan file (read_plan) → figure data. throws InputError "<file>: field '<f>': expected …".
+PlanFigureData plan_figure_data(const PlanFile& plan);
 
 // Whether `figures` can read the data set's frames: PNG files at the model's size.
 bool frames_usable(const RunFolder& run);

@@ -418,8 +418,7 @@ std::string pair_figures(const RunFolder& run, ReportBuilder& b, const std::stri
         return b.figure(case_figure_file(catalogue_figure(id), key), caption, thesis(id), css);
     };
     for (const PlanFile* plan : plans) {
-        const std::string similarity =
-            html::escape(html::value_text(field(plan->json, "similarity")));
+        const std::string similarity = html::escape(plan->similarity);
         figs += b.figure(case_figure_file(catalogue_figure("route"), key, plan->label),
                          catalogue_caption("route", {{"method", html::escape(plan->method)},
                                                      {"similarity", similarity}}),
@@ -464,8 +463,7 @@ std::string pair_section(const RunFolder& run, ReportBuilder& b, const std::stri
 // remedy measured against pixels). "" when every plan used one similarity.
 std::string similarity_comparison(const RunFolder& run) {
     std::map<std::string, std::map<std::string, std::vector<const PlanFile*>>> by_method;
-    for (const auto& plan : run.plans)
-        by_method[plan.method][html::value_text(field(plan.json, "similarity"))].push_back(&plan);
+    for (const auto& plan : run.plans) by_method[plan.method][plan.similarity].push_back(&plan);
     std::string out;
     for (const auto& [method, by_similarity] : by_method) {
         if (by_similarity.size() < 2) continue;

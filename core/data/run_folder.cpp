@@ -341,7 +341,8 @@ PlanFile read_plan(const fs::path& file) {
         throw_input_error(where + ": metrics", "expected an object");
     check_plan_types(j, file);
     plan.method = j["method"].get<std::string>();
-    plan.label = plan_label(plan.method, j.value("similarity", std::string()));
+    plan.similarity = j.value("similarity", std::string("euclidean"));
+    plan.label = plan_label(plan.method, plan.similarity);
     plan.from = j["from"].get<int>();
     plan.to = j["to"].get<int>();
     if (j.contains("case") && j["case"].is_string() && !j["case"].get<std::string>().empty())

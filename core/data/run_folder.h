@@ -35,7 +35,8 @@ struct PlanFile {
     std::filesystem::path file;  // RUN/plans/<from>-<to>-<label>.json
     std::string key;             // "case1".. when the plan names a case, else "<from>-<to>"
     std::string method;
-    std::string label;  // plan_label of the plan's method and similarity
+    std::string similarity;  // how decoded points met frames; "euclidean" when the file is silent
+    std::string label;       // plan_label(method, similarity)
     int from = 0, to = 0;
     nlohmann::json json;
 };
