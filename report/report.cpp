@@ -470,15 +470,18 @@ std::string similarity_comparison(const RunFolder& run) {
         std::vector<std::string> parts;
         for (const auto& [similarity, plans] : by_similarity) {
             std::string frames;
-            int followable = 0;
+            int followable = 0, judged = 0;  // judged: plans with poses to tell followable by
             for (const PlanFile* plan : plans) {
                 const json& m = field(plan->json, "metrics");
                 frames += (frames.empty() ? "" : ", ") + plan->key + " " +
                           html::value_text(field(m, "distinct_frames"));
+                judged += field(m, "followable").is_boolean();
                 followable += field(m, "followable") == json(true);
             }
-            parts.push_back(similarity + ": " + frames + " distinct frames, followable on " +
-                            std::to_string(followable) + " of " + std::to_string(plans.size()));
+            parts.push_back(similarity + ": " + frames + " distinct frames" +
+                            (judged ? ", followable on " + std::to_string(followable) + " of " +
+                                          std::to_string(judged)
+                                    : ""));
         }
         std::string joined;
         for (const auto& p : parts) joined += (joined.empty() ? "" : "; ") + p;

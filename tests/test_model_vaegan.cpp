@@ -398,6 +398,8 @@ TEST_CASE("feature similarity of a vae-gan run is the discriminator's Dis_l, cac
     const std::string page = read_file(dir / "gan" / "report" / "index.html");
     CHECK_THAT(page, Catch::Contains("straight under each similarity — euclidean: 3-20 "));
     CHECK_THAT(page, Catch::Contains("; feature: 3-20 "));
+    // The tiny run has no poses: no claim on whether a route can be followed.
+    CHECK_THAT(page, !Catch::Contains("followable on"));
 }
 
 TEST_CASE("vae-gan equilibrium rule: pause the discriminator when too good, the decoder when weak",
