@@ -589,6 +589,37 @@ std::string inside_text(const json& novel) {
            html::escape(percent_text(field(novel, "localisation_rate_inside"))) + " are localised.";
 }
 
+// Localisation split by how much of the limits each view's nearest tour frame uses, or ""
+// for older files.
+std::string limit_share_table(const json& novel) {
+    const json& bands = field(novel, "by_limit_share");
+    if (!bands.is_array() || bands.empty()) return "";
+    std::vector<std::vector<html::Cell>> rows;
+    double from = 0;
+    for (const auto& band : bands) {
+        const double to = field(band, "up_to").is_number() ? band["up_to"].get<double>() : from;
+        char range[48];
+        std::snprintf(range, sizeof range, "%.0f–%.0f %%", 100 * from, 100 * to);
+        const json& views = field(band, "views");
+        const json& localised = field(band, "localised");
+        const json rate = views.is_number() && views.get<int>() > 0 && localised.is_number()
+                              ? json(localised.get<double>() / views.get<double>())
+                              : k_null;
+        rows.push_back({html::text_cell(range), html::json_cell(views), html::json_cell(localised),
+                        percent_cell(rate)});
+        from = to;
+    }
+    return "<p>Novel views are drawn at least 0.3 m from every tour pose or turned 30° from the "
+           "nearest, so most sit near the limits' edge, where the frame found and a frame that "
+           "would count are often a few tour steps apart. Split by the share of the limits the "
+           "view's nearest tour frame uses (the larger of its distance over 0.5 m and its turn "
+           "over 30°):</p>\n" +
+           html::table({"nearest tour frame uses", "views", "localised", "rate"}, rows,
+                       "Localisation by " +
+                           html::escape(html::value_text(field(novel, "localise"))) +
+                           " (benchmark.json, \"novel.by_limit_share\")");
+}
+
 std::string novel_section(const json& novel) {
     std::string out =
         "<h3>Starts and goals the tour has not seen</h3>\n<p>" +
@@ -608,8 +639,9 @@ std::string novel_section(const json& novel) {
     for (const auto& p : field(novel, "planners"))
         rows.push_back({html::text_cell(html::value_text(field(p, "method"))),
                         percent_cell(field(p, "success")), percent_cell(field(p, "spl"))});
-    return out + html::table({"method", "success", "SPL"}, rows,
-                             "From novel views (benchmark.json, \"novel\")");
+    return out + limit_share_table(novel) +
+           html::table({"method", "success", "SPL"}, rows,
+                       "From novel views (benchmark.json, \"novel\")");
 }
 
 std::string ablation_section(const RunFolder& run, ReportBuilder& b) {
@@ -627,8 +659,8 @@ std::string ablation_section(const RunFolder& run, ReportBuilder& b) {
         "start and goal images rendered off the tour, each localised on the map by its nearest "
         "frame under "
         "the localiser the benchmark names (the demo's: <code>appearance</code>, small colour "
-        "thumbnails with "
-        "a small image shift allowed); each run's section compares it with the learned latent and "
+        "thumbnails and gradient-orientation histograms, each with a small image shift "
+        "allowed); each run's section compares it with the learned latent and "
         "pixels.</p>\n";
     std::vector<std::vector<html::Cell>> rows;
     for (const auto& house : (*run.ablation)["houses"])

@@ -135,6 +135,26 @@ TEST_CASE("benchmark --novel, a temporal run and the ablation over them", "[nav]
         CHECK(found["localised_inside"].get<int>() <= b["novel"]["inside_half_limits"].get<int>());
     }
     CHECK(b["novel"]["inside_half_limits"].get<int>() <= b["novel"]["localisable"].get<int>());
+    // The split by limit share covers every localisable view once; its first two quarters are
+    // the views within half both limits.
+    for (const char* l : {"latent", "euclidean", "appearance"}) {
+        const auto& found = b["novel"]["localisers"][l];
+        REQUIRE(found["by_limit_share"].size() == 4);
+        int views = 0, localised = 0, inside = 0;
+        for (int i = 0; i < 4; ++i) {
+            const auto& band = found["by_limit_share"][i];
+            CHECK(band["up_to"].get<double>() == Approx(0.25 * (i + 1)));
+            CHECK(band["localised"].get<int>() <= band["views"].get<int>());
+            views += band["views"].get<int>();
+            localised += band["localised"].get<int>();
+            if (i < 2) inside += band["views"].get<int>();
+        }
+        CHECK(views == b["novel"]["localisable"].get<int>());
+        CHECK(localised == found["localised"].get<int>());
+        CHECK(inside == b["novel"]["inside_half_limits"].get<int>());
+    }
+    const std::string localise = b["novel"]["localise"];
+    CHECK(b["novel"]["by_limit_share"] == b["novel"]["localisers"][localise]["by_limit_share"]);
     // 60 frames of the house tour are too far apart for a followable walk: SPL may be null.
     for (const auto& p : b["planners"]) CHECK(p.contains("spl"));
 

@@ -196,6 +196,21 @@ TEST_CASE("shortest walk, the tour's walk, SPL and shortcut precision by hand", 
     CHECK(*detour.spl == Approx(0.8 / 1.6));
 }
 
+TEST_CASE("limit share: the larger part of either limit a step uses", "[nav]") {
+    Pose a, b;
+    b.x = 0.25;  // half the 0.5 m limit, no turn
+    CHECK(limit_share(a, b) == Approx(0.5));
+    b.yaw_deg = 27;  // 27 of 30 degrees outweighs half the distance
+    CHECK(limit_share(a, b) == Approx(0.9));
+    CHECK(within_limits(a, b));
+    b.x = 0.6;  // past the distance limit: more than all of it
+    CHECK(limit_share(a, b) == Approx(1.2));
+    CHECK_FALSE(within_limits(a, b));
+    a.yaw_deg = 170, b.yaw_deg = -175;  // 15 degrees across the wrap
+    b.x = 0;
+    CHECK(limit_share(a, b) == Approx(0.5));
+}
+
 TEST_CASE("distinct ratio compares like with like: a long tour segment is not > 1", "[nav]") {
     std::vector<Pose> poses;
     for (int i = 0; i < 300; ++i) poses.push_back({i + 1, 0.05 * i, 0, 0, 0, 0, ""});

@@ -42,6 +42,11 @@ bool within_limits(const Pose& a, const Pose& b, const PoseGraphOptions& options
            pose_heading_change_deg(a, b) <= options.max_heading_deg;
 }
 
+double limit_share(const Pose& a, const Pose& b, const PoseGraphOptions& options) {
+    return std::max(pose_distance_m(a, b) / options.max_step_m,
+                    pose_heading_change_deg(a, b) / options.max_heading_deg);
+}
+
 std::optional<double> shortest_walk_m(const std::vector<Pose>& poses, int from, int to,
                                       const PoseGraphOptions& options) {
     PoseGraphOptions metres_only = options;

@@ -30,6 +30,10 @@ std::vector<int> pose_graph_path(const std::vector<Pose>& poses, int from, int t
 // Whether two poses are within both limits of a followable step.
 bool within_limits(const Pose& a, const Pose& b, const PoseGraphOptions& options = {});
 
+// How much of the limits the step a -> b uses: the larger of distance / max_step_m and heading
+// change / max_heading_deg: within_limits(a, b) when it is at most 1 (up to rounding at 1).
+double limit_share(const Pose& a, const Pose& b, const PoseGraphOptions& options = {});
+
 // ℓ of SPL: the length in metres of the shortest followable walk from..to through the pose
 // graph (metres alone; among equal lengths, fewer hops). Nothing when no walk joins them.
 std::optional<double> shortest_walk_m(const std::vector<Pose>& poses, int from, int to,

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <set>
 
@@ -280,18 +281,28 @@ nlohmann::json optional_json(const std::optional<double>& value) {
 // centimetres along the tour decides the outcome.
 struct ViewReach {
     std::vector<bool> localisable, inside;
+    std::vector<double> share;  // the least limit_share of any tour pose
     int localisable_count = 0, inside_count = 0;
 };
+
+// Localisation by how much of the limits a view's nearest tour pose uses, in quarters: views
+// near the limits' edge depend on telling apart frames a few centimetres apart along the tour.
+constexpr int k_share_bands = 4;
+int share_band(double share) {
+    return std::clamp(int(share * k_share_bands), 0, k_share_bands - 1);
+}
 
 ViewReach reach_of(const std::vector<Pose>& views, const std::vector<Pose>& tour) {
     PoseGraphOptions half_the_limits;
     half_the_limits.max_step_m /= 2;
     half_the_limits.max_heading_deg /= 2;
-    ViewReach r{std::vector<bool>(views.size(), false), std::vector<bool>(views.size(), false)};
+    ViewReach r{std::vector<bool>(views.size(), false), std::vector<bool>(views.size(), false),
+                std::vector<double>(views.size(), std::numeric_limits<double>::infinity())};
     for (size_t v = 0; v < views.size(); ++v)
         for (const Pose& p : tour) {
             r.localisable[v] = r.localisable[v] || within_limits(views[v], p);
             r.inside[v] = r.inside[v] || within_limits(views[v], p, half_the_limits);
+            r.share[v] = std::min(r.share[v], limit_share(views[v], p));
         }
     r.localisable_count = int(std::count(r.localisable.begin(), r.localisable.end(), true));
     r.inside_count = int(std::count(r.inside.begin(), r.inside.end(), true));
@@ -300,7 +311,8 @@ ViewReach reach_of(const std::vector<Pose>& views, const std::vector<Pose>& tour
 
 // One localiser's score: found[u] is the tour row it chose for view usable[u]. A miss within
 // twice both limits found the right stretch of tour, if not the right frame; counting those
-// apart tells a near miss from a look-alike elsewhere.
+// apart tells a near miss from a look-alike elsewhere. `by_limit_share` splits the views by
+// share_band, each with how many are localised.
 nlohmann::json localiser_score(const std::vector<int>& found, const std::vector<int>& usable,
                                const std::vector<Pose>& views, const std::vector<Pose>& tour,
                                const ViewReach& reach) {
@@ -308,21 +320,31 @@ nlohmann::json localiser_score(const std::vector<int>& found, const std::vector<
     twice_the_limits.max_step_m *= 2;
     twice_the_limits.max_heading_deg *= 2;
     int localised = 0, near_misses = 0, localised_inside = 0;
+    std::vector<int> band_views(k_share_bands, 0), band_localised(k_share_bands, 0);
     for (size_t u = 0; u < usable.size(); ++u) {
         const Pose& view = views[usable[u]];
         const Pose& node = tour[found[u]];
+        const int band = share_band(reach.share[usable[u]]);
+        ++band_views[band];
         if (within_limits(view, node)) {
             ++localised;
+            ++band_localised[band];
             localised_inside += reach.inside[usable[u]];
         } else if (within_limits(view, node, twice_the_limits)) {
             ++near_misses;
         }
     }
+    nlohmann::json bands = nlohmann::json::array();
+    for (int b = 0; b < k_share_bands; ++b)
+        bands.push_back({{"up_to", double(b + 1) / k_share_bands},
+                         {"views", band_views[b]},
+                         {"localised", band_localised[b]}});
     return {{"localised", localised},
             {"rate", rate_or_null(localised, reach.localisable_count)},
             {"near_misses", near_misses},
             {"localised_inside", localised_inside},
-            {"rate_inside", rate_or_null(localised_inside, reach.inside_count)}};
+            {"rate_inside", rate_or_null(localised_inside, reach.inside_count)},
+            {"by_limit_share", bands}};
 }
 
 // ℓ of each pair of views: through the pose graph with both views added after the tour.
@@ -544,6 +566,7 @@ nlohmann::json NavSession::novel_benchmark(const MatrixRf& images, const MatrixR
             {"localisation_rate", localisers[localiser_name(localise)]["rate"]},
             {"inside_half_limits", reach.inside_count},
             {"localisation_rate_inside", localisers[localiser_name(localise)]["rate_inside"]},
+            {"by_limit_share", localisers[localiser_name(localise)]["by_limit_share"]},
             {"localisers", localisers},
             {"pairs", list.size()},
             {"feasible_pairs", std::count_if(shortest.begin(), shortest.end(),

@@ -39,6 +39,19 @@ void print_novel(const nlohmann::json& novel) {
         std::printf("of the %d views with a tour frame within 0.25 m and 15 deg: localised %s\n",
                     novel["inside_half_limits"].get<int>(),
                     number_or_dash(novel["localisation_rate_inside"], "%.1f%%", 100.0).c_str());
+    if (novel.contains("by_limit_share")) {
+        std::printf("by the share of the limits the nearest tour frame uses:");
+        double from = 0;
+        const char* separator = " ";
+        for (const auto& band : novel["by_limit_share"]) {
+            const double to = band["up_to"].get<double>();
+            std::printf("%s%.2f-%.2f %d of %d", separator, from, to, band["localised"].get<int>(),
+                        band["views"].get<int>());
+            from = to;
+            separator = ", ";
+        }
+        std::printf("\n");
+    }
     std::printf(
         "%-15s %8s %6s   (%d random pairs of localisable views, %d with a followable walk; view -> "
         "route -> view)\n",
