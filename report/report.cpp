@@ -10,8 +10,10 @@
 #include "core/common/error.h"
 #include "core/common/files.h"
 #include "core/common/version.h"
+#include "core/nav/evaluate.h"
 #include "core/nav/planner.h"
 #include "render/figures/catalogue.h"
+#include "render/scene/tour.h"
 #include "report/figures_run.h"
 #include "report/html.h"
 #include "report/run_folder.h"
@@ -502,8 +504,8 @@ std::string navigation_section(const RunFolder& run, ReportBuilder& b) {
         "minus random), "
         "and neighbour-distance distributions of the route against the ideal route; with poses, "
         "step length "
-        "and heading change decide whether a robot could follow it (every step ≤ 0.5 m and ≤ "
-        "30°).</p>\n";
+        "and heading change decide whether a robot could follow it (every step within " +
+        limits_text() + ").</p>\n";
     if (run.plans.empty()) {
         out += b.note_html(
             "No plans in RUN/plans: nothing planned yet (latentmap plan --run RUN --case case1).");
@@ -578,14 +580,14 @@ std::string localisers_text(const json& novel) {
         out += ",";
     }
     out.pop_back();
-    return out + " — a near miss finds a node within 1 m and 60° of the view";
+    return out + " — a near miss finds a node within " + limits_text(2) + " of the view";
 }
 
 // " Of the N views with a tour frame within half both limits, P are localised." or "".
 std::string inside_text(const json& novel) {
     if (!field(novel, "inside_half_limits").is_number()) return "";
     return " Of the " + html::escape(html::value_text(field(novel, "inside_half_limits"))) +
-           " views with a tour frame within 0.25 m and 15°, well inside the limits, " +
+           " views with a tour frame within " + limits_text(0.5) + ", well inside the limits, " +
            html::escape(percent_text(field(novel, "localisation_rate_inside"))) + " are localised.";
 }
 
@@ -609,11 +611,20 @@ std::string limit_share_table(const json& novel) {
                         percent_cell(rate)});
         from = to;
     }
-    return "<p>Novel views are drawn at least 0.3 m from every tour pose or turned 30° from the "
-           "nearest, so most sit near the limits' edge, where the frame found and a frame that "
-           "would count are often a few tour steps apart. Split by the share of the limits the "
-           "view's nearest tour frame uses (the larger of its distance over 0.5 m and its turn "
-           "over 30°):</p>\n" +
+    const PoseGraphOptions limits;
+    char rule[160];
+    std::snprintf(rule, sizeof rule,
+                  "<code>house --novel</code> draws its views at least %g m from every tour pose "
+                  "or turned %g° from the nearest",
+                  k_novel_off_tour_m, k_novel_turn_deg);
+    char share[128];
+    std::snprintf(share, sizeof share, "the larger of its distance over %g m and its turn over %g°",
+                  limits.max_step_m, limits.max_heading_deg);
+    return "<p>" + std::string(rule) +
+           ", so most localisable views sit near the limits' edge, where the frame found and a "
+           "frame that would count are often a few tour steps apart. Split by the share of the "
+           "limits the view's nearest tour frame uses (" +
+           share + "):</p>\n" +
            html::table({"nearest tour frame uses", "views", "localised", "rate"}, rows,
                        "Localisation by " +
                            html::escape(html::value_text(field(novel, "localise"))) +
@@ -625,8 +636,8 @@ std::string novel_section(const json& novel) {
         "<h3>Starts and goals the tour has not seen</h3>\n<p>" +
         html::escape(html::value_text(field(novel, "views"))) +
         " novel views (<code>house --novel</code>, " + "drawn off the tour), of which " +
-        html::escape(html::value_text(field(novel, "localisable"))) +
-        " have a tour frame within 0.5 m and 30° at all; localised by " +
+        html::escape(html::value_text(field(novel, "localisable"))) + " have a tour frame within " +
+        limits_text() + " at all; localised by " +
         html::escape(html::value_text(field(novel, "localise"))) +
         " nearest frame: " + html::escape(html::value_text(field(novel, "localised"))) +
         " of those (" + html::escape(percent_text(field(novel, "localisation_rate"))) + ")" +
@@ -700,7 +711,9 @@ std::string benchmark_section(const RunFolder& run, ReportBuilder& b) {
            html::escape(html::value_text(field(bench, "points"))) +
            " points per path), scored as navigation research does (Anderson et al. 2018): "
            "<b>success</b> = the route "
-           "is followable (every step ≤ 0.5 m and ≤ 30°); <b>SPL</b> = success × ℓ / max(p, ℓ), ℓ "
+           "is followable (every step within " +
+           limits_text() +
+           "); <b>SPL</b> = success × ℓ / max(p, ℓ), ℓ "
            "the shortest "
            "followable walk through the pose graph, p the route's walked length. The <b>shortcut "
            "pairs</b> (" +
@@ -775,7 +788,7 @@ std::string md_cell(const json& value) {
 std::string inside_markdown(const json& novel) {
     if (!field(novel, "inside_half_limits").is_number()) return "";
     return " (" + percent_text(field(novel, "localisation_rate_inside")) + " of the " +
-           md_cell(field(novel, "inside_half_limits")) + " within 0.25 m and 15°)";
+           md_cell(field(novel, "inside_half_limits")) + " within " + limits_text(0.5) + ")";
 }
 
 std::string summary_markdown(const RunFolder& run) {

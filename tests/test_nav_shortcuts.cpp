@@ -196,7 +196,8 @@ TEST_CASE("shortest walk, the tour's walk, SPL and shortcut precision by hand", 
     CHECK(*detour.spl == Approx(0.8 / 1.6));
 }
 
-TEST_CASE("limit share: the larger part of either limit a step uses", "[nav]") {
+TEST_CASE("limit share is the larger part of either limit a step uses, and the limits as text",
+          "[nav]") {
     Pose a, b;
     b.x = 0.25;  // half the 0.5 m limit, no turn
     CHECK(limit_share(a, b) == Approx(0.5));
@@ -209,6 +210,9 @@ TEST_CASE("limit share: the larger part of either limit a step uses", "[nav]") {
     a.yaw_deg = 170, b.yaw_deg = -175;  // 15 degrees across the wrap
     b.x = 0;
     CHECK(limit_share(a, b) == Approx(0.5));
+    CHECK(limits_text() == "0.5 m and 30°");
+    CHECK(limits_text(0.5) == "0.25 m and 15°");
+    CHECK(limits_text(2, true) == "1 m and 60 deg");
 }
 
 TEST_CASE("distinct ratio compares like with like: a long tour segment is not > 1", "[nav]") {

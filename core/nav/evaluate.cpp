@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <limits>
 #include <numeric>
@@ -32,14 +33,21 @@ std::vector<int> pose_graph_path(const std::vector<Pose>& poses, int from, int t
     });
     if (path.nodes.empty())
         throw_input_error("frames " + std::to_string(from + 1) + " and " + std::to_string(to + 1),
-                          "no followable path joins them in the pose graph (steps of at most 0.5 m "
-                          "and 30 degrees)");
+                          "no followable path joins them in the pose graph (steps within " +
+                              limits_text(1, true, options) + ")");
     return path.nodes;
 }
 
 bool within_limits(const Pose& a, const Pose& b, const PoseGraphOptions& options) {
     return pose_distance_m(a, b) <= options.max_step_m &&
            pose_heading_change_deg(a, b) <= options.max_heading_deg;
+}
+
+std::string limits_text(double times, bool ascii, const PoseGraphOptions& options) {
+    char text[64];
+    std::snprintf(text, sizeof text, "%g m and %g%s", times * options.max_step_m,
+                  times * options.max_heading_deg, ascii ? " deg" : "°");
+    return text;
 }
 
 double limit_share(const Pose& a, const Pose& b, const PoseGraphOptions& options) {

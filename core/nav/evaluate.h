@@ -30,6 +30,10 @@ std::vector<int> pose_graph_path(const std::vector<Pose>& poses, int from, int t
 // Whether two poses are within both limits of a followable step.
 bool within_limits(const Pose& a, const Pose& b, const PoseGraphOptions& options = {});
 
+// The limits as text, each scaled by `times`: "0.5 m and 30°" (2: "1 m and 60°"); with
+// `ascii`, "deg" for the degree sign, for terminals and logs.
+std::string limits_text(double times = 1, bool ascii = false, const PoseGraphOptions& options = {});
+
 // How much of the limits the step a -> b uses: the larger of distance / max_step_m and heading
 // change / max_heading_deg: within_limits(a, b) when it is at most 1 (up to rounding at 1).
 double limit_share(const Pose& a, const Pose& b, const PoseGraphOptions& options = {});

@@ -135,7 +135,9 @@ std::vector<Pose> novel_poses(const HousePlan& plan, const std::vector<Pose>& to
             double d = pose_distance_m(p, q);
             if (d < best) best = d, nearest = &q;
         }
-        if (nearest && best < 0.3 && pose_heading_change_deg(p, *nearest) < 30) continue;
+        if (nearest && best < k_novel_off_tour_m &&
+            pose_heading_change_deg(p, *nearest) < k_novel_turn_deg)
+            continue;
         p.frame = int(out.size()) + 1;
         p.room = floor.room_at({p.x, p.y});
         out.push_back(p);

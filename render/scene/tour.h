@@ -17,8 +17,13 @@ namespace lm {
 // Frames 1..count of the tour; rooms named from the plan.
 std::vector<Pose> tour_poses(const HousePlan& plan, int count, std::uint64_t seed);
 
+// How far off the tour a novel view is drawn: at least this far from every tour pose, or
+// turned at least this much from the nearest one.
+inline constexpr double k_novel_off_tour_m = 0.3;
+inline constexpr double k_novel_turn_deg = 30;
+
 // `count` random views off the tour: free positions (0.3 m from walls and furniture), random
-// heading, either 0.3 m away from every tour pose or turned 30 degrees from the nearest one.
+// heading, and off the tour by k_novel_off_tour_m or k_novel_turn_deg.
 std::vector<Pose> novel_poses(const HousePlan& plan, const std::vector<Pose>& tour, int count,
                               std::uint64_t seed);
 

@@ -9,6 +9,7 @@
 #include "core/common/error.h"
 #include "core/common/files.h"
 #include "core/data/run_folder.h"
+#include "core/nav/evaluate.h"
 #include "report/cli/commands.h"
 #include "report/cli/nav_run.h"
 
@@ -25,19 +26,20 @@ struct BenchmarkFlags {
 };
 
 void print_novel(const nlohmann::json& novel) {
-    std::printf(
-        "novel views: %d, %d with a tour frame within 0.5 m and 30 deg; localised (%s): %d (%s)\n",
-        novel["views"].get<int>(), novel["localisable"].get<int>(),
-        novel["localise"].get<std::string>().c_str(), novel["localised"].get<int>(),
-        number_or_dash(novel["localisation_rate"], "%.1f%%", 100.0).c_str());
+    std::printf("novel views: %d, %d with a tour frame within %s; localised (%s): %d (%s)\n",
+                novel["views"].get<int>(), novel["localisable"].get<int>(),
+                limits_text(1, true).c_str(), novel["localise"].get<std::string>().c_str(),
+                novel["localised"].get<int>(),
+                number_or_dash(novel["localisation_rate"], "%.1f%%", 100.0).c_str());
     std::printf("localised by");
     for (const auto& [name, l] : novel["localisers"].items())
         std::printf(" %s %d (%s, %d near misses)", name.c_str(), l["localised"].get<int>(),
                     number_or_dash(l["rate"], "%.1f%%", 100.0).c_str(), l.value("near_misses", 0));
-    std::printf("\n(a near miss: the node found is within 1 m and 60 deg of the view)\n");
+    std::printf("\n(a near miss: the node found is within %s of the view)\n",
+                limits_text(2, true).c_str());
     if (novel.contains("inside_half_limits"))
-        std::printf("of the %d views with a tour frame within 0.25 m and 15 deg: localised %s\n",
-                    novel["inside_half_limits"].get<int>(),
+        std::printf("of the %d views with a tour frame within %s: localised %s\n",
+                    novel["inside_half_limits"].get<int>(), limits_text(0.5, true).c_str(),
                     number_or_dash(novel["localisation_rate_inside"], "%.1f%%", 100.0).c_str());
     if (novel.contains("by_limit_share")) {
         std::printf("by the share of the limits the nearest tour frame uses:");
@@ -128,12 +130,11 @@ void run_benchmark(const BenchmarkFlags& flags) {
                     number_or_dash(p["median_length_ratio"], "%.2f").c_str(), ms);
     }
     std::printf(
-        "(success = every step <= 0.5 m and <= 30 deg; SPL = success x shortest walk / max(walked, "
-        "shortest), "
+        "(success = every step within %s; SPL = success x shortest walk / max(walked, shortest), "
         "mean over pairs;\n SPL shortcut: the %s pairs whose tour walk is >= 1.3 x the shortest; "
-        "precision: "
-        "non-tour graph edges joining places within both limits; medians of the rest)\n",
-        number_or_dash(result["shortcut_pairs"], "%.0f").c_str());
+        "precision: non-tour graph edges joining places within both limits; medians of the "
+        "rest)\n",
+        limits_text(1, true).c_str(), number_or_dash(result["shortcut_pairs"], "%.0f").c_str());
     if (result.contains("novel")) print_novel(result["novel"]);
     std::printf("-> %s\n", file.string().c_str());
 }
