@@ -114,3 +114,41 @@ TEST_CASE("the benchmark scores every planner over random pairs", "[nav]") {
     CHECK(again["pair_frames"] == bench["pair_frames"]);
     CHECK_THROWS_AS(session.benchmark(3, 1, {"straight", "nope"}, settings), InputError);
 }
+
+TEST_CASE("novel views split by the share of the limits their nearest tour pose uses", "[nav]") {
+    test::LinearDecoder decoder(3, 12, 2);
+    NavSession session(corridor(decoder, 50));
+    const NavData tour = corridor(decoder, 50);
+    // Each view shows tour frame `shows` exactly, standing `aside` metres beside frame `beside`
+    // (the corridor faces east, so only the distance counts): shares 0.1, 0.4, 0.5 (the edge
+    // of the inside half, which counts in the second quarter), 0.9, 0.9 and 4.
+    struct View {
+        int shows, beside;
+        double aside;
+    };
+    const std::vector<View> list = {{10, 10, 0.05}, {20, 20, 0.2}, {25, 25, 0.25},
+                                    {40, 40, 0.45}, {45, 5, 0.45}, {30, 30, 2.0}};
+    MatrixRf images(list.size(), tour.frames.cols()), latents(list.size(), tour.latents.cols());
+    std::vector<Pose> views;
+    for (size_t v = 0; v < list.size(); ++v) {
+        images.row(v) = tour.frames.row(list[v].shows);
+        latents.row(v) = tour.latents.row(list[v].shows);
+        Pose p = tour.poses[list[v].beside];
+        p.frame = int(v) + 1;
+        p.y = list[v].aside;
+        views.push_back(p);
+    }
+    const nlohmann::json novel = session.novel_benchmark(images, latents, views, Localiser::latent,
+                                                         2, 1, {"tour"}, PlanSettings{});
+    CHECK(novel["localisable"] == 5);  // not the view 2 m aside
+    CHECK(novel["inside_half_limits"] == 3);
+    CHECK(novel["localised"] == 4);  // the view beside frame 5 that shows frame 45 is missed
+    const std::vector<std::pair<int, int>> expected = {{1, 1}, {2, 2}, {0, 0}, {2, 1}};
+    REQUIRE(novel["by_limit_share"].size() == expected.size());
+    for (size_t b = 0; b < expected.size(); ++b) {
+        INFO("quarter " << b);
+        CHECK(novel["by_limit_share"][b]["up_to"].get<double>() == Approx(0.25 * (b + 1)));
+        CHECK(novel["by_limit_share"][b]["views"] == expected[b].first);
+        CHECK(novel["by_limit_share"][b]["localised"] == expected[b].second);
+    }
+}

@@ -35,7 +35,8 @@ bool within_limits(const Pose& a, const Pose& b, const PoseGraphOptions& options
 std::string limits_text(double times = 1, bool ascii = false, const PoseGraphOptions& options = {});
 
 // How much of the limits the step a -> b uses: the larger of distance / max_step_m and heading
-// change / max_heading_deg: within_limits(a, b) when it is at most 1 (up to rounding at 1).
+// change / max_heading_deg; at most 1 when within_limits(a, b), at most a half when within
+// half of each (up to rounding at those edges).
 double limit_share(const Pose& a, const Pose& b, const PoseGraphOptions& options = {});
 
 // ℓ of SPL: the length in metres of the shortest followable walk from..to through the pose

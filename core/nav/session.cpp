@@ -276,34 +276,32 @@ nlohmann::json optional_json(const std::optional<double>& value) {
     return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
 }
 
-// Which views have a tour pose within both limits (`localisable`), and within half of each
-// (`inside`): a view well inside them, or one near the limits' edge, where a frame a few
-// centimetres along the tour decides the outcome.
+// How much of the limits each view's nearest tour pose uses (`share`, the least limit_share of
+// any tour pose), and from it which views have a tour pose within both limits (`localisable`)
+// and within half of each (`inside`): a view well inside them, or one near the limits' edge,
+// where a frame a few centimetres along the tour decides the outcome.
 struct ViewReach {
+    std::vector<double> share;
     std::vector<bool> localisable, inside;
-    std::vector<double> share;  // the least limit_share of any tour pose
     int localisable_count = 0, inside_count = 0;
 };
 
-// Localisation by how much of the limits a view's nearest tour pose uses, in quarters: views
-// near the limits' edge depend on telling apart frames a few centimetres apart along the tour.
+// Localisation by that share in quarters, each up to and including its upper end (so the first
+// two are the `inside` views): views near the limits' edge depend on telling apart frames a
+// few centimetres apart along the tour.
 constexpr int k_share_bands = 4;
 int share_band(double share) {
-    return std::clamp(int(share * k_share_bands), 0, k_share_bands - 1);
+    return std::clamp(int(std::ceil(share * k_share_bands)) - 1, 0, k_share_bands - 1);
 }
 
 ViewReach reach_of(const std::vector<Pose>& views, const std::vector<Pose>& tour) {
-    PoseGraphOptions half_the_limits;
-    half_the_limits.max_step_m /= 2;
-    half_the_limits.max_heading_deg /= 2;
-    ViewReach r{std::vector<bool>(views.size(), false), std::vector<bool>(views.size(), false),
-                std::vector<double>(views.size(), std::numeric_limits<double>::infinity())};
-    for (size_t v = 0; v < views.size(); ++v)
-        for (const Pose& p : tour) {
-            r.localisable[v] = r.localisable[v] || within_limits(views[v], p);
-            r.inside[v] = r.inside[v] || within_limits(views[v], p, half_the_limits);
-            r.share[v] = std::min(r.share[v], limit_share(views[v], p));
-        }
+    ViewReach r{std::vector<double>(views.size(), std::numeric_limits<double>::infinity()),
+                std::vector<bool>(views.size()), std::vector<bool>(views.size())};
+    for (size_t v = 0; v < views.size(); ++v) {
+        for (const Pose& p : tour) r.share[v] = std::min(r.share[v], limit_share(views[v], p));
+        r.localisable[v] = r.share[v] <= 1;
+        r.inside[v] = r.share[v] <= 0.5;
+    }
     r.localisable_count = int(std::count(r.localisable.begin(), r.localisable.end(), true));
     r.inside_count = int(std::count(r.inside.begin(), r.inside.end(), true));
     return r;
