@@ -115,8 +115,11 @@ TEST_CASE(
     VaeGanOptions o;
     o.gamma = 0.5;  // both parts of the decoder's objective matter at this γ
     o.filters = 8;
-    o.pixel = GENERATE(0.0, 0.25);  // the paper's objective, and with the pixel BCE added
-    INFO("pixel " << o.pixel);
+    // The paper's objective, with the pixel BCE added, and with the edge difference as well.
+    const auto [pixel, edges] = GENERATE(table<double, double>({{0, 0}, {0.25, 0}, {0.25, 4}}));
+    o.pixel = pixel;
+    o.edges = edges;
+    INFO("pixel " << o.pixel << ", edges " << o.edges);
     const MatrixRf x = synthetic_frames(n, size, 2);
     const nn::Rng start(17);
     auto run = [&] {
@@ -135,13 +138,15 @@ TEST_CASE(
     REQUIRE(decoder_begin > 0);
     REQUIRE(decoder_begin < named.size());
 
-    SECTION("encoder: KL + L_llike (+ pixel · BCE)") {
+    SECTION("encoder: KL + L_llike (+ pixel · BCE + edges · GDL)") {
+        // A smaller step than the decoder's: an encoder weight moves every output pixel, so a
+        // larger step carries some adjacent pair across the edge difference's kink at equality.
         const auto [checked, agreed] = test::check_parameter_gradients(
-            named, 0, decoder_begin, [&] { return (run().loss) / n; }, 2e-3f);
+            named, 0, decoder_begin, [&] { return (run().loss) / n; }, 5e-4f);
         REQUIRE(checked >= 20);
         CHECK(agreed >= checked - 2);
     }
-    SECTION("decoder: γ · (L_llike + pixel · BCE) − L_GAN") {
+    SECTION("decoder: γ · (L_llike + pixel · BCE + edges · GDL) − L_GAN") {
         const auto [checked, agreed] = test::check_parameter_gradients(
             named, decoder_begin, named.size(),
             [&] {
@@ -419,7 +424,7 @@ TEST_CASE("vae-gan equilibrium rule: pause the discriminator when too good, the 
     CHECK(steps(low, high) == std::make_pair(true, true));                // the band is closed
 }
 
-TEST_CASE("vae-gan --balance, --pixel, --dis-lr-scale: recorded, same seed same numbers",
+TEST_CASE("vae-gan --balance, --pixel, --edges, --dis-lr-scale: recorded, same seed same numbers",
           "[train]") {
     test::TempDir a("gan-balance-a"), b("gan-balance-b");
     const Dataset data = small_dataset(24);
@@ -448,9 +453,16 @@ TEST_CASE("vae-gan --balance, --pixel, --dis-lr-scale: recorded, same seed same 
     test::TempDir c("gan-balance-c");
     const auto without = train_run(data, c.path(), plain, log);
     CHECK(first.history.front().reconstruction > without.history.front().reconstruction);
+    // So is the edge difference, which the config records.
+    TrainOptions edged = gan_options(3);
+    edged.vaegan.edges = 50;
+    test::TempDir e("gan-balance-e");
+    const auto with_edges = train_run(data, e.path(), edged, log);
+    CHECK(with_edges.history.front().reconstruction > without.history.front().reconstruction);
+    CHECK(read_json(e / "config.json")["vaegan"]["edges"].get<double>() == Approx(50));
 
     // Bad values name their option.
-    for (const std::string bad : {"--pixel -1", "--dis-lr-scale 0"}) {
+    for (const std::string bad : {"--pixel -1", "--edges -1", "--dis-lr-scale 0"}) {
         const auto out = test::run_cli("train --data " + (a / "none").string() + " --out " +
                                        (a / "run").string() + " --loss vae-gan " + bad);
         INFO(out.output);

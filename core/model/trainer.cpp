@@ -252,6 +252,7 @@ void check_resume_conflicts(const TrainOptions& requested, const TrainOptions& r
         {"--gamma", text(requested.vaegan.gamma), text(run.vaegan.gamma)},
         {"--dis-filters", text(requested.vaegan.filters), text(run.vaegan.filters)},
         {"--pixel", text(requested.vaegan.pixel), text(run.vaegan.pixel)},
+        {"--edges", text(requested.vaegan.edges), text(run.vaegan.edges)},
         {"--balance", text(int(requested.vaegan.balance)), text(int(run.vaegan.balance))},
         {"--dis-lr-scale", text(requested.vaegan.dis_lr_scale), text(run.vaegan.dis_lr_scale)}};
     for (const auto& [name, wanted, saved] : fixed) {

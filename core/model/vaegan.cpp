@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "core/common/error.h"
 #include "core/common/json_fields.h"
@@ -22,16 +23,15 @@ void validate(const VaeGanOptions& o) {
         throw_input_error("--dis-filters", "expected an integer in 2..1024");
     if (!(std::isfinite(o.pixel) && o.pixel >= 0 && o.pixel <= 1e6))
         throw_input_error("--pixel", "expected a weight in 0..1e6");
+    if (!(std::isfinite(o.edges) && o.edges >= 0 && o.edges <= 1e6))
+        throw_input_error("--edges", "expected a weight in 0..1e6");
     if (!(std::isfinite(o.dis_lr_scale) && o.dis_lr_scale > 0 && o.dis_lr_scale <= 1e3))
         throw_input_error("--dis-lr-scale", "expected a factor in (0, 1000]");
 }
 
 nlohmann::json to_json(const VaeGanOptions& o) {
-    return {{"gamma", o.gamma},
-            {"filters", o.filters},
-            {"pixel", o.pixel},
-            {"balance", o.balance},
-            {"dis_lr_scale", o.dis_lr_scale}};
+    return {{"gamma", o.gamma}, {"filters", o.filters}, {"pixel", o.pixel},
+            {"edges", o.edges}, {"balance", o.balance}, {"dis_lr_scale", o.dis_lr_scale}};
 }
 
 VaeGanOptions vaegan_from_json(const nlohmann::json& j, const std::string& where) {
@@ -41,6 +41,7 @@ VaeGanOptions vaegan_from_json(const nlohmann::json& j, const std::string& where
     o.gamma = f.number_or("gamma", o.gamma);
     o.filters = f.integer_or("filters", o.filters);
     o.pixel = f.number_or("pixel", o.pixel);
+    o.edges = f.number_or("edges", o.edges);
     o.balance = f.boolean_or("balance", o.balance);
     o.dis_lr_scale = f.number_or("dis_lr_scale", o.dis_lr_scale);
     return o;
@@ -168,21 +169,63 @@ double pixel_bce(const Vae& vae, const GanBuffers& b, const float* x, int n) {
     return sum;
 }
 
-// The decoder's backward pass from image gradients `dy` (2n rows), plus `pixel` times the
-// gradient of the batch-mean pixel BCE on its first n rows (added at the logits, where the
-// sigmoid folds into it stably): parameter gradients, or the gradient in z (`dz`).
-void decoder_backward(Vae& vae, GanBuffers& b, const float* x, int n, float pixel, const Tensor& dy,
-                      Tensor* dz, bool param_grads) {
+// The image-gradient difference of the n reconstructions against x, summed over images and
+// channels (vaegan.h); with `dlogits`, adds `scale` times its gradient at the decoder's logits.
+double edge_difference(const VaeConfig& c, const Tensor& decoded, const float* x, int n,
+                       float scale, Tensor* dlogits) {
+    const int w = c.width, h = c.height;
+    const std::size_t plane = std::size_t(w) * h;
+    double sum = 0;
+    std::vector<float> dy(plane);
+    for (std::size_t p0 = 0; p0 < std::size_t(n) * c.channels * plane; p0 += plane) {
+        const float* y = decoded.ptr() + p0;
+        const float* t = x + p0;
+        std::fill(dy.begin(), dy.end(), 0.f);
+        // Each pixel with its right and its lower neighbour.
+        for (int r = 0; r < h; ++r)
+            for (int col = 0; col < w; ++col)
+                for (const int q : {col + 1 < w ? 1 : 0, r + 1 < h ? w : 0}) {
+                    if (q == 0) continue;
+                    const std::size_t a = std::size_t(r) * w + col, b = a + q;
+                    const float dyv = y[a] - y[b];
+                    const float e = std::fabs(dyv) - std::fabs(t[a] - t[b]);
+                    sum += double(e) * e;
+                    const float g = dyv > 0 ? 2.f * e : (dyv < 0 ? -2.f * e : 0.f);
+                    dy[a] += g;
+                    dy[b] -= g;
+                }
+        if (dlogits)
+            for (std::size_t i = 0; i < plane; ++i)
+                dlogits->data[p0 + i] += scale * dy[i] * y[i] * (1.f - y[i]);
+    }
+    return sum;
+}
+
+// The weights of the terms added in pixels to the reconstruction term (vaegan.h), each already
+// scaled for the pass it is used in.
+struct PixelTerms {
+    float pixel = 0, edges = 0;
+};
+
+// The decoder's backward pass from image gradients `dy` (2n rows), plus the gradients of the
+// batch-mean pixel BCE and edge difference on its first n rows, weighted by `terms` (added at
+// the logits, where the sigmoid folds into the BCE stably): parameter gradients, or the
+// gradient in z (`dz`).
+void decoder_backward(Vae& vae, GanBuffers& b, const float* x, int n, PixelTerms terms,
+                      const Tensor& dy, Tensor* dz, bool param_grads) {
     const std::size_t end = vae.decoder_layers();
-    if (pixel == 0.f) {
+    if (terms.pixel == 0.f && terms.edges == 0.f) {
         vae.backward_decoder(b.dec, b.dec_grads, 0, end, dy, dz, param_grads);
         return;
     }
     vae.backward_decoder(b.dec, b.dec_grads, end - 1, end, dy, &b.dlogits, false);
     const Tensor& decoded = b.dec.back();
     const std::size_t nd = std::size_t(n) * std::size_t(vae.output_dim());
-    const float scale = pixel / float(n);
-    for (std::size_t i = 0; i < nd; ++i) b.dlogits.data[i] += scale * (decoded.data[i] - x[i]);
+    const float scale = terms.pixel / float(n);
+    if (terms.pixel != 0.f)
+        for (std::size_t i = 0; i < nd; ++i) b.dlogits.data[i] += scale * (decoded.data[i] - x[i]);
+    if (terms.edges != 0.f)
+        edge_difference(vae.config(), decoded, x, n, terms.edges / float(n), &b.dlogits);
     vae.backward_decoder(b.dec, b.dec_grads, 0, end - 1, b.dlogits, dz, param_grads);
 }
 
@@ -199,18 +242,20 @@ void discriminator_backward(Discriminator& dis, GanBuffers& b, const Tensor& dlo
 }
 
 // The decoder's two passes from the discriminator's image gradients: its parameter gradients
-// of γ·(L_llike + pixel·BCE) − L_GAN on x̃ and x_p, then the encoder's path, L_llike +
-// pixel·BCE alone back to z (b.dz, no parameter gradients).
-void decoder_gradients(Vae& vae, GanBuffers& b, const float* x, int n, float gamma, float pixel) {
+// of γ·(L_llike + pixel·BCE + edges·GDL) − L_GAN on x̃ and x_p, then the encoder's path,
+// L_llike + pixel·BCE + edges·GDL alone back to z (b.dz, no parameter gradients).
+void decoder_gradients(Vae& vae, GanBuffers& b, const float* x, int n, float gamma,
+                       PixelTerms terms) {
     const std::size_t d = std::size_t(vae.output_dim());
     b.dy_dec.resize(2 * n, b.enc[0].shape);
     for (std::size_t i = 0; i < 2 * n * d; ++i)
         b.dy_dec.data[i] =
             b.dimage_gan.data[n * d + i] + (i < n * d ? gamma * b.dimage_enc.data[n * d + i] : 0.f);
-    decoder_backward(vae, b, x, n, gamma * pixel, b.dy_dec, nullptr, true);
+    decoder_backward(vae, b, x, n, {gamma * terms.pixel, gamma * terms.edges}, b.dy_dec, nullptr,
+                     true);
     std::copy(b.dimage_enc.ptr() + n * d, b.dimage_enc.ptr() + 2 * n * d, b.dy_dec.ptr());
     std::fill(b.dy_dec.ptr() + n * d, b.dy_dec.ptr() + 2 * n * d, 0.f);
-    decoder_backward(vae, b, x, n, pixel, b.dy_dec, &b.dz, false);
+    decoder_backward(vae, b, x, n, terms, b.dy_dec, &b.dz, false);
 }
 
 // The KL term of the step's n codes (n x k means and log variances in b), summed.
@@ -239,10 +284,12 @@ BatchLoss vaegan_gradients(Vae& vae, Discriminator& discriminator, const float* 
     BatchLoss out;
     Tensor dlogit_dec;
     gan_terms(discriminator, b, n, dlogit_dec, out);
-    const float pixel = float(options.pixel);
-    if (pixel > 0.f) out.reconstruction += options.pixel * pixel_bce(vae, b, x, n);
+    const PixelTerms terms{float(options.pixel), float(options.edges)};
+    if (terms.pixel > 0.f) out.reconstruction += options.pixel * pixel_bce(vae, b, x, n);
+    if (terms.edges > 0.f)
+        out.reconstruction += options.edges * edge_difference(vc, b.dec.back(), x, n, 0.f, nullptr);
     discriminator_backward(discriminator, b, dlogit_dec);
-    decoder_gradients(vae, b, x, n, float(options.gamma), pixel);
+    decoder_gradients(vae, b, x, n, float(options.gamma), terms);
     // Encoder: KL + L_llike (+ the temporal term), as in elbo_gradients.
     out.kl = kl_term(b, n, vae.latent_dim());
     out.loss = out.reconstruction + out.kl;

@@ -14,6 +14,10 @@
 // Options beyond the paper's objective, each off by default:
 //   pixel    adds pixel · BCE(x, x̃), the thesis's reconstruction term, to the encoder's and the
 //            decoder's objective (and to L_llike as history.csv reports it)
+//   edges    adds edges · GDL(x, x̃), the image-gradient difference of Mathieu et al. 2016:
+//            over every pair of horizontally or vertically adjacent pixels p, q of a channel,
+//            (|x̃_p − x̃_q| − |x_p − x_q|)², so the reconstruction's edges are as strong as the
+//            frame's where a blurred mean would flatten them; added like pixel
 //   balance  the equilibrium rule of the authors' code: a batch whose discriminator cost on
 //            the real images (mean −log D(x)) or on the prior samples (mean −log(1 − D(x_p)))
 //            is below k_equilibrium − k_equilibrium_margin does not step the discriminator;
@@ -35,6 +39,7 @@ struct VaeGanOptions {
     double gamma = 1e-5;
     int filters = 32;         // the discriminator's convolution channels
     double pixel = 0;         // weight of the pixel BCE added to L_llike (0: the paper's objective)
+    double edges = 0;         // weight of the image-gradient difference added likewise
     bool balance = false;     // pause the network that is ahead (the equilibrium rule)
     double dis_lr_scale = 1;  // the discriminator's learning rate over the run's --lr
 };

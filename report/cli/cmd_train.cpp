@@ -23,10 +23,10 @@ struct TrainFlags {
 
 // The options a resumed run must not contradict (check_resume_conflicts), when given.
 constexpr const char* k_model_options[] = {
-    "--latent",          "--filters",      "--hidden",          "--dropout",     "--batch",
-    "--optimizer",       "--lr",           "--decay",           "--seed",        "--temporal",
-    "--temporal-window", "--temporal-far", "--temporal-margin", "--loss",        "--gamma",
-    "--dis-filters",     "--pixel",        "--balance",         "--dis-lr-scale"};
+    "--latent",          "--filters",      "--hidden",          "--dropout", "--batch",
+    "--optimizer",       "--lr",           "--decay",           "--seed",    "--temporal",
+    "--temporal-window", "--temporal-far", "--temporal-margin", "--loss",    "--gamma",
+    "--dis-filters",     "--pixel",        "--edges",           "--balance", "--dis-lr-scale"};
 
 // The network, the optimiser and the schedule.
 void add_model_options(CLI::App* command, TrainFlags& flags) {
@@ -95,6 +95,11 @@ void add_loss_options(CLI::App* command, TrainOptions& o) {
         ->add_option("--pixel", o.vaegan.pixel,
                      "vae-gan: weight of the pixel cross-entropy added to the reconstruction "
                      "term (0: the paper's objective)")
+        ->capture_default_str();
+    command
+        ->add_option("--edges", o.vaegan.edges,
+                     "vae-gan: weight of the image-gradient difference (the reconstruction's "
+                     "edges against the frame's) added to the reconstruction term")
         ->capture_default_str();
     command->add_flag("--balance", o.vaegan.balance,
                       "vae-gan: pause the discriminator when it is too good and the decoder when "
