@@ -271,7 +271,7 @@ TEST_CASE("a version-1 checkpoint (written before the discriminator) loads and r
     CHECK_FALSE(read_checkpoint(run / "model.lmv").discriminator);
 }
 
-TEST_CASE("CLI: train --loss and --gamma name what they expect, as bench train --loss does",
+TEST_CASE("CLI: train --loss, --gamma and --edges name what they expect, as bench train does",
           "[cli]") {
     test::TempDir dir("gan-cli");
     const auto bad = test::run_cli("train --data " + (dir / "none").string() + " --out " +
@@ -285,6 +285,14 @@ TEST_CASE("CLI: train --loss and --gamma name what they expect, as bench train -
                                      (dir / "run").string() + " --loss vae-gan --gamma -1");
     CHECK(gamma.exit_code == 2);
     CHECK_THAT(gamma.output, Catch::Contains("--gamma"));
+    // A vae-gan option on a bce run is refused rather than ignored, before the data is read.
+    const auto edges = test::run_cli("train --data " + (dir / "none").string() + " --out " +
+                                     (dir / "run").string() + " --edges 30");
+    INFO(edges.output);
+    CHECK(edges.exit_code == 2);
+    CHECK_THAT(edges.output, Catch::Contains("--edges: applies to --loss vae-gan only"));
+    CHECK(test::error_lines(edges.output) == 1);
+    CHECK_FALSE(std::filesystem::exists(dir / "run"));
     const auto bench = test::run_cli("bench train --loss pixels");
     CHECK(bench.exit_code == 2);
     CHECK_THAT(bench.output, Catch::Contains("--loss"));

@@ -161,6 +161,12 @@ void validate(const TrainOptions& o) {
     validate(o.temporal);
     validate_loss_name(o.loss);
     if (o.loss == "vae-gan") validate(o.vaegan);
+    // A fresh bce run would ignore them silently (a resumed run takes its loss from the run).
+    if (o.loss == "bce" && !o.resume)
+        for (const char* name :
+             {"--gamma", "--dis-filters", "--pixel", "--edges", "--balance", "--dis-lr-scale"})
+            if (std::find(o.given.begin(), o.given.end(), name) != o.given.end())
+                throw_input_error(name, "applies to --loss vae-gan only");
 }
 
 nlohmann::json to_json(const TrainOptions& o) {
