@@ -176,24 +176,25 @@ double edge_difference(const VaeConfig& c, const Tensor& decoded, const float* x
     const int w = c.width, h = c.height;
     const std::size_t plane = std::size_t(w) * h;
     double sum = 0;
-    std::vector<float> dy(plane);
+    std::vector<float> dy(plane);  // the gradient in the plane's reconstructed pixels
     for (std::size_t p0 = 0; p0 < std::size_t(n) * c.channels * plane; p0 += plane) {
         const float* y = decoded.ptr() + p0;
         const float* t = x + p0;
         std::fill(dy.begin(), dy.end(), 0.f);
-        // Each pixel with its right and its lower neighbour.
+        auto add_pair = [&](std::size_t a, std::size_t b) {
+            const float step = y[a] - y[b];
+            const float e = std::fabs(step) - std::fabs(t[a] - t[b]);
+            sum += double(e) * e;
+            const float g = step > 0 ? 2.f * e : (step < 0 ? -2.f * e : 0.f);
+            dy[a] += g;
+            dy[b] -= g;
+        };
         for (int r = 0; r < h; ++r)
-            for (int col = 0; col < w; ++col)
-                for (const int q : {col + 1 < w ? 1 : 0, r + 1 < h ? w : 0}) {
-                    if (q == 0) continue;
-                    const std::size_t a = std::size_t(r) * w + col, b = a + q;
-                    const float dyv = y[a] - y[b];
-                    const float e = std::fabs(dyv) - std::fabs(t[a] - t[b]);
-                    sum += double(e) * e;
-                    const float g = dyv > 0 ? 2.f * e : (dyv < 0 ? -2.f * e : 0.f);
-                    dy[a] += g;
-                    dy[b] -= g;
-                }
+            for (int col = 0; col < w; ++col) {
+                const std::size_t i = std::size_t(r) * w + col;
+                if (col + 1 < w) add_pair(i, i + 1);  // the right neighbour
+                if (r + 1 < h) add_pair(i, i + w);    // the lower neighbour
+            }
         if (dlogits)
             for (std::size_t i = 0; i < plane; ++i)
                 dlogits->data[p0 + i] += scale * dy[i] * y[i] * (1.f - y[i]);
