@@ -249,6 +249,17 @@ std::string data_section(const RunFolder& run, ReportBuilder& b) {
     return out;
 }
 
+// What the history's reconstruction column sums for the run's loss (config.json).
+std::string reconstruction_label(const json& config) {
+    if (field(config, "loss") != json("vae-gan")) return "final reconstruction (BCE)";
+    std::string terms = "discriminator features";
+    const json& options = field(config, "vaegan");
+    for (const auto& [key, name] : {std::pair{"pixel", "pixel BCE"}, {"edges", "edge difference"}})
+        if (const json& w = field(options, key); w.is_number() && w.get<double>() > 0)
+            terms += " + " + html::value_text(w) + " × " + name;
+    return "final reconstruction (" + terms + ")";
+}
+
 std::string training_section(const RunFolder& run, ReportBuilder& b) {
     std::string out = "<section id=\"training\">\n<h2>2. Training</h2>\n";
     out +=
@@ -276,9 +287,7 @@ std::string training_section(const RunFolder& run, ReportBuilder& b) {
     std::vector<std::vector<html::Cell>> rows = {
         {html::text_cell("epochs"), html::num_cell(last.epoch)},
         {html::text_cell("final loss (−ELBO, nats/image)"), html::num_cell(last.loss)},
-        {html::text_cell(vaegan ? "final reconstruction (discriminator features)"
-                                : "final reconstruction (BCE)"),
-         html::num_cell(last.reconstruction)},
+        {html::text_cell(reconstruction_label(run.config)), html::num_cell(last.reconstruction)},
         {html::text_cell("final KL"), html::num_cell(last.kl)},
         {html::text_cell("best loss (epoch " + std::to_string(best->epoch) + ")"),
          html::num_cell(best->loss)},

@@ -329,9 +329,12 @@ TEST_CASE("feature similarity of a vae-gan run is the discriminator's Dis_l, cac
     write_synthetic_dataset(dir / "data", 24, 12, 3);
     const Dataset data = load_dataset(dir / "data", 12);
     TrainOptions o = gan_options(2);
+    o.vaegan.pixel = 0.5;  // the report names both added terms
+    o.vaegan.edges = 2;
     std::ostringstream log;
     train_run(data, dir / "gan", o, log);
     o.loss = "bce";
+    o.vaegan = {};
     train_run(data, dir / "bce", o, log);
 
     const Checkpoint gan = read_checkpoint(dir / "gan/model.lmv", false);
@@ -413,6 +416,8 @@ TEST_CASE("feature similarity of a vae-gan run is the discriminator's Dis_l, cac
     CHECK_THAT(page, Catch::Contains("; feature: 3-20 "));
     // The tiny run has no poses: no claim on whether a route can be followed.
     CHECK_THAT(page, !Catch::Contains("followable on"));
+    CHECK_THAT(page, Catch::Contains("final reconstruction (discriminator features + 0.5 × pixel "
+                                     "BCE + 2 × edge difference)"));
 }
 
 TEST_CASE("vae-gan equilibrium rule: pause the discriminator when too good, the decoder when weak",
