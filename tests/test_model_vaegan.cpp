@@ -139,10 +139,10 @@ TEST_CASE(
     REQUIRE(decoder_begin < named.size());
 
     SECTION("encoder: KL + L_llike (+ pixel · BCE + edges · GDL)") {
-        // A smaller step than the decoder's: an encoder weight moves every output pixel, so a
-        // larger step carries some adjacent pair across the edge difference's kink at equality.
+        // With the edge difference, a smaller step: an encoder weight moves every output pixel,
+        // so a larger step carries some adjacent pair across the term's kink at equality.
         const auto [checked, agreed] = test::check_parameter_gradients(
-            named, 0, decoder_begin, [&] { return (run().loss) / n; }, 5e-4f);
+            named, 0, decoder_begin, [&] { return (run().loss) / n; }, o.edges > 0 ? 5e-4f : 2e-3f);
         REQUIRE(checked >= 20);
         CHECK(agreed >= checked - 2);
     }

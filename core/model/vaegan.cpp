@@ -173,6 +173,7 @@ double pixel_bce(const Vae& vae, const GanBuffers& b, const float* x, int n) {
 // channels (vaegan.h); with `dlogits`, adds `scale` times its gradient at the decoder's logits.
 double edge_difference(const VaeConfig& c, const Tensor& decoded, const float* x, int n,
                        float scale, Tensor* dlogits) {
+    LM_CHECK(!decoded.channel_blocks, "edge_difference: reconstructions left channel-blocked");
     const int w = c.width, h = c.height;
     const std::size_t plane = std::size_t(w) * h;
     double sum = 0;
@@ -208,10 +209,9 @@ struct PixelTerms {
     float pixel = 0, edges = 0;
 };
 
-// The decoder's backward pass from image gradients `dy` (2n rows), plus the gradients of the
-// batch-mean pixel BCE and edge difference on its first n rows, weighted by `terms` (added at
-// the logits, where the sigmoid folds into the BCE stably): parameter gradients, or the
-// gradient in z (`dz`).
+// The decoder's backward pass from image gradients `dy` (2n rows) plus, at the logits, the
+// `terms`-weighted gradients of the batch-mean pixel BCE and edge difference on its first n
+// rows: parameter gradients, or the gradient in z (`dz`).
 void decoder_backward(Vae& vae, GanBuffers& b, const float* x, int n, PixelTerms terms,
                       const Tensor& dy, Tensor* dz, bool param_grads) {
     const std::size_t end = vae.decoder_layers();
