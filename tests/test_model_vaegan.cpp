@@ -420,6 +420,30 @@ TEST_CASE("feature similarity of a vae-gan run is the discriminator's Dis_l, cac
                                      "BCE + 2 × edge difference)"));
 }
 
+TEST_CASE("edge difference: known answers, pairs within a plane only, and its gradient",
+          "[model]") {
+    // 2 × 2, one channel: a flat reconstruction of a vertical edge misses both right pairs.
+    const float flat[] = {0.5f, 0.5f, 0.5f, 0.5f}, edge[] = {0.f, 1.f, 0.f, 1.f};
+    CHECK(edge_difference(flat, edge, 1, 1, 2, 2) == Approx(2.0));
+    // A reconstruction with the frame's edges, anywhere in value, costs nothing.
+    const float shifted[] = {0.2f, 1.f, 0.2f, 1.f}, frame[] = {0.f, 0.8f, 0.f, 0.8f};
+    CHECK(edge_difference(shifted, frame, 1, 1, 2, 2) == Approx(0.0).margin(1e-12));
+    // One weak right pair and one weak lower pair, 0.1 short each.
+    const float y[] = {0.2f, 0.6f, 0.2f, 0.2f}, x[] = {0.f, 0.5f, 0.f, 0.f};
+    CHECK(edge_difference(y, x, 1, 1, 2, 2) == Approx(0.02));
+    // Two images of two 1 × 2 channels: no pair joins two planes (each plane costs 1).
+    const float ramps[] = {0.f, 1.f, 1.f, 0.f, 0.f, 1.f, 1.f, 0.f}, zeros[8] = {};
+    CHECK(edge_difference(ramps, zeros, 2, 2, 1, 2) == Approx(4.0));
+    // The gradient: both pairs through pixel 1 are 0.1 too weak (e = −0.1), so ∂/∂y1 = 2 · 2e and
+    // descent raises pixel 1 while lowering its two partners (+0.2 each).
+    float dy[4] = {};
+    edge_difference(y, x, 1, 1, 2, 2, dy);
+    CHECK(dy[0] == Approx(0.2));
+    CHECK(dy[1] == Approx(-0.4));
+    CHECK(dy[3] == Approx(0.2));
+    CHECK(dy[2] == Approx(0.0).margin(1e-7));
+}
+
 TEST_CASE("vae-gan equilibrium rule: pause the discriminator when too good, the decoder when weak",
           "[model]") {
     const double low = k_equilibrium - k_equilibrium_margin,

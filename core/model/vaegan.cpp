@@ -62,12 +62,40 @@ void validate_loss_name(const std::string& loss) {
         throw_input_error("--loss", "expected bce or vae-gan, got \"" + loss + "\"");
 }
 
+double edge_difference(const float* y, const float* x, int n, int channels, int height, int width,
+                       float* dy) {
+    LM_CHECK(n >= 0 && channels >= 1 && height >= 1 && width >= 1, "edge_difference: sizes");
+    const std::size_t plane = std::size_t(width) * height;
+    double sum = 0;
+    for (std::size_t p0 = 0; p0 < std::size_t(n) * channels * plane; p0 += plane) {
+        const float* yp = y + p0;
+        const float* xp = x + p0;
+        auto add_pair = [&](std::size_t a, std::size_t b) {
+            const float step = yp[a] - yp[b];
+            const float e = std::fabs(step) - std::fabs(xp[a] - xp[b]);
+            sum += double(e) * e;
+            if (!dy) return;
+            const float g = step > 0 ? 2.f * e : (step < 0 ? -2.f * e : 0.f);
+            dy[p0 + a] += g;
+            dy[p0 + b] -= g;
+        };
+        for (int r = 0; r < height; ++r)
+            for (int col = 0; col < width; ++col) {
+                const std::size_t i = std::size_t(r) * width + col;
+                if (col + 1 < width) add_pair(i, i + 1);     // the right neighbour
+                if (r + 1 < height) add_pair(i, i + width);  // the lower neighbour
+            }
+    }
+    return sum;
+}
+
 namespace {
 
 // Scratch buffers reused between steps of one pair of networks (training is single-caller).
 struct GanBuffers : EncoderStepBuffers {
     std::vector<Tensor> dec, dis, dec_grads, dis_grads;
     Tensor dlogit, dfeature, dimage_enc, dimage_gan, dy_dec, dlogits;
+    std::vector<float> edge_grad;  // the edge difference's gradient in the reconstructions
 };
 
 GanBuffers& gan_buffers_for(const Vae& vae, const Discriminator& dis) {
@@ -169,38 +197,18 @@ double pixel_bce(const Vae& vae, const GanBuffers& b, const float* x, int n) {
     return sum;
 }
 
-// The image-gradient difference of the n reconstructions against x, summed over images and
-// channels (vaegan.h); with `dlogits`, adds `scale` times its gradient at the decoder's logits.
-double edge_difference(const VaeConfig& c, const Tensor& decoded, const float* x, int n,
-                       float scale, Tensor* dlogits) {
-    LM_CHECK(!decoded.channel_blocks, "edge_difference: reconstructions left channel-blocked");
-    const int w = c.width, h = c.height;
-    const std::size_t plane = std::size_t(w) * h;
-    double sum = 0;
-    std::vector<float> dy(plane);  // the gradient in the plane's reconstructed pixels
-    for (std::size_t p0 = 0; p0 < std::size_t(n) * c.channels * plane; p0 += plane) {
-        const float* y = decoded.ptr() + p0;
-        const float* t = x + p0;
-        std::fill(dy.begin(), dy.end(), 0.f);
-        auto add_pair = [&](std::size_t a, std::size_t b) {
-            const float step = y[a] - y[b];
-            const float e = std::fabs(step) - std::fabs(t[a] - t[b]);
-            sum += double(e) * e;
-            const float g = step > 0 ? 2.f * e : (step < 0 ? -2.f * e : 0.f);
-            dy[a] += g;
-            dy[b] -= g;
-        };
-        for (int r = 0; r < h; ++r)
-            for (int col = 0; col < w; ++col) {
-                const std::size_t i = std::size_t(r) * w + col;
-                if (col + 1 < w) add_pair(i, i + 1);  // the right neighbour
-                if (r + 1 < h) add_pair(i, i + w);    // the lower neighbour
-            }
-        if (dlogits)
-            for (std::size_t i = 0; i < plane; ++i)
-                dlogits->data[p0 + i] += scale * dy[i] * y[i] * (1.f - y[i]);
+// Adds `scale` times the gradient of the edge difference of the n reconstructions against x
+// at the decoder's logits, through the sigmoid.
+void add_edge_gradient(const VaeConfig& c, GanBuffers& b, const float* x, int n, float scale) {
+    const Tensor& decoded = b.dec.back();
+    LM_CHECK(!decoded.channel_blocks, "vae-gan: reconstructions left channel-blocked");
+    const std::size_t count = std::size_t(n) * c.channels * c.height * c.width;
+    b.edge_grad.assign(count, 0.f);
+    edge_difference(decoded.ptr(), x, n, c.channels, c.height, c.width, b.edge_grad.data());
+    for (std::size_t i = 0; i < count; ++i) {
+        const float y = decoded.data[i];
+        b.dlogits.data[i] += scale * b.edge_grad[i] * y * (1.f - y);
     }
-    return sum;
 }
 
 // The weights of the terms added in pixels to the reconstruction term (vaegan.h), each already
@@ -225,8 +233,7 @@ void decoder_backward(Vae& vae, GanBuffers& b, const float* x, int n, PixelTerms
     const float scale = terms.pixel / float(n);
     if (terms.pixel != 0.f)
         for (std::size_t i = 0; i < nd; ++i) b.dlogits.data[i] += scale * (decoded.data[i] - x[i]);
-    if (terms.edges != 0.f)
-        edge_difference(vae.config(), decoded, x, n, terms.edges / float(n), &b.dlogits);
+    if (terms.edges != 0.f) add_edge_gradient(vae.config(), b, x, n, terms.edges / float(n));
     vae.backward_decoder(b.dec, b.dec_grads, 0, end - 1, b.dlogits, dz, param_grads);
 }
 
@@ -288,7 +295,8 @@ BatchLoss vaegan_gradients(Vae& vae, Discriminator& discriminator, const float* 
     const PixelTerms terms{float(options.pixel), float(options.edges)};
     if (terms.pixel > 0.f) out.reconstruction += options.pixel * pixel_bce(vae, b, x, n);
     if (terms.edges > 0.f)
-        out.reconstruction += options.edges * edge_difference(vc, b.dec.back(), x, n, 0.f, nullptr);
+        out.reconstruction += options.edges * edge_difference(b.dec.back().ptr(), x, n, vc.channels,
+                                                              vc.height, vc.width);
     discriminator_backward(discriminator, b, dlogit_dec);
     decoder_gradients(vae, b, x, n, float(options.gamma), terms);
     // Encoder: KL + L_llike (+ the temporal term), as in elbo_gradients.

@@ -61,6 +61,12 @@ nlohmann::json to_json(const VaeGanOptions& options);
 // field of the wrong type.
 VaeGanOptions vaegan_from_json(const nlohmann::json& j, const std::string& where);
 
+// The edges term of n CHW images y against x: the sum over images, channels and every pair of
+// horizontally or vertically adjacent pixels p, q of (|y_p − y_q| − |x_p − x_q|)². With dy, adds
+// its gradient in y there. requires: y, x (and dy) hold n · channels · height · width floats.
+double edge_difference(const float* y, const float* x, int n, int channels, int height, int width,
+                       float* dy = nullptr);
+
 // "bce" (the thesis) or "vae-gan"; anything else: InputError naming --loss.
 void validate_loss_name(const std::string& loss);
 
