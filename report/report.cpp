@@ -444,7 +444,8 @@ std::string pair_figures(const RunFolder& run, ReportBuilder& b, const std::stri
         "overlay",
         catalogue_caption(
             "overlay",
-            {{"map", run.has_floorplan ? "Floor plan" : "The camera tour seen from above"}}));
+            {{"map", run.has_floorplan ? "Floor plan" : "The camera tour seen from above"},
+             {"step", html::value_text(PoseGraphOptions{}.max_step_m) + " m"}}));
     for (const char* id : {"distdiff", "neighbours-image", "neighbours-latent", "convergence"})
         figs += case_figure(id, catalogue_caption(id));
     return figs;

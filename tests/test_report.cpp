@@ -51,6 +51,12 @@ TEST_CASE("report of a fixture run shows every figure its data allows", "[report
         CHECK(src.rfind("img/", 0) == 0);
         CHECK(fs::is_regular_file(run / "report" / src));
     }
+    // Every {name} marker of the catalogue's captions is filled, the overlay's step limit too.
+    for (const char* marker : {"{map}", "{step}", "{dims}", "{method}", "{points}"}) {
+        INFO(marker);
+        CHECK_FALSE(contains(page, marker));
+    }
+    CHECK(contains(page, "steps over 0.5 m in red"));
     // Captions name the thesis figures.
     CHECK(contains(page, "Thesis: Fig 4.1"));
     CHECK(contains(page, "Thesis: Fig 4.2 (the last two dimensions)"));

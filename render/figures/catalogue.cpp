@@ -145,7 +145,7 @@ const std::vector<CatalogueFigure>& figure_catalogue() {
          "Distances between neighbouring latent points: planned path (left) and ideal path "
          "(right).", 5},
         {"overlay", "overlay-<case>.png", FigureScope::plan_case, k_input_poses, "",
-         "{map} with each planner's route as numbered frames in order; steps over 0.5 m in red, "
+         "{map} with each planner's route as numbered frames in order; steps over {step} in red, "
          "the ideal route dashed, start and goal marked."},
         {"convergence", "convergence-<case>.png", FigureScope::plan_case, k_input_descent_history,
          "", "Path length and curve energy per sweep of the descent planners."},

@@ -13,6 +13,7 @@
 #include "core/common/image.h"
 #include "core/data/floorplan.h"
 #include "core/model/vae.h"
+#include "core/nav/evaluate.h"
 #include "core/nav/latent_decoder.h"
 #include "render/figures/chart.h"
 #include "render/gl/png.h"
@@ -146,7 +147,7 @@ struct PlannedRoute {
 };
 FigureSpec overlay_figure(const FloorPlan& plan, const std::vector<PlannedRoute>& routes,
                           const std::vector<Vec2>& ideal, const std::string& title,
-                          double jump_m = 0.5);
+                          double jump_m = PoseGraphOptions{}.max_step_m);
 // The map under the routes: the floor plan, or without one the tour seen from above (its
 // ground positions in frame order, as trajectory_figure draws them, paler).
 struct MapBase {
@@ -155,7 +156,7 @@ struct MapBase {
 };
 FigureSpec overlay_figure(const MapBase& base, const std::vector<PlannedRoute>& routes,
                           const std::vector<Vec2>& ideal, const std::string& title,
-                          double jump_m = 0.5);
+                          double jump_m = PoseGraphOptions{}.max_step_m);
 
 // latent-map.png — encoded frames in two dims (or the first two principal components).
 // A planned latent path on the map: one colour per planner, one dash per start/goal pair.
