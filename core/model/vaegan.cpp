@@ -197,15 +197,19 @@ double pixel_bce(const Vae& vae, const GanBuffers& b, const float* x, int n) {
     return sum;
 }
 
-// Adds `scale` times the gradient of the edge difference of the n reconstructions against x
-// at the decoder's logits, through the sigmoid.
-void add_edge_gradient(const VaeConfig& c, GanBuffers& b, const float* x, int n, float scale) {
+// The edge difference of the n reconstructions against x, its gradient in them kept in
+// b.edge_grad for both of the decoder's backward passes.
+double edge_terms(const VaeConfig& c, GanBuffers& b, const float* x, int n) {
     const Tensor& decoded = b.dec.back();
     LM_CHECK(!decoded.channel_blocks, "vae-gan: reconstructions left channel-blocked");
-    const std::size_t count = std::size_t(n) * c.channels * c.height * c.width;
-    b.edge_grad.assign(count, 0.f);
-    edge_difference(decoded.ptr(), x, n, c.channels, c.height, c.width, b.edge_grad.data());
-    for (std::size_t i = 0; i < count; ++i) {
+    b.edge_grad.assign(std::size_t(n) * c.channels * c.height * c.width, 0.f);
+    return edge_difference(decoded.ptr(), x, n, c.channels, c.height, c.width, b.edge_grad.data());
+}
+
+// Adds `scale` times that gradient (b.edge_grad) at the decoder's logits, through the sigmoid.
+void add_edge_gradient(GanBuffers& b, float scale) {
+    const Tensor& decoded = b.dec.back();
+    for (std::size_t i = 0; i < b.edge_grad.size(); ++i) {
         const float y = decoded.data[i];
         b.dlogits.data[i] += scale * b.edge_grad[i] * y * (1.f - y);
     }
@@ -233,7 +237,7 @@ void decoder_backward(Vae& vae, GanBuffers& b, const float* x, int n, PixelTerms
     const float scale = terms.pixel / float(n);
     if (terms.pixel != 0.f)
         for (std::size_t i = 0; i < nd; ++i) b.dlogits.data[i] += scale * (decoded.data[i] - x[i]);
-    if (terms.edges != 0.f) add_edge_gradient(vae.config(), b, x, n, terms.edges / float(n));
+    if (terms.edges != 0.f) add_edge_gradient(b, terms.edges / float(n));
     vae.backward_decoder(b.dec, b.dec_grads, 0, end - 1, b.dlogits, dz, param_grads);
 }
 
@@ -294,9 +298,7 @@ BatchLoss vaegan_gradients(Vae& vae, Discriminator& discriminator, const float* 
     gan_terms(discriminator, b, n, dlogit_dec, out);
     const PixelTerms terms{float(options.pixel), float(options.edges)};
     if (terms.pixel > 0.f) out.reconstruction += options.pixel * pixel_bce(vae, b, x, n);
-    if (terms.edges > 0.f)
-        out.reconstruction += options.edges * edge_difference(b.dec.back().ptr(), x, n, vc.channels,
-                                                              vc.height, vc.width);
+    if (terms.edges > 0.f) out.reconstruction += options.edges * edge_terms(vc, b, x, n);
     discriminator_backward(discriminator, b, dlogit_dec);
     decoder_gradients(vae, b, x, n, float(options.gamma), terms);
     // Encoder: KL + L_llike (+ the temporal term), as in elbo_gradients.
