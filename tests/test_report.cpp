@@ -4,6 +4,8 @@
 #include <catch2/catch.hpp>
 #include "core/common/version.h"
 
+#include <regex>
+
 #include <nlohmann/json.hpp>
 
 #include "core/common/error.h"
@@ -52,10 +54,10 @@ TEST_CASE("report of a fixture run shows every figure its data allows", "[report
         CHECK(fs::is_regular_file(run / "report" / src));
     }
     // Every {name} marker of the catalogue's captions is filled, the overlay's step limit too.
-    for (const char* marker : {"{map}", "{step}", "{dims}", "{method}", "{points}"}) {
-        INFO(marker);
-        CHECK_FALSE(contains(page, marker));
-    }
+    std::smatch marker;
+    const bool unfilled = std::regex_search(page, marker, std::regex(R"(\{[a-z]+\})"));
+    INFO("unfilled: " << (unfilled ? marker.str() : ""));
+    CHECK_FALSE(unfilled);
     CHECK(contains(page, "steps over 0.5 m in red"));
     // Captions name the thesis figures.
     CHECK(contains(page, "Thesis: Fig 4.1"));
