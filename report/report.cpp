@@ -254,7 +254,9 @@ std::string reconstruction_label(const json& config) {
     if (field(config, "loss") != json("vae-gan")) return "final reconstruction (BCE)";
     std::string terms = "discriminator features";
     const json& options = field(config, "vaegan");
-    for (const auto& [key, name] : {std::pair{"pixel", "pixel BCE"}, {"edges", "edge difference"}})
+    for (const auto& [key, name] : {std::pair{"pixel", "pixel BCE"},
+                                    {"edges", "edge difference"},
+                                    {"ssim", "structural dissimilarity"}})
         if (const json& w = field(options, key); w.is_number() && w.get<double>() > 0)
             terms += " + " + html::value_text(w) + " × " + name;
     return "final reconstruction (" + terms + ")";

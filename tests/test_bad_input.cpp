@@ -143,6 +143,8 @@ TEST_CASE("bad input that needs a trained run: model size, newer run format, --p
          "--lr: the run in " + run + " was trained with --lr 0.001, cannot resume with 0.5"},
         {"train --data " + d + "/good --out " + run + tiny + " --resume --epochs 2 --edges 5",
          "--edges: the run in " + run + " was trained with --edges 0, cannot resume with 5"},
+        {"train --data " + d + "/good --out " + run + tiny + " --resume --epochs 2 --ssim 5",
+         "--ssim: the run in " + run + " was trained with --ssim 0, cannot resume with 5"},
     };
     for (const auto& row : rows) check_refused(row, false);
     CHECK(sha256_file(dir / "run/model.lmv") == model_before);

@@ -115,11 +115,14 @@ TEST_CASE(
     VaeGanOptions o;
     o.gamma = 0.5;  // both parts of the decoder's objective matter at this γ
     o.filters = 8;
-    // The paper's objective, with the pixel BCE added, and with the edge difference as well.
-    const auto [pixel, edges] = GENERATE(table<double, double>({{0, 0}, {0.25, 0}, {0.25, 4}}));
+    // The paper's objective, with the pixel BCE added, and with the edge difference or the
+    // structural dissimilarity as well.
+    const auto [pixel, edges, ssim] = GENERATE(
+        table<double, double, double>({{0, 0, 0}, {0.25, 0, 0}, {0.25, 4, 0}, {0.25, 0, 2}}));
     o.pixel = pixel;
     o.edges = edges;
-    INFO("pixel " << o.pixel << ", edges " << o.edges);
+    o.ssim = ssim;
+    INFO("pixel " << o.pixel << ", edges " << o.edges << ", ssim " << o.ssim);
     const MatrixRf x = synthetic_frames(n, size, 2);
     const nn::Rng start(17);
     auto run = [&] {
@@ -138,7 +141,7 @@ TEST_CASE(
     REQUIRE(decoder_begin > 0);
     REQUIRE(decoder_begin < named.size());
 
-    SECTION("encoder: KL + L_llike (+ pixel · BCE + edges · GDL)") {
+    SECTION("encoder: KL + L_llike (+ pixel · BCE + edges · GDL + ssim · (1 − SSIM))") {
         // With the edge difference, a smaller step: an encoder weight moves every output pixel,
         // so a larger step carries some adjacent pair across the term's kink at equality.
         const auto [checked, agreed] = test::check_parameter_gradients(
@@ -146,7 +149,7 @@ TEST_CASE(
         REQUIRE(checked >= 20);
         CHECK(agreed >= checked - 2);
     }
-    SECTION("decoder: γ · (L_llike + pixel · BCE + edges · GDL) − L_GAN") {
+    SECTION("decoder: γ · (L_llike + pixel · BCE + edges · GDL + ssim · (1 − SSIM)) − L_GAN") {
         const auto [checked, agreed] = test::check_parameter_gradients(
             named, decoder_begin, named.size(),
             [&] {
@@ -271,8 +274,9 @@ TEST_CASE("a version-1 checkpoint (written before the discriminator) loads and r
     CHECK_FALSE(read_checkpoint(run / "model.lmv").discriminator);
 }
 
-TEST_CASE("CLI: train --loss, --gamma and --edges name what they expect, as bench train does",
-          "[cli]") {
+TEST_CASE(
+    "CLI: train --loss, --gamma, --edges and --ssim name what they expect, as bench train does",
+    "[cli]") {
     test::TempDir dir("gan-cli");
     const auto bad = test::run_cli("train --data " + (dir / "none").string() + " --out " +
                                    (dir / "run").string() + " --loss wgan");
@@ -292,7 +296,18 @@ TEST_CASE("CLI: train --loss, --gamma and --edges name what they expect, as benc
     CHECK(edges.exit_code == 2);
     CHECK_THAT(edges.output, Catch::Contains("--edges: applies to --loss vae-gan only"));
     CHECK(test::error_lines(edges.output) == 1);
+    const auto ssim = test::run_cli("train --data " + (dir / "none").string() + " --out " +
+                                    (dir / "run").string() + " --ssim 1");
+    CHECK(ssim.exit_code == 2);
+    CHECK_THAT(ssim.output, Catch::Contains("--ssim: applies to --loss vae-gan only"));
     CHECK_FALSE(std::filesystem::exists(dir / "run"));
+    // The structural dissimilarity's window does not fit in frames smaller than 11 x 11.
+    const auto small = test::run_cli("train --data " + (dir / "none").string() + " --out " +
+                                     (dir / "run").string() + " --loss vae-gan --ssim 1 --size 8");
+    INFO(small.output);
+    CHECK(small.exit_code == 2);
+    CHECK_THAT(small.output, Catch::Contains("--ssim: needs frames of at least 11 x 11"));
+    CHECK(test::error_lines(small.output) == 1);
     const auto bench = test::run_cli("bench train --loss pixels");
     CHECK(bench.exit_code == 2);
     CHECK_THAT(bench.output, Catch::Contains("--loss"));
@@ -329,8 +344,9 @@ TEST_CASE("feature similarity of a vae-gan run is the discriminator's Dis_l, cac
     write_synthetic_dataset(dir / "data", 24, 12, 3);
     const Dataset data = load_dataset(dir / "data", 12);
     TrainOptions o = gan_options(2);
-    o.vaegan.pixel = 0.5;  // the report names both added terms
+    o.vaegan.pixel = 0.5;  // the report names every added term
     o.vaegan.edges = 2;
+    o.vaegan.ssim = 1;
     std::ostringstream log;
     train_run(data, dir / "gan", o, log);
     o.loss = "bce";
@@ -417,7 +433,8 @@ TEST_CASE("feature similarity of a vae-gan run is the discriminator's Dis_l, cac
     // The tiny run has no poses: no claim on whether a route can be followed.
     CHECK_THAT(page, !Catch::Contains("followable on"));
     CHECK_THAT(page, Catch::Contains("final reconstruction (discriminator features + 0.5 × pixel "
-                                     "BCE + 2 × edge difference)"));
+                                     "BCE + 2 × edge difference + 1 × structural "
+                                     "dissimilarity)"));
 }
 
 TEST_CASE("edge difference: known answers, pairs within a plane only, and its gradient",
@@ -442,6 +459,67 @@ TEST_CASE("edge difference: known answers, pairs within a plane only, and its gr
     CHECK(dy[1] == Approx(-0.4));
     CHECK(dy[3] == Approx(0.2));
     CHECK(dy[2] == Approx(0.0).margin(1e-7));
+}
+
+TEST_CASE("structural dissimilarity: known answers, windows within a plane, and its gradient",
+          "[model]") {
+    // Flat 11 × 11 planes: no contrast, so SSIM is the luminance term (2ab + C1) / (a² + b² + C1).
+    const double c1 = 0.01 * 0.01;
+    std::vector<float> a(121, 0.2f), b(121, 0.6f);
+    const double luminance = (2 * 0.2 * 0.6 + c1) / (0.2 * 0.2 + 0.6 * 0.6 + c1);
+    CHECK(structural_dissimilarity(a.data(), b.data(), 1, 1, 11, 11) ==
+          Approx(1 - luminance).epsilon(1e-5));
+    CHECK(structural_dissimilarity(b.data(), b.data(), 1, 1, 11, 11) == Approx(0).margin(1e-6));
+    // 12 × 11: two windows that fit, each the same flat pair.
+    a.assign(132, 0.2f);
+    b.assign(132, 0.6f);
+    CHECK(structural_dissimilarity(a.data(), b.data(), 1, 1, 12, 11) ==
+          Approx(2 * (1 - luminance)).epsilon(1e-5));
+    // Two images of two channels, one plane of each differing: no window joins two planes.
+    std::vector<float> y(4 * 121, 0.6f), x(4 * 121, 0.6f);
+    std::fill(y.begin() + 2 * 121, y.begin() + 3 * 121, 0.2f);
+    CHECK(structural_dissimilarity(y.data(), x.data(), 2, 2, 11, 11) ==
+          Approx(1 - luminance).epsilon(1e-5));
+    // Equal means and y = μ + k(x − μ): SSIM is the contrast term (2kσ² + C2) / ((1 + k²)σ² + C2),
+    // σ² the variance of x under the window's Gaussian weights (here a checkerboard's).
+    std::vector<double> g(11);
+    double total = 0;
+    for (int i = 0; i < 11; ++i) total += g[std::size_t(i)] = std::exp(-(i - 5) * (i - 5) / 4.5);
+    double mean = 0, square = 0;
+    std::vector<float> board(121), faint(121);
+    for (int r = 0; r < 11; ++r)
+        for (int c = 0; c < 11; ++c) {
+            const float v = (r + c) % 2 ? 0.7f : 0.3f;
+            board[std::size_t(r * 11 + c)] = v;
+            const double w = g[std::size_t(r)] * g[std::size_t(c)] / (total * total);
+            mean += w * v;
+            square += w * double(v) * v;
+        }
+    const double variance = square - mean * mean, k = 0.5, c2 = 0.03 * 0.03;
+    for (std::size_t i = 0; i < board.size(); ++i) faint[i] = float(mean + k * (board[i] - mean));
+    const double contrast = (2 * k * variance + c2) / ((1 + k * k) * variance + c2);
+    CHECK(structural_dissimilarity(faint.data(), board.data(), 1, 1, 11, 11) ==
+          Approx(1 - contrast).epsilon(1e-4));
+    // The gradient against central differences, on a textured 13 × 12 pair.
+    const int h = 13, w = 12;
+    std::vector<float> ty(std::size_t(2 * h * w)), tx(ty.size()), dy(ty.size(), 0.f);
+    for (std::size_t i = 0; i < ty.size(); ++i) {
+        tx[i] = 0.5f + 0.4f * float(std::sin(0.7 * double(i)));
+        ty[i] = 0.5f * tx[i] + 0.25f + 0.2f * float(std::cos(1.3 * double(i)));
+    }
+    structural_dissimilarity(ty.data(), tx.data(), 2, 1, h, w, dy.data());
+    int agreed = 0, checked = 0;
+    for (std::size_t i = 0; i < ty.size(); i += 5) {
+        std::vector<float> up = ty, down = ty;
+        up[i] += 1e-2f;
+        down[i] -= 1e-2f;
+        const double numeric = (structural_dissimilarity(up.data(), tx.data(), 2, 1, h, w) -
+                                structural_dissimilarity(down.data(), tx.data(), 2, 1, h, w)) /
+                               2e-2;
+        ++checked;
+        agreed += std::fabs(numeric - dy[i]) <= 1e-3 + 1e-2 * std::fabs(numeric);
+    }
+    CHECK(agreed == checked);
 }
 
 TEST_CASE("vae-gan equilibrium rule: pause the discriminator when too good, the decoder when weak",
@@ -497,9 +575,16 @@ TEST_CASE("vae-gan --balance, --pixel, --edges, --dis-lr-scale: recorded, same s
     const auto with_edges = train_run(data, e.path(), edged, log);
     CHECK(with_edges.history.front().reconstruction > without.history.front().reconstruction);
     CHECK(read_json(e / "config.json")["vaegan"]["edges"].get<double>() == Approx(50));
+    // And the structural dissimilarity.
+    TrainOptions structured = gan_options(3);
+    structured.vaegan.ssim = 20;
+    test::TempDir s("gan-balance-s");
+    const auto with_ssim = train_run(data, s.path(), structured, log);
+    CHECK(with_ssim.history.front().reconstruction > without.history.front().reconstruction);
+    CHECK(read_json(s / "config.json")["vaegan"]["ssim"].get<double>() == Approx(20));
 
     // Bad values name their option.
-    for (const std::string bad : {"--pixel -1", "--edges -1", "--dis-lr-scale 0"}) {
+    for (const std::string bad : {"--pixel -1", "--edges -1", "--ssim -1", "--dis-lr-scale 0"}) {
         const auto out = test::run_cli("train --data " + (a / "none").string() + " --out " +
                                        (a / "run").string() + " --loss vae-gan " + bad);
         INFO(out.output);

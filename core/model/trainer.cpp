@@ -161,10 +161,16 @@ void validate(const TrainOptions& o) {
     validate(o.temporal);
     validate_loss_name(o.loss);
     if (o.loss == "vae-gan") validate(o.vaegan);
+    if (o.loss == "vae-gan" && o.vaegan.ssim > 0 &&
+        std::min(o.model.width, o.model.height) < k_ssim_window)
+        throw_input_error("--ssim", "needs frames of at least " + std::to_string(k_ssim_window) +
+                                        " x " + std::to_string(k_ssim_window) +
+                                        " (its window), got --size " +
+                                        std::to_string(o.model.width));
     // A fresh bce run would ignore them silently (a resumed run takes its loss from the run).
     if (o.loss == "bce" && !o.resume)
-        for (const char* name :
-             {"--gamma", "--dis-filters", "--pixel", "--edges", "--balance", "--dis-lr-scale"})
+        for (const char* name : {"--gamma", "--dis-filters", "--pixel", "--edges", "--ssim",
+                                 "--balance", "--dis-lr-scale"})
             if (std::find(o.given.begin(), o.given.end(), name) != o.given.end())
                 throw_input_error(name, "applies to --loss vae-gan only");
 }
@@ -259,6 +265,7 @@ void check_resume_conflicts(const TrainOptions& requested, const TrainOptions& r
         {"--dis-filters", text(requested.vaegan.filters), text(run.vaegan.filters)},
         {"--pixel", text(requested.vaegan.pixel), text(run.vaegan.pixel)},
         {"--edges", text(requested.vaegan.edges), text(run.vaegan.edges)},
+        {"--ssim", text(requested.vaegan.ssim), text(run.vaegan.ssim)},
         {"--balance", text(int(requested.vaegan.balance)), text(int(run.vaegan.balance))},
         {"--dis-lr-scale", text(requested.vaegan.dis_lr_scale), text(run.vaegan.dis_lr_scale)}};
     for (const auto& [name, wanted, saved] : fixed) {

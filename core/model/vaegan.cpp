@@ -4,6 +4,7 @@
 #include "core/model/vaegan.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -25,13 +26,20 @@ void validate(const VaeGanOptions& o) {
         throw_input_error("--pixel", "expected a weight in 0..1e6");
     if (!(std::isfinite(o.edges) && o.edges >= 0 && o.edges <= 1e6))
         throw_input_error("--edges", "expected a weight in 0..1e6");
+    if (!(std::isfinite(o.ssim) && o.ssim >= 0 && o.ssim <= 1e6))
+        throw_input_error("--ssim", "expected a weight in 0..1e6");
     if (!(std::isfinite(o.dis_lr_scale) && o.dis_lr_scale > 0 && o.dis_lr_scale <= 1e3))
         throw_input_error("--dis-lr-scale", "expected a factor in (0, 1000]");
 }
 
 nlohmann::json to_json(const VaeGanOptions& o) {
-    return {{"gamma", o.gamma}, {"filters", o.filters}, {"pixel", o.pixel},
-            {"edges", o.edges}, {"balance", o.balance}, {"dis_lr_scale", o.dis_lr_scale}};
+    return {{"gamma", o.gamma},
+            {"filters", o.filters},
+            {"pixel", o.pixel},
+            {"edges", o.edges},
+            {"ssim", o.ssim},
+            {"balance", o.balance},
+            {"dis_lr_scale", o.dis_lr_scale}};
 }
 
 VaeGanOptions vaegan_from_json(const nlohmann::json& j, const std::string& where) {
@@ -42,6 +50,7 @@ VaeGanOptions vaegan_from_json(const nlohmann::json& j, const std::string& where
     o.filters = f.integer_or("filters", o.filters);
     o.pixel = f.number_or("pixel", o.pixel);
     o.edges = f.number_or("edges", o.edges);
+    o.ssim = f.number_or("ssim", o.ssim);
     o.balance = f.boolean_or("balance", o.balance);
     o.dis_lr_scale = f.number_or("dis_lr_scale", o.dis_lr_scale);
     return o;
@@ -91,11 +100,127 @@ double edge_difference(const float* y, const float* x, int n, int channels, int 
 
 namespace {
 
+// The window's spread and SSIM's constants for data in [0, 1], as the report's SSIM has them.
+constexpr double k_ssim_sigma = 1.5, k_ssim_c1 = 0.01 * 0.01, k_ssim_c2 = 0.03 * 0.03;
+
+// The window's separable Gaussian weights, summing to 1.
+std::array<double, k_ssim_window> ssim_weights() {
+    std::array<double, k_ssim_window> g{};
+    double sum = 0;
+    for (int i = 0; i < k_ssim_window; ++i) {
+        const double t = i - (k_ssim_window - 1) / 2.0;
+        sum += g[std::size_t(i)] = std::exp(-t * t / (2 * k_ssim_sigma * k_ssim_sigma));
+    }
+    for (double& v : g) v /= sum;
+    return g;
+}
+
+// A plane's windowed means: out(r, c) = Σ g_i g_j in(r + i, c + j) over the windows that fit
+// (out is (height − 10) × (width − 10)); `scatter` is its transpose. In double: a variance is a
+// difference of two such means, which float would leave off by more than SSIM's C2 allows.
+struct WindowFilter {
+    int height, width, oh, ow;
+    std::array<double, k_ssim_window> g = ssim_weights();
+    std::vector<double> rows;  // the horizontal pass, height x ow
+
+    WindowFilter(int h, int w)
+        : height(h),
+          width(w),
+          oh(h - k_ssim_window + 1),
+          ow(w - k_ssim_window + 1),
+          rows(std::size_t(h) * ow) {}
+
+    void gather(const double* in, double* out) {
+        for (int r = 0; r < height; ++r)
+            for (int c = 0; c < ow; ++c) {
+                double s = 0;
+                for (int j = 0; j < k_ssim_window; ++j)
+                    s += g[std::size_t(j)] * in[r * width + c + j];
+                rows[std::size_t(r) * ow + c] = s;
+            }
+        for (int r = 0; r < oh; ++r)
+            for (int c = 0; c < ow; ++c) {
+                double s = 0;
+                for (int i = 0; i < k_ssim_window; ++i)
+                    s += g[std::size_t(i)] * rows[std::size_t(r + i) * ow + c];
+                out[r * ow + c] = s;
+            }
+    }
+    // in[q] += scale[q] · Σ_p g(q − p) out[p].
+    void scatter(const double* out, const double* scale, double* in) {
+        std::fill(rows.begin(), rows.end(), 0.0);
+        for (int r = 0; r < oh; ++r)
+            for (int i = 0; i < k_ssim_window; ++i)
+                for (int c = 0; c < ow; ++c)
+                    rows[std::size_t(r + i) * ow + c] += g[std::size_t(i)] * out[r * ow + c];
+        for (int r = 0; r < height; ++r)
+            for (int c = 0; c < ow; ++c) {
+                const double v = rows[std::size_t(r) * ow + c];
+                for (int j = 0; j < k_ssim_window; ++j) {
+                    const int q = r * width + c + j;
+                    in[q] += scale[q] * g[std::size_t(j)] * v;
+                }
+            }
+    }
+};
+
+}  // namespace
+
+double structural_dissimilarity(const float* y, const float* x, int n, int channels, int height,
+                                int width, float* dy) {
+    LM_CHECK(n >= 0 && channels >= 1 && height >= k_ssim_window && width >= k_ssim_window,
+             "structural_dissimilarity: sizes");
+    const std::size_t plane = std::size_t(width) * height;
+    WindowFilter filter(height, width);
+    const std::size_t windows = std::size_t(filter.oh) * filter.ow;
+    std::vector<double> xs(plane), ys(plane), products(plane), ones(plane, 1.0), grad(plane),
+        mx(windows), my(windows), exx(windows), eyy(windows), exy(windows), da(windows),
+        db(windows), dc(windows);
+    double sum = 0;
+    for (std::size_t p0 = 0; p0 < std::size_t(n) * channels * plane; p0 += plane) {
+        std::copy(x + p0, x + p0 + plane, xs.begin());
+        std::copy(y + p0, y + p0 + plane, ys.begin());
+        filter.gather(xs.data(), mx.data());
+        filter.gather(ys.data(), my.data());
+        auto moment = [&](const std::vector<double>& a, const std::vector<double>& b,
+                          std::vector<double>& out) {
+            for (std::size_t q = 0; q < plane; ++q) products[q] = a[q] * b[q];
+            filter.gather(products.data(), out.data());
+        };
+        moment(xs, xs, exx);
+        moment(ys, ys, eyy);
+        moment(xs, ys, exy);
+        for (std::size_t p = 0; p < windows; ++p) {
+            const double ux = mx[p], uy = my[p];
+            const double n1 = 2 * ux * uy + k_ssim_c1, n2 = 2 * (exy[p] - ux * uy) + k_ssim_c2;
+            const double d1 = ux * ux + uy * uy + k_ssim_c1,
+                         d2 = (exx[p] - ux * ux) + (eyy[p] - uy * uy) + k_ssim_c2;
+            const double s = n1 * n2 / (d1 * d2);
+            sum += 1 - s;
+            // −∂SSIM over the window's mean of y, mean of y², and mean of x·y.
+            da[p] = -s * (2 * ux / n1 - 2 * uy / d1 - 2 * ux / n2 + 2 * uy / d2);
+            db[p] = s / d2;
+            dc[p] = -2 * s / n2;
+        }
+        if (!dy) continue;
+        std::fill(grad.begin(), grad.end(), 0.0);
+        filter.scatter(da.data(), ones.data(), grad.data());
+        for (std::size_t q = 0; q < plane; ++q) products[q] = 2 * ys[q];
+        filter.scatter(db.data(), products.data(), grad.data());
+        filter.scatter(dc.data(), xs.data(), grad.data());
+        for (std::size_t q = 0; q < plane; ++q) dy[p0 + q] += float(grad[q]);
+    }
+    return sum;
+}
+
+namespace {
+
 // Scratch buffers reused between steps of one pair of networks (training is single-caller).
 struct GanBuffers : EncoderStepBuffers {
     std::vector<Tensor> dec, dis, dec_grads, dis_grads;
     Tensor dlogit, dfeature, dimage_enc, dimage_gan, dy_dec, dlogits;
     std::vector<float> edge_grad;  // the edge difference's gradient in the reconstructions
+    std::vector<float> ssim_grad;  // the structural dissimilarity's gradient likewise
 };
 
 GanBuffers& gan_buffers_for(const Vae& vae, const Discriminator& dis) {
@@ -206,28 +331,40 @@ double edge_terms(const VaeConfig& c, GanBuffers& b, const float* x, int n) {
     return edge_difference(decoded.ptr(), x, n, c.channels, c.height, c.width, b.edge_grad.data());
 }
 
-// Adds `scale` times that gradient (b.edge_grad) at the decoder's logits, through the sigmoid.
-void add_edge_gradient(GanBuffers& b, float scale) {
+// The structural dissimilarity likewise, its gradient kept in b.ssim_grad.
+double ssim_terms(const VaeConfig& c, GanBuffers& b, const float* x, int n) {
     const Tensor& decoded = b.dec.back();
-    for (std::size_t i = 0; i < b.edge_grad.size(); ++i) {
+    LM_CHECK(!decoded.channel_blocks, "vae-gan: reconstructions left channel-blocked");
+    b.ssim_grad.assign(std::size_t(n) * c.channels * c.height * c.width, 0.f);
+    return structural_dissimilarity(decoded.ptr(), x, n, c.channels, c.height, c.width,
+                                    b.ssim_grad.data());
+}
+
+// Adds `scale` times such a gradient in the reconstructions at the decoder's logits, through the
+// sigmoid.
+void add_image_gradient(GanBuffers& b, const std::vector<float>& grad, float scale) {
+    const Tensor& decoded = b.dec.back();
+    for (std::size_t i = 0; i < grad.size(); ++i) {
         const float y = decoded.data[i];
-        b.dlogits.data[i] += scale * b.edge_grad[i] * y * (1.f - y);
+        b.dlogits.data[i] += scale * grad[i] * y * (1.f - y);
     }
 }
 
 // The weights of the terms added in pixels to the reconstruction term (vaegan.h), each already
 // scaled for the pass it is used in.
 struct PixelTerms {
-    float pixel = 0, edges = 0;
+    float pixel = 0, edges = 0, ssim = 0;
+    bool any() const { return pixel != 0.f || edges != 0.f || ssim != 0.f; }
+    PixelTerms times(float f) const { return {f * pixel, f * edges, f * ssim}; }
 };
 
 // The decoder's backward pass from image gradients `dy` (2n rows) plus, at the logits, the
-// `terms`-weighted gradients of the batch-mean pixel BCE and edge difference on its first n
+// `terms`-weighted gradients of the batch-mean pixel BCE and image terms on its first n
 // rows: parameter gradients, or the gradient in z (`dz`).
 void decoder_backward(Vae& vae, GanBuffers& b, const float* x, int n, PixelTerms terms,
                       const Tensor& dy, Tensor* dz, bool param_grads) {
     const std::size_t end = vae.decoder_layers();
-    if (terms.pixel == 0.f && terms.edges == 0.f) {
+    if (!terms.any()) {
         vae.backward_decoder(b.dec, b.dec_grads, 0, end, dy, dz, param_grads);
         return;
     }
@@ -237,7 +374,8 @@ void decoder_backward(Vae& vae, GanBuffers& b, const float* x, int n, PixelTerms
     const float scale = terms.pixel / float(n);
     if (terms.pixel != 0.f)
         for (std::size_t i = 0; i < nd; ++i) b.dlogits.data[i] += scale * (decoded.data[i] - x[i]);
-    if (terms.edges != 0.f) add_edge_gradient(b, terms.edges / float(n));
+    if (terms.edges != 0.f) add_image_gradient(b, b.edge_grad, terms.edges / float(n));
+    if (terms.ssim != 0.f) add_image_gradient(b, b.ssim_grad, terms.ssim / float(n));
     vae.backward_decoder(b.dec, b.dec_grads, 0, end - 1, b.dlogits, dz, param_grads);
 }
 
@@ -254,8 +392,8 @@ void discriminator_backward(Discriminator& dis, GanBuffers& b, const Tensor& dlo
 }
 
 // The decoder's two passes from the discriminator's image gradients: its parameter gradients
-// of γ·(L_llike + pixel·BCE + edges·GDL) − L_GAN on x̃ and x_p, then the encoder's path,
-// L_llike + pixel·BCE + edges·GDL alone back to z (b.dz, no parameter gradients).
+// of γ·(L_llike + pixel·BCE + image terms) − L_GAN on x̃ and x_p, then the encoder's path,
+// L_llike + pixel·BCE + image terms alone back to z (b.dz, no parameter gradients).
 void decoder_gradients(Vae& vae, GanBuffers& b, const float* x, int n, float gamma,
                        PixelTerms terms) {
     const std::size_t d = std::size_t(vae.output_dim());
@@ -263,8 +401,7 @@ void decoder_gradients(Vae& vae, GanBuffers& b, const float* x, int n, float gam
     for (std::size_t i = 0; i < 2 * n * d; ++i)
         b.dy_dec.data[i] =
             b.dimage_gan.data[n * d + i] + (i < n * d ? gamma * b.dimage_enc.data[n * d + i] : 0.f);
-    decoder_backward(vae, b, x, n, {gamma * terms.pixel, gamma * terms.edges}, b.dy_dec, nullptr,
-                     true);
+    decoder_backward(vae, b, x, n, terms.times(gamma), b.dy_dec, nullptr, true);
     std::copy(b.dimage_enc.ptr() + n * d, b.dimage_enc.ptr() + 2 * n * d, b.dy_dec.ptr());
     std::fill(b.dy_dec.ptr() + n * d, b.dy_dec.ptr() + 2 * n * d, 0.f);
     decoder_backward(vae, b, x, n, terms, b.dy_dec, &b.dz, false);
@@ -296,9 +433,10 @@ BatchLoss vaegan_gradients(Vae& vae, Discriminator& discriminator, const float* 
     BatchLoss out;
     Tensor dlogit_dec;
     gan_terms(discriminator, b, n, dlogit_dec, out);
-    const PixelTerms terms{float(options.pixel), float(options.edges)};
+    const PixelTerms terms{float(options.pixel), float(options.edges), float(options.ssim)};
     if (terms.pixel > 0.f) out.reconstruction += options.pixel * pixel_bce(vae, b, x, n);
     if (terms.edges > 0.f) out.reconstruction += options.edges * edge_terms(vc, b, x, n);
+    if (terms.ssim > 0.f) out.reconstruction += options.ssim * ssim_terms(vc, b, x, n);
     discriminator_backward(discriminator, b, dlogit_dec);
     decoder_gradients(vae, b, x, n, float(options.gamma), terms);
     // Encoder: KL + L_llike (+ the temporal term), as in elbo_gradients.

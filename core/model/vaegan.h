@@ -18,6 +18,10 @@
 //            over every pair of horizontally or vertically adjacent pixels p, q of a channel,
 //            (|x̃_p − x̃_q| − |x_p − x_q|)², so the reconstruction's edges are as strong as the
 //            frame's where a blurred mean would flatten them; added like pixel
+//   ssim     adds ssim · Σ (1 − SSIM), the structural dissimilarity of every 11 × 11 Gaussian
+//            window (σ 1.5) that fits in a channel of x̃ against x (Wang et al. 2004, as a loss
+//            in Snell et al. 2017): the local means, contrasts and correlations the report's
+//            SSIM measures, asked for directly; added like pixel
 //   balance  the equilibrium rule of the authors' code: a batch whose discriminator cost on
 //            the real images (mean −log D(x)) or on the prior samples (mean −log(1 − D(x_p)))
 //            is below k_equilibrium − k_equilibrium_margin does not step the discriminator;
@@ -40,6 +44,7 @@ struct VaeGanOptions {
     int filters = 32;         // the discriminator's convolution channels
     double pixel = 0;         // weight of the pixel BCE added to L_llike (0: the paper's objective)
     double edges = 0;         // weight of the image-gradient difference added likewise
+    double ssim = 0;          // weight of the structural dissimilarity added likewise
     bool balance = false;     // pause the network that is ahead (the equilibrium rule)
     double dis_lr_scale = 1;  // the discriminator's learning rate over the run's --lr
 };
@@ -66,6 +71,15 @@ VaeGanOptions vaegan_from_json(const nlohmann::json& j, const std::string& where
 // its gradient in y there. requires: y, x (and dy) hold n · channels · height · width floats.
 double edge_difference(const float* y, const float* x, int n, int channels, int height, int width,
                        float* dy = nullptr);
+
+inline constexpr int k_ssim_window = 11;  // the structural dissimilarity's window, in pixels
+
+// The ssim term of n CHW images y against x: the sum over images, channels and every 11 × 11
+// window that fits in the plane (Gaussian weights, σ 1.5; SSIM's constants for data in [0, 1])
+// of 1 − SSIM. With dy, adds its gradient in y there. requires: y, x (and dy) hold
+// n · channels · height · width floats, height and width at least k_ssim_window.
+double structural_dissimilarity(const float* y, const float* x, int n, int channels, int height,
+                                int width, float* dy = nullptr);
 
 // "bce" (the thesis) or "vae-gan"; anything else: InputError naming --loss.
 void validate_loss_name(const std::string& loss);

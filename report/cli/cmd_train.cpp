@@ -26,7 +26,8 @@ constexpr const char* k_model_options[] = {
     "--latent",          "--filters",      "--hidden",          "--dropout", "--batch",
     "--optimizer",       "--lr",           "--decay",           "--seed",    "--temporal",
     "--temporal-window", "--temporal-far", "--temporal-margin", "--loss",    "--gamma",
-    "--dis-filters",     "--pixel",        "--edges",           "--balance", "--dis-lr-scale"};
+    "--dis-filters",     "--pixel",        "--edges",           "--ssim",    "--balance",
+    "--dis-lr-scale"};
 
 // The network, the optimiser and the schedule.
 void add_model_options(CLI::App* command, TrainFlags& flags) {
@@ -100,6 +101,11 @@ void add_loss_options(CLI::App* command, TrainOptions& o) {
         ->add_option("--edges", o.vaegan.edges,
                      "vae-gan: weight of the image-gradient difference (the reconstruction's "
                      "edges against the frame's) added to the reconstruction term")
+        ->capture_default_str();
+    command
+        ->add_option("--ssim", o.vaegan.ssim,
+                     "vae-gan: weight of the structural dissimilarity, 1 - SSIM over every 11 x 11 "
+                     "window, added to the reconstruction term")
         ->capture_default_str();
     command->add_flag("--balance", o.vaegan.balance,
                       "vae-gan: pause the discriminator when it is too good and the decoder when "
