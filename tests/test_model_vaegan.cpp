@@ -289,25 +289,20 @@ TEST_CASE(
                                      (dir / "run").string() + " --loss vae-gan --gamma -1");
     CHECK(gamma.exit_code == 2);
     CHECK_THAT(gamma.output, Catch::Contains("--gamma"));
-    // A vae-gan option on a bce run is refused rather than ignored, before the data is read.
-    const auto edges = test::run_cli("train --data " + (dir / "none").string() + " --out " +
-                                     (dir / "run").string() + " --edges 30");
-    INFO(edges.output);
-    CHECK(edges.exit_code == 2);
-    CHECK_THAT(edges.output, Catch::Contains("--edges: applies to --loss vae-gan only"));
-    CHECK(test::error_lines(edges.output) == 1);
-    const auto ssim = test::run_cli("train --data " + (dir / "none").string() + " --out " +
-                                    (dir / "run").string() + " --ssim 1");
-    CHECK(ssim.exit_code == 2);
-    CHECK_THAT(ssim.output, Catch::Contains("--ssim: applies to --loss vae-gan only"));
-    CHECK_FALSE(std::filesystem::exists(dir / "run"));
-    // The structural dissimilarity's window does not fit in frames smaller than 11 x 11.
-    const auto small = test::run_cli("train --data " + (dir / "none").string() + " --out " +
-                                     (dir / "run").string() + " --loss vae-gan --ssim 1 --size 8");
-    INFO(small.output);
-    CHECK(small.exit_code == 2);
-    CHECK_THAT(small.output, Catch::Contains("--ssim: needs frames of at least 11 x 11"));
-    CHECK(test::error_lines(small.output) == 1);
+    // A vae-gan option on a bce run is refused rather than ignored, before the data is read; the
+    // structural dissimilarity's window does not fit in frames smaller than 11 x 11.
+    for (const auto& [options, expected] :
+         {std::pair{"--edges 30", "--edges: applies to --loss vae-gan only"},
+          {"--ssim 1", "--ssim: applies to --loss vae-gan only"},
+          {"--loss vae-gan --ssim 1 --size 8", "--ssim: needs frames of at least 11 x 11"}}) {
+        const auto out = test::run_cli("train --data " + (dir / "none").string() + " --out " +
+                                       (dir / "run").string() + " " + options);
+        INFO(out.output);
+        CHECK(out.exit_code == 2);
+        CHECK_THAT(out.output, Catch::Contains(expected));
+        CHECK(test::error_lines(out.output) == 1);
+        CHECK_FALSE(std::filesystem::exists(dir / "run"));
+    }
     const auto bench = test::run_cli("bench train --loss pixels");
     CHECK(bench.exit_code == 2);
     CHECK_THAT(bench.output, Catch::Contains("--loss"));
