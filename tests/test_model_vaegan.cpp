@@ -534,8 +534,10 @@ TEST_CASE("vae-gan equilibrium rule: pause the discriminator when too good, the 
     CHECK(steps(low, high) == std::make_pair(true, true));                // the band is closed
 }
 
-TEST_CASE("vae-gan --balance, --pixel, --edges, --dis-lr-scale: recorded, same seed same numbers",
-          "[train]") {
+TEST_CASE(
+    "vae-gan --balance, --pixel, --edges, --ssim, --dis-lr-scale: recorded, same seed same "
+    "numbers",
+    "[train]") {
     test::TempDir a("gan-balance-a"), b("gan-balance-b");
     const Dataset data = small_dataset(24);
     TrainOptions o = gan_options(3);
@@ -563,20 +565,16 @@ TEST_CASE("vae-gan --balance, --pixel, --edges, --dis-lr-scale: recorded, same s
     test::TempDir c("gan-balance-c");
     const auto without = train_run(data, c.path(), plain, log);
     CHECK(first.history.front().reconstruction > without.history.front().reconstruction);
-    // So is the edge difference, which the config records.
-    TrainOptions edged = gan_options(3);
-    edged.vaegan.edges = 50;
-    test::TempDir e("gan-balance-e");
-    const auto with_edges = train_run(data, e.path(), edged, log);
-    CHECK(with_edges.history.front().reconstruction > without.history.front().reconstruction);
-    CHECK(read_json(e / "config.json")["vaegan"]["edges"].get<double>() == Approx(50));
-    // And the structural dissimilarity.
-    TrainOptions structured = gan_options(3);
-    structured.vaegan.ssim = 20;
-    test::TempDir s("gan-balance-s");
-    const auto with_ssim = train_run(data, s.path(), structured, log);
-    CHECK(with_ssim.history.front().reconstruction > without.history.front().reconstruction);
-    CHECK(read_json(s / "config.json")["vaegan"]["ssim"].get<double>() == Approx(20));
+    // So are the edge difference and the structural dissimilarity, which the config records.
+    for (const auto& [key, weight] : {std::pair{"edges", 50.0}, {"ssim", 20.0}}) {
+        TrainOptions added = gan_options(3);
+        (std::string(key) == "edges" ? added.vaegan.edges : added.vaegan.ssim) = weight;
+        test::TempDir e(std::string("gan-balance-") + key);
+        const auto with_term = train_run(data, e.path(), added, log);
+        INFO(key);
+        CHECK(with_term.history.front().reconstruction > without.history.front().reconstruction);
+        CHECK(read_json(e / "config.json")["vaegan"][key].get<double>() == Approx(weight));
+    }
 
     // Bad values name their option.
     for (const std::string bad : {"--pixel -1", "--edges -1", "--ssim -1", "--dis-lr-scale 0"}) {
