@@ -100,9 +100,6 @@ double edge_difference(const float* y, const float* x, int n, int channels, int 
 
 namespace {
 
-// The window's spread and SSIM's constants for data in [0, 1], as the report's SSIM has them.
-constexpr double k_ssim_sigma = 1.5, k_ssim_c1 = 0.01 * 0.01, k_ssim_c2 = 0.03 * 0.03;
-
 // The window's separable Gaussian weights, summing to 1.
 std::array<double, k_ssim_window> ssim_weights() {
     std::array<double, k_ssim_window> g{};

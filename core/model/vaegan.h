@@ -35,6 +35,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/common/ssim.h"
+
 namespace lm {
 
 struct VaeGanOptions {
@@ -72,12 +74,10 @@ VaeGanOptions vaegan_from_json(const nlohmann::json& j, const std::string& where
 double edge_difference(const float* y, const float* x, int n, int channels, int height, int width,
                        float* dy = nullptr);
 
-inline constexpr int k_ssim_window = 11;  // the structural dissimilarity's window, in pixels
-
-// The ssim term of n CHW images y against x: the sum over images, channels and every 11 × 11
-// window that fits in the plane (Gaussian weights, σ 1.5; SSIM's constants for data in [0, 1])
-// of 1 − SSIM. With dy, adds its gradient in y there. requires: y, x (and dy) hold
-// n · channels · height · width floats, height and width at least k_ssim_window.
+// The ssim term of n CHW images y against x: the sum over images, channels and every
+// k_ssim_window-wide window that fits in the plane (core/common/ssim.h) of 1 − SSIM. With dy, adds
+// its gradient in y there. requires: y, x (and dy) hold n · channels · height · width floats,
+// height and width at least k_ssim_window.
 double structural_dissimilarity(const float* y, const float* x, int n, int channels, int height,
                                 int width, float* dy = nullptr);
 

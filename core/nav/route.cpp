@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/common/error.h"
+#include "core/common/ssim.h"
 #include "core/nav/curve.h"
 
 namespace lm {
@@ -35,8 +36,6 @@ std::string similarity_name(Similarity similarity) {
 
 namespace {
 
-constexpr double k_c1 = 0.01 * 0.01, k_c2 = 0.03 * 0.03;  // SSIM constants for data in [0,1]
-
 cv::Mat to_mat(const float* chw, int width, int height, int channels) {
     std::vector<cv::Mat> planes;
     for (int c = 0; c < channels; ++c)
@@ -49,7 +48,8 @@ cv::Mat to_mat(const float* chw, int width, int height, int channels) {
 
 cv::Mat blur(const cv::Mat& m) {
     cv::Mat out;
-    cv::GaussianBlur(m, out, cv::Size(11, 11), 1.5, 1.5, cv::BORDER_REFLECT);
+    cv::GaussianBlur(m, out, cv::Size(k_ssim_window, k_ssim_window), k_ssim_sigma, k_ssim_sigma,
+                     cv::BORDER_REFLECT);
     return out;
 }
 
@@ -70,7 +70,7 @@ double ssim_of(const Stats& x, const Stats& y) {
     const cv::Mat mu_xy = x.mu.mul(y.mu);
     const cv::Mat sigma_xy = blur(x.image.mul(y.image)) - mu_xy;
     // Scalars are added with Scalar::all: a plain double would only reach the first channel.
-    const cv::Scalar c1 = cv::Scalar::all(k_c1), c2 = cv::Scalar::all(k_c2);
+    const cv::Scalar c1 = cv::Scalar::all(k_ssim_c1), c2 = cv::Scalar::all(k_ssim_c2);
     cv::Mat a, b, c, d, numerator, denominator;
     cv::add(2 * mu_xy, c1, a);
     cv::add(2 * sigma_xy, c2, b);
