@@ -319,22 +319,15 @@ double pixel_bce(const Vae& vae, const GanBuffers& b, const float* x, int n) {
     return sum;
 }
 
-// The edge difference of the n reconstructions against x, its gradient in them kept in
-// b.edge_grad for both of the decoder's backward passes.
-double edge_terms(const VaeConfig& c, GanBuffers& b, const float* x, int n) {
+// An image term (edge_difference, structural_dissimilarity) of the n reconstructions against x,
+// summed, its gradient in them kept in `grad` for both of the decoder's backward passes.
+template <class Term>
+double image_term(const VaeConfig& c, const GanBuffers& b, const float* x, int n, Term term,
+                  std::vector<float>& grad) {
     const Tensor& decoded = b.dec.back();
     LM_CHECK(!decoded.channel_blocks, "vae-gan: reconstructions left channel-blocked");
-    b.edge_grad.assign(std::size_t(n) * c.channels * c.height * c.width, 0.f);
-    return edge_difference(decoded.ptr(), x, n, c.channels, c.height, c.width, b.edge_grad.data());
-}
-
-// The structural dissimilarity likewise, its gradient kept in b.ssim_grad.
-double ssim_terms(const VaeConfig& c, GanBuffers& b, const float* x, int n) {
-    const Tensor& decoded = b.dec.back();
-    LM_CHECK(!decoded.channel_blocks, "vae-gan: reconstructions left channel-blocked");
-    b.ssim_grad.assign(std::size_t(n) * c.channels * c.height * c.width, 0.f);
-    return structural_dissimilarity(decoded.ptr(), x, n, c.channels, c.height, c.width,
-                                    b.ssim_grad.data());
+    grad.assign(std::size_t(n) * c.channels * c.height * c.width, 0.f);
+    return term(decoded.ptr(), x, n, c.channels, c.height, c.width, grad.data());
 }
 
 // Adds `scale` times such a gradient in the reconstructions at the decoder's logits, through the
@@ -432,8 +425,11 @@ BatchLoss vaegan_gradients(Vae& vae, Discriminator& discriminator, const float* 
     gan_terms(discriminator, b, n, dlogit_dec, out);
     const PixelTerms terms{float(options.pixel), float(options.edges), float(options.ssim)};
     if (terms.pixel > 0.f) out.reconstruction += options.pixel * pixel_bce(vae, b, x, n);
-    if (terms.edges > 0.f) out.reconstruction += options.edges * edge_terms(vc, b, x, n);
-    if (terms.ssim > 0.f) out.reconstruction += options.ssim * ssim_terms(vc, b, x, n);
+    if (terms.edges > 0.f)
+        out.reconstruction += options.edges * image_term(vc, b, x, n, edge_difference, b.edge_grad);
+    if (terms.ssim > 0.f)
+        out.reconstruction +=
+            options.ssim * image_term(vc, b, x, n, structural_dissimilarity, b.ssim_grad);
     discriminator_backward(discriminator, b, dlogit_dec);
     decoder_gradients(vae, b, x, n, float(options.gamma), terms);
     // Encoder: KL + L_llike (+ the temporal term), as in elbo_gradients.
