@@ -143,7 +143,7 @@ struct WindowFilter {
                 out[r * ow + c] = s;
             }
     }
-    // in[q] += scale[q] · Σ_p g(q − p) out[p].
+    // in[q] += scale[q] · Σ_p g(q − p) out[p]; no scale means 1.
     void scatter(const double* out, const double* scale, double* in) {
         std::fill(rows.begin(), rows.end(), 0.0);
         for (int r = 0; r < oh; ++r)
@@ -155,7 +155,7 @@ struct WindowFilter {
                 const double v = rows[std::size_t(r) * ow + c];
                 for (int j = 0; j < k_ssim_window; ++j) {
                     const int q = r * width + c + j;
-                    in[q] += scale[q] * g[std::size_t(j)] * v;
+                    in[q] += (scale ? scale[q] : 1.0) * g[std::size_t(j)] * v;
                 }
             }
     }
@@ -170,9 +170,9 @@ double structural_dissimilarity(const float* y, const float* x, int n, int chann
     const std::size_t plane = std::size_t(width) * height;
     WindowFilter filter(height, width);
     const std::size_t windows = std::size_t(filter.oh) * filter.ow;
-    std::vector<double> xs(plane), ys(plane), products(plane), ones(plane, 1.0), grad(plane),
-        mx(windows), my(windows), exx(windows), eyy(windows), exy(windows), da(windows),
-        db(windows), dc(windows);
+    std::vector<double> xs(plane), ys(plane), products(plane), grad(plane), mx(windows),
+        my(windows), exx(windows), eyy(windows), exy(windows), da(windows), db(windows),
+        dc(windows);
     double sum = 0;
     for (std::size_t p0 = 0; p0 < std::size_t(n) * channels * plane; p0 += plane) {
         std::copy(x + p0, x + p0 + plane, xs.begin());
@@ -201,7 +201,7 @@ double structural_dissimilarity(const float* y, const float* x, int n, int chann
         }
         if (!dy) continue;
         std::fill(grad.begin(), grad.end(), 0.0);
-        filter.scatter(da.data(), ones.data(), grad.data());
+        filter.scatter(da.data(), nullptr, grad.data());
         for (std::size_t q = 0; q < plane; ++q) products[q] = 2 * ys[q];
         filter.scatter(db.data(), products.data(), grad.data());
         filter.scatter(dc.data(), xs.data(), grad.data());
