@@ -169,8 +169,7 @@ void validate(const TrainOptions& o) {
                                         std::to_string(o.model.width));
     // A fresh bce run would ignore them silently (a resumed run takes its loss from the run).
     if (o.loss == "bce" && !o.resume)
-        for (const char* name : {"--gamma", "--dis-filters", "--pixel", "--edges", "--ssim",
-                                 "--balance", "--dis-lr-scale"})
+        for (const char* name : k_vaegan_options)
             if (std::find(o.given.begin(), o.given.end(), name) != o.given.end())
                 throw_input_error(name, "applies to --loss vae-gan only");
 }

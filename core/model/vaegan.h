@@ -51,6 +51,11 @@ struct VaeGanOptions {
     double dis_lr_scale = 1;  // the discriminator's learning rate over the run's --lr
 };
 
+// The train options that set VaeGanOptions: a bce run refuses them, a resumed run must not
+// contradict them.
+inline constexpr const char* k_vaegan_options[] = {
+    "--gamma", "--dis-filters", "--pixel", "--edges", "--ssim", "--balance", "--dis-lr-scale"};
+
 // The equilibrium band of the authors' code, on the discriminator's per-image costs (nats).
 inline constexpr double k_equilibrium = 0.68, k_equilibrium_margin = 0.35;
 

@@ -21,13 +21,12 @@ struct TrainFlags {
     int size = 60;
 };
 
-// The options a resumed run must not contradict (check_resume_conflicts), when given.
+// The options a resumed run must not contradict (check_resume_conflicts), when given; and
+// k_vaegan_options besides.
 constexpr const char* k_model_options[] = {
     "--latent",          "--filters",      "--hidden",          "--dropout", "--batch",
     "--optimizer",       "--lr",           "--decay",           "--seed",    "--temporal",
-    "--temporal-window", "--temporal-far", "--temporal-margin", "--loss",    "--gamma",
-    "--dis-filters",     "--pixel",        "--edges",           "--ssim",    "--balance",
-    "--dis-lr-scale"};
+    "--temporal-window", "--temporal-far", "--temporal-margin", "--loss"};
 
 // The network, the optimiser and the schedule.
 void add_model_options(CLI::App* command, TrainFlags& flags) {
@@ -131,8 +130,12 @@ void show_progress_bar(TrainOptions& options) {
 // The command's run: the options checked, the data set loaded, the run trained.
 void run_train(const TrainFlags& flags, const CLI::App& command) {
     auto options = flags.options;
-    for (const char* name : k_model_options)
-        if (command.count(name) > 0) options.given.push_back(name);
+    auto note_given = [&](const auto& names) {
+        for (const char* name : names)
+            if (command.count(name) > 0) options.given.push_back(name);
+    };
+    note_given(k_model_options);
+    note_given(k_vaegan_options);
     if (flags.size < 4 || flags.size > 4096 || flags.size % 2)
         throw_input_error("--size",
                           "expected an even number in 4..4096, got " + std::to_string(flags.size));
