@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 #include <sstream>
+#include <tuple>
 
 #include "core/common/error.h"
 #include "core/common/files.h"
@@ -566,9 +567,10 @@ TEST_CASE(
     const auto without = train_run(data, c.path(), plain, log);
     CHECK(first.history.front().reconstruction > without.history.front().reconstruction);
     // So are the edge difference and the structural dissimilarity, which the config records.
-    for (const auto& [key, weight] : {std::pair{"edges", 50.0}, {"ssim", 20.0}}) {
+    for (const auto& [key, member, weight] :
+         {std::tuple{"edges", &VaeGanOptions::edges, 50.0}, {"ssim", &VaeGanOptions::ssim, 20.0}}) {
         TrainOptions added = gan_options(3);
-        (std::string(key) == "edges" ? added.vaegan.edges : added.vaegan.ssim) = weight;
+        added.vaegan.*member = weight;
         test::TempDir e(std::string("gan-balance-") + key);
         const auto with_term = train_run(data, e.path(), added, log);
         INFO(key);
