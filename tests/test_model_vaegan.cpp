@@ -234,6 +234,32 @@ TEST_CASE("vae-gan training: same seed same numbers, resumed equals uninterrupte
     CHECK_THROWS_WITH(train_run(data, parts.path(), other, log), Catch::Contains("--loss"));
 }
 
+TEST_CASE("resume refuses a checkpoint whose --ssim windows do not fit its frames", "[train]") {
+    test::TempDir dir("gan-ssim-small");
+    Dataset data = small_dataset(12);
+    data.width = data.height = 8;
+    data.frames = synthetic_frames(12, 8, 4);
+    TrainOptions o = gan_options(1);
+    o.model = small_config(8);
+    std::ostringstream log;
+    REQUIRE(train_run(data, dir.path(), o, log).completed);
+    // A hand-edited checkpoint: --ssim is refused for 8 x 8 frames on the command line, so only
+    // its saved options can ask for it.
+    const auto file = dir / "model.lmv";
+    Checkpoint c = read_checkpoint(file);
+    c.training["options"]["vaegan"]["ssim"] = 5.0;
+    save_checkpoint(file, c.vae, c.optimizer.get(), c.training, &*c.discriminator,
+                    c.discriminator_optimizer.get());
+    const std::string before = read_file(file);
+    TrainOptions resumed = o;
+    resumed.resume = true;
+    resumed.epochs = 2;
+    CHECK_THROWS_WITH(train_run(data, dir.path(), resumed, log),
+                      Catch::Contains("model.lmv: bad loss options: --ssim: needs frames of at "
+                                      "least 11 x 11 (its window), got --size 8"));
+    CHECK(read_file(file) == before);
+}
+
 TEST_CASE("a version-1 checkpoint (written before the discriminator) loads and resumes",
           "[model]") {
     const std::filesystem::path fixture =
