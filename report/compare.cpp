@@ -78,7 +78,8 @@ void add_unique(std::vector<std::string>& list, const std::string& item) {
 }
 
 std::string signed_number(double value) {
-    return (value > 0 ? "+" : "") + html::number(value);
+    std::string out = value > 0 ? "+" : "";
+    return out += html::number(value);
 }
 
 // Absolute and relative change of `value` against `base`, as text ("" when not comparable).

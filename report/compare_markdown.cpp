@@ -17,6 +17,13 @@ std::string md_escape(const std::string& text) {
     return out;
 }
 
+// One table cell after a "|": " text |", escaped.
+std::string cell(const std::string& text) {
+    std::string out = " ";
+    out += md_escape(text);
+    return out += " |";
+}
+
 std::string gate_markdown(const Comparison& c) {
     const std::string& baseline = c.runs.front().name;
     std::string md;
@@ -47,13 +54,12 @@ std::string parameters_markdown(const Comparison& c) {
     for (const auto& parameter : c.parameters) {
         if (!parameter.differs) continue;
         rows += "| " + parameter.key + " |";
-        for (const auto& value : parameter.values)
-            rows += " " + md_escape(html::value_text(value)) + " |";
+        for (const auto& value : parameter.values) rows += cell(html::value_text(value));
         rows += "\n";
     }
     if (rows.empty()) return "Every parameter is the same.\n\n";
     std::string md = "| parameter |";
-    for (const auto& run : c.runs) md += " " + md_escape(run.name) + " |";
+    for (const auto& run : c.runs) md += cell(run.name);
     md += "\n|---|";
     for (size_t i = 0; i < c.runs.size(); ++i) md += "---|";
     return md + "\n" + rows + "\n";
@@ -62,15 +68,17 @@ std::string parameters_markdown(const Comparison& c) {
 // The gate-metric table: the names `--fail-on` takes.
 std::string gate_metrics_markdown(const Comparison& c) {
     std::string md = "| metric |";
-    for (const auto& run : c.runs) md += " " + md_escape(run.name) + " |";
+    for (const auto& run : c.runs) md += cell(run.name);
     md += "\n|---|";
     for (size_t i = 0; i < c.runs.size(); ++i) md += "---:|";
     md += "\n";
     for (const auto& row : c.gate_metrics) {
-        md += "| `" + md_escape(row.name) + "`";
+        md += "| `";
+        md += md_escape(row.name);
+        md += '`';
         if (row.mark) md += std::string(" **") + gate_status_word(*row.mark) + "**";
         md += " |";
-        for (const auto& text : row.texts) md += " " + md_escape(text) + " |";
+        for (const auto& text : row.texts) md += cell(text);
         md += "\n";
     }
     return md;

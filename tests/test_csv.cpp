@@ -14,7 +14,10 @@ TEST_CASE("csv: fields written by csv_field read back unchanged", "[common][csv]
     const std::vector<std::string> values = {"plain",    "a, b", "say \"hi\"", "",
                                              " spaced ", "\"",   ","};
     std::string line;
-    for (const auto& v : values) line += (line.empty() ? "" : ",") + csv_field(v);
+    for (const auto& v : values) {
+        if (!line.empty()) line += ',';
+        line += csv_field(v);
+    }
     bool ok = false;
     CHECK(split_csv_line(line, ok) == values);
     CHECK(ok);

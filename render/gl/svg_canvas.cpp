@@ -45,8 +45,10 @@ std::string stroke_attr(const StrokeStyle& stroke, bool closed) {
     s += closed ? " stroke-linejoin=\"miter\"" : " stroke-linejoin=\"round\"";
     if (!stroke.dash.empty()) {
         s += " stroke-dasharray=\"";
-        for (std::size_t i = 0; i < stroke.dash.size(); ++i)
-            s += (i ? " " : "") + num(stroke.dash[i]);
+        for (std::size_t i = 0; i < stroke.dash.size(); ++i) {
+            if (i) s += ' ';
+            s += num(stroke.dash[i]);
+        }
         s += "\"";
     }
     return s;
