@@ -1,8 +1,10 @@
-// The whole study, small: `demo --quick` end to end, then again to check stage reuse.
+// The whole study, small: `demo --quick` end to end, again to check stage reuse, then with
+// --vae-gan (the sharper-decoder study beside it).
 #include <catch2/catch.hpp>
 
 #include <filesystem>
 
+#include "core/common/files.h"
 #include "tests/support.h"
 
 using namespace lm;
@@ -28,6 +30,26 @@ TEST_CASE("demo --quick runs the whole study and a second run reuses every stage
     REQUIRE(second.exit_code == 0);
     CHECK(second.output.find("up to date, reused") != std::string::npos);
     CHECK(second.output.find(": done in") == std::string::npos);  // no stage ran again
+
+    // --vae-gan adds the sharper-decoder study and reruns nothing of the main one.
+    auto third = test::run_cli("demo --quick --vae-gan --out '" + out + "'");
+    INFO(third.output);
+    REQUIRE(third.exit_code == 0);
+    CHECK(third.output.find("] train: up to date, reused") != std::string::npos);
+    CHECK(third.output.find("] report: up to date, reused") != std::string::npos);
+    CHECK(third.output.find("] train-vae-gan: latentmap train") != std::string::npos);
+    const auto page = std::filesystem::path(out) / "compare-vae-gan";
+    CHECK(third.output.find("sharper-decoder comparison: " + (page / "index.html").string()) !=
+          std::string::npos);
+    CHECK(std::filesystem::exists(page / "reconstructions-compare.png"));
+    const std::string html = read_file(page / "index.html");
+    CHECK(html.find("case1 gd-length-feature: distinct_frames") != std::string::npos);
+    CHECK(html.find("feature (discriminator)") != std::string::npos);
+    CHECK(read_file(page / "summary.md").find("| vaegan.ssim | (absent) | (absent) | 30 |") !=
+          std::string::npos);
+    last = third.output;
+    while (!last.empty() && last.back() == '\n') last.pop_back();
+    CHECK(last.substr(last.rfind('\n') + 1).find(index.string()) != std::string::npos);
 }
 
 TEST_CASE("demo rejects bad options with exit code 2", "[demo]") {

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <tuple>
 #include <vector>
 #include "core/common/version.h"
 
@@ -27,6 +28,7 @@ struct DemoOptions {
     int frames = 0;  // 0: 1000, or 240 with --quick
     int epochs = 0;  // 0: the default for the mode
     int pairs = 0;
+    bool vae_gan = false;  // also the sharper-decoder study (run_decoder_study)
 };
 
 const std::vector<std::string> k_methods = {"straight",   "gd-length",      "gd-energy", "graph",
@@ -40,6 +42,12 @@ const std::vector<std::string> k_cases = {"case1", "case2", "case3"};
 // The decoded planners are planned again with the feature similarity (thesis §7.2: nearest
 // frames in the encoder's features instead of pixels), so the report shows both.
 const std::vector<std::string> k_feature_methods = {"gd-length"};
+// demo --vae-gan: the VAE-GAN setting nearest both reconstruction targets, on the network
+// without the thesis's dropout, beside a bce run of that network (docs/performance.md).
+const std::vector<std::string> k_study_network = {"--dropout", "0"};
+const std::vector<std::string> k_study_vaegan = {"--loss",  "vae-gan", "--pixel",   "3",
+                                                 "--gamma", "0.01",    "--balance", "--ssim",
+                                                 "30",      "--edges", "3000"};
 
 std::string join(const std::vector<std::string>& words) {
     std::string out;
@@ -105,7 +113,7 @@ class StageRunner {
 // one with the time-contrastive term, both benchmarked; the folders and the stages' keys.
 struct HouseStages {
     fs::path data, thesis_run, temporal_run;
-    std::string thesis_train_key, benchmarks_key;
+    std::string house_key, thesis_train_key, benchmarks_key;
 };
 
 struct DemoSizes {
@@ -113,10 +121,57 @@ struct DemoSizes {
     std::string seed;
 };
 
+std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& b) {
+    a.insert(a.end(), b.begin(), b.end());
+    return a;
+}
+
+std::vector<std::string> train_arguments(const fs::path& data, const fs::path& run,
+                                         const DemoSizes& sizes) {
+    return {"train",
+            "--data",
+            data.string(),
+            "--out",
+            run.string(),
+            "--epochs",
+            std::to_string(sizes.epochs),
+            "--seed",
+            sizes.seed};
+}
+
+std::vector<std::string> benchmark_arguments(const fs::path& run, const std::string& methods,
+                                             const DemoSizes& sizes) {
+    return {"benchmark",
+            "--run",
+            run.string(),
+            "--pairs",
+            std::to_string(sizes.pairs),
+            "--seed",
+            sizes.seed,
+            "--methods",
+            methods,
+            "--novel",
+            std::to_string(sizes.novel),
+            "--localise",
+            "appearance"};
+}
+
+// A thesis case planned on `run`. The descent planners cost a batch-1 decode and VJP per point
+// per sweep; --quick keeps them to a few sweeps so the whole study stays under a minute.
+std::vector<std::string> plan_arguments(const fs::path& run, const std::string& name,
+                                        const std::string& method, const std::string& similarity,
+                                        bool quick) {
+    std::vector<std::string> arguments = {"plan", "--run",    run.string(), "--case",
+                                          name,   "--method", method};
+    if (similarity != "euclidean") arguments.insert(arguments.end(), {"--similarity", similarity});
+    if (quick && method.rfind("gd-", 0) == 0) arguments.insert(arguments.end(), {"--sweeps", "5"});
+    return arguments;
+}
+
 HouseStages run_house(StageRunner& stages, const std::string& label, const fs::path& folder,
                       const fs::path& plan, const DemoSizes& sizes,
                       const std::string& thesis_methods) {
-    HouseStages h{folder / "house", folder / "run", folder / "run-temporal", "", ""};
+    HouseStages h{folder / "house", folder / "run", folder / "run-temporal", "", "", ""};
     const std::vector<std::string> house = {"house",
                                             "--out",
                                             h.data.string(),
@@ -128,44 +183,57 @@ HouseStages run_house(StageRunner& stages, const std::string& label, const fs::p
                                             std::to_string(sizes.novel),
                                             "--plan",
                                             plan.string()};
-    const std::string house_key = stages.run(label + "house", house, h.data / "dataset.json",
-                                             fs::exists(plan) ? sha256_file(plan) : "");
-    const std::vector<std::string> train = {
-        "train",  "--data",  h.data.string(), "--epochs", std::to_string(sizes.epochs),
-        "--seed", sizes.seed};
-    auto with = [](std::vector<std::string> a, const std::vector<std::string>& b) {
-        a.insert(a.end(), b.begin(), b.end());
-        return a;
-    };
+    h.house_key = stages.run(label + "house", house, h.data / "dataset.json",
+                             fs::exists(plan) ? sha256_file(plan) : "");
     char weight[32];
     std::snprintf(weight, sizeof weight, "%g", k_demo_temporal_weight);
-    h.thesis_train_key = stages.run(label + "train", with(train, {"--out", h.thesis_run.string()}),
-                                    RunFolder{h.thesis_run}.model_file(), house_key);
+    h.thesis_train_key = stages.run(label + "train", train_arguments(h.data, h.thesis_run, sizes),
+                                    RunFolder{h.thesis_run}.model_file(), h.house_key);
     const std::string temporal_key =
         stages.run(label + "train-temporal",
-                   with(train, {"--out", h.temporal_run.string(), "--temporal", weight}),
-                   RunFolder{h.temporal_run}.model_file(), house_key);
-    auto benchmark = [&](const fs::path& run, const std::string& methods) {
-        return std::vector<std::string>{"benchmark",
-                                        "--run",
-                                        run.string(),
-                                        "--pairs",
-                                        std::to_string(sizes.pairs),
-                                        "--seed",
-                                        sizes.seed,
-                                        "--methods",
-                                        methods,
-                                        "--novel",
-                                        std::to_string(sizes.novel),
-                                        "--localise",
-                                        "appearance"};
-    };
-    h.benchmarks_key = stages.run(label + "benchmark", benchmark(h.thesis_run, thesis_methods),
-                                  RunFolder{h.thesis_run}.benchmark_file(), h.thesis_train_key);
-    h.benchmarks_key +=
-        stages.run(label + "benchmark-temporal", benchmark(h.temporal_run, k_ablation_methods),
-                   RunFolder{h.temporal_run}.benchmark_file(), temporal_key);
+                   with(train_arguments(h.data, h.temporal_run, sizes), {"--temporal", weight}),
+                   RunFolder{h.temporal_run}.model_file(), h.house_key);
+    h.benchmarks_key =
+        stages.run(label + "benchmark", benchmark_arguments(h.thesis_run, thesis_methods, sizes),
+                   RunFolder{h.thesis_run}.benchmark_file(), h.thesis_train_key);
+    h.benchmarks_key += stages.run(label + "benchmark-temporal",
+                                   benchmark_arguments(h.temporal_run, k_ablation_methods, sizes),
+                                   RunFolder{h.temporal_run}.benchmark_file(), temporal_key);
     return h;
+}
+
+// demo --vae-gan, on the built-in house: a bce run and a VAE-GAN run of the same network, each
+// benchmarked, its thesis cases planned with both similarities and its figures drawn, then
+// `compare` of the thesis run, the bce run and the VAE-GAN run. Returns the comparison's page.
+fs::path run_decoder_study(StageRunner& stages, const HouseStages& main, const fs::path& out,
+                           const DemoSizes& sizes, bool quick) {
+    const fs::path bce = out / "run-dropout0", vaegan = out / "run-vae-gan";
+    std::string keys = main.thesis_train_key + main.benchmarks_key;
+    for (const auto& [name, run, loss] :
+         {std::tuple{std::string("dropout0"), bce, std::vector<std::string>{}},
+          std::tuple{std::string("vae-gan"), vaegan, k_study_vaegan}}) {
+        const std::string train_key =
+            stages.run("train-" + name,
+                       with(with(train_arguments(main.data, run, sizes), k_study_network), loss),
+                       RunFolder{run}.model_file(), main.house_key);
+        std::string run_key =
+            stages.run("benchmark-" + name, benchmark_arguments(run, k_benchmark_methods, sizes),
+                       RunFolder{run}.benchmark_file(), train_key);
+        for (const auto& c : k_cases)
+            for (const std::string similarity : {"euclidean", "feature"})
+                run_key +=
+                    stages.run("plan-" + name + "-" + c + "-" + plan_label("gd-length", similarity),
+                               plan_arguments(run, c, "gd-length", similarity, quick),
+                               RunFolder{run}.plans_dir(), train_key, true);
+        keys += stages.run("figures-" + name, {"figures", "--run", run.string()},
+                           RunFolder{run}.figures_dir(), run_key);
+    }
+    const fs::path page = out / "compare-vae-gan";
+    stages.run("compare-vae-gan",
+               {"compare", main.thesis_run.string(), bce.string(), vaegan.string(), "--out",
+                page.string()},
+               page / "index.html", keys);
+    return page / "index.html";
 }
 
 void run_demo(const DemoOptions& options) {
@@ -188,15 +256,8 @@ void run_demo(const DemoOptions& options) {
     std::string plans_key = main.thesis_train_key;
     auto plan = [&](const std::string& name, const std::string& method,
                     const std::string& similarity) {
-        std::vector<std::string> arguments = {"plan", "--run",    run.string(), "--case",
-                                              name,   "--method", method};
-        if (similarity != "euclidean")
-            arguments.insert(arguments.end(), {"--similarity", similarity});
-        // The descent planners cost a batch-1 decode and VJP per point per sweep; --quick
-        // keeps them to a few sweeps so the whole study stays under a minute.
-        if (options.quick && method.rfind("gd-", 0) == 0)
-            arguments.insert(arguments.end(), {"--sweeps", "5"});
-        plans_key += stages.run("plan-" + name + "-" + plan_label(method, similarity), arguments,
+        plans_key += stages.run("plan-" + name + "-" + plan_label(method, similarity),
+                                plan_arguments(run, name, method, similarity, options.quick),
                                 RunFolder{run}.plans_dir(), main.thesis_train_key, true);
     };
     for (const auto& name : k_cases) {
@@ -213,6 +274,9 @@ void run_demo(const DemoOptions& options) {
         stages.run("figures", {"figures", "--run", run.string(), "--format", "both"},
                    RunFolder{run}.figures_dir(), plans_key + main.benchmarks_key + ablation_key);
     stages.run("report", {"report", "--run", run.string()}, run / "report/index.html", figures_key);
+    if (options.vae_gan)
+        std::printf("demo: the sharper-decoder comparison: %s\n",
+                    run_decoder_study(stages, main, out, sizes, options.quick).c_str());
     std::printf("%s\n", (run / "report/index.html").c_str());
 }
 
@@ -237,6 +301,11 @@ void add_demo_command(CLI::App& app) {
     command
         ->add_option("--pairs", options->pairs, "Benchmark pairs (default 200, or 12 with --quick)")
         ->check(CLI::Range(1, 100000));
+    command->add_flag("--vae-gan", options->vae_gan,
+                      "Also the sharper-decoder study on the built-in house: a VAE-GAN run and a "
+                      "bce run of the same network (no dropout), benchmarked, their thesis cases "
+                      "planned with both similarities, and compare of the three runs in "
+                      "OUT/compare-vae-gan/");
     command->callback([options] { run_demo(*options); });
 }
 
