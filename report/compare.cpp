@@ -40,12 +40,14 @@ json last_epoch(const RunFolder& run, T HistoryRow::*member) {
 struct RunMetric {
     const char* label;
     json (*value)(const RunFolder& run);
+    std::string (*objective)(const RunFolder& run) = nullptr;  // what it measures (gate.h)
 };
 const RunMetric k_training_metrics[] = {
     {"final loss (−ELBO, nats)",
-     [](const RunFolder& r) { return last_epoch(r, &HistoryRow::loss); }},
+     [](const RunFolder& r) { return last_epoch(r, &HistoryRow::loss); }, loss_objective},
     {"final reconstruction",
-     [](const RunFolder& r) { return last_epoch(r, &HistoryRow::reconstruction); }},
+     [](const RunFolder& r) { return last_epoch(r, &HistoryRow::reconstruction); },
+     reconstruction_objective},
     {"final KL", [](const RunFolder& r) { return last_epoch(r, &HistoryRow::kl); }},
     {"epochs", [](const RunFolder& r) { return last_epoch(r, &HistoryRow::epoch); }},
     {"training time (s)",
@@ -149,11 +151,16 @@ std::vector<GateOutcome> gate_outcomes(const std::vector<std::vector<GateMetric>
     return gate;
 }
 
+// What stands for a delta between values of different objectives (gate.h).
+constexpr const char* k_other_objective = "another objective, no delta";
+
 // "0.45 (Δ -45pt (-50%))" for rates, "135 (Δ +10 (+8%))" otherwise; "—" when absent.
-std::string gate_value_text(const std::vector<std::optional<double>>& values, bool rate, size_t i) {
+std::string gate_value_text(const std::vector<std::optional<double>>& values,
+                            const std::vector<std::string>& objectives, bool rate, size_t i) {
     if (!values[i]) return "—";
     std::string text = html::number(*values[i]);
     if (i == 0 || !values[0]) return text;
+    if (objectives[i] != objectives[0]) return text + " (" + k_other_objective + ")";
     const double a = *values[0], b = *values[i];
     if (a == b) return text;
     std::string delta =
@@ -170,6 +177,7 @@ std::vector<GateMetricRow> gate_metric_rows(const std::vector<std::vector<GateMe
         std::string name;
         bool rate = false;
         std::vector<std::optional<double>> values;
+        std::vector<std::string> objectives;
     };
     std::vector<Values> table;
     for (size_t i = 0; i < per_run.size(); ++i)
@@ -177,11 +185,12 @@ std::vector<GateMetricRow> gate_metric_rows(const std::vector<std::vector<GateMe
             auto it = std::find_if(table.begin(), table.end(),
                                    [&](const Values& r) { return r.name == m.name; });
             if (it == table.end()) {
-                table.push_back(
-                    {m.name, m.rate, std::vector<std::optional<double>>(per_run.size())});
+                table.push_back({m.name, m.rate, std::vector<std::optional<double>>(per_run.size()),
+                                 std::vector<std::string>(per_run.size())});
                 it = table.end() - 1;
             }
             it->values[i] = m.value;
+            it->objectives[i] = m.objective;
         }
     std::map<std::string, GateStatus> marks;
     for (const auto& outcome : gate)
@@ -193,7 +202,7 @@ std::vector<GateMetricRow> gate_metric_rows(const std::vector<std::vector<GateMe
         row.name = entry.name;
         if (const auto mark = marks.find(entry.name); mark != marks.end()) row.mark = mark->second;
         for (size_t i = 0; i < entry.values.size(); ++i)
-            row.texts.push_back(gate_value_text(entry.values, entry.rate, i));
+            row.texts.push_back(gate_value_text(entry.values, entry.objectives, entry.rate, i));
         rows.push_back(row);
     }
     return rows;
@@ -219,6 +228,20 @@ std::vector<std::string> comparability_warnings(const std::vector<RunFolder>& ru
             text += (i ? ", " : "") + compared[i].name + ": " + html::value_text(latents[i]);
         warnings.push_back(text +
                            "): latent-space figures and distances are not directly comparable.");
+    }
+    std::vector<json> objectives;
+    for (const auto& run : runs) objectives.push_back(loss_objective(run));
+    if (!all_same(objectives)) {
+        std::string text = "The runs were trained with different objectives (";
+        for (size_t i = 0; i < runs.size(); ++i) {
+            const json& loss = json_field(runs[i].config, "loss");
+            text += (i ? ", " : "") + compared[i].name + ": " +
+                    (loss.is_string() ? loss.get<std::string>() : std::string("bce")) +
+                    (json_field(runs[i].config, "temporal").is_object() ? " + temporal" : "");
+        }
+        warnings.push_back(text +
+                           "): their loss and reconstruction measure different sums, so no delta "
+                           "is shown between them and a gate on them reports them not comparable.");
     }
     if (!all_same(hashes))
         warnings.push_back(
@@ -257,7 +280,11 @@ MetricTable training_table(const std::vector<RunFolder>& runs) {
     for (const RunMetric& metric : k_training_metrics) {
         std::vector<json> values;
         for (const auto& run : runs) values.push_back(metric.value(run));
-        table.rows.push_back(metric_row(metric.label, values));
+        MetricRow row = metric_row(metric.label, values);
+        for (size_t i = 1; metric.objective && i < runs.size(); ++i)
+            if (metric.objective(runs[i]) != metric.objective(runs[0]) && !values[i].is_null())
+                row.deltas[i] = k_other_objective;
+        table.rows.push_back(row);
     }
     return table;
 }

@@ -60,16 +60,18 @@ std::optional<double> number_of(const json& value) {
     return std::nullopt;
 }
 
-void add(std::vector<GateMetric>& out, const std::string& name, std::optional<double> value) {
+void add(std::vector<GateMetric>& out, const std::string& name, std::optional<double> value,
+         std::string objective = "") {
     const MetricKind* kind = find_kind(base_name(name));
-    out.push_back({name, value, kind && kind->rate});
+    out.push_back({name, value, kind && kind->rate, std::move(objective)});
 }
 
 void add_training(const RunFolder& run, std::vector<GateMetric>& out) {
     const bool history = !run.history.empty();
     const auto& last = history ? run.history.back() : HistoryRow{};
-    add(out, "loss", history ? std::optional(last.loss) : std::nullopt);
-    add(out, "reconstruction", history ? std::optional(last.reconstruction) : std::nullopt);
+    add(out, "loss", history ? std::optional(last.loss) : std::nullopt, loss_objective(run));
+    add(out, "reconstruction", history ? std::optional(last.reconstruction) : std::nullopt,
+        reconstruction_objective(run));
     add(out, "kl", history ? std::optional(last.kl) : std::nullopt);
     add(out, "epochs", history ? std::optional(double(last.epoch)) : std::nullopt);
     const double seconds = run.training_seconds();
@@ -213,6 +215,18 @@ int status_rank(GateStatus s) {
 
 }  // namespace
 
+std::string reconstruction_objective(const RunFolder& run) {
+    const json& loss = json_field(run.config, "loss");
+    if (!loss.is_string() || loss == "bce") return "bce";  // absent: the thesis's
+    return loss.get<std::string>() + " " + json_field(run.config, "vaegan").dump();
+}
+
+std::string loss_objective(const RunFolder& run) {
+    const json& temporal = json_field(run.config, "temporal");
+    return reconstruction_objective(run) +
+           (temporal.is_object() ? " + temporal " + temporal.dump() : "");
+}
+
 std::vector<GateMetric> gate_metrics(const RunFolder& run) {
     std::vector<GateMetric> out;
     add_training(run, out);
@@ -262,7 +276,7 @@ std::vector<GateFinding> evaluate_gate(const std::vector<GateMetric>& baseline,
         for (const auto& name : names) {
             const GateMetric* b = find(baseline, name);
             const GateMetric* r = find(run, name);
-            if (b && r && b->value && r->value) {
+            if (b && r && b->value && r->value && b->objective == r->objective) {
                 out.push_back(judge(rule, name, *b->value, *r->value));
                 continue;
             }
@@ -273,7 +287,9 @@ std::vector<GateFinding> evaluate_gate(const std::vector<GateMetric>& baseline,
             if (b && b->value) f.baseline = b->value;
             if (r && r->value) f.value = r->value;
             const bool in_base = b && b->value, in_run = r && r->value;
-            f.detail = !in_base && !in_run
+            f.detail = in_base && in_run ? "not comparable: " + baseline_name + " and " + run_name +
+                                               " were trained with different objectives"
+                       : !in_base && !in_run
                            ? "absent from both " + baseline_name + " and " + run_name
                        : !in_base ? "absent from " + baseline_name + " (the baseline)"
                                   : "absent from " + run_name;

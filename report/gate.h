@@ -8,6 +8,10 @@
 // `distinct_ratio`, `length_ratio`, `ms_per_plan`, named `<metric>/<planner>`; from novel views
 // `localisation_rate` and `novel_success/<planner>`, `novel_spl/<planner>`.
 //
+// `loss` and `reconstruction` of runs trained with different objectives (another loss, other
+// vae-gan weights, a time-contrastive term in one of them) do not compare: no delta is shown,
+// and a gate on them reports them missing, as not comparable.
+//
 // SPEC: comma-separated `NAME:CHANGE`. NAME is a metric (`success/graph-verified`) or a
 // per-planner base name (`success`: every planner). CHANGE is a sign (the direction that is
 // worse), a non-negative number and a unit: none = absolute, `%` = relative to the baseline,
@@ -27,7 +31,16 @@ struct GateMetric {
     std::string name;             // "loss", "success/graph"
     std::optional<double> value;  // absent: the run has no such number (null in its files)
     bool rate = false;            // a fraction in [0, 1], shown as a percentage
+    // loss and reconstruction: what they measure (*_objective below); "" for the others. Two
+    // runs' values of a metric compare only when these are equal.
+    std::string objective;
 };
+
+// What a run's reconstruction term measures: "bce", or "vae-gan" with its options (its
+// weights and discriminator change the sum); and its loss: that plus the time-contrastive
+// term's options when it has one. From RUN/config.json.
+std::string reconstruction_objective(const RunFolder& run);
+std::string loss_objective(const RunFolder& run);
 
 // The run's gate metrics in summary order (run-wide first, then per planner).
 std::vector<GateMetric> gate_metrics(const RunFolder& run);

@@ -429,7 +429,19 @@ TEST_CASE("feature similarity of a vae-gan run is the discriminator's Dis_l, cac
     INFO(planned.output);
     REQUIRE(planned.exit_code == 0);
     const auto compared = write_comparison({dir / "bce", dir / "gan"}, dir / "cmp");
-    CHECK_THAT(read_file(compared.index), Catch::Contains("feature (discriminator)"));
+    const std::string comparison = read_file(compared.index);
+    CHECK_THAT(comparison, Catch::Contains("feature (discriminator)"));
+    // Their losses measure different sums: said once, and no delta between them.
+    CHECK_THAT(comparison, Catch::Contains("The runs were trained with different objectives (bce: "
+                                           "bce, gan: vae-gan)"));
+    const std::string summary = read_file(compared.summary);
+    for (const char* metric : {"| `loss` |", "| `reconstruction` |"}) {
+        const auto line = summary.substr(summary.find(metric));
+        CHECK_THAT(line.substr(0, line.find('\n')),
+                   Catch::Contains("(another objective, no delta)"));
+    }
+    const auto kl = summary.substr(summary.find("| `kl` |"));
+    CHECK_THAT(kl.substr(0, kl.find('\n')), Catch::Contains("Δ"));
 
     // The same method under euclidean similarity keeps its own plan beside the feature one,
     // and each gets its route figure.

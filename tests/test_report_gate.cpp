@@ -107,14 +107,14 @@ TEST_CASE("gate rules: units and directions", "[report][gate]") {
     CHECK(rules[1].amount == Approx(0.02));
     CHECK(rules[2].unit == GateUnit::percent);
     CHECK(rules[2].worse == +1);
-    std::vector<GateMetric> base = {{"success/graph", 0.90, true},
-                                    {"spl/graph", 0.50, true},
-                                    {"loss", 100, false},
-                                    {"train_images_per_s", 1000, false}};
-    std::vector<GateMetric> run = {{"success/graph", 0.885, true},
-                                   {"spl/graph", 0.47, true},
-                                   {"loss", 101.5, false},
-                                   {"train_images_per_s", 905, false}};
+    std::vector<GateMetric> base = {{"success/graph", 0.90, true, ""},
+                                    {"spl/graph", 0.50, true, ""},
+                                    {"loss", 100, false, "bce"},
+                                    {"train_images_per_s", 1000, false, ""}};
+    std::vector<GateMetric> run = {{"success/graph", 0.885, true, ""},
+                                   {"spl/graph", 0.47, true, ""},
+                                   {"loss", 101.5, false, "bce"},
+                                   {"train_images_per_s", 905, false, ""}};
     const auto findings = evaluate_gate(base, run, rules, "base", "run");
     REQUIRE(findings.size() == 4);
     // −1.5pt within −2pt; −0.03 beyond −0.02; +1.5% beyond +1%; −9.5% within −10%.
@@ -126,6 +126,13 @@ TEST_CASE("gate rules: units and directions", "[report][gate]") {
     CHECK(findings[3].status == GateStatus::pass);
     CHECK_FALSE(gate_passes(findings));
     CHECK_THROWS_AS(parse_fail_on("loss:+1pt"), InputError);
+
+    // A loss of another objective is not a regression, nor a pass: not comparable.
+    run[2].objective = "vae-gan {}";
+    const auto other = evaluate_gate(base, run, parse_fail_on("loss:+1%"), "base", "run");
+    REQUIRE(other.size() == 1);
+    CHECK(other[0].status == GateStatus::missing);
+    CHECK(other[0].detail == "not comparable: base and run were trained with different objectives");
 }
 
 TEST_CASE("CI: GITHUB_STEP_SUMMARY gets summary.md appended, and piped output has no escape codes",
