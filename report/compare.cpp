@@ -232,13 +232,18 @@ std::vector<std::string> comparability_warnings(const std::vector<RunFolder>& ru
     std::vector<json> objectives;
     for (const auto& run : runs) objectives.push_back(loss_objective(run));
     if (!all_same(objectives)) {
-        std::string text = "The runs were trained with different objectives (";
-        for (size_t i = 0; i < runs.size(); ++i) {
-            const json& loss = json_field(runs[i].config, "loss");
-            text += (i ? ", " : "") + compared[i].name + ": " +
-                    (loss.is_string() ? loss.get<std::string>() : std::string("bce")) +
-                    (json_field(runs[i].config, "temporal").is_object() ? " + temporal" : "");
+        std::vector<json> names;  // the loss, and whether the temporal term is in it
+        for (const auto& run : runs) {
+            const json& loss = json_field(run.config, "loss");
+            names.push_back((loss.is_string() ? loss.get<std::string>() : std::string("bce")) +
+                            (json_field(run.config, "temporal").is_object() ? " + temporal" : ""));
         }
+        // Same names: the vae-gan weights or the temporal settings differ.
+        std::string text = all_same(names) ? "The runs were trained with other settings of one "
+                                             "objective ("
+                                           : "The runs were trained with different objectives (";
+        for (size_t i = 0; i < runs.size(); ++i)
+            text += (i ? ", " : "") + compared[i].name + ": " + names[i].get<std::string>();
         warnings.push_back(text +
                            "): their loss and reconstruction measure different sums, so no delta "
                            "is shown between them and a gate on them reports them not comparable.");
