@@ -356,8 +356,18 @@ TEST_CASE("compare of a bce and a vae-gan run: reconstructions side by side, sha
     CHECK_THAT(summary, Catch::Contains("`gradient_ratio`"));
     CHECK_THAT(summary, Catch::Contains("`ssim`"));
     // Two bce runs: no such figure (and an old one is removed).
-    write_comparison({dir / "bce", dir / "bce2"}, dir / "cmp");
+    const auto same = write_comparison({dir / "bce", dir / "bce2"}, dir / "cmp");
     CHECK_FALSE(std::filesystem::exists(dir / "cmp/reconstructions-compare.png"));
+    CHECK_THAT(read_file(same.index), !Catch::Contains("objective"));
+    // A vae-gan run of other weights: the same loss name, another objective.
+    std::filesystem::copy(dir / "gan", dir / "gan2", std::filesystem::copy_options::recursive);
+    nlohmann::json config = read_json(dir / "gan2/config.json");
+    config["vaegan"]["pixel"] = 2.0;
+    write_json_atomic(dir / "gan2/config.json", config);
+    const auto weights = write_comparison({dir / "gan", dir / "gan2"}, dir / "cmp");
+    CHECK_THAT(read_file(weights.index),
+               Catch::Contains("other settings of one objective (gan: vae-gan, gan2: vae-gan)"));
+    CHECK_THAT(read_file(weights.summary), Catch::Contains("(another objective, no delta)"));
 }
 
 TEST_CASE("feature similarity of a vae-gan run is the discriminator's Dis_l, cached per space",
