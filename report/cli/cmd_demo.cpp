@@ -205,10 +205,11 @@ HouseStages run_house(StageRunner& stages, const std::string& label, const fs::p
 // demo --vae-gan, on the built-in house: a bce run and a VAE-GAN run of the same network, each
 // benchmarked, its thesis cases planned with both similarities and its figures drawn, then
 // `compare` of the thesis run, the bce run and the VAE-GAN run. Returns the comparison's page.
-fs::path run_decoder_study(StageRunner& stages, const HouseStages& main, const fs::path& out,
+fs::path run_decoder_study(StageRunner& stages, const HouseStages& main,
+                           const std::string& main_figures_key, const fs::path& out,
                            const DemoSizes& sizes, bool quick) {
     const fs::path bce = out / "run-dropout0", vaegan = out / "run-vae-gan";
-    std::string keys = main.thesis_train_key + main.benchmarks_key;
+    std::string keys = main_figures_key;  // compare reads the thesis run's figures and plans
     for (const auto& [name, run, loss] :
          {std::tuple{std::string("dropout0"), bce, std::vector<std::string>{}},
           std::tuple{std::string("vae-gan"), vaegan, k_study_vaegan}}) {
@@ -275,8 +276,9 @@ void run_demo(const DemoOptions& options) {
                    RunFolder{run}.figures_dir(), plans_key + main.benchmarks_key + ablation_key);
     stages.run("report", {"report", "--run", run.string()}, run / "report/index.html", figures_key);
     if (options.vae_gan)
-        std::printf("demo: the sharper-decoder comparison: %s\n",
-                    run_decoder_study(stages, main, out, sizes, options.quick).c_str());
+        std::printf(
+            "demo: the sharper-decoder comparison: %s\n",
+            run_decoder_study(stages, main, figures_key, out, sizes, options.quick).c_str());
     std::printf("%s\n", (run / "report/index.html").c_str());
 }
 
