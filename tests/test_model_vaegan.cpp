@@ -256,7 +256,7 @@ TEST_CASE("resume refuses a checkpoint whose --ssim windows do not fit its frame
     resumed.epochs = 2;
     CHECK_THROWS_WITH(train_run(data, dir.path(), resumed, log),
                       Catch::Contains("model.lmv: bad loss options: --ssim: needs frames of at "
-                                      "least 11 x 11 (its window), got --size 8"));
+                                      "least 11 x 11 (its window), the run's model is 8 x 8"));
     CHECK(read_file(file) == before);
 }
 

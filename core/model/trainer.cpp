@@ -143,14 +143,17 @@ std::vector<int> epoch_order(int count, const TemporalOptions& temporal, nn::Rng
 
 namespace {
 
-// --ssim's windows must fit in the frames (a fresh run's --size, a resumed run's model).
-void check_ssim_window(const TrainOptions& o) {
-    if (o.loss == "vae-gan" && o.vaegan.ssim > 0 &&
-        std::min(o.model.width, o.model.height) < k_ssim_window)
-        throw_input_error("--ssim", "needs frames of at least " + std::to_string(k_ssim_window) +
-                                        " x " + std::to_string(k_ssim_window) +
-                                        " (its window), got --size " +
-                                        std::to_string(o.model.width));
+// --ssim's windows must fit in the frames: a fresh run's --size, or a resumed run's model.
+void check_ssim_window(const TrainOptions& o, bool resumed) {
+    if (o.loss != "vae-gan" || o.vaegan.ssim <= 0 ||
+        std::min(o.model.width, o.model.height) >= k_ssim_window)
+        return;
+    const std::string size = resumed ? "the run's model is " + std::to_string(o.model.width) +
+                                           " x " + std::to_string(o.model.height)
+                                     : "got --size " + std::to_string(o.model.width);
+    throw_input_error("--ssim", "needs frames of at least " + std::to_string(k_ssim_window) +
+                                    " x " + std::to_string(k_ssim_window) + " (its window), " +
+                                    size);
 }
 
 }  // namespace
@@ -175,7 +178,7 @@ void validate(const TrainOptions& o) {
     validate(o.temporal);
     validate_loss_name(o.loss);
     if (o.loss == "vae-gan") validate(o.vaegan);
-    check_ssim_window(o);
+    check_ssim_window(o, false);
     // A fresh bce run would ignore them silently (a resumed run takes its loss from the run).
     if (o.loss == "bce" && !o.resume)
         for (const char* name : k_vaegan_options)
@@ -338,7 +341,7 @@ RunStart resume_run(const Dataset& data, const fs::path& run, const TrainOptions
         try {
             validate_loss_name(options.loss);
             if (options.loss == "vae-gan") validate(options.vaegan);
-            check_ssim_window(options);
+            check_ssim_window(options, true);
         } catch (const InputError& e) {
             throw_input_error(checkpoint.string(), std::string("bad loss options: ") + e.what());
         }
