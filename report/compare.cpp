@@ -229,9 +229,12 @@ std::vector<std::string> comparability_warnings(const std::vector<RunFolder>& ru
         warnings.push_back(text +
                            "): latent-space figures and distances are not directly comparable.");
     }
-    std::vector<json> objectives;
-    for (const auto& run : runs) objectives.push_back(loss_objective(run));
-    if (!all_same(objectives)) {
+    std::vector<json> losses, reconstructions;
+    for (const auto& run : runs) {
+        losses.push_back(loss_objective(run));
+        reconstructions.push_back(reconstruction_objective(run));
+    }
+    if (!all_same(losses)) {
         std::vector<json> names;  // the loss, and whether the temporal term is in it
         for (const auto& run : runs) {
             const json& loss = json_field(run.config, "loss");
@@ -244,9 +247,13 @@ std::vector<std::string> comparability_warnings(const std::vector<RunFolder>& ru
                                            : "The runs were trained with different objectives (";
         for (size_t i = 0; i < runs.size(); ++i)
             text += (i ? ", " : "") + compared[i].name + ": " + names[i].get<std::string>();
-        warnings.push_back(text +
-                           "): their loss and reconstruction measure different sums, so no delta "
-                           "is shown between them and a gate on them reports them not comparable.");
+        // The temporal term is part of the loss only: with the same reconstruction term, the
+        // reconstruction still compares.
+        const std::string what =
+            all_same(reconstructions) ? "loss measures" : "loss and reconstruction measure";
+        warnings.push_back(text + "): their " + what +
+                           " different sums, so no delta is shown between them and a gate on "
+                           "them reports them not comparable.");
     }
     if (!all_same(hashes))
         warnings.push_back(
@@ -287,7 +294,8 @@ MetricTable training_table(const std::vector<RunFolder>& runs) {
         for (const auto& run : runs) values.push_back(metric.value(run));
         MetricRow row = metric_row(metric.label, values);
         for (size_t i = 1; metric.objective && i < runs.size(); ++i)
-            if (metric.objective(runs[i]) != metric.objective(runs[0]) && !values[i].is_null())
+            if (metric.objective(runs[i]) != metric.objective(runs[0]) && !values[i].is_null() &&
+                !values[0].is_null())
                 row.deltas[i] = k_other_objective;
         table.rows.push_back(row);
     }

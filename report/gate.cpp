@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 
 #include "core/common/error.h"
+#include "core/model/temporal.h"
+#include "core/model/vaegan.h"
 #include "report/html.h"
 #include "report/run_folder.h"
 
@@ -215,16 +217,22 @@ int status_rank(GateStatus s) {
 
 }  // namespace
 
+// The options as the trainer reads them, written back: fields an older run left out take their
+// defaults, so a run from before an option existed matches a new run at that default.
 std::string reconstruction_objective(const RunFolder& run) {
     const json& loss = json_field(run.config, "loss");
     if (!loss.is_string() || loss == "bce") return "bce";  // absent: the thesis's
-    return loss.get<std::string>() + " " + json_field(run.config, "vaegan").dump();
+    const std::string where = (run.dir / "config.json").string() + ": vaegan";
+    return loss.get<std::string>() + " " +
+           to_json(vaegan_from_json(json_field(run.config, "vaegan"), where)).dump();
 }
 
 std::string loss_objective(const RunFolder& run) {
     const json& temporal = json_field(run.config, "temporal");
-    return reconstruction_objective(run) +
-           (temporal.is_object() ? " + temporal " + temporal.dump() : "");
+    if (!temporal.is_object()) return reconstruction_objective(run);
+    const std::string where = (run.dir / "config.json").string() + ": temporal";
+    return reconstruction_objective(run) + " + temporal " +
+           to_json(temporal_from_json(temporal, where)).dump();
 }
 
 std::vector<GateMetric> gate_metrics(const RunFolder& run) {

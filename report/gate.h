@@ -8,9 +8,9 @@
 // `distinct_ratio`, `length_ratio`, `ms_per_plan`, named `<metric>/<planner>`; from novel views
 // `localisation_rate` and `novel_success/<planner>`, `novel_spl/<planner>`.
 //
-// `loss` and `reconstruction` of runs trained with different objectives (another loss, other
-// vae-gan weights, a time-contrastive term in one of them) do not compare: no delta is shown,
-// and a gate on them reports them missing, as not comparable.
+// `reconstruction` of runs trained with another loss or other vae-gan options does not
+// compare, nor does `loss` of those or of runs whose time-contrastive settings differ: no delta
+// is shown, and a gate on them reports them missing, as not comparable.
 //
 // SPEC: comma-separated `NAME:CHANGE`. NAME is a metric (`success/graph-verified`) or a
 // per-planner base name (`success`: every planner). CHANGE is a sign (the direction that is

@@ -443,7 +443,9 @@ TEST_CASE("feature similarity of a vae-gan run is the discriminator's Dis_l, cac
     CHECK_THAT(comparison, Catch::Contains("feature (discriminator)"));
     // Their losses measure different sums: said once, and no delta between them.
     CHECK_THAT(comparison, Catch::Contains("The runs were trained with different objectives (bce: "
-                                           "bce, gan: vae-gan)"));
+                                           "bce, gan: vae-gan): their loss and reconstruction "
+                                           "measure different sums"));
+    CHECK_THAT(comparison, Catch::Contains("another objective, no delta"));  // training table
     const std::string summary = read_file(compared.summary);
     for (const char* metric : {"| `loss` |", "| `reconstruction` |"}) {
         const auto line = summary.substr(summary.find(metric));

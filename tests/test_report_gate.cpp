@@ -7,6 +7,8 @@
 
 #include "core/common/error.h"
 #include "core/common/files.h"
+#include "core/data/run_folder.h"
+#include "core/model/vaegan.h"
 #include "report/cli/app.h"
 #include "report/gate.h"
 #include "tests/report_fixture.h"
@@ -133,6 +135,28 @@ TEST_CASE("gate rules: units and directions", "[report][gate]") {
     REQUIRE(other.size() == 1);
     CHECK(other[0].status == GateStatus::missing);
     CHECK(other[0].detail == "not comparable: base and run were trained with different objectives");
+}
+
+TEST_CASE("what a run's loss and reconstruction measure, from its config.json", "[report][gate]") {
+    RunFolder bce, old_gan, new_gan, other_gan, temporal;
+    temporal.config = {{"temporal", {{"weight", 50}}}};
+    // A vae-gan run written before --pixel existed reads as one at its default.
+    old_gan.config = {{"loss", "vae-gan"}, {"vaegan", {{"gamma", 1e-5}}}};
+    new_gan.config = {{"loss", "vae-gan"}, {"vaegan", to_json(VaeGanOptions{})}};
+    other_gan.config = new_gan.config;
+    other_gan.config["vaegan"]["pixel"] = 3.0;
+    CHECK(reconstruction_objective(bce) == "bce");
+    CHECK(reconstruction_objective(old_gan) == reconstruction_objective(new_gan));
+    CHECK(reconstruction_objective(other_gan) != reconstruction_objective(new_gan));
+    CHECK(reconstruction_objective(bce) != reconstruction_objective(new_gan));
+    // The temporal term is in the loss only.
+    CHECK(reconstruction_objective(temporal) == reconstruction_objective(bce));
+    CHECK(loss_objective(temporal) != loss_objective(bce));
+    CHECK(loss_objective(bce) == "bce");
+    temporal.config["vaegan"] = "not an object";  // a bce run ignores it
+    CHECK(reconstruction_objective(temporal) == "bce");
+    other_gan.config["vaegan"]["pixel"] = "three";
+    CHECK_THROWS_AS(reconstruction_objective(other_gan), InputError);
 }
 
 TEST_CASE("CI: GITHUB_STEP_SUMMARY gets summary.md appended, and piped output has no escape codes",
