@@ -3,6 +3,8 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
+#include <iterator>
+#include <sstream>
 
 #include "core/common/files.h"
 #include "tests/support.h"
@@ -35,9 +37,26 @@ TEST_CASE("demo --quick runs the whole study and a second run reuses every stage
     auto third = test::run_cli("demo --quick --vae-gan --out '" + out + "'");
     INFO(third.output);
     REQUIRE(third.exit_code == 0);
-    CHECK(third.output.find("] train: up to date, reused") != std::string::npos);
     CHECK(third.output.find("] report: up to date, reused") != std::string::npos);
-    CHECK(third.output.find("] train-vae-gan: latentmap train") != std::string::npos);
+    // Every stage that ran is one of the study's, and both study runs planned all six plans.
+    std::istringstream lines(third.output);
+    int ran = 0;
+    for (std::string line; std::getline(lines, line);)
+        if (line.find(": done in") != std::string::npos) {
+            ++ran;
+            INFO(line);
+            CHECK((line.find("dropout0:") != std::string::npos ||
+                   line.find("vae-gan:") != std::string::npos ||
+                   line.find("dropout0-case") != std::string::npos ||
+                   line.find("vae-gan-case") != std::string::npos));
+        }
+    CHECK(ran == 2 * (3 + 6) + 1);  // train, benchmark, figures, six plans each; compare
+    for (const char* run : {"run-dropout0", "run-vae-gan"}) {
+        const auto plans = std::filesystem::path(out) / run / "plans";
+        REQUIRE(std::filesystem::is_directory(plans));
+        CHECK(std::distance(std::filesystem::directory_iterator(plans),
+                            std::filesystem::directory_iterator()) == 6);
+    }
     const auto page = std::filesystem::path(out) / "compare-vae-gan";
     CHECK(third.output.find("sharper-decoder comparison: " + (page / "index.html").string()) !=
           std::string::npos);
@@ -45,8 +64,9 @@ TEST_CASE("demo --quick runs the whole study and a second run reuses every stage
     const std::string html = read_file(page / "index.html");
     CHECK(html.find("case1 gd-length-feature: distinct_frames") != std::string::npos);
     CHECK(html.find("feature (discriminator)") != std::string::npos);
-    CHECK(read_file(page / "summary.md").find("| vaegan.ssim | (absent) | (absent) | 30 |") !=
-          std::string::npos);
+    const std::string summary = read_file(page / "summary.md");
+    CHECK(summary.find("| vaegan.ssim | (absent) | (absent) | 30 |") != std::string::npos);
+    CHECK(summary.find("| model.dropout | 0.5 | 0 | 0 |") != std::string::npos);
     last = third.output;
     while (!last.empty() && last.back() == '\n') last.pop_back();
     CHECK(last.substr(last.rfind('\n') + 1).find(index.string()) != std::string::npos);
