@@ -40,14 +40,14 @@ json last_epoch(const RunFolder& run, T HistoryRow::*member) {
 struct RunMetric {
     const char* label;
     json (*value)(const RunFolder& run);
-    std::string (*objective)(const RunFolder& run) = nullptr;  // what it measures (gate.h)
+    std::string RunObjective::*objective = nullptr;  // what it measures (gate.h), when it varies
 };
 const RunMetric k_training_metrics[] = {
     {"final loss (−ELBO, nats)",
-     [](const RunFolder& r) { return last_epoch(r, &HistoryRow::loss); }, loss_objective},
+     [](const RunFolder& r) { return last_epoch(r, &HistoryRow::loss); }, &RunObjective::loss},
     {"final reconstruction",
      [](const RunFolder& r) { return last_epoch(r, &HistoryRow::reconstruction); },
-     reconstruction_objective},
+     &RunObjective::reconstruction},
     {"final KL", [](const RunFolder& r) { return last_epoch(r, &HistoryRow::kl); }},
     {"epochs", [](const RunFolder& r) { return last_epoch(r, &HistoryRow::epoch); }},
     {"training time (s)",
@@ -229,18 +229,14 @@ std::vector<std::string> comparability_warnings(const std::vector<RunFolder>& ru
         warnings.push_back(text +
                            "): latent-space figures and distances are not directly comparable.");
     }
-    std::vector<json> losses, reconstructions;
+    std::vector<json> names, losses, reconstructions;
     for (const auto& run : runs) {
-        losses.push_back(loss_objective(run));
-        reconstructions.push_back(reconstruction_objective(run));
+        const RunObjective o = run_objective(run);
+        names.push_back(o.name);
+        losses.push_back(o.loss);
+        reconstructions.push_back(o.reconstruction);
     }
     if (!all_same(losses)) {
-        std::vector<json> names;  // the loss, and whether the temporal term is in it
-        for (const auto& run : runs) {
-            const json& loss = json_field(run.config, "loss");
-            names.push_back((loss.is_string() ? loss.get<std::string>() : std::string("bce")) +
-                            (json_field(run.config, "temporal").is_object() ? " + temporal" : ""));
-        }
         // Same names: the vae-gan weights or the temporal settings differ.
         std::string text = all_same(names) ? "The runs were trained with other settings of one "
                                              "objective ("
@@ -289,13 +285,15 @@ std::vector<ParameterRow> parameter_rows(const std::vector<RunFolder>& runs) {
 
 MetricTable training_table(const std::vector<RunFolder>& runs) {
     MetricTable table{"Training (last row of history.csv)", {}};
+    std::vector<RunObjective> objectives;
+    for (const auto& run : runs) objectives.push_back(run_objective(run));
     for (const RunMetric& metric : k_training_metrics) {
         std::vector<json> values;
         for (const auto& run : runs) values.push_back(metric.value(run));
         MetricRow row = metric_row(metric.label, values);
         for (size_t i = 1; metric.objective && i < runs.size(); ++i)
-            if (metric.objective(runs[i]) != metric.objective(runs[0]) && !values[i].is_null() &&
-                !values[0].is_null())
+            if (objectives[i].*metric.objective != objectives[0].*metric.objective &&
+                !values[i].is_null() && !values[0].is_null())
                 row.deltas[i] = k_other_objective;
         table.rows.push_back(row);
     }

@@ -71,9 +71,10 @@ void add(std::vector<GateMetric>& out, const std::string& name, std::optional<do
 void add_training(const RunFolder& run, std::vector<GateMetric>& out) {
     const bool history = !run.history.empty();
     const auto& last = history ? run.history.back() : HistoryRow{};
-    add(out, "loss", history ? std::optional(last.loss) : std::nullopt, loss_objective(run));
+    const RunObjective objective = run_objective(run);
+    add(out, "loss", history ? std::optional(last.loss) : std::nullopt, objective.loss);
     add(out, "reconstruction", history ? std::optional(last.reconstruction) : std::nullopt,
-        reconstruction_objective(run));
+        objective.reconstruction);
     add(out, "kl", history ? std::optional(last.kl) : std::nullopt);
     add(out, "epochs", history ? std::optional(double(last.epoch)) : std::nullopt);
     const double seconds = run.training_seconds();
@@ -217,22 +218,22 @@ int status_rank(GateStatus s) {
 
 }  // namespace
 
-// The options as the trainer reads them, written back: fields an older run left out take their
-// defaults, so a run from before an option existed matches a new run at that default.
-std::string reconstruction_objective(const RunFolder& run) {
-    const json& loss = json_field(run.config, "loss");
-    if (!loss.is_string() || loss == "bce") return "bce";  // absent: the thesis's
-    const std::string where = (run.dir / "config.json").string() + ": vaegan";
-    return loss.get<std::string>() + " " +
-           to_json(vaegan_from_json(json_field(run.config, "vaegan"), where)).dump();
-}
-
-std::string loss_objective(const RunFolder& run) {
-    const json& temporal = json_field(run.config, "temporal");
-    if (!temporal.is_object()) return reconstruction_objective(run);
-    const std::string where = (run.dir / "config.json").string() + ": temporal";
-    return reconstruction_objective(run) + " + temporal " +
-           to_json(temporal_from_json(temporal, where)).dump();
+RunObjective run_objective(const RunFolder& run) {
+    const std::string config = (run.dir / "config.json").string();
+    RunObjective o{"bce", "bce", ""};  // no "loss": the thesis's
+    if (const json& loss = json_field(run.config, "loss"); loss.is_string() && loss != "bce") {
+        o.name = loss.get<std::string>();
+        o.reconstruction =
+            o.name + " " +
+            to_json(vaegan_from_json(json_field(run.config, "vaegan"), config + ": vaegan")).dump();
+    }
+    o.loss = o.reconstruction;
+    if (const json& temporal = json_field(run.config, "temporal"); temporal.is_object()) {
+        o.name += " + temporal";
+        o.loss +=
+            " + temporal " + to_json(temporal_from_json(temporal, config + ": temporal")).dump();
+    }
+    return o;
 }
 
 std::vector<GateMetric> gate_metrics(const RunFolder& run) {

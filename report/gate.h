@@ -31,16 +31,21 @@ struct GateMetric {
     std::string name;             // "loss", "success/graph"
     std::optional<double> value;  // absent: the run has no such number (null in its files)
     bool rate = false;            // a fraction in [0, 1], shown as a percentage
-    // loss and reconstruction: what they measure (*_objective below); "" for the others. Two
+    // loss and reconstruction: what they measure (run_objective below); "" for the others. Two
     // runs' values of a metric compare only when these are equal.
     std::string objective;
 };
 
-// What a run's reconstruction term measures: "bce", or "vae-gan" with its options (its
-// weights and discriminator change the sum); and its loss: that plus the time-contrastive
-// term's options when it has one. From RUN/config.json.
-std::string reconstruction_objective(const RunFolder& run);
-std::string loss_objective(const RunFolder& run);
+// What a run's loss and reconstruction measure, from RUN/config.json. The options are read as
+// the trainer reads them and written back, so a run from before an option existed matches a
+// new run at that option's default.
+struct RunObjective {
+    std::string name;            // "bce" or "vae-gan", and " + temporal" when the run has the term
+    std::string reconstruction;  // "bce", or "vae-gan" with its options (weights, discriminator)
+    std::string loss;            // reconstruction, and the time-contrastive term's options
+};
+// throws InputError naming config.json and the field when an option has the wrong type.
+RunObjective run_objective(const RunFolder& run);
 
 // The run's gate metrics in summary order (run-wide first, then per planner).
 std::vector<GateMetric> gate_metrics(const RunFolder& run);

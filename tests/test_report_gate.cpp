@@ -145,18 +145,23 @@ TEST_CASE("what a run's loss and reconstruction measure, from its config.json", 
     new_gan.config = {{"loss", "vae-gan"}, {"vaegan", to_json(VaeGanOptions{})}};
     other_gan.config = new_gan.config;
     other_gan.config["vaegan"]["pixel"] = 3.0;
-    CHECK(reconstruction_objective(bce) == "bce");
-    CHECK(reconstruction_objective(old_gan) == reconstruction_objective(new_gan));
-    CHECK(reconstruction_objective(other_gan) != reconstruction_objective(new_gan));
-    CHECK(reconstruction_objective(bce) != reconstruction_objective(new_gan));
+    auto reconstruction = [](const RunFolder& r) { return run_objective(r).reconstruction; };
+    auto loss = [](const RunFolder& r) { return run_objective(r).loss; };
+    CHECK(reconstruction(bce) == "bce");
+    CHECK(loss(bce) == "bce");
+    CHECK(run_objective(bce).name == "bce");
+    CHECK(reconstruction(old_gan) == reconstruction(new_gan));
+    CHECK(reconstruction(other_gan) != reconstruction(new_gan));
+    CHECK(run_objective(other_gan).name == "vae-gan");
+    CHECK(reconstruction(bce) != reconstruction(new_gan));
     // The temporal term is in the loss only.
-    CHECK(reconstruction_objective(temporal) == reconstruction_objective(bce));
-    CHECK(loss_objective(temporal) != loss_objective(bce));
-    CHECK(loss_objective(bce) == "bce");
+    CHECK(reconstruction(temporal) == reconstruction(bce));
+    CHECK(loss(temporal) != loss(bce));
+    CHECK(run_objective(temporal).name == "bce + temporal");
     temporal.config["vaegan"] = "not an object";  // a bce run ignores it
-    CHECK(reconstruction_objective(temporal) == "bce");
+    CHECK(reconstruction(temporal) == "bce");
     other_gan.config["vaegan"]["pixel"] = "three";
-    CHECK_THROWS_AS(reconstruction_objective(other_gan), InputError);
+    CHECK_THROWS_AS(run_objective(other_gan), InputError);
 }
 
 TEST_CASE("CI: GITHUB_STEP_SUMMARY gets summary.md appended, and piped output has no escape codes",
