@@ -12,6 +12,7 @@
 #include "core/nav/planner.h"
 #include "render/figures/catalogue.h"
 #include "render/figures/figures_common.h"
+#include "render/gl/context.h"
 
 namespace lm {
 
@@ -78,6 +79,7 @@ void draw_and_write(const DrawJob& job) {
 // order is rethrown after all threads finish.
 void draw_jobs(std::vector<DrawJob>& jobs) {
     const unsigned threads = std::clamp<unsigned>(std::thread::hardware_concurrency(), 1, 2);
+    rasterise_in_calling_thread();  // before the threads: each makes its own context
     std::atomic<std::size_t> next{0};
     auto work = [&] {
         for (std::size_t j = next++; j < jobs.size(); j = next++) {

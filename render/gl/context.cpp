@@ -3,6 +3,8 @@
 #include <GL/gl.h>
 #include <GL/osmesa.h>
 
+#include <stdlib.h>
+
 #include <stdexcept>
 #include <string>
 
@@ -16,7 +18,17 @@ struct GlContext::Impl {
     }
 };
 
+// llvmpipe rasterises a context's scenes on helper threads, and Mesa's checks of whether a scene
+// still uses a resource read scenes those threads may be retiring; figures draw on two threads
+// at once, each with its own context. Rasterising in the calling thread takes that concurrency
+// out of Mesa and gives the same pixels.
+void rasterise_in_calling_thread() {
+    static const bool set = [] { return ::setenv("LP_NUM_THREADS", "0", 0) == 0; }();
+    (void)set;
+}
+
 GlContext::GlContext(int width, int height) : impl_(std::make_unique<Impl>()) {
+    rasterise_in_calling_thread();
     const int attributes[] = {OSMESA_FORMAT,
                               OSMESA_RGBA,
                               OSMESA_DEPTH_BITS,

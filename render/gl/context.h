@@ -34,6 +34,11 @@ class GlContext {
     int width_ = 0, height_ = 0;
 };
 
+// Makes llvmpipe rasterise in the calling thread (LP_NUM_THREADS=0 unless the user set it).
+// GlContext calls it before its first context; code that creates contexts on several threads
+// calls it first, before those threads start (setenv must not race with getenv).
+void rasterise_in_calling_thread();
+
 // Resolves GL entry points (core profile functions beyond GL 1.1) through OSMesa.
 // Call after a context is current; returns nullptr when absent.
 void* gl_proc_address(const char* name);
