@@ -12,6 +12,7 @@
 #include "core/data/dataset.h"
 #include "core/model/sharpness.h"
 #include "core/model/vae.h"
+#include "core/nav/session.h"
 #include "render/figures/figures.h"
 #include "render/gl/png.h"
 #include "report/gate.h"
@@ -404,6 +405,21 @@ json similarity_of(const json& j) {
                              : name;
 }
 
+// A benchmark's similarities: similarity_of for one, "euclidean, feature (discriminator)" for
+// a benchmark that matched the decoded planners' routes under several.
+json benchmark_similarity_of(const json& bench) {
+    const json names = field(bench, "similarities");
+    if (!names.is_array() || names.size() < 2) return similarity_of(bench);
+    const json space = field(bench, "feature_space");
+    std::string text;
+    for (const auto& name : names) {
+        if (!text.empty()) text += ", ";
+        text += html::value_text(name);
+        if (name == "feature" && space.is_string()) text += " (" + space.get<std::string>() + ")";
+    }
+    return text;
+}
+
 // A row of the similarities, when some run's is not the default euclidean (so runs planned
 // with --similarity feature are labelled beside their metrics).
 void add_similarity_row(MetricTable& table, const std::string& name, std::vector<json> values) {
@@ -450,11 +466,12 @@ MetricTable benchmark_table(const std::vector<RunFolder>& runs) {
     for (const auto& run : runs)
         if (run.benchmark)
             for (const auto& p : (*run.benchmark)["planners"])
-                add_unique(planners, html::value_text(field(p, "method")));
+                add_unique(planners, benchmark_entry_name(*run.benchmark, p));
     MetricTable table{"Benchmark (benchmark.json)", {}};
     std::vector<json> similarities;
     for (const auto& run : runs)
-        similarities.push_back(run.benchmark ? similarity_of(*run.benchmark) : json(nullptr));
+        similarities.push_back(run.benchmark ? benchmark_similarity_of(*run.benchmark)
+                                             : json(nullptr));
     add_similarity_row(table, "similarity", similarities);
     for (const auto& method : planners)
         for (const char* metric : k_benchmark_metrics) {
@@ -463,7 +480,7 @@ MetricTable benchmark_table(const std::vector<RunFolder>& runs) {
                 json value = nullptr;
                 if (run.benchmark)
                     for (const auto& p : (*run.benchmark)["planners"])
-                        if (html::value_text(field(p, "method")) == method)
+                        if (benchmark_entry_name(*run.benchmark, p) == method)
                             value = field(p, metric);
                 values.push_back(value);
             }

@@ -8,6 +8,7 @@
 #include "core/data/floorplan.h"
 #include "core/data/poses.h"
 #include "core/nav/planner.h"
+#include "core/nav/session.h"
 #include "render/gl/png.h"
 #include "report/html.h"
 #include "report/run_folder.h"
@@ -214,7 +215,7 @@ std::vector<BenchmarkRow> benchmark_rows(const json& b, const std::string& file)
         BenchmarkRow r;
         if (!p.contains("method") || !p["method"].is_string())
             throw_input_error(file, "field 'planners[].method': expected a name");
-        r.method = p["method"].get<std::string>();
+        r.method = benchmark_entry_name(b, p);
         auto number = [&](const char* field, double& v) {
             if (!p.contains(field) || p[field].is_null()) return false;
             if (!p[field].is_number())

@@ -9,6 +9,7 @@
 #include "core/common/error.h"
 #include "core/model/temporal.h"
 #include "core/model/vaegan.h"
+#include "core/nav/session.h"
 #include "report/html.h"
 #include "report/run_folder.h"
 
@@ -101,7 +102,7 @@ void add_benchmark(const json& bench, std::vector<GateMetric>& out) {
         {"length_ratio", "median_length_ratio"},
         {"ms_per_plan", "ms_per_plan"}};
     for (const auto& planner : json_field(bench, "planners")) {
-        const std::string method = html::value_text(json_field(planner, "method"));
+        const std::string method = benchmark_entry_name(bench, planner);
         for (const auto& [name, key] : k_fields)
             add(out, std::string(name) + "/" + method, number_of(json_field(planner, key)));
         const json& graph = json_field(planner, "graph");
@@ -113,7 +114,7 @@ void add_benchmark(const json& bench, std::vector<GateMetric>& out) {
     if (!novel.is_object()) return;
     add(out, "localisation_rate", number_of(json_field(novel, "localisation_rate")));
     for (const auto& planner : json_field(novel, "planners")) {
-        const std::string method = html::value_text(json_field(planner, "method"));
+        const std::string method = benchmark_entry_name(bench, planner);
         add(out, "novel_success/" + method, number_of(json_field(planner, "success")));
         add(out, "novel_spl/" + method, number_of(json_field(planner, "spl")));
     }

@@ -6,7 +6,9 @@
 // `ssim` (sharpness.json, when the run has one); per planner of
 // benchmark.json `success`, `spl`, `success_shortcut`, `spl_shortcut`, `shortcut_precision`,
 // `distinct_ratio`, `length_ratio`, `ms_per_plan`, named `<metric>/<planner>`; from novel views
-// `localisation_rate` and `novel_success/<planner>`, `novel_spl/<planner>`.
+// `localisation_rate` and `novel_success/<planner>`, `novel_spl/<planner>`. <planner> is the
+// entry's benchmark_entry_name (session.h): `straight@feature` for a decoded planner matched in
+// features.
 //
 // `reconstruction` of runs trained with another loss or other vae-gan options does not
 // compare, nor does `loss` of those or of runs whose time-contrastive settings differ: no delta

@@ -12,6 +12,7 @@
 #include "core/common/version.h"
 #include "core/nav/evaluate.h"
 #include "core/nav/planner.h"
+#include "core/nav/session.h"
 #include "render/figures/catalogue.h"
 #include "render/scene/tour.h"
 #include "report/figures_run.h"
@@ -643,7 +644,8 @@ std::string limit_share_table(const json& novel) {
                            " (benchmark.json, \"novel.by_limit_share\")");
 }
 
-std::string novel_section(const json& novel) {
+std::string novel_section(const json& bench) {
+    const json& novel = bench["novel"];
     std::string out =
         "<h3>Starts and goals the tour has not seen</h3>\n<p>" +
         html::escape(html::value_text(field(novel, "views"))) +
@@ -660,7 +662,7 @@ std::string novel_section(const json& novel) {
         " pairs that have a followable walk between their views at all.</p>\n";
     std::vector<std::vector<html::Cell>> rows;
     for (const auto& p : field(novel, "planners"))
-        rows.push_back({html::text_cell(html::value_text(field(p, "method"))),
+        rows.push_back({html::text_cell(benchmark_entry_name(bench, p)),
                         percent_cell(field(p, "success")), percent_cell(field(p, "spl"))});
     return out + limit_share_table(novel) +
            html::table({"method", "success", "SPL"}, rows,
@@ -737,7 +739,7 @@ std::string benchmark_section(const RunFolder& run, ReportBuilder& b) {
            "rest; times are noisy on a shared machine.</p>\n";
     std::vector<std::vector<html::Cell>> rows;
     for (const auto& planner : bench["planners"]) {
-        rows.push_back({html::text_cell(html::value_text(field(planner, "method"))),
+        rows.push_back({html::text_cell(benchmark_entry_name(bench, planner)),
                         percent_cell(field(planner, "followable_rate")),
                         percent_cell(field(planner, "spl")),
                         percent_cell(field(planner, "success_shortcut")),
@@ -748,11 +750,19 @@ std::string benchmark_section(const RunFolder& run, ReportBuilder& b) {
                         html::json_cell(field(planner, "median_length_ratio")),
                         html::json_cell(field(planner, "ms_per_plan"))});
     }
+    if (const json& names = field(bench, "similarities"); names.is_array() && names.size() > 1)
+        out +=
+            "<p>A decoded planner appears once per similarity its routes were matched under: "
+            "<code>straight@feature</code> is the same plans as <code>straight</code>, each "
+            "path point matched to the nearest frame in " +
+            html::escape(html::value_text(field(bench, "feature_space"))) +
+            " features (thesis §7.2) instead of pixels; graph planners route through the "
+            "graph's own frames, which no similarity changes.</p>\n";
     out += html::table({"method", "success", "SPL", "success (shortcut pairs)",
                         "SPL (shortcut pairs)", "shortcut precision", "non-tour edges",
                         "median distinct ratio", "median length ratio", "ms per plan"},
                        rows, "Planners over random pairs (benchmark.json)");
-    if (field(bench, "novel").is_object()) out += novel_section(bench["novel"]);
+    if (field(bench, "novel").is_object()) out += novel_section(bench);
     const std::string fig = b.figure("benchmark.png", catalogue_caption("benchmark"),
                                      catalogue_figure("benchmark").thesis);
     if (!fig.empty()) out += "<div class=\"figures\">\n" + fig + "</div>\n";
@@ -841,7 +851,7 @@ std::string summary_markdown(const RunFolder& run) {
               "median distinct ratio | median length ratio | ms/plan |\n";
         md += "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
         for (const auto& p : (*run.benchmark)["planners"])
-            md += "| " + md_cell(field(p, "method")) + " | " +
+            md += "| " + md_cell(benchmark_entry_name(*run.benchmark, p)) + " | " +
                   percent_text(field(p, "followable_rate")) + " | " +
                   percent_text(field(p, "spl")) + " | " +
                   percent_text(field(p, "success_shortcut")) + " | " +
@@ -858,7 +868,7 @@ std::string summary_markdown(const RunFolder& run) {
                   ".\n\n";
             md += "| planner, from novel views | success | SPL |\n|---|---:|---:|\n";
             for (const auto& p : field(novel, "planners"))
-                md += "| " + md_cell(field(p, "method")) + " | " +
+                md += "| " + md_cell(benchmark_entry_name(*run.benchmark, p)) + " | " +
                       percent_text(field(p, "success")) + " | " + percent_text(field(p, "spl")) +
                       " |\n";
         }
@@ -952,7 +962,7 @@ std::string report_header(const RunFolder& run) {
     head += headline_item("plans", std::to_string(run.plans.size()));
     if (run.benchmark) {
         if (const json* best = best_map_planner(*run.benchmark)) {
-            head += headline_item("best map planner", html::value_text(field(*best, "method")));
+            head += headline_item("best map planner", benchmark_entry_name(*run.benchmark, *best));
             head += headline_item("its success", percent_text(field(*best, "followable_rate")));
             head += headline_item("its SPL", percent_text(field(*best, "spl")));
         }

@@ -134,6 +134,8 @@ TEST_CASE("bad input that needs a trained run: model size, newer run format, --p
         {"benchmark --run " + run + " --novel 1000000000",
          "--novel: expected 0 or 2..100000 views"},
         {"benchmark --run " + run + " --points 1000000000", "--points: expected 2..10000 points"},
+        {"benchmark --run " + run + " --similarity euclidean,",
+         "--similarity: expected similarity names separated by commas, got 'euclidean,'"},
         {"plan --run " + run + " --from 1 --to 2 --k 0", "--k: expected an integer in 1..1000"},
         // --resume cannot change what the run fixed: refused naming both values.
         {"train --data " + d + "/good --out " + run +

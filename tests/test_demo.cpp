@@ -67,6 +67,12 @@ TEST_CASE("demo --quick runs the whole study and a second run reuses every stage
     const std::string summary = read_file(page / "summary.md");
     CHECK(summary.find("| vaegan.ssim | (absent) | (absent) | 30 |") != std::string::npos);
     CHECK(summary.find("| model.dropout | 0.5 | 0 | 0 |") != std::string::npos);
+    // Every run's decoded planner is benchmarked in pixels and in its features, on one set of
+    // plans: the comparison has the feature rows for all three runs.
+    const auto feature_at = summary.find("| `spl/straight@feature` |");
+    REQUIRE(feature_at != std::string::npos);
+    const auto feature_row = summary.substr(feature_at);
+    CHECK(feature_row.substr(0, feature_row.find('\n')).find("—") == std::string::npos);
     last = third.output;
     while (!last.empty() && last.back() == '\n') last.pop_back();
     CHECK(last.substr(last.rfind('\n') + 1).find(index.string()) != std::string::npos);

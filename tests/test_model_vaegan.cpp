@@ -23,6 +23,7 @@
 #include "render/figures/figures.h"
 #include "report/cli/nav_run.h"
 #include "report/compare.h"
+#include "report/gate.h"
 #include "report/run_folder.h"
 #include "tests/parameter_gradients.h"
 #include "tests/support.h"
@@ -438,9 +439,30 @@ TEST_CASE("feature similarity of a vae-gan run is the discriminator's Dis_l, cac
                                        "--similarity feature");
     INFO(planned.output);
     REQUIRE(planned.exit_code == 0);
+    // One benchmark scores the decoded planner under both similarities, on the same plans.
+    const auto benchmarked = test::run_cli("benchmark --run " + (dir / "gan").string() +
+                                           " --pairs 3 --points 8 --methods straight,graph-tour "
+                                           "--similarity euclidean,feature");
+    INFO(benchmarked.output);
+    REQUIRE(benchmarked.exit_code == 0);
+    CHECK_THAT(benchmarked.output, Catch::Contains("straight@feature"));
+    const nlohmann::json bench = read_json(RunFolder{dir / "gan"}.benchmark_file());
+    CHECK(bench["feature_space"] == "discriminator");
+    REQUIRE(bench["planners"].size() == 3);
+    CHECK(bench["planners"][1]["similarity"] == "feature");
+    const auto metrics = gate_metrics(read_run_folder(dir / "gan"));
+    CHECK(std::any_of(metrics.begin(), metrics.end(), [](const GateMetric& m) {
+        return m.name == "ms_per_plan/straight@feature" && m.value;
+    }));
+    const auto repeated = test::run_cli("benchmark --run " + (dir / "gan").string() +
+                                        " --pairs 3 --similarity feature,feature");
+    CHECK(repeated.exit_code == 2);
+    CHECK_THAT(repeated.output, Catch::Contains("--similarity: 'feature' is named twice"));
     const auto compared = write_comparison({dir / "bce", dir / "gan"}, dir / "cmp");
     const std::string comparison = read_file(compared.index);
     CHECK_THAT(comparison, Catch::Contains("feature (discriminator)"));
+    CHECK_THAT(comparison, Catch::Contains("euclidean, feature (discriminator)"));
+    CHECK_THAT(comparison, Catch::Contains("straight@feature: followable_rate"));
     // Their losses measure different sums: said once, and no delta between them.
     CHECK_THAT(comparison, Catch::Contains("The runs were trained with different objectives (bce: "
                                            "bce, gan: vae-gan): their loss and reconstruction "
@@ -476,6 +498,8 @@ TEST_CASE("feature similarity of a vae-gan run is the discriminator's Dis_l, cac
     const std::string page = read_file(dir / "gan" / "report" / "index.html");
     CHECK_THAT(page, Catch::Contains("straight under each similarity — euclidean: 3-20 "));
     CHECK_THAT(page, Catch::Contains("; feature: 3-20 "));
+    CHECK_THAT(page, Catch::Contains("<td>straight@feature</td>"));  // the benchmark's table
+    CHECK_THAT(page, Catch::Contains("nearest frame in discriminator features"));
     // The tiny run has no poses: no claim on whether a route can be followed.
     CHECK_THAT(page, !Catch::Contains("followable on"));
     CHECK_THAT(page, Catch::Contains("final reconstruction (discriminator features + 0.5 × pixel "

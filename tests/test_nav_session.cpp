@@ -115,6 +115,51 @@ TEST_CASE("the benchmark scores every planner over random pairs", "[nav]") {
     CHECK_THROWS_AS(session.benchmark(3, 1, {"straight", "nope"}, settings), InputError);
 }
 
+TEST_CASE("the benchmark matches the decoded planners' routes under more similarities", "[nav]") {
+    test::LinearDecoder decoder(3, 12, 2);
+    NavSession session(corridor(decoder, 50));
+    PlanSettings settings;
+    settings.planner.points = 30;
+    settings.planner.graph.k = 4;
+    settings.more_similarities = {Similarity::latent,
+                                  Similarity::euclidean};  // the repeat is dropped
+    const nlohmann::json bench = session.benchmark(12, 3, {"straight", "graph-tour"}, settings);
+    CHECK(bench["similarity"] == "euclidean");
+    CHECK(bench["similarities"] == nlohmann::json({"euclidean", "latent"}));
+    // straight once per similarity, right after each other; a graph planner once.
+    REQUIRE(bench["planners"].size() == 3);
+    std::vector<std::string> names;
+    for (const auto& p : bench["planners"]) names.push_back(benchmark_entry_name(bench, p));
+    CHECK(names == std::vector<std::string>{"straight", "straight@latent", "graph-tour"});
+    CHECK(bench["planners"][1]["similarity"] == "latent");
+    CHECK(bench["planners"][2]["similarity"].is_null());
+    // The extra entry scores what a benchmark under that similarity alone scores.
+    PlanSettings alone = settings;
+    alone.similarity = Similarity::latent;
+    alone.more_similarities.clear();
+    const nlohmann::json latent = session.benchmark(12, 3, {"straight"}, alone);
+    CHECK(latent["similarities"] == nlohmann::json({"latent"}));
+    CHECK(benchmark_entry_name(latent, latent["planners"][0]) == "straight@latent");
+    for (const char* key : {"followable", "spl_values", "distinct_ratio", "max_step_m"})
+        CHECK(bench["planners"][1][key] == latent["planners"][0][key]);
+    // A file from before per-entry similarities: the benchmark's own names the decoded planners.
+    const nlohmann::json old = {{"similarity", "feature"}};
+    CHECK(benchmark_entry_name(old, {{"method", "gd-length"}}) == "gd-length@feature");
+    CHECK(benchmark_entry_name(old, {{"method", "graph-verified"}}) == "graph-verified");
+    CHECK(benchmark_entry_name(nlohmann::json::object(), {{"method", "straight"}}) == "straight");
+
+    CHECK(parse_similarities("euclidean,feature") ==
+          std::vector<Similarity>{Similarity::euclidean, Similarity::feature});
+    CHECK(parse_similarities("euclidean, feature") == parse_similarities("euclidean,feature"));
+    // A graph-only benchmark lists only the similarity its entries were named under.
+    const nlohmann::json graphs = session.benchmark(4, 3, {"graph-tour"}, settings);
+    CHECK(graphs["similarities"] == nlohmann::json({"euclidean"}));
+    for (const char* bad : {"", "euclidean,", "euclidean,,latent", "latent,latent", "cosine"}) {
+        INFO(bad);
+        CHECK_THROWS_AS(parse_similarities(bad), InputError);
+    }
+}
+
 TEST_CASE("novel views split by the share of the limits their nearest tour pose uses", "[nav]") {
     test::LinearDecoder decoder(3, 12, 2);
     NavSession session(corridor(decoder, 50));
@@ -138,8 +183,14 @@ TEST_CASE("novel views split by the share of the limits their nearest tour pose 
         p.y = list[v].aside;
         views.push_back(p);
     }
+    PlanSettings settings;
+    settings.more_similarities = {Similarity::latent};
     const nlohmann::json novel = session.novel_benchmark(images, latents, views, Localiser::latent,
-                                                         2, 1, {"tour"}, PlanSettings{});
+                                                         2, 1, {"tour", "straight"}, settings);
+    // The decoded planner is scored under both similarities, the graph planner once.
+    REQUIRE(novel["planners"].size() == 3);
+    CHECK(novel["planners"][2]["similarity"] == "latent");
+    CHECK(benchmark_entry_name({{"novel", novel}}, novel["planners"][1]) == "straight");
     CHECK(novel["localisable"] == 5);  // not the view 2 m aside
     CHECK(novel["inside_half_limits"] == 3);
     CHECK(novel["localised"] == 4);  // the view beside frame 5 that shows frame 45 is missed

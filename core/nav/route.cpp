@@ -1,5 +1,6 @@
 #include "core/nav/route.h"
 
+#include <algorithm>
 #include <mutex>
 
 #include <opencv2/core.hpp>
@@ -18,6 +19,26 @@ Similarity parse_similarity(const std::string& name) {
     if (name == "feature") return Similarity::feature;
     throw_input_error("--similarity", "unknown similarity '" + name +
                                           "', expected euclidean, ssim, latent or feature");
+}
+
+std::vector<Similarity> parse_similarities(const std::string& list) {
+    std::vector<Similarity> out;
+    std::size_t start = 0;
+    while (true) {
+        const std::size_t comma = list.find(',', start);
+        std::string name = list.substr(start, comma == std::string::npos ? comma : comma - start);
+        name.erase(0, name.find_first_not_of(" \t"));  // "euclidean, feature" reads as typed
+        name.erase(name.find_last_not_of(" \t") + 1);
+        if (name.empty())
+            throw_input_error("--similarity",
+                              "expected similarity names separated by commas, got '" + list + "'");
+        const Similarity s = parse_similarity(name);
+        if (std::find(out.begin(), out.end(), s) != out.end())
+            throw_input_error("--similarity", "'" + name + "' is named twice");
+        out.push_back(s);
+        if (comma == std::string::npos) return out;
+        start = comma + 1;
+    }
 }
 
 std::string similarity_name(Similarity similarity) {

@@ -18,6 +18,9 @@ namespace lm {
 
 enum class Similarity { euclidean, ssim, latent, feature };
 Similarity parse_similarity(const std::string& name);  // throws InputError("--similarity: ...")
+// "euclidean,feature" -> both, in order; throws InputError("--similarity: ...") on an unknown,
+// empty or repeated name.
+std::vector<Similarity> parse_similarities(const std::string& list);
 std::string similarity_name(Similarity similarity);
 
 class FrameMatcher {

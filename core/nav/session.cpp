@@ -407,116 +407,195 @@ std::vector<BenchmarkPair> NavSession::benchmark_pairs(const std::vector<std::pa
     return out;
 }
 
-nlohmann::json NavSession::benchmark_planner(
+namespace {
+
+// One planner's scores over the benchmark's pairs under one similarity, pair by pair.
+class PairScores {
+  public:
+    // route: empty when the planner failed (a disconnected graph: not followable).
+    void add(const BenchmarkPair& pair, const std::vector<int>& route,
+             const std::vector<Pose>& poses, double seconds) {
+        RouteMetrics m;
+        if (!route.empty())
+            m = route_metrics(route, pair.ideal, poses, {}, pair.shortest_m);
+        else if (!poses.empty())
+            m.followable = false;
+        failures_ += route.empty();
+        seconds_ += seconds;
+        distinct_.push_back(m.distinct_ratio);
+        distinct_values_.push_back(m.distinct_ratio);
+        followable_.push_back(m.followable ? nlohmann::json(*m.followable)
+                                           : nlohmann::json(nullptr));
+        max_step_.push_back(optional_json(m.max_step_m));
+        length_ratio_.push_back(optional_json(m.length_ratio));
+        if (m.max_step_m) step_values_.push_back(*m.max_step_m);
+        if (m.length_ratio) ratio_values_.push_back(*m.length_ratio);
+        if (m.followable) {
+            success_values_.push_back(*m.followable ? 1.0 : 0.0);
+            success_subset_.push_back(pair.shortcut_pair);
+        }
+        if (m.followable && pair.shortest_m) {  // SPL needs ℓ: pairs no walk joins are left out
+            spl_values_.push_back(m.spl ? *m.spl : 0.0);
+            spl_subset_.push_back(pair.shortcut_pair);
+            spl_json_.push_back(spl_values_.back());
+        } else {
+            spl_json_.push_back(nullptr);
+        }
+    }
+
+    // The benchmark.json entry, without "graph" and "similarity".
+    nlohmann::json entry(const std::string& method) const {
+        nlohmann::json e;
+        e["method"] = method;
+        e["followable_rate"] = mean_of(success_values_);
+        e["spl"] = mean_of(spl_values_);
+        e["success_shortcut"] = mean_of(success_values_, success_subset_);
+        e["spl_shortcut"] = mean_of(spl_values_, spl_subset_);
+        e["median_distinct_ratio"] = median_of(distinct_values_);
+        e["median_max_step_m"] = median_of(step_values_);
+        e["median_length_ratio"] = median_of(ratio_values_);
+        e["ms_per_plan"] = 1000.0 * seconds_ / static_cast<double>(distinct_.size());
+        e["failures"] = failures_;
+        e["followable"] = followable_;
+        e["spl_values"] = spl_json_;
+        e["distinct_ratio"] = distinct_;
+        e["max_step_m"] = max_step_;
+        e["length_ratio"] = length_ratio_;
+        return e;
+    }
+
+  private:
+    nlohmann::json followable_ = nlohmann::json::array(), distinct_ = nlohmann::json::array(),
+                   max_step_ = nlohmann::json::array(), length_ratio_ = nlohmann::json::array(),
+                   spl_json_ = nlohmann::json::array();
+    std::vector<double> distinct_values_, step_values_, ratio_values_, success_values_, spl_values_;
+    std::vector<bool> success_subset_, spl_subset_;  // aligned with success_values_, spl_values_
+    int failures_ = 0;
+    double seconds_ = 0;
+};
+
+// An entry's "similarity": null for graph planners, whose routes no similarity matches.
+nlohmann::json entry_similarity(const std::string& method, Similarity similarity) {
+    if (is_graph_planner(method)) return nullptr;
+    return similarity_name(similarity);
+}
+
+}  // namespace
+
+std::string benchmark_entry_name(const nlohmann::json& benchmark, const nlohmann::json& entry) {
+    const auto text = [](const nlohmann::json& j, const char* key) {
+        return j.is_object() && j.contains(key) && j[key].is_string() ? j[key].get<std::string>()
+                                                                      : std::string();
+    };
+    const std::string method = text(entry, "method");
+    if (is_graph_planner(method)) return method;
+    std::string similarity = text(entry, "similarity");
+    if (similarity.empty()) similarity = text(benchmark, "similarity");
+    return similarity.empty() || similarity == "euclidean" ? method : method + "@" + similarity;
+}
+
+std::vector<Similarity> NavSession::similarities_for(const std::string& method,
+                                                     const PlanSettings& settings) {
+    std::vector<Similarity> out = {settings.similarity};
+    if (is_graph_planner(method)) return out;  // their routes are the graph's own frames
+    for (const Similarity s : settings.more_similarities)
+        if (std::find(out.begin(), out.end(), s) == out.end()) out.push_back(s);
+    return out;
+}
+
+std::vector<nlohmann::json> NavSession::benchmark_planner(
     const std::string& method, const std::vector<BenchmarkPair>& pairs,
     const PlanSettings& settings, const std::function<void(const std::string&)>& progress) {
     const MethodPlanner chosen = planner_for(method, settings, progress);
-    nlohmann::json followable = nlohmann::json::array(), distinct = nlohmann::json::array(),
-                   max_step = nlohmann::json::array(), length_ratio = nlohmann::json::array(),
-                   spl_json = nlohmann::json::array();
-    std::vector<double> distinct_values, step_values, ratio_values, success_values, spl_values;
-    std::vector<bool> success_subset, spl_subset;  // aligned with success_values, spl_values
-    int failures = 0;
-    double total_seconds = 0;
+    const std::vector<Similarity> similarities = similarities_for(method, settings);
+    // Each pair is planned once; every similarity matches the same path, and its time per plan
+    // is the plan's plus its own matching.
+    std::vector<PairScores> scores(similarities.size());
     for (size_t p = 0; p < pairs.size(); ++p) {
         const BenchmarkPair& pair = pairs[p];
-        std::vector<int> route;
+        std::optional<PlanResult> result;
         const auto start = Clock::now();
         try {
-            route = route_of(plan_rows(*chosen.planner, pair.from, pair.to), pair.from, pair.to,
-                             settings.similarity);
+            result = plan_rows(*chosen.planner, pair.from, pair.to);
         } catch (const InputError&) {
-            ++failures;  // disconnected graph: counted as not followable
+            // disconnected graph: not followable under any similarity
         }
-        total_seconds += seconds_since(start);
-        const bool judged = !data_.poses.empty();
-        RouteMetrics m;
-        if (!route.empty())
-            m = route_metrics(route, pair.ideal, data_.poses, {}, pair.shortest_m);
-        else if (judged)
-            m.followable = false;
-        distinct.push_back(m.distinct_ratio);
-        distinct_values.push_back(m.distinct_ratio);
-        followable.push_back(m.followable ? nlohmann::json(*m.followable)
-                                          : nlohmann::json(nullptr));
-        max_step.push_back(optional_json(m.max_step_m));
-        length_ratio.push_back(optional_json(m.length_ratio));
-        if (m.max_step_m) step_values.push_back(*m.max_step_m);
-        if (m.length_ratio) ratio_values.push_back(*m.length_ratio);
-        if (m.followable) {
-            success_values.push_back(*m.followable ? 1.0 : 0.0);
-            success_subset.push_back(pair.shortcut_pair);
-        }
-        if (m.followable && pair.shortest_m) {  // SPL needs ℓ: pairs no walk joins are left out
-            spl_values.push_back(m.spl ? *m.spl : 0.0);
-            spl_subset.push_back(pair.shortcut_pair);
-            spl_json.push_back(spl_values.back());
-        } else {
-            spl_json.push_back(nullptr);
+        // Matching errors (a similarity the run cannot use) are the caller's, not the pair's:
+        // they end the benchmark instead of counting every pair as failed.
+        const double plan_seconds = seconds_since(start);
+        for (size_t k = 0; k < similarities.size(); ++k) {
+            const auto match_start = Clock::now();
+            const std::vector<int> route =
+                result ? route_of(*result, pair.from, pair.to, similarities[k])
+                       : std::vector<int>{};
+            scores[k].add(pair, route, data_.poses, plan_seconds + seconds_since(match_start));
         }
         if (progress && (p + 1) % 25 == 0)
             progress(method + ": " + std::to_string(p + 1) + "/" + std::to_string(pairs.size()) +
                      " pairs");
     }
-    nlohmann::json entry;
-    entry["method"] = method;
-    entry["followable_rate"] = mean_of(success_values);
-    entry["spl"] = mean_of(spl_values);
-    entry["success_shortcut"] = mean_of(success_values, success_subset);
-    entry["spl_shortcut"] = mean_of(spl_values, spl_subset);
-    entry["median_distinct_ratio"] = median_of(distinct_values);
-    entry["median_max_step_m"] = median_of(step_values);
-    entry["median_length_ratio"] = median_of(ratio_values);
-    entry["ms_per_plan"] = 1000.0 * total_seconds / static_cast<double>(pairs.size());
-    entry["failures"] = failures;
-    entry["graph"] = chosen.graph ? graph_summary(*chosen.graph) : nlohmann::json(nullptr);
-    entry["followable"] = followable;
-    entry["spl_values"] = spl_json;
-    entry["distinct_ratio"] = distinct;
-    entry["max_step_m"] = max_step;
-    entry["length_ratio"] = length_ratio;
-    return entry;
+    std::vector<nlohmann::json> entries;
+    for (size_t k = 0; k < similarities.size(); ++k) {
+        nlohmann::json entry = scores[k].entry(method);
+        entry["similarity"] = entry_similarity(method, similarities[k]);
+        entry["graph"] = chosen.graph ? graph_summary(*chosen.graph) : nlohmann::json(nullptr);
+        entries.push_back(std::move(entry));
+    }
+    return entries;
 }
 
-nlohmann::json NavSession::novel_planner(const std::string& method, const std::vector<Pose>& views,
-                                         const std::vector<int>& nodes,
-                                         const std::vector<std::pair<int, int>>& pairs,
-                                         const std::vector<std::optional<double>>& shortest,
-                                         const PlanSettings& settings) {
+std::vector<nlohmann::json> NavSession::novel_planner(
+    const std::string& method, const std::vector<Pose>& views, const std::vector<int>& nodes,
+    const std::vector<std::pair<int, int>>& pairs,
+    const std::vector<std::optional<double>>& shortest, const PlanSettings& settings) {
     const MethodPlanner chosen = planner_for(method, settings);
+    const std::vector<Similarity> similarities = similarities_for(method, settings);
     // The pose graph with two extra poses, the pair's views, at rows n and n + 1.
     const int n = count();
     std::vector<Pose> extended = data_.poses;
     extended.resize(n + 2);
-    std::vector<double> success, spl_values;
+    std::vector<std::vector<double>> success(similarities.size()), spl_values(similarities.size());
     for (size_t p = 0; p < pairs.size(); ++p) {
         if (!shortest[p]) continue;  // no followable walk between the views: no episode to score
         const auto [va, vb] = pairs[p];
         extended[n] = views[va];
         extended[n + 1] = views[vb];
         const int a = nodes[va], b = nodes[vb];
-        std::vector<int> route = {n, a};
+        std::optional<PlanResult> result;
         if (a != b) {
             try {
-                const std::vector<int> middle =
-                    route_of(plan_rows(*chosen.planner, a, b), a, b, settings.similarity);
-                route.insert(route.end(), middle.begin() + 1, middle.end());
+                result = plan_rows(*chosen.planner, a, b);
             } catch (const InputError&) {
-                route.clear();  // disconnected graph: not followable
+                // disconnected graph: not followable
             }
         }
-        bool ok = false;
-        double walked = 0;
-        if (!route.empty()) {
-            route.push_back(n + 1);
-            const RouteMetrics m = route_metrics(route, {n, n + 1}, extended);
-            ok = *m.followable;
-            walked = *m.length_m;
+        for (size_t k = 0; k < similarities.size(); ++k) {
+            std::vector<int> route = {n, a};
+            if (a != b && result) {
+                const std::vector<int> middle = route_of(*result, a, b, similarities[k]);
+                route.insert(route.end(), middle.begin() + 1, middle.end());
+            } else if (a != b) {
+                route.clear();
+            }
+            bool ok = false;
+            double walked = 0;
+            if (!route.empty()) {
+                route.push_back(n + 1);
+                const RouteMetrics m = route_metrics(route, {n, n + 1}, extended);
+                ok = *m.followable;
+                walked = *m.length_m;
+            }
+            success[k].push_back(ok ? 1.0 : 0.0);
+            spl_values[k].push_back(spl(ok, *shortest[p], walked));
         }
-        success.push_back(ok ? 1.0 : 0.0);
-        spl_values.push_back(spl(ok, *shortest[p], walked));
     }
-    return {{"method", method}, {"success", mean_of(success)}, {"spl", mean_of(spl_values)}};
+    std::vector<nlohmann::json> entries;
+    for (size_t k = 0; k < similarities.size(); ++k)
+        entries.push_back({{"method", method},
+                           {"similarity", entry_similarity(method, similarities[k])},
+                           {"success", mean_of(success[k])},
+                           {"spl", mean_of(spl_values[k])}});
+    return entries;
 }
 
 nlohmann::json NavSession::novel_benchmark(const MatrixRf& images, const MatrixRf& latents,
@@ -556,7 +635,8 @@ nlohmann::json NavSession::novel_benchmark(const MatrixRf& images, const MatrixR
     const auto shortest = shortest_walks_between(list, views, data_.poses);
     nlohmann::json planners = nlohmann::json::array();
     for (const auto& method : methods)
-        planners.push_back(novel_planner(method, views, nodes, list, shortest, settings));
+        for (auto& entry : novel_planner(method, views, nodes, list, shortest, settings))
+            planners.push_back(std::move(entry));
     return {{"views", views.size()},
             {"localise", localiser_name(localise)},
             {"localisable", reach.localisable_count},
@@ -584,7 +664,8 @@ nlohmann::json NavSession::benchmark(int pairs, std::uint64_t seed,
         benchmark_pairs(random_pairs(count(), pairs, seed), settings);
     nlohmann::json planners = nlohmann::json::array();
     for (const auto& method : methods)
-        planners.push_back(benchmark_planner(method, truth, settings, progress));
+        for (auto& entry : benchmark_planner(method, truth, settings, progress))
+            planners.push_back(std::move(entry));
     nlohmann::json pair_json = nlohmann::json::array(), shortest = nlohmann::json::array(),
                    tour = nlohmann::json::array();
     int ideal_from_poses = 0, shortcut_count = 0;
@@ -607,7 +688,18 @@ nlohmann::json NavSession::benchmark(int pairs, std::uint64_t seed,
                                                                  : nlohmann::json(shortcut_count)},
                           {"shortcut_pair_ratio", k_shortcut_pair_ratio},
                           {"planners", planners}};
-    if (settings.similarity == Similarity::feature) out["feature_space"] = data_.feature_space;
+    // The similarities the entries were matched under: the decoded planners', else the first.
+    const auto decoded = std::find_if(methods.begin(), methods.end(),
+                                      [](const std::string& m) { return !is_graph_planner(m); });
+    nlohmann::json names = nlohmann::json::array();
+    bool feature = false;
+    for (const Similarity s :
+         similarities_for(decoded == methods.end() ? methods.front() : *decoded, settings)) {
+        names.push_back(similarity_name(s));
+        feature = feature || s == Similarity::feature;
+    }
+    out["similarities"] = names;
+    if (feature) out["feature_space"] = data_.feature_space;
     return out;
 }
 

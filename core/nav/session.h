@@ -49,7 +49,15 @@ struct PlanSettings {
     std::vector<int> ideal;  // rows picked by hand; empty: pose graph, else the tour's own frames
     std::optional<std::string> case_name;
     std::uint64_t seed = 1;  // random frames of the distance differences
+    // benchmark and novel_benchmark: the decoded planners' routes are matched again under each
+    // of these besides `similarity`, on the same plans: one more entry per similarity.
+    std::vector<Similarity> more_similarities;
 };
+
+// The name a benchmark.json planner entry (or a novel one) goes by in tables and gate metrics:
+// its "method", with "@" and the similarity appended when a decoded planner's routes were
+// matched under anything but euclidean (the entry's "similarity", else the benchmark's).
+std::string benchmark_entry_name(const nlohmann::json& benchmark, const nlohmann::json& entry);
 
 // What ground truth says about one benchmark pair (0-based rows).
 struct BenchmarkPair {
@@ -135,15 +143,20 @@ class NavSession {
     // The route a robot is given: a graph planner's own frames, else decoded_route.
     std::vector<int> route_of(const PlanResult& result, int from, int to,
                               Similarity similarity) const;
-    nlohmann::json novel_planner(const std::string& method, const std::vector<Pose>& views,
-                                 const std::vector<int>& nodes,
-                                 const std::vector<std::pair<int, int>>& pairs,
-                                 const std::vector<std::optional<double>>& shortest,
-                                 const PlanSettings& settings);
-    nlohmann::json benchmark_planner(const std::string& method,
-                                     const std::vector<BenchmarkPair>& pairs,
-                                     const PlanSettings& settings,
-                                     const std::function<void(const std::string&)>& progress);
+    // A method's entries: one under settings.similarity, and for decoded planners one more
+    // under each of settings.more_similarities.
+    std::vector<nlohmann::json> novel_planner(const std::string& method,
+                                              const std::vector<Pose>& views,
+                                              const std::vector<int>& nodes,
+                                              const std::vector<std::pair<int, int>>& pairs,
+                                              const std::vector<std::optional<double>>& shortest,
+                                              const PlanSettings& settings);
+    std::vector<nlohmann::json> benchmark_planner(
+        const std::string& method, const std::vector<BenchmarkPair>& pairs,
+        const PlanSettings& settings, const std::function<void(const std::string&)>& progress);
+    // The similarities a method's routes are matched under, settings.similarity first.
+    static std::vector<Similarity> similarities_for(const std::string& method,
+                                                    const PlanSettings& settings);
     GraphOptions with_learned_proximity(GraphOptions options) const;
     // The training frame (row) each view is localised on.
     std::vector<int> localise_views(Localiser localiser, const MatrixRf& images,

@@ -1,7 +1,7 @@
 // `latentmap benchmark --run RUN [--pairs 200] [--seed S] [--methods LIST] [--novel N]
-// [--localise latent|euclidean|appearance] [--window W]`: every planner on the same random
-// start/goal pairs, and with --novel on pairs of novel views; RUN/benchmark.json and a table on
-// stdout.
+// [--similarity S[,S...]] [--localise latent|euclidean|appearance] [--window W]`: every planner on
+// the same random start/goal pairs, and with --novel on pairs of novel views; RUN/benchmark.json
+// and a table on stdout.
 #include <cstdio>
 #include <iostream>
 #include <optional>
@@ -25,7 +25,8 @@ struct BenchmarkFlags {
     unsigned long long seed = 1;
 };
 
-void print_novel(const nlohmann::json& novel) {
+void print_novel(const nlohmann::json& result) {
+    const nlohmann::json& novel = result["novel"];
     std::printf("novel views: %d, %d with a tour frame within %s; localised (%s): %d (%s)\n",
                 novel["views"].get<int>(), novel["localisable"].get<int>(),
                 limits_text(1, true).c_str(), novel["localise"].get<std::string>().c_str(),
@@ -55,11 +56,11 @@ void print_novel(const nlohmann::json& novel) {
         std::printf("\n");
     }
     std::printf(
-        "%-15s %8s %6s   (%d random pairs of localisable views, %d with a followable walk; view -> "
+        "%-19s %8s %6s   (%d random pairs of localisable views, %d with a followable walk; view -> "
         "route -> view)\n",
         "planner", "success", "SPL", novel["pairs"].get<int>(), novel["feasible_pairs"].get<int>());
     for (const auto& p : novel["planners"])
-        std::printf("%-15s %8s %6s\n", p["method"].get<std::string>().c_str(),
+        std::printf("%-19s %8s %6s\n", benchmark_entry_name(result, p).c_str(),
                     number_or_dash(p["success"], "%.1f%%", 100.0).c_str(),
                     number_or_dash(p["spl"], "%.3f").c_str());
 }
@@ -70,7 +71,7 @@ void run_benchmark(const BenchmarkFlags& flags) {
     if (methods.empty())
         throw_input_error("--methods", "expected planner names separated by commas");
     for (const auto& m : methods) check_planner_name(m);
-    const Similarity similarity = parse_similarity(flags.similarity);
+    const std::vector<Similarity> similarities = parse_similarities(flags.similarity);
     const Localiser localise = parse_localiser(flags.localise);
     if (flags.novel < 0 || flags.novel == 1 || flags.novel > 100000)
         throw_input_error("--novel",
@@ -87,7 +88,8 @@ void run_benchmark(const BenchmarkFlags& flags) {
     settings.planner.graph.k = flags.k;
     settings.planner.graph.samples = flags.samples;
     settings.planner.graph.shortcuts.window = flags.window;
-    settings.similarity = similarity;
+    settings.similarity = similarities.front();
+    settings.more_similarities.assign(similarities.begin() + 1, similarities.end());
     // Novel views are checked before the benchmark's work, so bad ones fail at once.
     std::optional<NovelViews> views;
     if (flags.novel > 0) {
@@ -110,7 +112,7 @@ void run_benchmark(const BenchmarkFlags& flags) {
         "pairs)\n",
         flags.pairs, flags.seed, flags.points, flags.similarity.c_str(),
         result["ideal_from_poses"].get<int>());
-    std::printf("%-15s %8s %6s %14s %10s %9s %9s %9s %10s\n", "planner", "success", "SPL",
+    std::printf("%-19s %8s %6s %14s %10s %9s %9s %9s %10s\n", "planner", "success", "SPL",
                 "SPL shortcut", "precision", "distinct", "max step", "length", "ms/plan");
     for (const auto& p : result["planners"]) {
         const double ms = p["ms_per_plan"].get<double>();
@@ -118,9 +120,9 @@ void run_benchmark(const BenchmarkFlags& flags) {
         const nlohmann::json precision =
             graph.is_object() ? graph["shortcut_precision"] : nlohmann::json(nullptr);
         // A graph query takes a tenth of a millisecond: three decimals, so it does not read 0.0.
-        std::printf(ms < 1 ? "%-15s %8s %6s %14s %10s %9s %9s %9s %10.3f\n"
-                           : "%-15s %8s %6s %14s %10s %9s %9s %9s %10.1f\n",
-                    p["method"].get<std::string>().c_str(),
+        std::printf(ms < 1 ? "%-19s %8s %6s %14s %10s %9s %9s %9s %10.3f\n"
+                           : "%-19s %8s %6s %14s %10s %9s %9s %9s %10.1f\n",
+                    benchmark_entry_name(result, p).c_str(),
                     number_or_dash(p["followable_rate"], "%.1f%%", 100.0).c_str(),
                     number_or_dash(p["spl"], "%.3f").c_str(),
                     number_or_dash(p["spl_shortcut"], "%.3f").c_str(),
@@ -135,7 +137,7 @@ void run_benchmark(const BenchmarkFlags& flags) {
         "precision: non-tour graph edges joining places within both limits; medians of the "
         "rest)\n",
         limits_text(1, true).c_str(), number_or_dash(result["shortcut_pairs"], "%.0f").c_str());
-    if (result.contains("novel")) print_novel(result["novel"]);
+    if (result.contains("novel")) print_novel(result);
     std::printf("-> %s\n", file.string().c_str());
 }
 
@@ -153,7 +155,8 @@ void add_benchmark_command(CLI::App& app) {
     command
         ->add_option("--similarity", flags->similarity,
                      "euclidean | ssim | latent | feature (a vae-gan run's discriminator features, "
-                     "else the encoder's)")
+                     "else the encoder's), or several separated by commas: the decoded planners "
+                     "are scored under each, on the same plans (listed as PLANNER@SIMILARITY)")
         ->capture_default_str();
     command->add_option("--sweeps", flags->sweeps, "Descent sweeps")->capture_default_str();
     command->add_option("--k", flags->k, "Graph neighbours per frame")->capture_default_str();

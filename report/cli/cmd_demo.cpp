@@ -38,6 +38,9 @@ const std::vector<std::string> k_methods = {"straight",   "gd-length",      "gd-
 // with all of them. The ablation's other runs need only its planners and the tour.
 const std::string k_benchmark_methods = "straight,graph,graph-tour,graph-verified,tour";
 const std::string k_ablation_methods = "graph-tour,graph-verified,tour";
+// Benchmarks with a decoded planner match its routes in pixels and in features, on the same
+// plans (issue 21's success and SPL under each similarity); graph planners need no similarity.
+const std::string k_benchmark_similarities = "euclidean,feature";
 const std::vector<std::string> k_cases = {"case1", "case2", "case3"};
 // The decoded planners are planned again with the feature similarity (thesis §7.2: nearest
 // frames in the encoder's features instead of pixels), so the report shows both.
@@ -141,19 +144,22 @@ std::vector<std::string> train_arguments(const fs::path& data, const fs::path& r
 
 std::vector<std::string> benchmark_arguments(const fs::path& run, const std::string& methods,
                                              const DemoSizes& sizes) {
-    return {"benchmark",
-            "--run",
-            run.string(),
-            "--pairs",
-            std::to_string(sizes.pairs),
-            "--seed",
-            sizes.seed,
-            "--methods",
-            methods,
-            "--novel",
-            std::to_string(sizes.novel),
-            "--localise",
-            "appearance"};
+    std::vector<std::string> arguments = {"benchmark",
+                                          "--run",
+                                          run.string(),
+                                          "--pairs",
+                                          std::to_string(sizes.pairs),
+                                          "--seed",
+                                          sizes.seed,
+                                          "--methods",
+                                          methods,
+                                          "--novel",
+                                          std::to_string(sizes.novel),
+                                          "--localise",
+                                          "appearance"};
+    if (methods == k_benchmark_methods)
+        arguments.insert(arguments.end(), {"--similarity", k_benchmark_similarities});
+    return arguments;
 }
 
 // A thesis case planned on `run`. The descent planners cost a batch-1 decode and VJP per point
