@@ -414,6 +414,10 @@ TEST_CASE("feature similarity matches in the features' space", "[nav]") {
         return features.features(f);
     });
     CHECK(asked == 0);  // nothing computed until a match needs it
+    matcher.prepare(Similarity::euclidean);
+    CHECK(asked == 0);
+    matcher.prepare(Similarity::feature);  // computed ahead of the first match
+    CHECK(asked == 1);
     CHECK(matcher.nearest_feature(query) == std::vector<int>{1});
     CHECK(matcher.nearest_feature(query) == std::vector<int>{1});
     CHECK(asked == 1);  // once

@@ -158,10 +158,7 @@ void FrameMatcher::use_features(const ImageFeatures* features, FrameFeatures fra
     feature_cache_->load = std::move(frame_features);
 }
 
-std::vector<int> FrameMatcher::nearest_feature(const MatrixRf& images) const {
-    if (!features_)
-        throw_input_error("--similarity", "feature similarity needs a model with image features");
-    LM_CHECK(images.cols() == frames_.cols(), "nearest_feature: image size");
+const FrameMatcher::FeatureCache& FrameMatcher::frame_features() const {
     FeatureCache& cache = *feature_cache_;
     std::call_once(cache.once, [&] {
         cache.frames = cache.load(frames_);
@@ -169,6 +166,28 @@ std::vector<int> FrameMatcher::nearest_feature(const MatrixRf& images) const {
                  "nearest_feature: one feature row per frame");
         cache.norms = cache.frames.rowwise().squaredNorm();
     });
+    return cache;
+}
+
+const FrameMatcher::SsimCache& FrameMatcher::ssim_frames() const {
+    std::call_once(ssim_cache_->once, [this] {
+        ssim_cache_->frames.resize(frames_.rows());
+        for (Eigen::Index f = 0; f < frames_.rows(); ++f)
+            ssim_cache_->frames[f] = stats_of(frames_.row(f).data(), width_, height_, channels_);
+    });
+    return *ssim_cache_;
+}
+
+void FrameMatcher::prepare(Similarity similarity) const {
+    if (similarity == Similarity::feature && features_) frame_features();
+    if (similarity == Similarity::ssim) ssim_frames();
+}
+
+std::vector<int> FrameMatcher::nearest_feature(const MatrixRf& images) const {
+    if (!features_)
+        throw_input_error("--similarity", "feature similarity needs a model with image features");
+    LM_CHECK(images.cols() == frames_.cols(), "nearest_feature: image size");
+    const FeatureCache& cache = frame_features();
     const MatrixRf f = features_->features(images);
     LM_CHECK(f.cols() == cache.frames.cols(), "nearest_feature: feature size");
     return nearest_rows(f, cache.frames, cache.norms);
@@ -181,19 +200,14 @@ double FrameMatcher::ssim(const float* a, const float* b) const {
 
 std::vector<int> FrameMatcher::nearest_ssim(const MatrixRf& images) const {
     LM_CHECK(images.cols() == frames_.cols(), "nearest_ssim: image size");
-    std::call_once(ssim_cache_->once, [this] {
-        ssim_cache_->frames.resize(frames_.rows());
-        for (Eigen::Index f = 0; f < frames_.rows(); ++f)
-            ssim_cache_->frames[f] = stats_of(frames_.row(f).data(), width_, height_, channels_);
-    });
+    const std::vector<Stats>& frames = ssim_frames().frames;
     std::vector<int> out(images.rows(), 0);
     for (Eigen::Index r = 0; r < images.rows(); ++r) {
         const MatrixRf row = images.row(r);
         const Stats x = stats_of(row.data(), width_, height_, channels_);
         std::vector<double> score(frames_.rows());
 #pragma omp parallel for schedule(static)
-        for (Eigen::Index f = 0; f < frames_.rows(); ++f)
-            score[f] = ssim_of(x, ssim_cache_->frames[f]);
+        for (Eigen::Index f = 0; f < frames_.rows(); ++f) score[f] = ssim_of(x, frames[f]);
         out[r] = static_cast<int>(std::max_element(score.begin(), score.end()) - score.begin());
     }
     return out;

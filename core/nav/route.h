@@ -47,6 +47,10 @@ class FrameMatcher {
     void use_features(const ImageFeatures* features, FrameFeatures frame_features);
     bool has_features() const { return features_ != nullptr; }
 
+    // Builds what `similarity` matches against (the frames' features or SSIM statistics), so
+    // a timed loop measures matching alone; otherwise the first match builds it.
+    void prepare(Similarity similarity) const;
+
     // Decodes the path when the similarity needs images, then matches.
     std::vector<int> route(const LatentDecoder& decoder, const MatrixRf& path,
                            Similarity similarity) const;
@@ -65,7 +69,9 @@ class FrameMatcher {
     int width_, height_, channels_;
     struct SsimCache;
     mutable std::unique_ptr<SsimCache>
-        ssim_cache_;  // per-frame blurred statistics, built on first use
+        ssim_cache_;                             // per-frame blurred statistics, built on first use
+    const FeatureCache& frame_features() const;  // built once; requires use_features
+    const SsimCache& ssim_frames() const;        // built once
 };
 
 }  // namespace lm

@@ -508,6 +508,8 @@ std::vector<nlohmann::json> NavSession::benchmark_planner(
     const PlanSettings& settings, const std::function<void(const std::string&)>& progress) {
     const MethodPlanner chosen = planner_for(method, settings, progress);
     const std::vector<Similarity> similarities = similarities_for(method, settings);
+    if (!is_graph_planner(method))
+        for (const Similarity s : similarities) matcher_.prepare(s);  // not inside ms_per_plan
     // Each pair is planned once; every similarity matches the same path, and its time per plan
     // is the plan's plus its own matching.
     std::vector<PairScores> scores(similarities.size());
