@@ -117,7 +117,11 @@ TEST_CASE("the benchmark scores every planner over random pairs", "[nav]") {
 
 TEST_CASE("the benchmark matches the decoded planners' routes under more similarities", "[nav]") {
     test::LinearDecoder decoder(3, 12, 2);
-    NavSession session(corridor(decoder, 50));
+    // Frame i shows what the decoder gives at frame 49 − i's latent, so pixels and latents
+    // match a path point to different frames.
+    NavData data = corridor(decoder, 50);
+    data.frames = data.frames.colwise().reverse().eval();
+    NavSession session(std::move(data));
     PlanSettings settings;
     settings.planner.points = 30;
     settings.planner.graph.k = 4;
@@ -142,6 +146,7 @@ TEST_CASE("the benchmark matches the decoded planners' routes under more similar
     CHECK(benchmark_entry_name(latent, latent["planners"][0]) == "straight@latent");
     for (const char* key : {"followable", "spl_values", "distinct_ratio", "max_step_m"})
         CHECK(bench["planners"][1][key] == latent["planners"][0][key]);
+    CHECK(bench["planners"][0]["max_step_m"] != bench["planners"][1]["max_step_m"]);
     // A file from before per-entry similarities: the benchmark's own names the decoded planners.
     const nlohmann::json old = {{"similarity", "feature"}};
     CHECK(benchmark_entry_name(old, {{"method", "gd-length"}}) == "gd-length@feature");
