@@ -710,6 +710,31 @@ std::string ablation_section(const RunFolder& run, ReportBuilder& b) {
     return out + "</section>\n";
 }
 
+// For a benchmark matched under several similarities: how its decoded planners' rows are named.
+std::string similarities_text(const json& bench, const json& names) {
+    std::string out =
+        "<p>The decoded planners appear once per similarity their routes were matched under, all "
+        "from the same plans, each path point matched to its nearest frame:";
+    const char* separator = " ";
+    for (const auto& name : names) {
+        const std::string similarity = html::value_text(name);
+        const std::string row =
+            benchmark_entry_name(bench, json{{"method", "PLANNER"}, {"similarity", similarity}});
+        std::string how = similarity == "euclidean" ? "in pixels"
+                          : similarity == "feature"
+                              ? "in " + html::value_text(field(bench, "feature_space")) +
+                                    " features (thesis §7.2)"
+                          : similarity == "latent" ? "by its latent point, without decoding"
+                                                   : "by " + similarity;
+        out += separator;
+        out += "<code>" + html::escape(row) + "</code> " + html::escape(how);
+        separator = "; ";
+    }
+    return out +
+           ". Graph planners route through the graph's own frames, which no similarity "
+           "changes.</p>\n";
+}
+
 std::string benchmark_section(const RunFolder& run, ReportBuilder& b) {
     std::string out = "<section id=\"benchmark\">\n<h2>5. Benchmark</h2>\n";
     if (!run.benchmark) {
@@ -751,13 +776,7 @@ std::string benchmark_section(const RunFolder& run, ReportBuilder& b) {
                         html::json_cell(field(planner, "ms_per_plan"))});
     }
     if (const json& names = field(bench, "similarities"); names.is_array() && names.size() > 1)
-        out +=
-            "<p>A decoded planner appears once per similarity its routes were matched under: "
-            "<code>straight@feature</code> is the same plans as <code>straight</code>, each "
-            "path point matched to the nearest frame in " +
-            html::escape(html::value_text(field(bench, "feature_space"))) +
-            " features (thesis §7.2) instead of pixels; graph planners route through the "
-            "graph's own frames, which no similarity changes.</p>\n";
+        out += similarities_text(bench, names);
     out += html::table({"method", "success", "SPL", "success (shortcut pairs)",
                         "SPL (shortcut pairs)", "shortcut precision", "non-tour edges",
                         "median distinct ratio", "median length ratio", "ms per plan"},

@@ -499,7 +499,8 @@ TEST_CASE("feature similarity of a vae-gan run is the discriminator's Dis_l, cac
     CHECK_THAT(page, Catch::Contains("straight under each similarity — euclidean: 3-20 "));
     CHECK_THAT(page, Catch::Contains("; feature: 3-20 "));
     CHECK_THAT(page, Catch::Contains("<td>straight@feature</td>"));  // the benchmark's table
-    CHECK_THAT(page, Catch::Contains("nearest frame in discriminator features"));
+    CHECK_THAT(page, Catch::Contains("<code>PLANNER</code> in pixels; "
+                                     "<code>PLANNER@feature</code> in discriminator features"));
     // The tiny run has no poses: no claim on whether a route can be followed.
     CHECK_THAT(page, !Catch::Contains("followable on"));
     CHECK_THAT(page, Catch::Contains("final reconstruction (discriminator features + 0.5 × pixel "
