@@ -3,6 +3,7 @@
 // stage's command line and the keys of the stages it reads); a stage whose key matches the
 // one recorded after its last success, and whose output exists, is reused, so a second
 // demo finishes in seconds and a changed parameter reruns exactly what depends on it.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -14,8 +15,10 @@
 #include "core/common/error.h"
 #include "core/common/files.h"
 #include "core/data/run_folder.h"
+#include "core/nav/planner.h"
 #include "report/cli/app.h"
 #include "report/cli/commands.h"
+#include "report/cli/nav_run.h"
 
 namespace lm::cli {
 
@@ -157,7 +160,8 @@ std::vector<std::string> benchmark_arguments(const fs::path& run, const std::str
                                           std::to_string(sizes.novel),
                                           "--localise",
                                           "appearance"};
-    if (methods == k_benchmark_methods)
+    const std::vector<std::string> names = parse_name_list(methods);
+    if (!std::all_of(names.begin(), names.end(), is_graph_planner))
         arguments.insert(arguments.end(), {"--similarity", k_benchmark_similarities});
     return arguments;
 }
