@@ -422,7 +422,6 @@ class PairScores {
             m.followable = false;
         failures_ += route.empty();
         seconds_ += seconds;
-        distinct_.push_back(m.distinct_ratio);
         distinct_values_.push_back(m.distinct_ratio);
         followable_.push_back(m.followable ? nlohmann::json(*m.followable)
                                            : nlohmann::json(nullptr));
@@ -454,20 +453,19 @@ class PairScores {
         e["median_distinct_ratio"] = median_of(distinct_values_);
         e["median_max_step_m"] = median_of(step_values_);
         e["median_length_ratio"] = median_of(ratio_values_);
-        e["ms_per_plan"] = 1000.0 * seconds_ / static_cast<double>(distinct_.size());
+        e["ms_per_plan"] = 1000.0 * seconds_ / static_cast<double>(distinct_values_.size());
         e["failures"] = failures_;
         e["followable"] = followable_;
         e["spl_values"] = spl_json_;
-        e["distinct_ratio"] = distinct_;
+        e["distinct_ratio"] = distinct_values_;  // one per pair, in pair order
         e["max_step_m"] = max_step_;
         e["length_ratio"] = length_ratio_;
         return e;
     }
 
   private:
-    nlohmann::json followable_ = nlohmann::json::array(), distinct_ = nlohmann::json::array(),
-                   max_step_ = nlohmann::json::array(), length_ratio_ = nlohmann::json::array(),
-                   spl_json_ = nlohmann::json::array();
+    nlohmann::json followable_ = nlohmann::json::array(), max_step_ = nlohmann::json::array(),
+                   length_ratio_ = nlohmann::json::array(), spl_json_ = nlohmann::json::array();
     std::vector<double> distinct_values_, step_values_, ratio_values_, success_values_, spl_values_;
     std::vector<bool> success_subset_, spl_subset_;  // aligned with success_values_, spl_values_
     int failures_ = 0;
@@ -494,10 +492,9 @@ std::string benchmark_entry_name(const nlohmann::json& benchmark, const nlohmann
     return similarity.empty() || similarity == "euclidean" ? method : method + "@" + similarity;
 }
 
-std::vector<Similarity> NavSession::similarities_for(const std::string& method,
-                                                     const PlanSettings& settings) {
+std::vector<Similarity> NavSession::similarities_for(bool decoded, const PlanSettings& settings) {
     std::vector<Similarity> out = {settings.similarity};
-    if (is_graph_planner(method)) return out;  // their routes are the graph's own frames
+    if (!decoded) return out;  // graph planners' routes are the graph's own frames
     for (const Similarity s : settings.more_similarities)
         if (std::find(out.begin(), out.end(), s) == out.end()) out.push_back(s);
     return out;
@@ -507,7 +504,8 @@ std::vector<nlohmann::json> NavSession::benchmark_planner(
     const std::string& method, const std::vector<BenchmarkPair>& pairs,
     const PlanSettings& settings, const std::function<void(const std::string&)>& progress) {
     const MethodPlanner chosen = planner_for(method, settings, progress);
-    const std::vector<Similarity> similarities = similarities_for(method, settings);
+    const std::vector<Similarity> similarities =
+        similarities_for(!is_graph_planner(method), settings);
     if (!is_graph_planner(method))
         for (const Similarity s : similarities) matcher_.prepare(s);  // not inside ms_per_plan
     // Each pair is planned once; every similarity matches the same path, and its time per plan
@@ -551,7 +549,8 @@ std::vector<nlohmann::json> NavSession::novel_planner(
     const std::vector<std::pair<int, int>>& pairs,
     const std::vector<std::optional<double>>& shortest, const PlanSettings& settings) {
     const MethodPlanner chosen = planner_for(method, settings);
-    const std::vector<Similarity> similarities = similarities_for(method, settings);
+    const std::vector<Similarity> similarities =
+        similarities_for(!is_graph_planner(method), settings);
     // The pose graph with two extra poses, the pair's views, at rows n and n + 1.
     const int n = count();
     std::vector<Pose> extended = data_.poses;
@@ -690,13 +689,12 @@ nlohmann::json NavSession::benchmark(int pairs, std::uint64_t seed,
                                                                  : nlohmann::json(shortcut_count)},
                           {"shortcut_pair_ratio", k_shortcut_pair_ratio},
                           {"planners", planners}};
-    // The similarities the entries were matched under: the decoded planners', else the first.
-    const auto decoded = std::find_if(methods.begin(), methods.end(),
-                                      [](const std::string& m) { return !is_graph_planner(m); });
+    // The similarities the entries were matched under: with a decoded planner every one, else
+    // only the first (graph planners' entries).
+    const bool decoded = !std::all_of(methods.begin(), methods.end(), is_graph_planner);
     nlohmann::json names = nlohmann::json::array();
     bool feature = false;
-    for (const Similarity s :
-         similarities_for(decoded == methods.end() ? methods.front() : *decoded, settings)) {
+    for (const Similarity s : similarities_for(decoded, settings)) {
         names.push_back(similarity_name(s));
         feature = feature || s == Similarity::feature;
     }

@@ -154,9 +154,9 @@ class NavSession {
     std::vector<nlohmann::json> benchmark_planner(
         const std::string& method, const std::vector<BenchmarkPair>& pairs,
         const PlanSettings& settings, const std::function<void(const std::string&)>& progress);
-    // The similarities a method's routes are matched under, settings.similarity first.
-    static std::vector<Similarity> similarities_for(const std::string& method,
-                                                    const PlanSettings& settings);
+    // The similarities routes are matched under, settings.similarity first: for a decoded
+    // planner every one of the settings', for a graph planner that one alone.
+    static std::vector<Similarity> similarities_for(bool decoded, const PlanSettings& settings);
     GraphOptions with_learned_proximity(GraphOptions options) const;
     // The training frame (row) each view is localised on.
     std::vector<int> localise_views(Localiser localiser, const MatrixRf& images,
